@@ -1,0 +1,234 @@
+//! Typed errors of the API edge. The per-tick path never errors: it flags (see
+//! [`crate::table::Flags`]).
+use core::fmt;
+
+use crate::motor::Param;
+
+/// What is wrong with a motor parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ParamProblem {
+    /// NaN or ±∞.
+    NotFinite,
+    /// Must be > 0.
+    NotPositive,
+    /// Must be ≥ 0.
+    Negative,
+    /// The pole count must be even and ≥ 2.
+    NotEvenPoleCount,
+    /// Outside the accepted range `[min, max]`.
+    OutOfRange {
+        /// Smallest accepted value.
+        min: f64,
+        /// Largest accepted value.
+        max: f64,
+    },
+    /// `Ld > Lq` (reverse saliency) is not supported: the physical-branch analysis of the
+    /// quartic assumes `Ld ≤ Lq` (IPMSM, or surface PM with `Ld = Lq`).
+    LdGreaterThanLq {
+        /// The q-axis inductance it was compared with (H).
+        lq: f64,
+    },
+}
+
+/// A motor parameter was rejected by [`crate::Motor::new`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamError {
+    /// Which parameter (its TOML / Python keyword name is [`Param::name`]).
+    pub param: Param,
+    /// The value given.
+    pub value: f64,
+    /// Why it was rejected.
+    pub problem: ParamProblem,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = self.param.name();
+        let unit = self.param.unit();
+        let v = self.value;
+        match self.problem {
+            ParamProblem::NotFinite => {
+                write!(f, "motor parameter `{name}` must be finite (got {v})")
+            }
+            ParamProblem::NotPositive => {
+                write!(f, "motor parameter `{name}` must be > 0 {unit} (got {v})")
+            }
+            ParamProblem::Negative => {
+                write!(f, "motor parameter `{name}` must be >= 0 {unit} (got {v})")
+            }
+            ParamProblem::NotEvenPoleCount => write!(
+                f,
+                "motor parameter `{name}` is the number of poles (not pole pairs) and must be even and >= 2 (got {v})"
+            ),
+            ParamProblem::OutOfRange { min, max } => write!(
+                f,
+                "motor parameter `{name}` must lie in [{min}, {max}] {unit} (got {v})"
+            ),
+            ParamProblem::LdGreaterThanLq { lq } => write!(
+                f,
+                "motor parameter `{name}` = {v} H exceeds lq = {lq} H: reverse-saliency machines (Ld > Lq) are not supported"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for ParamError {}
+
+/// An operating point given to the exact solver was rejected.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SolveError {
+    /// An input was NaN or ±∞.
+    NonFinite {
+        /// `"torque_nm"`, `"speed_rpm"` or `"vdc"`.
+        input: &'static str,
+    },
+    /// The DC-link voltage must be > 0 V.
+    VdcNotPositive {
+        /// The value given (V).
+        vdc: f64,
+    },
+    /// `|speed_rpm|` exceeds the motor's `rpm_max`.
+    SpeedBeyondMax {
+        /// The value given (rpm).
+        speed_rpm: f64,
+        /// The motor's limit (rpm).
+        rpm_max: f64,
+    },
+    /// No current inside the current circle satisfies the voltage limit at this speed
+    /// (only possible when `ψm/Ld > Imax`, i.e. a finite maximum speed).
+    NoFeasiblePoint {
+        /// The speed asked for (rpm).
+        speed_rpm: f64,
+        /// The DC-link voltage asked for (V).
+        vdc: f64,
+    },
+}
+
+impl fmt::Display for SolveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            SolveError::NonFinite { input } => write!(f, "`{input}` must be finite"),
+            SolveError::VdcNotPositive { vdc } => write!(f, "`vdc` must be > 0 V (got {vdc})"),
+            SolveError::SpeedBeyondMax { speed_rpm, rpm_max } => write!(
+                f,
+                "`speed_rpm` = {speed_rpm} is beyond the motor's rpm_max = {rpm_max}"
+            ),
+            SolveError::NoFeasiblePoint { speed_rpm, vdc } => write!(
+                f,
+                "no current within the current limit meets the voltage limit at {speed_rpm} rpm and {vdc} V"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for SolveError {}
+
+/// A table (its layout, its data, or its binary image) was rejected.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TableError {
+    /// Each axis needs at least 2 points.
+    LayoutTooSmall {
+        /// Speed-axis points.
+        n_speed: usize,
+        /// Torque-axis points.
+        n_torque: usize,
+    },
+    /// A data slice has the wrong length.
+    LengthMismatch {
+        /// `"tmax_nm"` or `"id_a"`.
+        what: &'static str,
+        /// Length the layout needs.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
+    /// A value is NaN/∞ or outside its physical range.
+    BadValue {
+        /// `"tmax_nm"`, `"id_a"` or a header field name.
+        what: &'static str,
+        /// Index into that slice (0 for header fields).
+        index: usize,
+    },
+    /// Filling the table failed: the solver rejected a grid point.
+    Solve(SolveError),
+    /// The binary image does not start with the table magic.
+    BadMagic,
+    /// The binary image has a format version this build does not read.
+    UnsupportedVersion {
+        /// The version found.
+        found: u16,
+    },
+    /// The binary image's size disagrees with its header.
+    BadSize {
+        /// Bytes the header implies.
+        expected: usize,
+        /// Bytes given.
+        got: usize,
+    },
+    /// The CRC-32 of the binary image does not match.
+    BadCrc {
+        /// CRC stored in the image.
+        stored: u32,
+        /// CRC computed over the image.
+        computed: u32,
+    },
+    /// The data section of the binary image is not 4-byte aligned in memory, so it cannot
+    /// be borrowed as `f32` (copy it into an aligned buffer).
+    Misaligned,
+}
+
+impl fmt::Display for TableError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            TableError::LayoutTooSmall { n_speed, n_torque } => write!(
+                f,
+                "table layout {n_speed}x{n_torque} is too small: each axis needs >= 2 points"
+            ),
+            TableError::LengthMismatch {
+                what,
+                expected,
+                got,
+            } => {
+                write!(
+                    f,
+                    "table data `{what}` has {got} values, the layout needs {expected}"
+                )
+            }
+            TableError::BadValue { what, index } => {
+                write!(
+                    f,
+                    "table value `{what}`[{index}] is not finite or out of range"
+                )
+            }
+            TableError::Solve(e) => write!(f, "filling the table failed: {e}"),
+            TableError::BadMagic => write!(f, "not an lmc table: bad magic"),
+            TableError::UnsupportedVersion { found } => {
+                write!(f, "unsupported lmc table format version {found}")
+            }
+            TableError::BadSize { expected, got } => {
+                write!(
+                    f,
+                    "lmc table image has {got} bytes, its header implies {expected}"
+                )
+            }
+            TableError::BadCrc { stored, computed } => write!(
+                f,
+                "lmc table image is corrupted: CRC-32 {computed:#010x} != stored {stored:#010x}"
+            ),
+            TableError::Misaligned => {
+                write!(
+                    f,
+                    "lmc table image data is not 4-byte aligned; copy it into an aligned buffer"
+                )
+            }
+        }
+    }
+}
+
+impl core::error::Error for TableError {}
+
+impl From<SolveError> for TableError {
+    fn from(e: SolveError) -> Self {
+        TableError::Solve(e)
+    }
+}

@@ -1,0 +1,583 @@
+//! The loss-minimizing current table for flash, and the per-tick lookup with the run-time
+//! DC-link voltage correction (paper §3.1–3.2, Figs. 2 and 4).
+//!
+//! # Layout (chosen for accuracy per byte)
+//!
+//! * Speed axis: `n_speed` points spaced evenly over `0 ..= rpm_max` (mechanical rpm);
+//!   negative speeds use `|speed|` (the model is even in ω).
+//! * Torque axis **normalised to the envelope**: `τ = |T|/T_max(speed)`, `n_torque` points
+//!   spaced evenly over `0 ..= 1`, so every node is a reachable operating point.
+//! * Stored: `tmax_nm[n_speed]` (the maximum torque at each speed node at the table's
+//!   `vdc`) and `id_a[n_speed × n_torque]` (row-major by speed): the **interior optimum**
+//!   `id*` of algorithm A1 (the quartic's root), not yet moved to the limits. It is a smooth
+//!   function of torque and speed, so bilinear interpolation of it is accurate, and it does
+//!   not depend on the DC-link voltage. The q current is computed from the torque
+//!   equation, `iq = T/((3p/4)·u(id))`, so the commanded torque is met exactly.
+//!
+//! The paper stores the optimum already moved onto the 240 V ellipse and corrects it on
+//! line when Vdc drops; here the same on-line step (the exact A2) does both jobs, so the
+//! boundary optimum is exact at every Vdc instead of interpolated across the kink where the
+//! voltage limit becomes active. With the paper's choice the 64 × 32 table's worst excess
+//! loss was 5 % (near MTPV at 240 V); with this one see the measured numbers in the README.
+//!
+//! The default layout ([`TableLayout::DEFAULT`], 64 × 32) takes 8448 bytes of f32 data.
+//!
+//! # Per tick ([`Table::lookup`])
+//!
+//! 1. Sanitise inputs (NaN/∞ torque → 0; NaN/∞ speed → `rpm_max` with zero torque;
+//!    `vdc` NaN/∞/≤ 0 → 0 V), each flagged.
+//! 2. Bilinear lookup of `id*` over (speed, τ), `iq` from the torque equation.
+//! 3. Check the point against the current circle and the voltage ellipse at the *actual*
+//!    speed and DC-link voltage. The loss along the torque curve is convex and the
+//!    feasible part of the curve is one interval ([`crate::boundary`]), so if the point
+//!    is outside, the optimum is the nearest feasible point of the same torque curve:
+//!    * torque beyond the actual envelope → the envelope point, flagged `DERATED`;
+//!    * outside the ellipse → the exact intersection of the torque curve with the ellipse
+//!      (the paper's A2, made exact; [`crate::boundary::TorqueConic::solve`]);
+//!    * outside the circle → the same on the circle.
+//!
+//! Every output is inside the circle and the ellipse shrunk by [`LIMIT_MARGIN`]
+//! (except when no such point exists: `UNREACHABLE`). Work is bounded: at most two conic
+//! solves of [`CONIC_ITERATIONS`] Newton steps each and a handful of square roots.
+use bitflags::bitflags;
+use num_traits::Float;
+
+use crate::boundary::TorqueConic;
+use crate::conventions::{electrical_rad_s_per_rpm, vmax_from_vdc};
+use crate::envelope::{EnvelopeRegion, max_torque_point, mtpa_on_circle, mtpv_point};
+use crate::error::TableError;
+use crate::machine::Machine;
+use crate::motor::Motor;
+use crate::quartic::interior_optimum_id;
+use crate::solver::max_torque;
+
+/// Relative inward margin on both limits for per-tick outputs (absorbs f32 rounding).
+pub const LIMIT_MARGIN: f32 = 1e-5;
+/// Newton steps of each per-tick conic solve.
+pub const CONIC_ITERATIONS: usize = 8;
+
+/// Grid size of a table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TableLayout {
+    /// Points on the speed axis (`0 ..= rpm_max`), ≥ 2.
+    pub n_speed: usize,
+    /// Points on the normalised torque axis (`0 ..= 1`), ≥ 2.
+    pub n_torque: usize,
+}
+
+impl TableLayout {
+    /// 64 speeds × 32 torques: 8448 bytes of data for any motor.
+    pub const DEFAULT: TableLayout = TableLayout {
+        n_speed: 64,
+        n_torque: 32,
+    };
+
+    /// Check that both axes have at least 2 points.
+    pub fn validate(&self) -> Result<(), TableError> {
+        if self.n_speed < 2 || self.n_torque < 2 || self.n_speed > 65_535 || self.n_torque > 65_535
+        {
+            Err(TableError::LayoutTooSmall {
+                n_speed: self.n_speed,
+                n_torque: self.n_torque,
+            })
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Number of `id_a` values (`n_speed × n_torque`).
+    pub fn id_len(&self) -> usize {
+        self.n_speed * self.n_torque
+    }
+
+    /// Bytes of f32 data (`tmax_nm` + `id_a`).
+    pub fn data_bytes(&self) -> usize {
+        4 * (self.n_speed + self.id_len())
+    }
+
+    /// Speed (rpm) of speed node `i`.
+    pub fn speed_rpm(&self, rpm_max: f64, i: usize) -> f64 {
+        rpm_max * i as f64 / (self.n_speed - 1) as f64
+    }
+
+    /// Normalised torque τ of torque node `j`.
+    pub fn tau(&self, j: usize) -> f64 {
+        j as f64 / (self.n_torque - 1) as f64
+    }
+}
+
+/// The constants a table's lookup needs (f32, as stored in flash).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TableHeader {
+    /// Electrical constants with the true current limit.
+    pub machine: Machine<f32>,
+    /// DC-link voltage (V) the table was made for.
+    pub vdc: f32,
+    /// Top of the speed axis (rpm).
+    pub rpm_max: f32,
+    /// Electrical rad/s per mechanical rpm (`2π/60 · poles/2`).
+    pub rad_s_per_rpm: f32,
+    /// Grid size.
+    pub layout: TableLayout,
+}
+
+impl TableHeader {
+    /// The header for `motor`'s table at its `vdc` and `rpm_max`.
+    pub fn for_motor(motor: &Motor, layout: TableLayout) -> TableHeader {
+        let p = motor.params();
+        TableHeader {
+            machine: motor.machine().to_f32(),
+            vdc: p.vdc as f32,
+            rpm_max: p.rpm_max as f32,
+            rad_s_per_rpm: electrical_rad_s_per_rpm(p.poles) as f32,
+            layout,
+        }
+    }
+}
+
+bitflags! {
+    /// What the per-tick path did to produce a [`Command`]. Empty: a plain table value.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+    pub struct Flags: u16 {
+        /// The torque command was NaN/∞ and was replaced by 0.
+        const TORQUE_INVALID = 1 << 0;
+        /// The speed was NaN/∞: assumed `rpm_max`, torque set to 0.
+        const SPEED_INVALID = 1 << 1;
+        /// The DC-link voltage was NaN/∞/≤ 0: assumed 0 V.
+        const VDC_INVALID = 1 << 2;
+        /// `|speed| > rpm_max`: the table was read at `rpm_max`; limits checked at the
+        /// actual speed.
+        const SPEED_BEYOND_TABLE = 1 << 3;
+        /// Moved onto the voltage ellipse (run-time Vdc correction).
+        const VOLTAGE_LIMITED = 1 << 4;
+        /// Moved onto the current circle.
+        const CURRENT_LIMITED = 1 << 5;
+        /// The torque was reduced to the envelope at the actual speed and Vdc.
+        const DERATED = 1 << 6;
+        /// No current inside the circle meets the voltage limit; the output is the
+        /// least-flux current (zero torque) and violates the voltage limit.
+        const UNREACHABLE = 1 << 7;
+        /// The corrections did not land inside both limits; the envelope point was used.
+        const FALLBACK = 1 << 8;
+    }
+}
+
+/// One per-tick output: the current references.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Command {
+    /// d current reference (A, peak).
+    pub id_a: f32,
+    /// q current reference (A, peak).
+    pub iq_a: f32,
+    /// Torque (N·m) that `(id_a, iq_a)` makes by eq. 5.
+    pub torque_nm: f32,
+    /// What was done to get here.
+    pub flags: Flags,
+}
+
+/// The two limits a per-tick correction can move onto.
+#[derive(Clone, Copy)]
+enum Limit {
+    Ellipse,
+    Circle,
+}
+
+/// A validated table borrowing its data (e.g. `&'static [f32]` in flash).
+#[derive(Clone, Copy, Debug)]
+pub struct Table<'a> {
+    header: TableHeader,
+    tmax_nm: &'a [f32],
+    id_a: &'a [f32],
+    // Derived once at construction.
+    speed_step_inv: f32,
+    limits: Machine<f32>,
+    mtpa_circle: (f32, f32),
+}
+
+impl<'a> Table<'a> {
+    /// Validate and wrap table data: lengths match the layout, `tmax_nm` finite and ≥ 0,
+    /// `id_a` finite in `[−Imax, 0]`, header constants finite and positive.
+    pub fn new(
+        header: TableHeader,
+        tmax_nm: &'a [f32],
+        id_a: &'a [f32],
+    ) -> Result<Self, TableError> {
+        let layout = header.layout;
+        layout.validate()?;
+        if tmax_nm.len() != layout.n_speed {
+            return Err(TableError::LengthMismatch {
+                what: "tmax_nm",
+                expected: layout.n_speed,
+                got: tmax_nm.len(),
+            });
+        }
+        if id_a.len() != layout.id_len() {
+            return Err(TableError::LengthMismatch {
+                what: "id_a",
+                expected: layout.id_len(),
+                got: id_a.len(),
+            });
+        }
+        let m = header.machine;
+        let fields = [
+            ("torque_const", m.torque_const),
+            ("psi_m", m.psi_m),
+            ("ld", m.ld),
+            ("lq", m.lq),
+            ("i_max", m.i_max),
+            ("vdc", header.vdc),
+            ("rpm_max", header.rpm_max),
+            ("rad_s_per_rpm", header.rad_s_per_rpm),
+        ];
+        for (what, v) in fields {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(TableError::BadValue { what, index: 0 });
+            }
+        }
+        if m.ld > m.lq {
+            return Err(TableError::BadValue {
+                what: "ld",
+                index: 0,
+            });
+        }
+        if let Some(index) = tmax_nm.iter().position(|t| !(t.is_finite() && *t >= 0.0)) {
+            return Err(TableError::BadValue {
+                what: "tmax_nm",
+                index,
+            });
+        }
+        let id_min = -m.i_max * 1.001;
+        if let Some(index) = id_a
+            .iter()
+            .position(|i| !(i.is_finite() && *i >= id_min && *i <= 0.0))
+        {
+            return Err(TableError::BadValue {
+                what: "id_a",
+                index,
+            });
+        }
+        let limits = Machine {
+            i_max: m.i_max * (1.0 - LIMIT_MARGIN),
+            ..m
+        };
+        Ok(Table {
+            header,
+            tmax_nm,
+            id_a,
+            speed_step_inv: (layout.n_speed - 1) as f32 / header.rpm_max,
+            limits,
+            mtpa_circle: mtpa_on_circle(&limits, limits.i_max),
+        })
+    }
+
+    /// The header.
+    pub fn header(&self) -> &TableHeader {
+        &self.header
+    }
+
+    /// Maximum torque (N·m) at each speed node.
+    pub fn tmax_nm(&self) -> &'a [f32] {
+        self.tmax_nm
+    }
+
+    /// Optimal d current (A) at each node, row-major by speed.
+    pub fn id_a(&self) -> &'a [f32] {
+        self.id_a
+    }
+
+    #[inline]
+    fn tmax_at(&self, i: usize) -> f32 {
+        self.tmax_nm.get(i).copied().unwrap_or(0.0)
+    }
+
+    #[inline]
+    fn id_at(&self, i: usize, j: usize) -> f32 {
+        self.id_a
+            .get(i * self.header.layout.n_torque + j)
+            .copied()
+            .unwrap_or(0.0)
+    }
+
+    /// Bilinear table value at `speed_rpm ∈ [0, rpm_max]` and `|torque|`:
+    /// `(id, torque limit of the table at this speed)`.
+    #[inline]
+    pub fn interpolate(&self, speed_rpm: f32, torque_abs_nm: f32) -> (f32, f32) {
+        let layout = self.header.layout;
+        let x = (speed_rpm * self.speed_step_inv).max(0.0);
+        let i = (x as usize).min(layout.n_speed - 2);
+        let fx = (x - i as f32).min(1.0);
+        let tmax = self.tmax_at(i) + fx * (self.tmax_at(i + 1) - self.tmax_at(i));
+        let tau = if tmax > 0.0 {
+            (torque_abs_nm / tmax).min(1.0)
+        } else {
+            0.0
+        };
+        let y = tau * (layout.n_torque - 1) as f32;
+        let j = (y as usize).min(layout.n_torque - 2);
+        let fy = (y - j as f32).min(1.0);
+        let lo = self.id_at(i, j) + fy * (self.id_at(i, j + 1) - self.id_at(i, j));
+        let hi = self.id_at(i + 1, j) + fy * (self.id_at(i + 1, j + 1) - self.id_at(i + 1, j));
+        (lo + fx * (hi - lo), tmax)
+    }
+
+    /// The per-tick path: current references for `torque_nm` (N·m, either sign) at
+    /// `speed_rpm` (rpm, either sign) and the actual DC-link voltage `vdc` (V), with the
+    /// run-time correction described in the [module docs](self). Never panics, never
+    /// returns NaN, bounded work.
+    pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
+        let h = &self.header;
+        let m = &h.machine;
+        let mut flags = Flags::empty();
+        let mut torque = torque_nm;
+        if !torque.is_finite() {
+            flags |= Flags::TORQUE_INVALID;
+            torque = 0.0;
+        }
+        let mut speed = Float::abs(speed_rpm);
+        if !speed.is_finite() {
+            flags |= Flags::SPEED_INVALID;
+            speed = h.rpm_max;
+            torque = 0.0;
+        } else if speed > h.rpm_max {
+            flags |= Flags::SPEED_BEYOND_TABLE;
+        }
+        let vdc = if vdc.is_finite() && vdc > 0.0 {
+            vdc
+        } else {
+            flags |= Flags::VDC_INVALID;
+            0.0
+        };
+        let sign = if torque < 0.0 { -1.0 } else { 1.0 };
+        let torque_abs = Float::abs(torque);
+
+        let (id, _tmax) = self.interpolate(speed.min(h.rpm_max), torque_abs);
+        let iq = m.iq_for_torque(torque_abs, id);
+
+        // Limits at the actual speed and voltage (flux form: no division by ω).
+        let omega = speed * h.rad_s_per_rpm;
+        let vmax = vmax_from_vdc(vdc) * (1.0 - LIMIT_MARGIN);
+        let limits = &self.limits;
+        let v_ok = omega * omega * limits.flux_sq(id, iq) <= vmax * vmax;
+        let i_ok = Machine::current_sq(id, iq) <= limits.i_max * limits.i_max;
+        if v_ok && i_ok {
+            return self.command(id, sign * iq, flags);
+        }
+        let rho = if omega > 0.0 {
+            vmax / omega
+        } else {
+            f32::INFINITY
+        };
+        self.correct(torque_abs, sign, id, rho, v_ok, flags)
+    }
+
+    /// Run-time correction of an infeasible table point (bounded, see module docs).
+    fn correct(
+        &self,
+        torque_abs: f32,
+        sign: f32,
+        id_table: f32,
+        rho: f32,
+        v_ok: bool,
+        mut flags: Flags,
+    ) -> Command {
+        let m = &self.limits;
+        let env = max_torque_point(m, rho);
+        if env.region == EnvelopeRegion::Unreachable {
+            flags |= Flags::UNREACHABLE | Flags::DERATED;
+            return self.command(env.id, 0.0, flags);
+        }
+        if torque_abs >= env.torque_nm {
+            if torque_abs > env.torque_nm {
+                flags |= Flags::DERATED;
+            }
+            flags |= match env.region {
+                EnvelopeRegion::MtpaCircle => Flags::CURRENT_LIMITED,
+                EnvelopeRegion::Mtpv => Flags::VOLTAGE_LIMITED,
+                _ => Flags::VOLTAGE_LIMITED | Flags::CURRENT_LIMITED,
+            };
+            return self.command(env.id, sign * env.iq, flags);
+        }
+        // The torque is reachable: move along its curve to the nearest limit.
+        let order = if v_ok {
+            [Limit::Circle, Limit::Ellipse]
+        } else {
+            [Limit::Ellipse, Limit::Circle]
+        };
+        for limit in order {
+            let (id, iq_curve, iq_on_limit) = match limit {
+                Limit::Ellipse => self.on_ellipse(torque_abs, id_table, rho),
+                Limit::Circle => self.on_circle(torque_abs, id_table),
+            };
+            flags |= match limit {
+                Limit::Ellipse => Flags::VOLTAGE_LIMITED,
+                Limit::Circle => Flags::CURRENT_LIMITED,
+            };
+            // Exact torque if the converged point is feasible; otherwise the point on the
+            // limit curve at the same id (feasible by construction, torque a hair lower:
+            // this happens only near tangency, where the torque along the limit is flat).
+            for iq in [iq_curve, iq_on_limit] {
+                if self.feasible((id, iq), rho) {
+                    return self.command(id, sign * iq, flags);
+                }
+            }
+        }
+        flags |= Flags::FALLBACK | Flags::VOLTAGE_LIMITED | Flags::CURRENT_LIMITED;
+        self.command(env.id, sign * env.iq, flags)
+    }
+
+    /// Within both limits (true limits, not shrunk by the margin).
+    fn feasible(&self, (id, iq): (f32, f32), rho: f32) -> bool {
+        let m = &self.header.machine;
+        let rho_true = rho / (1.0 - LIMIT_MARGIN);
+        m.flux_sq(id, iq) <= rho_true * rho_true && Machine::current_sq(id, iq) <= m.i_max * m.i_max
+    }
+
+    /// The torque curve's intersection with the (margin-shrunk) voltage ellipse, right of
+    /// MTPV: `(id, iq on the torque curve, iq on the ellipse)`. The conic solve gives `id`;
+    /// `iq` from the torque equation makes the torque exact, and is on the ellipse to f32
+    /// rounding once converged (`λq = √(ρ² − λd²)` alone loses all precision at small
+    /// torques, so it is only the fallback).
+    fn on_ellipse(&self, torque_abs: f32, id_table: f32, rho: f32) -> (f32, f32, f32) {
+        let m = &self.limits;
+        let (id_v, _) = mtpv_point(m, rho);
+        let lo = m.flux_d(id_v);
+        let t = torque_abs * m.ld * m.lq / m.torque_const;
+        let x0 = m.flux_d(id_table);
+        let conic = TorqueConic {
+            r2: rho * rho,
+            a: m.psi_m * m.lq,
+            b: m.saliency(),
+        };
+        let lambda_d = conic.solve(t * t, lo, rho, x0, CONIC_ITERATIONS);
+        let id = (lambda_d - m.psi_m) / m.ld;
+        let iq_on_ellipse = (rho * rho - lambda_d * lambda_d).max(0.0).sqrt() / m.lq;
+        (id, m.iq_for_torque(torque_abs, id), iq_on_ellipse)
+    }
+
+    /// The torque curve's intersection with the (margin-shrunk) current circle, on the side
+    /// of MTPA where the table point lies: `(id, iq on the torque curve, iq on the circle)`.
+    fn on_circle(&self, torque_abs: f32, id_table: f32) -> (f32, f32, f32) {
+        let m = &self.limits;
+        let (id_c, _) = self.mtpa_circle;
+        let r2 = m.i_max * m.i_max;
+        let t = torque_abs / m.torque_const;
+        let id = if id_table <= id_c {
+            // Left arc, mirrored (x = −id) so the torque decreases along the bracket.
+            let conic = TorqueConic {
+                r2,
+                a: m.psi_m,
+                b: -m.saliency(),
+            };
+            -conic.solve(t * t, -id_c, m.i_max, -id_table, CONIC_ITERATIONS)
+        } else {
+            let hi = m.id_branch_limit().min(m.i_max);
+            let conic = TorqueConic {
+                r2,
+                a: m.psi_m,
+                b: m.saliency(),
+            };
+            conic.solve(t * t, id_c, hi, id_table, CONIC_ITERATIONS)
+        };
+        (
+            id,
+            m.iq_for_torque(torque_abs, id),
+            (r2 - id * id).max(0.0).sqrt(),
+        )
+    }
+
+    #[inline]
+    fn command(&self, id: f32, iq: f32, flags: Flags) -> Command {
+        Command {
+            id_a: id,
+            iq_a: iq,
+            torque_nm: self.header.machine.torque(id, iq),
+            flags,
+        }
+    }
+}
+
+/// Fill a table for `motor` at its `vdc` into caller buffers and return its header.
+/// `tmax_out` needs `layout.n_speed` values, `id_out` `layout.id_len()`; see
+/// [`fill_speed_row`] for what a row holds.
+pub fn fill(
+    motor: &Motor,
+    layout: TableLayout,
+    tmax_out: &mut [f32],
+    id_out: &mut [f32],
+) -> Result<TableHeader, TableError> {
+    layout.validate()?;
+    if tmax_out.len() != layout.n_speed {
+        return Err(TableError::LengthMismatch {
+            what: "tmax_nm",
+            expected: layout.n_speed,
+            got: tmax_out.len(),
+        });
+    }
+    if id_out.len() != layout.id_len() {
+        return Err(TableError::LengthMismatch {
+            what: "id_a",
+            expected: layout.id_len(),
+            got: id_out.len(),
+        });
+    }
+    let p = motor.params();
+    for i in 0..layout.n_speed {
+        let speed = layout.speed_rpm(p.rpm_max, i);
+        let (tmax, ids) = fill_speed_row(motor, layout, speed)?;
+        tmax_out[i] = tmax;
+        id_out[i * layout.n_torque..(i + 1) * layout.n_torque]
+            .copy_from_slice(ids.as_slice(layout.n_torque));
+    }
+    Ok(TableHeader::for_motor(motor, layout))
+}
+
+/// One speed row of a table: `(tmax, ids)`, the envelope torque at the table's `vdc` and
+/// the interior optimum `id*` (quartic root, clamped to `[−Imax, 0]`) at each `τ`;
+/// exposed so std callers can fill rows in parallel.
+pub fn fill_speed_row(
+    motor: &Motor,
+    layout: TableLayout,
+    speed_rpm: f64,
+) -> Result<(f32, RowBuf), TableError> {
+    let p = motor.params();
+    let env = max_torque(motor, speed_rpm, p.vdc)?;
+    let m = motor.machine();
+    let k = motor.loss_coefficients(motor.omega(speed_rpm));
+    let mut row = RowBuf::new();
+    for j in 0..layout.n_torque.min(RowBuf::CAPACITY) {
+        let id = interior_optimum_id(&m, &k, layout.tau(j) * env.torque_nm);
+        row.push(id.clamp(-p.i_max, 0.0) as f32);
+    }
+    Ok((env.torque_nm as f32, row))
+}
+
+/// A fixed-capacity row of d currents (no allocator).
+#[derive(Clone, Copy, Debug)]
+pub struct RowBuf {
+    data: [f32; RowBuf::CAPACITY],
+    len: usize,
+}
+
+impl RowBuf {
+    /// Largest `n_torque` a row can hold.
+    pub const CAPACITY: usize = 512;
+
+    fn new() -> Self {
+        RowBuf {
+            data: [0.0; RowBuf::CAPACITY],
+            len: 0,
+        }
+    }
+
+    fn push(&mut self, v: f32) {
+        if self.len < Self::CAPACITY {
+            self.data[self.len] = v;
+            self.len += 1;
+        }
+    }
+
+    /// The first `n` values.
+    pub fn as_slice(&self, n: usize) -> &[f32] {
+        &self.data[..n.min(self.len)]
+    }
+}

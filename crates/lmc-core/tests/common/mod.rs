@@ -1,0 +1,82 @@
+//! Brute-force references shared by the integration tests. Deliberately naive: grids,
+//! no use of the solver under test.
+#![allow(dead_code)]
+
+use lmc_core::Motor;
+
+/// Loss (W) at `(id, iq)` by eqs. 6–8 written out again here.
+pub fn loss_w(motor: &Motor, id: f64, iq: f64, omega: f64) -> f64 {
+    let p = motor.params();
+    let i2 = id * id + iq * iq;
+    let ld = p.ld * id + p.psi_m;
+    let lq = p.lq * iq;
+    1.5 * p.rs * i2
+        + p.c_fe * omega.abs().powf(p.gamma) * (ld * ld + lq * lq)
+        + p.c_str * omega * omega * i2
+}
+
+/// iq on the torque curve, from eq. 5 written out again.
+pub fn iq_on_curve(motor: &Motor, torque: f64, id: f64) -> f64 {
+    let p = motor.params();
+    torque / (0.75 * p.poles as f64 * (p.psi_m + (p.ld - p.lq) * id))
+}
+
+/// Whether `(id, iq)` meets the paper's limits (eqs. 13–14), without ohmic drop.
+pub fn feasible(motor: &Motor, id: f64, iq: f64, omega: f64, vmax: f64) -> bool {
+    let p = motor.params();
+    let v2 = omega * omega * ((p.ld * id + p.psi_m).powi(2) + (p.lq * iq).powi(2));
+    v2 <= vmax * vmax && id * id + iq * iq <= p.i_max * p.i_max
+}
+
+/// Upper end of the physical branch (u > 0), capped at Imax.
+pub fn branch_end(motor: &Motor) -> f64 {
+    let p = motor.params();
+    if p.lq > p.ld {
+        (p.psi_m / (p.lq - p.ld)).min(p.i_max) * (1.0 - 1e-9)
+    } else {
+        p.i_max
+    }
+}
+
+/// Minimum of `f` over `[lo, hi]` by a two-level grid scan: `n` points, then `n` points
+/// over the two cells around the best. Returns `(argmin, min)`; `f` returns `None` for
+/// points to skip (infeasible).
+pub fn scan_min(lo: f64, hi: f64, n: usize, f: impl Fn(f64) -> Option<f64>) -> Option<(f64, f64)> {
+    let scan = |a: f64, b: f64, best: &mut Option<(f64, f64)>| {
+        for k in 0..=n {
+            let x = a + (b - a) * k as f64 / n as f64;
+            if let Some(v) = f(x) {
+                if best.is_none_or(|(_, bv)| v < bv) {
+                    *best = Some((x, v));
+                }
+            }
+        }
+    };
+    let mut best = None;
+    scan(lo, hi, &mut best);
+    let (x, _) = best?;
+    let h = (hi - lo) / n as f64;
+    scan((x - h).max(lo), (x + h).min(hi), &mut best);
+    best
+}
+
+/// Motor variants used across tests: the paper's, strong iron loss, and a surface PM.
+pub fn motors() -> Vec<(&'static str, Motor)> {
+    use lmc_core::MotorParams;
+    vec![
+        ("paper", Motor::paper()),
+        (
+            "strong-iron",
+            Motor::new(MotorParams::STRONG_IRON_LOSS).unwrap(),
+        ),
+        (
+            "surface-pm",
+            Motor::new(MotorParams {
+                ld: 600e-6,
+                lq: 600e-6,
+                ..MotorParams::STRONG_IRON_LOSS
+            })
+            .unwrap(),
+        ),
+    ]
+}

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Run every check of the project on a fresh machine (needs only rustup/cargo, Python 3, gcc).
+# Installs what it needs itself. Used by CI (.ci/run) and by developers alike.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "toolchain: thumbv7em-none-eabihf target, rustfmt, clippy"
+rustup target add thumbv7em-none-eabihf
+rustup component add rustfmt clippy
+
+step "format"
+cargo fmt --all -- --check
+
+step "clippy (all targets, warnings are errors)"
+cargo clippy --workspace --all-targets --quiet -- -D warnings
+
+step "tests"
+cargo test --workspace
+
+step "lmc-core builds for Cortex-M4F without std or alloc"
+cargo build -p lmc-core --target thumbv7em-none-eabihf --release
+
+step "all checks passed"
