@@ -34,7 +34,10 @@ fn envelope_regions_come_in_the_order_of_fig3() {
 /// iron loss the paper quotes from [10].
 #[test]
 fn loss_minimizing_current_departs_from_mtpa_with_speed() {
-    for (params, min_shift) in [(MotorParams::PAPER, 0.05), (MotorParams::STRONG_IRON_LOSS, 10.0)] {
+    for (params, min_shift) in [
+        (MotorParams::PAPER, 0.05),
+        (MotorParams::STRONG_IRON_LOSS, 10.0),
+    ] {
         let motor = Motor::new(params).unwrap();
         let id_mtpa = mtpa_id(&motor.machine(), 60.0);
         let shift = |rpm: f64| {
@@ -43,6 +46,9 @@ fn loss_minimizing_current_departs_from_mtpa_with_speed() {
             id_mtpa - op.id_a
         };
         let (slow, fast) = (shift(500.0), shift(3000.0));
-        assert!(fast > slow && fast > min_shift, "shift {slow} A at 500 rpm, {fast} A at 3000 rpm");
+        assert!(
+            fast > slow && fast > min_shift,
+            "shift {slow} A at 500 rpm, {fast} A at 3000 rpm"
+        );
     }
 }
