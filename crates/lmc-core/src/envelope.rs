@@ -23,6 +23,18 @@ pub enum EnvelopeRegion {
     Unreachable,
 }
 
+impl EnvelopeRegion {
+    /// Short name: `mtpa-circle`, `circle-ellipse`, `mtpv`, `unreachable`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            EnvelopeRegion::MtpaCircle => "mtpa-circle",
+            EnvelopeRegion::CircleEllipse => "circle-ellipse",
+            EnvelopeRegion::Mtpv => "mtpv",
+            EnvelopeRegion::Unreachable => "unreachable",
+        }
+    }
+}
+
 /// A point of the envelope, motoring side (`iq ≥ 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EnvelopePoint<F> {

@@ -18,6 +18,7 @@
 //! | [`boundary`] | optimum on the limits: exact intersection and the A2 march | A2, Fig. 2 |
 //! | [`solver`] | [`optimal_current`]: the exact solver (f64) | §3 |
 //! | [`table`] | the flash table, its filling, and the per-tick f32 lookup | §3.1–3.2, Fig. 4 |
+//! | [`image`] | the binary table file: validated, borrowed in place | — |
 //!
 //! The per-tick path ([`table::Table::lookup`]) is f32, has a fixed worst-case amount of
 //! work, never panics and never returns NaN: invalid inputs produce a safe, in-limit
@@ -29,6 +30,7 @@ pub mod boundary;
 pub mod conventions;
 pub mod envelope;
 pub mod error;
+pub mod image;
 pub mod loss;
 pub mod machine;
 pub mod motor;

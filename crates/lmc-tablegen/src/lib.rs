@@ -1,2 +1,31 @@
-//! lmc-tablegen: generates loss-minimizing current tables on a PC (issue 3 fills this in).
+//! # lmc-tablegen
+//!
+//! The PC side of lmc: generate a loss-minimizing current table for a motor with the
+//! core's exact method (quartic of eq. 17 + exact boundary), cross-check it against an
+//! independent convex (SOCP) solve with all inequality constraints (clarabel) and against
+//! the paper's scanning method, export it for firmware (Rust, C, binary) and plotting
+//! (CSV), and fit the loss coefficients to measurements (least squares with faer).
+//!
+//! | module | content |
+//! |---|---|
+//! | [`motor_file`] | the motor TOML format and presets |
+//! | [`generate`] | the table and its grid of operating points (rayon) |
+//! | [`kkt`] | the SOCP cross-check (clarabel) |
+//! | [`scan`] | the paper's scanning check |
+//! | [`efficiency`] | the efficiency map (Fig. 12) |
+//! | [`export`] | CSV, Rust, C and binary exports |
+//! | [`atomic`] | whole-or-nothing file writes |
+//! | [`fit`] | loss-coefficient fitting (faer) |
+pub mod atomic;
+pub mod efficiency;
+pub mod error;
+pub mod export;
+pub mod fit;
+pub mod generate;
+pub mod kkt;
+pub mod motor_file;
+pub mod scan;
+
+pub use error::Error;
 pub use lmc_core;
+pub use motor_file::NamedMotor;

@@ -1,0 +1,119 @@
+//! The binary table image: round trip, and every corruption a typed error.
+use lmc_core::image::{HEADER_BYTES, MotorRecord, TableImage, encode, image_len};
+use lmc_core::table::fill;
+use lmc_core::{Motor, TableError, TableLayout};
+
+fn image(layout: TableLayout) -> (Vec<u8>, Vec<f32>, Vec<f32>) {
+    let motor = Motor::paper();
+    let mut tmax = vec![0.0; layout.n_speed];
+    let mut id = vec![0.0; layout.id_len()];
+    let header = fill(&motor, layout, &mut tmax, &mut id).unwrap();
+    let mut bytes = vec![0u8; image_len(layout)];
+    let n = encode(&header, &MotorRecord::of(&motor), &tmax, &id, &mut bytes).unwrap();
+    assert_eq!(n, bytes.len());
+    (bytes, tmax, id)
+}
+
+/// Bytes copied into a 4-byte aligned buffer, then viewed as `&[u8]`.
+fn aligned(bytes: &[u8]) -> Vec<u32> {
+    let mut words = vec![0u32; bytes.len().div_ceil(4)];
+    for (k, b) in bytes.iter().enumerate() {
+        words[k / 4] |= u32::from(*b) << (8 * (k % 4));
+    }
+    words
+}
+
+#[test]
+fn round_trip_borrowed_and_copied() {
+    let layout = TableLayout::DEFAULT;
+    let (bytes, tmax, id) = image(layout);
+    assert_eq!(bytes.len(), 80 + 8448 + 4);
+    let words = aligned(&bytes);
+    let view: &[u8] = &bytemuck::cast_slice::<u32, u8>(&words)[..bytes.len()];
+    let img = TableImage::parse(view).unwrap();
+    let table = img.table().unwrap();
+    assert_eq!(table.tmax_nm(), &tmax[..]);
+    assert_eq!(table.id_a(), &id[..]);
+    assert_eq!(img.record.poles, 6);
+    let (mut t2, mut i2) = (vec![0.0; tmax.len()], vec![0.0; id.len()]);
+    TableImage::parse(&bytes)
+        .unwrap()
+        .copy_into(&mut t2, &mut i2)
+        .unwrap();
+    assert_eq!((t2, i2), (tmax, id));
+}
+
+#[test]
+fn misaligned_data_cannot_be_borrowed_but_can_be_copied() {
+    let layout = TableLayout {
+        n_speed: 4,
+        n_torque: 3,
+    };
+    let (bytes, tmax, _) = image(layout);
+    let mut shifted = vec![0u8];
+    shifted.extend_from_slice(&bytes);
+    let words = aligned(&shifted);
+    let view = &bytemuck::cast_slice::<u32, u8>(&words)[1..1 + bytes.len()];
+    let img = TableImage::parse(view).unwrap();
+    assert_eq!(img.table().err(), Some(TableError::Misaligned));
+    let (mut t, mut i) = (vec![0.0; 4], vec![0.0; 12]);
+    img.copy_into(&mut t, &mut i).unwrap();
+    assert_eq!(t, tmax);
+}
+
+#[test]
+fn corruptions_are_typed_errors() {
+    let (bytes, _, _) = image(TableLayout {
+        n_speed: 8,
+        n_torque: 5,
+    });
+    let parse = |b: &[u8]| TableImage::parse(b).map(|_| ());
+    assert!(parse(&bytes).is_ok());
+    let mut b = bytes.clone();
+    b[0] = b'X';
+    assert_eq!(parse(&b), Err(TableError::BadMagic));
+    let mut b = bytes.clone();
+    b[8] = 2;
+    assert_eq!(parse(&b), Err(TableError::UnsupportedVersion { found: 2 }));
+    assert!(matches!(
+        parse(&bytes[..bytes.len() - 1]),
+        Err(TableError::BadSize { .. })
+    ));
+    assert!(matches!(
+        parse(&bytes[..10]),
+        Err(TableError::BadSize { .. })
+    ));
+    assert!(matches!(parse(&[]), Err(TableError::BadSize { .. })));
+    let mut b = bytes.clone();
+    b.push(0);
+    assert!(matches!(parse(&b), Err(TableError::BadSize { .. })));
+    let mut b = bytes.clone();
+    b[HEADER_BYTES + 7] ^= 0x40;
+    assert!(matches!(parse(&b), Err(TableError::BadCrc { .. })));
+    // Every single-bit flip anywhere is caught.
+    for k in 0..bytes.len() {
+        let mut b = bytes.clone();
+        b[k] ^= 1;
+        assert!(parse(&b).is_err(), "bit flip at byte {k} not detected");
+    }
+}
+
+#[test]
+fn a_bad_value_behind_a_valid_crc_is_rejected() {
+    let (mut bytes, _, _) = image(TableLayout {
+        n_speed: 4,
+        n_torque: 3,
+    });
+    let n = bytes.len();
+    // id_a[0] := NaN, then re-seal the CRC.
+    bytes[HEADER_BYTES + 16..HEADER_BYTES + 20].copy_from_slice(&f32::NAN.to_le_bytes());
+    let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&bytes[..n - 4]);
+    bytes[n - 4..].copy_from_slice(&crc.to_le_bytes());
+    assert_eq!(
+        TableImage::parse(&bytes).err(),
+        Some(TableError::BadValue {
+            what: "id_a",
+            index: 0
+        })
+    );
+}

@@ -1,0 +1,52 @@
+//! Errors of the table generator, each naming the file or input at fault.
+use std::path::PathBuf;
+
+/// What went wrong.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// A file could not be written (nothing partial is left behind).
+    #[error("{}: cannot write: {source}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// A motor TOML file is malformed (syntax, missing or unknown key, wrong type) or
+    /// names a non-physical motor.
+    #[error("{}: {message}", path.display())]
+    MotorFile {
+        /// The file (or `<preset>` / `<string>`).
+        path: PathBuf,
+        /// What is wrong, naming the key.
+        message: String,
+    },
+    /// No such preset.
+    #[error("unknown preset `{0}` (known: paper, strong-iron)")]
+    UnknownPreset(String),
+    /// A measurement CSV is malformed.
+    #[error("{}: {message}", path.display())]
+    Data {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, naming the line.
+        message: String,
+    },
+    /// The fit could not be made or gave non-physical coefficients.
+    #[error("fit failed: {0}")]
+    Fit(String),
+    /// The table layout or data was rejected by the core.
+    #[error("table: {0}")]
+    Table(#[from] lmc_core::TableError),
+    /// The exact solver rejected an operating point.
+    #[error("solver: {0}")]
+    Solve(#[from] lmc_core::SolveError),
+}

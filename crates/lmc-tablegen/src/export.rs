@@ -1,0 +1,310 @@
+//! Exports: CSV for plotting and checking, Rust and C sources for firmware, and the
+//! binary image (see [`lmc_core::image`]).
+//!
+//! Floats in the Rust and C sources are printed with the shortest decimal that reads
+//! back to the same f32, so every export holds bit-for-bit the numbers the core looks up.
+use std::fmt::Write as _;
+
+use lmc_core::TableHeader;
+
+use crate::efficiency::MapPoint;
+use crate::generate::Generated;
+use crate::kkt::CrossRow;
+use crate::scan::ScanRow;
+
+fn csv_bytes(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Writing to a Vec cannot fail.
+    w.write_record(header).expect("in-memory CSV");
+    for r in rows {
+        w.write_record(&r).expect("in-memory CSV");
+    }
+    w.into_inner().expect("in-memory CSV")
+}
+
+fn num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v}")
+    } else {
+        String::new()
+    }
+}
+
+/// `table.csv`: one row per grid point, the exact operating point at the table's Vdc
+/// and the stored table value.
+pub fn table_csv(g: &Generated) -> Vec<u8> {
+    let header = [
+        "speed_rpm",
+        "tau",
+        "torque_nm",
+        "id_a",
+        "iq_a",
+        "loss_w",
+        "copper_w",
+        "iron_w",
+        "stray_w",
+        "efficiency",
+        "voltage_v",
+        "current_a",
+        "constraint",
+        "derated",
+        "table_id_a",
+    ];
+    let rows = g.points.iter().map(|p| {
+        let op = p.op;
+        let shaft = p.torque_nm * p.speed_rpm * lmc_core::conventions::RPM_TO_RAD_S;
+        let eff = if shaft > 0.0 {
+            shaft / (shaft + op.loss.total_w)
+        } else {
+            0.0
+        };
+        vec![
+            num(p.speed_rpm),
+            num(p.tau),
+            num(p.torque_nm),
+            num(op.id_a),
+            num(op.iq_a),
+            num(op.loss.total_w),
+            num(op.loss.copper_w),
+            num(op.loss.iron_w),
+            num(op.loss.stray_w),
+            num(eff),
+            num(op.voltage_v),
+            num(op.current_a),
+            op.constraint.name().to_string(),
+            u8::from(op.derated).to_string(),
+            num(f64::from(p.table_id_a)),
+        ]
+    });
+    csv_bytes(&header, rows)
+}
+
+/// `crosscheck.csv`: the quartic method beside clarabel and/or the scan, per point.
+pub fn crosscheck_csv(
+    g: &Generated,
+    kkt: Option<&[CrossRow]>,
+    scan: Option<&[ScanRow]>,
+) -> Vec<u8> {
+    let mut header = vec![
+        "speed_rpm",
+        "torque_nm",
+        "id_a",
+        "iq_a",
+        "loss_w",
+        "constraint",
+    ];
+    if kkt.is_some() {
+        header.extend([
+            "id_kkt_a",
+            "iq_kkt_a",
+            "loss_kkt_w",
+            "d_current_a",
+            "d_loss_rel",
+            "mu_current",
+            "mu_voltage",
+            "kkt_active",
+            "kkt_status",
+            "kkt_agrees",
+        ]);
+    }
+    if scan.is_some() {
+        header.extend(["id_scan_a", "iq_scan_a", "loss_scan_w", "scan_agrees"]);
+    }
+    let rows = g.points.iter().enumerate().map(|(k, p)| {
+        let op = p.op;
+        let mut r = vec![
+            num(p.speed_rpm),
+            num(p.torque_nm),
+            num(op.id_a),
+            num(op.iq_a),
+            num(op.loss.total_w),
+            op.constraint.name().into(),
+        ];
+        if let Some(rows) = kkt {
+            let c = &rows[k];
+            let active = match (c.kkt.voltage_active, c.kkt.current_active) {
+                (false, false) => "interior",
+                (true, false) => "voltage",
+                (false, true) => "current",
+                (true, true) => "voltage+current",
+            };
+            r.extend([
+                num(c.kkt.id_a),
+                num(c.kkt.iq_a),
+                num(c.kkt.loss_w),
+                num(c.current_diff_a()),
+                num(c.loss_diff_rel()),
+                num(c.kkt.mu_current),
+                num(c.kkt.mu_voltage),
+                active.into(),
+                c.kkt.status.into(),
+                u8::from(c.agrees()).to_string(),
+            ]);
+        }
+        if let Some(rows) = scan {
+            let s = &rows[k];
+            r.extend([
+                num(s.id_scan_a),
+                num(s.iq_scan_a),
+                num(s.loss_scan_w),
+                u8::from(s.agrees()).to_string(),
+            ]);
+        }
+        r
+    });
+    csv_bytes(&header, rows)
+}
+
+/// `efficiency_map.csv` (paper Fig. 12); beyond the envelope the operating columns are
+/// empty and `feasible` is 0.
+pub fn efficiency_csv(map: &[MapPoint]) -> Vec<u8> {
+    let header = [
+        "speed_rpm",
+        "torque_nm",
+        "feasible",
+        "id_a",
+        "iq_a",
+        "loss_w",
+        "shaft_power_w",
+        "efficiency",
+    ];
+    let rows = map.iter().map(|p| {
+        let (id, iq, loss) = p.op.map_or((f64::NAN, f64::NAN, f64::NAN), |o| {
+            (o.id_a, o.iq_a, o.loss.total_w)
+        });
+        vec![
+            num(p.speed_rpm),
+            num(p.torque_nm),
+            u8::from(p.op.is_some()).to_string(),
+            num(id),
+            num(iq),
+            num(loss),
+            num(p.shaft_power_w()),
+            num(p.efficiency().unwrap_or(f64::NAN)),
+        ]
+    });
+    csv_bytes(&header, rows)
+}
+
+fn describe(g: &Generated) -> String {
+    let l = g.header.layout;
+    format!(
+        "motor `{}`: {} speeds over 0..={} rpm x {} torques normalised to the envelope at {} V; {} bytes of f32",
+        g.motor.name,
+        l.n_speed,
+        g.header.rpm_max,
+        l.n_torque,
+        g.header.vdc,
+        l.data_bytes()
+    )
+}
+
+fn rust_floats(out: &mut String, values: &[f32]) {
+    for (k, v) in values.iter().enumerate() {
+        if k % 8 == 0 {
+            out.push_str("\n   ");
+        }
+        let _ = write!(out, " {v:?},");
+    }
+    out.push('\n');
+}
+
+/// `table.rs`: `include!` it in firmware; it defines `TABLE_HEADER`, `TABLE_TMAX_NM` and
+/// `TABLE_ID_A` for [`lmc_core::Table::new`].
+pub fn rust_source(g: &Generated) -> String {
+    let h: &TableHeader = &g.header;
+    let m = h.machine;
+    let l = h.layout;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "// Generated by lmc-tablegen {} — do not edit.",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(s, "// {}", describe(g));
+    s.push_str("// Use: include!(\"table.rs\"); let table = lmc_core::Table::new(TABLE_HEADER, &TABLE_TMAX_NM, &TABLE_ID_A)?;\n\n");
+    s.push_str("/// Lookup constants of the table.\n");
+    let _ = writeln!(
+        s,
+        "pub const TABLE_HEADER: lmc_core::TableHeader = lmc_core::TableHeader {{\n    machine: lmc_core::Machine {{ torque_const: {:?}, psi_m: {:?}, ld: {:?}, lq: {:?}, i_max: {:?} }},\n    vdc: {:?},\n    rpm_max: {:?},\n    rad_s_per_rpm: {:?},\n    layout: lmc_core::TableLayout {{ n_speed: {}, n_torque: {} }},\n}};",
+        m.torque_const,
+        m.psi_m,
+        m.ld,
+        m.lq,
+        m.i_max,
+        h.vdc,
+        h.rpm_max,
+        h.rad_s_per_rpm,
+        l.n_speed,
+        l.n_torque
+    );
+    let _ = write!(
+        s,
+        "\n/// Maximum torque (N·m) at each speed node.\npub static TABLE_TMAX_NM: [f32; {}] = [",
+        l.n_speed
+    );
+    rust_floats(&mut s, &g.tmax_nm);
+    s.push_str("];\n");
+    let _ = write!(
+        s,
+        "\n/// Interior-optimum d current (A) at each node, row-major by speed.\npub static TABLE_ID_A: [f32; {}] = [",
+        l.id_len()
+    );
+    rust_floats(&mut s, &g.id_a);
+    s.push_str("];\n");
+    s
+}
+
+fn c_floats(out: &mut String, values: &[f32]) {
+    for (k, v) in values.iter().enumerate() {
+        if k % 8 == 0 {
+            out.push_str("\n   ");
+        }
+        let _ = write!(out, " {v:e}f,");
+    }
+    out.push('\n');
+}
+
+/// `table.h`: the same data for C firmware (`static const float` arrays and `#define`s).
+pub fn c_header(g: &Generated) -> String {
+    let h = &g.header;
+    let m = h.machine;
+    let l = h.layout;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "/* Generated by lmc-tablegen {} -- do not edit.",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(s, " * {}", describe(g));
+    s.push_str(" * Layout and lookup: see lmc_core::table (the Rust crate is the reference implementation). */\n");
+    s.push_str("#ifndef LMC_TABLE_H\n#define LMC_TABLE_H\n\n");
+    let defs: [(&str, f32, &str); 8] = [
+        ("LMC_TORQUE_CONST", m.torque_const, "3p/4"),
+        ("LMC_PSI_M_WB", m.psi_m, "magnet flux linkage"),
+        ("LMC_LD_H", m.ld, "d-axis inductance"),
+        ("LMC_LQ_H", m.lq, "q-axis inductance"),
+        ("LMC_I_MAX_A", m.i_max, "peak current limit"),
+        ("LMC_VDC_V", h.vdc, "DC-link voltage of the table"),
+        ("LMC_RPM_MAX", h.rpm_max, "top of the speed axis"),
+        (
+            "LMC_RAD_S_PER_RPM",
+            h.rad_s_per_rpm,
+            "electrical rad/s per mechanical rpm",
+        ),
+    ];
+    for (k, v, what) in defs {
+        let _ = writeln!(s, "#define {k} ({v:e}f) /* {what} */");
+    }
+    let _ = writeln!(
+        s,
+        "#define LMC_N_SPEED {}\n#define LMC_N_TORQUE {}\n",
+        l.n_speed, l.n_torque
+    );
+    s.push_str("/* Maximum torque (N m) at each speed node. */\nstatic const float lmc_tmax_nm[LMC_N_SPEED] = {");
+    c_floats(&mut s, &g.tmax_nm);
+    s.push_str("};\n\n/* Interior-optimum d current (A) at each node, row-major by speed. */\nstatic const float lmc_id_a[LMC_N_SPEED * LMC_N_TORQUE] = {");
+    c_floats(&mut s, &g.id_a);
+    s.push_str("};\n\n#endif /* LMC_TABLE_H */\n");
+    s
+}

@@ -1,0 +1,345 @@
+//! `tablegen` from the command line: outputs, cross-checks, exports round-tripping to the
+//! numbers the core looks up, and every bad-input path.
+use std::path::{Path, PathBuf};
+use std::process::Command as StdCommand;
+
+use assert_cmd::Command;
+use lmc_core::image::TableImage;
+
+fn tablegen() -> Command {
+    Command::cargo_bin("tablegen").unwrap()
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let out = tablegen().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "tablegen {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn run_err(args: &[&str]) -> (i32, String) {
+    let out = tablegen().args(args).output().unwrap();
+    assert!(!out.status.success(), "tablegen {args:?} should fail");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn header_of(csv: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(csv).unwrap();
+    text.lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn default_run_writes_every_output_and_both_checks_pass() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("paper");
+    let stdout = run_ok(&[
+        "--out",
+        out.to_str().unwrap(),
+        "--check",
+        "kkt",
+        "--check",
+        "scan",
+        "--quiet",
+    ]);
+    assert!(
+        stdout.contains("kkt check") && stdout.contains("scan check"),
+        "{stdout}"
+    );
+    assert_eq!(stdout.matches(": PASS").count(), 2, "{stdout}");
+    assert!(stdout.contains("8448 bytes"), "{stdout}");
+    for f in [
+        "table.csv",
+        "crosscheck.csv",
+        "table.bin",
+        "table.rs",
+        "table.h",
+        "efficiency_map.csv",
+        "motor.toml",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let t = header_of(&out.join("table.csv"));
+    for c in ["speed_rpm", "torque_nm", "id_a", "iq_a", "loss_w"] {
+        assert!(t.contains(&c.to_string()), "table.csv lacks {c}");
+    }
+    let c = header_of(&out.join("crosscheck.csv"));
+    for col in [
+        "speed_rpm",
+        "torque_nm",
+        "id_a",
+        "iq_a",
+        "id_kkt_a",
+        "iq_kkt_a",
+        "id_scan_a",
+    ] {
+        assert!(c.contains(&col.to_string()), "crosscheck.csv lacks {col}");
+    }
+    let rows = std::fs::read_to_string(out.join("table.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(rows, 1 + 64 * 32);
+    let e = header_of(&out.join("efficiency_map.csv"));
+    assert!(e.contains(&"efficiency".to_string()));
+    // No temporary files left behind.
+    let names: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert!(names.iter().all(|n| !n.starts_with('.')), "{names:?}");
+}
+
+#[test]
+fn motor_file_reproduces_the_preset_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let toml = repo().join("motors/paper-fcev.toml");
+    run_ok(&["--out", a.to_str().unwrap(), "--check", "none", "--quiet"]);
+    run_ok(&[
+        "--motor",
+        toml.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+        "--check",
+        "none",
+        "--quiet",
+    ]);
+    assert_eq!(
+        std::fs::read(a.join("table.bin")).unwrap(),
+        std::fs::read(b.join("table.bin")).unwrap()
+    );
+    // And the motor.toml written beside the table reads back to the same table.
+    let c = dir.path().join("c");
+    run_ok(&[
+        "--motor",
+        a.join("motor.toml").to_str().unwrap(),
+        "--out",
+        c.to_str().unwrap(),
+        "--check",
+        "none",
+        "--quiet",
+    ]);
+    assert_eq!(
+        std::fs::read(a.join("table.bin")).unwrap(),
+        std::fs::read(c.join("table.bin")).unwrap()
+    );
+}
+
+/// The binary, Rust and C exports hold bit-for-bit the numbers the core looks up.
+#[test]
+fn exports_round_trip_to_the_core_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t");
+    run_ok(&[
+        "--out",
+        out.to_str().unwrap(),
+        "--check",
+        "none",
+        "--quiet",
+        "--n-speed",
+        "20",
+        "--n-torque",
+        "9",
+    ]);
+    // Reference: the core fills the same table itself.
+    let motor = lmc_core::Motor::paper();
+    let layout = lmc_core::TableLayout {
+        n_speed: 20,
+        n_torque: 9,
+    };
+    let mut tmax = vec![0.0f32; 20];
+    let mut id = vec![0.0f32; 180];
+    lmc_core::table::fill(&motor, layout, &mut tmax, &mut id).unwrap();
+    let reference: Vec<u32> = tmax.iter().chain(&id).map(|v| v.to_bits()).collect();
+
+    let bytes = std::fs::read(out.join("table.bin")).unwrap();
+    let img = TableImage::parse(&bytes).unwrap();
+    let (mut t2, mut i2) = (vec![0.0f32; 20], vec![0.0f32; 180]);
+    img.copy_into(&mut t2, &mut i2).unwrap();
+    let bin: Vec<u32> = t2.iter().chain(&i2).map(|v| v.to_bits()).collect();
+    assert_eq!(bin, reference, "table.bin");
+    assert_eq!(img.header, lmc_core::TableHeader::for_motor(&motor, layout));
+
+    // Rust: parse the float literals of the two arrays.
+    let rs = std::fs::read_to_string(out.join("table.rs")).unwrap();
+    let array = |name: &str| -> Vec<u32> {
+        let start = rs.find(&format!("{name}: [f32;")).unwrap();
+        let body = &rs[start..];
+        let body = &body[body.find("= [").unwrap() + 3..body.find("];").unwrap()];
+        body.split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse::<f32>().unwrap().to_bits())
+            .collect()
+    };
+    let mut rust_vals = array("TABLE_TMAX_NM");
+    rust_vals.extend(array("TABLE_ID_A"));
+    assert_eq!(rust_vals, reference, "table.rs");
+
+    // C: compile a program that prints every float's bits.
+    let c_src = dir.path().join("dump.c");
+    std::fs::write(
+        &c_src,
+        format!(
+            "#include <stdio.h>\n#include <string.h>\n#include <stdint.h>\n#include \"{}\"\n\
+             static void p(float f) {{ uint32_t u; memcpy(&u, &f, 4); printf(\"%u\\n\", u); }}\n\
+             int main(void) {{\n  for (int i = 0; i < LMC_N_SPEED; i++) {{ p(lmc_tmax_nm[i]); }}\n\
+             for (int i = 0; i < LMC_N_SPEED * LMC_N_TORQUE; i++) {{ p(lmc_id_a[i]); }}\n  p(LMC_LQ_H);\n  return 0;\n}}\n",
+            out.join("table.h").display()
+        ),
+    )
+    .unwrap();
+    let exe = dir.path().join("dump");
+    let cc = StdCommand::new("cc")
+        .args(["-std=c99", "-Wall", "-Werror", "-o"])
+        .arg(&exe)
+        .arg(&c_src)
+        .status()
+        .unwrap();
+    assert!(cc.success(), "the C header does not compile");
+    let printed = StdCommand::new(&exe).output().unwrap();
+    let mut c_vals: Vec<u32> = String::from_utf8(printed.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect();
+    let lq = c_vals.pop().unwrap();
+    assert_eq!(lq, (835e-6f64 as f32).to_bits());
+    assert_eq!(c_vals, reference, "table.h");
+}
+
+#[test]
+fn bad_motor_files_name_the_key_and_file_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(repo().join("motors/paper-fcev.toml")).unwrap();
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("missing", good.replace("lq = 835e-6", ""), "`lq`"),
+        ("unknown", format!("{good}\nfoo = 1.0\n"), "`foo`"),
+        (
+            "negative",
+            good.replace("ld = 375e-6", "ld = -375e-6"),
+            "`ld`",
+        ),
+        (
+            "reverse",
+            good.replace("ld = 375e-6", "ld = 900e-6"),
+            "`ld`",
+        ),
+        (
+            "zero-poles",
+            good.replace("poles = 6", "poles = 0"),
+            "`poles`",
+        ),
+        (
+            "wrong-type",
+            good.replace("vdc = 240.0", "vdc = \"high\""),
+            "vdc",
+        ),
+        (
+            "syntax",
+            good.replace("rs = 9.5e-3", "rs = = 9.5e-3"),
+            "paper",
+        ),
+    ];
+    for (name, text, needle) in cases {
+        let file = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = dir.path().join(format!("out-{name}"));
+        let (code, err) = run_err(&[
+            "--motor",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert_eq!(code, 1, "{name}: {err}");
+        assert!(err.contains(needle) || name == "syntax", "{name}: {err}");
+        assert!(
+            err.contains(&format!("{name}.toml")),
+            "{name}: error does not name the file: {err}"
+        );
+        assert!(!out.exists(), "{name}: output written despite the error");
+    }
+    let (code, err) = run_err(&[
+        "--motor",
+        dir.path().join("nope.toml").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("nope.toml") && err.contains("cannot read"),
+        "{err}"
+    );
+    let (code, err) = run_err(&["--preset", "warp-drive", "--quiet"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("warp-drive"), "{err}");
+    let (code, _) = run_err(&[
+        "--n-speed",
+        "1",
+        "--quiet",
+        "--out",
+        dir.path().join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    let (code, _) = run_err(&["--check", "sometimes"]);
+    assert_eq!(code, 2, "clap usage errors exit 2");
+}
+
+#[test]
+fn a_failed_write_leaves_no_partial_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t");
+    // A directory where table.csv should go makes its rename fail.
+    std::fs::create_dir_all(out.join("table.csv")).unwrap();
+    let (code, err) = run_err(&[
+        "--out",
+        out.to_str().unwrap(),
+        "--check",
+        "none",
+        "--quiet",
+        "--n-speed",
+        "8",
+        "--n-torque",
+        "4",
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("table.csv") && err.contains("cannot write"),
+        "{err}"
+    );
+    let names: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert!(
+        names.iter().all(|n| !n.starts_with('.')),
+        "temporary file left behind: {names:?}"
+    );
+    // An output folder that cannot be created.
+    let blocker = dir.path().join("file");
+    std::fs::write(&blocker, b"x").unwrap();
+    let (code, err) = run_err(&[
+        "--out",
+        blocker.join("sub").to_str().unwrap(),
+        "--check",
+        "none",
+        "--quiet",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot write"), "{err}");
+}
