@@ -187,9 +187,10 @@ pub struct TorqueConic<F> {
 }
 
 impl<F: Float> TorqueConic<F> {
-    /// `g(x) = (r² − x²)(a + b·x)² − t²` and `g'(x)`.
+    /// `g(x) = (r² − x²)(a + b·x)² − t²` and `g'(x)`: `g ≥ 0` where the limit curve's
+    /// torque at `x` reaches `t`.
     #[inline]
-    fn residual(&self, x: F, t2: F) -> (F, F) {
+    pub fn residual(&self, x: F, t2: F) -> (F, F) {
         let two = F::one() + F::one();
         let w = self.a + self.b * x;
         let s = self.r2 - x * x;
@@ -197,11 +198,12 @@ impl<F: Float> TorqueConic<F> {
     }
 
     /// Per-tick intersection with the torque curve `t²` on `[lo, hi]`, where `g` falls
-    /// from `≥ 0` at `lo` to `≤ 0` at `hi`. Safeguarded Newton from `x0`, at most
+    /// from `≥ 0` at `lo` to `≤ 0` at `hi`. Safeguarded Newton iteration from `x0`, at most
     /// `iterations` steps (bisection when a step leaves the bracket), stopping early once
-    /// a step no longer changes `x`. The point `(x, √(r² − x²))` lies on the limit curve
-    /// itself whatever the iteration count; only its torque depends on convergence.
-    pub fn solve(&self, t2: F, lo: F, hi: F, x0: F, iterations: usize) -> F {
+    /// a step is at most `tol` (the convergence is quadratic, so the error is then far
+    /// below `tol`). The point `(x, √(r² − x²))` lies on the limit curve itself whatever
+    /// the iteration count; only its torque depends on convergence.
+    pub fn solve(&self, t2: F, lo: F, hi: F, x0: F, iterations: usize, tol: F) -> F {
         let two = F::one() + F::one();
         let (mut lo, mut hi) = (lo, hi);
         let mut x = if x0 > lo && x0 < hi {
@@ -219,14 +221,17 @@ impl<F: Float> TorqueConic<F> {
             } else {
                 hi = x;
             }
-            let mut next = x - gx / dg;
-            if !(next >= lo && next <= hi) {
+            let step = gx / dg;
+            let mut next = x - step;
+            let in_bracket = next >= lo && next <= hi;
+            if !in_bracket {
                 next = (lo + hi) / two;
             }
-            if next == x {
+            let done = next == x || (in_bracket && step.abs() <= tol);
+            x = next;
+            if done {
                 break;
             }
-            x = next;
         }
         x
     }

@@ -65,13 +65,18 @@ pub fn mtpa_on_circle<F: Float>(m: &Machine<F>, i: F) -> (F, F) {
 /// torque. With `a = ψm·Lq`, the d flux there is
 /// `λd = (−a + √(a² + 8ΔL²ρ²))/(4ΔL) = 2ΔL·ρ²/(a + √(a² + 8ΔL²ρ²))` and `λq = √(ρ² − λd²)`.
 pub fn mtpv_point<F: Float>(m: &Machine<F>, rho: F) -> (F, F) {
+    let lambda_d = mtpv_flux_d(m, rho);
+    let lambda_q = (rho * rho - lambda_d * lambda_d).max(F::zero()).sqrt();
+    ((lambda_d - m.psi_m) / m.ld, lambda_q / m.lq)
+}
+
+/// The d flux linkage λd (Wb) of the MTPV point of [`mtpv_point`] alone (one square root).
+pub fn mtpv_flux_d<F: Float>(m: &Machine<F>, rho: F) -> F {
     let two = F::one() + F::one();
     let eight = two * two * two;
     let dl = m.saliency();
     let a = m.psi_m * m.lq;
-    let lambda_d = two * dl * rho * rho / (a + (a * a + eight * dl * dl * rho * rho).sqrt());
-    let lambda_q = (rho * rho - lambda_d * lambda_d).max(F::zero()).sqrt();
-    ((lambda_d - m.psi_m) / m.ld, lambda_q / m.lq)
+    two * dl * rho * rho / (a + (a * a + eight * dl * dl * rho * rho).sqrt())
 }
 
 /// The intersection of the current circle `id² + iq² = Imax²` with the ellipse
@@ -119,20 +124,34 @@ pub fn circle_ellipse_intersection<F: Float>(m: &Machine<F>, rho: F) -> Option<(
 /// the current that makes it (paper Fig. 3). `rho = +∞` (standstill) gives MTPA on the
 /// circle. Closed form, bounded work.
 pub fn max_torque_point<F: Float>(m: &Machine<F>, rho: F) -> EnvelopePoint<F> {
-    let rho2 = rho * rho;
-    let (id, iq) = mtpa_on_circle(m, m.i_max);
-    if m.flux_sq(id, iq) <= rho2 {
-        return point(m, id, iq, EnvelopeRegion::MtpaCircle);
+    max_torque_point_from(m, rho, mtpa_on_circle(m, m.i_max)).0
+}
+
+/// [`max_torque_point`] with the MTPA-on-circle point `mtpa` (from [`mtpa_on_circle`])
+/// precomputed, as the per-tick path keeps it; also returns the MTPV point of `rho` when it
+/// was computed on the way.
+pub fn max_torque_point_from<F: Float>(
+    m: &Machine<F>,
+    rho: F,
+    mtpa: (F, F),
+) -> (EnvelopePoint<F>, Option<(F, F)>) {
+    let (id, iq) = mtpa;
+    if m.flux_sq(id, iq) <= rho * rho {
+        return (point(m, id, iq, EnvelopeRegion::MtpaCircle), None);
     }
-    let (id, iq) = mtpv_point(m, rho);
+    let mtpv = mtpv_point(m, rho);
+    let (id, iq) = mtpv;
     if Machine::current_sq(id, iq) <= m.i_max * m.i_max {
-        return point(m, id, iq, EnvelopeRegion::Mtpv);
+        return (point(m, id, iq, EnvelopeRegion::Mtpv), Some(mtpv));
     }
     if let Some((id, iq)) = circle_ellipse_intersection(m, rho) {
-        return point(m, id, iq, EnvelopeRegion::CircleEllipse);
+        return (point(m, id, iq, EnvelopeRegion::CircleEllipse), Some(mtpv));
     }
     let id = (-m.psi_m / m.ld).max(-m.i_max);
-    point(m, id, F::zero(), EnvelopeRegion::Unreachable)
+    (
+        point(m, id, F::zero(), EnvelopeRegion::Unreachable),
+        Some(mtpv),
+    )
 }
 
 fn point<F: Float>(m: &Machine<F>, id: F, iq: F, region: EnvelopeRegion) -> EnvelopePoint<F> {

@@ -126,8 +126,10 @@ impl core::error::Error for SolveError {}
 /// A table (its layout, its data, or its binary image) was rejected.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TableError {
-    /// Each axis needs at least 2 points.
-    LayoutTooSmall {
+    /// Each axis needs at least 2 points, the speed axis at most
+    /// [`crate::table::MAX_SPEED_NODES`], the torque axis at most
+    /// [`crate::table::MAX_TORQUE_NODES`].
+    BadLayout {
         /// Speed-axis points.
         n_speed: usize,
         /// Torque-axis points.
@@ -180,9 +182,11 @@ pub enum TableError {
 impl fmt::Display for TableError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            TableError::LayoutTooSmall { n_speed, n_torque } => write!(
+            TableError::BadLayout { n_speed, n_torque } => write!(
                 f,
-                "table layout {n_speed}x{n_torque} is too small: each axis needs >= 2 points"
+                "table layout {n_speed}x{n_torque} is not supported: speed axis 2..={}, torque axis 2..={} points",
+                crate::table::MAX_SPEED_NODES,
+                crate::table::MAX_TORQUE_NODES
             ),
             TableError::LengthMismatch {
                 what,

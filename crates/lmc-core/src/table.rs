@@ -43,18 +43,28 @@ use bitflags::bitflags;
 use num_traits::Float;
 
 use crate::boundary::TorqueConic;
-use crate::conventions::{electrical_rad_s_per_rpm, vmax_from_vdc};
-use crate::envelope::{EnvelopeRegion, max_torque_point, mtpa_on_circle, mtpv_point};
+use crate::conventions::electrical_rad_s_per_rpm;
+use crate::envelope::{EnvelopeRegion, max_torque_point_from, mtpa_on_circle, mtpv_flux_d};
 use crate::error::TableError;
 use crate::machine::Machine;
 use crate::motor::Motor;
 use crate::quartic::interior_optimum_id;
 use crate::solver::max_torque;
 
+/// Most speed nodes a table may have (the per-tick path keeps one f32 per node in RAM).
+pub const MAX_SPEED_NODES: usize = 128;
+/// Most torque nodes a table may have.
+pub const MAX_TORQUE_NODES: usize = RowBuf::CAPACITY;
+
 /// Relative inward margin on both limits for per-tick outputs (absorbs f32 rounding).
 pub const LIMIT_MARGIN: f32 = 1e-5;
-/// Newton steps of each per-tick conic solve.
+/// Newton steps of each per-tick conic solve (at most; it stops when a step is below
+/// [`CONIC_TOLERANCE`] of the limit's radius).
 pub const CONIC_ITERATIONS: usize = 8;
+/// Relative step size at which the per-tick conic solve stops.
+pub const CONIC_TOLERANCE: f32 = 3e-4;
+/// `1/√3`: peak phase voltage per volt of DC link with linear SVPWM.
+const INV_SQRT_3: f32 = 0.577_350_26;
 
 /// Grid size of a table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,7 +86,7 @@ impl TableLayout {
     pub fn validate(&self) -> Result<(), TableError> {
         if self.n_speed < 2 || self.n_torque < 2 || self.n_speed > 65_535 || self.n_torque > 65_535
         {
-            Err(TableError::LayoutTooSmall {
+            Err(TableError::BadLayout {
                 n_speed: self.n_speed,
                 n_torque: self.n_torque,
             })
@@ -175,6 +185,25 @@ pub struct Command {
     pub flags: Flags,
 }
 
+/// The point of a limit curve at a given `id`, computed only when needed (one square root).
+#[derive(Clone, Copy)]
+enum OnLimit {
+    Ellipse { rho: f32, lambda_d: f32 },
+    Circle { r2: f32, id: f32 },
+}
+
+impl OnLimit {
+    /// `iq` (A, ≥ 0) of the limit curve at this point.
+    fn iq(self, inv_lq: f32) -> f32 {
+        match self {
+            OnLimit::Ellipse { rho, lambda_d } => {
+                Float::sqrt((rho * rho - lambda_d * lambda_d).max(0.0)) * inv_lq
+            }
+            OnLimit::Circle { r2, id } => Float::sqrt((r2 - id * id).max(0.0)),
+        }
+    }
+}
+
 /// The two limits a per-tick correction can move onto.
 #[derive(Clone, Copy)]
 enum Limit {
@@ -190,6 +219,21 @@ pub struct Table<'a> {
     id_a: &'a [f32],
     // Derived once at construction.
     speed_step_inv: f32,
+    /// `(n_torque − 1)/tmax_nm[i]`: torque (N·m) to torque-axis position, per speed node,
+    /// so the per-tick path multiplies instead of dividing.
+    torque_scale: [f32; MAX_SPEED_NODES],
+    /// `n_speed − 2`, `n_torque − 2`: the last interpolation cells.
+    last_speed_cell: i32,
+    last_torque_cell: i32,
+    /// `n_torque − 1` as f32.
+    torque_span: f32,
+    /// `1/Ld`, `1/Lq` (1/H): multiplications instead of divisions per tick.
+    inv_ld: f32,
+    inv_lq: f32,
+    /// `Ld·Lq/(3p/4)`: torque to the `t` of the ellipse conic.
+    ellipse_torque_scale: f32,
+    /// `(1 − LIMIT_MARGIN)/√3`: Vmax per volt of Vdc, shrunk by the margin.
+    vmax_per_vdc: f32,
     limits: Machine<f32>,
     mtpa_circle: (f32, f32),
 }
@@ -260,11 +304,24 @@ impl<'a> Table<'a> {
             i_max: m.i_max * (1.0 - LIMIT_MARGIN),
             ..m
         };
+        let tmax_peak = tmax_nm.iter().fold(0.0f32, |a, &b| a.max(b));
+        let mut torque_scale = [0.0; MAX_SPEED_NODES];
+        for (s, &t) in torque_scale.iter_mut().zip(tmax_nm) {
+            *s = (layout.n_torque - 1) as f32 / t.max(1e-6 * tmax_peak).max(f32::MIN_POSITIVE);
+        }
         Ok(Table {
             header,
             tmax_nm,
             id_a,
             speed_step_inv: (layout.n_speed - 1) as f32 / header.rpm_max,
+            torque_scale,
+            last_speed_cell: layout.n_speed as i32 - 2,
+            last_torque_cell: layout.n_torque as i32 - 2,
+            torque_span: (layout.n_torque - 1) as f32,
+            inv_ld: 1.0 / m.ld,
+            inv_lq: 1.0 / m.lq,
+            ellipse_torque_scale: m.ld * m.lq / m.torque_const,
+            vmax_per_vdc: INV_SQRT_3 * (1.0 - LIMIT_MARGIN),
             limits,
             mtpa_circle: mtpa_on_circle(&limits, limits.i_max),
         })
@@ -285,39 +342,29 @@ impl<'a> Table<'a> {
         self.id_a
     }
 
+    /// Bilinear table value (A) at `speed_rpm ∈ [0, rpm_max]` and `|torque|` (N·m), over
+    /// (speed, τ = |T|/T_max(speed)), τ clamped to 1.
     #[inline]
-    fn tmax_at(&self, i: usize) -> f32 {
-        self.tmax_nm.get(i).copied().unwrap_or(0.0)
-    }
-
-    #[inline]
-    fn id_at(&self, i: usize, j: usize) -> f32 {
-        self.id_a
-            .get(i * self.header.layout.n_torque + j)
-            .copied()
-            .unwrap_or(0.0)
-    }
-
-    /// Bilinear table value at `speed_rpm ∈ [0, rpm_max]` and `|torque|`:
-    /// `(id, torque limit of the table at this speed)`.
-    #[inline]
-    pub fn interpolate(&self, speed_rpm: f32, torque_abs_nm: f32) -> (f32, f32) {
-        let layout = self.header.layout;
+    pub fn interpolate(&self, speed_rpm: f32, torque_abs_nm: f32) -> f32 {
+        // 32-bit float→int conversions: one instruction each on x86-64 and Cortex-M4F.
         let x = (speed_rpm * self.speed_step_inv).max(0.0);
-        let i = (x as usize).min(layout.n_speed - 2);
+        let i = (x as i32).min(self.last_speed_cell);
         let fx = (x - i as f32).min(1.0);
-        let tmax = self.tmax_at(i) + fx * (self.tmax_at(i + 1) - self.tmax_at(i));
-        let tau = if tmax > 0.0 {
-            (torque_abs_nm / tmax).min(1.0)
-        } else {
-            0.0
-        };
-        let y = tau * (layout.n_torque - 1) as f32;
-        let j = (y as usize).min(layout.n_torque - 2);
+        let i = i as usize;
+        let s0 = self.torque_scale.get(i).copied().unwrap_or(0.0);
+        let s1 = self.torque_scale.get(i + 1).copied().unwrap_or(0.0);
+        let y = (torque_abs_nm * (s0 + fx * (s1 - s0))).min(self.torque_span);
+        let j = (y as i32).min(self.last_torque_cell);
         let fy = (y - j as f32).min(1.0);
-        let lo = self.id_at(i, j) + fy * (self.id_at(i, j + 1) - self.id_at(i, j));
-        let hi = self.id_at(i + 1, j) + fy * (self.id_at(i + 1, j + 1) - self.id_at(i + 1, j));
-        (lo + fx * (hi - lo), tmax)
+        let j = j as usize;
+        let n = self.header.layout.n_torque;
+        let row0 = i * n + j;
+        let row1 = row0 + n;
+        let at = |k: usize| self.id_a.get(k).copied().unwrap_or(0.0);
+        let (a, b, c, d) = (at(row0), at(row0 + 1), at(row1), at(row1 + 1));
+        let lo = a + fy * (b - a);
+        let hi = c + fy * (d - c);
+        lo + fx * (hi - lo)
     }
 
     /// The per-tick path: current references for `torque_nm` (N·m, either sign) at
@@ -333,7 +380,7 @@ impl<'a> Table<'a> {
             flags |= Flags::TORQUE_INVALID;
             torque = 0.0;
         }
-        let mut speed = Float::abs(speed_rpm);
+        let mut speed = speed_rpm.abs();
         if !speed.is_finite() {
             flags |= Flags::SPEED_INVALID;
             speed = h.rpm_max;
@@ -348,26 +395,24 @@ impl<'a> Table<'a> {
             0.0
         };
         let sign = if torque < 0.0 { -1.0 } else { 1.0 };
-        let torque_abs = Float::abs(torque);
+        let torque_abs = torque.abs();
 
-        let (id, _tmax) = self.interpolate(speed.min(h.rpm_max), torque_abs);
+        // Flux limit ρ = Vmax/ω at the actual speed and voltage (shrunk by the margin); it
+        // depends on the inputs only, so its division overlaps the table lookup.
+        let omega = speed * h.rad_s_per_rpm;
+        let vmax = vdc * self.vmax_per_vdc;
+        let rho = if omega > 0.0 { vmax / omega } else { f32::INFINITY };
+        let id = self.interpolate(speed.min(h.rpm_max), torque_abs);
         let iq = m.iq_for_torque(torque_abs, id);
 
         // Limits at the actual speed and voltage (flux form: no division by ω).
-        let omega = speed * h.rad_s_per_rpm;
-        let vmax = vmax_from_vdc(vdc) * (1.0 - LIMIT_MARGIN);
         let limits = &self.limits;
-        let v_ok = omega * omega * limits.flux_sq(id, iq) <= vmax * vmax;
+        let v_ok = limits.flux_sq(id, iq) <= rho * rho;
         let i_ok = Machine::current_sq(id, iq) <= limits.i_max * limits.i_max;
         if v_ok && i_ok {
             return self.command(id, sign * iq, flags);
         }
-        let rho = if omega > 0.0 {
-            vmax / omega
-        } else {
-            f32::INFINITY
-        };
-        self.correct(torque_abs, sign, id, rho, v_ok, flags)
+        self.correct(torque_abs, sign, (id, iq), rho, v_ok, flags)
     }
 
     /// Run-time correction of an infeasible table point (bounded, see module docs).
@@ -375,13 +420,22 @@ impl<'a> Table<'a> {
         &self,
         torque_abs: f32,
         sign: f32,
-        id_table: f32,
+        table_point: (f32, f32),
         rho: f32,
         v_ok: bool,
         mut flags: Flags,
     ) -> Command {
         let m = &self.limits;
-        let env = max_torque_point(m, rho);
+        if !v_ok {
+            // Fast path (the run-time Vdc correction proper): if the torque is reachable on
+            // the ellipse (not beyond MTPV), intersect its curve with the ellipse.
+            let lambda_d_mtpv = mtpv_flux_d(m, rho);
+            let (id, iq, _) = self.on_ellipse(torque_abs, table_point, rho, lambda_d_mtpv);
+            if self.feasible((id, iq), rho) {
+                return self.command(id, sign * iq, flags | Flags::VOLTAGE_LIMITED);
+            }
+        }
+        let (env, mtpv) = max_torque_point_from(m, rho, self.mtpa_circle);
         if env.region == EnvelopeRegion::Unreachable {
             flags |= Flags::UNREACHABLE | Flags::DERATED;
             return self.command(env.id, 0.0, flags);
@@ -405,8 +459,12 @@ impl<'a> Table<'a> {
         };
         for limit in order {
             let (id, iq_curve, iq_on_limit) = match limit {
-                Limit::Ellipse => self.on_ellipse(torque_abs, id_table, rho),
-                Limit::Circle => self.on_circle(torque_abs, id_table),
+                Limit::Ellipse => {
+                    let lambda_d_mtpv =
+                        mtpv.map_or_else(|| mtpv_flux_d(m, rho), |(id, _)| m.flux_d(id));
+                    self.on_ellipse(torque_abs, table_point, rho, lambda_d_mtpv)
+                }
+                Limit::Circle => self.on_circle(torque_abs, table_point.0),
             };
             flags |= match limit {
                 Limit::Ellipse => Flags::VOLTAGE_LIMITED,
@@ -415,10 +473,12 @@ impl<'a> Table<'a> {
             // Exact torque if the converged point is feasible; otherwise the point on the
             // limit curve at the same id (feasible by construction, torque a hair lower:
             // this happens only near tangency, where the torque along the limit is flat).
-            for iq in [iq_curve, iq_on_limit] {
-                if self.feasible((id, iq), rho) {
-                    return self.command(id, sign * iq, flags);
-                }
+            if self.feasible((id, iq_curve), rho) {
+                return self.command(id, sign * iq_curve, flags);
+            }
+            let iq = iq_on_limit.iq(self.inv_lq);
+            if self.feasible((id, iq), rho) {
+                return self.command(id, sign * iq, flags);
             }
         }
         flags |= Flags::FALLBACK | Flags::VOLTAGE_LIMITED | Flags::CURRENT_LIMITED;
@@ -428,7 +488,8 @@ impl<'a> Table<'a> {
     /// Within both limits (true limits, not shrunk by the margin).
     fn feasible(&self, (id, iq): (f32, f32), rho: f32) -> bool {
         let m = &self.header.machine;
-        let rho_true = rho / (1.0 - LIMIT_MARGIN);
+        // ρ was shrunk by (1 − LIMIT_MARGIN); undo it (to first order, staying inside).
+        let rho_true = rho * (1.0 + LIMIT_MARGIN);
         m.flux_sq(id, iq) <= rho_true * rho_true && Machine::current_sq(id, iq) <= m.i_max * m.i_max
     }
 
@@ -437,26 +498,41 @@ impl<'a> Table<'a> {
     /// `iq` from the torque equation makes the torque exact, and is on the ellipse to f32
     /// rounding once converged (`λq = √(ρ² − λd²)` alone loses all precision at small
     /// torques, so it is only the fallback).
-    fn on_ellipse(&self, torque_abs: f32, id_table: f32, rho: f32) -> (f32, f32, f32) {
+    fn on_ellipse(
+        &self,
+        torque_abs: f32,
+        (_, iq_table): (f32, f32),
+        rho: f32,
+        lambda_d_mtpv: f32,
+    ) -> (f32, f32, OnLimit) {
         let m = &self.limits;
-        let (id_v, _) = mtpv_point(m, rho);
-        let lo = m.flux_d(id_v);
-        let t = torque_abs * m.ld * m.lq / m.torque_const;
-        let x0 = m.flux_d(id_table);
+        let lo = lambda_d_mtpv;
+        let t = torque_abs * self.ellipse_torque_scale;
+        // Start on the ellipse at the table point's q flux: near the intersection the torque
+        // curve is nearly flat in iq, so Newton then needs 2–3 steps.
+        let lambda_q = m.flux_q(iq_table);
+        let x0 = if lambda_q < rho {
+            Float::sqrt(rho * rho - lambda_q * lambda_q)
+        } else {
+            0.5 * (lo + rho)
+        };
         let conic = TorqueConic {
             r2: rho * rho,
             a: m.psi_m * m.lq,
             b: m.saliency(),
         };
-        let lambda_d = conic.solve(t * t, lo, rho, x0, CONIC_ITERATIONS);
-        let id = (lambda_d - m.psi_m) / m.ld;
-        let iq_on_ellipse = (rho * rho - lambda_d * lambda_d).max(0.0).sqrt() / m.lq;
-        (id, m.iq_for_torque(torque_abs, id), iq_on_ellipse)
+        let lambda_d = conic.solve(t * t, lo, rho, x0, CONIC_ITERATIONS, CONIC_TOLERANCE * rho);
+        let id = (lambda_d - m.psi_m) * self.inv_ld;
+        (
+            id,
+            m.iq_for_torque(torque_abs, id),
+            OnLimit::Ellipse { rho, lambda_d },
+        )
     }
 
     /// The torque curve's intersection with the (margin-shrunk) current circle, on the side
     /// of MTPA where the table point lies: `(id, iq on the torque curve, iq on the circle)`.
-    fn on_circle(&self, torque_abs: f32, id_table: f32) -> (f32, f32, f32) {
+    fn on_circle(&self, torque_abs: f32, id_table: f32) -> (f32, f32, OnLimit) {
         let m = &self.limits;
         let (id_c, _) = self.mtpa_circle;
         let r2 = m.i_max * m.i_max;
@@ -468,7 +544,14 @@ impl<'a> Table<'a> {
                 a: m.psi_m,
                 b: -m.saliency(),
             };
-            -conic.solve(t * t, -id_c, m.i_max, -id_table, CONIC_ITERATIONS)
+            -conic.solve(
+                t * t,
+                -id_c,
+                m.i_max,
+                -id_table,
+                CONIC_ITERATIONS,
+                CONIC_TOLERANCE * m.i_max,
+            )
         } else {
             let hi = m.id_branch_limit().min(m.i_max);
             let conic = TorqueConic {
@@ -476,12 +559,19 @@ impl<'a> Table<'a> {
                 a: m.psi_m,
                 b: m.saliency(),
             };
-            conic.solve(t * t, id_c, hi, id_table, CONIC_ITERATIONS)
+            conic.solve(
+                t * t,
+                id_c,
+                hi,
+                id_table,
+                CONIC_ITERATIONS,
+                CONIC_TOLERANCE * m.i_max,
+            )
         };
         (
             id,
             m.iq_for_torque(torque_abs, id),
-            (r2 - id * id).max(0.0).sqrt(),
+            OnLimit::Circle { r2, id },
         )
     }
 

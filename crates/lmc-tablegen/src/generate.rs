@@ -72,12 +72,6 @@ pub fn generate(
     progress: &ProgressBar,
 ) -> Result<Generated, Error> {
     layout.validate()?;
-    if layout.n_torque > lmc_core::table::RowBuf::CAPACITY {
-        return Err(Error::Table(lmc_core::TableError::LayoutTooSmall {
-            n_speed: layout.n_speed,
-            n_torque: layout.n_torque,
-        }));
-    }
     let m = &motor.motor;
     let p = *m.params();
     progress.set_length(layout.n_speed as u64);

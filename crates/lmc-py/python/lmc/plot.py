@@ -1,0 +1,149 @@
+"""Plots of the paper's figures for any motor (matplotlib; ``pip install lmc[plot]``).
+
+Every function draws on ``ax`` (a new figure's axes when omitted) and returns the axes.
+Units: A, N·m, rpm, W, V.
+"""
+from __future__ import annotations
+
+from typing import Iterable, Optional, Sequence
+
+import numpy as np
+
+from . import REGIONS, Motor
+
+
+def _axes(ax):
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(6.4, 4.8))
+    return ax
+
+
+def _branch(motor: Motor, n: int = 800) -> np.ndarray:
+    """d currents of the physical branch of the torque curves (A)."""
+    dl = motor.lq - motor.ld
+    hi = min(motor.i_max, 0.98 * motor.psi_m / dl) if dl > 0 else motor.i_max
+    return np.linspace(-1.2 * motor.i_max, min(hi, 0.2 * motor.i_max), n)
+
+
+def _iq_on_curve(motor: Motor, torque_nm: float, id: np.ndarray) -> np.ndarray:
+    return torque_nm / (0.75 * motor.poles * (motor.psi_m + (motor.ld - motor.lq) * id))
+
+
+def f_zero_crossing(motor: Motor, speed_rpm: float, torques_nm: Sequence[float], ax=None):
+    """Fig. 1 (a–c): dP/did along constant-torque curves (the quartic f of eq. 17 divided by
+    (3p/4)³u³, same zeros) against id, with the zero crossings (the interior optima)."""
+    ax = _axes(ax)
+    ids = np.linspace(-motor.i_max, 0.0, 600)
+    for t in torques_nm:
+        ax.plot(ids, motor.loss_slope(t, speed_rpm, ids), label=f"{t:g} N·m")
+        op = motor.optimal_current(t, speed_rpm, 1e6)  # interior optimum: no voltage limit
+        ax.plot([op.id], [0.0], "kx")
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set(xlabel="id (A)", ylabel="dP/did along the torque curve (W/A)", title=f"zero crossing of f(id), {speed_rpm:g} rpm")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def loss_along_torque_curves(motor: Motor, speed_rpm: float, torques_nm: Sequence[float], ax=None):
+    """Fig. 1 (d–f): total loss along constant-torque curves against id, minima marked."""
+    ax = _axes(ax)
+    ids = _branch(motor)
+    ids = ids[ids <= 0]
+    for t in torques_nm:
+        iq = _iq_on_curve(motor, t, ids)
+        ok = np.hypot(ids, iq) <= 1.5 * motor.i_max
+        ax.plot(ids[ok], motor.losses(ids[ok], iq[ok], speed_rpm), label=f"{t:g} N·m")
+        op = motor.optimal_current(t, speed_rpm, 1e6)
+        ax.plot([op.id], [op.loss_w], "kx")
+    ax.set(xlabel="id (A)", ylabel="loss (W)", title=f"loss along constant-torque curves, {speed_rpm:g} rpm")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def current_plane(motor: Motor, speed_rpm: float, torques_nm: Sequence[float], vdcs: Optional[Sequence[float]] = None, ax=None):
+    """Fig. 1 (g–i) and Fig. 2: torque hyperbolas, the current circle, voltage ellipses for
+    each Vdc, and the loss-minimizing point of each torque at each Vdc ('x' interior, 'o'
+    on a limit)."""
+    ax = _axes(ax)
+    vdcs = list(vdcs) if vdcs is not None else [motor.vdc]
+    th = np.linspace(0, np.pi, 300)
+    ax.plot(motor.i_max * np.cos(th), motor.i_max * np.sin(th), "k", lw=1, label=f"|i| = {motor.i_max:g} A")
+    w = motor.omega(speed_rpm)
+    for vdc in vdcs:
+        rho = vdc / np.sqrt(3) / w
+        ax.plot((rho * np.cos(th) - motor.psi_m) / motor.ld, rho * np.sin(th) / motor.lq, "--", lw=1, label=f"voltage limit {vdc:g} V")
+    ids = _branch(motor)
+    for t in torques_nm:
+        iq = _iq_on_curve(motor, t, ids)
+        ok = (iq > 0) & (iq < 1.2 * motor.i_max)
+        ax.plot(ids[ok], iq[ok], color="0.6", lw=0.8)
+        for vdc in vdcs:
+            if t <= motor.max_torque(speed_rpm, vdc):
+                op = motor.optimal_current(t, speed_rpm, vdc)
+                ax.plot([op.id], [op.iq], "kx" if op.region == "interior" else "ko", ms=5)
+    ax.set(xlabel="id (A)", ylabel="iq (A)", xlim=(-1.1 * motor.i_max, 0.3 * motor.i_max), ylim=(0, 1.1 * motor.i_max), title=f"current plane, {speed_rpm:g} rpm")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right")
+    return ax
+
+
+def envelope_loci(motor: Motor, speeds_rpm: Optional[Iterable[float]] = None, vdc: Optional[float] = None, ax=None):
+    """Fig. 3: the maximum-torque / maximum-power points in the current plane as speed rises,
+    coloured by region (MTPA on the circle, circle ∩ ellipse, MTPV)."""
+    ax = _axes(ax)
+    speeds = np.linspace(0, motor.rpm_max, 45) if speeds_rpm is None else np.asarray(list(speeds_rpm))
+    colors = {"mtpa-circle": "C0", "circle-ellipse": "C1", "mtpv": "C2"}
+    seen = set()
+    for s in speeds:
+        id, iq, t, region = motor.max_torque_point(float(s), vdc)
+        ax.plot([id], [iq], "o", color=colors.get(region, "k"), ms=4, label=None if region in seen else region)
+        seen.add(region)
+    th = np.linspace(0, np.pi, 200)
+    ax.plot(motor.i_max * np.cos(th), motor.i_max * np.sin(th), "k", lw=0.8)
+    ax.set(xlabel="id (A)", ylabel="iq (A)", title="maximum torque / power loci")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def optimal_vs_torque(motor: Motor, speeds_rpm: Sequence[float] = (1000, 3000, 6000), vdc: Optional[float] = None, ax=None):
+    """Fig. 8: loss-minimizing (id, iq) as the torque rises at fixed speeds, beside MTPA
+    (which does not depend on speed)."""
+    ax = _axes(ax)
+    for s in speeds_rpm:
+        tmax = motor.max_torque(s, vdc)
+        t = np.linspace(0, tmax, 60)
+        r = motor.optimal_currents(t, s, vdc)
+        ax.plot(r.id, r.iq, "-", label=f"LMC {s:g} rpm")
+    t = np.linspace(0, motor.max_torque(0.0, vdc), 60)
+    mtpa = np.array([motor.mtpa(x) for x in t])
+    ax.plot(mtpa[:, 0], mtpa[:, 1], "k--", label="MTPA")
+    ax.set(xlabel="id (A)", ylabel="iq (A)", title="loss-minimizing currents vs torque")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def efficiency_map(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, ax=None):
+    """Fig. 12: motor efficiency P_shaft/(P_shaft + loss) under loss-minimizing control over
+    the envelope."""
+    ax = _axes(ax)
+    speeds = np.linspace(motor.rpm_max / n_speed, motor.rpm_max, n_speed)
+    tpeak = motor.max_torque(0.0, vdc)
+    torques = np.linspace(tpeak / n_torque, tpeak, n_torque)
+    S, T = np.meshgrid(speeds, torques)
+    tmax = motor.max_torques(speeds, vdc)
+    inside = T <= tmax[None, :]
+    eff = np.full(S.shape, np.nan)
+    r = motor.optimal_currents(T[inside], S[inside], vdc)
+    p = T[inside] * S[inside] * np.pi / 30
+    eff[inside] = p / (p + r.loss_w)
+    cs = ax.contourf(S, T, 100 * eff, levels=[50, 70, 80, 85, 88, 90, 92, 94, 95, 96, 97, 98, 99], cmap="viridis")
+    ax.plot(speeds, tmax, "k", lw=1)
+    ax.figure.colorbar(cs, ax=ax, label="efficiency (%)")
+    ax.set(xlabel="speed (rpm)", ylabel="torque (N·m)", title="efficiency map (LMC)")
+    return ax
+
+
+__all__ = ["current_plane", "efficiency_map", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]

@@ -1,0 +1,200 @@
+//! `lmc.Table`: the per-tick table from Python (generate, look up, save, load).
+use std::path::PathBuf;
+
+use lmc_core::image::{MotorRecord, TableImage, encode, image_len};
+use lmc_core::table::fill;
+use lmc_core::{Table, TableHeader, TableLayout};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use rayon::prelude::*;
+use self_cell::self_cell;
+
+use crate::motor::{PyMotor, tablegen_error, value_error};
+
+struct Data {
+    tmax: Vec<f32>,
+    id: Vec<f32>,
+}
+
+self_cell!(
+    /// Table data with the validated `Table` borrowing it.
+    struct OwnedTable {
+        owner: Data,
+        #[covariant]
+        dependent: Table,
+    }
+);
+
+/// One per-tick output of `Table.lookup`.
+#[pyclass(name = "Lookup", module = "lmc._lmc", frozen, get_all)]
+#[derive(Clone)]
+pub struct PyLookup {
+    /// d current reference (A).
+    pub id: f32,
+    /// q current reference (A).
+    pub iq: f32,
+    /// Torque the references make (N·m).
+    pub torque_nm: f32,
+    /// Flag bits (see `lmc.flag_names`).
+    pub flags: u16,
+}
+
+#[pymethods]
+impl PyLookup {
+    fn __repr__(&self) -> String {
+        format!("Lookup(id={:.4}, iq={:.4}, torque_nm={:.4}, flags={:#x})", self.id, self.iq, self.torque_nm, self.flags)
+    }
+}
+
+/// The flash table of a motor and its per-tick lookup (f32, run-time Vdc correction).
+#[pyclass(name = "Table", module = "lmc._lmc", frozen)]
+pub struct PyTable {
+    cell: OwnedTable,
+    record: MotorRecord,
+}
+
+impl PyTable {
+    fn build(header: TableHeader, record: MotorRecord, tmax: Vec<f32>, id: Vec<f32>) -> PyResult<Self> {
+        let cell = OwnedTable::try_new(Data { tmax, id }, |d| Table::new(header, &d.tmax, &d.id)).map_err(value_error)?;
+        Ok(PyTable { cell, record })
+    }
+
+    fn table(&self) -> &Table<'_> {
+        self.cell.borrow_dependent()
+    }
+}
+
+#[pymethods]
+impl PyTable {
+    /// Make the table of `motor` at its vdc: `n_speed` speeds over 0..=rpm_max and
+    /// `n_torque` torques normalised to the envelope.
+    #[staticmethod]
+    #[pyo3(signature = (motor, *, n_speed = TableLayout::DEFAULT.n_speed, n_torque = TableLayout::DEFAULT.n_torque))]
+    fn generate(py: Python<'_>, motor: PyRef<'_, PyMotor>, n_speed: usize, n_torque: usize) -> PyResult<Self> {
+        let layout = TableLayout { n_speed, n_torque };
+        let m = motor.motor;
+        let (header, tmax, id) = py
+            .detach(|| {
+                let mut tmax = vec![0.0; n_speed];
+                let mut id = vec![0.0; layout.id_len()];
+                layout.validate()?;
+                fill(&m, layout, &mut tmax, &mut id).map(|h| (h, tmax, id))
+            })
+            .map_err(value_error)?;
+        Self::build(header, MotorRecord::of(&m), tmax, id)
+    }
+
+    /// Current references for `torque_nm` at `speed_rpm` and DC-link voltage `vdc` — the
+    /// firmware's per-tick path. Never raises: invalid inputs are saturated and flagged.
+    fn lookup(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> PyLookup {
+        let c = self.table().lookup(torque_nm as f32, speed_rpm as f32, vdc as f32);
+        PyLookup { id: c.id_a, iq: c.iq_a, torque_nm: c.torque_nm, flags: c.flags.bits() }
+    }
+
+    /// Vectorised lookup over equal-length float32 arrays; returns (id, iq, torque_nm,
+    /// flags). Releases the GIL.
+    #[allow(clippy::type_complexity)]
+    fn _lookup_many<'py>(
+        &self,
+        py: Python<'py>,
+        torque_nm: PyReadonlyArray1<'py, f32>,
+        speed_rpm: PyReadonlyArray1<'py, f32>,
+        vdc: PyReadonlyArray1<'py, f32>,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<u16>>)> {
+        let (t, s, v) = (torque_nm.as_slice()?, speed_rpm.as_slice()?, vdc.as_slice()?);
+        if t.len() != s.len() || t.len() != v.len() {
+            return Err(PyValueError::new_err("arrays must have the same length"));
+        }
+        let table = *self.table();
+        let n = t.len();
+        let (mut id, mut iq, mut torque, mut flags) = (vec![0f32; n], vec![0f32; n], vec![0f32; n], vec![0u16; n]);
+        py.detach(|| {
+            const CHUNK: usize = 4096;
+            id.par_chunks_mut(CHUNK)
+                .zip(iq.par_chunks_mut(CHUNK))
+                .zip(torque.par_chunks_mut(CHUNK))
+                .zip(flags.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(|(c, (((id, iq), torque), flags))| {
+                    for k in 0..id.len() {
+                        let g = c * CHUNK + k;
+                        let r = table.lookup(t[g], s[g], v[g]);
+                        id[k] = r.id_a;
+                        iq[k] = r.iq_a;
+                        torque[k] = r.torque_nm;
+                        flags[k] = r.flags.bits();
+                    }
+                });
+        });
+        Ok((id.into_pyarray(py), iq.into_pyarray(py), torque.into_pyarray(py), flags.into_pyarray(py)))
+    }
+
+    /// Write the binary firmware image (`table.bin` format), atomically.
+    fn save(&self, path: PathBuf) -> PyResult<()> {
+        let t = self.table();
+        let mut bytes = vec![0u8; image_len(t.header().layout)];
+        encode(t.header(), &self.record, t.tmax_nm(), t.id_a(), &mut bytes).map_err(value_error)?;
+        lmc_tablegen::atomic::write_atomic(&path, &bytes).map_err(tablegen_error)
+    }
+
+    /// Read and validate a binary image (magic, version, size, CRC-32, values).
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Self> {
+        let bytes = std::fs::read(&path).map_err(|e| PyOSError::new_err(format!("{}: cannot read: {e}", path.display())))?;
+        let img = TableImage::parse(&bytes).map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+        let layout = img.header.layout;
+        let (mut tmax, mut id) = (vec![0.0; layout.n_speed], vec![0.0; layout.id_len()]);
+        img.copy_into(&mut tmax, &mut id).map_err(value_error)?;
+        Self::build(img.header, img.record, tmax, id)
+    }
+
+    /// Maximum torque (N·m) at each speed node.
+    #[getter]
+    fn tmax_nm<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        self.table().tmax_nm().to_vec().into_pyarray(py)
+    }
+
+    /// Table values (A), shape (n_speed, n_torque): the interior optimum id*.
+    #[getter]
+    fn id_a<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let t = self.table();
+        let l = t.header().layout;
+        let rows: Vec<Vec<f32>> = t.id_a().chunks(l.n_torque).map(<[f32]>::to_vec).collect();
+        PyArray2::from_vec2(py, &rows).map_err(value_error)
+    }
+
+    /// Speed nodes (rpm).
+    #[getter]
+    fn speed_rpm<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let h = self.table().header();
+        (0..h.layout.n_speed).map(|i| h.layout.speed_rpm(f64::from(h.rpm_max), i)).collect::<Vec<_>>().into_pyarray(py)
+    }
+
+    #[getter]
+    fn n_speed(&self) -> usize {
+        self.table().header().layout.n_speed
+    }
+    #[getter]
+    fn n_torque(&self) -> usize {
+        self.table().header().layout.n_torque
+    }
+    #[getter]
+    fn vdc(&self) -> f32 {
+        self.table().header().vdc
+    }
+    #[getter]
+    fn rpm_max(&self) -> f32 {
+        self.table().header().rpm_max
+    }
+    /// Bytes of f32 data.
+    #[getter]
+    fn nbytes(&self) -> usize {
+        self.table().header().layout.data_bytes()
+    }
+
+    fn __repr__(&self) -> String {
+        let h = self.table().header();
+        format!("Table(n_speed={}, n_torque={}, vdc={}, rpm_max={})", h.layout.n_speed, h.layout.n_torque, h.vdc, h.rpm_max)
+    }
+}

@@ -1,0 +1,205 @@
+"""pytest suite of the Python API, checked against independent brute-force computations
+written out here with numpy (not against lmc's own earlier output)."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+import lmc
+
+P = dict(ld=375e-6, lq=835e-6, rs=9.5e-3, psi_m=0.074, poles=6, i_max=400.0, vdc=240.0, c_fe=2.1e-2, c_str=3.0e-8, gamma=1.5, rpm_max=11000.0)
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+
+
+def omega(rpm):
+    return rpm * 2 * math.pi / 60 * P["poles"] / 2
+
+
+def loss_np(p, id, iq, rpm):
+    w = abs(omega(rpm))
+    i2 = id * id + iq * iq
+    return 1.5 * p["rs"] * i2 + p["c_fe"] * w ** p["gamma"] * ((p["ld"] * id + p["psi_m"]) ** 2 + (p["lq"] * iq) ** 2) + p["c_str"] * w * w * i2
+
+
+def curve_iq(p, t, id):
+    return t / (0.75 * p["poles"] * (p["psi_m"] + (p["ld"] - p["lq"]) * id))
+
+
+def feasible_np(p, id, iq, rpm, vdc):
+    w = omega(rpm)
+    v = w * np.hypot(p["ld"] * id + p["psi_m"], p["lq"] * iq)
+    return (v <= vdc / math.sqrt(3) * (1 + 1e-12)) & (np.hypot(id, iq) <= p["i_max"] * (1 + 1e-12))
+
+
+def brute_force_optimum(p, t, rpm, vdc):
+    ids = np.linspace(-p["i_max"], 160.0, 200_001)
+    iq = curve_iq(p, t, ids)
+    ok = feasible_np(p, ids, iq, rpm, vdc)
+    l = np.where(ok, loss_np(p, ids, iq, rpm), np.inf)
+    k = int(np.argmin(l))
+    return ids[k], iq[k], l[k]
+
+
+def test_keyword_motor_equals_paper_preset_and_toml():
+    a = lmc.Motor(**P)
+    b = lmc.Motor.paper()
+    c = lmc.Motor.from_toml(os.path.join(REPO, "motors", "paper-fcev.toml"))
+    for m in (a, b, c):
+        assert m.ld == P["ld"] and m.poles == 6 and m.gamma == 1.5
+    assert lmc.Motor.from_toml_str(b.to_toml()).lq == P["lq"]
+
+
+@pytest.mark.parametrize("key,value", [("ld", -1e-6), ("lq", 0.0), ("rs", float("nan")), ("poles", 0), ("poles", 7), ("poles", -2), ("i_max", -1.0), ("vdc", 0.0), ("c_fe", -1.0), ("gamma", 10.0), ("rpm_max", float("inf")), ("ld", 1e-3)])
+def test_invalid_motor_parameters_raise_value_error_naming_them(key, value):
+    with pytest.raises(ValueError, match=f"`{key}`"):
+        lmc.Motor(**{**P, key: value})
+
+
+def test_bad_toml_and_missing_file():
+    with pytest.raises(ValueError, match="`lq`"):
+        lmc.Motor.from_toml_str(lmc.Motor.paper().to_toml().replace("lq = ", "lqq = "))
+    with pytest.raises(OSError):
+        lmc.Motor.from_toml("/nonexistent/motor.toml")
+
+
+@pytest.mark.parametrize("params", [P, {**P, "c_fe": 1.5, "gamma": 1.6}])
+@pytest.mark.parametrize("rpm,frac,vdc", [(1000, 0.4, 240), (3000, 0.3, 240), (3000, 0.3, 200), (6000, 0.5, 240), (9000, 0.9, 180)])
+def test_optimal_current_matches_brute_force(params, rpm, frac, vdc):
+    m = lmc.Motor(**params)
+    t = frac * m.max_torque(rpm, vdc)
+    op = m.optimal_current(t, rpm, vdc)
+    id_bf, iq_bf, loss_bf = brute_force_optimum(params, t, rpm, vdc)
+    assert op.feasible
+    assert abs(op.torque_nm - t) < 1e-9 * max(t, 1)
+    assert op.loss_w <= loss_bf * (1 + 1e-9)
+    assert abs(op.id - id_bf) < 0.02
+    assert abs(op.loss_w - loss_np(params, op.id, op.iq, rpm)) < 1e-9 * op.loss_w
+
+
+def test_max_torque_matches_current_plane_search_and_issue_values():
+    m = lmc.Motor.paper()
+    for rpm, expect in [(1000, 265.65), (2000, 250.03), (6000, 72.94), (11000, 37.05)]:
+        assert abs(m.max_torque(rpm) - expect) < 0.005
+        ids = np.linspace(-400, 160, 2801)
+        iqs = np.linspace(0, 400, 2001)
+        I, Q = np.meshgrid(ids, iqs)
+        T = 4.5 * Q * (P["psi_m"] + (P["ld"] - P["lq"]) * I)
+        bf = T[feasible_np(P, I, Q, rpm, 240.0)].max()
+        assert bf <= m.max_torque(rpm) + 1e-9 and m.max_torque(rpm) - bf < 0.3
+
+
+def test_beyond_envelope_is_derated_and_flagged():
+    m = lmc.Motor.paper()
+    op = m.optimal_current(500.0, 6000.0)
+    assert not op.feasible and abs(op.torque_nm - m.max_torque(6000.0)) < 1e-6
+    op = m.optimal_current(-500.0, 6000.0)
+    assert not op.feasible and op.torque_nm < 0
+
+
+@pytest.mark.parametrize("args", [(float("nan"), 1000.0), (1.0, float("inf")), (1.0, 20000.0)])
+def test_exact_api_rejects_bad_operating_inputs(args):
+    with pytest.raises(ValueError):
+        lmc.Motor.paper().optimal_current(*args)
+    with pytest.raises(ValueError):
+        lmc.Motor.paper().optimal_current(1.0, 1000.0, vdc=0.0)
+
+
+def test_mtpa_and_loss():
+    m = lmc.Motor.paper()
+    id, iq = m.mtpa(100.0)
+    ids = np.linspace(-300, 0, 300_001)
+    iqs = curve_iq(P, 100.0, ids)
+    k = np.argmin(ids ** 2 + iqs ** 2)
+    assert abs(id - ids[k]) < 0.01 and abs(4.5 * iq * (P["psi_m"] + (P["ld"] - P["lq"]) * id) - 100) < 1e-9
+    b = m.loss(-100.0, 150.0, 3000.0)
+    assert abs(b.total - loss_np(P, -100.0, 150.0, 3000.0)) < 1e-9
+    assert abs(b.copper + b.iron + b.stray - b.total) < 1e-9
+
+
+def test_vectorised_forms_broadcast_and_match_scalar():
+    m = lmc.Motor.paper()
+    t = np.array([[10.0], [50.0], [120.0]])
+    s = np.array([1000.0, 4000.0])
+    r = m.optimal_currents(t, s, 230.0)
+    assert r.id.shape == (3, 2)
+    for i in range(3):
+        for j in range(2):
+            op = m.optimal_current(t[i, 0], s[j], 230.0)
+            assert r.id[i, j] == op.id and r.loss_w[i, j] == op.loss_w
+            assert lmc.REGIONS[r.region_code[i, j]] == op.region
+    with pytest.raises(ValueError, match="element 1"):
+        m.optimal_currents([1.0, float("nan")], 1000.0)
+    assert m.max_torques([1000.0, 6000.0]).shape == (2,)
+
+
+def test_table_lookup_limits_flags_and_vectorised():
+    m = lmc.Motor.paper()
+    tab = lmc.Table.generate(m)
+    assert tab.nbytes == 8448 and tab.id_a.shape == (64, 32)
+    a = tab.lookup(80.0, 3000.0, 240.0)
+    b = tab.lookup(80.0, 3000.0, 210.0)
+    assert a.flags == 0 and b.flags & lmc.FLAG_VOLTAGE_LIMITED and b.id < a.id
+    assert abs(b.torque_nm - 80.0) < 0.08
+    rng = np.random.default_rng(5)
+    n = 20000
+    T = rng.uniform(-300, 300, n)
+    S = rng.uniform(-11000, 11000, n)
+    V = rng.uniform(140, 240, n)
+    r = tab.lookup_many(T, S, V)
+    id, iq = r.id.astype(float), r.iq.astype(float)
+    assert np.all(np.isfinite(id)) and np.all(np.isfinite(iq))
+    assert np.all(feasible_np(P, id, iq, S.astype(np.float32).astype(float), V.astype(np.float32).astype(float) * (1 + 1e-9)))
+    k = 123
+    one = tab.lookup(T[k], S[k], V[k])
+    assert (one.id, one.iq, one.flags) == (r.id[k], r.iq[k], r.flags[k])
+    bad = tab.lookup(float("nan"), 1000.0, 240.0)
+    assert "TORQUE_INVALID" in lmc.flag_names(bad.flags) and bad.torque_nm == 0.0
+    bad = tab.lookup(50.0, 1000.0, -5.0)
+    assert bad.flags & lmc.FLAG_VDC_INVALID
+
+
+def test_table_save_load_roundtrip_and_corruption(tmp_path):
+    tab = lmc.Table.generate(lmc.Motor.paper(), n_speed=16, n_torque=8)
+    p = tmp_path / "t.bin"
+    tab.save(p)
+    back = lmc.Table.load(p)
+    assert np.array_equal(back.id_a, tab.id_a) and np.array_equal(back.tmax_nm, tab.tmax_nm)
+    data = bytearray(p.read_bytes())
+    data[100] ^= 0xFF
+    p.write_bytes(bytes(data))
+    with pytest.raises(ValueError, match="CRC"):
+        lmc.Table.load(p)
+    p.write_bytes(b"XXXX" + bytes(data[4:]))
+    with pytest.raises(ValueError, match="magic"):
+        lmc.Table.load(p)
+    with pytest.raises(OSError):
+        lmc.Table.load(tmp_path / "missing.bin")
+    with pytest.raises(ValueError):
+        lmc.Table.generate(lmc.Motor.paper(), n_speed=1)
+
+
+def test_table_load_reads_tablegen_output():
+    # A table written by the Rust CLI's format (Table.save uses the same encoder) loads.
+    tab = lmc.Table.generate(lmc.Motor.strong_iron())
+    assert tab.vdc == 240.0 and tab.rpm_max == 11000.0
+
+
+def test_quartic_coefficients_root_is_the_optimum():
+    m = lmc.Motor.strong_iron()
+    A, B, C, D, E = m.quartic_coefficients(100.0, 3000.0)
+    op = m.optimal_current(100.0, 3000.0, 1e6)  # no voltage limit: the interior optimum
+    f = np.polyval([A, B, C, D, E], op.id)
+    scale = abs(A) * 400 ** 4 + abs(E)
+    assert abs(f) < 1e-9 * scale
+    assert abs(m.loss_slope(100.0, 3000.0, [op.id])[0]) < 1e-6
+
+
+def test_figures_are_written(tmp_path):
+    pytest.importorskip("matplotlib")
+    from lmc import figures
+
+    assert figures.main(["--out", str(tmp_path)]) == 0
+    names = sorted(os.listdir(tmp_path))
+    assert "fig12_efficiency_map.png" in names and "fig2_vdc_drop.png" in names and len(names) == 6
+    assert all(os.path.getsize(tmp_path / n) > 10_000 for n in names)

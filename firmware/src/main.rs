@@ -1,0 +1,89 @@
+//! Cortex-M4F firmware example for QEMU (`mps2-an386`): the paper motor's table, compiled in
+//! from `tablegen`'s Rust export, looked up over fixed inputs; every output must equal,
+//! bit for bit, what the host computed (`vectors.rs`). Exits through semihosting with
+//! status 0 on success, 1 on any mismatch.
+//!
+//! It also estimates instructions per lookup: under `qemu -icount shift=0` one instruction
+//! takes 1 ns of virtual time, and SysTick (25 MHz core clock on this board) counts it.
+#![no_std]
+#![no_main]
+
+use cortex_m::peripheral::{SYST, syst::SystClkSource};
+use cortex_m_rt::entry;
+use cortex_m_semihosting::{debug, hprintln};
+use lmc_core::Table;
+use panic_semihosting as _;
+
+mod generated {
+    include!("../../tests/data/paper_table.rs");
+}
+mod vectors;
+
+/// QEMU's MPS2 core clock (Hz): one SysTick tick is 40 ns, i.e. 40 instructions at shift=0.
+const CORE_HZ: u32 = 25_000_000;
+/// Lookups per timed batch.
+const REPEAT: u32 = 64;
+
+/// SysTick ticks from `start` to `end` (raw counter values; it counts down, 24 bits).
+fn elapsed_ticks(start: u32, end: u32) -> u32 {
+    start.wrapping_sub(end) & 0x00FF_FFFF
+}
+
+#[entry]
+fn main() -> ! {
+    let mut core = cortex_m::Peripherals::take().unwrap();
+    let table = match Table::new(generated::TABLE_HEADER, &generated::TABLE_TMAX_NM, &generated::TABLE_ID_A) {
+        Ok(t) => t,
+        Err(_) => {
+            hprintln!("lmc firmware: table rejected");
+            debug::exit(debug::EXIT_FAILURE);
+            loop {}
+        }
+    };
+    let mut mismatches = 0u32;
+    for (k, &(t, s, v, id, iq, flags)) in vectors::VECTORS.iter().enumerate() {
+        let c = table.lookup(t, s, v);
+        if c.id_a.to_bits() != id || c.iq_a.to_bits() != iq || c.flags.bits() != flags {
+            mismatches += 1;
+            hprintln!("mismatch #{}: lookup({}, {}, {}) = ({}, {}, {:#x}), host ({}, {}, {:#x})", k, t, s, v, c.id_a, c.iq_a, c.flags.bits(), f32::from_bits(id), f32::from_bits(iq), flags);
+        }
+    }
+
+    // Instructions per lookup, per vector (min / median / max over the set).
+    let syst = &mut core.SYST;
+    syst.set_clock_source(SystClkSource::Core);
+    syst.set_reload(0x00FF_FFFF);
+    syst.clear_current();
+    syst.enable_counter();
+    let ns_per_tick = 1_000_000_000 / CORE_HZ;
+    // Loop overhead: the same batch with a trivial body.
+    let start = SYST::get_current();
+    for _ in 0..REPEAT {
+        core::hint::black_box(core::hint::black_box(1.0f32) + core::hint::black_box(2.0f32));
+    }
+    let overhead = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / REPEAT;
+    let mut per_call = [0u32; vectors::VECTORS.len()];
+    for (k, &(t, s, v, ..)) in vectors::VECTORS.iter().enumerate() {
+        syst.clear_current();
+        let start = SYST::get_current();
+        for _ in 0..REPEAT {
+            core::hint::black_box(table.lookup(core::hint::black_box(t), core::hint::black_box(s), core::hint::black_box(v)));
+        }
+        let end = SYST::get_current();
+        per_call[k] = (elapsed_ticks(start, end) * ns_per_tick / REPEAT).saturating_sub(overhead);
+    }
+    per_call.sort_unstable();
+    let n = per_call.len();
+    hprintln!(
+        "lmc firmware: {} vectors, {} mismatches; instructions per lookup (qemu -icount, loop overhead {} removed, +-{}): min {} median {} max {}",
+        n,
+        mismatches,
+        overhead,
+        ns_per_tick / REPEAT + 1,
+        per_call[0],
+        per_call[n / 2],
+        per_call[n - 1]
+    );
+    debug::exit(if mismatches == 0 { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+    loop {}
+}
