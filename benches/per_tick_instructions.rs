@@ -50,19 +50,36 @@ fn table_lookup_vdc_corrected((table, (t, s, v)): (Table<'static>, inputs::Input
 #[library_benchmark]
 #[benches::points(args = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15], setup = exact)]
 fn exact_online((motor, (t, s, v)): (Motor, inputs::Input)) -> Result<OperatingPoint, SolveError> {
-    black_box(optimal_current(&motor, black_box(f64::from(t)), black_box(f64::from(s)), black_box(f64::from(v))))
+    black_box(optimal_current(
+        &motor,
+        black_box(f64::from(t)),
+        black_box(f64::from(s)),
+        black_box(f64::from(v)),
+    ))
 }
 
 #[library_benchmark]
 #[benches::points(args = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15], setup = march)]
 fn paper_a2_march((m, t, id0, rho): (Machine<f32>, f32, f32, f32)) -> A2Result<f32> {
-    black_box(a2_march(&m, black_box(t), black_box(id0), black_box(rho), 0.1, 100_000))
+    black_box(a2_march(
+        &m,
+        black_box(t),
+        black_box(id0),
+        black_box(rho),
+        0.1,
+        100_000,
+    ))
 }
 
 #[library_benchmark]
 #[benches::points(args = [0, 1, 2, 3], setup = exact)]
 fn kkt_clarabel((motor, (t, s, v)): (Motor, inputs::Input)) -> lmc_tablegen::kkt::KktSolution {
-    black_box(lmc_tablegen::kkt::solve(&motor, black_box(f64::from(t)), black_box(f64::from(s)), black_box(f64::from(v))))
+    black_box(lmc_tablegen::kkt::solve(
+        &motor,
+        black_box(f64::from(t)),
+        black_box(f64::from(s)),
+        black_box(f64::from(v)),
+    ))
 }
 
 library_benchmark_group!(

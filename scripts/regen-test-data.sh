@@ -5,3 +5,4 @@ cd "$(dirname "$0")/.."
 cargo run --release --bin tablegen -- --out target/regen --check kkt --quiet
 cp target/regen/table.rs tests/data/paper_table.rs
 echo "updated tests/data/paper_table.rs"
+cargo run --example firmware_vectors

@@ -32,7 +32,11 @@ fn elapsed_ticks(start: u32, end: u32) -> u32 {
 #[entry]
 fn main() -> ! {
     let mut core = cortex_m::Peripherals::take().unwrap();
-    let table = match Table::new(generated::TABLE_HEADER, &generated::TABLE_TMAX_NM, &generated::TABLE_ID_A) {
+    let table = match Table::new(
+        generated::TABLE_HEADER,
+        &generated::TABLE_TMAX_NM,
+        &generated::TABLE_ID_A,
+    ) {
         Ok(t) => t,
         Err(_) => {
             hprintln!("lmc firmware: table rejected");
@@ -45,7 +49,19 @@ fn main() -> ! {
         let c = table.lookup(t, s, v);
         if c.id_a.to_bits() != id || c.iq_a.to_bits() != iq || c.flags.bits() != flags {
             mismatches += 1;
-            hprintln!("mismatch #{}: lookup({}, {}, {}) = ({}, {}, {:#x}), host ({}, {}, {:#x})", k, t, s, v, c.id_a, c.iq_a, c.flags.bits(), f32::from_bits(id), f32::from_bits(iq), flags);
+            hprintln!(
+                "mismatch #{}: lookup({}, {}, {}) = ({}, {}, {:#x}), host ({}, {}, {:#x})",
+                k,
+                t,
+                s,
+                v,
+                c.id_a,
+                c.iq_a,
+                c.flags.bits(),
+                f32::from_bits(id),
+                f32::from_bits(iq),
+                flags
+            );
         }
     }
 
@@ -67,7 +83,11 @@ fn main() -> ! {
         syst.clear_current();
         let start = SYST::get_current();
         for _ in 0..REPEAT {
-            core::hint::black_box(table.lookup(core::hint::black_box(t), core::hint::black_box(s), core::hint::black_box(v)));
+            core::hint::black_box(table.lookup(
+                core::hint::black_box(t),
+                core::hint::black_box(s),
+                core::hint::black_box(v),
+            ));
         }
         let end = SYST::get_current();
         per_call[k] = (elapsed_ticks(start, end) * ns_per_tick / REPEAT).saturating_sub(overhead);
@@ -84,6 +104,10 @@ fn main() -> ! {
         per_call[n / 2],
         per_call[n - 1]
     );
-    debug::exit(if mismatches == 0 { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+    debug::exit(if mismatches == 0 {
+        debug::EXIT_SUCCESS
+    } else {
+        debug::EXIT_FAILURE
+    });
     loop {}
 }

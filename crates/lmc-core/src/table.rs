@@ -401,7 +401,11 @@ impl<'a> Table<'a> {
         // depends on the inputs only, so its division overlaps the table lookup.
         let omega = speed * h.rad_s_per_rpm;
         let vmax = vdc * self.vmax_per_vdc;
-        let rho = if omega > 0.0 { vmax / omega } else { f32::INFINITY };
+        let rho = if omega > 0.0 {
+            vmax / omega
+        } else {
+            f32::INFINITY
+        };
         let id = self.interpolate(speed.min(h.rpm_max), torque_abs);
         let iq = m.iq_for_torque(torque_abs, id);
 

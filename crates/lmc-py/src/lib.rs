@@ -14,7 +14,10 @@ const FLAGS: [(&str, lmc_core::Flags); 9] = [
     ("FLAG_TORQUE_INVALID", lmc_core::Flags::TORQUE_INVALID),
     ("FLAG_SPEED_INVALID", lmc_core::Flags::SPEED_INVALID),
     ("FLAG_VDC_INVALID", lmc_core::Flags::VDC_INVALID),
-    ("FLAG_SPEED_BEYOND_TABLE", lmc_core::Flags::SPEED_BEYOND_TABLE),
+    (
+        "FLAG_SPEED_BEYOND_TABLE",
+        lmc_core::Flags::SPEED_BEYOND_TABLE,
+    ),
     ("FLAG_VOLTAGE_LIMITED", lmc_core::Flags::VOLTAGE_LIMITED),
     ("FLAG_CURRENT_LIMITED", lmc_core::Flags::CURRENT_LIMITED),
     ("FLAG_DERATED", lmc_core::Flags::DERATED),
@@ -25,7 +28,11 @@ const FLAGS: [(&str, lmc_core::Flags); 9] = [
 /// The names of the flag bits set in `flags`.
 #[pyfunction]
 fn flag_names(flags: u32) -> Vec<&'static str> {
-    FLAGS.iter().filter(|(_, f)| u32::from(f.bits()) & flags != 0).map(|(n, _)| &n[5..]).collect()
+    FLAGS
+        .iter()
+        .filter(|(_, f)| u32::from(f.bits()) & flags != 0)
+        .map(|(n, _)| &n[5..])
+        .collect()
 }
 
 /// The native module.

@@ -16,7 +16,9 @@ pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
 
 pub(crate) fn tablegen_error(e: lmc_tablegen::Error) -> PyErr {
     match e {
-        lmc_tablegen::Error::Read { .. } | lmc_tablegen::Error::Write { .. } => PyOSError::new_err(e.to_string()),
+        lmc_tablegen::Error::Read { .. } | lmc_tablegen::Error::Write { .. } => {
+            PyOSError::new_err(e.to_string())
+        }
         other => value_error(other),
     }
 }
@@ -111,7 +113,10 @@ pub struct PyLossBreakdown {
 #[pymethods]
 impl PyLossBreakdown {
     fn __repr__(&self) -> String {
-        format!("LossBreakdown(copper={:.3}, iron={:.3}, stray={:.3}, total={:.3})", self.copper, self.iron, self.stray, self.total)
+        format!(
+            "LossBreakdown(copper={:.3}, iron={:.3}, stray={:.3}, total={:.3})",
+            self.copper, self.iron, self.stray, self.total
+        )
     }
 }
 
@@ -125,7 +130,13 @@ fn constraint_code(c: ActiveConstraint) -> u8 {
 }
 
 fn finite(name: &str, v: f64) -> PyResult<f64> {
-    if v.is_finite() { Ok(v) } else { Err(PyValueError::new_err(format!("`{name}` must be finite (got {v})"))) }
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "`{name}` must be finite (got {v})"
+        )))
+    }
 }
 
 impl PyMotor {
@@ -154,42 +165,78 @@ impl PyMotor {
         voltage_model: &str,
         name: &str,
     ) -> PyResult<Self> {
-        let poles = u32::try_from(poles).map_err(|_| PyValueError::new_err(format!("motor parameter `poles` must be an even number >= 2 (got {poles})")))?;
+        let poles = u32::try_from(poles).map_err(|_| {
+            PyValueError::new_err(format!(
+                "motor parameter `poles` must be an even number >= 2 (got {poles})"
+            ))
+        })?;
         let voltage_model = match voltage_model {
             "no-ohmic-drop" => VoltageModel::NoOhmicDrop,
             "with-ohmic-drop" => VoltageModel::WithOhmicDrop,
-            other => return Err(PyValueError::new_err(format!("`voltage_model` must be 'no-ohmic-drop' or 'with-ohmic-drop' (got {other:?})"))),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "`voltage_model` must be 'no-ohmic-drop' or 'with-ohmic-drop' (got {other:?})"
+                )));
+            }
         };
-        let p = MotorParams { ld, lq, rs, psi_m, poles, i_max, vdc, c_fe, c_str, gamma, rpm_max, voltage_model };
+        let p = MotorParams {
+            ld,
+            lq,
+            rs,
+            psi_m,
+            poles,
+            i_max,
+            vdc,
+            c_fe,
+            c_str,
+            gamma,
+            rpm_max,
+            voltage_model,
+        };
         let motor = Motor::new(p).map_err(value_error)?;
-        Ok(PyMotor { name: name.to_string(), motor })
+        Ok(PyMotor {
+            name: name.to_string(),
+            motor,
+        })
     }
 
     /// The paper's motor (Tables 1 and 2, gamma = 1.5).
     #[staticmethod]
     fn paper() -> Self {
-        PyMotor { name: "paper-fcev".into(), motor: Motor::paper() }
+        PyMotor {
+            name: "paper-fcev".into(),
+            motor: Motor::paper(),
+        }
     }
 
     /// The paper's motor with c_fe = 1.5, gamma = 1.6 (the iron loss the paper quotes from
     /// its reference [10]): the optimum moves visibly away from MTPA.
     #[staticmethod]
     fn strong_iron() -> Self {
-        PyMotor { name: "strong-iron".into(), motor: Motor::new(MotorParams::STRONG_IRON_LOSS).expect("preset is valid") }
+        PyMotor {
+            name: "strong-iron".into(),
+            motor: Motor::new(MotorParams::STRONG_IRON_LOSS).expect("preset is valid"),
+        }
     }
 
     /// Read a motor TOML file (the `tablegen` format).
     #[staticmethod]
     fn from_toml(path: PathBuf) -> PyResult<Self> {
         let m = load_motor(&path).map_err(tablegen_error)?;
-        Ok(PyMotor { name: m.name, motor: m.motor })
+        Ok(PyMotor {
+            name: m.name,
+            motor: m.motor,
+        })
     }
 
     /// Parse motor TOML text.
     #[staticmethod]
     fn from_toml_str(text: &str) -> PyResult<Self> {
         let m = parse_motor(text, std::path::Path::new("<string>")).map_err(tablegen_error)?;
-        Ok(PyMotor { name: m.name, motor: m.motor })
+        Ok(PyMotor {
+            name: m.name,
+            motor: m.motor,
+        })
     }
 
     /// The motor as TOML text.
@@ -261,8 +308,16 @@ impl PyMotor {
     /// Loss-minimizing currents for `torque_nm` at `speed_rpm` and `vdc` (default: the
     /// motor's). Raises ValueError for non-finite inputs, vdc <= 0 or |speed| > rpm_max.
     #[pyo3(signature = (torque_nm, speed_rpm, vdc = None))]
-    fn optimal_current(&self, torque_nm: f64, speed_rpm: f64, vdc: Option<f64>) -> PyResult<PyOperatingPoint> {
-        let op = self.motor.optimal_current(torque_nm, speed_rpm, self.vdc_or_default(vdc)).map_err(value_error)?;
+    fn optimal_current(
+        &self,
+        torque_nm: f64,
+        speed_rpm: f64,
+        vdc: Option<f64>,
+    ) -> PyResult<PyOperatingPoint> {
+        let op = self
+            .motor
+            .optimal_current(torque_nm, speed_rpm, self.vdc_or_default(vdc))
+            .map_err(value_error)?;
         Ok(op.into())
     }
 
@@ -275,13 +330,21 @@ impl PyMotor {
         speed_rpm: PyReadonlyArray1<'py, f64>,
         vdc: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (t, s, v) = (torque_nm.as_slice()?, speed_rpm.as_slice()?, vdc.as_slice()?);
+        let (t, s, v) = (
+            torque_nm.as_slice()?,
+            speed_rpm.as_slice()?,
+            vdc.as_slice()?,
+        );
         if t.len() != s.len() || t.len() != v.len() {
             return Err(PyValueError::new_err("arrays must have the same length"));
         }
         let motor = self.motor;
-        let results: Result<Vec<OperatingPoint>, (usize, SolveError)> =
-            py.detach(|| (0..t.len()).into_par_iter().map(|k| motor.optimal_current(t[k], s[k], v[k]).map_err(|e| (k, e))).collect());
+        let results: Result<Vec<OperatingPoint>, (usize, SolveError)> = py.detach(|| {
+            (0..t.len())
+                .into_par_iter()
+                .map(|k| motor.optimal_current(t[k], s[k], v[k]).map_err(|e| (k, e)))
+                .collect()
+        });
         let ops = results.map_err(|(k, e)| PyValueError::new_err(format!("element {k}: {e}")))?;
         let d = PyDict::new(py);
         let col = |f: &dyn Fn(&OperatingPoint) -> f64| ops.iter().map(f).collect::<Vec<f64>>();
@@ -294,35 +357,75 @@ impl PyMotor {
         d.set_item("stray_w", col(&|o| o.loss.stray_w).into_pyarray(py))?;
         d.set_item("voltage_v", col(&|o| o.voltage_v).into_pyarray(py))?;
         d.set_item("current_a", col(&|o| o.current_a).into_pyarray(py))?;
-        d.set_item("feasible", ops.iter().map(|o| !o.derated).collect::<Vec<bool>>().into_pyarray(py))?;
-        d.set_item("region_code", ops.iter().map(|o| constraint_code(o.constraint)).collect::<Vec<u8>>().into_pyarray(py))?;
+        d.set_item(
+            "feasible",
+            ops.iter()
+                .map(|o| !o.derated)
+                .collect::<Vec<bool>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "region_code",
+            ops.iter()
+                .map(|o| constraint_code(o.constraint))
+                .collect::<Vec<u8>>()
+                .into_pyarray(py),
+        )?;
         Ok(d)
     }
 
     /// Maximum motoring torque (N·m) at `speed_rpm` and `vdc` (default: the motor's).
     #[pyo3(signature = (speed_rpm, vdc = None))]
     fn max_torque(&self, speed_rpm: f64, vdc: Option<f64>) -> PyResult<f64> {
-        Ok(self.motor.max_torque(speed_rpm, self.vdc_or_default(vdc)).map_err(value_error)?.torque_nm)
+        Ok(self
+            .motor
+            .max_torque(speed_rpm, self.vdc_or_default(vdc))
+            .map_err(value_error)?
+            .torque_nm)
     }
 
     /// The maximum-torque point `(id, iq, torque_nm, region)` at `speed_rpm` and `vdc`;
     /// region is "mtpa-circle", "circle-ellipse" or "mtpv" (paper Fig. 3).
     #[pyo3(signature = (speed_rpm, vdc = None))]
-    fn max_torque_point(&self, speed_rpm: f64, vdc: Option<f64>) -> PyResult<(f64, f64, f64, &'static str)> {
-        let e = self.motor.max_torque(speed_rpm, self.vdc_or_default(vdc)).map_err(value_error)?;
+    fn max_torque_point(
+        &self,
+        speed_rpm: f64,
+        vdc: Option<f64>,
+    ) -> PyResult<(f64, f64, f64, &'static str)> {
+        let e = self
+            .motor
+            .max_torque(speed_rpm, self.vdc_or_default(vdc))
+            .map_err(value_error)?;
         Ok((e.id, e.iq, e.torque_nm, e.region.name()))
     }
 
     /// Vectorised `max_torque` over equal-length float64 arrays.
-    fn _max_torques<'py>(&self, py: Python<'py>, speed_rpm: PyReadonlyArray1<'py, f64>, vdc: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn _max_torques<'py>(
+        &self,
+        py: Python<'py>,
+        speed_rpm: PyReadonlyArray1<'py, f64>,
+        vdc: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (s, v) = (speed_rpm.as_slice()?, vdc.as_slice()?);
         if s.len() != v.len() {
             return Err(PyValueError::new_err("arrays must have the same length"));
         }
         let motor = self.motor;
-        let r: Result<Vec<f64>, (usize, SolveError)> =
-            py.detach(|| (0..s.len()).into_par_iter().map(|k| motor.max_torque(s[k], v[k]).map(|e| e.torque_nm).map_err(|e| (k, e))).collect());
-        Ok(r.map_err(|(k, e)| PyValueError::new_err(format!("element {k}: {e}")))?.into_pyarray(py))
+        let r: Result<Vec<f64>, (usize, SolveError)> = py.detach(|| {
+            (0..s.len())
+                .into_par_iter()
+                .map(|k| {
+                    motor
+                        .max_torque(s[k], v[k])
+                        .map(|e| e.torque_nm)
+                        .map_err(|e| (k, e))
+                })
+                .collect()
+        });
+        Ok(
+            r.map_err(|(k, e)| PyValueError::new_err(format!("element {k}: {e}")))?
+                .into_pyarray(py),
+        )
     }
 
     /// MTPA currents `(id, iq)` (A) for `torque_nm` (ignores the voltage limit).
@@ -335,43 +438,97 @@ impl PyMotor {
 
     /// Loss breakdown (W) at `(id, iq)` (A) and `speed_rpm` (eqs. 6–8).
     fn loss(&self, id: f64, iq: f64, speed_rpm: f64) -> PyResult<PyLossBreakdown> {
-        let (id, iq, s) = (finite("id", id)?, finite("iq", iq)?, finite("speed_rpm", speed_rpm)?);
+        let (id, iq, s) = (
+            finite("id", id)?,
+            finite("iq", iq)?,
+            finite("speed_rpm", speed_rpm)?,
+        );
         let b = self.motor.loss(id, iq, self.motor.omega(s));
-        Ok(PyLossBreakdown { copper: b.copper_w, iron: b.iron_w, stray: b.stray_w, total: b.total_w })
+        Ok(PyLossBreakdown {
+            copper: b.copper_w,
+            iron: b.iron_w,
+            stray: b.stray_w,
+            total: b.total_w,
+        })
     }
 
     /// Vectorised total loss (W) over equal-length float64 arrays `(id, iq, speed_rpm)`.
-    fn _losses<'py>(&self, py: Python<'py>, id: PyReadonlyArray1<'py, f64>, iq: PyReadonlyArray1<'py, f64>, speed_rpm: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn _losses<'py>(
+        &self,
+        py: Python<'py>,
+        id: PyReadonlyArray1<'py, f64>,
+        iq: PyReadonlyArray1<'py, f64>,
+        speed_rpm: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (a, b, s) = (id.as_slice()?, iq.as_slice()?, speed_rpm.as_slice()?);
         if a.len() != b.len() || a.len() != s.len() {
             return Err(PyValueError::new_err("arrays must have the same length"));
         }
         let m = self.motor;
-        let out: Vec<f64> = py.detach(|| a.iter().zip(b).zip(s).map(|((&i, &q), &w)| m.loss(i, q, m.omega(w)).total_w).collect());
+        let out: Vec<f64> = py.detach(|| {
+            a.iter()
+                .zip(b)
+                .zip(s)
+                .map(|((&i, &q), &w)| m.loss(i, q, m.omega(w)).total_w)
+                .collect()
+        });
         Ok(out.into_pyarray(py))
     }
 
     /// Coefficients `(A, B, C, D, E)` of the quartic f(id) of eq. 17 (as normalised in the
     /// paper) for `torque_nm` at `speed_rpm`.
-    fn quartic_coefficients(&self, torque_nm: f64, speed_rpm: f64) -> PyResult<(f64, f64, f64, f64, f64)> {
-        let (t, s) = (finite("torque_nm", torque_nm)?, finite("speed_rpm", speed_rpm)?);
-        let q = Quartic::new(&self.motor.machine(), &self.motor.loss_coefficients(self.motor.omega(s)), t);
+    fn quartic_coefficients(
+        &self,
+        torque_nm: f64,
+        speed_rpm: f64,
+    ) -> PyResult<(f64, f64, f64, f64, f64)> {
+        let (t, s) = (
+            finite("torque_nm", torque_nm)?,
+            finite("speed_rpm", speed_rpm)?,
+        );
+        let q = Quartic::new(
+            &self.motor.machine(),
+            &self.motor.loss_coefficients(self.motor.omega(s)),
+            t,
+        );
         Ok((q.a, q.b, q.c, q.d, q.e))
     }
 
     /// dP/did along the torque curve (W/A) at each `id` (the quantity whose zero is the
     /// interior optimum; f(id) of eq. 17 divided by (3p/4)³·u³).
-    fn _loss_slope<'py>(&self, py: Python<'py>, torque_nm: f64, speed_rpm: f64, id: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn _loss_slope<'py>(
+        &self,
+        py: Python<'py>,
+        torque_nm: f64,
+        speed_rpm: f64,
+        id: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let m = self.motor.machine();
         let k = self.motor.loss_coefficients(self.motor.omega(speed_rpm));
-        Ok(id.as_slice()?.iter().map(|&x| loss_slope_on_curve(&m, &k, torque_nm, x).0).collect::<Vec<f64>>().into_pyarray(py))
+        Ok(id
+            .as_slice()?
+            .iter()
+            .map(|&x| loss_slope_on_curve(&m, &k, torque_nm, x).0)
+            .collect::<Vec<f64>>()
+            .into_pyarray(py))
     }
 
     fn __repr__(&self) -> String {
         let p = self.motor.params();
         format!(
             "Motor(name={:?}, ld={:e}, lq={:e}, rs={:e}, psi_m={}, poles={}, i_max={}, vdc={}, c_fe={:e}, c_str={:e}, gamma={}, rpm_max={})",
-            self.name, p.ld, p.lq, p.rs, p.psi_m, p.poles, p.i_max, p.vdc, p.c_fe, p.c_str, p.gamma, p.rpm_max
+            self.name,
+            p.ld,
+            p.lq,
+            p.rs,
+            p.psi_m,
+            p.poles,
+            p.i_max,
+            p.vdc,
+            p.c_fe,
+            p.c_str,
+            p.gamma,
+            p.rpm_max
         )
     }
 }

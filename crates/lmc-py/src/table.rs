@@ -43,7 +43,10 @@ pub struct PyLookup {
 #[pymethods]
 impl PyLookup {
     fn __repr__(&self) -> String {
-        format!("Lookup(id={:.4}, iq={:.4}, torque_nm={:.4}, flags={:#x})", self.id, self.iq, self.torque_nm, self.flags)
+        format!(
+            "Lookup(id={:.4}, iq={:.4}, torque_nm={:.4}, flags={:#x})",
+            self.id, self.iq, self.torque_nm, self.flags
+        )
     }
 }
 
@@ -55,8 +58,14 @@ pub struct PyTable {
 }
 
 impl PyTable {
-    fn build(header: TableHeader, record: MotorRecord, tmax: Vec<f32>, id: Vec<f32>) -> PyResult<Self> {
-        let cell = OwnedTable::try_new(Data { tmax, id }, |d| Table::new(header, &d.tmax, &d.id)).map_err(value_error)?;
+    fn build(
+        header: TableHeader,
+        record: MotorRecord,
+        tmax: Vec<f32>,
+        id: Vec<f32>,
+    ) -> PyResult<Self> {
+        let cell = OwnedTable::try_new(Data { tmax, id }, |d| Table::new(header, &d.tmax, &d.id))
+            .map_err(value_error)?;
         Ok(PyTable { cell, record })
     }
 
@@ -71,7 +80,12 @@ impl PyTable {
     /// `n_torque` torques normalised to the envelope.
     #[staticmethod]
     #[pyo3(signature = (motor, *, n_speed = TableLayout::DEFAULT.n_speed, n_torque = TableLayout::DEFAULT.n_torque))]
-    fn generate(py: Python<'_>, motor: PyRef<'_, PyMotor>, n_speed: usize, n_torque: usize) -> PyResult<Self> {
+    fn generate(
+        py: Python<'_>,
+        motor: PyRef<'_, PyMotor>,
+        n_speed: usize,
+        n_torque: usize,
+    ) -> PyResult<Self> {
         let layout = TableLayout { n_speed, n_torque };
         let m = motor.motor;
         let (header, tmax, id) = py
@@ -88,8 +102,15 @@ impl PyTable {
     /// Current references for `torque_nm` at `speed_rpm` and DC-link voltage `vdc` — the
     /// firmware's per-tick path. Never raises: invalid inputs are saturated and flagged.
     fn lookup(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> PyLookup {
-        let c = self.table().lookup(torque_nm as f32, speed_rpm as f32, vdc as f32);
-        PyLookup { id: c.id_a, iq: c.iq_a, torque_nm: c.torque_nm, flags: c.flags.bits() }
+        let c = self
+            .table()
+            .lookup(torque_nm as f32, speed_rpm as f32, vdc as f32);
+        PyLookup {
+            id: c.id_a,
+            iq: c.iq_a,
+            torque_nm: c.torque_nm,
+            flags: c.flags.bits(),
+        }
     }
 
     /// Vectorised lookup over equal-length float32 arrays; returns (id, iq, torque_nm,
@@ -101,14 +122,24 @@ impl PyTable {
         torque_nm: PyReadonlyArray1<'py, f32>,
         speed_rpm: PyReadonlyArray1<'py, f32>,
         vdc: PyReadonlyArray1<'py, f32>,
-    ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<u16>>)> {
-        let (t, s, v) = (torque_nm.as_slice()?, speed_rpm.as_slice()?, vdc.as_slice()?);
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f32>>,
+        Bound<'py, PyArray1<f32>>,
+        Bound<'py, PyArray1<f32>>,
+        Bound<'py, PyArray1<u16>>,
+    )> {
+        let (t, s, v) = (
+            torque_nm.as_slice()?,
+            speed_rpm.as_slice()?,
+            vdc.as_slice()?,
+        );
         if t.len() != s.len() || t.len() != v.len() {
             return Err(PyValueError::new_err("arrays must have the same length"));
         }
         let table = *self.table();
         let n = t.len();
-        let (mut id, mut iq, mut torque, mut flags) = (vec![0f32; n], vec![0f32; n], vec![0f32; n], vec![0u16; n]);
+        let (mut id, mut iq, mut torque, mut flags) =
+            (vec![0f32; n], vec![0f32; n], vec![0f32; n], vec![0u16; n]);
         py.detach(|| {
             const CHUNK: usize = 4096;
             id.par_chunks_mut(CHUNK)
@@ -127,7 +158,12 @@ impl PyTable {
                     }
                 });
         });
-        Ok((id.into_pyarray(py), iq.into_pyarray(py), torque.into_pyarray(py), flags.into_pyarray(py)))
+        Ok((
+            id.into_pyarray(py),
+            iq.into_pyarray(py),
+            torque.into_pyarray(py),
+            flags.into_pyarray(py),
+        ))
     }
 
     /// Write the binary firmware image (`table.bin` format), atomically.
@@ -141,8 +177,10 @@ impl PyTable {
     /// Read and validate a binary image (magic, version, size, CRC-32, values).
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
-        let bytes = std::fs::read(&path).map_err(|e| PyOSError::new_err(format!("{}: cannot read: {e}", path.display())))?;
-        let img = TableImage::parse(&bytes).map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+        let bytes = std::fs::read(&path)
+            .map_err(|e| PyOSError::new_err(format!("{}: cannot read: {e}", path.display())))?;
+        let img = TableImage::parse(&bytes)
+            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
         let layout = img.header.layout;
         let (mut tmax, mut id) = (vec![0.0; layout.n_speed], vec![0.0; layout.id_len()]);
         img.copy_into(&mut tmax, &mut id).map_err(value_error)?;
@@ -168,7 +206,10 @@ impl PyTable {
     #[getter]
     fn speed_rpm<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let h = self.table().header();
-        (0..h.layout.n_speed).map(|i| h.layout.speed_rpm(f64::from(h.rpm_max), i)).collect::<Vec<_>>().into_pyarray(py)
+        (0..h.layout.n_speed)
+            .map(|i| h.layout.speed_rpm(f64::from(h.rpm_max), i))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
     }
 
     #[getter]
@@ -195,6 +236,9 @@ impl PyTable {
 
     fn __repr__(&self) -> String {
         let h = self.table().header();
-        format!("Table(n_speed={}, n_torque={}, vdc={}, rpm_max={})", h.layout.n_speed, h.layout.n_torque, h.vdc, h.rpm_max)
+        format!(
+            "Table(n_speed={}, n_torque={}, vdc={}, rpm_max={})",
+            h.layout.n_speed, h.layout.n_torque, h.vdc, h.rpm_max
+        )
     }
 }
