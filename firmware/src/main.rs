@@ -41,7 +41,9 @@ fn main() -> ! {
         Err(_) => {
             hprintln!("lmc firmware: table rejected");
             debug::exit(debug::EXIT_FAILURE);
-            loop {}
+            loop {
+                cortex_m::asm::wfi();
+            }
         }
     };
     let mut mismatches = 0u32;
@@ -109,5 +111,7 @@ fn main() -> ! {
     } else {
         debug::EXIT_FAILURE
     });
-    loop {}
+    loop {
+        cortex_m::asm::wfi();
+    }
 }
