@@ -195,7 +195,7 @@ impl Motor {
         positive(Param::Lq, p.lq)?;
         positive(Param::Rs, p.rs)?;
         positive(Param::PsiM, p.psi_m)?;
-        if p.poles < 2 || p.poles % 2 != 0 {
+        if p.poles < 2 || !p.poles.is_multiple_of(2) {
             return Err(ParamError {
                 param: Param::Poles,
                 value: f64::from(p.poles),

@@ -1,30 +1,15 @@
 //! `lmc.Table`: the per-tick table from Python (generate, look up, save, load).
 use std::path::PathBuf;
 
-use lmc_core::image::{MotorRecord, TableImage, encode, image_len};
-use lmc_core::table::fill;
-use lmc_core::{Table, TableHeader, TableLayout};
+use lmc_core::image::{TableImage, encode, image_len};
+use lmc_core::{Table, TableLayout};
+use lmc_tablegen::owned::{OwnedTable, TableData};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use self_cell::self_cell;
 
 use crate::motor::{PyMotor, tablegen_error, value_error};
-
-struct Data {
-    tmax: Vec<f32>,
-    id: Vec<f32>,
-}
-
-self_cell!(
-    /// Table data with the validated `Table` borrowing it.
-    struct OwnedTable {
-        owner: Data,
-        #[covariant]
-        dependent: Table,
-    }
-);
 
 /// One per-tick output of `Table.lookup`.
 #[pyclass(name = "Lookup", module = "lmc._lmc", frozen, get_all)]
@@ -53,24 +38,12 @@ impl PyLookup {
 /// The flash table of a motor and its per-tick lookup (f32, run-time Vdc correction).
 #[pyclass(name = "Table", module = "lmc._lmc", frozen)]
 pub struct PyTable {
-    cell: OwnedTable,
-    record: MotorRecord,
+    owned: OwnedTable,
 }
 
 impl PyTable {
-    fn build(
-        header: TableHeader,
-        record: MotorRecord,
-        tmax: Vec<f32>,
-        id: Vec<f32>,
-    ) -> PyResult<Self> {
-        let cell = OwnedTable::try_new(Data { tmax, id }, |d| Table::new(header, &d.tmax, &d.id))
-            .map_err(value_error)?;
-        Ok(PyTable { cell, record })
-    }
-
     fn table(&self) -> &Table<'_> {
-        self.cell.borrow_dependent()
+        self.owned.table()
     }
 }
 
@@ -88,15 +61,10 @@ impl PyTable {
     ) -> PyResult<Self> {
         let layout = TableLayout { n_speed, n_torque };
         let m = motor.motor;
-        let (header, tmax, id) = py
-            .detach(|| {
-                let mut tmax = vec![0.0; n_speed];
-                let mut id = vec![0.0; layout.id_len()];
-                layout.validate()?;
-                fill(&m, layout, &mut tmax, &mut id).map(|h| (h, tmax, id))
-            })
+        let owned = py
+            .detach(|| OwnedTable::generate(&m, layout))
             .map_err(value_error)?;
-        Self::build(header, MotorRecord::of(&m), tmax, id)
+        Ok(PyTable { owned })
     }
 
     /// Current references for `torque_nm` at `speed_rpm` and DC-link voltage `vdc` — the
@@ -170,7 +138,14 @@ impl PyTable {
     fn save(&self, path: PathBuf) -> PyResult<()> {
         let t = self.table();
         let mut bytes = vec![0u8; image_len(t.header().layout)];
-        encode(t.header(), &self.record, t.tmax_nm(), t.id_a(), &mut bytes).map_err(value_error)?;
+        encode(
+            t.header(),
+            &self.owned.record,
+            t.tmax_nm(),
+            t.id_a(),
+            &mut bytes,
+        )
+        .map_err(value_error)?;
         lmc_tablegen::atomic::write_atomic(&path, &bytes).map_err(tablegen_error)
     }
 
@@ -182,9 +157,12 @@ impl PyTable {
         let img = TableImage::parse(&bytes)
             .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
         let layout = img.header.layout;
-        let (mut tmax, mut id) = (vec![0.0; layout.n_speed], vec![0.0; layout.id_len()]);
-        img.copy_into(&mut tmax, &mut id).map_err(value_error)?;
-        Self::build(img.header, img.record, tmax, id)
+        let (mut tmax_nm, mut id_a) = (vec![0.0; layout.n_speed], vec![0.0; layout.id_len()]);
+        img.copy_into(&mut tmax_nm, &mut id_a)
+            .map_err(value_error)?;
+        let owned = OwnedTable::new(img.header, img.record, TableData { tmax_nm, id_a })
+            .map_err(value_error)?;
+        Ok(PyTable { owned })
     }
 
     /// Maximum torque (N·m) at each speed node.

@@ -1,2 +1,62 @@
-//! lmc-sim: drive simulation of the paper's experiments (issue 4 fills this in).
-pub use lmc_core;
+//! # lmc-sim
+//!
+//! Simulation of an IPMSM drive under current control, for checking loss-minimizing tables
+//! before they are flashed: the paper's dynamo-bench experiments (Figs. 9–11, the Vdc sag of
+//! Fig. 2) and real drive cycles with a fuel-cell DC link, logged to MCAP.
+//!
+//! | module | content |
+//! |---|---|
+//! | [`plant`] | dq electrical dynamics (eqs. 1–2), exact discretisation at the control rate (nalgebra) |
+//! | [`inverter`] | voltage limit Vdc/√3 and the paper's inverter loss model |
+//! | [`control`] | PI current control with decoupling and back-EMF compensation; reference strategies |
+//! | [`dclink`] | constant, scripted, or fuel-cell (Larminie–Dicks) DC link |
+//! | [`vehicle`] | drive cycles, road load, driveline, driver |
+//! | [`sim`] | the loop: timing, power accounting, summary |
+//! | [`log`] | MCAP logging (JSON + JSON Schema, Foxglove-ready) |
+//! | [`scenario`] | the named scenarios of the CLI |
+pub mod control;
+pub mod dclink;
+pub mod inverter;
+pub mod log;
+pub mod plant;
+pub mod scenario;
+pub mod sim;
+pub mod vehicle;
+
+/// Errors of the simulator.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A data file could not be read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Read {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// A data file is malformed.
+    #[error("{}: {message}", path.display())]
+    Data {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The log could not be written (nothing partial is left).
+    #[error("{}: cannot write log: {message}", path.display())]
+    Log {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What failed.
+        message: String,
+    },
+    /// Motor or table problems.
+    #[error(transparent)]
+    Tablegen(#[from] lmc_tablegen::Error),
+    /// A table was rejected.
+    #[error("table: {0}")]
+    Table(#[from] lmc_core::TableError),
+    /// The solver rejected an input.
+    #[error("solver: {0}")]
+    Solve(#[from] lmc_core::SolveError),
+}

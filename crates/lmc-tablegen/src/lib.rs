@@ -16,6 +16,7 @@
 //! | [`export`] | CSV, Rust, C and binary exports |
 //! | [`atomic`] | whole-or-nothing file writes |
 //! | [`fit`] | loss-coefficient fitting (faer) |
+//! | [`owned`] | a table owning its data, for long-lived std users |
 pub mod atomic;
 pub mod efficiency;
 pub mod error;
@@ -24,6 +25,7 @@ pub mod fit;
 pub mod generate;
 pub mod kkt;
 pub mod motor_file;
+pub mod owned;
 pub mod scan;
 
 pub use error::Error;

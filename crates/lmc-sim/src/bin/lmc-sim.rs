@@ -1,0 +1,136 @@
+//! `lmc-sim`: run a scenario, print its summary, log it to MCAP.
+//!
+//! `lmc-sim SCENARIO [--motor FILE] [--strategy lmc|mtpa|exact] [--compare] --out run.mcap`
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, ValueEnum};
+use lmc_sim::control::StrategyKind;
+use lmc_sim::log::McapLog;
+use lmc_sim::sim::{Config, Summary, motor_of, print_summary, run};
+use lmc_sim::{Error, scenario};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Scenario {
+    /// Torque steps at constant speed (paper Fig. 9; Fig. 10 with --speed-rpm 6000).
+    TorqueSteps,
+    /// Maximum torque and power while the speed ramps to rpm_max (Fig. 11).
+    Envelope,
+    /// Vdc drop 240 -> 210 V at 3000 rpm, 80 N m (Fig. 2).
+    VdcSag,
+    /// The FCEV on a drive cycle with the fuel-cell DC link.
+    DriveCycle,
+}
+
+/// Drive simulation of loss-minimizing current control.
+#[derive(Parser, Debug)]
+#[command(name = "lmc-sim", version)]
+struct Cli {
+    /// The scenario.
+    #[arg(value_enum)]
+    scenario: Scenario,
+    /// Motor TOML file [default: the paper's motor].
+    #[arg(long, value_name = "FILE")]
+    motor: Option<PathBuf>,
+    /// Reference strategy.
+    #[arg(long, value_enum, default_value_t = StrategyKind::Lmc)]
+    strategy: StrategyKind,
+    /// Run every strategy and print them side by side (logs only the selected one).
+    #[arg(long)]
+    compare: bool,
+    /// MCAP log to write.
+    #[arg(long, value_name = "FILE.mcap")]
+    out: Option<PathBuf>,
+    /// Speed of torque-steps (rpm).
+    #[arg(long, default_value_t = 2000.0)]
+    speed_rpm: f64,
+    /// Drive cycle: wltc3b, udds, hwfet or us06.
+    #[arg(long, default_value = "wltc3b")]
+    cycle: String,
+    /// Log every n-th 125 us control tick [default: 1, drive cycles 80].
+    #[arg(long)]
+    log_every: Option<u64>,
+    /// Folder with cycles/, vehicle_fcev.toml and fuel_cell_stack.toml.
+    #[arg(long, default_value = "data")]
+    data: PathBuf,
+}
+
+fn config(cli: &Cli, strategy: StrategyKind) -> Result<Config, Error> {
+    let motor = motor_of(cli.motor.as_deref())?;
+    let mut cfg = match cli.scenario {
+        Scenario::TorqueSteps => scenario::torque_steps(&motor, strategy, cli.speed_rpm)?,
+        Scenario::Envelope => scenario::envelope(&motor, strategy),
+        Scenario::VdcSag => scenario::vdc_sag(&motor, strategy),
+        Scenario::DriveCycle => scenario::drive_cycle(&motor, strategy, &cli.cycle, &cli.data)?,
+    };
+    if let Some(n) = cli.log_every {
+        cfg.log_every = n;
+    }
+    Ok(cfg)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match real_main(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("lmc-sim: error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn real_main(cli: &Cli) -> Result<(), Error> {
+    let strategies = if cli.compare {
+        vec![StrategyKind::Lmc, StrategyKind::Mtpa, StrategyKind::Exact]
+    } else {
+        vec![cli.strategy]
+    };
+    let mut results: Vec<(StrategyKind, Summary)> = Vec::new();
+    for &st in &strategies {
+        let cfg = config(cli, st)?;
+        let mut log = match (&cli.out, st == cli.strategy) {
+            (Some(path), true) => Some(McapLog::create(path)?),
+            _ => None,
+        };
+        let s = run(&cfg, log.as_mut())?;
+        if let Some(log) = log {
+            log.finish()?;
+        }
+        print_summary(&format!("{:?} / {}", cli.scenario, st.name()), &s);
+        results.push((st, s));
+    }
+    if cli.compare {
+        let wh = |j: f64| j / 3600.0;
+        println!(
+            "\n{:<8} {:>12} {:>14} {:>14} {:>12} {:>10}",
+            "strategy", "dc_Wh", "motor_loss_Wh", "inverter_Wh", "clipped_Wh", "rms_A"
+        );
+        for (st, s) in &results {
+            println!(
+                "{:<8} {:>12.3} {:>14.3} {:>14.3} {:>12.3} {:>10.3}",
+                st.name(),
+                wh(s.dc_j),
+                wh(s.motor_loss_j()),
+                wh(s.inverter_j),
+                wh(s.clipped_j),
+                s.rms_tracking_a
+            );
+        }
+        let get = |k: StrategyKind| results.iter().find(|r| r.0 == k).map(|r| r.1);
+        if let (Some(l), Some(m)) = (get(StrategyKind::Lmc), get(StrategyKind::Mtpa)) {
+            let saving = m.dc_j - l.dc_j;
+            println!(
+                "lmc saves {:.3} Wh of DC-link energy against mtpa ({:.2} %); motor + inverter loss {:.3} -> {:.3} Wh",
+                wh(saving),
+                100.0 * saving / m.dc_j.abs().max(1e-9),
+                wh(m.motor_loss_j() + m.inverter_j),
+                wh(l.motor_loss_j() + l.inverter_j)
+            );
+        }
+    }
+    if let Some(path) = &cli.out {
+        println!("log: {}", path.display());
+    }
+    Ok(())
+}

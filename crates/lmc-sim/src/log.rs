@@ -1,0 +1,164 @@
+//! MCAP logs that Foxglove opens and plots without plugins: JSON messages with a JSON Schema
+//! per channel, log times in nanoseconds of simulated time. The file is written to a
+//! temporary file in the destination folder and renamed when complete.
+//!
+//! | topic | fields |
+//! |---|---|
+//! | `/plant/current` | `id_a`, `iq_a` (measured) |
+//! | `/control/current_ref` | `id_a`, `iq_a`, `flags` (per-tick flags) |
+//! | `/control/voltage` | `vd_v`, `vq_v` (applied), `saturated` |
+//! | `/torque` | `command_nm`, `reference_nm`, `electromagnetic_nm`, `shaft_nm` |
+//! | `/speed` | `rpm` |
+//! | `/dc_link` | `vdc_v`, `idc_a`, `power_w` |
+//! | `/loss` | `copper_w`, `iron_w`, `stray_w`, `inverter_w`, `model_w`, `measured_w` |
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use mcap::records::MessageHeader;
+use tempfile::NamedTempFile;
+
+use crate::Error;
+
+/// The channels, in the order of [`Sample`]'s groups: (topic, fields).
+pub const CHANNELS: [(&str, &[&str]); 7] = [
+    ("/plant/current", &["id_a", "iq_a"]),
+    ("/control/current_ref", &["id_a", "iq_a", "flags"]),
+    ("/control/voltage", &["vd_v", "vq_v", "saturated"]),
+    (
+        "/torque",
+        &[
+            "command_nm",
+            "reference_nm",
+            "electromagnetic_nm",
+            "shaft_nm",
+        ],
+    ),
+    ("/speed", &["rpm"]),
+    ("/dc_link", &["vdc_v", "idc_a", "power_w"]),
+    (
+        "/loss",
+        &[
+            "copper_w",
+            "iron_w",
+            "stray_w",
+            "inverter_w",
+            "model_w",
+            "measured_w",
+        ],
+    ),
+];
+
+/// One logged instant: the values of every channel, in [`CHANNELS`] order.
+pub type Sample = [Vec<f64>; 7];
+
+/// An MCAP log being written.
+pub struct McapLog {
+    path: PathBuf,
+    tmp: NamedTempFile,
+    writer: mcap::Writer<BufWriter<std::fs::File>>,
+    channels: Vec<u16>,
+    sequence: u32,
+    /// Messages written.
+    pub messages: u64,
+}
+
+fn schema(name: &str, fields: &[&str]) -> String {
+    let props: Vec<String> = fields
+        .iter()
+        .map(|f| format!("\"{f}\":{{\"type\":\"number\"}}"))
+        .collect();
+    format!(
+        "{{\"$schema\":\"https://json-schema.org/draft/2020-12/schema\",\"title\":\"{name}\",\"type\":\"object\",\"properties\":{{{}}}}}",
+        props.join(",")
+    )
+}
+
+impl McapLog {
+    /// Start a log that will appear at `path` when [`Self::finish`] succeeds.
+    pub fn create(path: &Path) -> Result<Self, Error> {
+        let err = |e: &dyn std::fmt::Display| Error::Log {
+            path: path.into(),
+            message: e.to_string(),
+        };
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        std::fs::create_dir_all(dir).map_err(|e| err(&e))?;
+        let tmp = tempfile::Builder::new()
+            .prefix(".lmc-sim.")
+            .suffix(".mcap.tmp")
+            .tempfile_in(dir)
+            .map_err(|e| err(&e))?;
+        let file = tmp.reopen().map_err(|e| err(&e))?;
+        let mut writer = mcap::Writer::new(BufWriter::new(file)).map_err(|e| err(&e))?;
+        let mut channels = Vec::new();
+        for (topic, fields) in CHANNELS {
+            let name = format!("lmc{}", topic.replace('/', "."));
+            let sid = writer
+                .add_schema(&name, "jsonschema", schema(&name, fields).as_bytes())
+                .map_err(|e| err(&e))?;
+            channels.push(
+                writer
+                    .add_channel(sid, topic, "json", &BTreeMap::new())
+                    .map_err(|e| err(&e))?,
+            );
+        }
+        Ok(McapLog {
+            path: path.into(),
+            tmp,
+            writer,
+            channels,
+            sequence: 0,
+            messages: 0,
+        })
+    }
+
+    /// Write one sample at simulated time `t_ns`.
+    pub fn write(&mut self, t_ns: u64, sample: &Sample) -> Result<(), Error> {
+        let mut buf = String::with_capacity(160);
+        for ((ch, (_, fields)), values) in self.channels.iter().zip(CHANNELS).zip(sample) {
+            buf.clear();
+            buf.push('{');
+            for (k, (f, v)) in fields.iter().zip(values).enumerate() {
+                if k > 0 {
+                    buf.push(',');
+                }
+                let v = if v.is_finite() { *v } else { 0.0 };
+                let _ = write!(buf, "\"{f}\":{v}");
+            }
+            buf.push('}');
+            let header = MessageHeader {
+                channel_id: *ch,
+                sequence: self.sequence,
+                log_time: t_ns,
+                publish_time: t_ns,
+            };
+            self.writer
+                .write_to_known_channel(&header, buf.as_bytes())
+                .map_err(|e| Error::Log {
+                    path: self.path.clone(),
+                    message: e.to_string(),
+                })?;
+            self.messages += 1;
+        }
+        self.sequence = self.sequence.wrapping_add(1);
+        Ok(())
+    }
+
+    /// Finish the file and move it into place.
+    pub fn finish(mut self) -> Result<(), Error> {
+        let path = self.path.clone();
+        let err = |e: &dyn std::fmt::Display| Error::Log {
+            path: path.clone(),
+            message: e.to_string(),
+        };
+        self.writer.finish().map_err(|e| err(&e))?;
+        drop(self.writer);
+        self.tmp.as_file().sync_all().map_err(|e| err(&e))?;
+        self.tmp.persist(&path).map_err(|e| err(&e.error))?;
+        Ok(())
+    }
+}

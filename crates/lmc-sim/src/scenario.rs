@@ -1,0 +1,149 @@
+//! The named scenarios of `lmc-sim` (paper Figs. 9–11, Fig. 2, and drive cycles).
+use std::path::Path;
+
+use lmc_core::{Motor, MotorParams};
+
+use crate::Error;
+use crate::control::StrategyKind;
+use crate::dclink::{DcLink, FuelCell};
+use crate::inverter::Inverter;
+use crate::sim::{Config, Mechanics};
+use crate::vehicle::{Cycle, Vehicle, VehicleSim};
+
+/// Current-loop bandwidth of every scenario (Hz).
+pub const BANDWIDTH_HZ: f64 = 400.0;
+
+fn dynamo(
+    motor: &Motor,
+    strategy: StrategyKind,
+    speed_rpm: Vec<(f64, f64)>,
+    torque_nm: Vec<(f64, f64)>,
+    dc_link: DcLink,
+    duration_s: f64,
+) -> Config {
+    Config {
+        motor: *motor,
+        strategy,
+        dc_link,
+        inverter: Inverter::default(),
+        mechanics: Mechanics::Dynamo {
+            speed_rpm,
+            torque_nm,
+        },
+        duration_s,
+        bandwidth_hz: BANDWIDTH_HZ,
+        log_every: 1,
+    }
+}
+
+/// Paper Fig. 9 (2000 rpm) / Fig. 10 (6000 rpm): torque steps up to 75 % of the envelope and
+/// back, 0.2 s each, at constant speed and Vdc.
+pub fn torque_steps(
+    motor: &Motor,
+    strategy: StrategyKind,
+    speed_rpm: f64,
+) -> Result<Config, Error> {
+    let vdc = motor.params().vdc;
+    let tmax = motor.max_torque(speed_rpm, vdc)?.torque_nm;
+    let steps = [0.0, 0.25, 0.5, 0.75, 0.5, 0.25, 0.0];
+    let torque = steps
+        .iter()
+        .enumerate()
+        .map(|(k, f)| {
+            (
+                0.05 + 0.2 * k as f64 - if k == 0 { 0.05 } else { 0.0 },
+                f * tmax,
+            )
+        })
+        .collect();
+    Ok(dynamo(
+        motor,
+        strategy,
+        vec![(0.0, speed_rpm)],
+        torque,
+        DcLink::Constant(vdc),
+        1.3,
+    ))
+}
+
+/// Paper Fig. 11: the maximum torque, then power-limited operation while the dynamo ramps
+/// the speed from 0 to rpm_max over 3 s (the request is above the envelope throughout).
+pub fn envelope(motor: &Motor, strategy: StrategyKind) -> Config {
+    let p = motor.params();
+    dynamo(
+        motor,
+        strategy,
+        vec![(0.0, 0.0), (0.1, 0.0), (3.1, p.rpm_max)],
+        vec![(0.0, 1e4)],
+        DcLink::Constant(p.vdc),
+        3.1,
+    )
+}
+
+/// Paper Fig. 2: 80 N·m at 3000 rpm while Vdc drops from 240 V to 210 V in 20 ms.
+pub fn vdc_sag(motor: &Motor, strategy: StrategyKind) -> Config {
+    let v = motor.params().vdc;
+    let profile = vec![
+        (0.0, v),
+        (0.1, v),
+        (0.12, v * 210.0 / 240.0),
+        (0.3, v * 210.0 / 240.0),
+    ];
+    dynamo(
+        motor,
+        strategy,
+        vec![(0.0, 3000.0)],
+        vec![(0.0, 0.0), (0.02, 80.0)],
+        DcLink::Profile(profile),
+        0.3,
+    )
+}
+
+/// The cycles shipped in `data/cycles`.
+pub const CYCLES: [(&str, &str); 4] = [
+    ("wltc3b", "wltc_class3b.csv"),
+    ("udds", "udds.csv"),
+    ("hwfet", "hwfet.csv"),
+    ("us06", "us06.csv"),
+];
+
+/// The FCEV of `data/vehicle_fcev.toml` on a cycle with the fuel-cell DC link of
+/// `data/fuel_cell_stack.toml`; the table is made at the stack's open-circuit voltage (its
+/// largest) and corrected on line, as the paper proposes. Logs at 100 Hz by default.
+pub fn drive_cycle(
+    motor: &Motor,
+    strategy: StrategyKind,
+    cycle: &str,
+    data_dir: &Path,
+) -> Result<Config, Error> {
+    let file = CYCLES
+        .iter()
+        .find(|c| c.0 == cycle)
+        .map(|c| c.1)
+        .ok_or_else(|| Error::Data {
+            path: data_dir.join("cycles"),
+            message: format!("unknown cycle `{cycle}` (known: wltc3b, udds, hwfet, us06)"),
+        })?;
+    let cycle = Cycle::load(cycle, &data_dir.join("cycles").join(file))?;
+    let vehicle = Vehicle::load(&data_dir.join("vehicle_fcev.toml"))?;
+    let fc = FuelCell::load(&data_dir.join("fuel_cell_stack.toml"))?;
+    let motor = Motor::new(MotorParams {
+        vdc: fc.open_circuit_voltage(),
+        ..*motor.params()
+    })
+    .map_err(|e| Error::Data {
+        path: "motor".into(),
+        message: e.to_string(),
+    })?;
+    let duration_s = cycle.duration_s();
+    Ok(Config {
+        motor,
+        strategy,
+        dc_link: DcLink::FuelCell(fc),
+        inverter: Inverter::default(),
+        mechanics: Mechanics::Vehicle(Box::new(VehicleSim::new(vehicle, cycle))),
+        duration_s,
+        bandwidth_hz: BANDWIDTH_HZ,
+        log_every: 80,
+    })
+}

@@ -1,0 +1,316 @@
+//! The simulation loop: 8 kHz current control with a one-sample computation delay, torque
+//! command refreshed every 1.25 ms (paper §4), exact plant integration, and the paper's
+//! power accounting `P_t = Vdc·Idc − T·ω_r − P_inv` beside the model's loss breakdown.
+//!
+//! Iron and stray losses are not part of the dq circuit; they act on the shaft as a drag
+//! torque `(P_fe + P_str)/ω_r`, so that the shaft torque a transducer would measure is
+//! `T_shaft = T_em − (P_fe + P_str)/ω_r` and the paper's measured loss equals the model's
+//! copper + iron + stray loss plus the change of stored magnetic energy — the energy
+//! balance the tests check.
+use std::time::Instant;
+
+use lmc_core::{Flags, Motor};
+use nalgebra::Vector2;
+
+use crate::Error;
+use crate::control::{CurrentController, References, Strategy, StrategyKind};
+use crate::dclink::DcLink;
+use crate::inverter::Inverter;
+use crate::log::{McapLog, Sample};
+use crate::plant::Plant;
+use crate::vehicle::VehicleSim;
+
+/// Current-control sampling rate (Hz): 125 µs, the paper's.
+pub const CONTROL_HZ: f64 = 8000.0;
+/// Control ticks per torque-command refresh (1.25 ms).
+pub const REFRESH_TICKS: u64 = 10;
+
+/// What drives the shaft.
+#[derive(Clone, Debug)]
+pub enum Mechanics {
+    /// A speed-controlled dynamo: speed (rpm) piecewise linear in time, torque command
+    /// piecewise constant `(t_s, torque_nm)` (each value holds from its time on).
+    Dynamo {
+        /// `(t_s, rpm)` points.
+        speed_rpm: Vec<(f64, f64)>,
+        /// `(t_s, torque_nm)` steps.
+        torque_nm: Vec<(f64, f64)>,
+    },
+    /// A vehicle driven along a cycle.
+    Vehicle(Box<VehicleSim>),
+}
+
+/// A simulation set-up.
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// The motor (plant and strategies).
+    pub motor: Motor,
+    /// The reference strategy.
+    pub strategy: StrategyKind,
+    /// The DC link.
+    pub dc_link: DcLink,
+    /// The inverter.
+    pub inverter: Inverter,
+    /// The shaft.
+    pub mechanics: Mechanics,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Current-loop bandwidth (Hz).
+    pub bandwidth_hz: f64,
+    /// Log every n-th control tick (0: no log).
+    pub log_every: u64,
+}
+
+/// Energies (J) and other totals of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Summary {
+    /// Simulated time (s).
+    pub simulated_s: f64,
+    /// Wall time (s).
+    pub wall_s: f64,
+    /// Energy drawn from the DC link, `∫Vdc·Idc dt` (J; regeneration counts negative).
+    pub dc_j: f64,
+    /// Shaft energy `∫T_shaft·ω_r dt` (J).
+    pub shaft_j: f64,
+    /// Model copper loss (J).
+    pub copper_j: f64,
+    /// Model iron loss (J).
+    pub iron_j: f64,
+    /// Model stray loss (J).
+    pub stray_j: f64,
+    /// Inverter loss (J).
+    pub inverter_j: f64,
+    /// Paper's measured motor loss `∫(Vdc·Idc − T_shaft·ω_r − P_inv) dt` (J).
+    pub measured_loss_j: f64,
+    /// Change of stored magnetic energy over the run (J).
+    pub magnetic_j: f64,
+    /// Energy not delivered because the demand was beyond the envelope,
+    /// `(|T_demand| − |T_ref|)·|ω_r|` (J); the demand is the torque command on the dynamo and
+    /// the torque the cycle's trace needs (without the driver's feedback) on a vehicle.
+    pub clipped_j: f64,
+    /// Time with the request beyond the envelope (s).
+    pub clipped_s: f64,
+    /// Friction-brake energy (J).
+    pub brake_j: f64,
+    /// RMS current-tracking error `|i_ref − i|` (A).
+    pub rms_tracking_a: f64,
+    /// Largest requested voltage over the limit `Vdc/√3` (ratio; > 1 means saturation).
+    pub max_voltage_ratio: f64,
+    /// Ticks with the inverter saturated.
+    pub saturated_ticks: u64,
+    /// Refreshes with VOLTAGE_LIMITED set.
+    pub voltage_limited_refreshes: u64,
+    /// Messages logged.
+    pub messages: u64,
+}
+
+impl Summary {
+    /// Model motor loss copper + iron + stray (J).
+    pub fn motor_loss_j(&self) -> f64 {
+        self.copper_j + self.iron_j + self.stray_j
+    }
+
+    /// Relative energy-balance error: `(measured − model − ΔW)/|dc|`.
+    pub fn energy_balance_error(&self) -> f64 {
+        (self.measured_loss_j - self.motor_loss_j() - self.magnetic_j) / self.dc_j.abs().max(1e-9)
+    }
+
+    /// Simulated seconds per wall second.
+    pub fn real_time_factor(&self) -> f64 {
+        self.simulated_s / self.wall_s.max(1e-9)
+    }
+}
+
+fn step_value(pts: &[(f64, f64)], t: f64) -> f64 {
+    pts.iter()
+        .rev()
+        .find(|p| p.0 <= t)
+        .or(pts.first())
+        .map_or(0.0, |p| p.1)
+}
+
+/// Run `cfg`, logging to `log` if given.
+pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error> {
+    let wall = Instant::now();
+    let motor = cfg.motor;
+    let p = *motor.params();
+    let m = motor.machine();
+    let dt = 1.0 / CONTROL_HZ;
+    let strategy = Strategy::new(cfg.strategy, &motor)?;
+    let mut plant = Plant::new(motor, dt);
+    let mut ctrl = CurrentController::new(&motor, dt, cfg.bandwidth_hz);
+    let mut mech = cfg.mechanics.clone();
+    let w_mech_per_rpm = std::f64::consts::PI / 30.0;
+    let ticks = (cfg.duration_s * CONTROL_HZ).round() as u64;
+
+    let mut s = Summary::default();
+    let w0 = plant.magnetic_energy_j();
+    let mut vdc = cfg.dc_link.largest_voltage();
+    let mut p_dc_prev = 0.0;
+    let mut refs = References::default();
+    let mut t_cmd = 0.0;
+    let mut v_pending = Vector2::zeros(); // computed this tick, applied next (one-sample delay)
+    let mut saturated = false;
+    let mut err2 = 0.0;
+    let (mut loss_omega, mut fe_coeff) = (f64::NAN, 0.0);
+    let mut p_dc_window = 0.0;
+
+    for k in 0..ticks {
+        let t = k as f64 * dt;
+        let speed_rpm = match &mech {
+            Mechanics::Dynamo { speed_rpm, .. } => crate::dclink::interpolate(speed_rpm, t),
+            Mechanics::Vehicle(v) => v.motor_rpm(),
+        };
+        let omega = motor.omega(speed_rpm);
+        let w_mech = speed_rpm * w_mech_per_rpm;
+        let i_meas = plant.current;
+
+        if k % REFRESH_TICKS == 0 {
+            t_cmd = match &mut mech {
+                Mechanics::Dynamo { torque_nm, .. } => step_value(torque_nm, t),
+                Mechanics::Vehicle(v) => v.torque_command(t, dt * REFRESH_TICKS as f64),
+            };
+            refs = strategy.references(t_cmd, speed_rpm, vdc);
+            if refs.flags.contains(Flags::VOLTAGE_LIMITED) {
+                s.voltage_limited_refreshes += 1;
+            }
+        }
+        let i_ref = Vector2::new(refs.id_a, refs.iq_a);
+        err2 += (i_ref - i_meas).norm_squared();
+
+        // Control: the voltage computed now is applied during the next period.
+        let v_apply = v_pending;
+        let v_req = ctrl.update(i_ref, i_meas, omega, saturated);
+        s.max_voltage_ratio = s
+            .max_voltage_ratio
+            .max(v_req.norm() / (vdc.max(1e-9) / 3f64.sqrt()));
+        let (v_cmd, sat) = cfg.inverter.apply(v_req, vdc);
+        saturated = sat;
+        if sat {
+            s.saturated_ticks += 1;
+        }
+        v_pending = v_cmd;
+
+        // Plant and power accounting over this period.
+        let i0 = plant.current;
+        let i_mean = plant.step(v_apply, omega);
+        let i1 = plant.current;
+        let i2_mean = 0.5 * (i0.norm_squared() + i1.norm_squared());
+        let p_elec = 1.5 * v_apply.dot(&i_mean);
+        let p_cu = 1.5 * p.rs * i2_mean;
+        if crate::plant::speed_moved(omega, loss_omega, 1e-4) {
+            loss_omega = omega;
+            fe_coeff = p.c_fe * omega.abs().powf(p.gamma);
+        }
+        let lambda2 = m.flux_sq(i_mean.x, i_mean.y);
+        let (p_fe, p_str) = (
+            fe_coeff * lambda2,
+            p.c_str * omega * omega * i_mean.norm_squared(),
+        );
+        let t_em = m.torque(i_mean.x, i_mean.y);
+        let t_shaft = if w_mech.abs() > 1e-3 {
+            t_em - (p_fe + p_str) / w_mech
+        } else {
+            t_em
+        };
+        let p_inv = cfg.inverter.loss_w(i_mean.norm());
+        let p_dc = p_elec + p_inv;
+        let p_meas = p_dc - t_shaft * w_mech - p_inv;
+        s.dc_j += p_dc * dt;
+        s.shaft_j += t_shaft * w_mech * dt;
+        s.copper_j += p_cu * dt;
+        s.iron_j += p_fe * dt;
+        s.stray_j += p_str * dt;
+        s.inverter_j += p_inv * dt;
+        s.measured_loss_j += p_meas * dt;
+        if refs.flags.contains(Flags::DERATED) {
+            let demand = match &mech {
+                Mechanics::Vehicle(v) => v.trace_torque_nm,
+                Mechanics::Dynamo { .. } => t_cmd,
+            };
+            s.clipped_s += dt;
+            s.clipped_j += (demand.abs() - refs.torque_nm.abs()).max(0.0) * w_mech.abs() * dt;
+        }
+        if let Mechanics::Vehicle(v) = &mut mech {
+            s.brake_j += v.step(t_shaft, dt) * dt;
+        }
+        let idc = p_dc / vdc.max(1e-9);
+        if let Some(log) = log.as_deref_mut() {
+            if cfg.log_every > 0 && k % cfg.log_every == 0 {
+                let sample: Sample = [
+                    vec![i1.x, i1.y],
+                    vec![refs.id_a, refs.iq_a, f64::from(refs.flags.bits())],
+                    vec![v_apply.x, v_apply.y, f64::from(u8::from(sat))],
+                    vec![t_cmd, refs.torque_nm, t_em, t_shaft],
+                    vec![speed_rpm],
+                    vec![vdc, idc, p_dc],
+                    vec![p_cu, p_fe, p_str, p_inv, p_cu + p_fe + p_str, p_meas],
+                ];
+                log.write((t * 1e9).round() as u64, &sample)?;
+            }
+        }
+        // The DC link answers the mean power of each 1.25 ms refresh window (a fuel cell's
+        // voltage follows its load far more slowly than that).
+        p_dc_window += p_dc;
+        if (k + 1) % REFRESH_TICKS == 0 {
+            p_dc_prev = p_dc_window / REFRESH_TICKS as f64;
+            p_dc_window = 0.0;
+            vdc = cfg.dc_link.voltage(t + dt, p_dc_prev, vdc);
+        } else if let DcLink::Profile(_) = cfg.dc_link {
+            vdc = cfg.dc_link.voltage(t + dt, p_dc_prev, vdc);
+        }
+    }
+    s.simulated_s = ticks as f64 * dt;
+    s.magnetic_j = plant.magnetic_energy_j() - w0;
+    s.rms_tracking_a = (err2 / ticks.max(1) as f64).sqrt();
+    s.messages = log.map_or(0, |l| l.messages);
+    s.wall_s = wall.elapsed().as_secs_f64();
+    Ok(s)
+}
+
+/// Print a summary.
+pub fn print_summary(name: &str, s: &Summary) {
+    let wh = |j: f64| j / 3600.0;
+    println!("{name}:");
+    println!(
+        "  simulated {:.3} s in {:.3} s wall (real-time factor {:.0})",
+        s.simulated_s,
+        s.wall_s,
+        s.real_time_factor()
+    );
+    println!(
+        "  DC-link energy {:.3} Wh, shaft {:.3} Wh, friction brakes {:.3} Wh",
+        wh(s.dc_j),
+        wh(s.shaft_j),
+        wh(s.brake_j)
+    );
+    println!(
+        "  motor loss (model) {:.3} Wh = copper {:.3} + iron {:.3} + stray {:.3}; inverter {:.3} Wh",
+        wh(s.motor_loss_j()),
+        wh(s.copper_j),
+        wh(s.iron_j),
+        wh(s.stray_j),
+        wh(s.inverter_j)
+    );
+    println!(
+        "  paper's measured loss Vdc*Idc - T*w - P_inv: {:.3} Wh (energy balance error {:.2e})",
+        wh(s.measured_loss_j),
+        s.energy_balance_error()
+    );
+    println!(
+        "  RMS current tracking error {:.3} A; max |v_req|/Vmax {:.3}; saturated {} ticks; beyond envelope {:.3} s ({:.3} Wh not delivered)",
+        s.rms_tracking_a,
+        s.max_voltage_ratio,
+        s.saturated_ticks,
+        s.clipped_s,
+        wh(s.clipped_j)
+    );
+}
+
+/// Parse a motor from `--motor` or the preset.
+pub fn motor_of(path: Option<&std::path::Path>) -> Result<Motor, Error> {
+    Ok(match path {
+        Some(p) => lmc_tablegen::motor_file::load_motor(p)?.motor,
+        None => Motor::paper(),
+    })
+}

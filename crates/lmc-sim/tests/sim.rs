@@ -1,0 +1,164 @@
+//! The simulator: current tracking, energy balance, the voltage limit under a Vdc sag, the
+//! loss ordering of strategies, and MCAP logs read back.
+use std::path::Path;
+
+use lmc_core::{Motor, MotorParams};
+use lmc_sim::control::StrategyKind;
+use lmc_sim::log::{CHANNELS, McapLog};
+use lmc_sim::plant::{expm2, expm2_reference};
+use lmc_sim::scenario;
+use lmc_sim::sim::run;
+use nalgebra::Matrix2;
+
+/// Messages of one topic: (t_s, fields).
+fn read_topic(path: &Path, topic: &str) -> Vec<(f64, serde_json::Map<String, serde_json::Value>)> {
+    let bytes = std::fs::read(path).unwrap();
+    let mut out = Vec::new();
+    for msg in mcap::MessageStream::new(&bytes).unwrap() {
+        let msg = msg.unwrap();
+        if msg.channel.topic == topic {
+            let v: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
+            out.push((msg.log_time as f64 * 1e-9, v.as_object().unwrap().clone()));
+        }
+    }
+    out
+}
+
+fn f(m: &serde_json::Map<String, serde_json::Value>, k: &str) -> f64 {
+    m[k].as_f64().unwrap()
+}
+
+#[test]
+fn closed_form_exponential_matches_nalgebra() {
+    let motor = Motor::paper();
+    let p = motor.params();
+    for omega in [0.0, 10.0, 500.0, 3456.0, -2000.0] {
+        let a = Matrix2::new(
+            -p.rs / p.ld,
+            omega * p.lq / p.ld,
+            -omega * p.ld / p.lq,
+            -p.rs / p.lq,
+        );
+        let (x, y) = (expm2(&a, 125e-6), expm2_reference(&a, 125e-6));
+        assert!((x - y).norm() < 1e-12, "ω = {omega}: {x} vs {y}");
+    }
+    let real = Matrix2::new(-3.0, 1.0, 0.5, -2.0); // real eigenvalues: the hyperbolic branch
+    assert!((expm2(&real, 0.7) - expm2_reference(&real, 0.7)).norm() < 1e-12);
+}
+
+#[test]
+fn torque_step_settles_and_energy_balances() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("steps.mcap");
+    let motor = Motor::paper();
+    let cfg = scenario::torque_steps(&motor, StrategyKind::Lmc, 2000.0).unwrap();
+    let mut log = McapLog::create(&path).unwrap();
+    let s = run(&cfg, Some(&mut log)).unwrap();
+    log.finish().unwrap();
+    // Energy balance: the paper's measured loss equals the model's loss plus stored energy.
+    assert!(
+        s.energy_balance_error().abs() < 1e-5,
+        "energy balance error {}",
+        s.energy_balance_error()
+    );
+    assert!(s.dc_j > 0.0 && s.shaft_j > 0.0 && s.motor_loss_j() > 0.0);
+    // Step at t = 0.25 s (25 % -> 50 % of the envelope): iq within 2 % of the step size
+    // within 3 ms, and within 0.5 A in steady state before the next step.
+    let meas = read_topic(&path, "/plant/current");
+    let refs = read_topic(&path, "/control/current_ref");
+    assert_eq!(meas.len(), refs.len());
+    assert_eq!(meas.len() as u64 * CHANNELS.len() as u64, s.messages);
+    let at = |t: f64| meas.iter().position(|m| m.0 >= t).unwrap();
+    let (k0, k1) = (at(0.25), at(0.449));
+    let iq_ref = f(&refs[k0 + 20].1, "iq_a");
+    let iq_before = f(&meas[k0 - 1].1, "iq_a");
+    let step = (iq_ref - iq_before).abs();
+    assert!(step > 30.0, "step {step}");
+    let settled = (k0..k1)
+        .find(|&k| (k..k1).all(|j| (f(&meas[j].1, "iq_a") - iq_ref).abs() <= 0.02 * step))
+        .unwrap();
+    let settle_s = meas[settled].0 - meas[k0].0;
+    println!(
+        "iq step {step:.1} A settles to 2 % in {:.2} ms",
+        settle_s * 1e3
+    );
+    assert!(settle_s < 3e-3, "settling {settle_s} s");
+    let ss = (f(&meas[k1].1, "iq_a") - iq_ref).abs();
+    assert!(ss < 0.5, "steady-state error {ss} A");
+}
+
+#[test]
+fn vdc_sag_keeps_references_inside_the_shrunken_ellipse() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sag.mcap");
+    let motor = Motor::paper();
+    let m = motor.machine();
+    let cfg = scenario::vdc_sag(&motor, StrategyKind::Lmc);
+    let mut log = McapLog::create(&path).unwrap();
+    run(&cfg, Some(&mut log)).unwrap();
+    log.finish().unwrap();
+    let refs = read_topic(&path, "/control/current_ref");
+    let volts = read_topic(&path, "/control/voltage");
+    let dc = read_topic(&path, "/dc_link");
+    let omega = motor.omega(3000.0);
+    let mut limited = 0;
+    for ((r, v), d) in refs.iter().zip(&volts).zip(&dc) {
+        let vdc = f(&d.1, "vdc_v");
+        let vmax = vdc / 3f64.sqrt();
+        // The inverter never applies more than Vdc/√3 (one period late, so allow the
+        // previous period's Vdc: it only falls).
+        assert!(f(&v.1, "vd_v").hypot(f(&v.1, "vq_v")) <= vmax * 1.001 + 0.5);
+        // The references always fit the ellipse of the measured Vdc.
+        let flux = m.flux_sq(f(&r.1, "id_a"), f(&r.1, "iq_a")).sqrt();
+        assert!(
+            omega * flux <= vmax * (1.0 + 1e-5),
+            "reference outside the ellipse at t = {}",
+            r.0
+        );
+        if r.0 > 0.15 && (f(&r.1, "flags") as u16) & lmc_core::Flags::VOLTAGE_LIMITED.bits() != 0 {
+            limited += 1;
+        }
+    }
+    assert!(
+        limited > 100,
+        "after the sag the references should sit on the 210 V ellipse"
+    );
+}
+
+#[test]
+fn lmc_loses_less_than_mtpa_on_the_strong_iron_motor() {
+    let motor = Motor::new(MotorParams::STRONG_IRON_LOSS).unwrap();
+    let lmc = run(
+        &scenario::torque_steps(&motor, StrategyKind::Lmc, 2000.0).unwrap(),
+        None,
+    )
+    .unwrap();
+    let mtpa = run(
+        &scenario::torque_steps(&motor, StrategyKind::Mtpa, 2000.0).unwrap(),
+        None,
+    )
+    .unwrap();
+    let exact = run(
+        &scenario::torque_steps(&motor, StrategyKind::Exact, 2000.0).unwrap(),
+        None,
+    )
+    .unwrap();
+    println!(
+        "strong iron, torque-steps 2000 rpm: loss lmc {:.2} J, exact {:.2} J, mtpa {:.2} J",
+        lmc.motor_loss_j(),
+        exact.motor_loss_j(),
+        mtpa.motor_loss_j()
+    );
+    assert!(lmc.motor_loss_j() < 0.97 * mtpa.motor_loss_j());
+    assert!((lmc.motor_loss_j() / exact.motor_loss_j() - 1.0).abs() < 0.01);
+}
+
+#[test]
+fn drive_cycle_data_loads_and_a_short_run_is_sane() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data");
+    let mut cfg = scenario::drive_cycle(&Motor::paper(), StrategyKind::Lmc, "udds", &data).unwrap();
+    cfg.duration_s = 60.0;
+    let s = run(&cfg, None).unwrap();
+    assert!(s.dc_j > 0.0 && s.energy_balance_error().abs() < 1e-4);
+    assert!(scenario::drive_cycle(&Motor::paper(), StrategyKind::Lmc, "nope", &data).is_err());
+}

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Real-time factor of the simulator: the FCEV on WLTC class 3b (1800 s) at 8 kHz current
+# control, the lmc strategy, logging decimated to 100 Hz. Prints the wall time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet --bin lmc-sim
+./target/release/lmc-sim drive-cycle --cycle wltc3b --strategy lmc --out target/wltc3b.mcap
