@@ -7,6 +7,7 @@
 use pyo3::prelude::*;
 
 mod motor;
+mod sim;
 mod table;
 
 /// Flag bits of `Table.lookup(...).flags` (see `lmc_core::table::Flags`).
@@ -44,6 +45,7 @@ fn _lmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<table::PyTable>()?;
     m.add_class::<table::PyLookup>()?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     for (name, f) in FLAGS {
         m.add(name, f.bits())?;
     }

@@ -203,3 +203,24 @@ def test_figures_are_written(tmp_path):
     names = sorted(os.listdir(tmp_path))
     assert "fig12_efficiency_map.png" in names and "fig2_vdc_drop.png" in names and len(names) == 6
     assert all(os.path.getsize(tmp_path / n) > 10_000 for n in names)
+
+
+def test_simulate_and_read_mcap(tmp_path):
+    pytest.importorskip("mcap")
+    out = tmp_path / "steps.mcap"
+    strong = lmc.Motor.strong_iron()
+    s = lmc.simulate("torque-steps", strategy="lmc", motor=strong, out=str(out))
+    mtpa = lmc.simulate("torque-steps", strategy="mtpa", motor=strong)
+    assert abs(s["energy_balance_error"]) < 1e-5
+    assert s["motor_loss_j"] < mtpa["motor_loss_j"]
+    log = lmc.read_mcap(out)
+    assert set(log) >= {"/plant/current", "/control/current_ref", "/torque", "/dc_link", "/loss", "/speed", "/control/voltage"}
+    cur = log["/plant/current"]
+    assert len(cur["t_s"]) == s["messages"] // 7 and np.all(np.diff(cur["t_s"]) > 0)
+    # The logged loss integrates to the summary's model loss.
+    loss = log["/loss"]
+    assert abs(np.sum(loss["model_w"]) * 125e-6 - s["motor_loss_j"]) < 1e-3 * s["motor_loss_j"]
+    with pytest.raises(ValueError):
+        lmc.simulate("nope")
+    with pytest.raises(ValueError):
+        lmc.simulate("torque-steps", strategy="fast")

@@ -35,6 +35,7 @@ from ._lmc import (
     OperatingPoint,
     Table,
     flag_names,
+    simulate,
 )
 
 __version__ = _lmc.__version__
@@ -124,6 +125,25 @@ def _lookup_many(self: Table, torque_nm, speed_rpm, vdc) -> Lookups:
     return Lookups(*(np.asarray(x).reshape(shape) for x in (a, b, c, f)))
 
 
+def read_mcap(path) -> dict:
+    """Read an lmc-sim MCAP log into numpy arrays: ``{topic: {"t_s": ..., field: ...}}``.
+
+    Needs the ``mcap`` package (``pip install lmc[sim]``); messages are JSON.
+    """
+    import json
+
+    from mcap.reader import make_reader
+
+    cols: dict = {}
+    with open(path, "rb") as f:
+        for _schema, channel, message in make_reader(f).iter_messages():
+            d = cols.setdefault(channel.topic, {"t_s": []})
+            d["t_s"].append(message.log_time * 1e-9)
+            for k, v in json.loads(message.data).items():
+                d.setdefault(k, []).append(v)
+    return {topic: {k: np.asarray(v) for k, v in d.items()} for topic, d in cols.items()}
+
+
 Motor.optimal_currents = _optimal_currents
 Motor.max_torques = _max_torques
 Motor.losses = _losses
@@ -149,4 +169,6 @@ __all__ = [
     "OperatingPoints",
     "Table",
     "flag_names",
+    "read_mcap",
+    "simulate",
 ]

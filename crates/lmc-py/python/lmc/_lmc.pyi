@@ -19,6 +19,9 @@ FLAG_FALLBACK: int
 def flag_names(flags: int) -> list[str]:
     """Names of the flag bits set in ``flags``."""
 
+def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Optional["Motor"] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None) -> dict:
+    """Run an lmc-sim scenario; energies in J. With ``out``, log to MCAP."""
+
 class OperatingPoint:
     """Loss-minimizing operating point."""
     id: float  # d current (A)
