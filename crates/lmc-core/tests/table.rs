@@ -288,3 +288,63 @@ proptest! {
         })?;
     }
 }
+
+/// Inputs over the whole f32 space: ordinary ranges, NaN, ±∞, zero, negative and huge.
+fn wild(rng: &mut StdRng, typical: f32) -> f32 {
+    match rng.random_range(0..10) {
+        0 => f32::NAN,
+        1 => f32::INFINITY,
+        2 => f32::NEG_INFINITY,
+        3 => 0.0,
+        4 => f32::from_bits(rng.random::<u32>()),
+        5 => rng.random_range(-1e30f32..1e30),
+        _ => rng.random_range(-1.2 * typical..1.2 * typical),
+    }
+}
+
+/// Count invariant violations of `n` random lookups (see the fuzz target `lookup`).
+fn sweep_invariants(n: u64, seed: u64) -> (u64, u64) {
+    let motor = Motor::paper();
+    let owned = build(&motor, TableLayout::DEFAULT);
+    let table = owned.table();
+    let mut rng = StdRng::seed_from_u64(seed);
+    let (mut bad, mut flagged) = (0u64, 0u64);
+    for _ in 0..n {
+        let (t, s, v) = (
+            wild(&mut rng, 300.0),
+            wild(&mut rng, 11_000.0),
+            wild(&mut rng, 240.0),
+        );
+        let c = table.lookup(t, s, v);
+        let mut ok = c.id_a.is_finite() && c.iq_a.is_finite() && c.torque_nm.is_finite();
+        ok &= f64::from(c.id_a).hypot(f64::from(c.iq_a)) <= 400.0;
+        ok &= t.is_finite() || c.flags.contains(Flags::TORQUE_INVALID);
+        ok &= s.is_finite() || c.flags.contains(Flags::SPEED_INVALID);
+        ok &= (v.is_finite() && v > 0.0) || c.flags.contains(Flags::VDC_INVALID);
+        if s.is_finite() && s.abs() <= 44_000.0 && v.is_finite() && v > 0.0 {
+            ok &= within_limits(&motor, c.id_a, c.iq_a, f64::from(s), f64::from(v));
+        }
+        if t.is_finite() && c.flags.is_empty() {
+            ok &= (c.torque_nm - t).abs() <= 1e-3 * t.abs().max(1.0);
+        }
+        bad += u64::from(!ok);
+        flagged += u64::from(!c.flags.is_empty());
+    }
+    (bad, flagged)
+}
+
+#[test]
+fn sweep_1e5_lookups_over_the_whole_input_space() {
+    let (bad, flagged) = sweep_invariants(100_000, 11);
+    println!("1e5 sweep: {bad} violations, {flagged} flagged outputs");
+    assert_eq!(bad, 0);
+}
+
+/// `cargo test --release -p lmc-core --test table -- --ignored --nocapture`
+#[test]
+#[ignore = "long: 1e7 lookups (~1 min in release)"]
+fn sweep_1e7_lookups_over_the_whole_input_space() {
+    let (bad, flagged) = sweep_invariants(10_000_000, 12);
+    println!("1e7 sweep: {bad} violations, {flagged} flagged outputs");
+    assert_eq!(bad, 0);
+}

@@ -13,7 +13,8 @@ use crate::vehicle::{Cycle, Vehicle, VehicleSim};
 /// Current-loop bandwidth of every scenario (Hz).
 pub const BANDWIDTH_HZ: f64 = 400.0;
 
-fn dynamo(
+/// A dynamo-bench configuration: `speed_rpm` points (linear), `torque_nm` steps, a DC link.
+pub fn dynamo(
     motor: &Motor,
     strategy: StrategyKind,
     speed_rpm: Vec<(f64, f64)>,
@@ -33,6 +34,7 @@ fn dynamo(
         duration_s,
         bandwidth_hz: BANDWIDTH_HZ,
         log_every: 1,
+        faults: Default::default(),
     }
 }
 
@@ -145,5 +147,6 @@ pub fn drive_cycle(
         duration_s,
         bandwidth_hz: BANDWIDTH_HZ,
         log_every: 80,
+        faults: Default::default(),
     })
 }

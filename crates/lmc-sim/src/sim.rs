@@ -59,6 +59,15 @@ pub struct Config {
     pub bandwidth_hz: f64,
     /// Log every n-th control tick (0: no log).
     pub log_every: u64,
+    /// Injected faults.
+    pub faults: Faults,
+}
+
+/// Faults injected into a run (for robustness tests).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Faults {
+    /// From this time (s) on, the current sensor reads this constant `(id, iq)` (A).
+    pub sensor_stuck: Option<(f64, f64, f64)>,
 }
 
 /// Energies (J) and other totals of a run.
@@ -102,6 +111,14 @@ pub struct Summary {
     pub voltage_limited_refreshes: u64,
     /// Messages logged.
     pub messages: u64,
+    /// Largest current magnitude of the plant over the run (A).
+    pub max_current_a: f64,
+    /// Largest current-reference magnitude over the run (A).
+    pub max_reference_a: f64,
+    /// Largest applied voltage over the DC-link limit `Vdc/√3` (ratio, ≤ 1).
+    pub max_applied_ratio: f64,
+    /// Refreshes with any invalid-input flag set.
+    pub invalid_input_refreshes: u64,
 }
 
 impl Summary {
@@ -149,7 +166,9 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
     let mut p_dc_prev = 0.0;
     let mut refs = References::default();
     let mut t_cmd = 0.0;
-    let mut v_pending = Vector2::zeros(); // computed this tick, applied next (one-sample delay)
+    // Duty (modulation) computed this tick, applied next (one-sample delay): the inverter
+    // applies duty × the DC-link voltage of the period it is applied in.
+    let mut duty_pending: Vector2<f64> = Vector2::zeros();
     let mut saturated = false;
     let mut err2 = 0.0;
     let (mut loss_omega, mut fe_coeff) = (f64::NAN, 0.0);
@@ -163,7 +182,10 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         };
         let omega = motor.omega(speed_rpm);
         let w_mech = speed_rpm * w_mech_per_rpm;
-        let i_meas = plant.current;
+        let i_meas = match cfg.faults.sensor_stuck {
+            Some((t0, id, iq)) if t >= t0 => Vector2::new(id, iq),
+            _ => plant.current,
+        };
 
         if k % REFRESH_TICKS == 0 {
             t_cmd = match &mut mech {
@@ -174,12 +196,21 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
             if refs.flags.contains(Flags::VOLTAGE_LIMITED) {
                 s.voltage_limited_refreshes += 1;
             }
+            if refs.flags.intersects(
+                Flags::TORQUE_INVALID
+                    | Flags::SPEED_INVALID
+                    | Flags::VDC_INVALID
+                    | Flags::SPEED_BEYOND_TABLE,
+            ) {
+                s.invalid_input_refreshes += 1;
+            }
+            s.max_reference_a = s.max_reference_a.max(refs.id_a.hypot(refs.iq_a));
         }
         let i_ref = Vector2::new(refs.id_a, refs.iq_a);
         err2 += (i_ref - i_meas).norm_squared();
 
         // Control: the voltage computed now is applied during the next period.
-        let v_apply = v_pending;
+        let v_apply = duty_pending * vdc;
         let v_req = ctrl.update(i_ref, i_meas, omega, saturated);
         s.max_voltage_ratio = s
             .max_voltage_ratio
@@ -189,12 +220,22 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         if sat {
             s.saturated_ticks += 1;
         }
-        v_pending = v_cmd;
+        duty_pending = if vdc > 0.0 {
+            v_cmd / vdc
+        } else {
+            Vector2::zeros()
+        };
 
         // Plant and power accounting over this period.
         let i0 = plant.current;
         let i_mean = plant.step(v_apply, omega);
         let i1 = plant.current;
+        s.max_current_a = s.max_current_a.max(i1.norm());
+        if vdc > 0.0 {
+            s.max_applied_ratio = s
+                .max_applied_ratio
+                .max(v_apply.norm() / (vdc / 3f64.sqrt()));
+        }
         let i2_mean = 0.5 * (i0.norm_squared() + i1.norm_squared());
         let p_elec = 1.5 * v_apply.dot(&i_mean);
         let p_cu = 1.5 * p.rs * i2_mean;

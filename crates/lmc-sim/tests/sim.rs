@@ -162,3 +162,107 @@ fn drive_cycle_data_loads_and_a_short_run_is_sane() {
     assert!(s.dc_j > 0.0 && s.energy_balance_error().abs() < 1e-4);
     assert!(scenario::drive_cycle(&Motor::paper(), StrategyKind::Lmc, "nope", &data).is_err());
 }
+
+/// Faults: the run goes on, nothing becomes NaN, the inverter never applies more than
+/// Vdc/√3, references stay within the current limit and the trouble is flagged.
+#[test]
+fn faults_keep_the_simulation_bounded_and_flagged() {
+    use lmc_sim::dclink::DcLink;
+    use lmc_sim::sim::Faults;
+    let motor = Motor::paper();
+    let check = |name: &str, s: &lmc_sim::sim::Summary| {
+        for v in [
+            s.dc_j,
+            s.shaft_j,
+            s.copper_j,
+            s.iron_j,
+            s.stray_j,
+            s.measured_loss_j,
+            s.rms_tracking_a,
+            s.max_current_a,
+        ] {
+            assert!(v.is_finite(), "{name}: non-finite summary {s:?}");
+        }
+        assert!(
+            s.max_applied_ratio <= 1.0 + 1e-9,
+            "{name}: applied voltage over the limit"
+        );
+        assert!(
+            s.max_reference_a <= 400.0 * (1.0 + 1e-6),
+            "{name}: reference beyond the current limit"
+        );
+    };
+    // Vdc collapsing to near zero at 3000 rpm, 80 N·m.
+    let collapse = scenario::dynamo(
+        &motor,
+        StrategyKind::Lmc,
+        vec![(0.0, 3000.0)],
+        vec![(0.0, 80.0)],
+        DcLink::Profile(vec![(0.0, 240.0), (0.05, 240.0), (0.07, 0.5), (0.2, 0.5)]),
+        0.2,
+    );
+    let s = run(&collapse, None).unwrap();
+    check("vdc collapse", &s);
+    assert!(s.voltage_limited_refreshes > 0);
+    // A NaN torque command.
+    let nan = scenario::dynamo(
+        &motor,
+        StrategyKind::Lmc,
+        vec![(0.0, 2000.0)],
+        vec![(0.0, 50.0), (0.05, f64::NAN), (0.1, 50.0)],
+        DcLink::Constant(240.0),
+        0.15,
+    );
+    let s = run(&nan, None).unwrap();
+    check("nan torque", &s);
+    assert!(
+        s.invalid_input_refreshes >= 40,
+        "NaN command not flagged: {}",
+        s.invalid_input_refreshes
+    );
+    // A speed above rpm_max.
+    let over = scenario::dynamo(
+        &motor,
+        StrategyKind::Lmc,
+        vec![(0.0, 10_000.0), (0.1, 14_000.0)],
+        vec![(0.0, 30.0)],
+        DcLink::Constant(240.0),
+        0.15,
+    );
+    let s = run(&over, None).unwrap();
+    check("over-speed", &s);
+    assert!(s.invalid_input_refreshes > 0, "over-speed not flagged");
+    // A current sensor stuck at zero from 50 ms on.
+    let mut stuck = scenario::torque_steps(&motor, StrategyKind::Lmc, 2000.0).unwrap();
+    stuck.duration_s = 0.3;
+    stuck.faults = Faults {
+        sensor_stuck: Some((0.05, 0.0, 0.0)),
+    };
+    let s = run(&stuck, None).unwrap();
+    check("stuck sensor", &s);
+    assert!(
+        s.saturated_ticks > 0,
+        "a stuck sensor winds the controller up to the voltage limit"
+    );
+    // The exact strategy under the same faults.
+    let mut exact = collapse.clone();
+    exact.strategy = StrategyKind::Exact;
+    check("exact vdc collapse", &run(&exact, None).unwrap());
+}
+
+#[test]
+fn a_log_that_cannot_be_written_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let blocker = dir.path().join("file");
+    std::fs::write(&blocker, b"x").unwrap();
+    assert!(McapLog::create(&blocker.join("run.mcap")).is_err());
+    // A log dropped before finish (a failed run) leaves no file behind.
+    let path = dir.path().join("run.mcap");
+    let log = McapLog::create(&path).unwrap();
+    drop(log);
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, vec![std::ffi::OsString::from("file")], "{names:?}");
+}

@@ -1,0 +1,41 @@
+//! The per-tick lookup with arbitrary f32 inputs: finite output, inside the current circle
+//! and (where a point can meet it at all) the actual voltage ellipse, flags set when the
+//! output was derated, clamped or the input invalid.
+#![no_main]
+use std::sync::OnceLock;
+
+use libfuzzer_sys::fuzz_target;
+use lmc_core::{Flags, Motor, TableLayout};
+use lmc_tablegen::owned::OwnedTable;
+
+static TABLE: OnceLock<OwnedTable> = OnceLock::new();
+
+fuzz_target!(|data: [u8; 12]| {
+    let owned = TABLE.get_or_init(|| OwnedTable::generate(&Motor::paper(), TableLayout::DEFAULT).unwrap());
+    let f = |k: usize| f32::from_le_bytes([data[k], data[k + 1], data[k + 2], data[k + 3]]);
+    let (t, s, v) = (f(0), f(4), f(8));
+    let c = owned.table().lookup(t, s, v);
+    assert!(c.id_a.is_finite() && c.iq_a.is_finite() && c.torque_nm.is_finite());
+    let (id, iq) = (f64::from(c.id_a), f64::from(c.iq_a));
+    assert!(id.hypot(iq) <= 400.0, "{c:?}");
+    if !t.is_finite() {
+        assert!(c.flags.contains(Flags::TORQUE_INVALID));
+    }
+    if !s.is_finite() {
+        assert!(c.flags.contains(Flags::SPEED_INVALID));
+    }
+    if !(v.is_finite() && v > 0.0) {
+        assert!(c.flags.contains(Flags::VDC_INVALID));
+    }
+    // Voltage limit at the actual speed and Vdc, where f32 can resolve it (|speed| up to
+    // 4x rpm_max and Vdc >= 1 V; see the table tests).
+    if s.is_finite() && s.abs() <= 44_000.0 && v.is_finite() && v >= 1.0 {
+        let m = Motor::paper();
+        let omega = m.omega(f64::from(s));
+        let vmax = f64::from(v) / 3f64.sqrt();
+        assert!(m.voltage_sq(id, iq, omega).sqrt() <= vmax + 1e-6, "{c:?} at {t} {s} {v}");
+    }
+    if t.is_finite() && c.flags.is_empty() {
+        assert!((c.torque_nm - t).abs() <= 1e-3 * t.abs().max(1.0));
+    }
+});
