@@ -285,6 +285,10 @@ fn bad_motor_files_name_the_key_and_file_and_write_nothing() {
         err.contains("nope.toml") && err.contains("cannot read"),
         "{err}"
     );
+    // An unreadable "file" (a directory).
+    let (code, err) = run_err(&["--motor", dir.path().to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read"), "{err}");
     let (code, err) = run_err(&["--preset", "warp-drive", "--quiet"]);
     assert_eq!(code, 1);
     assert!(err.contains("warp-drive"), "{err}");
