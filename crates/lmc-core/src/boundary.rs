@@ -8,7 +8,7 @@
 //! the interior optimum clamped to it: the feasible point of the curve nearest the
 //! interior optimum. This module finds it three ways:
 //!
-//! * [`CurveLimits`] — exact, f64, any [`VoltageModel`]: golden-section search for the
+//! * [`CurveLimits`] — exact, f64, any [`VoltageModel`](crate::VoltageModel): golden-section search for the
 //!   least-violating point and bisection for the interval end, fixed iteration counts.
 //! * [`TorqueConic::solve`] — the per-tick f32 intersection of a torque curve with the
 //!   voltage ellipse or the current circle: a safeguarded Newton iteration on a quartic,
@@ -17,7 +17,7 @@
 use num_traits::Float;
 
 use crate::machine::Machine;
-use crate::motor::{Motor, VoltageModel};
+use crate::motor::Motor;
 
 /// Golden-section iterations of [`CurveLimits::least_violation`] (interval shrinks 0.618ⁿ).
 pub const GOLDEN_ITERATIONS: usize = 120;
@@ -138,7 +138,7 @@ impl<'a> CurveLimits<'a> {
 
 /// Largest torque (N·m, with the sign of `direction`) reachable at electrical speed
 /// `omega` and voltage limit `vmax`, by bisection on the torque over the feasibility of
-/// its curve ([`CurveLimits::least_violation`]). Works for every [`VoltageModel`]; the
+/// its curve ([`CurveLimits::least_violation`]). Works for every [`VoltageModel`](crate::VoltageModel); the
 /// closed form [`crate::envelope::max_torque_point`] is the fast path without ohmic drop.
 /// Returns `None` if not even zero torque is feasible.
 pub fn max_torque_by_bisection(
@@ -285,9 +285,4 @@ pub fn a2_march<F: Float>(
         steps,
         converged: true,
     }
-}
-
-/// Whether `model` makes the voltage limit an ellipse in the current plane.
-pub fn is_ellipse(model: VoltageModel) -> bool {
-    model == VoltageModel::NoOhmicDrop
 }

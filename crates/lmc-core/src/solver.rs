@@ -216,16 +216,12 @@ fn finish(
         iq_a: iq,
         torque_nm,
         requested_torque_nm: requested,
-        voltage_v: libm_sqrt(v2),
-        current_a: libm_sqrt(i2),
+        voltage_v: num_traits::Float::sqrt(v2),
+        current_a: num_traits::Float::sqrt(i2),
         loss: motor.loss(id, iq, omega),
         constraint,
         derated,
     }
-}
-
-fn libm_sqrt(x: f64) -> f64 {
-    num_traits::Float::sqrt(x)
 }
 
 impl Motor {

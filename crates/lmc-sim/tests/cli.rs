@@ -9,10 +9,16 @@ fn sim() -> Command {
 fn vdc_sag_run_prints_a_summary_and_writes_the_log() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("sag.mcap");
-    let o = sim().args(["vdc-sag", "--out", out.to_str().unwrap()]).output().unwrap();
+    let o = sim()
+        .args(["vdc-sag", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8(o.stdout).unwrap();
-    assert!(text.contains("energy balance error") && text.contains("real-time factor"), "{text}");
+    assert!(
+        text.contains("energy balance error") && text.contains("real-time factor"),
+        "{text}"
+    );
     let bytes = std::fs::read(&out).unwrap();
     assert!(mcap::MessageStream::new(&bytes).unwrap().count() > 1000);
 }
@@ -23,15 +29,27 @@ fn bad_inputs_are_errors() {
     let bad_motor = dir.path().join("m.toml");
     std::fs::write(&bad_motor, "name = \"x\"\nld = 1.0\n").unwrap();
     for (args, needle) in [
-        (vec!["torque-steps", "--motor", bad_motor.to_str().unwrap()], "m.toml"),
-        (vec!["torque-steps", "--motor", dir.path().to_str().unwrap()], "cannot read"),
+        (
+            vec!["torque-steps", "--motor", bad_motor.to_str().unwrap()],
+            "m.toml",
+        ),
+        (
+            vec!["torque-steps", "--motor", dir.path().to_str().unwrap()],
+            "cannot read",
+        ),
         (vec!["drive-cycle", "--cycle", "nope"], "unknown cycle"),
-        (vec!["drive-cycle", "--data", dir.path().to_str().unwrap()], "cannot read"),
+        (
+            vec!["drive-cycle", "--data", dir.path().to_str().unwrap()],
+            "cannot read",
+        ),
     ] {
         let o = sim().args(&args).output().unwrap();
         assert_eq!(o.status.code(), Some(1), "{args:?}");
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");
     }
-    assert_eq!(sim().args(["warp"]).output().unwrap().status.code(), Some(2));
+    assert_eq!(
+        sim().args(["warp"]).output().unwrap().status.code(),
+        Some(2)
+    );
 }
