@@ -130,7 +130,7 @@ impl MotorParams {
         voltage_model: VoltageModel::NoOhmicDrop,
     };
 
-    /// The paper's motor with the iron loss the paper quotes from [10] (c_fe = 1.5,
+    /// The paper's motor with the iron loss the paper quotes from its reference \[10\] (c_fe = 1.5,
     /// γ = 1.6) instead of Table 2's tuned value: here the optimum moves visibly away
     /// from MTPA, as in the paper's Figs. 1 and 8.
     pub const STRONG_IRON_LOSS: MotorParams = MotorParams {
