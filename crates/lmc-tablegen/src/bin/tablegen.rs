@@ -69,7 +69,7 @@ enum Check {
 struct GenerateArgs {
     #[command(flatten)]
     motor: MotorArgs,
-    /// Output folder [default: out/<motor name>].
+    /// Output folder [default: out/NAME, NAME from the motor].
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Speed-axis points of the table (0..=rpm_max).
@@ -100,7 +100,7 @@ struct FitArgs {
     /// The motor whose inductances, magnet flux and poles the fit uses.
     #[command(flatten)]
     motor: MotorArgs,
-    /// Where to write the fitted motor TOML [default: <data>-fit.toml].
+    /// Where to write the fitted motor TOML [default: DATA-fit.toml beside the data].
     #[arg(long, value_name = "FILE.toml")]
     out: Option<PathBuf>,
     /// Smallest iron-loss exponent tried.
