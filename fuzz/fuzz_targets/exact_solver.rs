@@ -25,6 +25,9 @@ fuzz_target!(|data: [u8; 40]| {
     if let Ok(op) = motor.optimal_current(t, s, v) {
         assert!(op.id_a.is_finite() && op.iq_a.is_finite() && op.loss.total_w.is_finite());
         assert!(op.current_a <= p.i_max * (1.0 + 1e-9));
-        assert!(op.voltage_v <= motor.vmax(v) * (1.0 + 1e-6));
+        // Within the voltage limit, to the f64 resolution of a zero flux (a Vdc of 1e-39 V
+        // leaves only the zero-flux point; found by this target, see the regression test
+        // `solver.rs::vanishing_vdc_gives_the_zero_flux_point`).
+        assert!(op.voltage_v <= motor.vmax(v) * (1.0 + 1e-6) + 1e-9, "{op:?}");
     }
 });

@@ -242,3 +242,20 @@ fn bad_operating_inputs_are_typed_errors() {
             .contains("vdc")
     );
 }
+
+/// Fuzz finding (exact_solver): a positive but vanishing Vdc (6.4e-39 V) at 9000 rpm. Only
+/// the zero-flux point meets such a limit; the solver returns it, derated to zero torque,
+/// within the f64 resolution of zero flux (voltage ≤ 1e-9 V).
+#[test]
+fn vanishing_vdc_gives_the_zero_flux_point() {
+    let motor = Motor::new(MotorParams {
+        ld: 825e-6,
+        psi_m: 0.11,
+        ..MotorParams::PAPER
+    })
+    .unwrap();
+    let op = optimal_current(&motor, -30.0, 9000.0, 6.43e-39).unwrap();
+    assert!(op.derated && op.torque_nm.abs() < 1e-9);
+    assert!(op.voltage_v <= 1e-9, "{op:?}");
+    assert!((op.id_a + 0.11 / 825e-6).abs() < 1e-6);
+}
