@@ -246,20 +246,7 @@ impl<'a> TableImage<'a> {
     /// `tmax_nm` needs `n_speed` values, `id_a` `n_speed·n_torque`.
     pub fn copy_into(&self, tmax_nm: &mut [f32], id_a: &mut [f32]) -> Result<(), TableError> {
         let layout = self.header.layout;
-        if tmax_nm.len() != layout.n_speed {
-            return Err(TableError::LengthMismatch {
-                what: "tmax_nm",
-                expected: layout.n_speed,
-                got: tmax_nm.len(),
-            });
-        }
-        if id_a.len() != layout.id_len() {
-            return Err(TableError::LengthMismatch {
-                what: "id_a",
-                expected: layout.id_len(),
-                got: id_a.len(),
-            });
-        }
+        layout.check_lengths(tmax_nm.len(), id_a.len())?;
         let (t, i) = self.split();
         for (k, v) in tmax_nm.iter_mut().enumerate() {
             *v = get_f32(t, 4 * k);

@@ -95,6 +95,25 @@ impl TableLayout {
         }
     }
 
+    /// Check that data slices of lengths `tmax_len` and `id_len` fit this layout.
+    pub fn check_lengths(&self, tmax_len: usize, id_len: usize) -> Result<(), TableError> {
+        if tmax_len != self.n_speed {
+            return Err(TableError::LengthMismatch {
+                what: "tmax_nm",
+                expected: self.n_speed,
+                got: tmax_len,
+            });
+        }
+        if id_len != self.id_len() {
+            return Err(TableError::LengthMismatch {
+                what: "id_a",
+                expected: self.id_len(),
+                got: id_len,
+            });
+        }
+        Ok(())
+    }
+
     /// Number of `id_a` values (`n_speed × n_torque`).
     pub fn id_len(&self) -> usize {
         self.n_speed * self.n_torque
@@ -248,20 +267,7 @@ impl<'a> Table<'a> {
     ) -> Result<Self, TableError> {
         let layout = header.layout;
         layout.validate()?;
-        if tmax_nm.len() != layout.n_speed {
-            return Err(TableError::LengthMismatch {
-                what: "tmax_nm",
-                expected: layout.n_speed,
-                got: tmax_nm.len(),
-            });
-        }
-        if id_a.len() != layout.id_len() {
-            return Err(TableError::LengthMismatch {
-                what: "id_a",
-                expected: layout.id_len(),
-                got: id_a.len(),
-            });
-        }
+        layout.check_lengths(tmax_nm.len(), id_a.len())?;
         let m = header.machine;
         let fields = [
             ("torque_const", m.torque_const),
@@ -600,20 +606,7 @@ pub fn fill(
     id_out: &mut [f32],
 ) -> Result<TableHeader, TableError> {
     layout.validate()?;
-    if tmax_out.len() != layout.n_speed {
-        return Err(TableError::LengthMismatch {
-            what: "tmax_nm",
-            expected: layout.n_speed,
-            got: tmax_out.len(),
-        });
-    }
-    if id_out.len() != layout.id_len() {
-        return Err(TableError::LengthMismatch {
-            what: "id_a",
-            expected: layout.id_len(),
-            got: id_out.len(),
-        });
-    }
+    layout.check_lengths(tmax_out.len(), id_out.len())?;
     let p = motor.params();
     for i in 0..layout.n_speed {
         let speed = layout.speed_rpm(p.rpm_max, i);

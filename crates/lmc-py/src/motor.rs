@@ -129,6 +129,17 @@ fn constraint_code(c: ActiveConstraint) -> u8 {
     }
 }
 
+/// `ValueError` unless all lengths are equal (the Python wrappers broadcast first).
+pub(crate) fn same_len(lens: &[usize]) -> PyResult<()> {
+    if lens.windows(2).all(|w| w[0] == w[1]) {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!(
+            "arrays must have the same length (got {lens:?})"
+        )))
+    }
+}
+
 fn finite(name: &str, v: f64) -> PyResult<f64> {
     if v.is_finite() {
         Ok(v)
@@ -335,9 +346,7 @@ impl PyMotor {
             speed_rpm.as_slice()?,
             vdc.as_slice()?,
         );
-        if t.len() != s.len() || t.len() != v.len() {
-            return Err(PyValueError::new_err("arrays must have the same length"));
-        }
+        same_len(&[t.len(), s.len(), v.len()])?;
         let motor = self.motor;
         let results: Result<Vec<OperatingPoint>, (usize, SolveError)> = py.detach(|| {
             (0..t.len())
@@ -407,9 +416,7 @@ impl PyMotor {
         vdc: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (s, v) = (speed_rpm.as_slice()?, vdc.as_slice()?);
-        if s.len() != v.len() {
-            return Err(PyValueError::new_err("arrays must have the same length"));
-        }
+        same_len(&[s.len(), v.len()])?;
         let motor = self.motor;
         let r: Result<Vec<f64>, (usize, SolveError)> = py.detach(|| {
             (0..s.len())
@@ -461,9 +468,7 @@ impl PyMotor {
         speed_rpm: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (a, b, s) = (id.as_slice()?, iq.as_slice()?, speed_rpm.as_slice()?);
-        if a.len() != b.len() || a.len() != s.len() {
-            return Err(PyValueError::new_err("arrays must have the same length"));
-        }
+        same_len(&[a.len(), b.len(), s.len()])?;
         let m = self.motor;
         let out: Vec<f64> = py.detach(|| {
             a.iter()

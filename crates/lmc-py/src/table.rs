@@ -9,7 +9,7 @@ use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-use crate::motor::{PyMotor, tablegen_error, value_error};
+use crate::motor::{PyMotor, same_len, tablegen_error, value_error};
 
 /// One per-tick output of `Table.lookup`.
 #[pyclass(name = "Lookup", module = "lmc._lmc", frozen, get_all)]
@@ -101,9 +101,7 @@ impl PyTable {
             speed_rpm.as_slice()?,
             vdc.as_slice()?,
         );
-        if t.len() != s.len() || t.len() != v.len() {
-            return Err(PyValueError::new_err("arrays must have the same length"));
-        }
+        same_len(&[t.len(), s.len(), v.len()])?;
         let table = *self.table();
         let n = t.len();
         let (mut id, mut iq, mut torque, mut flags) =
