@@ -37,8 +37,8 @@
 //!    * outside the circle → the same on the circle.
 //!
 //! Every output is inside the circle and the ellipse shrunk by [`LIMIT_MARGIN`]
-//! (except when no such point exists: `UNREACHABLE`). Work is bounded: at most two conic
-//! solves of [`CONIC_ITERATIONS`] Newton steps each and a handful of square roots.
+//! (except when no such point exists: `UNREACHABLE`). Work is bounded: at most three conic solves
+//! (one in the common case) of at most [`CONIC_ITERATIONS`] Newton steps each, and a few square roots.
 use bitflags::bitflags;
 use num_traits::Float;
 
