@@ -44,7 +44,9 @@ use num_traits::Float;
 
 use crate::boundary::TorqueConic;
 use crate::conventions::electrical_rad_s_per_rpm;
-use crate::envelope::{EnvelopeRegion, max_torque_point_from, mtpa_on_circle, mtpv_flux_d};
+use crate::envelope::{
+    EnvelopePoint, EnvelopeRegion, max_torque_point_from, mtpa_on_circle, mtpv_flux_d,
+};
 use crate::error::TableError;
 use crate::machine::Machine;
 use crate::motor::Motor;
@@ -610,22 +612,22 @@ pub fn fill(
     let p = motor.params();
     for i in 0..layout.n_speed {
         let speed = layout.speed_rpm(p.rpm_max, i);
-        let (tmax, ids) = fill_speed_row(motor, layout, speed)?;
-        tmax_out[i] = tmax;
+        let (env, ids) = fill_speed_row(motor, layout, speed)?;
+        tmax_out[i] = env.torque_nm as f32;
         id_out[i * layout.n_torque..(i + 1) * layout.n_torque]
             .copy_from_slice(ids.as_slice(layout.n_torque));
     }
     Ok(TableHeader::for_motor(motor, layout))
 }
 
-/// One speed row of a table: `(tmax, ids)`, the envelope torque at the table's `vdc` and
-/// the interior optimum `id*` (quartic root, clamped to `[−Imax, 0]`) at each `τ`;
-/// exposed so std callers can fill rows in parallel.
+/// One speed row of a table: `(envelope, ids)`, the envelope point at the table's `vdc`
+/// (its torque is the row's `tmax_nm`) and the interior optimum `id*` (quartic root,
+/// clamped to `[−Imax, 0]`) at each `τ`; exposed so std callers can fill rows in parallel.
 pub fn fill_speed_row(
     motor: &Motor,
     layout: TableLayout,
     speed_rpm: f64,
-) -> Result<(f32, RowBuf), TableError> {
+) -> Result<(EnvelopePoint<f64>, RowBuf), TableError> {
     let p = motor.params();
     let env = max_torque(motor, speed_rpm, p.vdc)?;
     let m = motor.machine();
@@ -635,7 +637,7 @@ pub fn fill_speed_row(
         let id = interior_optimum_id(&m, &k, layout.tau(j) * env.torque_nm);
         row.push(id.clamp(-p.i_max, 0.0) as f32);
     }
-    Ok((env.torque_nm as f32, row))
+    Ok((env, row))
 }
 
 /// A fixed-capacity row of d currents (no allocator).

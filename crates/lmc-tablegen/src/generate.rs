@@ -8,7 +8,7 @@ use indicatif::{ParallelProgressIterator, ProgressBar};
 use lmc_core::envelope::EnvelopePoint;
 use lmc_core::image::{MotorRecord, encode, image_len};
 use lmc_core::table::fill_speed_row;
-use lmc_core::{OperatingPoint, Table, TableHeader, TableLayout, max_torque, optimal_current};
+use lmc_core::{OperatingPoint, Table, TableHeader, TableLayout, optimal_current};
 use rayon::prelude::*;
 
 use crate::{Error, NamedMotor};
@@ -80,8 +80,7 @@ pub fn generate(
         .progress_with(progress.clone())
         .map(|i| -> Result<_, Error> {
             let speed = layout.speed_rpm(p.rpm_max, i);
-            let env = max_torque(m, speed, p.vdc)?;
-            let (tmax, ids) = fill_speed_row(m, layout, speed)?;
+            let (env, ids) = fill_speed_row(m, layout, speed)?;
             let mut points = Vec::with_capacity(layout.n_torque);
             for (j, id) in ids.as_slice(layout.n_torque).iter().enumerate() {
                 let tau = layout.tau(j);
@@ -95,7 +94,7 @@ pub fn generate(
                     table_id_a: *id,
                 });
             }
-            Ok((tmax, env, points))
+            Ok((env, points))
         })
         .collect::<Result<_, _>>()?;
     let mut out = Generated {
@@ -106,8 +105,8 @@ pub fn generate(
         envelope: Vec::with_capacity(layout.n_speed),
         points: Vec::with_capacity(layout.id_len()),
     };
-    for (tmax, env, points) in rows {
-        out.tmax_nm.push(tmax);
+    for (env, points) in rows {
+        out.tmax_nm.push(env.torque_nm as f32);
         out.envelope.push(env);
         out.id_a.extend(points.iter().map(|g| g.table_id_a));
         out.points.extend(points);

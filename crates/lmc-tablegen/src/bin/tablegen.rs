@@ -9,11 +9,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use lmc_core::TableLayout;
 use lmc_tablegen::atomic::write_atomic;
 use lmc_tablegen::efficiency::efficiency_map;
-use lmc_tablegen::generate::{Generated, generate};
+use lmc_tablegen::generate::{Generated, GridPoint, generate};
 use lmc_tablegen::kkt::{self, CrossRow};
 use lmc_tablegen::motor_file::{MotorFile, load_motor, preset};
 use lmc_tablegen::scan::{self, ScanRow};
@@ -145,42 +145,39 @@ struct Checks {
     scan: Option<Vec<ScanRow>>,
 }
 
+/// Run `check` on every grid point in parallel, with a progress bar named `what`.
+fn check_points<T: Send>(
+    g: &Generated,
+    quiet: bool,
+    what: &str,
+    check: impl Fn(&GridPoint) -> T + Sync + Send,
+) -> Vec<T> {
+    let pb = progress(quiet, what);
+    pb.set_length(g.points.len() as u64);
+    let rows = g
+        .points
+        .par_iter()
+        .progress_with(pb.clone())
+        .map(check)
+        .collect();
+    pb.finish_and_clear();
+    rows
+}
+
 fn run_checks(g: &Generated, which: &[Check], quiet: bool) -> Checks {
     let motor = &g.motor.motor;
     let vdc = motor.params().vdc;
     let kkt = which.contains(&Check::Kkt).then(|| {
-        let pb = progress(quiet, "kkt");
-        pb.set_length(g.points.len() as u64);
-        let rows = g
-            .points
-            .par_iter()
-            .map(|p| {
-                pb.inc(1);
-                CrossRow {
-                    speed_rpm: p.speed_rpm,
-                    torque_nm: p.torque_nm,
-                    op: p.op,
-                    kkt: kkt::solve(motor, p.torque_nm, p.speed_rpm, vdc),
-                }
-            })
-            .collect();
-        pb.finish_and_clear();
-        rows
+        check_points(g, quiet, "kkt", |p| CrossRow {
+            speed_rpm: p.speed_rpm,
+            torque_nm: p.torque_nm,
+            op: p.op,
+            kkt: kkt::solve(motor, p.torque_nm, p.speed_rpm, vdc),
+        })
     });
-    let scan = which.contains(&Check::Scan).then(|| {
-        let pb = progress(quiet, "scan");
-        pb.set_length(g.points.len() as u64);
-        let rows = g
-            .points
-            .par_iter()
-            .map(|p| {
-                pb.inc(1);
-                scan::scan_point(motor, p)
-            })
-            .collect();
-        pb.finish_and_clear();
-        rows
-    });
+    let scan = which
+        .contains(&Check::Scan)
+        .then(|| check_points(g, quiet, "scan", |p| scan::scan_point(motor, p)));
     Checks { kkt, scan }
 }
 
