@@ -203,6 +203,7 @@ impl<F: Float> TorqueConic<F> {
     /// a step is at most `tol` (the convergence is quadratic, so the error is then far
     /// below `tol`). The point `(x, √(r² − x²))` lies on the limit curve itself whatever
     /// the iteration count; only its torque depends on convergence.
+    #[inline(never)]
     pub fn solve(&self, t2: F, lo: F, hi: F, x0: F, iterations: usize, tol: F) -> F {
         let two = F::one() + F::one();
         let (mut lo, mut hi) = (lo, hi);

@@ -16,6 +16,7 @@
 //! | [`quartic`] | the interior optimum: quartic f(id) and its root | eqs. 15–17, A1 |
 //! | [`envelope`] | MTPA, MTPV, circle ∩ ellipse, maximum torque | Fig. 3 |
 //! | [`boundary`] | optimum on the limits: exact intersection and the A2 march | A2, Fig. 2 |
+//! | [`ellipse_start`] | tabulated start points of the per-tick ellipse intersection | §3.2 |
 //! | [`solver`] | [`optimal_current`]: the exact solver (f64) | §3 |
 //! | [`table`] | the flash table, its filling, and the per-tick f32 lookup | §3.1–3.2, Fig. 4 |
 //! | [`image`] | the binary table file: validated, borrowed in place | — |
@@ -28,6 +29,7 @@
 
 pub mod boundary;
 pub mod conventions;
+pub mod ellipse_start;
 pub mod envelope;
 pub mod error;
 pub mod image;

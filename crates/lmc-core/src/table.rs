@@ -33,17 +33,22 @@
 //!    is outside, the optimum is the nearest feasible point of the same torque curve:
 //!    * torque beyond the actual envelope → the envelope point, flagged `DERATED`;
 //!    * outside the ellipse → the exact intersection of the torque curve with the ellipse
-//!      (the paper's A2, made exact; [`crate::boundary::TorqueConic::solve`]);
+//!      (the paper's A2, made exact). Fast path: a start point tabulated over the
+//!      normalised problem, from the inputs alone, and usually one Halley step
+//!      ([`crate::ellipse_start`]); if that does not converge (near MTPV) or lands outside
+//!      the circle, the bracketed [`crate::boundary::TorqueConic::solve`] below;
 //!    * outside the circle → the same on the circle.
 //!
 //! Every output is inside the circle and the ellipse shrunk by [`LIMIT_MARGIN`]
-//! (except when no such point exists: `UNREACHABLE`). Work is bounded: at most three conic solves
-//! (one in the common case) of at most [`CONIC_ITERATIONS`] Newton steps each, and a few square roots.
+//! (except when no such point exists: `UNREACHABLE`). Work is bounded: the fast path's
+//! at most [`FAST_HALLEY_STEPS`] steps, then at most three conic solves of at most
+//! [`CONIC_ITERATIONS`] Newton steps each, and a few square roots.
 use bitflags::bitflags;
 use num_traits::Float;
 
 use crate::boundary::TorqueConic;
 use crate::conventions::electrical_rad_s_per_rpm;
+use crate::ellipse_start::EllipseStartGrid;
 use crate::envelope::{
     EnvelopePoint, EnvelopeRegion, max_torque_point_from, mtpa_on_circle, mtpv_flux_d,
 };
@@ -65,6 +70,12 @@ pub const LIMIT_MARGIN: f32 = 1e-5;
 pub const CONIC_ITERATIONS: usize = 8;
 /// Relative step size at which the per-tick conic solve stops.
 pub const CONIC_TOLERANCE: f32 = 3e-4;
+/// Halley steps of the per-tick fast ellipse intersection (at most; from the tabulated
+/// start one suffices for 93 % of the benchmark's corrected points, see
+/// [`crate::ellipse_start`]).
+pub const FAST_HALLEY_STEPS: usize = 4;
+/// Predicted error (in units of ρ) at which the fast ellipse intersection stops.
+pub const FAST_TOLERANCE: f32 = 1e-6;
 /// `1/√3`: peak phase voltage per volt of DC link with linear SVPWM.
 const INV_SQRT_3: f32 = 0.577_350_26;
 
@@ -257,6 +268,8 @@ pub struct Table<'a> {
     vmax_per_vdc: f32,
     limits: Machine<f32>,
     mtpa_circle: (f32, f32),
+    /// Start points of the per-tick ellipse intersection.
+    ellipse_start: EllipseStartGrid,
 }
 
 impl<'a> Table<'a> {
@@ -332,6 +345,7 @@ impl<'a> Table<'a> {
             vmax_per_vdc: INV_SQRT_3 * (1.0 - LIMIT_MARGIN),
             limits,
             mtpa_circle: mtpa_on_circle(&limits, limits.i_max),
+            ellipse_start: EllipseStartGrid::new(&m),
         })
     }
 
@@ -355,15 +369,15 @@ impl<'a> Table<'a> {
     #[inline]
     pub fn interpolate(&self, speed_rpm: f32, torque_abs_nm: f32) -> f32 {
         // 32-bit float→int conversions: one instruction each on x86-64 and Cortex-M4F.
-        let x = (speed_rpm * self.speed_step_inv).max(0.0);
+        let x = at_least_zero(speed_rpm * self.speed_step_inv);
         let i = (x as i32).min(self.last_speed_cell);
-        let fx = (x - i as f32).min(1.0);
+        let fx = at_most(x - i as f32, 1.0);
         let i = i as usize;
         let s0 = self.torque_scale.get(i).copied().unwrap_or(0.0);
         let s1 = self.torque_scale.get(i + 1).copied().unwrap_or(0.0);
-        let y = (torque_abs_nm * (s0 + fx * (s1 - s0))).min(self.torque_span);
+        let y = at_most(torque_abs_nm * (s0 + fx * (s1 - s0)), self.torque_span);
         let j = (y as i32).min(self.last_torque_cell);
-        let fy = (y - j as f32).min(1.0);
+        let fy = at_most(y - j as f32, 1.0);
         let j = j as usize;
         let n = self.header.layout.n_torque;
         let row0 = i * n + j;
@@ -405,30 +419,55 @@ impl<'a> Table<'a> {
         let sign = if torque < 0.0 { -1.0 } else { 1.0 };
         let torque_abs = torque.abs();
 
-        // Flux limit ρ = Vmax/ω at the actual speed and voltage (shrunk by the margin); it
-        // depends on the inputs only, so its division overlaps the table lookup.
         let omega = speed * h.rad_s_per_rpm;
+        // Vmax at the actual DC-link voltage, shrunk by the margin.
         let vmax = vdc * self.vmax_per_vdc;
-        let rho = if omega > 0.0 {
-            vmax / omega
-        } else {
-            f32::INFINITY
-        };
-        let id = self.interpolate(speed.min(h.rpm_max), torque_abs);
+        let id = self.interpolate(at_most(speed, h.rpm_max), torque_abs);
         let iq = m.iq_for_torque(torque_abs, id);
 
-        // Limits at the actual speed and voltage (flux form: no division by ω).
+        // Limits at the actual speed and voltage: ω²(λd² + λq²) ≤ Vmax² (no division).
         let limits = &self.limits;
-        let v_ok = limits.flux_sq(id, iq) <= rho * rho;
+        let v_ok = limits.flux_sq(id, iq) * (omega * omega) <= vmax * vmax;
         let i_ok = Machine::current_sq(id, iq) <= limits.i_max * limits.i_max;
         if v_ok && i_ok {
             return self.command(id, sign * iq, flags);
         }
-        self.correct(torque_abs, sign, (id, iq), rho, v_ok, flags)
+        self.correct(torque_abs, sign, (id, iq), (omega, vmax), v_ok, flags)
     }
 
-    /// Run-time correction of an infeasible table point (bounded, see module docs).
+    /// Run-time correction of an infeasible table point (bounded, see module docs). Kept
+    /// out of line so the plain lookup stays small.
+    #[inline(never)]
     fn correct(
+        &self,
+        torque_abs: f32,
+        sign: f32,
+        table_point: (f32, f32),
+        (omega, vmax): (f32, f32),
+        v_ok: bool,
+        flags: Flags,
+    ) -> Command {
+        // Flux limit ρ = Vmax/ω (Wb) and 1/ρ: two independent divisions.
+        let (rho, inv_rho) = if omega > 0.0 {
+            (vmax / omega, omega / vmax)
+        } else {
+            (f32::INFINITY, 0.0)
+        };
+        if !v_ok {
+            // Fast path (the run-time Vdc correction proper): if the torque is reachable on
+            // the ellipse (not beyond MTPV), intersect its curve with the ellipse.
+            if let Some((id, iq)) = self.on_ellipse_fast(torque_abs, rho, inv_rho) {
+                return self.command(id, sign * iq, flags | Flags::VOLTAGE_LIMITED);
+            }
+        }
+        self.correct_bracketed(torque_abs, sign, table_point, rho, v_ok, flags)
+    }
+
+    /// The correction when the fast path did not apply: the envelope at the actual ρ, then
+    /// the bracketed intersections with the ellipse and the circle.
+    #[cold]
+    #[inline(never)]
+    fn correct_bracketed(
         &self,
         torque_abs: f32,
         sign: f32,
@@ -438,15 +477,6 @@ impl<'a> Table<'a> {
         mut flags: Flags,
     ) -> Command {
         let m = &self.limits;
-        if !v_ok {
-            // Fast path (the run-time Vdc correction proper): if the torque is reachable on
-            // the ellipse (not beyond MTPV), intersect its curve with the ellipse.
-            let lambda_d_mtpv = mtpv_flux_d(m, rho);
-            let (id, iq, _) = self.on_ellipse(torque_abs, table_point, rho, lambda_d_mtpv);
-            if self.feasible((id, iq), rho) {
-                return self.command(id, sign * iq, flags | Flags::VOLTAGE_LIMITED);
-            }
-        }
         let (env, mtpv) = max_torque_point_from(m, rho, self.mtpa_circle);
         if env.region == EnvelopeRegion::Unreachable {
             flags |= Flags::UNREACHABLE | Flags::DERATED;
@@ -503,6 +533,25 @@ impl<'a> Table<'a> {
         // ρ was shrunk by (1 − LIMIT_MARGIN); undo it (to first order, staying inside).
         let rho_true = rho * (1.0 + LIMIT_MARGIN);
         m.flux_sq(id, iq) <= rho_true * rho_true && Machine::current_sq(id, iq) <= m.i_max * m.i_max
+    }
+
+    /// The per-tick fast path of the ellipse intersection (the run-time Vdc correction):
+    /// from the tabulated start ([`EllipseStartGrid::start`], computed from the inputs
+    /// alone) at most [`FAST_HALLEY_STEPS`] Halley steps in normalised form, no bracket.
+    /// `Some((id, iq))` only if they converged to [`FAST_TOLERANCE`] right of MTPV and the
+    /// point (torque exact, `iq` from eq. 5) is within both limits; otherwise the caller
+    /// takes the bracketed path.
+    #[inline]
+    fn on_ellipse_fast(&self, torque_abs: f32, rho: f32, inv_rho: f32) -> Option<(f32, f32)> {
+        let m = &self.limits;
+        let c = self
+            .ellipse_start
+            .start(torque_abs, rho, inv_rho)
+            .solve(FAST_HALLEY_STEPS, FAST_TOLERANCE)?;
+        let x = rho * c;
+        let id = (x - m.psi_m) * self.inv_ld;
+        let iq = m.iq_for_torque(torque_abs, id);
+        self.feasible((id, iq), rho).then_some((id, iq))
     }
 
     /// The torque curve's intersection with the (margin-shrunk) voltage ellipse, right of
@@ -598,6 +647,18 @@ impl<'a> Table<'a> {
     }
 }
 
+/// `max(v, 0)` as one compare-and-select (NaN → 0), cheaper than `f32::max`'s NaN rule.
+#[inline]
+fn at_least_zero(v: f32) -> f32 {
+    if v > 0.0 { v } else { 0.0 }
+}
+
+/// `min(v, hi)` as one compare-and-select (NaN → `hi`).
+#[inline]
+fn at_most(v: f32, hi: f32) -> f32 {
+    if v < hi { v } else { hi }
+}
+
 /// Fill a table for `motor` at its `vdc` into caller buffers and return its header.
 /// `tmax_out` needs `layout.n_speed` values, `id_out` `layout.id_len()`; see
 /// [`fill_speed_row`] for what a row holds.
@@ -668,5 +729,55 @@ impl RowBuf {
     /// The first `n` values.
     pub fn as_slice(&self, n: usize) -> &[f32] {
         &self.data[..n.min(self.len)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast ellipse path (private) must carry the run-time Vdc correction almost
+    /// always, and agree with the bracketed solve it short-cuts; the public accuracy tests
+    /// cannot tell the two paths apart.
+    #[test]
+    fn fast_ellipse_path_takes_most_vdc_sags_and_agrees_with_the_bracketed_solve() {
+        let motor = Motor::paper();
+        let layout = TableLayout::DEFAULT;
+        let mut tmax = [0.0f32; 64];
+        let mut ids = [0.0f32; 64 * 32];
+        let header = fill(&motor, layout, &mut tmax, &mut ids).unwrap();
+        let table = Table::new(header, &tmax, &ids).unwrap();
+        let m = table.limits;
+        let (mut needed, mut fast, mut worst) = (0, 0, 0.0f32);
+        for speed in (1500..=11_000).step_by(250) {
+            let speed = speed as f32;
+            let tmax_240 = motor.max_torque(f64::from(speed), 240.0).unwrap().torque_nm as f32;
+            for vdc in [150.0f32, 170.0, 190.0, 210.0, 230.0] {
+                let omega = speed * header.rad_s_per_rpm;
+                let vmax = vdc * table.vmax_per_vdc;
+                let (rho, inv_rho) = (vmax / omega, omega / vmax);
+                for step in 1..40 {
+                    let torque = tmax_240 * step as f32 / 40.0;
+                    let id = table.interpolate(speed, torque);
+                    let iq = m.iq_for_torque(torque, id);
+                    if m.flux_sq(id, iq) <= rho * rho {
+                        continue;
+                    }
+                    let (id_b, iq_b, _) =
+                        table.on_ellipse(torque, (id, iq), rho, mtpv_flux_d(&m, rho));
+                    if !table.feasible((id_b, iq_b), rho) {
+                        continue; // beyond the reduced envelope: the fast path must give up
+                    }
+                    needed += 1;
+                    if let Some((id_f, _)) = table.on_ellipse_fast(torque, rho, inv_rho) {
+                        fast += 1;
+                        worst = worst.max((id_f - id_b).abs());
+                    }
+                }
+            }
+        }
+        assert!(needed > 1000, "only {needed} corrected points");
+        assert!(fast * 100 >= needed * 95, "fast path took {fast}/{needed}");
+        assert!(worst < 2e-3, "fast vs bracketed: worst |Δid| {worst} A");
     }
 }
