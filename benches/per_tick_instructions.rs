@@ -4,6 +4,7 @@
 #![allow(missing_docs)] // the gungraun macros generate undocumented modules
 
 use std::hint::black_box;
+use std::sync::OnceLock;
 
 use gungraun::{library_benchmark, library_benchmark_group, main};
 use lmc::core::boundary::{A2Result, a2_march};
@@ -15,12 +16,19 @@ mod inputs;
 
 const N: usize = 16;
 
-fn feasible(k: usize) -> (Table<'static>, inputs::Input) {
-    (inputs::table(), inputs::feasible(N)[k])
+/// The table, built once and passed by reference, so that only the lookup is counted (a
+/// `Table` moved by value would add the copy of its 2.6 KiB to every call).
+fn table_ref() -> &'static Table<'static> {
+    static TABLE: OnceLock<Table<'static>> = OnceLock::new();
+    TABLE.get_or_init(inputs::table)
 }
 
-fn corrected(k: usize) -> (Table<'static>, inputs::Input) {
-    (inputs::table(), inputs::vdc_corrected(N)[k])
+fn feasible(k: usize) -> (&'static Table<'static>, inputs::Input) {
+    (table_ref(), inputs::feasible(N)[k])
+}
+
+fn corrected(k: usize) -> (&'static Table<'static>, inputs::Input) {
+    (table_ref(), inputs::vdc_corrected(N)[k])
 }
 
 fn exact(k: usize) -> (Motor, inputs::Input) {
@@ -37,13 +45,15 @@ fn march(k: usize) -> (Machine<f32>, f32, f32, f32) {
 
 #[library_benchmark]
 #[benches::points(args = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15], setup = feasible)]
-fn table_lookup((table, (t, s, v)): (Table<'static>, inputs::Input)) -> Command {
+fn table_lookup((table, (t, s, v)): (&'static Table<'static>, inputs::Input)) -> Command {
     black_box(table.lookup(black_box(t), black_box(s), black_box(v)))
 }
 
 #[library_benchmark]
 #[benches::points(args = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15], setup = corrected)]
-fn table_lookup_vdc_corrected((table, (t, s, v)): (Table<'static>, inputs::Input)) -> Command {
+fn table_lookup_vdc_corrected(
+    (table, (t, s, v)): (&'static Table<'static>, inputs::Input),
+) -> Command {
     black_box(table.lookup(black_box(t), black_box(s), black_box(v)))
 }
 
