@@ -32,6 +32,14 @@ fn elapsed_ticks(start: u32, end: u32) -> u32 {
 #[entry]
 fn main() -> ! {
     let mut core = cortex_m::Peripherals::take().unwrap();
+    let syst = &mut core.SYST;
+    syst.set_clock_source(SystClkSource::Core);
+    syst.set_reload(0x00FF_FFFF);
+    syst.clear_current();
+    syst.enable_counter();
+    let ns_per_tick = 1_000_000_000 / CORE_HZ;
+    // Construction (validation + the start grid of the fast ellipse path), once at boot.
+    let start = SYST::get_current();
     let table = match Table::new(
         generated::TABLE_HEADER,
         &generated::TABLE_TMAX_NM,
@@ -46,6 +54,7 @@ fn main() -> ! {
             }
         }
     };
+    let table_new_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
     let mut mismatches = 0u32;
     for (k, &(t, s, v, id, iq, flags)) in vectors::VECTORS.iter().enumerate() {
         let c = table.lookup(t, s, v);
@@ -68,12 +77,6 @@ fn main() -> ! {
     }
 
     // Instructions per lookup, per vector (min / median / max over the set).
-    let syst = &mut core.SYST;
-    syst.set_clock_source(SystClkSource::Core);
-    syst.set_reload(0x00FF_FFFF);
-    syst.clear_current();
-    syst.enable_counter();
-    let ns_per_tick = 1_000_000_000 / CORE_HZ;
     // Loop overhead: the same batch with a trivial body.
     let start = SYST::get_current();
     for _ in 0..REPEAT {
@@ -105,6 +108,11 @@ fn main() -> ! {
         per_call[0],
         per_call[n / 2],
         per_call[n - 1]
+    );
+    hprintln!(
+        "lmc firmware: Table::new {} instructions (+-{})",
+        table_new_instructions,
+        ns_per_tick
     );
     debug::exit(if mismatches == 0 {
         debug::EXIT_SUCCESS

@@ -75,7 +75,8 @@ pub struct EllipseStartGrid {
 impl EllipseStartGrid {
     /// The grid for machine `m` (its current limit only sets `k_min`), built once per
     /// table in f32 (the FPU's precision; the start needs far less) with the bracketed
-    /// [`TorqueConic::solve`]: 512 solves, about 0.1 ms on a PC.
+    /// [`TorqueConic::solve`]: 512 solves, about 60 µs on a PC and 0.25 M instructions on
+    /// the Cortex-M4F (`scripts/firmware.sh`).
     pub fn new(m: &Machine<f32>) -> EllipseStartGrid {
         let a = m.psi_m * m.lq;
         let b = m.saliency();
@@ -97,9 +98,13 @@ impl EllipseStartGrid {
                 a: 1.0,
                 b: k,
             };
+            // Along a row the root moves from 1 (τ = 0) towards c_m: start each solve at the
+            // previous node's root; stop once a Newton step is below 1e-7 (f32 precision).
+            let mut previous = 1.0;
             for (j, c) in row.iter_mut().enumerate() {
                 let tau = (tau_cap * j as f32 / last_tau).min(tau_m);
-                *c = conic.solve(tau * tau, c_m, 1.0, 0.5 * (c_m + 1.0), 64, 0.0);
+                *c = conic.solve(tau * tau, c_m, 1.0, previous, 64, 1e-7);
+                previous = *c;
             }
         }
         EllipseStartGrid {

@@ -71,8 +71,8 @@ pub const CONIC_ITERATIONS: usize = 8;
 /// Relative step size at which the per-tick conic solve stops.
 pub const CONIC_TOLERANCE: f32 = 3e-4;
 /// Halley steps of the per-tick fast ellipse intersection (at most; from the tabulated
-/// start one suffices for 93 % of the benchmark's corrected points, see
-/// [`crate::ellipse_start`]).
+/// start one suffices for 92 % of uniformly random problems in `tests/ellipse_start.rs`,
+/// see [`crate::ellipse_start`]).
 pub const FAST_HALLEY_STEPS: usize = 4;
 /// Predicted error (in units of ρ) at which the fast ellipse intersection stops.
 pub const FAST_TOLERANCE: f32 = 1e-6;
@@ -274,7 +274,8 @@ pub struct Table<'a> {
 
 impl<'a> Table<'a> {
     /// Validate and wrap table data: lengths match the layout, `tmax_nm` finite and ≥ 0,
-    /// `id_a` finite in `[−Imax, 0]`, header constants finite and positive.
+    /// `id_a` finite in `[−Imax, 0]`, header constants finite and positive. Also builds
+    /// the 2 KiB start grid of the fast ellipse intersection ([`EllipseStartGrid::new`]).
     pub fn new(
         header: TableHeader,
         tmax_nm: &'a [f32],
