@@ -62,11 +62,11 @@ pub fn mtpv_torque<F: Float>(k: F) -> F {
 pub struct EllipseStartGrid {
     /// `c*` at node `(i, j)`, row-major by `k` (row 0 is `k = 0`, the last `k = k_min`).
     cosine: [f32; K_NODES * TAU_NODES],
-    /// `b/a` (1/Wb): ρ to `k`.
+    /// `b/a = (Ld − Lq)/(ψm·Lq)` (1/Wb): ρ (Wb) to `k`.
     k_per_rho: f32,
     /// `(K_NODES − 1)/k_min`: `k` to the position on the `k` axis.
     kpos_per_k: f32,
-    /// `Ld·Lq/((3p/4)·a)` (1/(N·m·Wb)·Wb²): torque (N·m) times 1/ρ to `τ`.
+    /// `Ld·Lq/((3p/4)·a)` (Wb/(N·m)): torque (N·m) times 1/ρ (1/Wb) to `τ` (dimensionless).
     tau_per_nm_inv_rho: f32,
     /// `(TAU_NODES − 1)/τ_m(k_min)`: `τ` to the position on the `τ` axis.
     taupos_per_tau: f32,
