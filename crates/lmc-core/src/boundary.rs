@@ -197,6 +197,22 @@ impl<F: Float> TorqueConic<F> {
         (s * w * w - t2, two * w * (self.b * s - x * w))
     }
 
+    /// `g″(x) = 2(b²s − 4b·x·w − w²)` and `g‴(x) = −12b(b·x + w)` (`s = r² − x²`,
+    /// `w = a + b·x`), for Halley steps and their error bound
+    /// ([`crate::ellipse_start::NormalisedIntersection::solve`]).
+    #[inline]
+    pub fn higher_derivatives(&self, x: F) -> (F, F) {
+        let two = F::one() + F::one();
+        let four = two * two;
+        let twelve = four * (two + F::one());
+        let w = self.a + self.b * x;
+        let s = self.r2 - x * x;
+        (
+            two * (self.b * self.b * s - four * self.b * x * w - w * w),
+            -twelve * self.b * (self.b * x + w),
+        )
+    }
+
     /// Per-tick intersection with the torque curve `t²` on `[lo, hi]`, where `g` falls
     /// from `≥ 0` at `lo` to `≤ 0` at `hi`. Safeguarded Newton iteration from `x0`, at most
     /// `iterations` steps (bisection when a step leaves the bracket), stopping early once

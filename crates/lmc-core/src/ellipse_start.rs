@@ -36,6 +36,7 @@
 use num_traits::Float;
 
 use crate::boundary::TorqueConic;
+use crate::interp::{at_least_zero, cell, lerp};
 use crate::machine::Machine;
 
 /// Nodes on the `k = (Ld − Lq)·ρ/(ψm·Lq)` axis.
@@ -73,7 +74,11 @@ pub struct EllipseStartGrid {
 }
 
 impl EllipseStartGrid {
-    /// The grid for machine `m` (its current limit only sets `k_min`), built once per
+    /// The grid for machine `m` (its current limit only sets `k_min`); `m` should be one
+    /// that [`crate::table::Table::new`] accepts (finite, positive constants, `Ld ≤ Lq`).
+    /// Others never panic: zero or non-finite constants leave NaN in the grid, so `solve`
+    /// returns `None`; `Ld > Lq` only gives poor starts (`solve` still returns only a
+    /// converged root). Built once per
     /// table in f32 (the FPU's precision; the start needs far less) with the bracketed
     /// [`TorqueConic::solve`]: 512 solves, about 60 µs on a PC and 0.25 M instructions on
     /// the Cortex-M4F (`scripts/firmware.sh`).
@@ -123,8 +128,11 @@ impl EllipseStartGrid {
     pub fn start(&self, torque_abs_nm: f32, rho: f32, inv_rho: f32) -> NormalisedIntersection {
         let k = rho * self.k_per_rho;
         let tau = torque_abs_nm * self.tau_per_nm_inv_rho * inv_rho;
-        let (i, fk) = cell(k * self.kpos_per_k, K_NODES);
-        let (j, ft) = cell(tau * self.taupos_per_tau, TAU_NODES);
+        let (i, fk) = cell(at_least_zero(k * self.kpos_per_k), K_NODES as i32 - 2);
+        let (j, ft) = cell(
+            at_least_zero(tau * self.taupos_per_tau),
+            TAU_NODES as i32 - 2,
+        );
         let at = |i: usize, j: usize| self.cosine.get(i * TAU_NODES + j).copied().unwrap_or(1.0);
         let row = |i: usize| lerp(at(i, j), at(i, j + 1), ft);
         NormalisedIntersection {
@@ -156,18 +164,20 @@ impl NormalisedIntersection {
     /// without one); `None` otherwise (near the tangency, beyond MTPV, non-finite input).
     #[inline]
     pub fn solve(&self, max_steps: usize, tol: f32) -> Option<f32> {
-        let (k, t2) = (self.k, self.tau * self.tau);
+        // The unit circle: r = 1, torque factor 1 + k·c.
+        let conic = TorqueConic {
+            r2: 1.0,
+            a: 1.0,
+            b: self.k,
+        };
+        let t2 = self.tau * self.tau;
         let mut c = self.c0;
         for _ in 0..max_steps {
-            let w = 1.0 + k * c;
-            let s = 1.0 - c * c;
-            let g = s * w * w - t2;
-            let g1 = 2.0 * w * (k * s - c * w);
-            let g2 = 2.0 * (k * k * s - 4.0 * k * c * w - w * w);
-            let g3 = -12.0 * k * (k * c + w);
+            let (g, g1) = conic.residual(c, t2);
+            let (g2, g3) = conic.higher_derivatives(c);
             let h = 2.0 * g * g1 / (2.0 * g1 * g1 - g * g2);
             // Right of MTPV on the physical branch the torque falls along the circle.
-            let right_branch = g1 < 0.0 && w > 0.0;
+            let right_branch = g1 < 0.0 && 1.0 + self.k * c > 0.0;
             // Near a root the Newton step g/g′ and the Halley step agree; near a tangency
             // with no root (τ > τ_m) the Halley step is small but the Newton step is not.
             let at_root = g.abs() <= 2.0 * (g1 * h).abs();
@@ -180,18 +190,4 @@ impl NormalisedIntersection {
         }
         None
     }
-}
-
-/// Cell index `i ∈ [0, n − 2]` and fraction `f ∈ [0, 1]` of axis position `pos` on an axis
-/// of `n` nodes (clamped at both ends; NaN gives the first cell).
-#[inline]
-fn cell(pos: f32, n: usize) -> (usize, f32) {
-    let pos = pos.max(0.0);
-    let i = (pos as usize).min(n - 2);
-    (i, (pos - i as f32).min(1.0))
-}
-
-#[inline]
-fn lerp(a: f32, b: f32, f: f32) -> f32 {
-    a + f * (b - a)
 }

@@ -33,6 +33,7 @@ pub mod ellipse_start;
 pub mod envelope;
 pub mod error;
 pub mod image;
+mod interp;
 pub mod loss;
 pub mod machine;
 pub mod motor;

@@ -53,6 +53,7 @@ use crate::envelope::{
     EnvelopePoint, EnvelopeRegion, max_torque_point_from, mtpa_on_circle, mtpv_flux_d,
 };
 use crate::error::TableError;
+use crate::interp::{at_least_zero, at_most, cell, lerp};
 use crate::machine::Machine;
 use crate::motor::Motor;
 use crate::quartic::interior_optimum_id;
@@ -369,25 +370,22 @@ impl<'a> Table<'a> {
     /// (speed, τ = |T|/T_max(speed)), τ clamped to 1.
     #[inline]
     pub fn interpolate(&self, speed_rpm: f32, torque_abs_nm: f32) -> f32 {
-        // 32-bit float→int conversions: one instruction each on x86-64 and Cortex-M4F.
-        let x = at_least_zero(speed_rpm * self.speed_step_inv);
-        let i = (x as i32).min(self.last_speed_cell);
-        let fx = at_most(x - i as f32, 1.0);
-        let i = i as usize;
+        let (i, fx) = cell(
+            at_least_zero(speed_rpm * self.speed_step_inv),
+            self.last_speed_cell,
+        );
         let s0 = self.torque_scale.get(i).copied().unwrap_or(0.0);
         let s1 = self.torque_scale.get(i + 1).copied().unwrap_or(0.0);
-        let y = at_most(torque_abs_nm * (s0 + fx * (s1 - s0)), self.torque_span);
-        let j = (y as i32).min(self.last_torque_cell);
-        let fy = at_most(y - j as f32, 1.0);
-        let j = j as usize;
+        // ≥ 0: |T| ≥ 0 and the scales are positive (NaN → the last cell).
+        let y = at_most(torque_abs_nm * lerp(s0, s1, fx), self.torque_span);
+        let (j, fy) = cell(y, self.last_torque_cell);
         let n = self.header.layout.n_torque;
         let row0 = i * n + j;
         let row1 = row0 + n;
         let at = |k: usize| self.id_a.get(k).copied().unwrap_or(0.0);
-        let (a, b, c, d) = (at(row0), at(row0 + 1), at(row1), at(row1 + 1));
-        let lo = a + fy * (b - a);
-        let hi = c + fy * (d - c);
-        lo + fx * (hi - lo)
+        let lo = lerp(at(row0), at(row0 + 1), fy);
+        let hi = lerp(at(row1), at(row1 + 1), fy);
+        lerp(lo, hi, fx)
     }
 
     /// The per-tick path: current references for `torque_nm` (N·m, either sign) at
@@ -448,15 +446,17 @@ impl<'a> Table<'a> {
         v_ok: bool,
         flags: Flags,
     ) -> Command {
-        // Flux limit ρ = Vmax/ω (Wb) and 1/ρ: two independent divisions.
-        let (rho, inv_rho) = if omega > 0.0 {
-            (vmax / omega, omega / vmax)
+        // Flux limit ρ = Vmax/ω (Wb).
+        let rho = if omega > 0.0 {
+            vmax / omega
         } else {
-            (f32::INFINITY, 0.0)
+            f32::INFINITY
         };
         if !v_ok {
             // Fast path (the run-time Vdc correction proper): if the torque is reachable on
-            // the ellipse (not beyond MTPV), intersect its curve with the ellipse.
+            // the ellipse (not beyond MTPV), intersect its curve with the ellipse. 1/ρ is a
+            // division independent of ρ's; only this path needs it.
+            let inv_rho = if omega > 0.0 { omega / vmax } else { 0.0 };
             if let Some((id, iq)) = self.on_ellipse_fast(torque_abs, rho, inv_rho) {
                 return self.command(id, sign * iq, flags | Flags::VOLTAGE_LIMITED);
             }
@@ -646,18 +646,6 @@ impl<'a> Table<'a> {
             flags,
         }
     }
-}
-
-/// `max(v, 0)` as one compare-and-select (NaN → 0), cheaper than `f32::max`'s NaN rule.
-#[inline]
-fn at_least_zero(v: f32) -> f32 {
-    if v > 0.0 { v } else { 0.0 }
-}
-
-/// `min(v, hi)` as one compare-and-select (NaN → `hi`).
-#[inline]
-fn at_most(v: f32, hi: f32) -> f32 {
-    if v < hi { v } else { hi }
 }
 
 /// Fill a table for `motor` at its `vdc` into caller buffers and return its header.

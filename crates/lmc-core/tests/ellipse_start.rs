@@ -151,6 +151,33 @@ fn torque_beyond_mtpv_gives_no_root() {
     }
 }
 
+#[test]
+fn degenerate_machine_gives_no_fast_solution_and_no_panic() {
+    let good = motors()[0].1.machine().to_f32();
+    for m in [
+        Machine { psi_m: 0.0, ..good },
+        Machine { lq: 0.0, ..good },
+        Machine {
+            ld: f32::NAN,
+            ..good
+        },
+        Machine {
+            i_max: f32::INFINITY,
+            ..good
+        },
+    ] {
+        let grid = EllipseStartGrid::new(&m);
+        for (torque, rho) in [(0.0, 0.05), (50.0, 0.05), (200.0, 0.01)] {
+            let problem = grid.start(torque, rho, 1.0 / rho);
+            assert_eq!(
+                problem.solve(FAST_HALLEY_STEPS, FAST_TOLERANCE),
+                None,
+                "{m:?}"
+            );
+        }
+    }
+}
+
 proptest! {
     #[test]
     fn start_is_finite_and_on_the_circle_for_any_finite_input(
