@@ -723,6 +723,8 @@ impl RowBuf {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
+
     use super::*;
 
     /// The fast ellipse path (private) must carry the run-time Vdc correction almost
@@ -765,6 +767,9 @@ mod tests {
                 }
             }
         }
+        std::println!(
+            "fast path took {fast}/{needed} corrected points, worst |Δid| {worst:.2e} A vs bracketed"
+        );
         assert!(needed > 1000, "only {needed} corrected points");
         assert!(fast * 100 >= needed * 95, "fast path took {fast}/{needed}");
         assert!(worst < 2e-3, "fast vs bracketed: worst |Δid| {worst} A");
