@@ -7,8 +7,8 @@ use std::hint::black_box;
 use std::sync::OnceLock;
 
 use gungraun::{library_benchmark, library_benchmark_group, main};
-use lmc::core::boundary::{A2Result, a2_march};
 use lmc::core::conventions::{flux_limit_wb, vmax_from_vdc};
+use lmc::core::march::{A2Result, a2_march};
 use lmc::core::{Command, Machine, Motor, OperatingPoint, SolveError, Table, optimal_current};
 
 #[path = "common/inputs.rs"]
@@ -89,6 +89,7 @@ fn kkt_clarabel((motor, (t, s, v)): (Motor, inputs::Input)) -> lmc_tablegen::kkt
         black_box(f64::from(t)),
         black_box(f64::from(s)),
         black_box(f64::from(v)),
+        1000.0,
     ))
 }
 

@@ -19,6 +19,12 @@ use num_traits::Float;
 /// `2π/60`: rpm → rad/s.
 pub const RPM_TO_RAD_S: f64 = core::f64::consts::PI / 30.0;
 
+/// `√3`: DC-link volts per volt of peak phase voltage with linear SVPWM.
+pub const SQRT_3: f64 = 1.732_050_807_568_877_2;
+
+/// `1/√3`: peak phase voltage per volt of DC link with linear SVPWM.
+pub const INV_SQRT_3: f64 = 0.577_350_269_189_625_8;
+
 /// Electrical angular speed ω (rad/s) of a machine with `poles` poles turning at
 /// `speed_rpm` (mechanical rpm): `ω = speed_rpm · 2π/60 · poles/2`.
 pub fn electrical_speed_rad_s(speed_rpm: f64, poles: u32) -> f64 {

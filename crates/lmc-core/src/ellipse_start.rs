@@ -6,7 +6,7 @@
 //!
 //! In the flux plane the voltage ellipse is the circle `λd² + λq² = ρ²`. Write
 //! `λd = ρ·c`, `λq = ρ·√(1 − c²)`. The torque curve of `T` is `λq·(a + b·λd) = t` with
-//! `a = ψm·Lq`, `b = Ld − Lq`, `t = T·Ld·Lq/(3p/4)` ([`crate::boundary::TorqueConic`]), so
+//! `a = ψm·Lq`, `b = Ld − Lq`, `t = T·Ld·Lq/(3p/4)` ([`crate::conic::TorqueConic`]), so
 //! on the circle it reads
 //!
 //! ```text
@@ -32,10 +32,10 @@
 //! convergence; one step almost always suffices, see the README's Performance section)
 //! until the predicted error is below a tolerance. Near the tangency with MTPV the root is
 //! double and convergence slows: there it gives up and the caller takes the bracketed
-//! [`crate::boundary::TorqueConic::solve`].
+//! [`crate::conic::TorqueConic::solve`].
 use num_traits::Float;
 
-use crate::boundary::TorqueConic;
+use crate::conic::TorqueConic;
 use crate::interp::{at_least_zero, cell, lerp};
 use crate::machine::Machine;
 

@@ -8,30 +8,20 @@ use num_traits::Float;
 
 use crate::machine::Machine;
 
-/// Which limits bound the maximum torque (paper Fig. 3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum EnvelopeRegion {
-    /// Constant-torque region: MTPA on the current circle, inside the voltage ellipse.
-    MtpaCircle,
-    /// Both limits active: the intersection of circle and ellipse.
-    CircleEllipse,
-    /// Maximum torque per volt: tangency of a torque curve with the ellipse, inside the
-    /// circle.
-    Mtpv,
-    /// No current inside the circle meets the voltage limit (possible only if
-    /// `ψm/Ld > Imax`); the point returned is the least-flux current in the circle.
-    Unreachable,
-}
-
-impl EnvelopeRegion {
-    /// Short name: `mtpa-circle`, `circle-ellipse`, `mtpv`, `unreachable`.
-    pub const fn name(self) -> &'static str {
-        match self {
-            EnvelopeRegion::MtpaCircle => "mtpa-circle",
-            EnvelopeRegion::CircleEllipse => "circle-ellipse",
-            EnvelopeRegion::Mtpv => "mtpv",
-            EnvelopeRegion::Unreachable => "unreachable",
-        }
+crate::vocabulary! {
+    /// Which limits bound the maximum torque (paper Fig. 3).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub enum EnvelopeRegion("envelope region") {
+        /// Constant-torque region: MTPA on the current circle, inside the voltage ellipse.
+        MtpaCircle = "mtpa-circle",
+        /// Both limits active: the intersection of circle and ellipse.
+        CircleEllipse = "circle-ellipse",
+        /// Maximum torque per volt: tangency of a torque curve with the ellipse, inside the
+        /// circle.
+        Mtpv = "mtpv",
+        /// No current inside the circle meets the voltage limit (possible only if
+        /// `ψm/Ld > Imax`); the point returned is the least-flux current in the circle.
+        Unreachable = "unreachable",
     }
 }
 

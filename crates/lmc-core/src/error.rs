@@ -2,7 +2,7 @@
 //! [`crate::table::Flags`]).
 use core::fmt;
 
-use crate::motor::Param;
+use crate::params::Param;
 
 /// What is wrong with a motor parameter.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,6 +102,16 @@ pub enum SolveError {
         /// The DC-link voltage asked for (V).
         vdc: f64,
     },
+    /// A table up to `rpm_max` was asked for, but the motor's finite top speed at `vdc`
+    /// ([`crate::solver::top_speed_rpm`]) is lower.
+    BeyondTopSpeed {
+        /// The motor's `rpm_max` (rpm).
+        rpm_max: f64,
+        /// The top speed (rpm).
+        top_speed_rpm: f64,
+        /// The DC-link voltage (V).
+        vdc: f64,
+    },
 }
 
 impl fmt::Display for SolveError {
@@ -116,6 +126,14 @@ impl fmt::Display for SolveError {
             SolveError::NoFeasiblePoint { speed_rpm, vdc } => write!(
                 f,
                 "no current within the current limit meets the voltage limit at {speed_rpm} rpm and {vdc} V"
+            ),
+            SolveError::BeyondTopSpeed {
+                rpm_max,
+                top_speed_rpm,
+                vdc,
+            } => write!(
+                f,
+                "`rpm_max` = {rpm_max} rpm is beyond the motor's top speed of {top_speed_rpm:.1} rpm at {vdc} V (there the back-EMF exceeds the voltage limit even with all the current in field weakening, id = -i_max): lower rpm_max below {top_speed_rpm:.1}, or raise vdc or i_max"
             ),
         }
     }
@@ -134,6 +152,10 @@ pub enum TableError {
         n_speed: usize,
         /// Torque-axis points.
         n_torque: usize,
+        /// Most speed-axis points supported.
+        max_speed: usize,
+        /// Most torque-axis points supported.
+        max_torque: usize,
     },
     /// A data slice has the wrong length.
     LengthMismatch {
@@ -182,11 +204,14 @@ pub enum TableError {
 impl fmt::Display for TableError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            TableError::BadLayout { n_speed, n_torque } => write!(
+            TableError::BadLayout {
+                n_speed,
+                n_torque,
+                max_speed,
+                max_torque,
+            } => write!(
                 f,
-                "table layout {n_speed}x{n_torque} is not supported: speed axis 2..={}, torque axis 2..={} points",
-                crate::table::MAX_SPEED_NODES,
-                crate::table::MAX_TORQUE_NODES
+                "table layout {n_speed}x{n_torque} is not supported: speed axis 2..={max_speed}, torque axis 2..={max_torque} points"
             ),
             TableError::LengthMismatch {
                 what,

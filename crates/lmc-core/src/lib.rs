@@ -28,6 +28,7 @@
 #![forbid(unsafe_code)]
 
 pub mod boundary;
+pub mod conic;
 pub mod conventions;
 pub mod ellipse_start;
 pub mod envelope;
@@ -36,14 +37,19 @@ pub mod image;
 mod interp;
 pub mod loss;
 pub mod machine;
+pub mod march;
 pub mod motor;
+pub mod numeric;
+pub mod params;
 pub mod quartic;
 pub mod solver;
 pub mod table;
+pub mod vocabulary;
 
 pub use error::{ParamError, SolveError, TableError};
 pub use loss::{LossBreakdown, LossCoefficients};
 pub use machine::Machine;
-pub use motor::{Motor, MotorParams, Param, VoltageModel};
+pub use motor::Motor;
+pub use params::{MotorParams, Param, VoltageModel};
 pub use solver::{ActiveConstraint, OperatingPoint, max_torque, optimal_current};
 pub use table::{Command, Flags, Table, TableHeader, TableLayout};

@@ -8,7 +8,7 @@
 //! `P_t = k1·id² + k2·iq² + k3·id + k4`.
 use num_traits::Float;
 
-use crate::motor::MotorParams;
+use crate::params::MotorParams;
 
 /// Loss breakdown (W) at one operating point.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -53,6 +53,7 @@ use num_traits::Float;
 
 use crate::loss::LossCoefficients;
 use crate::machine::Machine;
+use crate::numeric::{NewtonStep, newton_in_bracket};
 
 /// Upper bound on Newton iterations of [`interior_optimum_id`]; typically 4–7 are used.
 pub const MAX_NEWTON_ITERATIONS: usize = 60;
@@ -127,31 +128,21 @@ pub fn interior_optimum_id<F: Float>(m: &Machine<F>, k: &LossCoefficients<F>, to
     let two = F::one() + F::one();
     let tq = torque_nm / m.torque_const;
     let c = k.k2 * tq * tq;
-    let mut lo = -(k.k3 + two * c * (-m.saliency()) / (m.psi_m * m.psi_m * m.psi_m)) / (two * k.k1);
-    let mut hi = F::zero();
-    let mut id = F::zero();
+    let lo = -(k.k3 + two * c * (-m.saliency()) / (m.psi_m * m.psi_m * m.psi_m)) / (two * k.k1);
     let tol = F::epsilon() * (two + two);
-    for _ in 0..MAX_NEWTON_ITERATIONS {
-        let (h, dh) = loss_slope_on_curve(m, k, torque_nm, id);
-        if h == F::zero() {
-            break;
-        }
-        if h > F::zero() {
-            hi = id;
-        } else {
-            lo = id;
-        }
-        let mut next = id - h / dh;
-        if !(next >= lo && next <= hi) {
-            next = (lo + hi) / two;
-        }
-        let step = (next - id).abs();
-        id = next;
-        if step <= tol * (F::one() + id.abs()) || hi - lo <= tol * (F::one() + id.abs()) {
-            break;
-        }
-    }
-    id
+    let converged = |s: &NewtonStep<F>| {
+        let scale = tol * (F::one() + s.to.abs());
+        (s.to - s.from).abs() <= scale || s.hi - s.lo <= scale
+    };
+    let slope = |id| loss_slope_on_curve(m, k, torque_nm, id);
+    newton_in_bracket(
+        slope,
+        false,
+        (lo, F::zero()),
+        F::zero(),
+        MAX_NEWTON_ITERATIONS,
+        converged,
+    )
 }
 
 /// MTPA: the d current (A) of least current magnitude that makes `torque_nm` — the

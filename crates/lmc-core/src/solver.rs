@@ -5,33 +5,37 @@ use crate::conventions::flux_limit_wb;
 use crate::envelope::{EnvelopePoint, EnvelopeRegion, max_torque_point};
 use crate::error::SolveError;
 use crate::loss::LossBreakdown;
-use crate::motor::{Motor, VoltageModel};
+use crate::motor::Motor;
+use crate::params::VoltageModel;
 use crate::quartic::interior_optimum_id;
 
 /// Relative tolerance for reporting a limit as active.
 pub const ACTIVE_TOLERANCE: f64 = 1e-6;
 
-/// Which inequality constraints are active at an operating point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ActiveConstraint {
-    /// Interior optimum (A1): neither limit is active.
-    None,
-    /// On the voltage limit (eq. 13).
-    Voltage,
-    /// On the current limit (eq. 14).
-    Current,
-    /// On both limits.
-    VoltageAndCurrent,
+crate::vocabulary! {
+    /// Which inequality constraints are active at an operating point.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub enum ActiveConstraint("active constraint") {
+        /// Interior optimum (A1): neither limit is active.
+        None = "interior",
+        /// On the voltage limit (eq. 13).
+        Voltage = "voltage",
+        /// On the current limit (eq. 14).
+        Current = "current",
+        /// On both limits.
+        VoltageAndCurrent = "voltage+current",
+    }
 }
 
 impl ActiveConstraint {
-    /// Short lower-case name: `interior`, `voltage`, `current`, `voltage+current`.
-    pub const fn name(self) -> &'static str {
-        match self {
-            ActiveConstraint::None => "interior",
-            ActiveConstraint::Voltage => "voltage",
-            ActiveConstraint::Current => "current",
-            ActiveConstraint::VoltageAndCurrent => "voltage+current",
+    /// The constraint set with the voltage limit active iff `voltage` and the current limit
+    /// iff `current`.
+    pub const fn from_limits(voltage: bool, current: bool) -> ActiveConstraint {
+        match (voltage, current) {
+            (false, false) => ActiveConstraint::None,
+            (true, false) => ActiveConstraint::Voltage,
+            (false, true) => ActiveConstraint::Current,
+            (true, true) => ActiveConstraint::VoltageAndCurrent,
         }
     }
 }
@@ -98,6 +102,27 @@ fn torque_limit(motor: &Motor, omega: f64, vmax: f64, direction: f64) -> Option<
             Some((t, id, m.iq_for_torque(t, id)))
         }
     }
+}
+
+/// The finite top speed (rpm) of `motor` at `vdc`, if it has one: the speed at which the
+/// back-EMF exceeds the voltage limit even with all the current in field weakening
+/// (`id = −Imax`, `iq = 0`), `ω_top = √(Vmax² − (rs'·Imax)²)/(ψm − Ld·Imax)` with `rs' = 0`
+/// for the paper's voltage model. `None` when `ψm ≤ Ld·Imax` (the characteristic current
+/// `ψm/Ld` lies inside the current circle, so the motor can run at any speed). Beyond the
+/// top speed [`max_torque`] has no motoring point; a table's `rpm_max` must stay below it.
+pub fn top_speed_rpm(motor: &Motor, vdc: f64) -> Option<f64> {
+    let p = motor.params();
+    let residual_flux = p.psi_m - p.ld * p.i_max;
+    if residual_flux <= 0.0 {
+        return None;
+    }
+    let ohmic = match p.voltage_model {
+        VoltageModel::NoOhmicDrop => 0.0,
+        VoltageModel::WithOhmicDrop => p.rs * p.i_max,
+    };
+    let vmax = motor.vmax(vdc);
+    let emf = num_traits::Float::sqrt((vmax * vmax - ohmic * ohmic).max(0.0));
+    Some(emf / residual_flux / crate::conventions::electrical_rad_s_per_rpm(p.poles))
 }
 
 /// Maximum motoring torque (N·m) at `speed_rpm` and `vdc`, with its current and region
@@ -205,12 +230,7 @@ fn finish(
     let i_max = motor.params().i_max;
     let v_on = v2 >= vmax * vmax * (1.0 - ACTIVE_TOLERANCE);
     let i_on = i2 >= i_max * i_max * (1.0 - ACTIVE_TOLERANCE);
-    let constraint = match (v_on, i_on) {
-        (false, false) => ActiveConstraint::None,
-        (true, false) => ActiveConstraint::Voltage,
-        (false, true) => ActiveConstraint::Current,
-        (true, true) => ActiveConstraint::VoltageAndCurrent,
-    };
+    let constraint = ActiveConstraint::from_limits(v_on, i_on);
     OperatingPoint {
         id_a: id,
         iq_a: iq,

@@ -56,6 +56,14 @@ def test_invalid_motor_parameters_raise_value_error_naming_them(key, value):
         lmc.Motor(**{**P, key: value})
 
 
+def test_table_beyond_the_top_speed_raises_value_error_naming_it():
+    # psi_m - ld*i_max = 0.034 Wb: back-EMF reaches 240/sqrt(3) V at 12 972 rpm (6 poles).
+    top_rpm = 240 / math.sqrt(3) / 0.034 / (math.pi / 30 * 3)
+    m = lmc.Motor(**{**P, "ld": 100e-6, "rpm_max": 20000.0})
+    with pytest.raises(ValueError, match=f"top speed of {top_rpm:.1f} rpm"):
+        lmc.Table.generate(m)
+
+
 def test_bad_toml_and_missing_file():
     with pytest.raises(ValueError, match="`lq`"):
         lmc.Motor.from_toml_str(lmc.Motor.paper().to_toml().replace("lq = ", "lqq = "))

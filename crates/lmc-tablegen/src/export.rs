@@ -7,10 +7,11 @@ use std::fmt::Write as _;
 
 use lmc_core::TableHeader;
 
+use crate::certificate::Certificate;
 use crate::efficiency::MapPoint;
 use crate::generate::Generated;
-use crate::kkt::CrossRow;
 use crate::scan::ScanRow;
+use lmc_core::ActiveConstraint;
 
 fn csv_bytes(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -79,10 +80,11 @@ pub fn table_csv(g: &Generated) -> Vec<u8> {
     csv_bytes(&header, rows)
 }
 
-/// `crosscheck.csv`: the quartic method beside clarabel and/or the scan, per point.
+/// `crosscheck.csv`: the quartic method beside clarabel's certificate and/or the scan,
+/// per point.
 pub fn crosscheck_csv(
     g: &Generated,
-    kkt: Option<&[CrossRow]>,
+    kkt: Option<&[Certificate]>,
     scan: Option<&[ScanRow]>,
 ) -> Vec<u8> {
     let mut header = vec![
@@ -98,17 +100,20 @@ pub fn crosscheck_csv(
             "id_kkt_a",
             "iq_kkt_a",
             "loss_kkt_w",
+            "lower_bound_w",
+            "gap_rel",
             "d_current_a",
-            "d_loss_rel",
+            "curvature_w_per_a2",
             "mu_current",
             "mu_voltage",
             "kkt_active",
             "kkt_status",
-            "kkt_agrees",
+            "kkt_attempts",
+            "kkt_verdict",
         ]);
     }
     if scan.is_some() {
-        header.extend(["id_scan_a", "iq_scan_a", "loss_scan_w", "scan_agrees"]);
+        header.extend(["id_scan_a", "iq_scan_a", "loss_scan_w", "scan_verdict"]);
     }
     let rows = g.points.iter().enumerate().map(|(k, p)| {
         let op = p.op;
@@ -121,25 +126,7 @@ pub fn crosscheck_csv(
             op.constraint.name().into(),
         ];
         if let Some(rows) = kkt {
-            let c = &rows[k];
-            let active = match (c.kkt.voltage_active, c.kkt.current_active) {
-                (false, false) => "interior",
-                (true, false) => "voltage",
-                (false, true) => "current",
-                (true, true) => "voltage+current",
-            };
-            r.extend([
-                num(c.kkt.id_a),
-                num(c.kkt.iq_a),
-                num(c.kkt.loss_w),
-                num(c.current_diff_a()),
-                num(c.loss_diff_rel()),
-                num(c.kkt.mu_current),
-                num(c.kkt.mu_voltage),
-                active.into(),
-                c.kkt.status.into(),
-                u8::from(c.agrees()).to_string(),
-            ]);
+            r.extend(certificate_columns(&rows[k]));
         }
         if let Some(rows) = scan {
             let s = &rows[k];
@@ -147,12 +134,31 @@ pub fn crosscheck_csv(
                 num(s.id_scan_a),
                 num(s.iq_scan_a),
                 num(s.loss_scan_w),
-                u8::from(s.agrees()).to_string(),
+                s.verdict.name().into(),
             ]);
         }
         r
     });
     csv_bytes(&header, rows)
+}
+
+fn certificate_columns(c: &Certificate) -> [String; 13] {
+    let active = ActiveConstraint::from_limits(c.kkt.voltage_active, c.kkt.current_active).name();
+    [
+        num(c.kkt.id_a),
+        num(c.kkt.iq_a),
+        num(c.kkt.loss_w),
+        num(c.lower_bound_w),
+        num(c.gap_rel()),
+        num(c.current_diff_a()),
+        num(c.curvature_w_per_a2),
+        num(c.kkt.mu_current),
+        num(c.kkt.mu_voltage),
+        active.into(),
+        c.kkt.status.name().into(),
+        c.attempts.to_string(),
+        c.verdict.name().into(),
+    ]
 }
 
 /// `efficiency_map.csv` (paper Fig. 12); beyond the envelope the operating columns are

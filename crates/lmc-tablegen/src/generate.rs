@@ -7,7 +7,7 @@
 use indicatif::{ParallelProgressIterator, ProgressBar};
 use lmc_core::envelope::EnvelopePoint;
 use lmc_core::image::{MotorRecord, encode, image_len};
-use lmc_core::table::fill_speed_row;
+use lmc_core::table::{check_servable, fill_speed_row};
 use lmc_core::{OperatingPoint, Table, TableHeader, TableLayout, optimal_current};
 use rayon::prelude::*;
 
@@ -73,6 +73,7 @@ pub fn generate(
 ) -> Result<Generated, Error> {
     layout.validate()?;
     let m = &motor.motor;
+    check_servable(m)?;
     let p = *m.params();
     progress.set_length(layout.n_speed as u64);
     let rows: Vec<_> = (0..layout.n_speed)

@@ -10,17 +10,23 @@
 //! |---|---|
 //! | [`motor_file`] | the motor TOML format and presets |
 //! | [`generate`] | the table and its grid of operating points (rayon) |
-//! | [`kkt`] | the SOCP cross-check (clarabel) |
+//! | [`kkt`] | one operating point as a scaled SOCP (clarabel) with a dual lower bound |
+//! | [`certificate`] | the KKT check: feasibility + certified loss gap per point |
 //! | [`scan`] | the paper's scanning check |
+//! | [`check`] | both checks over a table, and their summaries |
+//! | [`family`] | a documented random family of plausible motors, for tests |
 //! | [`efficiency`] | the efficiency map (Fig. 12) |
 //! | [`export`] | CSV, Rust, C and binary exports |
 //! | [`atomic`] | whole-or-nothing file writes |
 //! | [`fit`] | loss-coefficient fitting (faer) |
 //! | [`owned`] | a table owning its data, for long-lived std users |
 pub mod atomic;
+pub mod certificate;
+pub mod check;
 pub mod efficiency;
 pub mod error;
 pub mod export;
+pub mod family;
 pub mod fit;
 pub mod generate;
 pub mod kkt;

@@ -224,6 +224,35 @@ fn exports_round_trip_to_the_core_table() {
 }
 
 #[test]
+fn a_motor_run_beyond_its_top_speed_is_refused_naming_the_top_speed() {
+    // ψm − Ld·Imax = 0.074 − 100e-6·400 = 0.034 Wb: the back-EMF at id = −Imax reaches
+    // Vmax = 240/√3 V at ω = Vmax/0.034 rad/s, i.e. 12 972 rpm with 6 poles.
+    let top_rpm = 240.0 / 3f64.sqrt() / 0.034 / (std::f64::consts::PI / 30.0 * 3.0);
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(repo().join("motors/paper-fcev.toml")).unwrap();
+    let file = dir.path().join("fast.toml");
+    let text = good
+        .replace("ld = 375e-6", "ld = 100e-6")
+        .replace("rpm_max = 11000.0", "rpm_max = 20000.0");
+    assert_ne!(text, good.replace("ld = 375e-6", "ld = 100e-6"));
+    std::fs::write(&file, text).unwrap();
+    let out = dir.path().join("out");
+    let (code, err) = run_err(&[
+        "--motor",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("top speed") && err.contains(&format!("{top_rpm:.1}")),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
 fn bad_motor_files_name_the_key_and_file_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let good = std::fs::read_to_string(repo().join("motors/paper-fcev.toml")).unwrap();

@@ -9,16 +9,16 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressStyle};
 use lmc_core::TableLayout;
 use lmc_tablegen::atomic::write_atomic;
+use lmc_tablegen::certificate::{self, Certificate};
+use lmc_tablegen::check::{self, KktSummary, ScanSummary};
 use lmc_tablegen::efficiency::efficiency_map;
-use lmc_tablegen::generate::{Generated, GridPoint, generate};
-use lmc_tablegen::kkt::{self, CrossRow};
+use lmc_tablegen::generate::{Generated, generate};
 use lmc_tablegen::motor_file::{MotorFile, load_motor, preset};
-use lmc_tablegen::scan::{self, ScanRow};
+use lmc_tablegen::scan::ScanRow;
 use lmc_tablegen::{Error, NamedMotor, export, fit};
-use rayon::prelude::*;
 
 /// Loss-minimizing current tables for IPM motors (Lee, Nam et al., 2009).
 #[derive(Parser, Debug)]
@@ -141,44 +141,73 @@ fn progress(quiet: bool, what: &str) -> ProgressBar {
 }
 
 struct Checks {
-    kkt: Option<Vec<CrossRow>>,
+    kkt: Option<Vec<Certificate>>,
     scan: Option<Vec<ScanRow>>,
 }
 
-/// Run `check` on every grid point in parallel, with a progress bar named `what`.
-fn check_points<T: Send>(
-    g: &Generated,
-    quiet: bool,
-    what: &str,
-    check: impl Fn(&GridPoint) -> T + Sync + Send,
-) -> Vec<T> {
-    let pb = progress(quiet, what);
-    pb.set_length(g.points.len() as u64);
-    let rows = g
-        .points
-        .par_iter()
-        .progress_with(pb.clone())
-        .map(check)
-        .collect();
-    pb.finish_and_clear();
-    rows
+fn run_checks(g: &Generated, which: &[Check], quiet: bool) -> Checks {
+    fn with_bar<T>(quiet: bool, what: &str, f: impl FnOnce(&ProgressBar) -> T) -> T {
+        let pb = progress(quiet, what);
+        let out = f(&pb);
+        pb.finish_and_clear();
+        out
+    }
+    Checks {
+        kkt: which
+            .contains(&Check::Kkt)
+            .then(|| with_bar(quiet, "kkt", |pb| check::certify_table(g, pb))),
+        scan: which
+            .contains(&Check::Scan)
+            .then(|| with_bar(quiet, "scan", |pb| check::scan_table(g, pb))),
+    }
 }
 
-fn run_checks(g: &Generated, which: &[Check], quiet: bool) -> Checks {
-    let motor = &g.motor.motor;
-    let vdc = motor.params().vdc;
-    let kkt = which.contains(&Check::Kkt).then(|| {
-        check_points(g, quiet, "kkt", |p| CrossRow {
-            speed_rpm: p.speed_rpm,
-            torque_nm: p.torque_nm,
-            op: p.op,
-            kkt: kkt::solve(motor, p.torque_nm, p.speed_rpm, vdc),
-        })
-    });
-    let scan = which
-        .contains(&Check::Scan)
-        .then(|| check_points(g, quiet, "scan", |p| scan::scan_point(motor, p)));
-    Checks { kkt, scan }
+fn pass_fail(passed: bool, bad: usize) -> String {
+    if passed {
+        "PASS".to_string()
+    } else {
+        format!("FAIL ({bad} points)")
+    }
+}
+
+/// Print the KKT verdict; `true` if it passed.
+fn report_kkt(certs: &[Certificate]) -> bool {
+    let s = KktSummary::of(certs);
+    println!(
+        "kkt check (clarabel SOCP certificate, all inequality constraints): {} points: {} certified, {} uncertified, {} infeasible, {} beaten; {} re-solved; worst certified gap {:.2e} of the loss ({:.2} of the allowed {:.0e} + {:.0e} x rated copper loss); worst |d(id,iq)| to clarabel {:.2e} A, {} beyond {} A where the valley is steep; active: voltage {}, current {}: {}",
+        s.points,
+        s.certified,
+        s.uncertified,
+        s.infeasible,
+        s.beaten,
+        s.resolved,
+        s.worst_gap_rel,
+        s.worst_gap_fraction,
+        certificate::GAP_REL,
+        certificate::GAP_FLOOR_REL,
+        s.worst_current_diff_a,
+        s.current_disagreements,
+        certificate::CURRENT_TOL_A,
+        s.voltage_active,
+        s.current_active,
+        pass_fail(s.passed(), s.infeasible + s.beaten)
+    );
+    s.passed()
+}
+
+/// Print the scan verdict; `true` if it passed.
+fn report_scan(rows: &[ScanRow]) -> bool {
+    let s = ScanSummary::of(rows);
+    println!(
+        "scan check (paper's scanning method, {:.3} A mesh): {} points scanned, worst |d id| = {:.3} A, largest loss the scan beat the table by = {:.2e} (relative; <= 0 means never; allowed {:.0e}): {}",
+        s.step_a,
+        s.scanned,
+        s.worst_id_diff_a,
+        s.worst_gain_rel,
+        certificate::GAP_REL,
+        pass_fail(s.passed(), s.beaten)
+    );
+    s.passed()
 }
 
 fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
@@ -199,66 +228,12 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     let checks = run_checks(&g, &args.check, args.quiet);
     let t_check = start.elapsed() - t_gen;
 
-    // Verdicts.
     let mut failed = Vec::new();
-    if let Some(rows) = &checks.kkt {
-        let bad = rows.iter().filter(|r| !r.agrees()).count();
-        let worst_i = rows
-            .iter()
-            .map(CrossRow::current_diff_a)
-            .fold(0.0, f64::max);
-        let worst_w = rows
-            .iter()
-            .map(|r| (r.op.loss.total_w - r.kkt.loss_w).abs())
-            .fold(0.0, f64::max);
-        let worst_l = rows
-            .iter()
-            .filter(|r| r.kkt.loss_w >= 1.0)
-            .map(|r| r.loss_diff_rel().abs())
-            .fold(0.0, f64::max);
-        let unsolved = rows.iter().filter(|r| !r.kkt.solved).count();
-        let active_v = rows.iter().filter(|r| r.kkt.voltage_active).count();
-        let active_i = rows.iter().filter(|r| r.kkt.current_active).count();
-        println!(
-            "kkt check (clarabel SOCP, all inequality constraints): {} points, worst |d(id,iq)| = {worst_i:.2e} A, worst |d loss| = {worst_w:.2e} W ({worst_l:.2e} relative where loss >= 1 W), {unsolved} unsolved; active: voltage {active_v}, current {active_i}; tolerance {} A / {:.0e}: {}",
-            rows.len(),
-            kkt::TOLERANCE_A,
-            kkt::TOLERANCE_LOSS,
-            if bad == 0 {
-                "PASS".to_string()
-            } else {
-                format!("FAIL ({bad} points)")
-            }
-        );
-        if bad > 0 {
-            failed.push("kkt");
-        }
+    if checks.kkt.as_deref().is_some_and(|c| !report_kkt(c)) {
+        failed.push("kkt");
     }
-    if let Some(rows) = &checks.scan {
-        let bad = rows.iter().filter(|r| !r.agrees()).count();
-        let scanned: Vec<_> = rows.iter().filter(|r| !r.id_scan_a.is_nan()).collect();
-        let worst_id = scanned
-            .iter()
-            .map(|r| (r.id_scan_a - r.point.op.id_a).abs())
-            .fold(0.0, f64::max);
-        let worst_gain = scanned
-            .iter()
-            .map(|r| (r.point.op.loss.total_w - r.loss_scan_w) / r.loss_scan_w)
-            .fold(f64::NEG_INFINITY, f64::max);
-        println!(
-            "scan check (paper's scanning method, {} A mesh): {} points scanned, worst |d id| = {worst_id:.3} A, largest loss the scan beat the table by = {:.2e} (relative; <= 0 means never): {}",
-            scan::MESH_STEP_A,
-            scanned.len(),
-            worst_gain,
-            if bad == 0 {
-                "PASS".to_string()
-            } else {
-                format!("FAIL ({bad} points)")
-            }
-        );
-        if bad > 0 {
-            failed.push("scan");
-        }
+    if checks.scan.as_deref().is_some_and(|r| !report_scan(r)) {
+        failed.push("scan");
     }
 
     let map = efficiency_map(&g.motor.motor, args.map_n_speed, args.map_n_torque)?;

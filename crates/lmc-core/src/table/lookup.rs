@@ -1,68 +1,16 @@
-//! The loss-minimizing current table for flash, and the per-tick lookup with the run-time
-//! DC-link voltage correction (paper §3.1–3.2, Figs. 2 and 4).
-//!
-//! # Layout (chosen for accuracy per byte)
-//!
-//! * Speed axis: `n_speed` points spaced evenly over `0 ..= rpm_max` (mechanical rpm);
-//!   negative speeds use `|speed|` (the model is even in ω).
-//! * Torque axis **normalised to the envelope**: `τ = |T|/T_max(speed)`, `n_torque` points
-//!   spaced evenly over `0 ..= 1`, so every node is a reachable operating point.
-//! * Stored: `tmax_nm[n_speed]` (the maximum torque at each speed node at the table's
-//!   `vdc`) and `id_a[n_speed × n_torque]` (row-major by speed): the **interior optimum**
-//!   `id*` of algorithm A1 (the quartic's root), not yet moved to the limits. It is a smooth
-//!   function of torque and speed, so bilinear interpolation of it is accurate, and it does
-//!   not depend on the DC-link voltage. The q current is computed from the torque
-//!   equation, `iq = T/((3p/4)·u(id))`, so the commanded torque is met exactly.
-//!
-//! The paper stores the optimum already moved onto the 240 V ellipse and corrects it on
-//! line when Vdc drops; here the same on-line step (the exact A2) does both jobs, so the
-//! boundary optimum is exact at every Vdc instead of interpolated across the kink where the
-//! voltage limit becomes active. With the paper's choice the 64 × 32 table's worst excess
-//! loss was 5 % (near MTPV at 240 V); with this one see the measured numbers in the README.
-//!
-//! The default layout ([`TableLayout::DEFAULT`], 64 × 32) takes 8448 bytes of f32 data.
-//!
-//! # Per tick ([`Table::lookup`])
-//!
-//! 1. Sanitise inputs (NaN/∞ torque → 0; NaN/∞ speed → `rpm_max` with zero torque;
-//!    `vdc` NaN/∞/≤ 0 → 0 V), each flagged.
-//! 2. Bilinear lookup of `id*` over (speed, τ), `iq` from the torque equation.
-//! 3. Check the point against the current circle and the voltage ellipse at the *actual*
-//!    speed and DC-link voltage. The loss along the torque curve is convex and the
-//!    feasible part of the curve is one interval ([`crate::boundary`]), so if the point
-//!    is outside, the optimum is the nearest feasible point of the same torque curve:
-//!    * torque beyond the actual envelope → the envelope point, flagged `DERATED`;
-//!    * outside the ellipse → the exact intersection of the torque curve with the ellipse
-//!      (the paper's A2, made exact). Fast path: a start point tabulated over the
-//!      normalised problem, from the inputs alone, and usually one Halley step
-//!      ([`crate::ellipse_start`]); if that does not converge (near MTPV) or lands outside
-//!      the circle, the bracketed [`crate::boundary::TorqueConic::solve`] below;
-//!    * outside the circle → the same on the circle.
-//!
-//! Every output is inside the circle and the ellipse shrunk by [`LIMIT_MARGIN`]
-//! (except when no such point exists: `UNREACHABLE`). Work is bounded: the fast path's
-//! at most [`FAST_HALLEY_STEPS`] steps, then at most three conic solves of at most
-//! [`CONIC_ITERATIONS`] Newton steps each, and a few square roots.
+//! The validated table ([`Table`]) and the per-tick lookup with the run-time DC-link
+//! correction ([`Table::lookup`]; see the [module docs](super)).
 use bitflags::bitflags;
 use num_traits::Float;
 
-use crate::boundary::TorqueConic;
-use crate::conventions::electrical_rad_s_per_rpm;
+use super::layout::{MAX_SPEED_NODES, TableHeader};
+use crate::conic::TorqueConic;
+use crate::conventions::INV_SQRT_3;
 use crate::ellipse_start::EllipseStartGrid;
-use crate::envelope::{
-    EnvelopePoint, EnvelopeRegion, max_torque_point_from, mtpa_on_circle, mtpv_flux_d,
-};
+use crate::envelope::{EnvelopeRegion, max_torque_point_from, mtpa_on_circle, mtpv_flux_d};
 use crate::error::TableError;
 use crate::interp::{at_least_zero, at_most, cell, lerp};
 use crate::machine::Machine;
-use crate::motor::Motor;
-use crate::quartic::interior_optimum_id;
-use crate::solver::max_torque;
-
-/// Most speed nodes a table may have (the per-tick path keeps one f32 per node in RAM).
-pub const MAX_SPEED_NODES: usize = 128;
-/// Most torque nodes a table may have.
-pub const MAX_TORQUE_NODES: usize = RowBuf::CAPACITY;
 
 /// Relative inward margin on both limits for per-tick outputs (absorbs f32 rounding).
 pub const LIMIT_MARGIN: f32 = 1e-5;
@@ -77,106 +25,6 @@ pub const CONIC_TOLERANCE: f32 = 3e-4;
 pub const FAST_HALLEY_STEPS: usize = 4;
 /// Predicted error (in units of ρ) at which the fast ellipse intersection stops.
 pub const FAST_TOLERANCE: f32 = 1e-6;
-/// `1/√3`: peak phase voltage per volt of DC link with linear SVPWM.
-const INV_SQRT_3: f32 = 0.577_350_26;
-
-/// Grid size of a table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TableLayout {
-    /// Points on the speed axis (`0 ..= rpm_max`), ≥ 2.
-    pub n_speed: usize,
-    /// Points on the normalised torque axis (`0 ..= 1`), ≥ 2.
-    pub n_torque: usize,
-}
-
-impl TableLayout {
-    /// 64 speeds × 32 torques: 8448 bytes of data for any motor.
-    pub const DEFAULT: TableLayout = TableLayout {
-        n_speed: 64,
-        n_torque: 32,
-    };
-
-    /// Check that both axes have at least 2 points.
-    pub fn validate(&self) -> Result<(), TableError> {
-        if self.n_speed < 2 || self.n_torque < 2 || self.n_speed > 65_535 || self.n_torque > 65_535
-        {
-            Err(TableError::BadLayout {
-                n_speed: self.n_speed,
-                n_torque: self.n_torque,
-            })
-        } else {
-            Ok(())
-        }
-    }
-
-    /// Check that data slices of lengths `tmax_len` and `id_len` fit this layout.
-    pub fn check_lengths(&self, tmax_len: usize, id_len: usize) -> Result<(), TableError> {
-        if tmax_len != self.n_speed {
-            return Err(TableError::LengthMismatch {
-                what: "tmax_nm",
-                expected: self.n_speed,
-                got: tmax_len,
-            });
-        }
-        if id_len != self.id_len() {
-            return Err(TableError::LengthMismatch {
-                what: "id_a",
-                expected: self.id_len(),
-                got: id_len,
-            });
-        }
-        Ok(())
-    }
-
-    /// Number of `id_a` values (`n_speed × n_torque`).
-    pub fn id_len(&self) -> usize {
-        self.n_speed * self.n_torque
-    }
-
-    /// Bytes of f32 data (`tmax_nm` + `id_a`).
-    pub fn data_bytes(&self) -> usize {
-        4 * (self.n_speed + self.id_len())
-    }
-
-    /// Speed (rpm) of speed node `i`.
-    pub fn speed_rpm(&self, rpm_max: f64, i: usize) -> f64 {
-        rpm_max * i as f64 / (self.n_speed - 1) as f64
-    }
-
-    /// Normalised torque τ of torque node `j`.
-    pub fn tau(&self, j: usize) -> f64 {
-        j as f64 / (self.n_torque - 1) as f64
-    }
-}
-
-/// The constants a table's lookup needs (f32, as stored in flash).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TableHeader {
-    /// Electrical constants with the true current limit.
-    pub machine: Machine<f32>,
-    /// DC-link voltage (V) the table was made for.
-    pub vdc: f32,
-    /// Top of the speed axis (rpm).
-    pub rpm_max: f32,
-    /// Electrical rad/s per mechanical rpm (`2π/60 · poles/2`).
-    pub rad_s_per_rpm: f32,
-    /// Grid size.
-    pub layout: TableLayout,
-}
-
-impl TableHeader {
-    /// The header for `motor`'s table at its `vdc` and `rpm_max`.
-    pub fn for_motor(motor: &Motor, layout: TableLayout) -> TableHeader {
-        let p = motor.params();
-        TableHeader {
-            machine: motor.machine().to_f32(),
-            vdc: p.vdc as f32,
-            rpm_max: p.rpm_max as f32,
-            rad_s_per_rpm: electrical_rad_s_per_rpm(p.poles) as f32,
-            layout,
-        }
-    }
-}
 
 bitflags! {
     /// What the per-tick path did to produce a [`Command`]. Empty: a plain table value.
@@ -344,7 +192,7 @@ impl<'a> Table<'a> {
             inv_ld: 1.0 / m.ld,
             inv_lq: 1.0 / m.lq,
             ellipse_torque_scale: m.ld * m.lq / m.torque_const,
-            vmax_per_vdc: INV_SQRT_3 * (1.0 - LIMIT_MARGIN),
+            vmax_per_vdc: INV_SQRT_3 as f32 * (1.0 - LIMIT_MARGIN),
             limits,
             mtpa_circle: mtpa_on_circle(&limits, limits.i_max),
             ellipse_start: EllipseStartGrid::new(&m),
@@ -379,6 +227,9 @@ impl<'a> Table<'a> {
         // ≥ 0: |T| ≥ 0 and the scales are positive (NaN → the last cell).
         let y = at_most(torque_abs_nm * lerp(s0, s1, fx), self.torque_span);
         let (j, fy) = cell(y, self.last_torque_cell);
+        // The interior optimum is even in T (eq. 9 is even in iq, eq. 5 odd), so near zero
+        // torque id*(T) = a + b·T² + O(T⁴): in the first cell interpolate in T², weight fy².
+        let fy = if j == 0 { fy * fy } else { fy };
         let n = self.header.layout.n_torque;
         let row0 = i * n + j;
         let row1 = row0 + n;
@@ -648,84 +499,13 @@ impl<'a> Table<'a> {
     }
 }
 
-/// Fill a table for `motor` at its `vdc` into caller buffers and return its header.
-/// `tmax_out` needs `layout.n_speed` values, `id_out` `layout.id_len()`; see
-/// [`fill_speed_row`] for what a row holds.
-pub fn fill(
-    motor: &Motor,
-    layout: TableLayout,
-    tmax_out: &mut [f32],
-    id_out: &mut [f32],
-) -> Result<TableHeader, TableError> {
-    layout.validate()?;
-    layout.check_lengths(tmax_out.len(), id_out.len())?;
-    let p = motor.params();
-    for i in 0..layout.n_speed {
-        let speed = layout.speed_rpm(p.rpm_max, i);
-        let (env, ids) = fill_speed_row(motor, layout, speed)?;
-        tmax_out[i] = env.torque_nm as f32;
-        id_out[i * layout.n_torque..(i + 1) * layout.n_torque]
-            .copy_from_slice(ids.as_slice(layout.n_torque));
-    }
-    Ok(TableHeader::for_motor(motor, layout))
-}
-
-/// One speed row of a table: `(envelope, ids)`, the envelope point at the table's `vdc`
-/// (its torque is the row's `tmax_nm`) and the interior optimum `id*` (quartic root,
-/// clamped to `[−Imax, 0]`) at each `τ`; exposed so std callers can fill rows in parallel.
-pub fn fill_speed_row(
-    motor: &Motor,
-    layout: TableLayout,
-    speed_rpm: f64,
-) -> Result<(EnvelopePoint<f64>, RowBuf), TableError> {
-    let p = motor.params();
-    let env = max_torque(motor, speed_rpm, p.vdc)?;
-    let m = motor.machine();
-    let k = motor.loss_coefficients(motor.omega(speed_rpm));
-    let mut row = RowBuf::new();
-    for j in 0..layout.n_torque.min(RowBuf::CAPACITY) {
-        let id = interior_optimum_id(&m, &k, layout.tau(j) * env.torque_nm);
-        row.push(id.clamp(-p.i_max, 0.0) as f32);
-    }
-    Ok((env, row))
-}
-
-/// A fixed-capacity row of d currents (no allocator).
-#[derive(Clone, Copy, Debug)]
-pub struct RowBuf {
-    data: [f32; RowBuf::CAPACITY],
-    len: usize,
-}
-
-impl RowBuf {
-    /// Largest `n_torque` a row can hold.
-    pub const CAPACITY: usize = 512;
-
-    fn new() -> Self {
-        RowBuf {
-            data: [0.0; RowBuf::CAPACITY],
-            len: 0,
-        }
-    }
-
-    fn push(&mut self, v: f32) {
-        if self.len < Self::CAPACITY {
-            self.data[self.len] = v;
-            self.len += 1;
-        }
-    }
-
-    /// The first `n` values.
-    pub fn as_slice(&self, n: usize) -> &[f32] {
-        &self.data[..n.min(self.len)]
-    }
-}
-
 #[cfg(test)]
 mod tests {
     extern crate std;
 
     use super::*;
+    use crate::motor::Motor;
+    use crate::table::{TableLayout, fill};
 
     /// The fast ellipse path (private) must carry the run-time Vdc correction almost
     /// always, and agree with the bracketed solve it short-cuts; the public accuracy tests

@@ -1,0 +1,224 @@
+//! The motor's parameters — the one table of their names, units, meanings and rules —
+//! and the raw [`MotorParams`] (validated into a [`crate::Motor`]). TOML files, error
+//! messages, the Python constructor, getters and stubs all read this table.
+use crate::vocabulary;
+
+vocabulary! {
+    /// A motor parameter, named as in the TOML files and the Python keyword arguments.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub enum Param("motor parameter") {
+        /// d-axis inductance `ld` (H).
+        Ld = "ld",
+        /// q-axis inductance `lq` (H).
+        Lq = "lq",
+        /// Stator phase resistance `rs` (Ω).
+        Rs = "rs",
+        /// Permanent-magnet flux linkage `psi_m` (Wb, peak).
+        PsiM = "psi_m",
+        /// Number of poles `poles` (not pole pairs).
+        Poles = "poles",
+        /// Current limit `i_max` (A, peak).
+        IMax = "i_max",
+        /// Largest DC-link voltage `vdc` (V) the tables are made for.
+        Vdc = "vdc",
+        /// Iron-loss coefficient `c_fe` of eq. 7 (W/(Wb²·(rad/s)^γ)).
+        CFe = "c_fe",
+        /// Stray-loss coefficient `c_str` of eq. 8 (W/(A²·(rad/s)²)).
+        CStr = "c_str",
+        /// Iron-loss speed exponent `gamma` of eq. 7.
+        Gamma = "gamma",
+        /// Maximum mechanical speed `rpm_max` (rpm).
+        RpmMax = "rpm_max",
+    }
+}
+
+/// What values a parameter accepts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rule {
+    /// Finite and > 0.
+    Positive,
+    /// Finite and ≥ 0.
+    NonNegative,
+    /// An even whole number ≥ 2.
+    EvenCount,
+    /// Finite, within `[min, max]`.
+    Range {
+        /// Smallest accepted value.
+        min: f64,
+        /// Largest accepted value.
+        max: f64,
+    },
+}
+
+/// Accepted range of the iron-loss exponent γ (Steinmetz-type exponents lie in 1–2).
+pub const GAMMA_RANGE: (f64, f64) = (0.5, 3.0);
+
+impl Param {
+    /// The SI unit, for messages and file comments (empty for pure numbers).
+    pub const fn unit(self) -> &'static str {
+        match self {
+            Param::Ld | Param::Lq => "H",
+            Param::Rs => "ohm",
+            Param::PsiM => "Wb",
+            Param::Poles | Param::Gamma => "",
+            Param::IMax => "A",
+            Param::Vdc => "V",
+            Param::CFe => "W/(Wb^2 (rad/s)^gamma)",
+            Param::CStr => "W/(A^2 (rad/s)^2)",
+            Param::RpmMax => "rpm",
+        }
+    }
+
+    /// One line on what the parameter is (ASCII, for file comments and Python docs).
+    pub const fn doc(self) -> &'static str {
+        match self {
+            Param::Ld => "d-axis inductance",
+            Param::Lq => "q-axis inductance",
+            Param::Rs => "stator phase resistance",
+            Param::PsiM => "magnet flux linkage (peak)",
+            Param::Poles => "number of poles (not pole pairs)",
+            Param::IMax => "peak current limit",
+            Param::Vdc => "largest DC-link voltage the table is made for",
+            Param::CFe => "iron-loss coefficient, P_fe = c_fe w^gamma (ld^2 + lq^2) (eq. 7)",
+            Param::CStr => "stray-loss coefficient, P_str = c_str w^2 i^2 (eq. 8)",
+            Param::Gamma => "iron-loss speed exponent (eq. 7)",
+            Param::RpmMax => "maximum mechanical speed",
+        }
+    }
+
+    /// What values it accepts.
+    pub const fn rule(self) -> Rule {
+        match self {
+            Param::CFe | Param::CStr => Rule::NonNegative,
+            Param::Poles => Rule::EvenCount,
+            Param::Gamma => Rule::Range {
+                min: GAMMA_RANGE.0,
+                max: GAMMA_RANGE.1,
+            },
+            _ => Rule::Positive,
+        }
+    }
+
+    /// Whether the value is a whole number (TOML integer, Python `int`).
+    pub const fn is_count(self) -> bool {
+        matches!(self.rule(), Rule::EvenCount)
+    }
+}
+
+vocabulary! {
+    /// Which steady-state voltage the voltage limit (eq. 10) uses.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+    pub enum VoltageModel("voltage model") {
+        /// The paper's eqs. 3–4: `vd = −ω·Lq·iq`, `vq = ω·(Ld·id + ψm)`; the ohmic drop is
+        /// neglected, so the limit is an ellipse in the current plane (eq. 11).
+        #[default]
+        NoOhmicDrop = "no-ohmic-drop",
+        /// `vd = rs·id − ω·Lq·iq`, `vq = rs·iq + ω·(Ld·id + ψm)`, as femagtools and
+        /// MathWorks' tools use. Costs 1–2 % of torque in field weakening. Only the exact
+        /// solver honours it; the per-tick run-time correction always uses the ellipse.
+        WithOhmicDrop = "with-ohmic-drop",
+    }
+}
+
+/// Raw motor parameters, SI units (see [`crate::conventions`]). Validate them with
+/// [`crate::Motor::new`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotorParams {
+    /// d-axis inductance Ld (H).
+    pub ld: f64,
+    /// q-axis inductance Lq (H), `Lq ≥ Ld`.
+    pub lq: f64,
+    /// Stator phase resistance rs (Ω).
+    pub rs: f64,
+    /// Magnet flux linkage ψm (Wb).
+    pub psi_m: f64,
+    /// Number of poles p (even; 6 for the paper's motor).
+    pub poles: u32,
+    /// Peak current limit Imax (A).
+    pub i_max: f64,
+    /// Largest DC-link voltage (V); tables are made for it and corrected on line.
+    pub vdc: f64,
+    /// Iron-loss coefficient c_fe (eq. 7).
+    pub c_fe: f64,
+    /// Stray-loss coefficient c_str (eq. 8).
+    pub c_str: f64,
+    /// Iron-loss speed exponent γ (eq. 7; the paper gives 1.5–1.6).
+    pub gamma: f64,
+    /// Maximum mechanical speed (rpm).
+    pub rpm_max: f64,
+    /// Voltage model of the voltage limit.
+    pub voltage_model: VoltageModel,
+}
+
+impl MotorParams {
+    /// The paper's FCEV motor: Table 1 (240 V, 400 A, Ld 375 µH, Lq 835 µH, rs 9.5 mΩ,
+    /// ψm 0.074 Wb, 6 poles, 11 000 rpm) and Table 2 (c_fe 2.1e-2, c_str 3.0e-8), with
+    /// γ = 1.5 (the paper gives 1.5–1.6 and does not say which).
+    pub const PAPER: MotorParams = MotorParams {
+        ld: 375e-6,
+        lq: 835e-6,
+        rs: 9.5e-3,
+        psi_m: 0.074,
+        poles: 6,
+        i_max: 400.0,
+        vdc: 240.0,
+        c_fe: 2.1e-2,
+        c_str: 3.0e-8,
+        gamma: 1.5,
+        rpm_max: 11_000.0,
+        voltage_model: VoltageModel::NoOhmicDrop,
+    };
+
+    /// The paper's motor with the iron loss the paper quotes from its reference \[10\] (c_fe = 1.5,
+    /// γ = 1.6) instead of Table 2's tuned value: here the optimum moves visibly away
+    /// from MTPA, as in the paper's Figs. 1 and 8.
+    pub const STRONG_IRON_LOSS: MotorParams = MotorParams {
+        c_fe: 1.5,
+        gamma: 1.6,
+        ..MotorParams::PAPER
+    };
+
+    /// The value of `param` (`poles` as a float).
+    pub fn get(&self, param: Param) -> f64 {
+        match param {
+            Param::Ld => self.ld,
+            Param::Lq => self.lq,
+            Param::Rs => self.rs,
+            Param::PsiM => self.psi_m,
+            Param::Poles => f64::from(self.poles),
+            Param::IMax => self.i_max,
+            Param::Vdc => self.vdc,
+            Param::CFe => self.c_fe,
+            Param::CStr => self.c_str,
+            Param::Gamma => self.gamma,
+            Param::RpmMax => self.rpm_max,
+        }
+    }
+
+    /// Set `param` to `value`. `poles` takes whole numbers in `0 ..= u32::MAX`; others are
+    /// stored as given (validation is [`crate::Motor::new`]'s). Returns `false` (and
+    /// changes nothing) for a `poles` value that is not such a whole number.
+    pub fn set(&mut self, param: Param, value: f64) -> bool {
+        let slot = match param {
+            Param::Ld => &mut self.ld,
+            Param::Lq => &mut self.lq,
+            Param::Rs => &mut self.rs,
+            Param::PsiM => &mut self.psi_m,
+            Param::Poles => {
+                let whole = value >= 0.0 && value <= f64::from(u32::MAX) && value % 1.0 == 0.0;
+                if whole {
+                    self.poles = value as u32;
+                }
+                return whole;
+            }
+            Param::IMax => &mut self.i_max,
+            Param::Vdc => &mut self.vdc,
+            Param::CFe => &mut self.c_fe,
+            Param::CStr => &mut self.c_str,
+            Param::Gamma => &mut self.gamma,
+            Param::RpmMax => &mut self.rpm_max,
+        };
+        *slot = value;
+        true
+    }
+}

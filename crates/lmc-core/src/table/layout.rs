@@ -1,0 +1,114 @@
+//! The table's grid ([`TableLayout`], with its limits) and the constants its lookup needs
+//! ([`TableHeader`]).
+use crate::conventions::electrical_rad_s_per_rpm;
+use crate::error::TableError;
+use crate::machine::Machine;
+use crate::motor::Motor;
+
+/// Most speed nodes a table may have (the per-tick path keeps one f32 per node in RAM).
+pub const MAX_SPEED_NODES: usize = 128;
+/// Most torque nodes a table may have (a row is filled in a fixed buffer of this size).
+pub const MAX_TORQUE_NODES: usize = 512;
+
+/// Grid size of a table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TableLayout {
+    /// Points on the speed axis (`0 ..= rpm_max`), ≥ 2.
+    pub n_speed: usize,
+    /// Points on the normalised torque axis (`0 ..= 1`), ≥ 2.
+    pub n_torque: usize,
+}
+
+impl TableLayout {
+    /// 64 speeds × 32 torques: 8448 bytes of data for any motor.
+    pub const DEFAULT: TableLayout = TableLayout {
+        n_speed: 64,
+        n_torque: 32,
+    };
+
+    /// The one layout rule: 2 ..= [`MAX_SPEED_NODES`] speeds and 2 ..= [`MAX_TORQUE_NODES`]
+    /// torques (tested at and past each limit in `tests/table.rs` and from Python).
+    pub fn validate(&self) -> Result<(), TableError> {
+        let speeds_ok = (2..=MAX_SPEED_NODES).contains(&self.n_speed);
+        let torques_ok = (2..=MAX_TORQUE_NODES).contains(&self.n_torque);
+        if speeds_ok && torques_ok {
+            Ok(())
+        } else {
+            Err(TableError::BadLayout {
+                n_speed: self.n_speed,
+                n_torque: self.n_torque,
+                max_speed: MAX_SPEED_NODES,
+                max_torque: MAX_TORQUE_NODES,
+            })
+        }
+    }
+
+    /// Check that data slices of lengths `tmax_len` and `id_len` fit this layout.
+    pub fn check_lengths(&self, tmax_len: usize, id_len: usize) -> Result<(), TableError> {
+        if tmax_len != self.n_speed {
+            return Err(TableError::LengthMismatch {
+                what: "tmax_nm",
+                expected: self.n_speed,
+                got: tmax_len,
+            });
+        }
+        if id_len != self.id_len() {
+            return Err(TableError::LengthMismatch {
+                what: "id_a",
+                expected: self.id_len(),
+                got: id_len,
+            });
+        }
+        Ok(())
+    }
+
+    /// Number of `id_a` values (`n_speed × n_torque`).
+    pub fn id_len(&self) -> usize {
+        self.n_speed * self.n_torque
+    }
+
+    /// Bytes of f32 data (`tmax_nm` + `id_a`).
+    pub fn data_bytes(&self) -> usize {
+        4 * (self.n_speed + self.id_len())
+    }
+
+    /// Speed (rpm) of speed node `i`.
+    /// (Never above `rpm_max`: the last node is `rpm_max` itself, not a rounding above it.)
+    pub fn speed_rpm(&self, rpm_max: f64, i: usize) -> f64 {
+        (rpm_max * i as f64 / (self.n_speed - 1) as f64).min(rpm_max)
+    }
+
+    /// Normalised torque τ of torque node `j`.
+    pub fn tau(&self, j: usize) -> f64 {
+        j as f64 / (self.n_torque - 1) as f64
+    }
+}
+
+/// The constants a table's lookup needs (f32, as stored in flash).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TableHeader {
+    /// Electrical constants with the true current limit.
+    pub machine: Machine<f32>,
+    /// DC-link voltage (V) the table was made for.
+    pub vdc: f32,
+    /// Top of the speed axis (rpm).
+    pub rpm_max: f32,
+    /// Electrical rad/s per mechanical rpm (`2π/60 · poles/2`).
+    pub rad_s_per_rpm: f32,
+    /// Grid size.
+    pub layout: TableLayout,
+}
+
+impl TableHeader {
+    /// The header for `motor`'s table at its `vdc` and `rpm_max`.
+    pub fn for_motor(motor: &Motor, layout: TableLayout) -> TableHeader {
+        let p = motor.params();
+        TableHeader {
+            machine: motor.machine().to_f32(),
+            vdc: p.vdc as f32,
+            rpm_max: p.rpm_max as f32,
+            rad_s_per_rpm: electrical_rad_s_per_rpm(p.poles) as f32,
+            layout,
+        }
+    }
+}
