@@ -6,7 +6,7 @@ use std::sync::OnceLock;
 
 use libfuzzer_sys::fuzz_target;
 use lmc_core::{Flags, Motor, TableLayout};
-use lmc_tablegen::owned::OwnedTable;
+use lmc_io::owned::OwnedTable;
 
 static TABLE: OnceLock<OwnedTable> = OnceLock::new();
 

@@ -23,7 +23,7 @@ use crc::{CRC_32_ISO_HDLC, Crc};
 
 use crate::error::TableError;
 use crate::machine::Machine;
-use crate::table::{Table, TableHeader, TableLayout};
+use crate::table::{Stored, Table, TableHeader, TableLayout};
 
 /// File magic.
 pub const MAGIC: [u8; 8] = *b"LMCTABLE";
@@ -135,37 +135,7 @@ pub struct TableImage<'a> {
 impl<'a> TableImage<'a> {
     /// Check magic, version, sizes and CRC of `bytes`.
     pub fn parse(bytes: &'a [u8]) -> Result<Self, TableError> {
-        if bytes.len() < HEADER_BYTES + 4 {
-            return Err(TableError::BadSize {
-                expected: HEADER_BYTES + 4,
-                got: bytes.len(),
-            });
-        }
-        if bytes[0..8] != MAGIC {
-            return Err(TableError::BadMagic);
-        }
-        let version = get_u16(bytes, 8);
-        if version != FORMAT_VERSION {
-            return Err(TableError::UnsupportedVersion { found: version });
-        }
-        if usize::from(get_u16(bytes, 10)) != HEADER_BYTES {
-            return Err(TableError::BadSize {
-                expected: HEADER_BYTES,
-                got: usize::from(get_u16(bytes, 10)),
-            });
-        }
-        let layout = TableLayout {
-            n_speed: usize::from(get_u16(bytes, 12)),
-            n_torque: usize::from(get_u16(bytes, 14)),
-        };
-        layout.validate()?;
-        let data_bytes = get_u32(bytes, 68) as usize;
-        if data_bytes != layout.data_bytes() {
-            return Err(TableError::BadSize {
-                expected: layout.data_bytes(),
-                got: data_bytes,
-            });
-        }
+        let layout = parse_layout(bytes)?;
         let len = image_len(layout);
         if bytes.len() != len {
             return Err(TableError::BadSize {
@@ -178,27 +148,7 @@ impl<'a> TableImage<'a> {
         if stored != computed {
             return Err(TableError::BadCrc { stored, computed });
         }
-        let f = |k: usize| get_f32(bytes, 16 + 4 * k);
-        let header = TableHeader {
-            machine: Machine {
-                torque_const: f(0),
-                psi_m: f(1),
-                ld: f(2),
-                lq: f(3),
-                i_max: f(4),
-            },
-            vdc: f(5),
-            rpm_max: f(6),
-            rad_s_per_rpm: f(7),
-            layout,
-        };
-        let record = MotorRecord {
-            rs: f(8),
-            c_fe: f(9),
-            c_str: f(10),
-            gamma: f(11),
-            poles: get_u32(bytes, 64),
-        };
+        let (header, record) = parse_constants(bytes, layout);
         let image = TableImage {
             header,
             record,
@@ -206,22 +156,10 @@ impl<'a> TableImage<'a> {
         };
         // Validate the values now, so that a parsed image always makes a table.
         let (tmax, id) = image.split();
-        let mut ok = Ok(());
-        for (what, part, n) in [
-            ("tmax_nm", tmax, layout.n_speed),
-            ("id_a", id, layout.id_len()),
-        ] {
-            for index in 0..n {
-                let v = get_f32(part, 4 * index);
-                let bad = !v.is_finite()
-                    || (what == "tmax_nm" && v < 0.0)
-                    || (what == "id_a" && (v > 0.0 || v < -header.machine.i_max * 1.001));
-                if bad && ok.is_ok() {
-                    ok = Err(TableError::BadValue { what, index });
-                }
-            }
-        }
-        ok?;
+        let i_max = header.machine.i_max;
+        let values = |part: &'a [u8], n: usize| (0..n).map(move |k| get_f32(part, 4 * k));
+        Stored::TmaxNm.check(values(tmax, layout.n_speed), i_max)?;
+        Stored::IdA.check(values(id, layout.id_len()), i_max)?;
         Ok(image)
     }
 
@@ -288,4 +226,66 @@ fn get_u32(b: &[u8], at: usize) -> u32 {
 
 fn get_f32(b: &[u8], at: usize) -> f32 {
     f32::from_bits(get_u32(b, at))
+}
+
+/// Magic, version, header size and layout of an image (before its CRC is checked).
+fn parse_layout(bytes: &[u8]) -> Result<TableLayout, TableError> {
+    if bytes.len() < HEADER_BYTES + 4 {
+        return Err(TableError::BadSize {
+            expected: HEADER_BYTES + 4,
+            got: bytes.len(),
+        });
+    }
+    if bytes[0..8] != MAGIC {
+        return Err(TableError::BadMagic);
+    }
+    let version = get_u16(bytes, 8);
+    if version != FORMAT_VERSION {
+        return Err(TableError::UnsupportedVersion { found: version });
+    }
+    if usize::from(get_u16(bytes, 10)) != HEADER_BYTES {
+        return Err(TableError::BadSize {
+            expected: HEADER_BYTES,
+            got: usize::from(get_u16(bytes, 10)),
+        });
+    }
+    let layout = TableLayout {
+        n_speed: usize::from(get_u16(bytes, 12)),
+        n_torque: usize::from(get_u16(bytes, 14)),
+    };
+    layout.validate()?;
+    let data_bytes = get_u32(bytes, 68) as usize;
+    if data_bytes != layout.data_bytes() {
+        return Err(TableError::BadSize {
+            expected: layout.data_bytes(),
+            got: data_bytes,
+        });
+    }
+    Ok(layout)
+}
+
+/// The lookup constants and the motor record of a header whose layout is `layout`.
+fn parse_constants(bytes: &[u8], layout: TableLayout) -> (TableHeader, MotorRecord) {
+    let f = |k: usize| get_f32(bytes, 16 + 4 * k);
+    let header = TableHeader {
+        machine: Machine {
+            torque_const: f(0),
+            psi_m: f(1),
+            ld: f(2),
+            lq: f(3),
+            i_max: f(4),
+        },
+        vdc: f(5),
+        rpm_max: f(6),
+        rad_s_per_rpm: f(7),
+        layout,
+    };
+    let record = MotorRecord {
+        rs: f(8),
+        c_fe: f(9),
+        c_str: f(10),
+        gamma: f(11),
+        poles: get_u32(bytes, 64),
+    };
+    (header, record)
 }

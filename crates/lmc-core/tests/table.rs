@@ -248,6 +248,39 @@ fn table_new_rejects_bad_data() {
     const { assert!(LIMIT_MARGIN < 1e-4) };
 }
 
+#[test]
+fn the_layout_rule_holds_at_and_past_each_limit() {
+    use lmc_core::TableError;
+    use lmc_core::table::{MAX_SPEED_NODES, MAX_TORQUE_NODES};
+    let motor = Motor::paper();
+    let at = |n_speed, n_torque| TableLayout { n_speed, n_torque };
+    for ok in [at(2, 2), at(MAX_SPEED_NODES, 2), at(2, MAX_TORQUE_NODES)] {
+        ok.validate().unwrap();
+        let owned = build(&motor, ok);
+        let table = owned.table();
+        // The last node is used: a command at the top speed reads the last row.
+        let top = table.lookup(1.0, motor.params().rpm_max as f32, 240.0);
+        assert!(top.id_a.is_finite() && top.torque_nm > 0.9, "{top:?}");
+    }
+    for bad in [
+        at(1, 32),
+        at(64, 1),
+        at(0, 0),
+        at(MAX_SPEED_NODES + 1, 32),
+        at(64, MAX_TORQUE_NODES + 1),
+        at(usize::MAX, usize::MAX),
+    ] {
+        let e = bad.validate().unwrap_err();
+        assert!(matches!(e, TableError::BadLayout { .. }), "{e:?}");
+        assert!(e.to_string().contains("2..=128") && e.to_string().contains("2..=512"));
+        let (mut tmax, mut id) = (vec![0.0; 4], vec![0.0; 16]);
+        assert!(matches!(
+            fill(&motor, bad, &mut tmax, &mut id),
+            Err(TableError::BadLayout { .. })
+        ));
+    }
+}
+
 fn any_f32() -> impl Strategy<Value = f32> {
     prop_oneof![
         4 => -12_000.0f32..12_000.0,

@@ -49,6 +49,12 @@ fn _lmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     for (name, f) in FLAGS {
         m.add(name, f.bits())?;
     }
+    let params: Vec<(&str, &str, &str)> = lmc_core::Param::ALL
+        .iter()
+        .map(|p| (p.name(), p.unit(), p.doc()))
+        .collect();
+    m.add("PARAMETERS", params)?;
+    m.add("REGIONS", lmc_core::ActiveConstraint::NAMES.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

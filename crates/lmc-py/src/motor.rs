@@ -1,9 +1,10 @@
 //! `lmc.Motor`: motor parameters, the exact solver and the model, from Python.
 use std::path::PathBuf;
 
+use lmc_core::Param;
 use lmc_core::quartic::{Quartic, loss_slope_on_curve, mtpa_id};
-use lmc_core::{ActiveConstraint, Motor, MotorParams, OperatingPoint, SolveError, VoltageModel};
-use lmc_tablegen::motor_file::{MotorFile, load_motor, parse_motor};
+use lmc_core::{ActiveConstraint, Motor, MotorParams, OperatingPoint, SolveError};
+use lmc_io::{NamedMotor, load_motor, parse_motor};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -14,12 +15,12 @@ pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-pub(crate) fn tablegen_error(e: lmc_tablegen::Error) -> PyErr {
-    match e {
-        lmc_tablegen::Error::Read { .. } | lmc_tablegen::Error::Write { .. } => {
-            PyOSError::new_err(e.to_string())
-        }
-        other => value_error(other),
+/// `OSError` for reading and writing files, `ValueError` for bad content.
+pub(crate) fn io_error(e: lmc_io::Error) -> PyErr {
+    if e.is_os_error() {
+        PyOSError::new_err(e.to_string())
+    } else {
+        value_error(e)
     }
 }
 
@@ -120,13 +121,12 @@ impl PyLossBreakdown {
     }
 }
 
+/// The index of `c` in `ActiveConstraint::ALL` (= `lmc.REGIONS`).
 fn constraint_code(c: ActiveConstraint) -> u8 {
-    match c {
-        ActiveConstraint::None => 0,
-        ActiveConstraint::Voltage => 1,
-        ActiveConstraint::Current => 2,
-        ActiveConstraint::VoltageAndCurrent => 3,
-    }
+    ActiveConstraint::ALL
+        .iter()
+        .position(|&a| a == c)
+        .unwrap_or(0) as u8
 }
 
 /// `ValueError` unless all lengths are equal (the Python wrappers broadcast first).
@@ -136,6 +136,32 @@ pub(crate) fn same_len(lens: &[usize]) -> PyResult<()> {
     } else {
         Err(PyValueError::new_err(format!(
             "arrays must have the same length (got {lens:?})"
+        )))
+    }
+}
+
+/// Set `param` from a Python value: an `int` for counts (`poles`), a real number otherwise.
+fn set_param(p: &mut MotorParams, param: Param, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    let name = param.name();
+    let v = if param.is_count() {
+        let n: i64 = value.extract().map_err(|_| {
+            value_error(format!(
+                "motor parameter `{name}` must be an int (got {value})"
+            ))
+        })?;
+        n as f64
+    } else {
+        value.extract::<f64>().map_err(|_| {
+            value_error(format!(
+                "motor parameter `{name}` must be a number (got {value})"
+            ))
+        })?
+    };
+    if p.set(param, v) {
+        Ok(())
+    } else {
+        Err(value_error(format!(
+            "motor parameter `{name}` must be an even number >= 2 (got {v})"
         )))
     }
 }
@@ -158,57 +184,43 @@ impl PyMotor {
 
 #[pymethods]
 impl PyMotor {
+    /// Keywords: every name of `lmc.PARAMETERS` (required), `voltage_model`
+    /// ("no-ohmic-drop" or "with-ohmic-drop") and `name` (optional).
     #[new]
-    #[pyo3(signature = (*, ld, lq, rs, psi_m, poles, i_max, vdc, c_fe, c_str, gamma, rpm_max, voltage_model = "no-ohmic-drop", name = "custom"))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        ld: f64,
-        lq: f64,
-        rs: f64,
-        psi_m: f64,
-        poles: i64,
-        i_max: f64,
-        vdc: f64,
-        c_fe: f64,
-        c_str: f64,
-        gamma: f64,
-        rpm_max: f64,
-        voltage_model: &str,
-        name: &str,
-    ) -> PyResult<Self> {
-        let poles = u32::try_from(poles).map_err(|_| {
-            PyValueError::new_err(format!(
-                "motor parameter `poles` must be an even number >= 2 (got {poles})"
-            ))
-        })?;
-        let voltage_model = match voltage_model {
-            "no-ohmic-drop" => VoltageModel::NoOhmicDrop,
-            "with-ohmic-drop" => VoltageModel::WithOhmicDrop,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "`voltage_model` must be 'no-ohmic-drop' or 'with-ohmic-drop' (got {other:?})"
-                )));
+    #[pyo3(signature = (**kwargs))]
+    fn new(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut p = MotorParams::PAPER;
+        let mut given = Vec::new();
+        let mut name = String::from("custom");
+        for (key, value) in kwargs.into_iter().flatten() {
+            let key: String = key.extract()?;
+            match key.as_str() {
+                "name" => name = value.extract()?,
+                "voltage_model" => {
+                    let text: String = value.extract()?;
+                    p.voltage_model = text
+                        .parse()
+                        .map_err(|e| value_error(format!("`voltage_model`: {e} (got {text:?})")))?;
+                }
+                _ => {
+                    let param: Param = key.parse().map_err(|e| {
+                        value_error(format!("`{key}` is not a keyword of Motor: {e}"))
+                    })?;
+                    set_param(&mut p, param, &value)?;
+                    given.push(param);
+                }
             }
-        };
-        let p = MotorParams {
-            ld,
-            lq,
-            rs,
-            psi_m,
-            poles,
-            i_max,
-            vdc,
-            c_fe,
-            c_str,
-            gamma,
-            rpm_max,
-            voltage_model,
-        };
+        }
+        if let Some(missing) = Param::ALL.iter().find(|q| !given.contains(q)) {
+            return Err(value_error(format!(
+                "missing motor parameter `{}` ({}, {})",
+                missing.name(),
+                missing.unit(),
+                missing.doc()
+            )));
+        }
         let motor = Motor::new(p).map_err(value_error)?;
-        Ok(PyMotor {
-            name: name.to_string(),
-            motor,
-        })
+        Ok(PyMotor { name, motor })
     }
 
     /// The paper's motor (Tables 1 and 2, gamma = 1.5).
@@ -233,7 +245,7 @@ impl PyMotor {
     /// Read a motor TOML file (the `tablegen` format).
     #[staticmethod]
     fn from_toml(path: PathBuf) -> PyResult<Self> {
-        let m = load_motor(&path).map_err(tablegen_error)?;
+        let m = load_motor(&path).map_err(io_error)?;
         Ok(PyMotor {
             name: m.name,
             motor: m.motor,
@@ -243,7 +255,7 @@ impl PyMotor {
     /// Parse motor TOML text.
     #[staticmethod]
     fn from_toml_str(text: &str) -> PyResult<Self> {
-        let m = parse_motor(text, std::path::Path::new("<string>")).map_err(tablegen_error)?;
+        let m = parse_motor(text, std::path::Path::new("<string>")).map_err(io_error)?;
         Ok(PyMotor {
             name: m.name,
             motor: m.motor,
@@ -252,63 +264,35 @@ impl PyMotor {
 
     /// The motor as TOML text.
     fn to_toml(&self) -> String {
-        MotorFile::from_motor(&self.name, &self.motor).to_toml()
+        NamedMotor {
+            name: self.name.clone(),
+            motor: self.motor,
+        }
+        .to_toml()
     }
 
     #[getter]
     fn name(&self) -> &str {
         &self.name
     }
-    #[getter]
-    fn ld(&self) -> f64 {
-        self.motor.params().ld
+    /// The motor parameters of `lmc.PARAMETERS` as attributes (`poles` an int).
+    fn __getattr__(&self, py: Python<'_>, attr: &str) -> PyResult<Py<PyAny>> {
+        let param: Param = attr.parse().map_err(|_| {
+            pyo3::exceptions::PyAttributeError::new_err(format!(
+                "'Motor' object has no attribute '{attr}'"
+            ))
+        })?;
+        let v = self.motor.params().get(param);
+        Ok(if param.is_count() {
+            (v as u64).into_pyobject(py)?.into_any().unbind()
+        } else {
+            v.into_pyobject(py)?.into_any().unbind()
+        })
     }
-    #[getter]
-    fn lq(&self) -> f64 {
-        self.motor.params().lq
-    }
-    #[getter]
-    fn rs(&self) -> f64 {
-        self.motor.params().rs
-    }
-    #[getter]
-    fn psi_m(&self) -> f64 {
-        self.motor.params().psi_m
-    }
-    #[getter]
-    fn poles(&self) -> u32 {
-        self.motor.params().poles
-    }
-    #[getter]
-    fn i_max(&self) -> f64 {
-        self.motor.params().i_max
-    }
-    #[getter]
-    fn vdc(&self) -> f64 {
-        self.motor.params().vdc
-    }
-    #[getter]
-    fn c_fe(&self) -> f64 {
-        self.motor.params().c_fe
-    }
-    #[getter]
-    fn c_str(&self) -> f64 {
-        self.motor.params().c_str
-    }
-    #[getter]
-    fn gamma(&self) -> f64 {
-        self.motor.params().gamma
-    }
-    #[getter]
-    fn rpm_max(&self) -> f64 {
-        self.motor.params().rpm_max
-    }
+
     #[getter]
     fn voltage_model(&self) -> &'static str {
-        match self.motor.params().voltage_model {
-            VoltageModel::NoOhmicDrop => "no-ohmic-drop",
-            VoltageModel::WithOhmicDrop => "with-ohmic-drop",
-        }
+        self.motor.params().voltage_model.name()
     }
 
     /// Electrical speed (rad/s) at `speed_rpm`.
@@ -520,20 +504,10 @@ impl PyMotor {
 
     fn __repr__(&self) -> String {
         let p = self.motor.params();
-        format!(
-            "Motor(name={:?}, ld={:e}, lq={:e}, rs={:e}, psi_m={}, poles={}, i_max={}, vdc={}, c_fe={:e}, c_str={:e}, gamma={}, rpm_max={})",
-            self.name,
-            p.ld,
-            p.lq,
-            p.rs,
-            p.psi_m,
-            p.poles,
-            p.i_max,
-            p.vdc,
-            p.c_fe,
-            p.c_str,
-            p.gamma,
-            p.rpm_max
-        )
+        let params: Vec<String> = Param::ALL
+            .iter()
+            .map(|&q| format!("{}={}", q.name(), p.get(q)))
+            .collect();
+        format!("Motor(name={:?}, {})", self.name, params.join(", "))
     }
 }

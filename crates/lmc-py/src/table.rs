@@ -3,13 +3,13 @@ use std::path::PathBuf;
 
 use lmc_core::image::{TableImage, encode, image_len};
 use lmc_core::{Table, TableLayout};
-use lmc_tablegen::owned::{OwnedTable, TableData};
+use lmc_io::owned::{OwnedTable, TableData};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-use crate::motor::{PyMotor, same_len, tablegen_error, value_error};
+use crate::motor::{PyMotor, io_error, same_len, value_error};
 
 /// One per-tick output of `Table.lookup`.
 #[pyclass(name = "Lookup", module = "lmc._lmc", frozen, get_all)]
@@ -144,7 +144,7 @@ impl PyTable {
             &mut bytes,
         )
         .map_err(value_error)?;
-        lmc_tablegen::atomic::write_atomic(&path, &bytes).map_err(tablegen_error)
+        lmc_io::atomic::write_atomic(&path, &bytes).map_err(io_error)
     }
 
     /// Read and validate a binary image (magic, version, size, CRC-32, values).

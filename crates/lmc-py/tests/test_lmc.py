@@ -232,3 +232,74 @@ def test_simulate_and_read_mcap(tmp_path):
         lmc.simulate("nope")
     with pytest.raises(ValueError):
         lmc.simulate("torque-steps", strategy="fast")
+
+
+def test_parameter_vocabulary_is_the_stubs_and_the_constructor():
+    stub = open(os.path.join(os.path.dirname(lmc.__file__), "_lmc.pyi")).read()
+    init = next(l for l in stub.splitlines() if "def __init__(self, *, ld" in l)
+    names = [n for n, _, _ in lmc.PARAMETERS]
+    assert names == list(P)
+    m = lmc.Motor(**P)
+    for name, unit, doc in lmc.PARAMETERS:
+        assert f"{name}: " in init and f"\n    {name}: " in stub, name
+        assert getattr(m, name) == P[name] and doc
+        with pytest.raises(ValueError, match=f"missing motor parameter `{name}`"):
+            lmc.Motor(**{k: v for k, v in P.items() if k != name})
+    with pytest.raises(ValueError, match="not a keyword"):
+        lmc.Motor(**P, flux=1.0)
+    with pytest.raises(AttributeError):
+        m.flux
+    assert lmc.REGIONS == ("interior", "voltage", "current", "voltage+current")
+
+
+@pytest.mark.parametrize("n_speed,n_torque,ok", [(2, 2, True), (128, 32, True), (129, 32, False), (64, 512, True), (64, 513, False), (1, 32, False), (64, 1, False), (0, 0, False), (64, 10**6, False)])
+def test_table_layout_limits(n_speed, n_torque, ok):
+    m = lmc.Motor.paper()
+    if ok:
+        t = lmc.Table.generate(m, n_speed=n_speed, n_torque=n_torque)
+        assert t.n_speed == n_speed and t.n_torque == n_torque
+    else:
+        with pytest.raises(ValueError, match="layout"):
+            lmc.Table.generate(m, n_speed=n_speed, n_torque=n_torque)
+
+
+EXTREMES = [0, -1, 7, 2**40, -(2**40), 1e308, -1e308, 1e-308, float("nan"), float("inf"), float("-inf"), "x", None, [1.0], True]
+
+
+def test_no_public_entry_point_panics_on_extreme_arguments(tmp_path):
+    """Every public call with extreme or wrong-typed arguments returns or raises a
+    ValueError/TypeError/OSError/OverflowError, never pyo3's PanicException."""
+    allowed = (ValueError, TypeError, OSError, OverflowError, AttributeError)
+    m, t = lmc.Motor.paper(), lmc.Table.generate(lmc.Motor.paper())
+    calls = []
+    for x in EXTREMES:
+        for key in P:
+            calls.append(lambda x=x, key=key: lmc.Motor(**{**P, key: x}))
+        calls += [
+            lambda x=x: m.optimal_current(x, 1000.0),
+            lambda x=x: m.optimal_current(10.0, x),
+            lambda x=x: m.optimal_current(10.0, 1000.0, x),
+            lambda x=x: m.optimal_currents([x, 1.0], [1000.0]),
+            lambda x=x: m.max_torque(x),
+            lambda x=x: m.max_torques([x]),
+            lambda x=x: m.max_torque_point(x),
+            lambda x=x: m.mtpa(x),
+            lambda x=x: m.loss(x, 1.0, 1000.0),
+            lambda x=x: m.losses([x], [1.0], [1000.0]),
+            lambda x=x: m.quartic_coefficients(x, 1000.0),
+            lambda x=x: m.loss_slope(10.0, 1000.0, [x]),
+            lambda x=x: m.omega(x),
+            lambda x=x: t.lookup(x, x, x),
+            lambda x=x: t.lookup_many([x], [x], [x]),
+            lambda x=x: lmc.Table.generate(m, n_speed=x),
+            lambda x=x: lmc.Table.generate(m, n_torque=x),
+            lambda x=x: lmc.Table.load(x),
+            lambda x=x: lmc.Motor.from_toml(x),
+            lambda x=x: lmc.Motor.from_toml_str(x),
+            lambda x=x: lmc.flag_names(x),
+        ]
+    for call in calls:
+        try:
+            call()
+        except allowed:
+            pass

@@ -1,7 +1,7 @@
 //! The controller of the paper's Fig. 4: a torque command turned into current references by
 //! a strategy, and PI current controllers with decoupling and back-EMF compensation.
 use lmc_core::{Flags, Motor, MotorParams, TableLayout};
-use lmc_tablegen::owned::OwnedTable;
+use lmc_io::owned::OwnedTable;
 use nalgebra::Vector2;
 
 /// How torque commands become current references.

@@ -28,7 +28,7 @@ impl Inverter {
     /// request scaled down onto the circle `|v| ≤ Vdc/√3` if it asks for more (direction
     /// kept). Returns `(applied, saturated)`.
     pub fn apply(&self, v: Vector2<f64>, vdc: f64) -> (Vector2<f64>, bool) {
-        let vmax = vdc.max(0.0) / 3f64.sqrt();
+        let vmax = lmc_core::conventions::vmax_from_vdc(vdc.max(0.0));
         let n = v.norm();
         if n > vmax && n > 0.0 {
             (v * (vmax / n), true)

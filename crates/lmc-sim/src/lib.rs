@@ -50,9 +50,9 @@ pub enum Error {
         /// What failed.
         message: String,
     },
-    /// Motor or table problems.
+    /// A motor file, an owned table or a file write failed.
     #[error(transparent)]
-    Tablegen(#[from] lmc_tablegen::Error),
+    Io(#[from] lmc_io::Error),
     /// A table was rejected.
     #[error("table: {0}")]
     Table(#[from] lmc_core::TableError),

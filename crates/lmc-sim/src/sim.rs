@@ -9,7 +9,8 @@
 //! balance the tests check.
 use std::time::Instant;
 
-use lmc_core::{Flags, Motor};
+use lmc_core::conventions::{INV_SQRT_3, RPM_TO_RAD_S};
+use lmc_core::{Flags, MachineModel, Motor};
 use nalgebra::Vector2;
 
 use crate::Error;
@@ -150,105 +151,138 @@ fn step_value(pts: &[(f64, f64)], t: f64) -> f64 {
 pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error> {
     let wall = Instant::now();
     let motor = cfg.motor;
-    let p = *motor.params();
-    let m = motor.machine();
     let dt = 1.0 / CONTROL_HZ;
     let strategy = Strategy::new(cfg.strategy, &motor)?;
-    let mut plant = Plant::new(motor, dt);
-    let mut ctrl = CurrentController::new(&motor, dt, cfg.bandwidth_hz);
-    let mut mech = cfg.mechanics.clone();
-    let w_mech_per_rpm = std::f64::consts::PI / 30.0;
+    let mut st = State {
+        plant: Plant::new(motor, dt),
+        ctrl: CurrentController::new(&motor, dt, cfg.bandwidth_hz),
+        mech: cfg.mechanics.clone(),
+        vdc: cfg.dc_link.largest_voltage(),
+        p_dc_prev: 0.0,
+        refs: References::default(),
+        t_cmd: 0.0,
+        duty_pending: Vector2::zeros(),
+        saturated: false,
+        err2: 0.0,
+        iron: IronCache::new(),
+        p_dc_window: 0.0,
+    };
     let ticks = (cfg.duration_s * CONTROL_HZ).round() as u64;
-
     let mut s = Summary::default();
-    let w0 = plant.magnetic_energy_j();
-    let mut vdc = cfg.dc_link.largest_voltage();
-    let mut p_dc_prev = 0.0;
-    let mut refs = References::default();
-    let mut t_cmd = 0.0;
-    // Duty (modulation) computed this tick, applied next (one-sample delay): the inverter
-    // applies duty × the DC-link voltage of the period it is applied in.
-    let mut duty_pending: Vector2<f64> = Vector2::zeros();
-    let mut saturated = false;
-    let mut err2 = 0.0;
-    let (mut loss_omega, mut fe_coeff) = (f64::NAN, 0.0);
-    let mut p_dc_window = 0.0;
-
+    let w0 = st.plant.magnetic_energy_j();
     for k in 0..ticks {
         let t = k as f64 * dt;
-        let speed_rpm = match &mech {
-            Mechanics::Dynamo { speed_rpm, .. } => crate::dclink::interpolate(speed_rpm, t),
-            Mechanics::Vehicle(v) => v.motor_rpm(),
-        };
-        let omega = motor.omega(speed_rpm);
-        let w_mech = speed_rpm * w_mech_per_rpm;
-        let i_meas = match cfg.faults.sensor_stuck {
-            Some((t0, id, iq)) if t >= t0 => Vector2::new(id, iq),
-            _ => plant.current,
-        };
-
+        let speed_rpm = st.speed_rpm(t);
         if k % REFRESH_TICKS == 0 {
-            t_cmd = match &mut mech {
-                Mechanics::Dynamo { torque_nm, .. } => step_value(torque_nm, t),
-                Mechanics::Vehicle(v) => v.torque_command(t, dt * REFRESH_TICKS as f64),
-            };
-            refs = strategy.references(t_cmd, speed_rpm, vdc);
-            if refs.flags.contains(Flags::VOLTAGE_LIMITED) {
-                s.voltage_limited_refreshes += 1;
+            st.refresh_references(&strategy, &mut s, t, dt, speed_rpm);
+        }
+        let tick = st.control_and_plant(cfg, &mut s, t, speed_rpm);
+        let power = Power::account(cfg, &motor, &mut st.iron, &tick);
+        s.add(&power, dt);
+        st.account_clipping(&mut s, &power, tick.w_mech, dt);
+        if let Some(log) = log.as_deref_mut() {
+            if cfg.log_every > 0 && k % cfg.log_every == 0 {
+                log.write((t * 1e9).round() as u64, &st.sample(&tick, &power))?;
             }
-            if refs.flags.intersects(
-                Flags::TORQUE_INVALID
-                    | Flags::SPEED_INVALID
-                    | Flags::VDC_INVALID
-                    | Flags::SPEED_BEYOND_TABLE,
-            ) {
-                s.invalid_input_refreshes += 1;
-            }
-            s.max_reference_a = s.max_reference_a.max(refs.id_a.hypot(refs.iq_a));
         }
-        let i_ref = Vector2::new(refs.id_a, refs.iq_a);
-        err2 += (i_ref - i_meas).norm_squared();
+        st.update_dc_link(cfg, k, t + dt, power.p_dc);
+    }
+    s.simulated_s = ticks as f64 * dt;
+    s.magnetic_j = st.plant.magnetic_energy_j() - w0;
+    s.rms_tracking_a = (st.err2 / ticks.max(1) as f64).sqrt();
+    s.messages = log.map_or(0, |l| l.messages);
+    s.wall_s = wall.elapsed().as_secs_f64();
+    Ok(s)
+}
 
-        // Control: the voltage computed now is applied during the next period.
-        let v_apply = duty_pending * vdc;
-        let v_req = ctrl.update(i_ref, i_meas, omega, saturated);
-        s.max_voltage_ratio = s
-            .max_voltage_ratio
-            .max(v_req.norm() / (vdc.max(1e-9) / 3f64.sqrt()));
-        let (v_cmd, sat) = cfg.inverter.apply(v_req, vdc);
-        saturated = sat;
-        if sat {
-            s.saturated_ticks += 1;
-        }
-        duty_pending = if vdc > 0.0 {
-            v_cmd / vdc
-        } else {
-            Vector2::zeros()
-        };
+/// The iron-loss factor `c_fe·|ω|^γ`, recomputed only when ω moves by 1e-4 relative.
+struct IronCache {
+    omega: f64,
+    factor: f64,
+}
 
-        // Plant and power accounting over this period.
-        let i0 = plant.current;
-        let i_mean = plant.step(v_apply, omega);
-        let i1 = plant.current;
-        s.max_current_a = s.max_current_a.max(i1.norm());
-        if vdc > 0.0 {
-            s.max_applied_ratio = s
-                .max_applied_ratio
-                .max(v_apply.norm() / (vdc / 3f64.sqrt()));
+impl IronCache {
+    fn new() -> Self {
+        IronCache {
+            omega: f64::NAN,
+            factor: 0.0,
         }
+    }
+
+    fn factor(&mut self, motor: &Motor, omega: f64) -> f64 {
+        if crate::plant::speed_moved(omega, self.omega, 1e-4) {
+            let p = motor.params();
+            self.omega = omega;
+            self.factor = p.c_fe * omega.abs().powf(p.gamma);
+        }
+        self.factor
+    }
+}
+
+/// Everything that evolves from tick to tick.
+struct State {
+    plant: Plant,
+    ctrl: CurrentController,
+    mech: Mechanics,
+    vdc: f64,
+    /// Mean DC power of the last refresh window (W), which the DC link answers.
+    p_dc_prev: f64,
+    refs: References,
+    t_cmd: f64,
+    /// Duty (modulation) computed this tick, applied next (one-sample delay): the inverter
+    /// applies duty × the DC-link voltage of the period it is applied in.
+    duty_pending: Vector2<f64>,
+    saturated: bool,
+    err2: f64,
+    iron: IronCache,
+    p_dc_window: f64,
+}
+
+/// What one tick of control and plant did.
+struct Tick {
+    speed_rpm: f64,
+    omega: f64,
+    /// Mechanical speed (rad/s).
+    w_mech: f64,
+    v_apply: Vector2<f64>,
+    saturated: bool,
+    /// Currents at the start and end of the period and their exact mean (A).
+    i0: Vector2<f64>,
+    i1: Vector2<f64>,
+    i_mean: Vector2<f64>,
+}
+
+/// The power accounting of one period (W; torques N·m). Iron and stray losses act as shaft
+/// drag, so the paper's measured loss `Vdc·Idc − T·ω − P_inv` equals the model's loss plus
+/// the change of stored magnetic energy.
+struct Power {
+    p_cu: f64,
+    p_fe: f64,
+    p_str: f64,
+    p_inv: f64,
+    p_dc: f64,
+    p_meas: f64,
+    t_em: f64,
+    t_shaft: f64,
+    w_mech: f64,
+}
+
+impl Power {
+    fn account(cfg: &Config, motor: &Motor, iron: &mut IronCache, tick: &Tick) -> Power {
+        let p = motor.params();
+        let m = motor.machine();
+        let (i0, i1, i_mean, omega, w_mech) =
+            (tick.i0, tick.i1, tick.i_mean, tick.omega, tick.w_mech);
         let i2_mean = 0.5 * (i0.norm_squared() + i1.norm_squared());
-        let p_elec = 1.5 * v_apply.dot(&i_mean);
+        let p_elec = 1.5 * tick.v_apply.dot(&i_mean);
         let p_cu = 1.5 * p.rs * i2_mean;
-        if crate::plant::speed_moved(omega, loss_omega, 1e-4) {
-            loss_omega = omega;
-            fe_coeff = p.c_fe * omega.abs().powf(p.gamma);
-        }
+        let fe_coeff = iron.factor(motor, omega);
         let lambda2 = m.flux_sq(i_mean.x, i_mean.y);
         let (p_fe, p_str) = (
             fe_coeff * lambda2,
             p.c_str * omega * omega * i_mean.norm_squared(),
         );
-        let t_em = m.torque(i_mean.x, i_mean.y);
+        let t_em = motor.torque_nm(i_mean.x, i_mean.y);
         let t_shaft = if w_mech.abs() > 1e-3 {
             t_em - (p_fe + p_str) / w_mech
         } else {
@@ -256,57 +290,167 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         };
         let p_inv = cfg.inverter.loss_w(i_mean.norm());
         let p_dc = p_elec + p_inv;
-        let p_meas = p_dc - t_shaft * w_mech - p_inv;
-        s.dc_j += p_dc * dt;
-        s.shaft_j += t_shaft * w_mech * dt;
-        s.copper_j += p_cu * dt;
-        s.iron_j += p_fe * dt;
-        s.stray_j += p_str * dt;
-        s.inverter_j += p_inv * dt;
-        s.measured_loss_j += p_meas * dt;
-        if refs.flags.contains(Flags::DERATED) {
-            let demand = match &mech {
-                Mechanics::Vehicle(v) => v.trace_torque_nm,
-                Mechanics::Dynamo { .. } => t_cmd,
-            };
-            s.clipped_s += dt;
-            s.clipped_j += (demand.abs() - refs.torque_nm.abs()).max(0.0) * w_mech.abs() * dt;
-        }
-        if let Mechanics::Vehicle(v) = &mut mech {
-            s.brake_j += v.step(t_shaft, dt) * dt;
-        }
-        let idc = p_dc / vdc.max(1e-9);
-        if let Some(log) = log.as_deref_mut() {
-            if cfg.log_every > 0 && k % cfg.log_every == 0 {
-                let sample: Sample = [
-                    vec![i1.x, i1.y],
-                    vec![refs.id_a, refs.iq_a, f64::from(refs.flags.bits())],
-                    vec![v_apply.x, v_apply.y, f64::from(u8::from(sat))],
-                    vec![t_cmd, refs.torque_nm, t_em, t_shaft],
-                    vec![speed_rpm],
-                    vec![vdc, idc, p_dc],
-                    vec![p_cu, p_fe, p_str, p_inv, p_cu + p_fe + p_str, p_meas],
-                ];
-                log.write((t * 1e9).round() as u64, &sample)?;
-            }
-        }
-        // The DC link answers the mean power of each 1.25 ms refresh window (a fuel cell's
-        // voltage follows its load far more slowly than that).
-        p_dc_window += p_dc;
-        if (k + 1) % REFRESH_TICKS == 0 {
-            p_dc_prev = p_dc_window / REFRESH_TICKS as f64;
-            p_dc_window = 0.0;
-            vdc = cfg.dc_link.voltage(t + dt, p_dc_prev, vdc);
-        } else if let DcLink::Profile(_) = cfg.dc_link {
-            vdc = cfg.dc_link.voltage(t + dt, p_dc_prev, vdc);
+        Power {
+            p_cu,
+            p_fe,
+            p_str,
+            p_inv,
+            p_dc,
+            p_meas: p_dc - t_shaft * w_mech - p_inv,
+            t_em,
+            t_shaft,
+            w_mech,
         }
     }
-    s.simulated_s = ticks as f64 * dt;
-    s.magnetic_j = plant.magnetic_energy_j() - w0;
-    s.rms_tracking_a = (err2 / ticks.max(1) as f64).sqrt();
-    s.messages = log.map_or(0, |l| l.messages);
-    s.wall_s = wall.elapsed().as_secs_f64();
-    Ok(s)
+}
+
+impl Summary {
+    /// Integrate one period's powers over `dt`.
+    fn add(&mut self, pw: &Power, dt: f64) {
+        self.dc_j += pw.p_dc * dt;
+        self.shaft_j += pw.t_shaft * pw.w_mech * dt;
+        self.copper_j += pw.p_cu * dt;
+        self.iron_j += pw.p_fe * dt;
+        self.stray_j += pw.p_str * dt;
+        self.inverter_j += pw.p_inv * dt;
+        self.measured_loss_j += pw.p_meas * dt;
+    }
+}
+
+impl State {
+    fn speed_rpm(&self, t: f64) -> f64 {
+        match &self.mech {
+            Mechanics::Dynamo { speed_rpm, .. } => crate::dclink::interpolate(speed_rpm, t),
+            Mechanics::Vehicle(v) => v.motor_rpm(),
+        }
+    }
+
+    /// Every [`REFRESH_TICKS`]: a new torque command and its current references.
+    fn refresh_references(
+        &mut self,
+        strategy: &Strategy,
+        s: &mut Summary,
+        t: f64,
+        dt: f64,
+        speed_rpm: f64,
+    ) {
+        self.t_cmd = match &mut self.mech {
+            Mechanics::Dynamo { torque_nm, .. } => step_value(torque_nm, t),
+            Mechanics::Vehicle(v) => v.torque_command(t, dt * REFRESH_TICKS as f64),
+        };
+        self.refs = strategy.references(self.t_cmd, speed_rpm, self.vdc);
+        let flags = self.refs.flags;
+        if flags.contains(Flags::VOLTAGE_LIMITED) {
+            s.voltage_limited_refreshes += 1;
+        }
+        if flags.intersects(
+            Flags::TORQUE_INVALID
+                | Flags::SPEED_INVALID
+                | Flags::VDC_INVALID
+                | Flags::SPEED_BEYOND_TABLE,
+        ) {
+            s.invalid_input_refreshes += 1;
+        }
+        s.max_reference_a = s.max_reference_a.max(self.refs.id_a.hypot(self.refs.iq_a));
+    }
+
+    /// The current controller (its voltage applied next period), the inverter and one
+    /// exact plant step.
+    fn control_and_plant(&mut self, cfg: &Config, s: &mut Summary, t: f64, speed_rpm: f64) -> Tick {
+        let omega = cfg.motor.omega(speed_rpm);
+        let i_meas = match cfg.faults.sensor_stuck {
+            Some((t0, id, iq)) if t >= t0 => Vector2::new(id, iq),
+            _ => self.plant.current,
+        };
+        let i_ref = Vector2::new(self.refs.id_a, self.refs.iq_a);
+        self.err2 += (i_ref - i_meas).norm_squared();
+        let vdc = self.vdc;
+        let vmax_of = |vdc: f64| vdc * INV_SQRT_3;
+        let v_apply = self.duty_pending * vdc;
+        let v_req = self.ctrl.update(i_ref, i_meas, omega, self.saturated);
+        s.max_voltage_ratio = s
+            .max_voltage_ratio
+            .max(v_req.norm() / vmax_of(vdc.max(1e-9)));
+        let (v_cmd, sat) = cfg.inverter.apply(v_req, vdc);
+        self.saturated = sat;
+        s.saturated_ticks += u64::from(sat);
+        self.duty_pending = if vdc > 0.0 {
+            v_cmd / vdc
+        } else {
+            Vector2::zeros()
+        };
+        let i0 = self.plant.current;
+        let i_mean = self.plant.step(v_apply, omega);
+        let i1 = self.plant.current;
+        s.max_current_a = s.max_current_a.max(i1.norm());
+        if vdc > 0.0 {
+            s.max_applied_ratio = s.max_applied_ratio.max(v_apply.norm() / vmax_of(vdc));
+        }
+        Tick {
+            speed_rpm,
+            omega,
+            w_mech: speed_rpm * RPM_TO_RAD_S,
+            v_apply,
+            saturated: sat,
+            i0,
+            i1,
+            i_mean,
+        }
+    }
+
+    /// Torque demand the envelope could not deliver, and the vehicle's motion.
+    fn account_clipping(&mut self, s: &mut Summary, pw: &Power, w_mech: f64, dt: f64) {
+        if self.refs.flags.contains(Flags::DERATED) {
+            let demand = match &self.mech {
+                Mechanics::Vehicle(v) => v.trace_torque_nm,
+                Mechanics::Dynamo { .. } => self.t_cmd,
+            };
+            s.clipped_s += dt;
+            s.clipped_j += (demand.abs() - self.refs.torque_nm.abs()).max(0.0) * w_mech.abs() * dt;
+        }
+        if let Mechanics::Vehicle(v) = &mut self.mech {
+            s.brake_j += v.step(pw.t_shaft, dt) * dt;
+        }
+    }
+
+    /// The logged instant, in the order of [`crate::log::CHANNELS`].
+    fn sample(&self, tick: &Tick, pw: &Power) -> Sample {
+        let refs = &self.refs;
+        let idc = pw.p_dc / self.vdc.max(1e-9);
+        [
+            vec![tick.i1.x, tick.i1.y],
+            vec![refs.id_a, refs.iq_a, f64::from(refs.flags.bits())],
+            vec![
+                tick.v_apply.x,
+                tick.v_apply.y,
+                f64::from(u8::from(tick.saturated)),
+            ],
+            vec![self.t_cmd, refs.torque_nm, pw.t_em, pw.t_shaft],
+            vec![tick.speed_rpm],
+            vec![self.vdc, idc, pw.p_dc],
+            vec![
+                pw.p_cu,
+                pw.p_fe,
+                pw.p_str,
+                pw.p_inv,
+                pw.p_cu + pw.p_fe + pw.p_str,
+                pw.p_meas,
+            ],
+        ]
+    }
+
+    /// The DC link answers the mean power of each 1.25 ms refresh window (a fuel cell's
+    /// voltage follows its load far more slowly than that); a voltage profile every tick.
+    fn update_dc_link(&mut self, cfg: &Config, k: u64, t_next: f64, p_dc: f64) {
+        self.p_dc_window += p_dc;
+        if (k + 1).is_multiple_of(REFRESH_TICKS) {
+            self.p_dc_prev = self.p_dc_window / REFRESH_TICKS as f64;
+            self.p_dc_window = 0.0;
+            self.vdc = cfg.dc_link.voltage(t_next, self.p_dc_prev, self.vdc);
+        } else if let DcLink::Profile(_) = cfg.dc_link {
+            self.vdc = cfg.dc_link.voltage(t_next, self.p_dc_prev, self.vdc);
+        }
+    }
 }
 
 /// Print a summary.
@@ -351,7 +495,7 @@ pub fn print_summary(name: &str, s: &Summary) {
 /// Parse a motor from `--motor` or the preset.
 pub fn motor_of(path: Option<&std::path::Path>) -> Result<Motor, Error> {
     Ok(match path {
-        Some(p) => lmc_tablegen::motor_file::load_motor(p)?.motor,
+        Some(p) => lmc_io::load_motor(p)?.motor,
         None => Motor::paper(),
     })
 }

@@ -19,7 +19,7 @@
 //! `κ = d²P/d id² = 2·k1 + 6·k2·iq²·(Ld − Lq)²/u²` (W/A²), so a current difference `Δi`
 //! is worth `½·κ·Δi²` of loss; a difference beyond [`CURRENT_TOL_A`] that is worth more
 //! than the gap makes the check re-solve, as an inaccurate clarabel point would.
-use lmc_core::Motor;
+use lmc_core::{MachineModel, Motor};
 
 use crate::kkt::{Attempt, KktSolution, Problem, solve_problem};
 
@@ -82,10 +82,11 @@ impl Feasibility {
         let (mtpa_d, mtpa_q) = lmc_core::envelope::mtpa_on_circle(&m, m.i_max);
         let t_peak = m.torque(mtpa_d, mtpa_q);
         let t_scale = torque_nm.abs().max(1e-3 * t_peak);
+        let (vd, vq) = motor.voltage_v(id_a, iq_a, omega);
         Feasibility {
-            current: id_a.hypot(iq_a) / m.i_max - 1.0,
-            voltage: motor.voltage_sq(id_a, iq_a, omega).sqrt() / motor.vmax(vdc) - 1.0,
-            torque: (m.torque(id_a, iq_a) - torque_nm).abs() / t_scale,
+            current: id_a.hypot(iq_a) / motor.i_max_a() - 1.0,
+            voltage: vd.hypot(vq) / motor.vmax(vdc) - 1.0,
+            torque: (motor.torque_nm(id_a, iq_a) - torque_nm).abs() / t_scale,
         }
     }
 

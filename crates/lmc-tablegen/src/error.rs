@@ -4,7 +4,10 @@ use std::path::PathBuf;
 /// What went wrong.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A file could not be read.
+    /// A motor file, a table write or an owned table failed (see [`lmc_io::Error`]).
+    #[error(transparent)]
+    Io(#[from] lmc_io::Error),
+    /// A measurement file could not be read.
     #[error("{}: cannot read: {source}", path.display())]
     Read {
         /// The file.
@@ -12,26 +15,6 @@ pub enum Error {
         /// The OS error.
         source: std::io::Error,
     },
-    /// A file could not be written (nothing partial is left behind).
-    #[error("{}: cannot write: {source}", path.display())]
-    Write {
-        /// The file.
-        path: PathBuf,
-        /// The OS error.
-        source: std::io::Error,
-    },
-    /// A motor TOML file is malformed (syntax, missing or unknown key, wrong type) or
-    /// names a non-physical motor.
-    #[error("{}: {message}", path.display())]
-    MotorFile {
-        /// The file (or `<preset>` / `<string>`).
-        path: PathBuf,
-        /// What is wrong, naming the key.
-        message: String,
-    },
-    /// No such preset.
-    #[error("unknown preset `{0}` (known: paper, strong-iron)")]
-    UnknownPreset(String),
     /// A measurement CSV is malformed.
     #[error("{}: {message}", path.display())]
     Data {

@@ -8,7 +8,6 @@
 //!
 //! | module | content |
 //! |---|---|
-//! | [`motor_file`] | the motor TOML format and presets |
 //! | [`generate`] | the table and its grid of operating points (rayon) |
 //! | [`kkt`] | one operating point as a scaled SOCP (clarabel) with a dual lower bound |
 //! | [`certificate`] | the KKT check: feasibility + certified loss gap per point |
@@ -17,10 +16,7 @@
 //! | [`family`] | a documented random family of plausible motors, for tests |
 //! | [`efficiency`] | the efficiency map (Fig. 12) |
 //! | [`export`] | CSV, Rust, C and binary exports |
-//! | [`atomic`] | whole-or-nothing file writes |
 //! | [`fit`] | loss-coefficient fitting (faer) |
-//! | [`owned`] | a table owning its data, for long-lived std users |
-pub mod atomic;
 pub mod certificate;
 pub mod check;
 pub mod efficiency;
@@ -30,10 +26,8 @@ pub mod family;
 pub mod fit;
 pub mod generate;
 pub mod kkt;
-pub mod motor_file;
-pub mod owned;
 pub mod scan;
 
 pub use error::Error;
 pub use lmc_core;
-pub use motor_file::NamedMotor;
+pub use lmc_io::{self, NamedMotor};

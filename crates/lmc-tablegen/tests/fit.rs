@@ -95,7 +95,7 @@ fn fit_cli_writes_a_motor_file_that_loads() {
         stdout.contains("gamma") && stdout.contains("R^2"),
         "{stdout}"
     );
-    let fitted = lmc_tablegen::motor_file::load_motor(&dir.path().join("meas-fit.toml")).unwrap();
+    let fitted = lmc_tablegen::lmc_io::load_motor(&dir.path().join("meas-fit.toml")).unwrap();
     assert_eq!(fitted.name, "strong-iron-fit");
     assert!((fitted.motor.params().gamma - 1.6).abs() < 0.05);
 }

@@ -112,3 +112,50 @@ impl TableHeader {
         }
     }
 }
+
+/// The stored arrays of a table, for value checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stored {
+    /// `tmax_nm`: finite and ≥ 0 (N·m).
+    TmaxNm,
+    /// `id_a`: finite in `[−1.001·Imax, 0]` (A).
+    IdA,
+}
+
+impl Stored {
+    /// The array's name, as in errors and exports.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Stored::TmaxNm => "tmax_nm",
+            Stored::IdA => "id_a",
+        }
+    }
+
+    /// The one value rule of a table's data, used by [`crate::Table::new`] and
+    /// [`crate::image::TableImage::parse`].
+    pub fn accepts(self, v: f32, i_max: f32) -> bool {
+        match self {
+            Stored::TmaxNm => v.is_finite() && v >= 0.0,
+            Stored::IdA => v.is_finite() && v <= 0.0 && v >= -i_max * 1.001,
+        }
+    }
+
+    /// The index of the first value of `values` this array does not accept.
+    pub fn first_rejected(self, values: impl Iterator<Item = f32>, i_max: f32) -> Option<usize> {
+        values
+            .enumerate()
+            .find(|&(_, v)| !self.accepts(v, i_max))
+            .map(|(k, _)| k)
+    }
+
+    /// [`Self::first_rejected`] as a [`TableError::BadValue`].
+    pub fn check(self, values: impl Iterator<Item = f32>, i_max: f32) -> Result<(), TableError> {
+        match self.first_rejected(values, i_max) {
+            Some(index) => Err(TableError::BadValue {
+                what: self.name(),
+                index,
+            }),
+            None => Ok(()),
+        }
+    }
+}

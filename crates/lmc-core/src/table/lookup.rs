@@ -3,7 +3,7 @@
 use bitflags::bitflags;
 use num_traits::Float;
 
-use super::layout::{MAX_SPEED_NODES, TableHeader};
+use super::layout::{MAX_SPEED_NODES, Stored, TableHeader};
 use crate::conic::TorqueConic;
 use crate::conventions::INV_SQRT_3;
 use crate::ellipse_start::EllipseStartGrid;
@@ -155,22 +155,8 @@ impl<'a> Table<'a> {
                 index: 0,
             });
         }
-        if let Some(index) = tmax_nm.iter().position(|t| !(t.is_finite() && *t >= 0.0)) {
-            return Err(TableError::BadValue {
-                what: "tmax_nm",
-                index,
-            });
-        }
-        let id_min = -m.i_max * 1.001;
-        if let Some(index) = id_a
-            .iter()
-            .position(|i| !(i.is_finite() && *i >= id_min && *i <= 0.0))
-        {
-            return Err(TableError::BadValue {
-                what: "id_a",
-                index,
-            });
-        }
+        Stored::TmaxNm.check(tmax_nm.iter().copied(), m.i_max)?;
+        Stored::IdA.check(id_a.iter().copied(), m.i_max)?;
         let limits = Machine {
             i_max: m.i_max * (1.0 - LIMIT_MARGIN),
             ..m

@@ -48,7 +48,7 @@ mod layout;
 mod lookup;
 
 pub use fill::{RowBuf, check_servable, fill, fill_speed_row};
-pub use layout::{MAX_SPEED_NODES, MAX_TORQUE_NODES, TableHeader, TableLayout};
+pub use layout::{MAX_SPEED_NODES, MAX_TORQUE_NODES, Stored, TableHeader, TableLayout};
 pub use lookup::{
     CONIC_ITERATIONS, CONIC_TOLERANCE, Command, FAST_HALLEY_STEPS, FAST_TOLERANCE, Flags,
     LIMIT_MARGIN, Table,

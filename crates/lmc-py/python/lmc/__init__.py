@@ -33,6 +33,7 @@ from ._lmc import (
     Lookup,
     Motor,
     OperatingPoint,
+    PARAMETERS,
     Table,
     flag_names,
     simulate,
@@ -40,7 +41,7 @@ from ._lmc import (
 
 __version__ = _lmc.__version__
 
-REGIONS = ("interior", "voltage", "current", "voltage+current")
+REGIONS = tuple(_lmc.REGIONS)
 """Names of the ``region_code`` values of :class:`OperatingPoints`."""
 
 
@@ -151,6 +152,7 @@ Motor.loss_slope = _loss_slope
 Table.lookup_many = _lookup_many
 
 __all__ = [
+    "PARAMETERS",
     "FLAG_CURRENT_LIMITED",
     "FLAG_DERATED",
     "FLAG_FALLBACK",

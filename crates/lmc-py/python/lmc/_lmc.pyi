@@ -6,6 +6,8 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+PARAMETERS: list[tuple[str, str, str]]  # (name, unit, meaning) of every Motor parameter
+REGIONS: list[str]  # names of the active-constraint codes
 FLAG_TORQUE_INVALID: int
 FLAG_SPEED_INVALID: int
 FLAG_VDC_INVALID: int

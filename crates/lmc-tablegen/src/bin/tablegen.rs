@@ -11,12 +11,12 @@ use std::time::Instant;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use lmc_core::TableLayout;
-use lmc_tablegen::atomic::write_atomic;
 use lmc_tablegen::certificate::{self, Certificate};
 use lmc_tablegen::check::{self, KktSummary, ScanSummary};
 use lmc_tablegen::efficiency::efficiency_map;
 use lmc_tablegen::generate::{Generated, generate};
-use lmc_tablegen::motor_file::{MotorFile, load_motor, preset};
+use lmc_tablegen::lmc_io::atomic::write_atomic;
+use lmc_tablegen::lmc_io::{load_motor, preset};
 use lmc_tablegen::scan::ScanRow;
 use lmc_tablegen::{Error, NamedMotor, export, fit};
 
@@ -49,8 +49,8 @@ struct MotorArgs {
 impl MotorArgs {
     fn load(&self) -> Result<NamedMotor, Error> {
         match &self.motor {
-            Some(path) => load_motor(path),
-            None => preset(&self.preset),
+            Some(path) => Ok(load_motor(path)?),
+            None => Ok(preset(&self.preset)?),
         }
     }
 }
@@ -258,12 +258,7 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
         ("table.rs", export::rust_source(&g).into_bytes()),
         ("table.h", export::c_header(&g).into_bytes()),
         ("efficiency_map.csv", export::efficiency_csv(&map)),
-        (
-            "motor.toml",
-            MotorFile::from_motor(&g.motor.name, &g.motor.motor)
-                .to_toml()
-                .into_bytes(),
-        ),
+        ("motor.toml", g.motor.to_toml().into_bytes()),
     ];
     for (name, bytes) in &files {
         write_atomic(&out.join(name), bytes)?;
@@ -339,7 +334,12 @@ fn run_fit(args: &FitArgs) -> Result<ExitCode, Error> {
     let name = format!("{}-fit", base.name);
     write_atomic(
         &out,
-        MotorFile::from_motor(&name, &fitted).to_toml().as_bytes(),
+        NamedMotor {
+            name,
+            motor: fitted,
+        }
+        .to_toml()
+        .as_bytes(),
     )?;
     println!(
         "fit of {} points to {} (inductances, flux and poles of {}):",
