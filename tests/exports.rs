@@ -1,12 +1,12 @@
-//! The committed Rust export of the paper motor's default table (`tests/data/paper_table.rs`,
+//! The committed Rust export of the paper motor's default table (`firmware/fixtures/paper_table.rs`,
 //! written by `tablegen`) compiles as firmware would `include!` it and holds bit-for-bit the
-//! table the core fills today. Regenerate it with `scripts/regen-test-data.sh` when the
+//! table the core fills today. Regenerate it with `firmware/fixtures/regen.sh` when the
 //! table content changes on purpose.
 use lmc::core::table::fill;
 use lmc::core::{Motor, Table, TableHeader, TableLayout};
 
 mod generated {
-    include!("data/paper_table.rs");
+    include!("../firmware/fixtures/paper_table.rs");
 }
 
 #[test]

@@ -1,12 +1,12 @@
-//! The host values shipped with the firmware example (`firmware/src/vectors.rs`) are what the
+//! The host values shipped with the firmware example (`firmware/fixtures/vectors.rs`) are what the
 //! host computes today with the committed table; regenerate them with
-//! `cargo run --example firmware_vectors` when the per-tick path changes on purpose.
+//! `firmware/fixtures/regen.sh` when the per-tick path changes on purpose.
 use lmc::core::Table;
 
 mod generated {
-    include!("data/paper_table.rs");
+    include!("../firmware/fixtures/paper_table.rs");
 }
-#[path = "../firmware/src/vectors.rs"]
+#[path = "../firmware/fixtures/vectors.rs"]
 mod vectors;
 
 #[test]

@@ -5,18 +5,14 @@
 use lmc::core::{Flags, Motor, Table};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
-mod generated {
-    include!("../../tests/data/paper_table.rs");
-}
-
-/// The paper motor's default table, from the committed `tablegen` Rust export.
+/// The paper motor's default table, filled by the core (as `tablegen` does) and kept for
+/// the whole benchmark run.
 pub fn table() -> Table<'static> {
-    Table::new(
-        generated::TABLE_HEADER,
-        &generated::TABLE_TMAX_NM,
-        &generated::TABLE_ID_A,
-    )
-    .expect("committed table is valid")
+    let layout = lmc::core::TableLayout::DEFAULT;
+    let tmax: &'static mut [f32] = Box::leak(vec![0.0; layout.n_speed].into_boxed_slice());
+    let id: &'static mut [f32] = Box::leak(vec![0.0; layout.id_len()].into_boxed_slice());
+    let header = lmc::core::table::fill(&Motor::paper(), layout, tmax, id).expect("paper motor");
+    Table::new(header, tmax, id).expect("filled table is valid")
 }
 
 /// `(torque_nm, speed_rpm, vdc)` inputs.

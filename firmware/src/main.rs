@@ -15,8 +15,9 @@ use lmc_core::Table;
 use panic_semihosting as _;
 
 mod generated {
-    include!("../../tests/data/paper_table.rs");
+    include!("../fixtures/paper_table.rs");
 }
+#[path = "../fixtures/vectors.rs"]
 mod vectors;
 
 /// QEMU's MPS2 core clock (Hz): one SysTick tick is 40 ns, i.e. 40 instructions at shift=0.

@@ -11,6 +11,7 @@ use lmc_core::solver::top_speed_rpm;
 use lmc_core::table::Flags;
 use lmc_core::{Motor, TableLayout, optimal_current};
 use lmc_tablegen::NamedMotor;
+use lmc_tablegen::certificate::Verdict;
 use lmc_tablegen::check::{KktSummary, ScanSummary, certify_table, scan_table};
 use lmc_tablegen::family::family;
 use lmc_tablegen::generate::generate;
@@ -57,9 +58,23 @@ fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
     let hidden = ProgressBar::hidden();
     let g = generate(nm, TableLayout::DEFAULT, &hidden)
         .unwrap_or_else(|e| panic!("{}: {e}\n{p:?}", nm.name));
+    let certs = certify_table(&g, &hidden);
+    for c in certs.iter().filter(|c| c.verdict != Verdict::Certified) {
+        println!(
+            "{}: {} at {} N·m, {} rpm: gap {:.2e} of the loss (allowed {:.2e} W), {} attempts, clarabel {}",
+            nm.name,
+            c.verdict.name(),
+            c.torque_nm,
+            c.speed_rpm,
+            c.gap_rel(),
+            c.allowed_gap_w,
+            c.attempts,
+            c.kkt.status.name()
+        );
+    }
     let mut r = MotorResult {
         name: nm.name.clone(),
-        kkt: KktSummary::of(&certify_table(&g, &hidden)),
+        kkt: KktSummary::of(&certs),
         scan: ScanSummary::of(&scan_table(&g, &hidden)),
         ..MotorResult::default()
     };
