@@ -3,9 +3,8 @@ use std::path::PathBuf;
 
 use lmc_sim::control::StrategyKind;
 use lmc_sim::log::McapLog;
-use lmc_sim::scenario;
+use lmc_sim::scenario::{self, ScenarioKind, ScenarioOptions};
 use lmc_sim::sim::run;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -28,35 +27,19 @@ pub fn simulate<'py>(
     out: Option<PathBuf>,
     log_every: Option<u64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let kind = match strategy {
-        "lmc" => StrategyKind::Lmc,
-        "mtpa" => StrategyKind::Mtpa,
-        "exact" => StrategyKind::Exact,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "`strategy` must be 'lmc', 'mtpa' or 'exact' (got {other:?})"
-            )));
-        }
-    };
+    let kind: StrategyKind = strategy
+        .parse()
+        .map_err(|e| value_error(format!("`strategy`: {e} (got {strategy:?})")))?;
+    let scenario_kind: ScenarioKind = scenario_name
+        .parse()
+        .map_err(|e| value_error(format!("{e} (got {scenario_name:?})")))?;
     let m = motor.map_or_else(lmc_core::Motor::paper, |m| m.motor);
-    let mut cfg = match scenario_name {
-        "torque-steps" => scenario::torque_steps(&m, kind, speed_rpm).map_err(value_error)?,
-        "envelope" => scenario::envelope(&m, kind),
-        "vdc-sag" => scenario::vdc_sag(&m, kind),
-        "drive-cycle" => {
-            let dir = data_dir.ok_or_else(|| {
-                PyValueError::new_err(
-                    "drive-cycle needs `data_dir` (the repository's data/ folder)",
-                )
-            })?;
-            scenario::drive_cycle(&m, kind, cycle, &dir).map_err(value_error)?
-        }
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "unknown scenario {other:?} (torque-steps, envelope, vdc-sag, drive-cycle)"
-            )));
-        }
+    let options = ScenarioOptions {
+        speed_rpm,
+        cycle,
+        data_dir: data_dir.as_deref(),
     };
+    let mut cfg = scenario::config(scenario_kind, &m, kind, &options).map_err(value_error)?;
     if let Some(n) = log_every {
         cfg.log_every = n;
     }

@@ -4,26 +4,17 @@ use lmc_core::{Flags, Motor, MotorParams, TableLayout};
 use lmc_io::owned::OwnedTable;
 use nalgebra::Vector2;
 
-/// How torque commands become current references.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum StrategyKind {
-    /// The lmc table (the motor's losses) with the run-time Vdc correction — the firmware path.
-    Lmc,
-    /// MTPA with exact field weakening: the same table machinery for a copper-only loss,
-    /// i.e. least current, moved onto the voltage limit when needed (the industrial baseline).
-    Mtpa,
-    /// The exact solver (f64) at every torque refresh.
-    Exact,
-}
-
-impl StrategyKind {
-    /// Lower-case name.
-    pub fn name(self) -> &'static str {
-        match self {
-            StrategyKind::Lmc => "lmc",
-            StrategyKind::Mtpa => "mtpa",
-            StrategyKind::Exact => "exact",
-        }
+lmc_core::vocabulary! {
+    /// How torque commands become current references.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub enum StrategyKind("strategy") {
+        /// The lmc table (the motor's losses) with the run-time Vdc correction — the firmware path.
+        Lmc = "lmc",
+        /// MTPA with exact field weakening: the same table machinery for a copper-only loss,
+        /// i.e. least current, moved onto the voltage limit when needed (the industrial baseline).
+        Mtpa = "mtpa",
+        /// The exact solver (f64) at every torque refresh.
+        Exact = "exact",
     }
 }
 

@@ -34,6 +34,12 @@ pub enum Error {
         /// The OS error.
         source: std::io::Error,
     },
+    /// A scenario was asked for without what it needs.
+    #[error("{message}")]
+    Input {
+        /// What is missing.
+        message: String,
+    },
     /// A data file is malformed.
     #[error("{}: {message}", path.display())]
     Data {

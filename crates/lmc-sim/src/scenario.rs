@@ -150,3 +150,49 @@ pub fn drive_cycle(
         faults: Default::default(),
     })
 }
+
+lmc_core::vocabulary! {
+    /// The scenarios of the CLI and `lmc.simulate`.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub enum ScenarioKind("scenario") {
+        /// Torque steps at constant speed (paper Fig. 9; Fig. 10 at 6000 rpm).
+        TorqueSteps = "torque-steps",
+        /// Maximum torque and power while the speed ramps to rpm_max (Fig. 11).
+        Envelope = "envelope",
+        /// Vdc drop 240 -> 210 V at 3000 rpm, 80 N·m (Fig. 2).
+        VdcSag = "vdc-sag",
+        /// The FCEV on a drive cycle with the fuel-cell DC link.
+        DriveCycle = "drive-cycle",
+    }
+}
+
+/// What a scenario needs besides the motor and the strategy.
+#[derive(Clone, Debug)]
+pub struct ScenarioOptions<'a> {
+    /// Speed of `torque-steps` (rpm).
+    pub speed_rpm: f64,
+    /// Drive cycle name of `drive-cycle` (wltc3b, udds, hwfet, us06).
+    pub cycle: &'a str,
+    /// Folder with cycles/, vehicle_fcev.toml and fuel_cell_stack.toml (`drive-cycle`).
+    pub data_dir: Option<&'a Path>,
+}
+
+/// The configuration of `kind` for `motor` and `strategy`.
+pub fn config(
+    kind: ScenarioKind,
+    motor: &Motor,
+    strategy: StrategyKind,
+    o: &ScenarioOptions<'_>,
+) -> Result<Config, Error> {
+    Ok(match kind {
+        ScenarioKind::TorqueSteps => torque_steps(motor, strategy, o.speed_rpm)?,
+        ScenarioKind::Envelope => envelope(motor, strategy),
+        ScenarioKind::VdcSag => vdc_sag(motor, strategy),
+        ScenarioKind::DriveCycle => {
+            let dir = o.data_dir.ok_or_else(|| Error::Input {
+                message: "drive-cycle needs the data folder (the repository's data/)".into(),
+            })?;
+            drive_cycle(motor, strategy, o.cycle, dir)?
+        }
+    })
+}

@@ -4,36 +4,26 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, ValueEnum};
+use clap::Parser;
+use clap::builder::TypedValueParser as _;
 use lmc_sim::control::StrategyKind;
 use lmc_sim::log::McapLog;
+use lmc_sim::scenario::{ScenarioKind, ScenarioOptions};
 use lmc_sim::sim::{Config, Summary, motor_of, print_summary, run};
 use lmc_sim::{Error, scenario};
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum Scenario {
-    /// Torque steps at constant speed (paper Fig. 9; Fig. 10 with --speed-rpm 6000).
-    TorqueSteps,
-    /// Maximum torque and power while the speed ramps to rpm_max (Fig. 11).
-    Envelope,
-    /// Vdc drop 240 -> 210 V at 3000 rpm, 80 N m (Fig. 2).
-    VdcSag,
-    /// The FCEV on a drive cycle with the fuel-cell DC link.
-    DriveCycle,
-}
 
 /// Drive simulation of loss-minimizing current control.
 #[derive(Parser, Debug)]
 #[command(name = "lmc-sim", version)]
 struct Cli {
     /// The scenario.
-    #[arg(value_enum)]
-    scenario: Scenario,
+    #[arg(value_parser = vocabulary_parser::<ScenarioKind>(ScenarioKind::NAMES))]
+    scenario: ScenarioKind,
     /// Motor TOML file [default: the paper's motor].
     #[arg(long, value_name = "FILE")]
     motor: Option<PathBuf>,
     /// Reference strategy.
-    #[arg(long, value_enum, default_value_t = StrategyKind::Lmc)]
+    #[arg(long, default_value = "lmc", value_parser = vocabulary_parser::<StrategyKind>(StrategyKind::NAMES))]
     strategy: StrategyKind,
     /// Run every strategy and print them side by side (logs only the selected one).
     #[arg(long)]
@@ -55,14 +45,25 @@ struct Cli {
     data: PathBuf,
 }
 
+/// A clap parser of a vocabulary's names (help lists them; parsing is the enum's `FromStr`).
+fn vocabulary_parser<T>(
+    names: &'static [&'static str],
+) -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: std::str::FromStr + Clone + Send + Sync + 'static,
+{
+    clap::builder::PossibleValuesParser::new(names)
+        .try_map(|s: String| s.parse::<T>().map_err(|_| format!("unknown value {s:?}")))
+}
+
 fn config(cli: &Cli, strategy: StrategyKind) -> Result<Config, Error> {
     let motor = motor_of(cli.motor.as_deref())?;
-    let mut cfg = match cli.scenario {
-        Scenario::TorqueSteps => scenario::torque_steps(&motor, strategy, cli.speed_rpm)?,
-        Scenario::Envelope => scenario::envelope(&motor, strategy),
-        Scenario::VdcSag => scenario::vdc_sag(&motor, strategy),
-        Scenario::DriveCycle => scenario::drive_cycle(&motor, strategy, &cli.cycle, &cli.data)?,
+    let options = ScenarioOptions {
+        speed_rpm: cli.speed_rpm,
+        cycle: &cli.cycle,
+        data_dir: Some(&cli.data),
     };
+    let mut cfg = scenario::config(cli.scenario, &motor, strategy, &options)?;
     if let Some(n) = cli.log_every {
         cfg.log_every = n;
     }
