@@ -29,7 +29,7 @@
 //! a few nanoseconds after ρ and 1/ρ.
 //!
 //! From the start, [`NormalisedIntersection::solve`] takes Halley steps (cubic
-//! convergence; one step almost always suffices, see the README's Performance section)
+//! convergence; `tests/ellipse_start.rs` counts how often one step suffices)
 //! until the predicted error is below a tolerance. Near the tangency with MTPV the root is
 //! double and convergence slows: there it gives up and the caller takes the bracketed
 //! [`crate::conic::TorqueConic::solve`].

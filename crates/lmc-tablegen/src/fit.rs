@@ -15,6 +15,7 @@ use std::path::Path;
 
 use faer::Mat;
 use faer::linalg::solvers::SolveLstsq;
+use lmc_core::numeric::golden_section_min;
 use lmc_core::{Motor, MotorParams};
 use serde::Deserialize;
 
@@ -197,14 +198,11 @@ pub fn fit(
         }
     }
     let h = (gamma_max - gamma_min) / steps as f64;
-    let (mut a, mut b) = ((best.0 - h).max(gamma_min), (best.0 + h).min(gamma_max));
-    let phi = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..60 {
-        let x1 = b - phi * (b - a);
-        let x2 = a + phi * (b - a);
-        if rss(x1)? <= rss(x2)? { b = x2 } else { a = x1 }
-    }
-    let gamma = 0.5 * (a + b);
+    let (a, b) = ((best.0 - h).max(gamma_min), (best.0 + h).min(gamma_max));
+    // Every γ of the coarse scan solved, so an error inside its cell is not expected; one
+    // would count as an infinite residual.
+    let refine = |g: f64| rss(g).unwrap_or(f64::INFINITY);
+    let (gamma, _) = golden_section_min(refine, (a, b), 60);
     let (coef, rss_best) = fit_linear(p, data, gamma)?;
     let mean = data.iter().map(|d| d.loss_w).sum::<f64>() / data.len() as f64;
     let tss: f64 = data.iter().map(|d| (d.loss_w - mean).powi(2)).sum();

@@ -20,7 +20,7 @@ pub const CONIC_ITERATIONS: usize = 8;
 /// Relative step size at which the per-tick conic solve stops.
 pub const CONIC_TOLERANCE: f32 = 3e-4;
 /// Halley steps of the per-tick fast ellipse intersection (at most; from the tabulated
-/// start one suffices for 92 % of uniformly random problems in `tests/ellipse_start.rs`,
+/// start one usually suffices: `tests/ellipse_start.rs` counts how often,
 /// see [`crate::ellipse_start`]).
 pub const FAST_HALLEY_STEPS: usize = 4;
 /// Predicted error (in units of ρ) at which the fast ellipse intersection stops.

@@ -18,7 +18,9 @@
 //! line when Vdc drops; here the same on-line step (the exact A2) does both jobs, so the
 //! boundary optimum is exact at every Vdc instead of interpolated across the kink where the
 //! voltage limit becomes active. With the paper's choice the 64 × 32 table's worst excess
-//! loss was 5 % (near MTPV at 240 V); with this one see the measured numbers in the README.
+//! loss was several percent (near MTPV at 240 V); this one's accuracy is asserted in
+//! `tests/table.rs` (`default_table_meets_the_accuracy_targets`) and in the random-family test of
+//! `lmc-tablegen`.
 //!
 //! The default layout ([`TableLayout::DEFAULT`], 64 × 32) takes 8448 bytes of f32 data.
 //!
