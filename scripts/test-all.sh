@@ -34,4 +34,7 @@ target/venv/bin/python -m pip install --quiet --upgrade pip
 target/venv/bin/python -m pip install --quiet "./crates/lmc-py[test]"
 (cd target && venv/bin/python -m pytest -q ../crates/lmc-py/tests)
 
+step "tablegen --report opened in headless Chromium (installs Debian's chromium itself)"
+./scripts/report-check.sh target/venv/bin/python
+
 step "all checks passed"

@@ -203,14 +203,35 @@ def test_quartic_coefficients_root_is_the_optimum():
     assert abs(m.loss_slope(100.0, 3000.0, [op.id])[0]) < 1e-6
 
 
-def test_figures_are_written(tmp_path):
+def test_every_computed_figure_is_written(tmp_path, capsys):
     pytest.importorskip("matplotlib")
+    pytest.importorskip("mcap")
     from lmc import figures
 
     assert figures.main(["--out", str(tmp_path)]) == 0
     names = sorted(os.listdir(tmp_path))
-    assert "fig12_efficiency_map.png" in names and "fig2_vdc_drop.png" in names and len(names) == 6
+    for n in (1, 2, 3, 7, 8, 9, 10, 11, 12):
+        assert any(x.startswith(f"fig{n}_") for x in names), (n, names)
+    assert all(x.endswith(".png") and not x.startswith(".") for x in names)
     assert all(os.path.getsize(tmp_path / n) > 10_000 for n in names)
+    assert "simulating torque-steps" in capsys.readouterr().err
+
+
+def test_figures_name_where_the_paper_differs():
+    """The Fig. 3 caption compares with the paper's printed speeds and power, from an
+    independent scan of the envelope regions here."""
+    from lmc import figures
+
+    m = lmc.Motor.paper()
+    corner, mtpv, p_max = figures.region_speeds(m, n=1101)
+    # Independent: the corner is where MTPA on the circle meets the voltage limit.
+    id, iq = m.mtpa(m.max_torque(0.0))
+    w_corner = P["vdc"] / math.sqrt(3) / math.hypot(P["ld"] * id + P["psi_m"], P["lq"] * iq)
+    rpm_corner = w_corner / (P["poles"] / 2) * 30 / math.pi
+    assert abs(corner - rpm_corner) <= P["rpm_max"] / 1100 + 1e-9
+    assert 3000 < mtpv < 3600 and 50 < p_max < 60
+    text = figures._fig3_caption(m, True)
+    assert "2400" in text and "3600" in text and "80 kW" in text
 
 
 def test_simulate_and_read_mcap(tmp_path):

@@ -26,6 +26,9 @@ pub enum Error {
     /// The fit could not be made or gave non-physical coefficients.
     #[error("fit failed: {0}")]
     Fit(String),
+    /// The report could not be drawn.
+    #[error("{0}")]
+    Report(String),
     /// The table layout or data was rejected by the core.
     #[error("table: {0}")]
     Table(#[from] lmc_core::TableError),

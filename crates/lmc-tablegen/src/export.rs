@@ -173,6 +173,7 @@ pub fn efficiency_csv(map: &[MapPoint]) -> Vec<u8> {
         "loss_w",
         "shaft_power_w",
         "efficiency",
+        "mtpa_loss_w",
     ];
     let rows = map.iter().map(|p| {
         let (id, iq, loss) = p.op.map_or((f64::NAN, f64::NAN, f64::NAN), |o| {
@@ -187,6 +188,7 @@ pub fn efficiency_csv(map: &[MapPoint]) -> Vec<u8> {
             num(loss),
             num(p.shaft_power_w()),
             num(p.efficiency().unwrap_or(f64::NAN)),
+            num(p.mtpa_loss_w.unwrap_or(f64::NAN)),
         ]
     });
     csv_bytes(&header, rows)

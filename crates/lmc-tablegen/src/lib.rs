@@ -16,6 +16,7 @@
 //! | [`family`] | a documented random family of plausible motors, for tests |
 //! | [`efficiency`] | the efficiency map (Fig. 12) |
 //! | [`export`] | CSV, Rust, C and binary exports |
+//! | [`report`] | `report.html`: plots of the table, the map and the checks (plotters SVG) |
 //! | [`fit`] | loss-coefficient fitting (faer) |
 pub mod certificate;
 pub mod check;
@@ -26,6 +27,7 @@ pub mod family;
 pub mod fit;
 pub mod generate;
 pub mod kkt;
+pub mod report;
 pub mod scan;
 
 pub use error::Error;

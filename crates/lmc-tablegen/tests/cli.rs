@@ -105,6 +105,75 @@ fn default_run_writes_every_output_and_both_checks_pass() {
 }
 
 #[test]
+fn report_is_one_self_contained_page_holding_every_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    let args = [
+        "--out",
+        out.to_str().unwrap(),
+        "--check",
+        "kkt",
+        "--check",
+        "scan",
+    ];
+    run_ok(&[&args[..], &["--report", "--quiet"]].concat());
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let doc = roxmltree::Document::parse(html.trim_start_matches("<!DOCTYPE html>"))
+        .expect("report.html is well-formed");
+    let svgs: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("svg"))
+        .collect();
+    assert_eq!(
+        svgs.len(),
+        7,
+        "envelope, id, iq, efficiency, LMC-MTPA, KKT, scan"
+    );
+    for svg in &svgs {
+        // Each plot draws something beyond its axes: dozens of elements at least.
+        assert!(svg.descendants().count() > 40, "an empty plot");
+    }
+    let captions: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("figcaption"))
+        .filter_map(|n| n.text().map(str::to_string))
+        .collect();
+    for want in [
+        "Envelope",
+        "d current",
+        "q current",
+        "Efficiency",
+        "MTPA",
+        "KKT",
+        "Scan",
+    ] {
+        assert!(
+            captions.iter().any(|c| c.contains(want)),
+            "{want} missing: {captions:?}"
+        );
+    }
+    // Self-contained: no script, no external resource.
+    assert!(!html.contains("<script"));
+    for attr in ["src=", "href="] {
+        assert!(!html.contains(attr), "{attr} in report.html");
+    }
+    assert!(
+        html.contains(">psi_m<") && html.contains(">i_max<"),
+        "parameter table"
+    );
+    // Without --report there is no report.
+    let plain = dir.path().join("p");
+    run_ok(&[
+        "--out",
+        plain.to_str().unwrap(),
+        "--check",
+        "none",
+        "--quiet",
+    ]);
+    assert!(!plain.join("report.html").exists());
+}
+
+#[test]
 fn motor_file_reproduces_the_preset_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));

@@ -146,4 +146,80 @@ def efficiency_map(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60,
     return ax
 
 
-__all__ = ["current_plane", "efficiency_map", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]
+def loss_vs_id(motor: Motor, speed_rpm: float, torques_nm: Sequence[float] = (50, 100, 150), iqs_a: Sequence[float] = (100, 200, 300), axs=None):
+    """Fig. 7: the model's loss against id (a) along constant-torque curves and (b) at constant
+    iq, at one speed — the paper's axes (id in A, loss in W). The paper sets measured points
+    beside these; none are available here, so only the model is drawn."""
+    if axs is None:
+        import matplotlib.pyplot as plt
+
+        _, axs = plt.subplots(1, 2, figsize=(12, 4.8))
+    ids = np.linspace(-motor.i_max, 0.0, 400)
+    for t in torques_nm:
+        iq = _iq_on_curve(motor, t, ids)
+        ok = np.hypot(ids, iq) <= motor.i_max
+        axs[0].plot(ids[ok], motor.losses(ids[ok], iq[ok], speed_rpm), label=f"T = {t:g} N·m")
+    for iq0 in iqs_a:
+        iq = np.full_like(ids, float(iq0))
+        ok = np.hypot(ids, iq) <= motor.i_max
+        axs[1].plot(ids[ok], motor.losses(ids[ok], iq[ok], speed_rpm), label=f"iq = {iq0:g} A")
+    axs[0].set(xlabel="id (A)", ylabel="loss (W)", title=f"(a) loss at constant torque, {speed_rpm:g} rpm")
+    axs[1].set(xlabel="id (A)", ylabel="loss (W)", title=f"(b) loss at constant iq, {speed_rpm:g} rpm")
+    for ax in axs:
+        ax.legend(fontsize=8)
+    return axs
+
+
+def torque_steps(logs: dict, title: str, axs=None):
+    """Figs. 9 and 10: a torque-step run per strategy (``{name: read_mcap(...)}``): id, iq,
+    shaft and DC power, and motor loss against time."""
+    if axs is None:
+        import matplotlib.pyplot as plt
+
+        _, axs = plt.subplots(2, 2, figsize=(12, 7))
+    for name, log in logs.items():
+        cur, trq, dc, loss = log["/plant/current"], log["/torque"], log["/dc_link"], log["/loss"]
+        w = log["/speed"]["rpm"] * np.pi / 30
+        axs[0, 0].plot(cur["t_s"], cur["id_a"], label=f"id {name}")
+        axs[0, 0].plot(cur["t_s"], cur["iq_a"], "--", label=f"iq {name}")
+        axs[0, 1].plot(trq["t_s"], trq["shaft_nm"] * w / 1e3, label=f"shaft {name}")
+        axs[0, 1].plot(dc["t_s"], dc["power_w"] / 1e3, "--", label=f"DC {name}")
+        axs[1, 0].plot(loss["t_s"], loss["model_w"], label=f"motor loss {name}")
+        axs[1, 1].plot(trq["t_s"], trq["electromagnetic_nm"], label=f"torque {name}")
+    axs[0, 0].set(xlabel="time (s)", ylabel="current (A)", title=f"{title}: currents")
+    axs[0, 1].set(xlabel="time (s)", ylabel="power (kW)", title="shaft and DC-link power")
+    axs[1, 0].set(xlabel="time (s)", ylabel="loss (W)", title="motor loss (copper + iron + stray)")
+    axs[1, 1].set(xlabel="time (s)", ylabel="torque (N·m)", title="electromagnetic torque")
+    for ax in axs.flat:
+        ax.legend(fontsize=7)
+    return axs
+
+
+def excursion(log: dict, motor: Motor, axs=None):
+    """Fig. 11: maximum torque from standstill, then the power limit while the speed rises:
+    speed, torque, shaft power and loss against time, and the current trajectory in the dq
+    plane with the current circle."""
+    if axs is None:
+        import matplotlib.pyplot as plt
+
+        _, axs = plt.subplots(1, 3, figsize=(16, 4.8))
+    spd, trq, loss, cur = log["/speed"], log["/torque"], log["/loss"], log["/plant/current"]
+    w = spd["rpm"] * np.pi / 30
+    axs[0].plot(spd["t_s"], spd["rpm"] / 1e3, label="speed (krpm)")
+    axs[0].plot(trq["t_s"], trq["shaft_nm"] / 10, label="shaft torque (10 N·m)")
+    axs[0].plot(trq["t_s"], trq["shaft_nm"] * w / 1e4, label="shaft power (10 kW)")
+    axs[0].plot(loss["t_s"], loss["model_w"] / 1e3, label="motor loss (kW)")
+    axs[0].set(xlabel="time (s)", title="maximum torque, then maximum power")
+    axs[0].legend(fontsize=7)
+    axs[1].plot(spd["rpm"], trq["shaft_nm"])
+    axs[1].set(xlabel="speed (rpm)", ylabel="shaft torque (N·m)", title="torque against speed")
+    th = np.linspace(0, np.pi, 200)
+    axs[2].plot(motor.i_max * np.cos(th), motor.i_max * np.sin(th), "k", lw=0.8, label=f"|i| = {motor.i_max:g} A")
+    axs[2].plot(cur["id_a"], cur["iq_a"], lw=1, label="current trajectory")
+    axs[2].set(xlabel="id (A)", ylabel="iq (A)", title="current trajectory in the dq plane")
+    axs[2].set_aspect("equal")
+    axs[2].legend(fontsize=7)
+    return axs
+
+
+__all__ = ["current_plane", "excursion", "loss_vs_id", "torque_steps", "efficiency_map", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]

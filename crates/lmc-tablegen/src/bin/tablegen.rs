@@ -18,7 +18,7 @@ use lmc_tablegen::generate::{Generated, generate};
 use lmc_tablegen::lmc_io::atomic::write_atomic;
 use lmc_tablegen::lmc_io::{load_motor, preset};
 use lmc_tablegen::scan::ScanRow;
-use lmc_tablegen::{Error, NamedMotor, export, fit};
+use lmc_tablegen::{Error, NamedMotor, export, fit, report};
 
 /// Loss-minimizing current tables for IPM motors (Lee, Nam et al., 2009).
 #[derive(Parser, Debug)]
@@ -87,6 +87,10 @@ struct GenerateArgs {
     /// Torque points of the efficiency map.
     #[arg(long, default_value_t = 41)]
     map_n_torque: usize,
+    /// Also write report.html: plots of the envelope, the table, the efficiency map, the
+    /// loss saved against MTPA and the cross-checks (self-contained, no JavaScript).
+    #[arg(long)]
+    report: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -251,6 +255,13 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
         );
         return Ok(ExitCode::from(2));
     }
+    let report = if args.report {
+        let html = report::report_html(&g, &map, checks.kkt.as_deref(), checks.scan.as_deref())
+            .map_err(|e| Error::Report(e.to_string()))?;
+        Some(html.into_bytes())
+    } else {
+        None
+    };
     let image = g.image()?;
     let files: [(&str, Vec<u8>); 6] = [
         ("table.csv", export::table_csv(&g)),
@@ -262,6 +273,9 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     ];
     for (name, bytes) in &files {
         write_atomic(&out.join(name), bytes)?;
+    }
+    if let Some(html) = &report {
+        write_atomic(&out.join("report.html"), html)?;
     }
     summary(&g, image.len(), &out, t_gen, t_check, start.elapsed());
     Ok(ExitCode::SUCCESS)

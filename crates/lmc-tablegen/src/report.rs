@@ -1,0 +1,435 @@
+//! `report.html`: one self-contained page (inline SVG drawn with plotters, no network, no
+//! JavaScript) with the envelope and its regions, the table's id and iq surfaces, the
+//! efficiency map, the LMC − MTPA loss difference, the cross-check residuals and the motor's
+//! parameters. The page is well-formed XML (polyglot HTML), so any XML parser reads it.
+use std::fmt::Write as _;
+
+use lmc_core::Param;
+use lmc_core::envelope::EnvelopeRegion;
+use plotters::prelude::*;
+use plotters::style::colors::colormaps::ViridisRGB;
+
+use crate::certificate::{Certificate, Verdict};
+use crate::efficiency::MapPoint;
+use crate::generate::Generated;
+use crate::scan::{ScanRow, ScanVerdict};
+
+/// Pixel size of each plot.
+const SIZE: (u32, u32) = (640, 420);
+/// Axis label text.
+const LABELS: (&str, u32) = ("sans-serif", 14);
+
+/// A plot failed to draw (plotters' error, as text).
+#[derive(Debug, thiserror::Error)]
+#[error("report: drawing {what} failed: {message}")]
+pub struct DrawError {
+    /// Which plot.
+    pub what: &'static str,
+    /// plotters' message.
+    pub message: String,
+}
+
+fn draw_err<E: std::fmt::Debug>(what: &'static str) -> impl Fn(E) -> DrawError {
+    move |e| DrawError {
+        what,
+        message: format!("{e:?}"),
+    }
+}
+
+/// One cell of a map: the four corners in (speed rpm, torque N·m) and its value.
+pub struct Cell {
+    /// Corners, in order around the cell.
+    pub corners: [(f64, f64); 4],
+    /// The value the cell is coloured by.
+    pub value: f64,
+}
+
+/// Colour of `v` in `[lo, hi]` (viridis).
+fn colour(v: f64, lo: f64, hi: f64) -> RGBColor {
+    let f = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+    ViridisRGB::get_color(f.clamp(0.0, 1.0) as f32)
+}
+
+/// A filled map of `cells` with a colour bar; `unit` labels the bar. The colour range is
+/// that of the values, its lower end raised to `floor` if given (values below take the
+/// lowest colour).
+pub fn map_svg(
+    title: &str,
+    unit: &str,
+    cells: &[Cell],
+    floor: Option<f64>,
+) -> Result<String, DrawError> {
+    let what = "a map";
+    let finite = cells.iter().map(|c| c.value).filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 1.0) };
+    let lo = floor.map_or(lo, |f| f.max(lo).min(hi));
+    let corners = cells.iter().flat_map(|c| c.corners);
+    let (xmax, ymax) = corners.fold((1.0f64, 1.0f64), |(x, y), (a, b)| (x.max(a), y.max(b)));
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(what))?;
+        let (main, bar) = root.split_horizontally(SIZE.0 - 110);
+        let mut chart = ChartBuilder::on(&main)
+            .caption(title, ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(52)
+            .build_cartesian_2d(0.0..xmax, 0.0..ymax * 1.02)
+            .map_err(draw_err(what))?;
+        chart
+            .configure_mesh()
+            .x_desc("speed (rpm)")
+            .y_desc("torque (N·m)")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}"))
+            .label_style(LABELS)
+            .draw()
+            .map_err(draw_err(what))?;
+        chart
+            .draw_series(
+                cells
+                    .iter()
+                    .filter(|c| c.value.is_finite())
+                    .map(|c| Polygon::new(c.corners.to_vec(), colour(c.value, lo, hi).filled())),
+            )
+            .map_err(draw_err(what))?;
+        colour_bar(&bar, unit, lo, hi).map_err(draw_err(what))?;
+        root.present().map_err(draw_err(what))?;
+    }
+    Ok(svg)
+}
+
+/// A tick label with as many decimals as a range of `span` needs.
+fn tick(v: f64, span: f64) -> String {
+    let decimals = (2.0 - span.abs().max(1e-12).log10()).clamp(0.0, 6.0) as usize;
+    format!("{v:.decimals$}")
+}
+
+fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    unit: &str,
+    lo: f64,
+    hi: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let span = if hi > lo { hi - lo } else { 1.0 };
+    let mut bar = ChartBuilder::on(area)
+        .margin_top(40)
+        .margin_bottom(44)
+        .margin_right(8)
+        .y_label_area_size(62)
+        .build_cartesian_2d(0.0..1.0, lo..lo + span)?;
+    bar.configure_mesh()
+        .disable_x_mesh()
+        .disable_x_axis()
+        .y_desc(unit)
+        .y_label_formatter(&|v| tick(*v, span))
+        .label_style(LABELS)
+        .draw()?;
+    let steps = 64;
+    bar.draw_series((0..steps).map(|k| {
+        let (a, b) = (
+            lo + span * k as f64 / steps as f64,
+            lo + span * (k + 1) as f64 / steps as f64,
+        );
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            colour(0.5 * (a + b), lo, lo + span).filled(),
+        )
+    }))?;
+    Ok(())
+}
+
+/// The envelope: maximum torque against speed, each speed node marked by its region.
+pub fn envelope_svg(g: &Generated) -> Result<String, DrawError> {
+    let what = "the envelope";
+    let l = g.header.layout;
+    let rpm_max = g.motor.motor.params().rpm_max;
+    let pts: Vec<(f64, f64, EnvelopeRegion)> = g
+        .envelope
+        .iter()
+        .enumerate()
+        .map(|(i, e)| (l.speed_rpm(rpm_max, i), e.torque_nm, e.region))
+        .collect();
+    let tmax = pts.iter().map(|p| p.1).fold(1e-9, f64::max);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(what))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Envelope at the table's Vdc", ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(52)
+            .build_cartesian_2d(0.0..rpm_max, 0.0..tmax * 1.05)
+            .map_err(draw_err(what))?;
+        chart
+            .configure_mesh()
+            .x_desc("speed (rpm)")
+            .y_desc("maximum torque (N·m)")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}"))
+            .label_style(LABELS)
+            .draw()
+            .map_err(draw_err(what))?;
+        chart
+            .draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), &BLACK))
+            .map_err(draw_err(what))?;
+        let palette = [&BLUE, &RED, &GREEN, &MAGENTA];
+        for (k, &region) in EnvelopeRegion::ALL.iter().enumerate() {
+            let c = palette[k % palette.len()];
+            chart
+                .draw_series(
+                    pts.iter()
+                        .filter(|p| p.2 == region)
+                        .map(|p| Circle::new((p.0, p.1), 4, c.filled())),
+                )
+                .map_err(draw_err(what))?
+                .label(region.name())
+                .legend(move |(x, y)| Circle::new((x, y), 4, c.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(draw_err(what))?;
+        root.present().map_err(draw_err(what))?;
+    }
+    Ok(svg)
+}
+
+/// A histogram of `log10(values)` (values ≤ 0 counted in the lowest bin).
+pub fn log_histogram_svg(title: &str, x_desc: &str, values: &[f64]) -> Result<String, DrawError> {
+    let what = "a histogram";
+    let (lo, hi) = (-16i32, 0i32);
+    let mut counts = vec![0u32; (hi - lo) as usize];
+    for &v in values {
+        let b = if v > 0.0 {
+            v.log10().floor() as i32
+        } else {
+            lo
+        };
+        counts[(b.clamp(lo, hi - 1) - lo) as usize] += 1;
+    }
+    let top = counts.iter().copied().max().unwrap_or(1).max(1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(what))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(52)
+            .build_cartesian_2d(lo..hi, 0u32..top + top / 10 + 1)
+            .map_err(draw_err(what))?;
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc("points")
+            .label_style(LABELS)
+            .draw()
+            .map_err(draw_err(what))?;
+        chart
+            .draw_series(counts.iter().enumerate().map(|(k, &n)| {
+                let x = lo + k as i32;
+                Rectangle::new([(x, 0), (x + 1, n)], BLUE.mix(0.7).filled())
+            }))
+            .map_err(draw_err(what))?;
+        root.present().map_err(draw_err(what))?;
+    }
+    Ok(svg)
+}
+
+/// The cells of the table grid (speed × τ) coloured by `value` of each grid point (the
+/// mean of the cell's four corners).
+fn table_cells(g: &Generated, value: impl Fn(usize) -> f64) -> Vec<Cell> {
+    let l = g.header.layout;
+    let at = |i: usize, j: usize| {
+        let p = &g.points[i * l.n_torque + j];
+        (p.speed_rpm, p.torque_nm)
+    };
+    let mut cells = Vec::new();
+    for i in 0..l.n_speed - 1 {
+        for j in 0..l.n_torque - 1 {
+            let k = |i: usize, j: usize| value(i * l.n_torque + j);
+            cells.push(Cell {
+                corners: [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)],
+                value: 0.25 * (k(i, j) + k(i + 1, j) + k(i + 1, j + 1) + k(i, j + 1)),
+            });
+        }
+    }
+    cells
+}
+
+/// The cells of the efficiency-map grid coloured by `value` (NaN beyond the envelope).
+fn map_cells(map: &[MapPoint], value: impl Fn(&MapPoint) -> Option<f64>) -> Vec<Cell> {
+    let nt = map
+        .iter()
+        .take_while(|p| p.speed_rpm == map[0].speed_rpm)
+        .count();
+    if nt < 2 || map.len() < 2 * nt {
+        return Vec::new();
+    }
+    let ns = map.len() / nt;
+    let mut cells = Vec::new();
+    for i in 0..ns - 1 {
+        for j in 0..nt - 1 {
+            let corners = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            let vals: Vec<Option<f64>> = corners
+                .iter()
+                .map(|&(a, b)| value(&map[a * nt + b]))
+                .collect();
+            let v = if vals.iter().all(Option::is_some) {
+                vals.iter().flatten().sum::<f64>() / 4.0
+            } else {
+                f64::NAN
+            };
+            let c = corners.map(|(a, b)| (map[a * nt + b].speed_rpm, map[a * nt + b].torque_nm));
+            cells.push(Cell {
+                corners: c,
+                value: v,
+            });
+        }
+    }
+    cells
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The parameters as an HTML table.
+fn parameter_table(g: &Generated) -> String {
+    let p = g.motor.motor.params();
+    let mut t = String::from(
+        "<table><tr><th>parameter</th><th>value</th><th>unit</th><th>meaning</th></tr>",
+    );
+    for &q in Param::ALL {
+        let _ = write!(
+            t,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            q.name(),
+            p.get(q),
+            escape(q.unit()),
+            escape(q.doc())
+        );
+    }
+    let _ = write!(
+        t,
+        "<tr><td>voltage_model</td><td>{}</td><td></td><td>voltage limit model</td></tr></table>",
+        p.voltage_model.name()
+    );
+    t
+}
+
+/// The whole page.
+pub fn report_html(
+    g: &Generated,
+    map: &[MapPoint],
+    kkt: Option<&[Certificate]>,
+    scan: Option<&[ScanRow]>,
+) -> Result<String, DrawError> {
+    let mut figures: Vec<(String, String)> = vec![
+        ("Envelope and regions".into(), envelope_svg(g)?),
+        (
+            "Table: d current of the loss-minimizing point".into(),
+            map_svg(
+                "id (A) at the table's Vdc",
+                "id (A)",
+                &table_cells(g, |k| g.points[k].op.id_a),
+                None,
+            )?,
+        ),
+        (
+            "Table: q current".into(),
+            map_svg(
+                "iq (A) at the table's Vdc",
+                "iq (A)",
+                &table_cells(g, |k| g.points[k].op.iq_a),
+                None,
+            )?,
+        ),
+        (
+            "Efficiency map under LMC (paper Fig. 12)".into(),
+            map_svg(
+                "motor efficiency (below 0.8 darkest)",
+                "efficiency",
+                &map_cells(map, |p| p.efficiency()),
+                Some(0.8),
+            )?,
+        ),
+        (
+            "Loss saved against MTPA with exact field weakening".into(),
+            map_svg(
+                "LMC loss − MTPA loss (W)",
+                "W",
+                &map_cells(map, MapPoint::lmc_minus_mtpa_w),
+                None,
+            )?,
+        ),
+    ];
+    if let Some(certs) = kkt {
+        let gaps: Vec<f64> = certs
+            .iter()
+            .filter(|c| c.verdict == Verdict::Certified)
+            .map(|c| c.gap_rel().max(0.0))
+            .collect();
+        figures.push((
+            format!(
+                "KKT certificate: {} of {} points certified",
+                gaps.len(),
+                certs.len()
+            ),
+            log_histogram_svg(
+                "certified gap (loss − lower bound)/loss",
+                "log10 gap",
+                &gaps,
+            )?,
+        ));
+    }
+    if let Some(rows) = scan {
+        let excess: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.verdict != ScanVerdict::Unscanned)
+            .map(|r| -r.gain_rel())
+            .collect();
+        figures.push((
+            format!("Scan check: {} points scanned", excess.len()),
+            log_histogram_svg(
+                "best mesh loss above the table's (relative)",
+                "log10 excess",
+                &excess,
+            )?,
+        ));
+    }
+    let mut body = String::new();
+    for (k, (title, svg)) in figures.iter().enumerate() {
+        // Drop plotters' XML declaration: the page carries the namespace.
+        let svg = svg.trim_start_matches(|c| c != '<');
+        let svg = match svg.strip_prefix("<?xml") {
+            Some(rest) => rest.split_once("?>").map_or(rest, |(_, r)| r),
+            None => svg,
+        };
+        let _ = write!(
+            body,
+            "<figure id=\"plot-{k}\"><figcaption>{}</figcaption>{svg}</figure>",
+            escape(title)
+        );
+    }
+    let name = escape(&g.motor.name);
+    Ok(format!(
+        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm.</p><h2>Motor</h2>{}<h2>Plots</h2>{body}</body></html>\n",
+        g.header.layout.n_speed,
+        g.header.layout.n_torque,
+        g.motor.motor.params().vdc,
+        g.motor.motor.params().rpm_max,
+        parameter_table(g),
+    ))
+}
