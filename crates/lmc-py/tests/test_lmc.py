@@ -203,18 +203,21 @@ def test_quartic_coefficients_root_is_the_optimum():
     assert abs(m.loss_slope(100.0, 3000.0, [op.id])[0]) < 1e-6
 
 
-def test_every_computed_figure_is_written(tmp_path, capsys):
+@pytest.mark.parametrize("args", [[], ["--motor", os.path.join(REPO, "motors", "strong-iron.toml")]])
+def test_every_computed_figure_is_written(tmp_path, args):
     pytest.importorskip("matplotlib")
     pytest.importorskip("mcap")
-    from lmc import figures
+    import subprocess
+    import sys
 
-    assert figures.main(["--out", str(tmp_path)]) == 0
+    r = subprocess.run([sys.executable, "-m", "lmc.figures", "--out", str(tmp_path), *args], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
     names = sorted(os.listdir(tmp_path))
     for n in (1, 2, 3, 7, 8, 9, 10, 11, 12):
         assert any(x.startswith(f"fig{n}_") for x in names), (n, names)
     assert all(x.endswith(".png") and not x.startswith(".") for x in names)
     assert all(os.path.getsize(tmp_path / n) > 10_000 for n in names)
-    assert "simulating torque-steps" in capsys.readouterr().err
+    assert "simulating torque-steps" in r.stderr and "simulating envelope" in r.stderr
 
 
 def test_figures_name_where_the_paper_differs():
