@@ -261,3 +261,75 @@ impl From<SolveError> for TableError {
         TableError::Solve(e)
     }
 }
+
+/// A flux map was rejected by [`crate::fluxmap::FluxMap::new`] or
+/// [`crate::fluxmap_motor::FluxMapMotor::new`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FluxMapError {
+    /// An axis has fewer than 2 points, is not strictly ascending or not finite.
+    BadAxis {
+        /// `"id_a"` or `"iq_a"`.
+        axis: &'static str,
+    },
+    /// A value column has the wrong length for the grid.
+    LengthMismatch {
+        /// The column.
+        column: &'static str,
+        /// Values the grid needs.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// A value is NaN or ±∞.
+    NotFinite {
+        /// The column.
+        column: &'static str,
+        /// Index into the column (iq-major).
+        index: usize,
+    },
+    /// The half of the current circle the control uses (id ≤ 0, both signs of iq) reaches
+    /// outside the map.
+    CircleOutsideMap {
+        /// The current limit (A).
+        i_max: f64,
+    },
+    /// A motor parameter of the flux-map motor is not finite or not positive.
+    BadParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+}
+
+impl fmt::Display for FluxMapError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            FluxMapError::BadAxis { axis } => write!(
+                f,
+                "flux map axis `{axis}` needs at least 2 finite, strictly ascending points"
+            ),
+            FluxMapError::LengthMismatch {
+                column,
+                expected,
+                got,
+            } => write!(
+                f,
+                "flux map column `{column}` has {got} values, the grid needs {expected}"
+            ),
+            FluxMapError::NotFinite { column, index } => {
+                write!(f, "flux map column `{column}`[{index}] is not finite")
+            }
+            FluxMapError::CircleOutsideMap { i_max } => write!(
+                f,
+                "the current circle of i_max = {i_max} A (id <= 0, both signs of iq) reaches outside the flux map"
+            ),
+            FluxMapError::BadParameter { name, value } => write!(
+                f,
+                "flux-map motor parameter `{name}` must be finite and > 0 (got {value})"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for FluxMapError {}

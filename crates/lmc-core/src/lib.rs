@@ -33,6 +33,9 @@ pub mod conventions;
 pub mod ellipse_start;
 pub mod envelope;
 pub mod error;
+pub mod fluxmap;
+pub mod fluxmap_motor;
+pub mod fluxmap_solver;
 pub mod image;
 mod interp;
 pub mod loss;
@@ -47,7 +50,7 @@ pub mod solver;
 pub mod table;
 pub mod vocabulary;
 
-pub use error::{ParamError, SolveError, TableError};
+pub use error::{FluxMapError, ParamError, SolveError, TableError};
 pub use loss::{LossBreakdown, LossCoefficients};
 pub use machine::Machine;
 pub use model::MachineModel;

@@ -1,0 +1,303 @@
+//! Flux-map motors against analytic truth: a smooth saturated IPMSM with self- and
+//! cross-saturation built from a co-energy (so reciprocal), sampled on a grid; the paper's
+//! constant-parameter motor sampled as a map.
+use lmc_core::fluxmap::FluxMap;
+use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams, IronLoss};
+use lmc_core::fluxmap_solver::{max_torque, mtpa, optimal_current};
+use lmc_core::{MachineModel, Motor, MotorParams, VoltageModel, optimal_current as paper_optimum};
+use rand::{Rng, SeedableRng, rngs::StdRng};
+
+/// The analytic machine: co-energy
+/// `W' = ψm·id + ½Ld·id² − (α/3)Ld·id³/I0 + ½Lq·iq² − (β/4)Lq·iq⁴/I0² − (κ/2)(Ld/I0)·id·iq²`,
+/// `ψd = ∂W'/∂id`, `ψq = ∂W'/∂iq`.
+#[derive(Clone, Copy)]
+struct Analytic {
+    psi_m: f64,
+    ld: f64,
+    lq: f64,
+    i0: f64,
+    alpha: f64,
+    beta: f64,
+    kappa: f64,
+}
+
+const SAT: Analytic = Analytic {
+    psi_m: 0.074,
+    ld: 375e-6,
+    lq: 835e-6,
+    i0: 400.0,
+    alpha: 0.15,
+    beta: 0.2,
+    kappa: 0.3,
+};
+
+impl Analytic {
+    fn flux(&self, id: f64, iq: f64) -> (f64, f64) {
+        let a = self;
+        let psi_d = a.psi_m + a.ld * id
+            - a.alpha * a.ld * id * id / a.i0
+            - 0.5 * a.kappa * a.ld / a.i0 * iq * iq;
+        let psi_q = a.lq * iq
+            - a.beta * a.lq * iq.powi(3) / (a.i0 * a.i0)
+            - a.kappa * a.ld / a.i0 * id * iq;
+        (psi_d, psi_q)
+    }
+}
+
+const POLES: u32 = 6;
+const RS: f64 = 9.5e-3;
+const C_FE: f64 = 1.5;
+const GAMMA: f64 = 1.6;
+const C_STR: f64 = 3e-8;
+
+fn params(i_max: f64) -> FluxMapParams {
+    FluxMapParams {
+        poles: POLES,
+        rs: RS,
+        i_max,
+        vdc: 240.0,
+        rpm_max: 11_000.0,
+        c_str: C_STR,
+        iron: IronLoss::Steinmetz {
+            c_fe: C_FE,
+            gamma: GAMMA,
+        },
+        voltage_model: VoltageModel::NoOhmicDrop,
+    }
+}
+
+struct Grid {
+    id: Vec<f64>,
+    iq: Vec<f64>,
+    psi_d: Vec<f64>,
+    psi_q: Vec<f64>,
+}
+
+fn sample(flux: impl Fn(f64, f64) -> (f64, f64), n_id: usize, n_iq: usize, i_max: f64) -> Grid {
+    let id: Vec<f64> = (0..n_id)
+        .map(|k| -i_max + i_max * k as f64 / (n_id - 1) as f64)
+        .collect();
+    let iq: Vec<f64> = (0..n_iq)
+        .map(|k| -i_max + 2.0 * i_max * k as f64 / (n_iq - 1) as f64)
+        .collect();
+    let (mut psi_d, mut psi_q) = (Vec::new(), Vec::new());
+    for &q in &iq {
+        for &d in &id {
+            let (a, b) = flux(d, q);
+            psi_d.push(a);
+            psi_q.push(b);
+        }
+    }
+    Grid {
+        id,
+        iq,
+        psi_d,
+        psi_q,
+    }
+}
+
+impl Grid {
+    fn map(&self) -> FluxMap<'_> {
+        FluxMap::new(
+            &self.id,
+            &self.iq,
+            &self.psi_d,
+            &self.psi_q,
+            [&[], &[], &[]],
+        )
+        .unwrap()
+    }
+}
+
+/// The truth of the analytic machine: torque, voltage and loss in closed form, and the
+/// optimum by a two-level brute-force scan of the torque curve.
+struct Truth {
+    a: Analytic,
+    i_max: f64,
+}
+
+impl Truth {
+    fn torque(&self, id: f64, iq: f64) -> f64 {
+        let (d, q) = self.a.flux(id, iq);
+        0.75 * f64::from(POLES) * (d * iq - q * id)
+    }
+    fn omega(rpm: f64) -> f64 {
+        rpm * std::f64::consts::PI / 30.0 * f64::from(POLES) / 2.0
+    }
+    fn loss(&self, id: f64, iq: f64, w: f64) -> f64 {
+        let (d, q) = self.a.flux(id, iq);
+        let i2 = id * id + iq * iq;
+        1.5 * RS * i2 + C_FE * w.abs().powf(GAMMA) * (d * d + q * q) + C_STR * w * w * i2
+    }
+    fn voltage(&self, id: f64, iq: f64, w: f64) -> f64 {
+        let (d, q) = self.a.flux(id, iq);
+        w.abs() * d.hypot(q)
+    }
+    /// iq ≥ 0 on the torque curve at id within the circle, by bisection.
+    fn iq(&self, t: f64, id: f64) -> Option<f64> {
+        let hi = (self.i_max * self.i_max - id * id).max(0.0).sqrt();
+        if self.torque(id, hi) < t {
+            return None;
+        }
+        let (mut lo, mut hi) = (0.0, hi);
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if self.torque(id, mid) < t {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        Some(0.5 * (lo + hi))
+    }
+    fn optimum(&self, t: f64, rpm: f64, vdc: f64) -> Option<(f64, f64, f64)> {
+        let w = Self::omega(rpm);
+        let vmax = vdc / 3f64.sqrt();
+        let eval = |id: f64| {
+            let iq = self.iq(t, id)?;
+            (self.voltage(id, iq, w) <= vmax).then(|| (id, iq, self.loss(id, iq, w)))
+        };
+        let scan = |lo: f64, hi: f64, n: usize| {
+            (0..=n)
+                .filter_map(|k| eval(lo + (hi - lo) * k as f64 / n as f64))
+                .min_by(|a, b| a.2.total_cmp(&b.2))
+        };
+        let best = scan(-self.i_max, 0.0, 2000)?;
+        let h = self.i_max / 2000.0;
+        scan((best.0 - h).max(-self.i_max), (best.0 + h).min(0.0), 2000)
+    }
+}
+
+#[test]
+fn interpolation_error_on_held_out_nodes_of_a_fine_map() {
+    let i_max = 400.0;
+    let fine = sample(|d, q| SAT.flux(d, q), 49, 49, i_max);
+    let coarse = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
+    let map = coarse.map();
+    let motor = FluxMapMotor::new(map, params(i_max)).unwrap();
+    let truth = Truth { a: SAT, i_max };
+    let psi_scale = SAT.psi_m.max(SAT.lq * i_max);
+    let t_peak = 0.75 * 6.0 * SAT.psi_m * i_max;
+    let (mut worst_psi, mut worst_t) = (0.0f64, 0.0f64);
+    for (j, &q) in fine.iq.iter().enumerate() {
+        for (i, &d) in fine.id.iter().enumerate() {
+            if i % 2 == 0 && j % 2 == 0 {
+                continue; // a node of the coarse map
+            }
+            let (pd, pq) = motor.flux_wb(d, q);
+            let k = j * fine.id.len() + i;
+            worst_psi = worst_psi.max((pd - fine.psi_d[k]).abs().max((pq - fine.psi_q[k]).abs()));
+            worst_t = worst_t.max((motor.torque_nm(d, q) - truth.torque(d, q)).abs());
+        }
+    }
+    println!(
+        "25x25 map of the analytic machine, 1776 held-out nodes of a 49x49 map: worst |dpsi| {:.2e} Wb ({:.2e} of {:.3} Wb), worst |dT| {:.3e} N·m ({:.2e} of {:.1} N·m)",
+        worst_psi,
+        worst_psi / psi_scale,
+        psi_scale,
+        worst_t,
+        worst_t / t_peak,
+        t_peak
+    );
+    assert!(worst_psi / psi_scale < 1e-3 && worst_t / t_peak < 1e-3);
+}
+
+#[test]
+fn a_constant_parameter_motor_sampled_as_a_map_gives_todays_optimum() {
+    let paper = Motor::new(MotorParams::STRONG_IRON_LOSS).unwrap();
+    let p = *paper.params();
+    let m = paper.machine();
+    let grid = sample(|d, q| (m.flux_d(d), m.flux_q(q)), 9, 17, p.i_max);
+    let motor = FluxMapMotor::new(grid.map(), params(p.i_max)).unwrap();
+    let mut rng = StdRng::seed_from_u64(13);
+    let mut worst = 0.0f64;
+    for _ in 0..200 {
+        let speed = rng.random_range(0.0..p.rpm_max);
+        let vdc = p.vdc * rng.random_range(0.6..1.0);
+        let tmax = paper.max_torque(speed, vdc).unwrap().torque_nm;
+        let t = rng.random_range(-1.0..1.0) * tmax;
+        let a = paper_optimum(&paper, t, speed, vdc).unwrap();
+        let b = optimal_current(&motor, t, speed, vdc).unwrap();
+        assert!((b.torque_nm - t).abs() <= 1e-6 * tmax, "{b:?} vs {t}");
+        let excess = (b.loss.total_w - a.loss.total_w) / a.loss.total_w;
+        worst = worst.max(excess.abs());
+        assert!(
+            excess.abs() < 1e-6,
+            "{t} N·m {speed} rpm {vdc} V: {a:?} {b:?}"
+        );
+        let env = max_torque(&motor, speed, vdc).unwrap();
+        assert!(
+            (env.torque_nm - tmax).abs() <= 1e-6 * tmax,
+            "{env:?} vs {tmax}"
+        );
+    }
+    let (id, iq) = mtpa(&motor, 150.0).unwrap();
+    let id_ref = lmc_core::quartic::mtpa_id(&m, 150.0);
+    assert!((id - id_ref).abs() < 1e-4 && (m.torque(id, iq) - 150.0).abs() < 1e-6);
+    println!(
+        "paper motor as a 9x17 map: 200 random points, worst |loss - today's| {worst:.2e} relative"
+    );
+}
+
+#[test]
+fn saturated_machine_on_a_25x25_map_meets_the_accuracy_targets() {
+    let i_max = 400.0;
+    let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
+    let motor = FluxMapMotor::new(grid.map(), params(i_max)).unwrap();
+    let truth = Truth { a: SAT, i_max };
+    let mut rng = StdRng::seed_from_u64(7);
+    let (mut excess, mut worst_t, mut worst_v, mut n) = (Vec::new(), 0.0f64, f64::NEG_INFINITY, 0);
+    while n < 150 {
+        let speed = rng.random_range(0.0..11_000.0);
+        let vdc = 240.0 * rng.random_range(0.6..1.0);
+        let Ok(env) = max_torque(&motor, speed, vdc) else {
+            continue;
+        };
+        let t = rng.random_range(0.02..0.98) * env.torque_nm;
+        let Some((_, _, l_true)) = truth.optimum(t, speed, vdc) else {
+            continue;
+        };
+        let op = optimal_current(&motor, t, speed, vdc).unwrap();
+        assert!(!op.derated);
+        let w = Truth::omega(speed);
+        assert!(op.id_a.hypot(op.iq_a) <= i_max * (1.0 + 1e-12));
+        worst_v = worst_v.max(truth.voltage(op.id_a, op.iq_a, w) / (vdc / 3f64.sqrt()) - 1.0);
+        worst_t = worst_t.max((truth.torque(op.id_a, op.iq_a) - t).abs() / t);
+        excess.push((truth.loss(op.id_a, op.iq_a, w) - l_true) / l_true);
+        n += 1;
+    }
+    excess.sort_by(f64::total_cmp);
+    let (med, max) = (excess[excess.len() / 2], excess[excess.len() - 1]);
+    println!(
+        "saturated machine, 25x25 map, {n} random points at 60-100 % Vdc, judged on the analytic truth: excess loss median {:.4} %, max {:.4} %; torque error max {:.3} %; voltage beyond the true limit max {:.3} %",
+        100.0 * med,
+        100.0 * max,
+        100.0 * worst_t,
+        100.0 * worst_v
+    );
+    assert!(
+        med <= 1e-3 && max <= 1e-2,
+        "excess loss median {med:e}, max {max:e}"
+    );
+    assert!(
+        worst_t <= 2e-3 && worst_v <= 3e-3,
+        "torque {worst_t:e}, voltage {worst_v:e}"
+    );
+}
+
+#[test]
+fn beyond_the_envelope_a_map_motor_derates_with_the_same_sign() {
+    let grid = sample(|d, q| SAT.flux(d, q), 25, 25, 400.0);
+    let motor = FluxMapMotor::new(grid.map(), params(400.0)).unwrap();
+    for (t, rpm) in [(1e4, 3000.0), (-1e4, 3000.0), (1e4, -6000.0)] {
+        let op = optimal_current(&motor, t, rpm, 240.0).unwrap();
+        let env = max_torque(&motor, rpm, 240.0).unwrap();
+        assert!(op.derated && op.torque_nm.signum() == t.signum());
+        assert!((op.torque_nm.abs() - env.torque_nm).abs() < 1e-9 * env.torque_nm);
+    }
+    let up = optimal_current(&motor, 80.0, 3000.0, 240.0).unwrap();
+    let down = optimal_current(&motor, -80.0, 3000.0, 240.0).unwrap();
+    assert!((up.id_a - down.id_a).abs() < 1e-9 && (up.iq_a + down.iq_a).abs() < 1e-9);
+    assert!(optimal_current(&motor, f64::NAN, 1.0, 240.0).is_err());
+    assert!(optimal_current(&motor, 1.0, 20_000.0, 240.0).is_err());
+}
