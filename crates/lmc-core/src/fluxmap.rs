@@ -189,7 +189,10 @@ fn hermite(xs: &[f64], y: impl Fn(usize) -> f64, x: f64) -> (f64, f64) {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
+
     use super::*;
+    use std::vec::Vec;
 
     #[test]
     fn the_interpolant_is_exact_for_quadratics_on_uneven_grids() {
