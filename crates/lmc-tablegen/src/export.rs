@@ -9,7 +9,7 @@ use lmc_core::TableHeader;
 
 use crate::certificate::Certificate;
 use crate::efficiency::MapPoint;
-use crate::generate::Generated;
+use crate::generate::{Generated, GridPoint};
 use crate::scan::ScanRow;
 use lmc_core::ActiveConstraint;
 
@@ -33,7 +33,7 @@ fn num(v: f64) -> String {
 
 /// `table.csv`: one row per grid point, the exact operating point at the table's Vdc
 /// and the stored table value.
-pub fn table_csv(g: &Generated) -> Vec<u8> {
+pub fn table_csv(points: &[GridPoint]) -> Vec<u8> {
     let header = [
         "speed_rpm",
         "tau",
@@ -51,7 +51,7 @@ pub fn table_csv(g: &Generated) -> Vec<u8> {
         "derated",
         "table_id_a",
     ];
-    let rows = g.points.iter().map(|p| {
+    let rows = points.iter().map(|p| {
         let op = p.op;
         let shaft = p.torque_nm * p.speed_rpm * lmc_core::conventions::RPM_TO_RAD_S;
         let eff = if shaft > 0.0 {
@@ -83,7 +83,7 @@ pub fn table_csv(g: &Generated) -> Vec<u8> {
 /// `crosscheck.csv`: the quartic method beside clarabel's certificate and/or the scan,
 /// per point.
 pub fn crosscheck_csv(
-    g: &Generated,
+    points: &[GridPoint],
     kkt: Option<&[Certificate]>,
     scan: Option<&[ScanRow]>,
 ) -> Vec<u8> {
@@ -115,7 +115,7 @@ pub fn crosscheck_csv(
     if scan.is_some() {
         header.extend(["id_scan_a", "iq_scan_a", "loss_scan_w", "scan_verdict"]);
     }
-    let rows = g.points.iter().enumerate().map(|(k, p)| {
+    let rows = points.iter().enumerate().map(|(k, p)| {
         let op = p.op;
         let mut r = vec![
             num(p.speed_rpm),

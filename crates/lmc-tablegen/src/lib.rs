@@ -15,6 +15,7 @@
 //! | [`check`] | both checks over a table, and their summaries |
 //! | [`family`] | a documented random family of plausible motors, for tests |
 //! | [`efficiency`] | the efficiency map (Fig. 12) |
+//! | [`fluxmap_table`] | grids, scan check and efficiency map of flux-map motors |
 //! | [`export`] | CSV, Rust, C and binary exports |
 //! | [`report`] | `report.html`: plots of the table, the map and the checks (plotters SVG) |
 //! | [`fit`] | loss-coefficient fitting (faer) |
@@ -25,6 +26,7 @@ pub mod error;
 pub mod export;
 pub mod family;
 pub mod fit;
+pub mod fluxmap_table;
 pub mod generate;
 pub mod kkt;
 pub mod report;

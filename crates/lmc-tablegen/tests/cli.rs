@@ -174,6 +174,110 @@ fn report_is_one_self_contained_page_holding_every_plot() {
 }
 
 #[test]
+fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("pm");
+    let toml = repo().join("data/flux-maps/pm270l8/pm270l8.toml");
+    let stdout = run_ok(&[
+        "--motor",
+        toml.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        stdout.contains("scan check") && stdout.contains(": PASS"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("kkt check: not for flux-map motors"),
+        "{stdout}"
+    );
+    for f in [
+        "table.csv",
+        "crosscheck.csv",
+        "efficiency_map.csv",
+        "flux_map.csv",
+        "motor.toml",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    assert!(!out.join("table.bin").exists());
+    // The same columns as a constant-parameter motor's table.
+    let paper = dir.path().join("paper");
+    run_ok(&[
+        "--out",
+        paper.to_str().unwrap(),
+        "--check",
+        "none",
+        "--quiet",
+    ]);
+    assert_eq!(
+        header_of(&out.join("table.csv")),
+        header_of(&paper.join("table.csv"))
+    );
+    assert!(header_of(&out.join("crosscheck.csv")).contains(&"scan_verdict".to_string()));
+    // The written motor file reads back (and makes the same table).
+    let again = dir.path().join("again");
+    run_ok(&[
+        "--motor",
+        out.join("motor.toml").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+        "--check",
+        "none",
+        "--quiet",
+    ]);
+    assert_eq!(
+        std::fs::read(out.join("table.csv")).unwrap(),
+        std::fs::read(again.join("table.csv")).unwrap()
+    );
+    // Torque at every node equals its command (the table is exact on the map).
+    let text = std::fs::read_to_string(out.join("table.csv")).unwrap();
+    let h = header_of(&out.join("table.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let peak: f64 = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .nth(col("torque_nm"))
+                .unwrap()
+                .parse::<f64>()
+                .unwrap()
+        })
+        .fold(0.0, f64::max);
+    assert!(peak > 250.0, "PM270L8 peak torque {peak}");
+}
+
+#[test]
+fn a_bad_flux_map_is_refused_naming_the_file_and_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = repo().join("data/flux-maps/pm270l8");
+    let csv = std::fs::read_to_string(src.join("pm270l8.csv")).unwrap();
+    std::fs::write(
+        dir.path().join("pm270l8.csv"),
+        csv.replace("-160,0,-0.098935", "-160,0,inf"),
+    )
+    .unwrap();
+    std::fs::copy(src.join("pm270l8.toml"), dir.path().join("m.toml")).unwrap();
+    let out = dir.path().join("out");
+    let (code, err) = run_err(&[
+        "--motor",
+        dir.path().join("m.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("pm270l8.csv") && err.contains("row 3") && err.contains("psi_d_wb"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
 fn motor_file_reproduces_the_preset_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));

@@ -16,9 +16,9 @@ use lmc_tablegen::check::{self, KktSummary, ScanSummary};
 use lmc_tablegen::efficiency::efficiency_map;
 use lmc_tablegen::generate::{Generated, generate};
 use lmc_tablegen::lmc_io::atomic::write_atomic;
-use lmc_tablegen::lmc_io::{load_motor, preset};
+use lmc_tablegen::lmc_io::{MotorSpec, NamedFluxMapMotor, load_motor, load_motor_spec, preset};
 use lmc_tablegen::scan::ScanRow;
-use lmc_tablegen::{Error, NamedMotor, export, fit, report};
+use lmc_tablegen::{Error, NamedMotor, export, fit, fluxmap_table, report};
 
 /// Loss-minimizing current tables for IPM motors (Lee, Nam et al., 2009).
 #[derive(Parser, Debug)]
@@ -47,6 +47,14 @@ struct MotorArgs {
 }
 
 impl MotorArgs {
+    /// Either kind of motor: a flux-map file or constant parameters.
+    fn load_spec(&self) -> Result<MotorSpec, Error> {
+        match &self.motor {
+            Some(path) => Ok(load_motor_spec(path)?),
+            None => Ok(MotorSpec::Constant(preset(&self.preset)?)),
+        }
+    }
+
     fn load(&self) -> Result<NamedMotor, Error> {
         match &self.motor {
             Some(path) => Ok(load_motor(path)?),
@@ -215,16 +223,111 @@ fn report_scan(rows: &[ScanRow]) -> bool {
 }
 
 fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
+    match args.motor.load_spec()? {
+        MotorSpec::Constant(m) => run_generate_constant(args, m),
+        MotorSpec::FluxMap(m) => run_generate_fluxmap(args, &m),
+    }
+}
+
+/// The output folder: `--out`, else `out/NAME`.
+fn out_dir(args: &GenerateArgs, name: &str) -> PathBuf {
+    args.out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(name))
+}
+
+fn run_generate_fluxmap(args: &GenerateArgs, m: &NamedFluxMapMotor) -> Result<ExitCode, Error> {
     let start = Instant::now();
-    let motor = args.motor.load()?;
+    for w in &m.warnings {
+        eprintln!("tablegen: warning: {w}");
+    }
+    let motor = m.motor();
     let layout = TableLayout {
         n_speed: args.n_speed,
         n_torque: args.n_torque,
     };
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join(&motor.name));
+    let out = out_dir(args, &m.name);
+    let pb = progress(args.quiet, "table");
+    let g = fluxmap_table::generate(motor, layout, &pb)?;
+    pb.finish_and_clear();
+    let t_gen = start.elapsed();
+    if args.check.contains(&Check::Kkt) {
+        println!(
+            "kkt check: not for flux-map motors (the loss on a map is not convex); the dense scan runs instead"
+        );
+    }
+    let scan =
+        (!args.check.contains(&Check::None) || args.check.contains(&Check::Scan)).then(|| {
+            let pb = progress(args.quiet, "scan");
+            let rows = fluxmap_table::scan_grid(motor, &g, &pb);
+            pb.finish_and_clear();
+            rows
+        });
+    let t_check = start.elapsed() - t_gen;
+    let passed = scan.as_deref().is_none_or(report_scan);
+    let map = fluxmap_table::efficiency_map(motor, args.map_n_speed, args.map_n_torque)?;
+    if let Some(rows) = &scan {
+        write_atomic(
+            &out.join("crosscheck.csv"),
+            &export::crosscheck_csv(&g.points, None, Some(rows)),
+        )?;
+    }
+    if !passed {
+        eprintln!(
+            "tablegen: cross-check failed (scan); table not written; see {}",
+            out.join("crosscheck.csv").display()
+        );
+        return Ok(ExitCode::from(2));
+    }
+    let files: [(&str, Vec<u8>); 4] = [
+        ("table.csv", export::table_csv(&g.points)),
+        ("efficiency_map.csv", export::efficiency_csv(&map)),
+        ("flux_map.csv", m.map().to_csv().into_bytes()),
+        ("motor.toml", m.to_toml("flux_map.csv").into_bytes()),
+    ];
+    for (name, bytes) in &files {
+        write_atomic(&out.join(name), bytes)?;
+    }
+    let p = motor.params();
+    println!(
+        "flux-map motor {}: {} speeds (0..={} rpm) x {} torques = {} exact points; map {} x {} ({}); peak torque {:.2} N·m at {} V",
+        m.name,
+        layout.n_speed,
+        p.rpm_max,
+        layout.n_torque,
+        layout.id_len(),
+        m.map().id_a.len(),
+        m.map().iq_a.len(),
+        if m.map().mirrored {
+            "mirrored from iq >= 0"
+        } else {
+            "both iq signs given"
+        },
+        g.envelope.first().map_or(0.0, |e| e.torque_nm),
+        p.vdc
+    );
+    println!(
+        "wrote {} (table.csv, efficiency_map.csv, flux_map.csv, motor.toml{}); the per-tick table of a flux-map motor (table.bin, table.rs, table.h) is not made yet; generation {:.3} s, checks {:.3} s, total {:.3} s",
+        out.display(),
+        if scan.is_some() {
+            ", crosscheck.csv"
+        } else {
+            ""
+        },
+        t_gen.as_secs_f64(),
+        t_check.as_secs_f64(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_generate_constant(args: &GenerateArgs, motor: NamedMotor) -> Result<ExitCode, Error> {
+    let start = Instant::now();
+    let layout = TableLayout {
+        n_speed: args.n_speed,
+        n_torque: args.n_torque,
+    };
+    let out = out_dir(args, &motor.name);
     let pb = progress(args.quiet, "table");
     let g = generate(&motor, layout, &pb)?;
     pb.finish_and_clear();
@@ -244,7 +347,7 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     if checks.kkt.is_some() || checks.scan.is_some() {
         write_atomic(
             &out.join("crosscheck.csv"),
-            &export::crosscheck_csv(&g, checks.kkt.as_deref(), checks.scan.as_deref()),
+            &export::crosscheck_csv(&g.points, checks.kkt.as_deref(), checks.scan.as_deref()),
         )?;
     }
     if !failed.is_empty() {
@@ -264,7 +367,7 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     };
     let image = g.image()?;
     let files: [(&str, Vec<u8>); 6] = [
-        ("table.csv", export::table_csv(&g)),
+        ("table.csv", export::table_csv(&g.points)),
         ("table.bin", image.clone()),
         ("table.rs", export::rust_source(&g).into_bytes()),
         ("table.h", export::c_header(&g).into_bytes()),

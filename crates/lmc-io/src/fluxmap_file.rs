@@ -1,0 +1,379 @@
+//! Flux-map CSV files: one row per grid point, `id_a, iq_a, psi_d_wb, psi_q_wb` required
+//! (peak A, peak Wb, d axis on the magnet), `torque_nm, p_hyst_w, p_eddy_w, p_magnet_w`
+//! optional (losses at the motor file's `loss_ref_rpm`). The points form a full rectangular
+//! grid in any row order, unequal spacing allowed. A map of `iq ≥ 0` only is mirrored (ψd
+//! even and ψq odd in iq, losses even). Every error names the file, and the row and column
+//! where there is one (rows counted from 1 at the header, as an editor shows them).
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use lmc_core::fluxmap::FluxMap;
+
+use crate::Error;
+
+/// The columns of a flux-map CSV: (name, required).
+pub const COLUMNS: [(&str, bool); 8] = [
+    ("id_a", true),
+    ("iq_a", true),
+    ("psi_d_wb", true),
+    ("psi_q_wb", true),
+    ("torque_nm", false),
+    ("p_hyst_w", false),
+    ("p_eddy_w", false),
+    ("p_magnet_w", false),
+];
+
+/// A flux map owning its grid (iq-major, see [`lmc_core::fluxmap`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OwnedFluxMap {
+    /// d-current axis (A), ascending.
+    pub id_a: Vec<f64>,
+    /// q-current axis (A), ascending.
+    pub iq_a: Vec<f64>,
+    /// ψd (Wb).
+    pub psi_d_wb: Vec<f64>,
+    /// ψq (Wb).
+    pub psi_q_wb: Vec<f64>,
+    /// The FEA torque (N·m), if the file has it.
+    pub torque_nm: Option<Vec<f64>>,
+    /// Hysteresis, eddy and magnet loss (W), empty without loss columns.
+    pub losses_w: [Vec<f64>; 3],
+    /// Whether the `iq < 0` half was made by mirroring.
+    pub mirrored: bool,
+}
+
+struct Rows {
+    header: Vec<String>,
+    values: Vec<Vec<f64>>,
+}
+
+fn bad(path: &Path, message: String) -> Error {
+    Error::MotorFile {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
+fn read_rows(text: &str, path: &Path) -> Result<Rows, Error> {
+    let mut r = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header: Vec<String> = r
+        .headers()
+        .map_err(|e| bad(path, format!("header: {e}")))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    for h in &header {
+        if !COLUMNS.iter().any(|(c, _)| c == h) {
+            let known: Vec<&str> = COLUMNS.iter().map(|c| c.0).collect();
+            return Err(bad(
+                path,
+                format!("unknown column `{h}` (known: {})", known.join(", ")),
+            ));
+        }
+    }
+    for (c, required) in COLUMNS {
+        if required && !header.iter().any(|h| h == c) {
+            return Err(bad(path, format!("missing column `{c}`")));
+        }
+    }
+    let mut values = Vec::new();
+    for (k, rec) in r.records().enumerate() {
+        let row = k + 2;
+        let rec = rec.map_err(|e| bad(path, format!("row {row}: {e}")))?;
+        let mut v = Vec::with_capacity(header.len());
+        for (field, name) in rec.iter().zip(&header) {
+            let x: f64 = field.parse().map_err(|_| {
+                bad(
+                    path,
+                    format!("row {row}, column `{name}`: `{field}` is not a number"),
+                )
+            })?;
+            if !x.is_finite() {
+                return Err(bad(
+                    path,
+                    format!("row {row}, column `{name}`: {x} is not finite"),
+                ));
+            }
+            v.push(x);
+        }
+        values.push(v);
+    }
+    Ok(Rows { header, values })
+}
+
+impl Rows {
+    fn column(&self, name: &str) -> Option<usize> {
+        self.header.iter().position(|h| h == name)
+    }
+}
+
+/// Sorted distinct values of a column.
+fn axis(rows: &Rows, c: usize) -> Vec<f64> {
+    let mut a: Vec<f64> = rows.values.iter().map(|r| r[c]).collect();
+    a.sort_by(f64::total_cmp);
+    a.dedup();
+    a
+}
+
+impl OwnedFluxMap {
+    /// Read a flux-map CSV file.
+    pub fn read(path: &Path) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parse flux-map CSV text; `path` names it in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, Error> {
+        let rows = read_rows(text, path)?;
+        let (ci, cq) = (
+            rows.column("id_a").unwrap_or(0),
+            rows.column("iq_a").unwrap_or(1),
+        );
+        let (id_a, iq_a) = (axis(&rows, ci), axis(&rows, cq));
+        let n = id_a.len() * iq_a.len();
+        // Grid position of every row; duplicates and holes named.
+        let mut at: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+        for (k, r) in rows.values.iter().enumerate() {
+            let i = id_a.partition_point(|&x| x < r[ci]);
+            let j = iq_a.partition_point(|&x| x < r[cq]);
+            if let Some(first) = at.insert((i, j), k) {
+                return Err(bad(
+                    path,
+                    format!(
+                        "row {} repeats the grid point (id {}, iq {}) of row {}",
+                        k + 2,
+                        r[ci],
+                        r[cq],
+                        first + 2
+                    ),
+                ));
+            }
+        }
+        if at.len() != n || id_a.len() < 2 || iq_a.len() < 2 {
+            let missing = (0..iq_a.len())
+                .flat_map(|j| (0..id_a.len()).map(move |i| (i, j)))
+                .find(|p| !at.contains_key(p));
+            let what = missing.map_or(
+                "the grid needs at least 2 values of id and of iq".to_string(),
+                |(i, j)| format!("the grid point (id {}, iq {}) is missing", id_a[i], iq_a[j]),
+            );
+            return Err(bad(path, format!("not a full rectangular grid: {what}")));
+        }
+        let grid_column = |name: &str| {
+            rows.column(name).map(|c| {
+                let mut v = vec![0.0; n];
+                for (&(i, j), &k) in &at {
+                    v[j * id_a.len() + i] = rows.values[k][c];
+                }
+                v
+            })
+        };
+        let losses: Vec<Option<Vec<f64>>> = ["p_hyst_w", "p_eddy_w", "p_magnet_w"]
+            .iter()
+            .map(|c| grid_column(c))
+            .collect();
+        let any = losses.iter().any(Option::is_some);
+        if any && losses.iter().any(Option::is_none) {
+            return Err(bad(
+                path,
+                "loss columns come together: p_hyst_w, p_eddy_w and p_magnet_w".into(),
+            ));
+        }
+        let mut map = OwnedFluxMap {
+            psi_d_wb: grid_column("psi_d_wb").unwrap_or_default(),
+            psi_q_wb: grid_column("psi_q_wb").unwrap_or_default(),
+            torque_nm: grid_column("torque_nm"),
+            losses_w: [0, 1, 2].map(|k| losses[k].clone().unwrap_or_default()),
+            id_a,
+            iq_a,
+            mirrored: false,
+        };
+        if map.iq_a[0] == 0.0 {
+            map.mirror();
+        }
+        map.check_monotone(path, &rows, &at, (ci, cq))?;
+        Ok(map)
+    }
+
+    /// Add the `iq < 0` half: ψd, the losses and `iq`-even; ψq and the torque odd.
+    fn mirror(&mut self) {
+        let n_id = self.id_a.len();
+        let n_iq = self.iq_a.len();
+        let rows_neg: Vec<usize> = (1..n_iq).rev().collect();
+        let even = |v: &[f64]| -> Vec<f64> {
+            rows_neg
+                .iter()
+                .flat_map(|&j| v[j * n_id..(j + 1) * n_id].iter().copied())
+                .chain(v.iter().copied())
+                .collect()
+        };
+        let odd = |v: &[f64]| -> Vec<f64> {
+            rows_neg
+                .iter()
+                .flat_map(|&j| v[j * n_id..(j + 1) * n_id].iter().map(|x| -x))
+                .chain(v.iter().copied())
+                .collect()
+        };
+        self.iq_a = rows_neg
+            .iter()
+            .map(|&j| -self.iq_a[j])
+            .chain(self.iq_a.iter().copied())
+            .collect();
+        self.psi_d_wb = even(&self.psi_d_wb);
+        self.psi_q_wb = odd(&self.psi_q_wb);
+        self.torque_nm = self.torque_nm.as_deref().map(odd);
+        if !self.losses_w[0].is_empty() {
+            self.losses_w = [0, 1, 2].map(|k| even(&self.losses_w[k]));
+        }
+        self.mirrored = true;
+    }
+
+    /// ψd must increase along id and ψq along iq everywhere; errors name the file rows of the
+    /// two neighbouring grid points.
+    fn check_monotone(
+        &self,
+        path: &Path,
+        rows: &Rows,
+        at: &BTreeMap<(usize, usize), usize>,
+        (ci, cq): (usize, usize),
+    ) -> Result<(), Error> {
+        let n_id = self.id_a.len();
+        let row_of = |i: usize, j: usize| {
+            let (id, iq) = (self.id_a[i], self.iq_a[j]);
+            // The file row of this point (its mirror image for mirrored points).
+            at.iter()
+                .find(|&(_, &k)| {
+                    let q = rows.values[k][cq];
+                    rows.values[k][ci] == id && (q == iq || (self.mirrored && q == -iq))
+                })
+                .map_or(0, |(_, &k)| k + 2)
+        };
+        for j in 0..self.iq_a.len() {
+            for i in 0..n_id - 1 {
+                let (a, b) = (self.psi_d_wb[j * n_id + i], self.psi_d_wb[j * n_id + i + 1]);
+                if b <= a {
+                    return Err(bad(
+                        path,
+                        format!(
+                            "rows {} and {}, column `psi_d_wb`: psi_d does not increase along id (d psi_d/d id <= 0 between id {} and {} at iq {})",
+                            row_of(i, j),
+                            row_of(i + 1, j),
+                            self.id_a[i],
+                            self.id_a[i + 1],
+                            self.iq_a[j]
+                        ),
+                    ));
+                }
+            }
+        }
+        for j in 0..self.iq_a.len() - 1 {
+            for i in 0..n_id {
+                let (a, b) = (
+                    self.psi_q_wb[j * n_id + i],
+                    self.psi_q_wb[(j + 1) * n_id + i],
+                );
+                if b <= a {
+                    return Err(bad(
+                        path,
+                        format!(
+                            "rows {} and {}, column `psi_q_wb`: psi_q does not increase along iq (d psi_q/d iq <= 0 between iq {} and {} at id {}{})",
+                            row_of(i, j),
+                            row_of(i, j + 1),
+                            self.iq_a[j],
+                            self.iq_a[j + 1],
+                            self.id_a[i],
+                            if self.mirrored {
+                                "; a row of iq < 0 is named by its mirror image's"
+                            } else {
+                                ""
+                            }
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The borrowed map.
+    pub fn map(&self) -> Result<FluxMap<'_>, lmc_core::FluxMapError> {
+        FluxMap::new(
+            &self.id_a,
+            &self.iq_a,
+            &self.psi_d_wb,
+            &self.psi_q_wb,
+            [&self.losses_w[0], &self.losses_w[1], &self.losses_w[2]],
+        )
+    }
+
+    /// Whether the map has loss columns.
+    pub fn has_losses(&self) -> bool {
+        !self.losses_w[0].is_empty()
+    }
+
+    /// The map as CSV text (all grid points, both iq signs; the columns it has).
+    pub fn to_csv(&self) -> String {
+        let mut header = vec!["id_a", "iq_a", "psi_d_wb", "psi_q_wb"];
+        if self.torque_nm.is_some() {
+            header.push("torque_nm");
+        }
+        if self.has_losses() {
+            header.extend(["p_hyst_w", "p_eddy_w", "p_magnet_w"]);
+        }
+        let mut s = header.join(",") + "\n";
+        let n_id = self.id_a.len();
+        for (j, iq) in self.iq_a.iter().enumerate() {
+            for (i, id) in self.id_a.iter().enumerate() {
+                let k = j * n_id + i;
+                let mut v = vec![*id, *iq, self.psi_d_wb[k], self.psi_q_wb[k]];
+                if let Some(t) = &self.torque_nm {
+                    v.push(t[k]);
+                }
+                if self.has_losses() {
+                    v.extend(self.losses_w.iter().map(|l| l[k]));
+                }
+                let row: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+                s.push_str(&row.join(","));
+                s.push('\n');
+            }
+        }
+        s
+    }
+
+    /// Where the FEA torque differs from `(3/2)(p/2)(ψd·iq − ψq·id)` by more than 1 % of the
+    /// map's largest torque: `(id, iq, fea, computed)` of the worst point.
+    pub fn torque_mismatch(&self, poles: u32) -> Option<(f64, f64, f64, f64)> {
+        let t = self.torque_nm.as_ref()?;
+        let k = 0.75 * f64::from(poles);
+        let n_id = self.id_a.len();
+        let peak = t.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let mut worst = None;
+        let mut worst_d = 0.01 * peak;
+        for (j, &iq) in self.iq_a.iter().enumerate() {
+            for (i, &id) in self.id_a.iter().enumerate() {
+                let m = j * n_id + i;
+                let computed = k * (self.psi_d_wb[m] * iq - self.psi_q_wb[m] * id);
+                if (computed - t[m]).abs() > worst_d {
+                    worst_d = (computed - t[m]).abs();
+                    worst = Some((id, iq, t[m], computed));
+                }
+            }
+        }
+        worst
+    }
+}
+
+/// `path` relative to the folder of `toml_path` (absolute paths stay).
+pub fn beside(toml_path: &Path, path: &str) -> PathBuf {
+    let p = Path::new(path);
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        toml_path.parent().unwrap_or(Path::new(".")).join(p)
+    }
+}

@@ -1,0 +1,185 @@
+//! Flux-map files: the PM270L8 FEA map reads, mirrors and round-trips; every kind of bad map
+//! is an error naming the file, and the row and column where there is one.
+use std::path::{Path, PathBuf};
+
+use lmc_core::MachineModel;
+use lmc_io::{MotorSpec, OwnedFluxMap, load_motor_spec, parse_motor_spec};
+
+fn data() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8")
+}
+
+fn pm270l8_csv() -> String {
+    std::fs::read_to_string(data().join("pm270l8.csv")).unwrap()
+}
+
+fn pm270l8_toml() -> String {
+    std::fs::read_to_string(data().join("pm270l8.toml")).unwrap()
+}
+
+#[test]
+fn the_fea_map_reads_mirrored_and_round_trips() {
+    let m = OwnedFluxMap::parse(&pm270l8_csv(), Path::new("pm270l8.csv")).unwrap();
+    assert!(m.mirrored && m.has_losses());
+    assert_eq!(m.id_a, vec![-200.0, -160.0, -120.0, -80.0, -40.0, 0.0]);
+    assert_eq!(m.iq_a.len(), 11);
+    let n = m.id_a.len();
+    // psi_d even, psi_q odd in iq; losses even.
+    for j in 0..5 {
+        let (neg, pos) = (j, 10 - j);
+        for i in 0..n {
+            assert_eq!(m.psi_d_wb[neg * n + i], m.psi_d_wb[pos * n + i]);
+            assert_eq!(m.psi_q_wb[neg * n + i], -m.psi_q_wb[pos * n + i]);
+            assert_eq!(m.losses_w[1][neg * n + i], m.losses_w[1][pos * n + i]);
+        }
+    }
+    // A value from the file: (id -200, iq 0) has psi_d -0.151411.
+    assert_eq!(m.psi_d_wb[5 * n], -0.151411);
+    let again = OwnedFluxMap::parse(&m.to_csv(), Path::new("again.csv")).unwrap();
+    assert_eq!(again.psi_q_wb, m.psi_q_wb);
+    assert!(!again.mirrored);
+}
+
+#[test]
+fn the_pm270l8_motor_file_loads_and_its_torque_matches_the_fea_column() {
+    let MotorSpec::FluxMap(m) = load_motor_spec(&data().join("pm270l8.toml")).unwrap() else {
+        panic!("a flux-map motor")
+    };
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    // At grid nodes the interpolant returns the node values, so the torque is the FEA one.
+    let t = m.map().torque_nm.clone().unwrap();
+    let k = 2 * 6 + 3 + 30; // iq row 7 of 11 (80 A), id -80 A
+    let (id, iq) = (m.map().id_a[k % 6], m.map().iq_a[k / 6]);
+    assert!(
+        (m.motor().torque_nm(id, iq) - t[k]).abs() < 1e-3 * t[k].abs().max(1.0),
+        "{id} {iq}"
+    );
+}
+
+fn expect_error(csv: &str, toml: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.csv"), csv).unwrap();
+    let toml_path = dir.path().join("m.toml");
+    let toml = toml.replace("pm270l8.csv", "m.csv");
+    std::fs::write(&toml_path, &toml).unwrap();
+    let e = parse_motor_spec(&toml, &toml_path).unwrap_err().to_string();
+    for n in needles {
+        assert!(e.contains(n), "{n:?} missing from: {e}");
+    }
+}
+
+#[test]
+fn every_bad_map_is_an_error_naming_file_row_and_column() {
+    let csv = pm270l8_csv();
+    let toml = pm270l8_toml();
+    let lines: Vec<&str> = csv.lines().collect();
+    let with_line = |k: usize, new: &str| {
+        let mut l = lines.clone();
+        l[k] = new;
+        l.join("\n") + "\n"
+    };
+    expect_error(
+        &csv.replace("psi_q_wb", "psi_x"),
+        &toml,
+        &["m.csv", "unknown column `psi_x`"],
+    );
+    expect_error(&csv.replace(",psi_q_wb", ""), &toml, &["m.csv"]);
+    // Row 3 of the file is (-160, 0).
+    expect_error(
+        &with_line(2, "-160,0,abc,0,0,662.161,256.99,58.52"),
+        &toml,
+        &["m.csv", "row 3", "`psi_d_wb`", "not a number"],
+    );
+    expect_error(
+        &with_line(2, "-160,0,NaN,0,0,662.161,256.99,58.52"),
+        &toml,
+        &["row 3", "`psi_d_wb`", "not finite"],
+    );
+    expect_error(
+        &with_line(2, "-200,0,-0.1,0,0,662.161,256.99,58.52"),
+        &toml,
+        &["row 3", "repeats the grid point", "row 2"],
+    );
+    let missing = lines[..lines.len() - 1].join("\n") + "\n";
+    expect_error(
+        &missing,
+        &toml,
+        &["m.csv", "not a full rectangular grid", "missing"],
+    );
+    // psi_d of (-160, 0) below that of (-200, 0): not increasing along id.
+    expect_error(
+        &with_line(2, "-160,0,-0.2,0,0,662.161,256.99,58.52"),
+        &toml,
+        &["rows 2 and 3", "`psi_d_wb`", "does not increase along id"],
+    );
+    // psi_q of (-200, 40) made negative: not increasing along iq (row 8 is (-200, 40)).
+    assert!(lines[7].starts_with("-200,40,"));
+    let row8: Vec<&str> = lines[7].split(',').collect();
+    let bad_q = format!("-200,40,{},-0.5,{}", row8[2], row8[4..].join(","));
+    expect_error(
+        &with_line(7, &bad_q),
+        &toml,
+        &["rows 8 and 2", "`psi_q_wb`", "does not increase along iq"],
+    );
+    expect_error(
+        &csv,
+        &toml.replace("i_max = 200.0", "i_max = 250.0"),
+        &["m.csv", "outside the flux map"],
+    );
+    expect_error(
+        &csv,
+        &toml.replace("loss_ref_rpm = 3000.0", ""),
+        &["m.toml", "loss_ref_rpm"],
+    );
+    let no_loss: String = csv
+        .lines()
+        .map(|l| l.split(',').take(5).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    expect_error(
+        &no_loss,
+        &toml,
+        &["m.toml", "`loss_ref_rpm` needs loss columns"],
+    );
+    let steinmetz = toml.replace("loss_ref_rpm = 3000.0", "");
+    expect_error(&no_loss, &steinmetz, &["missing key `c_fe`"]);
+    expect_error(&csv, &toml.replace("poles = 8", "poles = 7"), &["`poles`"]);
+    expect_error(&csv, &format!("{toml}\nld = 1e-3\n"), &["unknown key `ld`"]);
+    // A map without loss columns and c_fe, gamma is fine.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.csv"), &no_loss).unwrap();
+    let t = steinmetz.replace("pm270l8.csv", "m.csv") + "c_fe = 0.5\ngamma = 1.6\n";
+    assert!(matches!(
+        parse_motor_spec(&t, &dir.path().join("m.toml")).unwrap(),
+        MotorSpec::FluxMap(_)
+    ));
+}
+
+#[test]
+fn a_fea_torque_that_disagrees_with_the_fluxes_is_a_warning() {
+    let csv = pm270l8_csv();
+    let lines: Vec<String> = csv
+        .lines()
+        .map(|l| {
+            if l.starts_with("-120,120,") {
+                let mut f: Vec<String> = l.split(',').map(str::to_string).collect();
+                f[4] = "10".into();
+                f.join(",")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("pm270l8.csv"), lines.join("\n") + "\n").unwrap();
+    let p = dir.path().join("m.toml");
+    let MotorSpec::FluxMap(m) = parse_motor_spec(&pm270l8_toml(), &p).unwrap() else {
+        panic!()
+    };
+    assert!(
+        m.warnings
+            .iter()
+            .any(|w| w.contains("FEA torque") && w.contains("(id -120, iq")),
+        "{:?}",
+        m.warnings
+    );
+}
