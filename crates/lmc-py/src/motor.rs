@@ -2,9 +2,13 @@
 use std::path::PathBuf;
 
 use lmc_core::Param;
-use lmc_core::quartic::{Quartic, loss_slope_on_curve, mtpa_id};
+use lmc_core::quartic::{Quartic, loss_slope_on_curve};
 use lmc_core::{ActiveConstraint, Motor, MotorParams, OperatingPoint, SolveError};
-use lmc_io::{NamedMotor, load_motor, parse_motor};
+use std::sync::Arc;
+
+use lmc_io::{MotorSpec, NamedMotor, load_motor_spec, parse_motor_spec};
+
+use crate::kind::Kind;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -30,7 +34,7 @@ pub(crate) fn io_error(e: lmc_io::Error) -> PyErr {
 #[derive(Clone)]
 pub struct PyMotor {
     pub(crate) name: String,
-    pub(crate) motor: Motor,
+    pub(crate) kind: Kind,
 }
 
 /// The loss-minimizing operating point of `Motor.optimal_current`.
@@ -178,7 +182,35 @@ fn finite(name: &str, v: f64) -> PyResult<f64> {
 
 impl PyMotor {
     fn vdc_or_default(&self, vdc: Option<f64>) -> f64 {
-        vdc.unwrap_or(self.motor.params().vdc)
+        vdc.unwrap_or(self.kind.vdc())
+    }
+
+    fn constant_motor(name: String, motor: Motor) -> Self {
+        PyMotor {
+            name,
+            kind: Kind::Constant(motor),
+        }
+    }
+
+    fn of_spec(spec: MotorSpec) -> Self {
+        match spec {
+            MotorSpec::Constant(m) => PyMotor::constant_motor(m.name, m.motor),
+            MotorSpec::FluxMap(m) => PyMotor {
+                name: m.name.clone(),
+                kind: Kind::FluxMap(Arc::new(m)),
+            },
+        }
+    }
+
+    /// The constant-parameter motor, or a `ValueError` naming what needs one.
+    pub(crate) fn constant(&self, what: &str) -> PyResult<Motor> {
+        match &self.kind {
+            Kind::Constant(m) => Ok(*m),
+            Kind::FluxMap(_) => Err(value_error(format!(
+                "{what} is not available for flux-map motors yet (motor `{}`)",
+                self.name
+            ))),
+        }
     }
 }
 
@@ -220,55 +252,75 @@ impl PyMotor {
             )));
         }
         let motor = Motor::new(p).map_err(value_error)?;
-        Ok(PyMotor { name, motor })
+        Ok(PyMotor::constant_motor(name, motor))
     }
 
     /// The paper's motor (Tables 1 and 2, gamma = 1.5).
     #[staticmethod]
     fn paper() -> Self {
-        PyMotor {
-            name: "paper-fcev".into(),
-            motor: Motor::paper(),
-        }
+        PyMotor::constant_motor("paper-fcev".into(), Motor::paper())
     }
 
     /// The paper's motor with c_fe = 1.5, gamma = 1.6 (the iron loss the paper quotes from
     /// its reference [10]): the optimum moves visibly away from MTPA.
     #[staticmethod]
-    fn strong_iron() -> Self {
-        PyMotor {
-            name: "strong-iron".into(),
-            motor: Motor::new(MotorParams::STRONG_IRON_LOSS).expect("preset is valid"),
-        }
+    fn strong_iron() -> PyResult<Self> {
+        let m = Motor::new(MotorParams::STRONG_IRON_LOSS).map_err(value_error)?;
+        Ok(PyMotor::constant_motor("strong-iron".into(), m))
     }
 
-    /// Read a motor TOML file (the `tablegen` format).
+    /// Read a motor TOML file of either kind (the `tablegen` format; a flux-map file names
+    /// its CSV with `flux_map`).
     #[staticmethod]
     fn from_toml(path: PathBuf) -> PyResult<Self> {
-        let m = load_motor(&path).map_err(io_error)?;
-        Ok(PyMotor {
-            name: m.name,
-            motor: m.motor,
-        })
+        Ok(PyMotor::of_spec(load_motor_spec(&path).map_err(io_error)?))
     }
 
-    /// Parse motor TOML text.
+    /// Parse motor TOML text; a flux-map file's CSV path is relative to `base_dir`
+    /// (default: the current folder).
     #[staticmethod]
-    fn from_toml_str(text: &str) -> PyResult<Self> {
-        let m = parse_motor(text, std::path::Path::new("<string>")).map_err(io_error)?;
-        Ok(PyMotor {
-            name: m.name,
-            motor: m.motor,
-        })
+    #[pyo3(signature = (text, base_dir = None))]
+    fn from_toml_str(text: &str, base_dir: Option<PathBuf>) -> PyResult<Self> {
+        let origin = base_dir
+            .unwrap_or_else(|| PathBuf::from("."))
+            .join("<string>");
+        Ok(PyMotor::of_spec(
+            parse_motor_spec(text, &origin).map_err(io_error)?,
+        ))
     }
 
-    /// The motor as TOML text.
+    /// The motor as TOML text (a flux-map motor's names its CSV by file name).
     fn to_toml(&self) -> String {
-        NamedMotor {
-            name: self.name.clone(),
-            motor: self.motor,
+        match &self.kind {
+            Kind::Constant(m) => NamedMotor {
+                name: self.name.clone(),
+                motor: *m,
+            }
+            .to_toml(),
+            Kind::FluxMap(m) => {
+                let csv = m
+                    .csv_path
+                    .file_name()
+                    .map_or("flux_map.csv".into(), |f| f.to_string_lossy().into_owned());
+                m.to_toml(&csv)
+            }
         }
-        .to_toml()
+    }
+
+    /// `"constant"` (Ld, Lq, psi_m) or `"flux-map"`.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.kind.name()
+    }
+
+    /// Flux linkages `(psi_d, psi_q)` (Wb) at `(id, iq)` (A).
+    fn flux(&self, id: f64, iq: f64) -> PyResult<(f64, f64)> {
+        Ok(self.kind.flux_wb(finite("id", id)?, finite("iq", iq)?))
+    }
+
+    /// Electromagnetic torque (N·m) at `(id, iq)` (A).
+    fn torque(&self, id: f64, iq: f64) -> PyResult<f64> {
+        Ok(self.kind.torque_nm(finite("id", id)?, finite("iq", iq)?))
     }
 
     #[getter]
@@ -277,12 +329,28 @@ impl PyMotor {
     }
     /// The motor parameters of `lmc.PARAMETERS` as attributes (`poles` an int).
     fn __getattr__(&self, py: Python<'_>, attr: &str) -> PyResult<Py<PyAny>> {
-        let param: Param = attr.parse().map_err(|_| {
+        let missing = || {
             pyo3::exceptions::PyAttributeError::new_err(format!(
-                "'Motor' object has no attribute '{attr}'"
+                "'Motor' ({}) object has no attribute '{attr}'",
+                self.kind.name()
             ))
-        })?;
-        let v = self.motor.params().get(param);
+        };
+        let param: Param = attr.parse().map_err(|_| missing())?;
+        let v = match &self.kind {
+            Kind::Constant(m) => m.params().get(param),
+            Kind::FluxMap(m) => {
+                let p = m.params();
+                match param {
+                    Param::Poles => f64::from(p.poles),
+                    Param::Rs => p.rs,
+                    Param::IMax => p.i_max,
+                    Param::Vdc => p.vdc,
+                    Param::RpmMax => p.rpm_max,
+                    Param::CStr => p.c_str,
+                    _ => return Err(missing()),
+                }
+            }
+        };
         Ok(if param.is_count() {
             (v as u64).into_pyobject(py)?.into_any().unbind()
         } else {
@@ -292,12 +360,15 @@ impl PyMotor {
 
     #[getter]
     fn voltage_model(&self) -> &'static str {
-        self.motor.params().voltage_model.name()
+        match &self.kind {
+            Kind::Constant(m) => m.params().voltage_model.name(),
+            Kind::FluxMap(m) => m.params().voltage_model.name(),
+        }
     }
 
     /// Electrical speed (rad/s) at `speed_rpm`.
     fn omega(&self, speed_rpm: f64) -> f64 {
-        self.motor.omega(speed_rpm)
+        self.kind.omega(speed_rpm)
     }
 
     /// Loss-minimizing currents for `torque_nm` at `speed_rpm` and `vdc` (default: the
@@ -310,7 +381,7 @@ impl PyMotor {
         vdc: Option<f64>,
     ) -> PyResult<PyOperatingPoint> {
         let op = self
-            .motor
+            .kind
             .optimal_current(torque_nm, speed_rpm, self.vdc_or_default(vdc))
             .map_err(value_error)?;
         Ok(op.into())
@@ -331,7 +402,7 @@ impl PyMotor {
             vdc.as_slice()?,
         );
         same_len(&[t.len(), s.len(), v.len()])?;
-        let motor = self.motor;
+        let motor = self.kind.clone();
         let results: Result<Vec<OperatingPoint>, (usize, SolveError)> = py.detach(|| {
             (0..t.len())
                 .into_par_iter()
@@ -371,7 +442,7 @@ impl PyMotor {
     #[pyo3(signature = (speed_rpm, vdc = None))]
     fn max_torque(&self, speed_rpm: f64, vdc: Option<f64>) -> PyResult<f64> {
         Ok(self
-            .motor
+            .kind
             .max_torque(speed_rpm, self.vdc_or_default(vdc))
             .map_err(value_error)?
             .torque_nm)
@@ -386,7 +457,7 @@ impl PyMotor {
         vdc: Option<f64>,
     ) -> PyResult<(f64, f64, f64, &'static str)> {
         let e = self
-            .motor
+            .kind
             .max_torque(speed_rpm, self.vdc_or_default(vdc))
             .map_err(value_error)?;
         Ok((e.id, e.iq, e.torque_nm, e.region.name()))
@@ -401,7 +472,7 @@ impl PyMotor {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (s, v) = (speed_rpm.as_slice()?, vdc.as_slice()?);
         same_len(&[s.len(), v.len()])?;
-        let motor = self.motor;
+        let motor = self.kind.clone();
         let r: Result<Vec<f64>, (usize, SolveError)> = py.detach(|| {
             (0..s.len())
                 .into_par_iter()
@@ -422,9 +493,31 @@ impl PyMotor {
     /// MTPA currents `(id, iq)` (A) for `torque_nm` (ignores the voltage limit).
     fn mtpa(&self, torque_nm: f64) -> PyResult<(f64, f64)> {
         let t = finite("torque_nm", torque_nm)?;
-        let m = self.motor.machine();
-        let id = mtpa_id(&m, t);
-        Ok((id, m.iq_for_torque(t, id)))
+        self.kind
+            .mtpa(t)
+            .ok_or_else(|| value_error(format!("{t} N·m is beyond the current limit")))
+    }
+
+    /// MTPA with exact field weakening `(id, iq)` (A) for `torque_nm` at `speed_rpm` and `vdc`
+    /// (default: the motor's): the least-current point within both limits — the baseline LMC
+    /// is compared with. ValueError beyond the envelope.
+    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None))]
+    fn mtpa_field_weakening(
+        &self,
+        torque_nm: f64,
+        speed_rpm: f64,
+        vdc: Option<f64>,
+    ) -> PyResult<(f64, f64)> {
+        let (t, s) = (
+            finite("torque_nm", torque_nm)?,
+            finite("speed_rpm", speed_rpm)?,
+        );
+        let v = finite("vdc", self.vdc_or_default(vdc))?;
+        self.kind.mtpa_field_weakening(t, s, v).ok_or_else(|| {
+            value_error(format!(
+                "{t} N·m at {s} rpm and {v} V is beyond the envelope"
+            ))
+        })
     }
 
     /// Loss breakdown (W) at `(id, iq)` (A) and `speed_rpm` (eqs. 6–8).
@@ -434,7 +527,7 @@ impl PyMotor {
             finite("iq", iq)?,
             finite("speed_rpm", speed_rpm)?,
         );
-        let b = self.motor.loss(id, iq, self.motor.omega(s));
+        let b = self.kind.loss(id, iq, self.kind.omega(s));
         Ok(PyLossBreakdown {
             copper: b.copper_w,
             iron: b.iron_w,
@@ -453,7 +546,7 @@ impl PyMotor {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (a, b, s) = (id.as_slice()?, iq.as_slice()?, speed_rpm.as_slice()?);
         same_len(&[a.len(), b.len(), s.len()])?;
-        let m = self.motor;
+        let m = self.kind.clone();
         let out: Vec<f64> = py.detach(|| {
             a.iter()
                 .zip(b)
@@ -475,9 +568,10 @@ impl PyMotor {
             finite("torque_nm", torque_nm)?,
             finite("speed_rpm", speed_rpm)?,
         );
+        let motor = self.constant("quartic_coefficients")?;
         let q = Quartic::new(
-            &self.motor.machine(),
-            &self.motor.loss_coefficients(self.motor.omega(s)),
+            &motor.machine(),
+            &motor.loss_coefficients(motor.omega(s)),
             t,
         );
         Ok((q.a, q.b, q.c, q.d, q.e))
@@ -492,8 +586,9 @@ impl PyMotor {
         speed_rpm: f64,
         id: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let m = self.motor.machine();
-        let k = self.motor.loss_coefficients(self.motor.omega(speed_rpm));
+        let motor = self.constant("loss_slope")?;
+        let m = motor.machine();
+        let k = motor.loss_coefficients(motor.omega(speed_rpm));
         Ok(id
             .as_slice()?
             .iter()
@@ -503,11 +598,28 @@ impl PyMotor {
     }
 
     fn __repr__(&self) -> String {
-        let p = self.motor.params();
-        let params: Vec<String> = Param::ALL
-            .iter()
-            .map(|&q| format!("{}={}", q.name(), p.get(q)))
-            .collect();
-        format!("Motor(name={:?}, {})", self.name, params.join(", "))
+        match &self.kind {
+            Kind::Constant(m) => {
+                let p = m.params();
+                let params: Vec<String> = Param::ALL
+                    .iter()
+                    .map(|&q| format!("{}={}", q.name(), p.get(q)))
+                    .collect();
+                format!("Motor(name={:?}, {})", self.name, params.join(", "))
+            }
+            Kind::FluxMap(m) => {
+                let p = m.params();
+                format!(
+                    "Motor(name={:?}, kind='flux-map', flux_map={:?}, poles={}, rs={}, i_max={}, vdc={}, rpm_max={})",
+                    self.name,
+                    m.csv_path.display().to_string(),
+                    p.poles,
+                    p.rs,
+                    p.i_max,
+                    p.vdc,
+                    p.rpm_max
+                )
+            }
+        }
     }
 }

@@ -33,7 +33,10 @@ pub fn simulate<'py>(
     let scenario_kind: ScenarioKind = scenario_name
         .parse()
         .map_err(|e| value_error(format!("{e} (got {scenario_name:?})")))?;
-    let m = motor.map_or_else(lmc_core::Motor::paper, |m| m.motor);
+    let m = match motor {
+        Some(m) => m.constant("simulate")?,
+        None => lmc_core::Motor::paper(),
+    };
     let options = ScenarioOptions {
         speed_rpm,
         cycle,

@@ -60,7 +60,7 @@ impl PyTable {
         n_torque: usize,
     ) -> PyResult<Self> {
         let layout = TableLayout { n_speed, n_torque };
-        let m = motor.motor;
+        let m = motor.constant("Table.generate")?;
         let owned = py
             .detach(|| OwnedTable::generate(&m, layout))
             .map_err(value_error)?;

@@ -272,7 +272,7 @@ def test_parameter_vocabulary_is_the_stubs_and_the_constructor():
     with pytest.raises(ValueError, match="not a keyword"):
         lmc.Motor(**P, flux=1.0)
     with pytest.raises(AttributeError):
-        m.flux
+        m.psi_x
     assert lmc.REGIONS == ("interior", "voltage", "current", "voltage+current")
 
 
@@ -327,3 +327,98 @@ def test_no_public_entry_point_panics_on_extreme_arguments(tmp_path):
             call()
         except allowed:
             pass
+
+
+PM = os.path.join(REPO, "data", "flux-maps", "pm270l8")
+
+
+def pm270l8():
+    return lmc.Motor.from_toml(os.path.join(PM, "pm270l8.toml"))
+
+
+def test_flux_map_motor_from_toml_has_the_same_methods():
+    m = pm270l8()
+    assert m.kind == "flux-map" and m.poles == 8 and m.i_max == 200.0
+    # Peak torque and MTPA beside femagtools' on the same map (data/flux-maps/pm270l8/femagtools_mtpa.csv).
+    ref = [l.split(",") for l in open(os.path.join(PM, "femagtools_mtpa.csv")) if l[0].isdigit()]
+    peak = float(ref[-1][0])
+    assert abs(m.max_torque(0.0) - peak) / peak < 2e-3
+    for t, id_f, iq_f, _ in ref[2:-1]:
+        id, iq = m.mtpa(float(t))
+        assert math.hypot(id - float(id_f), iq - float(iq_f)) / math.hypot(float(id_f), float(iq_f)) < 0.015
+        assert abs(m.torque(id, iq) - float(t)) < 1e-6 * float(t)
+    assert 50.0 < m.max_torque(6000.0) < 60.0
+    op = m.optimal_current(40.0, 6000.0)
+    assert op.feasible and abs(op.torque_nm - 40.0) < 1e-6 and op.current_a <= 200.0 + 1e-9
+    assert op.voltage_v <= 400.0 / math.sqrt(3) * (1 + 1e-9)
+    # LMC never loses more than MTPA with exact field weakening.
+    id, iq = m.mtpa_field_weakening(40.0, 6000.0)
+    assert op.loss_w <= m.loss(id, iq, 6000.0).total * (1 + 1e-9)
+    r = m.optimal_currents([50.0, 20.0], [3000.0, 9000.0])
+    assert r.id.shape == (2,) and np.all(r.feasible)
+    for call in (lambda: lmc.Table.generate(m), lambda: m.quartic_coefficients(10.0, 1000.0), lambda: lmc.simulate("vdc-sag", motor=m)):
+        with pytest.raises(ValueError, match="flux-map"):
+            call()
+    with pytest.raises(AttributeError):
+        m.ld
+    assert "flux_map" in m.to_toml() and "flux-map" in repr(m)
+
+
+def test_flux_map_csv_round_trips_and_makes_the_same_motor(tmp_path):
+    fm = lmc.FluxMap.from_csv(os.path.join(PM, "pm270l8.csv"))
+    assert fm.psi_d_wb.shape == (6, 6) and set(fm.losses_w) == set(lmc.fluxmap.LOSS_COLUMNS)
+    fm.to_csv(tmp_path / "again.csv")
+    again = lmc.FluxMap.from_csv(tmp_path / "again.csv")
+    assert np.array_equal(again.psi_q_wb, fm.psi_q_wb)
+    m = lmc.Motor.from_flux_map(fm, rs=0.02, poles=8, i_max=200.0, vdc=400.0, rpm_max=12000.0, loss_ref_rpm=3000.0)
+    ref = pm270l8()
+    for t, s in [(100.0, 2000.0), (200.0, 5000.0), (50.0, 11000.0)]:
+        assert m.optimal_current(t, s).loss_w == ref.optimal_current(t, s).loss_w
+    with pytest.raises(ValueError, match="loss_ref_rpm"):
+        lmc.Motor.from_flux_map(fm, rs=0.02, poles=8, i_max=200.0, vdc=400.0, rpm_max=12000.0)
+    with pytest.raises(ValueError, match="outside the flux map"):
+        lmc.Motor.from_flux_map(fm, rs=0.02, poles=8, i_max=300.0, vdc=400.0, rpm_max=12000.0, loss_ref_rpm=3000.0)
+
+
+def test_femagtools_import_reads_the_fea_file_as_the_csv_has_it():
+    pytest.importorskip("femagtools")
+    fm = lmc.FluxMap.from_femagtools(os.path.join(PM, "psidq-losses.BATCH"))
+    csv = lmc.FluxMap.from_csv(os.path.join(PM, "pm270l8.csv"))
+    assert np.allclose(fm.id_a, csv.id_a) and np.allclose(fm.iq_a, csv.iq_a)
+    assert np.allclose(fm.psi_d_wb, csv.psi_d_wb, atol=1e-6) and np.allclose(fm.psi_q_wb, csv.psi_q_wb, atol=1e-6)
+    for k in lmc.fluxmap.LOSS_COLUMNS:
+        assert np.allclose(fm.losses_w[k], csv.losses_w[k], rtol=1e-3, atol=1e-2), k
+    assert fm.loss_ref_rpm == 3000.0
+
+
+def test_motulator_and_syre_imports_read_their_grids(tmp_path):
+    csv = lmc.FluxMap.from_csv(os.path.join(PM, "pm270l8.csv"))
+    D, Q = np.meshgrid(csv.id_a, csv.iq_a)  # iq-major, as motulator's meshgrid of (id, iq)
+    np.savez(tmp_path / "m.npz", i_s_dq=D + 1j * Q, psi_s_dq=csv.psi_d_wb + 1j * csv.psi_q_wb)
+    m = lmc.FluxMap.from_motulator(tmp_path / "m.npz")
+    assert np.array_equal(m.psi_q_wb, csv.psi_q_wb) and np.array_equal(m.iq_a, csv.iq_a)
+    # The same grid transposed (id along axis 0) reads the same.
+    np.savez(tmp_path / "t.npz", i_s_dq=(D + 1j * Q).T, psi_s_dq=(csv.psi_d_wb + 1j * csv.psi_q_wb).T)
+    assert np.array_equal(lmc.FluxMap.from_motulator(tmp_path / "t.npz").psi_d_wb, csv.psi_d_wb)
+    scipy_io = pytest.importorskip("scipy.io")
+    scipy_io.savemat(tmp_path / "s.mat", {"motorModel": {"FluxMap_dq": {"Id": D, "Iq": Q, "Fd": csv.psi_d_wb, "Fq": csv.psi_q_wb}}})
+    s = lmc.FluxMap.from_syre(tmp_path / "s.mat")
+    assert np.allclose(s.psi_d_wb, csv.psi_d_wb) and np.allclose(s.id_a, csv.id_a)
+
+
+def test_flux_map_plots_draw(tmp_path):
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from lmc import plot
+
+    fm = lmc.FluxMap.from_csv(os.path.join(PM, "pm270l8.csv"))
+    axs = plot.flux_map_surfaces(fm)
+    ldd, lqq = fm.incremental_inductances()
+    assert np.all(ldd > 0) and np.all(lqq > 0)
+    ax = plot.loss_difference_map(pm270l8(), n_speed=8, n_torque=6)
+    ax.figure.savefig(tmp_path / "d.png")
+    assert os.path.getsize(tmp_path / "d.png") > 5000 and len(np.ravel(axs)) == 4
+    ax = plot.efficiency_map(pm270l8(), n_speed=8, n_torque=6)
+    assert ax.get_title() == "efficiency map (LMC)"

@@ -145,6 +145,9 @@ def read_mcap(path) -> dict:
     return {topic: {k: np.asarray(v) for k, v in d.items()} for topic, d in cols.items()}
 
 
+from .fluxmap import FluxMap, motor_from_flux_map  # noqa: E402
+
+Motor.from_flux_map = staticmethod(motor_from_flux_map)
 Motor.optimal_currents = _optimal_currents
 Motor.max_torques = _max_torques
 Motor.losses = _losses
@@ -152,6 +155,7 @@ Motor.loss_slope = _loss_slope
 Table.lookup_many = _lookup_many
 
 __all__ = [
+    "FluxMap",
     "PARAMETERS",
     "FLAG_CURRENT_LIMITED",
     "FLAG_DERATED",

@@ -222,4 +222,45 @@ def excursion(log: dict, motor: Motor, axs=None):
     return axs
 
 
-__all__ = ["current_plane", "excursion", "loss_vs_id", "torque_steps", "efficiency_map", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]
+def flux_map_surfaces(fm, axs=None):
+    """A flux map (:class:`lmc.FluxMap`): ψd, ψq and the incremental inductances ∂ψd/∂id,
+    ∂ψq/∂iq over the (id, iq) grid."""
+    if axs is None:
+        import matplotlib.pyplot as plt
+
+        _, axs = plt.subplots(2, 2, figsize=(11, 8))
+    ldd, lqq = fm.incremental_inductances()
+    panels = [(fm.psi_d_wb, "psi_d (Wb)"), (fm.psi_q_wb, "psi_q (Wb)"), (1e3 * ldd, "dpsi_d/did (mH)"), (1e3 * lqq, "dpsi_q/diq (mH)")]
+    for ax, (z, label) in zip(np.ravel(axs), panels):
+        cs = ax.contourf(fm.id_a, fm.iq_a, z, levels=20, cmap="viridis")
+        ax.figure.colorbar(cs, ax=ax, label=label)
+        ax.set(xlabel="id (A)", ylabel="iq (A)", title=label)
+    return axs
+
+
+def loss_difference_map(motor: Motor, vdc: Optional[float] = None, n_speed: int = 40, n_torque: int = 30, ax=None):
+    """LMC loss − MTPA-with-exact-field-weakening loss (W, ≤ 0) over the envelope, for either
+    kind of motor."""
+    ax = _axes(ax)
+    speeds = np.linspace(motor.rpm_max / n_speed, motor.rpm_max, n_speed)
+    tpeak = motor.max_torque(0.0, vdc)
+    torques = np.linspace(tpeak / n_torque, tpeak, n_torque)
+    diff = np.full((n_torque, n_speed), np.nan)
+    tmax = motor.max_torques(speeds, vdc)
+    for i, s in enumerate(speeds):
+        for j, t in enumerate(torques):
+            if t <= tmax[i]:
+                lmc_loss = motor.optimal_current(t, s, vdc).loss_w
+                try:
+                    id, iq = motor.mtpa_field_weakening(t, s, vdc)
+                except ValueError:
+                    continue
+                diff[j, i] = lmc_loss - motor.loss(id, iq, s).total
+    cs = ax.contourf(speeds, torques, diff, levels=20, cmap="viridis")
+    ax.figure.colorbar(cs, ax=ax, label="LMC − MTPA loss (W)")
+    ax.plot(speeds, tmax, "k", lw=1)
+    ax.set(xlabel="speed (rpm)", ylabel="torque (N·m)", title="loss saved by LMC against MTPA")
+    return ax
+
+
+__all__ = ["current_plane", "excursion", "flux_map_surfaces", "loss_difference_map", "loss_vs_id", "torque_steps", "efficiency_map", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]

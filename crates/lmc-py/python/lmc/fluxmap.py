@@ -1,0 +1,211 @@
+"""Flux maps of saturated machines: read, write and import them, and make an
+:class:`lmc.Motor` of one.
+
+Conventions as everywhere in lmc: peak dq amplitudes, d axis on the magnet, SI units. Grids are
+iq-major: ``psi_d_wb[j, i]`` is the value at ``(id_a[i], iq_a[j])``.
+
+Importers use the other tools' own packages as optional extras: ``from_femagtools`` needs
+``femagtools`` (``pip install lmc[femag]``), ``from_syre`` needs ``scipy`` (``lmc[syre]``);
+``from_motulator`` reads its ``.npz`` with numpy alone.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+
+LOSS_COLUMNS = ("p_hyst_w", "p_eddy_w", "p_magnet_w")
+
+
+def _write_atomic(path: str, text: str) -> None:
+    d = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".fluxmap.", suffix=".tmp", dir=d)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+@dataclass
+class FluxMap:
+    """ψd, ψq (and optionally the FEA torque and the iron-loss maps) on a rectangular grid."""
+
+    id_a: np.ndarray
+    iq_a: np.ndarray
+    psi_d_wb: np.ndarray
+    psi_q_wb: np.ndarray
+    torque_nm: Optional[np.ndarray] = None
+    losses_w: dict = field(default_factory=dict)  # p_hyst_w, p_eddy_w, p_magnet_w (iq-major grids)
+    loss_ref_rpm: Optional[float] = None
+
+    def __post_init__(self):
+        self.id_a = np.asarray(self.id_a, dtype=float)
+        self.iq_a = np.asarray(self.iq_a, dtype=float)
+        shape = (self.iq_a.size, self.id_a.size)
+        for name in ("psi_d_wb", "psi_q_wb"):
+            v = np.asarray(getattr(self, name), dtype=float)
+            if v.shape != shape:
+                raise ValueError(f"`{name}` has shape {v.shape}, the grid (iq, id) needs {shape}")
+            setattr(self, name, v)
+        if self.torque_nm is not None:
+            self.torque_nm = np.asarray(self.torque_nm, dtype=float).reshape(shape)
+        self.losses_w = {k: np.asarray(v, dtype=float).reshape(shape) for k, v in self.losses_w.items()}
+        if self.losses_w and set(self.losses_w) != set(LOSS_COLUMNS):
+            raise ValueError(f"losses_w needs all of {LOSS_COLUMNS} (got {sorted(self.losses_w)})")
+
+    # --- CSV -------------------------------------------------------------------------------
+    def to_csv(self, path: Optional[str] = None) -> str:
+        """The map as lmc's flux-map CSV text; written to ``path`` (whole or not at all) if given."""
+        cols = ["id_a", "iq_a", "psi_d_wb", "psi_q_wb"]
+        if self.torque_nm is not None:
+            cols.append("torque_nm")
+        if self.losses_w:
+            cols += list(LOSS_COLUMNS)
+        lines = [",".join(cols)]
+        for j, iq in enumerate(self.iq_a):
+            for i, id in enumerate(self.id_a):
+                v = [id, iq, self.psi_d_wb[j, i], self.psi_q_wb[j, i]]
+                if self.torque_nm is not None:
+                    v.append(self.torque_nm[j, i])
+                v += [self.losses_w[k][j, i] for k in LOSS_COLUMNS if self.losses_w]
+                lines.append(",".join(repr(float(x)) for x in v))
+        text = "\n".join(lines) + "\n"
+        if path is not None:
+            _write_atomic(os.fspath(path), text)
+        return text
+
+    @classmethod
+    def from_csv(cls, path) -> "FluxMap":
+        """Read lmc's flux-map CSV (any row order; the rows must form a full grid)."""
+        with open(path) as f:
+            header = f.readline().strip().split(",")
+            rows = np.array([[float(x) for x in line.split(",")] for line in f if line.strip()])
+        col = {h: k for k, h in enumerate(header)}
+        for c in ("id_a", "iq_a", "psi_d_wb", "psi_q_wb"):
+            if c not in col:
+                raise ValueError(f"{path}: missing column `{c}`")
+        ids, iqs = np.unique(rows[:, col["id_a"]]), np.unique(rows[:, col["iq_a"]])
+        if rows.shape[0] != ids.size * iqs.size:
+            raise ValueError(f"{path}: {rows.shape[0]} rows do not form a full {ids.size} x {iqs.size} grid")
+        i = np.searchsorted(ids, rows[:, col["id_a"]])
+        j = np.searchsorted(iqs, rows[:, col["iq_a"]])
+
+        def grid(c):
+            g = np.full((iqs.size, ids.size), np.nan)
+            g[j, i] = rows[:, col[c]]
+            return g
+
+        losses = {c: grid(c) for c in LOSS_COLUMNS if c in col}
+        return cls(ids, iqs, grid("psi_d_wb"), grid("psi_q_wb"), grid("torque_nm") if "torque_nm" in col else None, losses)
+
+    # --- other tools' files ------------------------------------------------------------------
+    @classmethod
+    def from_femagtools(cls, path) -> "FluxMap":
+        """A FEMAG BATCH/BCH result's ``psidq`` block via femagtools' ``bch.Reader``:
+        ψd, ψq, torque and the loss maps (hysteresis and eddy-current loss summed over stator
+        yoke, teeth and rotor; magnet loss), with ``loss_ref_rpm`` from the block's speed."""
+        import femagtools.bch
+
+        r = femagtools.bch.Reader()
+        with open(path, encoding="latin1", errors="ignore") as f:
+            r.read(f)
+        p = r.psidq
+        losses = {}
+        ref = None
+        if "losses" in p:
+            lo = p["losses"]
+            parts = ("styoke", "stteeth", "rotor")
+            losses = {
+                "p_hyst_w": sum(np.asarray(lo[f"{k}_hyst"]) for k in parts),
+                "p_eddy_w": sum(np.asarray(lo[f"{k}_eddy"]) for k in parts),
+                "p_magnet_w": np.asarray(lo["magnet"]),
+            }
+            ref = float(lo["speed"]) * 60.0  # femagtools' speed is in 1/s
+        return cls(p["id"], p["iq"], p["psid"], p["psiq"], p.get("torque"), losses, ref)
+
+    @classmethod
+    def from_motulator(cls, path) -> "FluxMap":
+        """A motulator flux map saved as ``.npz`` with complex grids ``i_s_dq`` (A) and
+        ``psi_s_dq`` (Wb) on a rectangular (id, iq) mesh (``id + 1j·iq`` / ``ψd + 1j·ψq``)."""
+        with np.load(path) as z:
+            i = np.asarray(z["i_s_dq"])
+            psi = np.asarray(z["psi_s_dq"])
+        if i.ndim != 2:
+            raise ValueError("`i_s_dq` must be a 2-D grid")
+        # Put iq along axis 0 and id along axis 1 (iq-major), whichever way the file has it.
+        if np.allclose(i.real[0, :], i.real[0, 0]):
+            i, psi = i.T, psi.T
+        return cls(i.real[0, :], i.imag[:, 0], psi.real, psi.imag)
+
+    @classmethod
+    def from_syre(cls, path) -> "FluxMap":
+        """SyR-e's ``motorModel.FluxMap_dq`` (fields ``Id``, ``Iq``, ``Fd``, ``Fq``: meshgrid
+        matrices in A and Wb) from a ``.mat`` file, via scipy."""
+        from scipy.io import loadmat
+
+        m = loadmat(path, squeeze_me=True, struct_as_record=False)
+        fm = m["motorModel"].FluxMap_dq if "motorModel" in m else m["FluxMap_dq"]
+        Id, Iq, Fd, Fq = (np.asarray(getattr(fm, k), dtype=float) for k in ("Id", "Iq", "Fd", "Fq"))
+        if np.allclose(Id[:, 0], Id[0, 0]):  # id varies along axis 1 already: iq-major
+            return cls(Id[0, :], Iq[:, 0], Fd, Fq)
+        return cls(Id[:, 0], Iq[0, :], Fd.T, Fq.T)
+
+    # --- derived ------------------------------------------------------------------------------
+    def incremental_inductances(self):
+        """``(L_dd, L_qq)`` (H): ∂ψd/∂id and ∂ψq/∂iq on the grid (numpy gradient)."""
+        return (np.gradient(self.psi_d_wb, self.id_a, axis=1), np.gradient(self.psi_q_wb, self.iq_a, axis=0))
+
+
+def motor_from_flux_map(
+    fm: FluxMap,
+    *,
+    rs: float,
+    poles: int,
+    i_max: float,
+    vdc: float,
+    rpm_max: float,
+    name: str = "fluxmap",
+    c_str: float = 0.0,
+    loss_ref_rpm: Optional[float] = None,
+    hyst_exponent: float = 1.0,
+    eddy_exponent: float = 2.0,
+    magnet_exponent: float = 2.0,
+    c_fe: Optional[float] = None,
+    gamma: Optional[float] = None,
+    voltage_model: Optional[str] = None,
+):
+    """An :class:`lmc.Motor` of a flux map and the constants a map does not hold (validated
+    exactly as a ``tablegen`` flux-map motor file: every error is a ``ValueError``)."""
+    from . import Motor
+
+    lines = [f"name = {name!r}", 'flux_map = "map.csv"', f"poles = {int(poles)}"]
+    lines += [f"{k} = {float(v)!r}" for k, v in (("rs", rs), ("i_max", i_max), ("vdc", vdc), ("rpm_max", rpm_max), ("c_str", c_str))]
+    if fm.losses_w:
+        ref = loss_ref_rpm if loss_ref_rpm is not None else fm.loss_ref_rpm
+        if ref is None:
+            raise ValueError("the map has loss columns: give `loss_ref_rpm` (their speed, rpm)")
+        lines += [f"loss_ref_rpm = {float(ref)!r}", f"hyst_exponent = {float(hyst_exponent)!r}", f"eddy_exponent = {float(eddy_exponent)!r}", f"magnet_exponent = {float(magnet_exponent)!r}"]
+    else:
+        if c_fe is None or gamma is None:
+            raise ValueError("a map without loss columns needs `c_fe` and `gamma` (eq. 7 on the map's flux)")
+        lines += [f"c_fe = {float(c_fe)!r}", f"gamma = {float(gamma)!r}"]
+    if voltage_model is not None:
+        lines.append(f"voltage_model = {voltage_model!r}")
+    toml = "\n".join(lines).replace("'", '"') + "\n"
+    with tempfile.TemporaryDirectory() as d:
+        fm.to_csv(os.path.join(d, "map.csv"))
+        with open(os.path.join(d, "motor.toml"), "w") as f:
+            f.write(toml)
+        return Motor.from_toml(os.path.join(d, "motor.toml"))
+
+
+__all__ = ["FluxMap", "LOSS_COLUMNS", "motor_from_flux_map"]
