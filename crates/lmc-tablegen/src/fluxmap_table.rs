@@ -155,7 +155,7 @@ pub fn scan_point(
         id_scan_a: id_s,
         iq_scan_a: iq_s,
         loss_scan_w: loss_s,
-        step_a: step,
+        step_a: 2.0 * step / MESH as f64,
         verdict,
     }
 }
