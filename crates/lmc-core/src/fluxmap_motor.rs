@@ -14,6 +14,8 @@ use crate::fluxmap::FluxMap;
 use crate::loss::LossBreakdown;
 use crate::model::MachineModel;
 use crate::params::VoltageModel;
+#[allow(unused_imports)] // no_std: the float methods come from num_traits
+use num_traits::Float;
 
 /// How the iron loss scales with speed.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -20,6 +20,8 @@ use crate::loss::LossBreakdown;
 use crate::model::MachineModel;
 use crate::numeric::{NewtonStep, bisect_to_edge, golden_section_min, newton_in_bracket};
 use crate::solver::{ACTIVE_TOLERANCE, ActiveConstraint, OperatingPoint};
+#[allow(unused_imports)] // no_std: the float methods come from num_traits
+use num_traits::Float;
 
 /// Intervals of the global scan along `id`.
 pub const SCAN_POINTS: usize = 48;
