@@ -493,9 +493,22 @@ pub fn print_summary(name: &str, s: &Summary) {
 }
 
 /// Parse a motor from `--motor` or the preset.
+/// A flux-map motor file is read and validated, then refused: the simulator's plant is the
+/// constant-parameter one (a flux-map plant is the next step).
 pub fn motor_of(path: Option<&std::path::Path>) -> Result<Motor, Error> {
     Ok(match path {
-        Some(p) => lmc_io::load_motor(p)?.motor,
+        Some(p) => match lmc_io::load_motor_spec(p)? {
+            lmc_io::MotorSpec::Constant(m) => m.motor,
+            lmc_io::MotorSpec::FluxMap(m) => {
+                return Err(Error::Input {
+                    message: format!(
+                        "{}: `{}` is a flux-map motor; the simulator's plant is constant-parameter (Ld, Lq, psi_m) so far, so it cannot run it yet",
+                        p.display(),
+                        m.name
+                    ),
+                });
+            }
+        },
         None => Motor::paper(),
     })
 }

@@ -28,6 +28,8 @@ fn bad_inputs_are_errors() {
     let dir = tempfile::tempdir().unwrap();
     let bad_motor = dir.path().join("m.toml");
     std::fs::write(&bad_motor, "name = \"x\"\nld = 1.0\n").unwrap();
+    let pm270l8 = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/flux-maps/pm270l8/pm270l8.toml");
     for (args, needle) in [
         (
             vec!["torque-steps", "--motor", bad_motor.to_str().unwrap()],
@@ -38,6 +40,10 @@ fn bad_inputs_are_errors() {
             "cannot read",
         ),
         (vec!["drive-cycle", "--cycle", "nope"], "unknown cycle"),
+        (
+            vec!["torque-steps", "--motor", pm270l8.to_str().unwrap()],
+            "is a flux-map motor",
+        ),
         (
             vec!["drive-cycle", "--data", dir.path().to_str().unwrap()],
             "cannot read",
