@@ -19,7 +19,7 @@ use crate::fluxmap_motor::FluxMapMotor;
 use crate::loss::LossBreakdown;
 use crate::model::MachineModel;
 use crate::numeric::{NewtonStep, bisect_to_edge, golden_section_min, newton_in_bracket};
-use crate::solver::{ACTIVE_TOLERANCE, ActiveConstraint, OperatingPoint};
+use crate::solver::{ACTIVE_TOLERANCE, ActiveConstraint, OperatingPoint, check_operating_inputs};
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
 use num_traits::Float;
 
@@ -137,23 +137,7 @@ fn check_inputs(
     speed_rpm: f64,
     vdc: f64,
 ) -> Result<(), SolveError> {
-    for (input, v) in [
-        ("torque_nm", torque_nm),
-        ("speed_rpm", speed_rpm),
-        ("vdc", vdc),
-    ] {
-        if !v.is_finite() {
-            return Err(SolveError::NonFinite { input });
-        }
-    }
-    if vdc <= 0.0 {
-        return Err(SolveError::VdcNotPositive { vdc });
-    }
-    let rpm_max = m.params().rpm_max;
-    if speed_rpm.abs() > rpm_max {
-        return Err(SolveError::SpeedBeyondMax { speed_rpm, rpm_max });
-    }
-    Ok(())
+    check_operating_inputs(torque_nm, speed_rpm, vdc, m.params().rpm_max)
 }
 
 /// The loss-minimizing operating point of `motor` for `torque_nm` (either sign) at

@@ -63,24 +63,34 @@ pub struct OperatingPoint {
     pub derated: bool,
 }
 
-fn check_inputs(motor: &Motor, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Result<(), SolveError> {
-    if !torque_nm.is_finite() {
-        return Err(SolveError::NonFinite { input: "torque_nm" });
-    }
-    if !speed_rpm.is_finite() {
-        return Err(SolveError::NonFinite { input: "speed_rpm" });
-    }
-    if !vdc.is_finite() {
-        return Err(SolveError::NonFinite { input: "vdc" });
+/// The operating inputs every solver checks: finite torque, speed and Vdc, `vdc > 0`,
+/// `|speed| ≤ rpm_max`.
+pub(crate) fn check_operating_inputs(
+    torque_nm: f64,
+    speed_rpm: f64,
+    vdc: f64,
+    rpm_max: f64,
+) -> Result<(), SolveError> {
+    for (input, v) in [
+        ("torque_nm", torque_nm),
+        ("speed_rpm", speed_rpm),
+        ("vdc", vdc),
+    ] {
+        if !v.is_finite() {
+            return Err(SolveError::NonFinite { input });
+        }
     }
     if vdc <= 0.0 {
         return Err(SolveError::VdcNotPositive { vdc });
     }
-    let rpm_max = motor.params().rpm_max;
     if speed_rpm.abs() > rpm_max {
         return Err(SolveError::SpeedBeyondMax { speed_rpm, rpm_max });
     }
     Ok(())
+}
+
+fn check_inputs(motor: &Motor, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Result<(), SolveError> {
+    check_operating_inputs(torque_nm, speed_rpm, vdc, motor.params().rpm_max)
 }
 
 /// The torque limit (signed like `direction`) at electrical speed `omega` and voltage limit

@@ -25,6 +25,16 @@ impl MapPoint {
         self.torque_nm * self.speed_rpm * lmc_core::conventions::RPM_TO_RAD_S
     }
 
+    /// A point beyond the envelope (no operating point).
+    pub fn beyond_envelope(speed_rpm: f64, torque_nm: f64) -> MapPoint {
+        MapPoint {
+            speed_rpm,
+            torque_nm,
+            op: None,
+            mtpa_loss_w: None,
+        }
+    }
+
     /// `loss(LMC) − loss(MTPA)` (W, ≤ 0 up to rounding); `None` beyond the envelope.
     pub fn lmc_minus_mtpa_w(&self) -> Option<f64> {
         Some(self.op?.loss.total_w - self.mtpa_loss_w?)
@@ -65,12 +75,7 @@ pub fn efficiency_map(
             let torque_nm = t_peak * (k % nt) as f64 / (nt - 1) as f64;
             let tmax = motor.max_torque(speed_rpm, p.vdc)?.torque_nm;
             if torque_nm > tmax {
-                return Ok(MapPoint {
-                    speed_rpm,
-                    torque_nm,
-                    op: None,
-                    mtpa_loss_w: None,
-                });
+                return Ok(MapPoint::beyond_envelope(speed_rpm, torque_nm));
             }
             let op = optimal_current(motor, torque_nm, speed_rpm, p.vdc)?;
             let mtpa = optimal_current(&copper_only, torque_nm, speed_rpm, p.vdc)?;

@@ -197,12 +197,7 @@ pub fn efficiency_map(
             let torque_nm = t_peak * (k % nt) as f64 / (nt - 1) as f64;
             let tmax = tmax[k / nt];
             if torque_nm > tmax {
-                return Ok(MapPoint {
-                    speed_rpm,
-                    torque_nm,
-                    op: None,
-                    mtpa_loss_w: None,
-                });
+                return Ok(MapPoint::beyond_envelope(speed_rpm, torque_nm));
             }
             let op: OperatingPoint = optimal_current(motor, torque_nm, speed_rpm, p.vdc)?;
             let omega = motor.omega(speed_rpm);
