@@ -256,6 +256,11 @@ fn run_generate_fluxmap(args: &GenerateArgs, m: &NamedFluxMapMotor) -> Result<Ex
             "kkt check: not for flux-map motors (the loss on a map is not convex); the dense scan runs instead"
         );
     }
+    if args.report {
+        eprintln!(
+            "tablegen: note: report.html is made for constant-parameter motors only so far; not written"
+        );
+    }
     let scan =
         (!args.check.contains(&Check::None) || args.check.contains(&Check::Scan)).then(|| {
             let pb = progress(args.quiet, "scan");
