@@ -262,6 +262,19 @@ pub fn max_torque(
     })
 }
 
+/// `iq ≥ 0` (A) on the torque curve of `torque_nm ≥ 0` at `id` inside the current circle (no
+/// voltage limit), if the circle reaches the curve there.
+pub fn iq_on_torque_curve(motor: &FluxMapMotor<'_>, torque_nm: f64, id: f64) -> Option<f64> {
+    Curve {
+        motor,
+        torque_abs: torque_nm.abs(),
+        omega: 0.0,
+        vmax: f64::INFINITY,
+        objective: Objective::Loss,
+    }
+    .iq(id)
+}
+
 /// MTPA: the least current (A) that makes `torque_nm` (either sign), ignoring the voltage
 /// limit; `None` beyond the current circle.
 pub fn mtpa(motor: &FluxMapMotor<'_>, torque_nm: f64) -> Option<(f64, f64)> {

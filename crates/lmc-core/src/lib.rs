@@ -36,6 +36,7 @@ pub mod error;
 pub mod fluxmap;
 pub mod fluxmap_motor;
 pub mod fluxmap_solver;
+pub mod fluxmap_table;
 pub mod image;
 mod interp;
 pub mod loss;

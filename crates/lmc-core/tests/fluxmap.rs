@@ -301,3 +301,88 @@ fn beyond_the_envelope_a_map_motor_derates_with_the_same_sign() {
     assert!(optimal_current(&motor, f64::NAN, 1.0, 240.0).is_err());
     assert!(optimal_current(&motor, 1.0, 20_000.0, 240.0).is_err());
 }
+
+#[test]
+fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
+    use lmc_core::fluxmap_table::{FluxTable, FluxTableLayout, fill};
+    let i_max = 400.0;
+    let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
+    let motor = FluxMapMotor::new(grid.map(), params(i_max)).unwrap();
+    let layout = FluxTableLayout::DEFAULT;
+    let [a, b, c, d, e] = layout.lengths();
+    let (mut tmax, mut ids, mut tenv, mut idfw, mut psi) = (
+        vec![0.0; a],
+        vec![0.0; b],
+        vec![0.0; c],
+        vec![0.0; d],
+        vec![0.0; e],
+    );
+    let header = fill(
+        &motor,
+        layout,
+        11_000.0 / 0.55,
+        [&mut tmax, &mut ids, &mut tenv, &mut idfw, &mut psi],
+    )
+    .unwrap();
+    let table = FluxTable::new(header, &tmax, &ids, &tenv, &idfw, &psi).unwrap();
+    let truth = Truth { a: SAT, i_max };
+    let mut rng = StdRng::seed_from_u64(11);
+    let (mut excess, mut worst_t, mut worst_v, mut n, mut derated) =
+        (Vec::new(), 0.0f64, f64::NEG_INFINITY, 0, 0);
+    while n < 400 {
+        let speed = rng.random_range(0.0..11_000.0f64);
+        let vdc = 240.0 * rng.random_range(0.6..1.0f64);
+        let Ok(env) = max_torque(&motor, speed, vdc) else {
+            continue;
+        };
+        let t = rng.random_range(0.02..1.0) * env.torque_nm;
+        let Some((_, _, l_true)) = truth.optimum(t, speed, vdc) else {
+            continue;
+        };
+        let cmd = table.lookup(t as f32, speed as f32, vdc as f32);
+        let (id, iq) = (f64::from(cmd.id_a), f64::from(cmd.iq_a));
+        let w = Truth::omega(speed);
+        assert!(id.hypot(iq) <= i_max * (1.0 + 1e-6), "{cmd:?}");
+        worst_v = worst_v.max(truth.voltage(id, iq, w) / (vdc / 3f64.sqrt()) - 1.0);
+        let t_out = truth.torque(id, iq);
+        if cmd.flags.contains(lmc_core::Flags::DERATED) {
+            derated += 1;
+        } else {
+            if (t_out - t).abs() / t > 5e-3 {
+                eprintln!(
+                    "torque {t:.3} -> {t_out:.3} at {speed:.0} rpm {vdc:.1} V: {cmd:?}; env {:.2}",
+                    env.torque_nm
+                );
+            }
+            worst_t = worst_t.max((t_out - t).abs() / t);
+        }
+        // Loss against the truth's optimum for the torque actually made.
+        let l_out = truth.loss(id, iq, w);
+        let l_ref = truth
+            .optimum(t_out.min(t), speed, vdc)
+            .map_or(l_true, |o| o.2);
+        excess.push((l_out - l_ref) / l_ref);
+        n += 1;
+    }
+    excess.sort_by(f64::total_cmp);
+    let pct = |q: f64| excess[((excess.len() - 1) as f64 * q).round() as usize];
+    println!(
+        "per-tick flux-map table ({} B) of the 25x25 saturated map, {n} random points at 60-100 % Vdc vs the analytic truth: excess loss median {:.4} %, p99 {:.4} %, max {:.4} %; torque error max {:.3} % ({derated} derated); voltage beyond the true limit max {:.3} %",
+        layout.data_bytes(),
+        100.0 * pct(0.5),
+        100.0 * pct(0.99),
+        100.0 * pct(1.0),
+        100.0 * worst_t,
+        100.0 * worst_v
+    );
+    assert!(
+        worst_v <= 5e-3 && worst_t <= 5e-3,
+        "voltage {worst_v:e}, torque {worst_t:e}"
+    );
+    assert!(
+        pct(0.5) <= 2e-3 && pct(0.99) <= 2e-2,
+        "excess median {:e} p99 {:e}",
+        pct(0.5),
+        pct(0.99)
+    );
+}

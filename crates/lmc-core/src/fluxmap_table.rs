@@ -1,0 +1,495 @@
+//! The per-tick table of a flux-map motor (f32, bounded work, never panics, never NaN),
+//! with the run-time DC-link correction of the paper's Fig. 4 carried over to a saturated
+//! machine.
+//!
+//! Without ohmic drop the voltage limit is the flux limit `|ψ(id, iq)| ≤ λ = Vmax/|ω|`, so
+//! the voltage-limited point of a torque curve depends on (torque, λ) alone. λ is indexed by
+//! the **equivalent speed** `n_eq = |n|·Vdc_table/Vdc`: the speed at which the table's DC-link
+//! voltage gives the same λ. Four arrays, all f32:
+//!
+//! * `tmax_nm[n_speed]`, `id_a[n_speed × n_torque]`: the envelope at the table's Vdc and the
+//!   loss-minimizing `id` with the current limit only (no voltage limit) at `τ = |T|/T_max`;
+//! * `tenv_nm[n_eq]`, `id_fw_a[n_eq × n_torque]`: the envelope at equivalent speed and the
+//!   `id` of the loss-minimizing point on the flux limit (where the torque curve crosses
+//!   `|ψ| = λ` on the side of less field weakening), at `τ = |T|/T_env`;
+//! * `psi_a[2 × n_fd × n_fq]`: ψd and ψq on a uniform grid of `id ∈ [−Imax, 0]`,
+//!   `iq ∈ [0, Imax]` (ψd even and ψq odd in iq give the other half), bilinear.
+//!
+//! Per tick: the interior `id` from the first table, `iq` by Newton on the torque through
+//! the flux grid ([`TORQUE_NEWTON_STEPS`]); if the flux limit is exceeded, the second table's
+//! `id` for the equivalent speed (derated to `T_env` beyond it), `iq` again by Newton, then
+//! [`FLUX_NEWTON_STEPS`] Newton steps along the torque curve onto `|ψ| = λ`; last, a point
+//! outside the current circle is scaled onto it. Every output is flagged as in
+//! [`crate::table::Flags`].
+use crate::table::{Command, Flags};
+
+/// Newton steps of the torque solve for iq.
+pub const TORQUE_NEWTON_STEPS: usize = 6;
+/// Newton steps onto the flux limit.
+pub const FLUX_NEWTON_STEPS: usize = 3;
+/// Relative inward margin on both limits.
+pub const MARGIN: f32 = 1e-4;
+
+/// Grid sizes of a flux-map table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FluxTableLayout {
+    /// Speed nodes of the interior table (`0 ..= rpm_max`).
+    pub n_speed: usize,
+    /// Torque nodes of both tables (`τ = 0 ..= 1`).
+    pub n_torque: usize,
+    /// Equivalent-speed nodes of the flux-limit table (`0 ..= eq_speed_max`).
+    pub n_eq: usize,
+    /// d-current nodes of the flux grid.
+    pub n_fd: usize,
+    /// q-current nodes of the flux grid (`iq ≥ 0`).
+    pub n_fq: usize,
+}
+
+impl FluxTableLayout {
+    /// 48 speeds, 24 torques, 48 equivalent speeds, a 21 × 21 flux grid: 4.3 K values.
+    pub const DEFAULT: FluxTableLayout = FluxTableLayout {
+        n_speed: 48,
+        n_torque: 24,
+        n_eq: 48,
+        n_fd: 21,
+        n_fq: 21,
+    };
+
+    /// Values of each array: `(tmax, id, tenv, id_fw, psi)`.
+    pub fn lengths(&self) -> [usize; 5] {
+        [
+            self.n_speed,
+            self.n_speed * self.n_torque,
+            self.n_eq,
+            self.n_eq * self.n_torque,
+            2 * self.n_fd * self.n_fq,
+        ]
+    }
+
+    /// Bytes of f32 data.
+    pub fn data_bytes(&self) -> usize {
+        4 * self.lengths().iter().sum::<usize>()
+    }
+
+    /// Every axis 2 ..= 256 nodes.
+    pub fn is_valid(&self) -> bool {
+        [self.n_speed, self.n_torque, self.n_eq, self.n_fd, self.n_fq]
+            .iter()
+            .all(|n| (2..=256).contains(n))
+    }
+}
+
+/// The constants a flux-map table's lookup needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FluxTableHeader {
+    /// Torque constant `(3/2)(p/2)`.
+    pub torque_const: f32,
+    /// Peak current limit (A).
+    pub i_max: f32,
+    /// DC-link voltage the tables are made for (V).
+    pub vdc: f32,
+    /// Top of the speed axis (rpm).
+    pub rpm_max: f32,
+    /// Top of the equivalent-speed axis (rpm).
+    pub eq_speed_max: f32,
+    /// Electrical rad/s per rpm.
+    pub rad_s_per_rpm: f32,
+    /// Grid sizes.
+    pub layout: FluxTableLayout,
+}
+
+/// A validated flux-map table borrowing its data.
+#[derive(Clone, Copy, Debug)]
+pub struct FluxTable<'a> {
+    h: FluxTableHeader,
+    tmax_nm: &'a [f32],
+    id_a: &'a [f32],
+    tenv_nm: &'a [f32],
+    id_fw_a: &'a [f32],
+    psi: &'a [f32],
+}
+
+/// `(cell, fraction)` of `pos` (in node spacings) on an axis with `last_cell` cells − 1.
+#[inline]
+fn cell(pos: f32, n: usize) -> (usize, f32) {
+    let pos = if pos > 0.0 { pos } else { 0.0 };
+    let last = (n - 2) as f32;
+    let p = if pos < last + 1.0 { pos } else { last + 1.0 };
+    let i = if p < last { p as usize } else { n - 2 };
+    (i, p - i as f32)
+}
+
+#[inline]
+fn lerp(a: f32, b: f32, f: f32) -> f32 {
+    a + f * (b - a)
+}
+
+/// Why a table's data was rejected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FluxTableError {
+    /// A grid size out of 2 ..= 256.
+    BadLayout,
+    /// An array has the wrong length (which array: 0 tmax, 1 id, 2 tenv, 3 id_fw, 4 psi).
+    LengthMismatch(usize),
+    /// A value or header constant is NaN/∞ or out of range (which array, 5 = header).
+    BadValue(usize),
+}
+
+impl<'a> FluxTable<'a> {
+    /// Validate and wrap table data.
+    pub fn new(
+        h: FluxTableHeader,
+        tmax_nm: &'a [f32],
+        id_a: &'a [f32],
+        tenv_nm: &'a [f32],
+        id_fw_a: &'a [f32],
+        psi: &'a [f32],
+    ) -> Result<Self, FluxTableError> {
+        if !h.layout.is_valid() {
+            return Err(FluxTableError::BadLayout);
+        }
+        let arrays = [tmax_nm, id_a, tenv_nm, id_fw_a, psi];
+        for (k, (a, n)) in arrays.iter().zip(h.layout.lengths()).enumerate() {
+            if a.len() != n {
+                return Err(FluxTableError::LengthMismatch(k));
+            }
+            if a.iter().any(|v| !v.is_finite()) {
+                return Err(FluxTableError::BadValue(k));
+            }
+        }
+        let constants = [
+            h.torque_const,
+            h.i_max,
+            h.vdc,
+            h.rpm_max,
+            h.eq_speed_max,
+            h.rad_s_per_rpm,
+        ];
+        if constants.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err(FluxTableError::BadValue(5));
+        }
+        Ok(FluxTable {
+            h,
+            tmax_nm,
+            id_a,
+            tenv_nm,
+            id_fw_a,
+            psi,
+        })
+    }
+
+    /// The header.
+    pub fn header(&self) -> &FluxTableHeader {
+        &self.h
+    }
+
+    /// `(ψd, ψq, ∂ψd/∂id, ∂ψd/∂iq, ∂ψq/∂id, ∂ψq/∂iq)` at `(id, iq)` from the flux grid.
+    #[inline]
+    fn flux(&self, id: f32, iq: f32) -> [f32; 6] {
+        let l = self.h.layout;
+        let (sign, q) = if iq < 0.0 { (-1.0, -iq) } else { (1.0, iq) };
+        let hd = self.h.i_max / (l.n_fd - 1) as f32;
+        let hq = self.h.i_max / (l.n_fq - 1) as f32;
+        let (i, fx) = cell((id + self.h.i_max) / hd, l.n_fd);
+        let (j, fy) = cell(q / hq, l.n_fq);
+        let at = |plane: usize, i: usize, j: usize| {
+            self.psi
+                .get(plane * l.n_fd * l.n_fq + j * l.n_fd + i)
+                .copied()
+                .unwrap_or(0.0)
+        };
+        let mut out = [0.0f32; 6];
+        for plane in 0..2 {
+            let (a, b, c, d) = (
+                at(plane, i, j),
+                at(plane, i + 1, j),
+                at(plane, i, j + 1),
+                at(plane, i + 1, j + 1),
+            );
+            let v = lerp(lerp(a, b, fx), lerp(c, d, fx), fy);
+            let dv_d = lerp(b - a, d - c, fy) / hd;
+            let dv_q = lerp(c - a, d - b, fx) / hq;
+            out[plane] = v;
+            out[2 + 2 * plane] = dv_d;
+            out[3 + 2 * plane] = dv_q;
+        }
+        // ψd even, ψq odd in iq.
+        out[1] *= sign;
+        out[3] *= sign;
+        out[4] *= sign;
+        out
+    }
+
+    /// iq ≥ 0 with torque `t ≥ 0` at `id` by Newton on the flux grid, from `iq0`.
+    #[inline]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN slope must take the stopping branch
+    fn iq_for_torque(&self, t: f32, id: f32, iq0: f32) -> f32 {
+        let k = self.h.torque_const;
+        let mut iq = iq0;
+        for _ in 0..TORQUE_NEWTON_STEPS {
+            let f = self.flux(id, iq);
+            let g = k * (f[0] * iq - f[1] * id) - t;
+            let dg = k * (f[3] * iq + f[0] - f[5] * id);
+            if !(dg > 1e-9) {
+                break;
+            }
+            let next = iq - g / dg;
+            iq = if next > 0.0 { next } else { 0.5 * iq };
+        }
+        iq
+    }
+
+    fn interpolate(
+        &self,
+        table: &[f32],
+        scale: &[f32],
+        n_rows: usize,
+        row_pos: f32,
+        torque: f32,
+    ) -> (f32, f32) {
+        let n_t = self.h.layout.n_torque;
+        let (r, fr) = cell(row_pos, n_rows);
+        let s0 = scale.get(r).copied().unwrap_or(0.0);
+        let s1 = scale.get(r + 1).copied().unwrap_or(0.0);
+        let tmax = lerp(s0, s1, fr);
+        let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
+        let tau = if tau < 1.0 { tau } else { 1.0 };
+        let (c, fc) = cell(tau * (n_t - 1) as f32, n_t);
+        let at = |r: usize, c: usize| table.get(r * n_t + c).copied().unwrap_or(0.0);
+        let lo = lerp(at(r, c), at(r, c + 1), fc);
+        let hi = lerp(at(r + 1, c), at(r + 1, c + 1), fc);
+        (lerp(lo, hi, fr), tmax)
+    }
+
+    /// The per-tick path: current references for `torque_nm` (either sign) at `speed_rpm`
+    /// (either sign) and the actual DC-link voltage `vdc`. Never panics, never NaN.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN slopes must take the stopping branch
+    pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
+        let h = &self.h;
+        let mut flags = Flags::empty();
+        let torque = if torque_nm.is_finite() {
+            torque_nm
+        } else {
+            flags |= Flags::TORQUE_INVALID;
+            0.0
+        };
+        let speed = if speed_rpm.is_finite() {
+            speed_rpm.abs()
+        } else {
+            flags |= Flags::SPEED_INVALID | Flags::TORQUE_INVALID;
+            h.rpm_max
+        };
+        let torque = if flags.contains(Flags::SPEED_INVALID) {
+            0.0
+        } else {
+            torque
+        };
+        let vdc = if vdc.is_finite() && vdc > 0.0 {
+            vdc
+        } else {
+            flags |= Flags::VDC_INVALID;
+            0.0
+        };
+        if speed > h.rpm_max {
+            flags |= Flags::SPEED_BEYOND_TABLE;
+        }
+        let sign = if torque < 0.0 { -1.0 } else { 1.0 };
+        let mut t = torque.abs();
+        let l = h.layout;
+        let row = (if speed < h.rpm_max { speed } else { h.rpm_max }) * (l.n_speed - 1) as f32
+            / h.rpm_max;
+        let (id0, _) = self.interpolate(self.id_a, self.tmax_nm, l.n_speed, row, t);
+        let mut id = id0;
+        let mut iq = self.iq_for_torque(t, id, 0.5 * h.i_max);
+        // Flux limit λ = Vmax/|ω| (with margin); |ψ|² ≤ λ² ⇔ ω²|ψ|² ≤ Vmax².
+        let omega = speed * h.rad_s_per_rpm;
+        let vmax = vdc * (1.0 - MARGIN) * 0.577_350_26;
+        let psi_sq = |f: &[f32; 6]| f[0] * f[0] + f[1] * f[1];
+        let f = self.flux(id, iq);
+        if omega * omega * psi_sq(&f) > vmax * vmax {
+            flags |= Flags::VOLTAGE_LIMITED;
+            let eq = if vdc > 0.0 {
+                speed * h.vdc / vdc
+            } else {
+                f32::INFINITY
+            };
+            let eq_pos = if eq < h.eq_speed_max {
+                eq
+            } else {
+                h.eq_speed_max
+            };
+            let (id_fw, tenv) = self.interpolate(
+                self.id_fw_a,
+                self.tenv_nm,
+                l.n_eq,
+                eq_pos * (l.n_eq - 1) as f32 / h.eq_speed_max,
+                t,
+            );
+            if t > tenv || eq > h.eq_speed_max {
+                flags |= Flags::DERATED;
+                t = if tenv > 0.0 && eq <= h.eq_speed_max {
+                    tenv
+                } else {
+                    0.0
+                };
+            }
+            id = id_fw;
+            iq = self.iq_for_torque(t, id, iq);
+            let lambda = if omega > 0.0 {
+                vmax / omega
+            } else {
+                f32::INFINITY
+            };
+            for _ in 0..FLUX_NEWTON_STEPS {
+                // g(id) = |ψ|² − λ² along the torque curve: dg/did through diq/did = −∂T/∂id / ∂T/∂iq.
+                let f = self.flux(id, iq);
+                let g = psi_sq(&f) - lambda * lambda;
+                let k = h.torque_const;
+                let dt_did = k * (f[2] * iq - f[4] * id - f[1]);
+                let dt_diq = k * (f[3] * iq + f[0] - f[5] * id);
+                if !(dt_diq > 1e-9) || g.abs() < 1e-7 * lambda * lambda {
+                    break;
+                }
+                let diq_did = -dt_did / dt_diq;
+                let dpsi = 2.0 * (f[0] * (f[2] + f[3] * diq_did) + f[1] * (f[4] + f[5] * diq_did));
+                if !(dpsi.abs() > 1e-12) {
+                    break;
+                }
+                let step = g / dpsi;
+                let next = id - step;
+                id = if next < 0.0 {
+                    if next > -h.i_max { next } else { -h.i_max }
+                } else {
+                    0.0
+                };
+                iq = self.iq_for_torque(t, id, iq);
+            }
+        }
+        let i_lim = h.i_max * (1.0 - MARGIN);
+        let i2 = id * id + iq * iq;
+        if i2 > i_lim * i_lim {
+            flags |= Flags::CURRENT_LIMITED;
+            let s = i_lim / num_traits::Float::sqrt(i2);
+            id *= s;
+            iq *= s;
+        }
+        let (id, iq) = if id.is_finite() && iq.is_finite() {
+            (id, iq)
+        } else {
+            (0.0, 0.0)
+        };
+        let f = self.flux(id, sign * iq);
+        Command {
+            id_a: id,
+            iq_a: sign * iq,
+            torque_nm: h.torque_const * (f[0] * sign * iq - f[1] * id),
+            flags,
+        }
+    }
+}
+
+/// Fill a flux-map table for `motor` at its Vdc into caller buffers `out` (lengths
+/// [`FluxTableLayout::lengths`]), the flux-limit table up to the equivalent speed
+/// `eq_speed_max` (rpm; `rpm_max/0.5` serves DC-link voltages down to half the table's).
+pub fn fill(
+    motor: &crate::fluxmap_motor::FluxMapMotor<'_>,
+    layout: FluxTableLayout,
+    eq_speed_max: f64,
+    out: [&mut [f32]; 5],
+) -> Result<FluxTableHeader, crate::SolveError> {
+    use crate::MachineModel;
+    use crate::fluxmap_solver::{max_torque, optimal_current};
+    let p = *motor.params();
+    let [tmax, ids, tenv, id_fw, psi] = out;
+    let n_t = layout.n_torque;
+    let tau = |j: usize| j as f64 / (n_t - 1) as f64;
+    for i in 0..layout.n_speed {
+        let speed = (p.rpm_max * i as f64 / (layout.n_speed - 1) as f64).min(p.rpm_max);
+        let env = max_torque(motor, speed, p.vdc)?;
+        tmax[i] = env.torque_nm as f32;
+        for j in 0..n_t {
+            // The optimum with the current limit only: an unbounded DC link.
+            let op = optimal_current(motor, tau(j) * env.torque_nm, speed, 1e12)?;
+            ids[i * n_t + j] = op.id_a as f32;
+        }
+    }
+    for k in 0..layout.n_eq {
+        let speed = eq_speed_max * k as f64 / (layout.n_eq - 1) as f64;
+        let env = max_torque(&unlimited_speed(motor), speed, p.vdc).ok();
+        let t_env = env.map_or(0.0, |e| e.torque_nm);
+        tenv[k] = t_env as f32;
+        let omega = motor.omega(speed);
+        let lambda = motor.vmax(p.vdc) / omega.max(1e-9);
+        for j in 0..n_t {
+            let t = tau(j) * t_env;
+            let crossing = flux_limit_crossing(motor, t, lambda);
+            let id = crossing.or_else(|| env.map(|e| e.id)).unwrap_or(0.0);
+            id_fw[k * n_t + j] = id as f32;
+        }
+    }
+    let plane = layout.n_fd * layout.n_fq;
+    for j in 0..layout.n_fq {
+        for i in 0..layout.n_fd {
+            let id = -p.i_max + p.i_max * i as f64 / (layout.n_fd - 1) as f64;
+            let iq = p.i_max * j as f64 / (layout.n_fq - 1) as f64;
+            let (d, q) = motor.flux_wb(id, iq);
+            psi[j * layout.n_fd + i] = d as f32;
+            psi[plane + j * layout.n_fd + i] = q as f32;
+        }
+    }
+    Ok(FluxTableHeader {
+        torque_const: motor.torque_const() as f32,
+        i_max: p.i_max as f32,
+        vdc: p.vdc as f32,
+        rpm_max: p.rpm_max as f32,
+        eq_speed_max: eq_speed_max as f32,
+        rad_s_per_rpm: crate::conventions::electrical_rad_s_per_rpm(p.poles) as f32,
+        layout,
+    })
+}
+
+/// The same motor with its speed limit lifted (the flux-limit table spans equivalent speeds
+/// beyond `rpm_max`).
+fn unlimited_speed<'a>(
+    motor: &crate::fluxmap_motor::FluxMapMotor<'a>,
+) -> crate::fluxmap_motor::FluxMapMotor<'a> {
+    let mut p = *motor.params();
+    p.rpm_max = f64::MAX;
+    crate::fluxmap_motor::FluxMapMotor::new(*motor.map(), p).unwrap_or(*motor)
+}
+
+/// The largest `id ≤ 0` where the torque curve of `t` crosses the flux limit `|ψ| = λ`
+/// inside the current circle (the flux-limited point of least field weakening), 0 where the
+/// limit does not bind at `id = 0`, `None` where no point of the curve meets both limits.
+fn flux_limit_crossing(
+    motor: &crate::fluxmap_motor::FluxMapMotor<'_>,
+    t: f64,
+    lambda: f64,
+) -> Option<f64> {
+    use crate::MachineModel;
+    use crate::fluxmap_solver::iq_on_torque_curve;
+    let i_max = motor.params().i_max;
+    let excess = |id: f64| {
+        let iq = iq_on_torque_curve(motor, t, id)?;
+        let (d, q) = motor.flux_wb(id, iq);
+        Some(d * d + q * q - lambda * lambda)
+    };
+    if excess(0.0).is_some_and(|g| g <= 0.0) {
+        // The flux limit does not bind even at id = 0: the crossing has moved to the edge.
+        return Some(0.0);
+    }
+    let n = 96;
+    let mut prev = 0.0;
+    for k in 1..=n {
+        let id = -i_max * k as f64 / n as f64;
+        match excess(id) {
+            Some(g) if g <= 0.0 => {
+                let ok = |x: f64| excess(x).is_some_and(|g| g <= 0.0);
+                return Some(crate::numeric::bisect_to_edge(ok, (id, prev), 60));
+            }
+            // Outside the circle (small |id| at high torque) or above the flux limit.
+            _ => prev = id,
+        }
+    }
+    None
+}
