@@ -1,6 +1,6 @@
 //! Per-tick latency (criterion): the table lookup with and without the run-time Vdc
 //! correction, against solving the optimum on line (exact solver, the paper's A2 march,
-//! a clarabel SOCP). `cargo bench --bench per_tick`. Each call takes the next of a fixed,
+//! a clarabel SOCP), and the flux-map table of the PM270L8 FEA map. `cargo bench --bench per_tick`. Each call takes the next of a fixed,
 //! seeded set of inputs so branch prediction cannot memorise one point; times are per call.
 use std::hint::black_box;
 use std::time::Duration;
@@ -12,6 +12,9 @@ use lmc::core::{Motor, optimal_current};
 
 #[path = "common/inputs.rs"]
 mod inputs;
+
+#[path = "common/fluxmap.rs"]
+mod fluxmap;
 
 const N: usize = 1024;
 
@@ -40,6 +43,23 @@ fn per_tick(c: &mut Criterion) {
         b.iter(|| {
             let (t, s, v) = cycle(&corrected, &mut k);
             table.lookup(black_box(t), black_box(s), black_box(v))
+        })
+    });
+    let fm_table = fluxmap::table();
+    let fm_feasible = fluxmap::feasible(N);
+    let fm_corrected = fluxmap::vdc_corrected(N);
+    g.bench_function("fluxmap_lookup", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            let (t, s, v) = cycle(&fm_feasible, &mut k);
+            fm_table.lookup(black_box(t), black_box(s), black_box(v))
+        })
+    });
+    g.bench_function("fluxmap_lookup_vdc_corrected", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            let (t, s, v) = cycle(&fm_corrected, &mut k);
+            fm_table.lookup(black_box(t), black_box(s), black_box(v))
         })
     });
     g.bench_function("exact_online", |b| {

@@ -225,6 +225,7 @@ impl<'a> FluxTable<'a> {
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN slope must take the stopping branch
     fn iq_for_torque(&self, t: f32, id: f32, iq0: f32) -> f32 {
         let k = self.h.torque_const;
+        let tol = 1e-5 * self.h.i_max;
         let mut iq = iq0;
         for _ in 0..TORQUE_NEWTON_STEPS {
             let f = self.flux(id, iq);
@@ -233,8 +234,12 @@ impl<'a> FluxTable<'a> {
             if !(dg > 1e-9) {
                 break;
             }
-            let next = iq - g / dg;
+            let step = g / dg;
+            let next = iq - step;
             iq = if next > 0.0 { next } else { 0.5 * iq };
+            if step.abs() <= tol {
+                break;
+            }
         }
         iq
     }
@@ -300,7 +305,16 @@ impl<'a> FluxTable<'a> {
             / h.rpm_max;
         let (id0, _) = self.interpolate(self.id_a, self.tmax_nm, l.n_speed, row, t);
         let mut id = id0;
-        let mut iq = self.iq_for_torque(t, id, 0.5 * h.i_max);
+        // Start from the torque factor at iq = 0 (exact without saturation along iq).
+        let f0 = self.flux(id, 0.0);
+        let factor = h.torque_const * (f0[0] - f0[4] * id);
+        let iq0 = if factor > 1e-9 {
+            t / factor
+        } else {
+            0.5 * h.i_max
+        };
+        let iq0 = if iq0 < h.i_max { iq0 } else { h.i_max };
+        let mut iq = self.iq_for_torque(t, id, iq0);
         // Flux limit λ = Vmax/|ω| (with margin); |ψ|² ≤ λ² ⇔ ω²|ψ|² ≤ Vmax².
         let omega = speed * h.rad_s_per_rpm;
         let vmax = vdc * (1.0 - MARGIN) * 0.577_350_26;

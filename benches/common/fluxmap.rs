@@ -1,0 +1,82 @@
+//! The PM270L8 FEA map's per-tick flux-map table and fixed, seeded inputs for it.
+#![allow(dead_code)]
+
+use lmc::core::Flags;
+use lmc::core::fluxmap_solver::max_torque;
+use lmc::core::fluxmap_table::{FluxTable, FluxTableLayout, fill};
+use lmc_tablegen::lmc_io::{MotorSpec, NamedFluxMapMotor, load_motor_spec};
+use rand::{Rng, SeedableRng, rngs::StdRng};
+
+/// `(torque_nm, speed_rpm, vdc)` inputs.
+pub type Input = (f32, f32, f32);
+
+/// The PM270L8 motor of `data/flux-maps/pm270l8`.
+pub fn pm270l8() -> &'static NamedFluxMapMotor {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/flux-maps/pm270l8/pm270l8.toml"
+    );
+    match load_motor_spec(std::path::Path::new(path)).expect("the committed map loads") {
+        MotorSpec::FluxMap(m) => Box::leak(Box::new(m)),
+        MotorSpec::Constant(_) => panic!("pm270l8.toml is a flux-map motor"),
+    }
+}
+
+/// Its default per-tick table, kept for the whole run.
+pub fn table() -> FluxTable<'static> {
+    let m = pm270l8();
+    let layout = FluxTableLayout::DEFAULT;
+    let bufs: Vec<&'static mut [f32]> = layout
+        .lengths()
+        .iter()
+        .map(|&n| &mut *Box::leak(vec![0.0f32; n].into_boxed_slice()))
+        .collect();
+    let [a, b, c, d, e]: [&'static mut [f32]; 5] = bufs.try_into().expect("five arrays");
+    let rpm_max = m.params().rpm_max;
+    let header = fill(
+        m.motor(),
+        layout,
+        rpm_max / 0.55,
+        [&mut *a, &mut *b, &mut *c, &mut *d, &mut *e],
+    )
+    .expect("fills");
+    FluxTable::new(header, a, b, c, d, e).expect("valid")
+}
+
+fn draw(n: usize, seed: u64, vdc_range: (f64, f64), keep: impl Fn(Flags) -> bool) -> Vec<Input> {
+    let m = pm270l8();
+    let table = table();
+    let p = m.params();
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let speed = rng.random_range(0.0..p.rpm_max);
+        let vdc = if vdc_range.1 > vdc_range.0 {
+            rng.random_range(vdc_range.0..vdc_range.1)
+        } else {
+            vdc_range.0
+        };
+        let Ok(env) = max_torque(m.motor(), speed, vdc) else {
+            continue;
+        };
+        let sign = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+        let torque = sign * rng.random_range(0.0..1.0) * env.torque_nm;
+        let input = (torque as f32, speed as f32, vdc as f32);
+        if keep(table.lookup(input.0, input.1, input.2).flags) {
+            out.push(input);
+        }
+    }
+    out
+}
+
+/// Points feasible at 400 V without correction.
+pub fn feasible(n: usize) -> Vec<Input> {
+    draw(n, 3, (400.0, 400.0), |f| f.is_empty())
+}
+
+/// Points at 240–400 V moved onto the flux limit.
+pub fn vdc_corrected(n: usize) -> Vec<Input> {
+    draw(n, 4, (240.0, 400.0), |f| {
+        f.contains(Flags::VOLTAGE_LIMITED) && !f.contains(Flags::DERATED)
+    })
+}
