@@ -34,6 +34,7 @@ pub mod ellipse_start;
 pub mod envelope;
 pub mod error;
 pub mod fluxmap;
+pub mod fluxmap_image;
 pub mod fluxmap_motor;
 pub mod fluxmap_solver;
 pub mod fluxmap_table;

@@ -202,7 +202,64 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
-    assert!(!out.join("table.bin").exists());
+    // table.bin: format version 2, kind flux map; it parses, makes the same lookups as the
+    // in-process table, and any flipped bit is refused.
+    let bin = std::fs::read(out.join("table.bin")).unwrap();
+    assert_eq!(
+        lmc_core::fluxmap_image::version_and_kind(&bin),
+        Some((2, 1))
+    );
+    let img = lmc_core::fluxmap_image::FluxImage::parse(&bin).unwrap();
+    let mut bufs: Vec<Vec<f32>> = img
+        .header
+        .layout
+        .lengths()
+        .iter()
+        .map(|&n| vec![0.0; n])
+        .collect();
+    {
+        let [a, b, c, d, e] = &mut bufs[..] else {
+            panic!()
+        };
+        img.copy_into([a, b, c, d, e]).unwrap();
+    }
+    let from_file = lmc_core::fluxmap_table::FluxTable::new(
+        img.header, &bufs[0], &bufs[1], &bufs[2], &bufs[3], &bufs[4],
+    )
+    .unwrap();
+    let spec = lmc_tablegen::lmc_io::load_motor_spec(&toml).unwrap();
+    let lmc_tablegen::lmc_io::MotorSpec::FluxMap(m) = spec else {
+        panic!()
+    };
+    let fresh = lmc_tablegen::fluxmap_table::PerTickTable::fill(m.motor()).unwrap();
+    let fresh = fresh.table().unwrap();
+    for (t, n, v) in [
+        (100.0f32, 2000.0f32, 400.0f32),
+        (60.0, 7000.0, 300.0),
+        (-40.0, 11000.0, 250.0),
+        (f32::NAN, 1.0, 400.0),
+    ] {
+        assert_eq!(from_file.lookup(t, n, v), fresh.lookup(t, n, v));
+    }
+    assert!(img.header.layout.data_bytes() <= 24 * 1024);
+    let mut bad = bin.clone();
+    bad[200] ^= 0x10;
+    assert!(lmc_core::fluxmap_image::FluxImage::parse(&bad).is_err());
+    assert!(
+        lmc_core::image::TableImage::parse(&bin).is_err(),
+        "a v1 reader refuses v2"
+    );
+    // table.h compiles as C.
+    let c_src = dir.path().join("flux.c");
+    std::fs::write(&c_src, format!("#include \"{}\"\nint main(void) {{ return (int)(lmc_flux_psi[0] * 0.0f) + LMC_FLUX_N_SPEED - LMC_FLUX_N_SPEED; }}\n", out.join("table.h").display())).unwrap();
+    let exe = dir.path().join("flux");
+    let cc = StdCommand::new("cc")
+        .args(["-std=c99", "-Wall", "-Werror", "-o"])
+        .arg(&exe)
+        .arg(&c_src)
+        .status()
+        .unwrap();
+    assert!(cc.success(), "the flux-map C header does not compile");
     // The same columns as a constant-parameter motor's table.
     let paper = dir.path().join("paper");
     run_ok(&[

@@ -284,8 +284,13 @@ fn run_generate_fluxmap(args: &GenerateArgs, m: &NamedFluxMapMotor) -> Result<Ex
         );
         return Ok(ExitCode::from(2));
     }
-    let files: [(&str, Vec<u8>); 4] = [
+    let per_tick = fluxmap_table::PerTickTable::fill(motor)?;
+    per_tick.table()?;
+    let files: [(&str, Vec<u8>); 7] = [
         ("table.csv", export::table_csv(&g.points)),
+        ("table.bin", per_tick.image()?),
+        ("table.rs", per_tick.rust_source(&m.name).into_bytes()),
+        ("table.h", per_tick.c_header(&m.name).into_bytes()),
         ("efficiency_map.csv", export::efficiency_csv(&map)),
         ("flux_map.csv", m.map().to_csv().into_bytes()),
         ("motor.toml", m.to_toml("flux_map.csv").into_bytes()),
@@ -312,13 +317,14 @@ fn run_generate_fluxmap(args: &GenerateArgs, m: &NamedFluxMapMotor) -> Result<Ex
         p.vdc
     );
     println!(
-        "wrote {} (table.csv, efficiency_map.csv, flux_map.csv, motor.toml{}); the per-tick table of a flux-map motor (table.bin, table.rs, table.h) is not made yet; generation {:.3} s, checks {:.3} s, total {:.3} s",
+        "wrote {} (table.csv, table.bin, table.rs, table.h, efficiency_map.csv, flux_map.csv, motor.toml{}); per-tick flux-map table {} bytes of f32 (table.bin format version 2, kind flux map); generation {:.3} s, checks {:.3} s, total {:.3} s",
         out.display(),
         if scan.is_some() {
             ", crosscheck.csv"
         } else {
             ""
         },
+        per_tick.header.layout.data_bytes(),
         t_gen.as_secs_f64(),
         t_check.as_secs_f64(),
         start.elapsed().as_secs_f64()
