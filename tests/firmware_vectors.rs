@@ -31,3 +31,58 @@ fn shipped_firmware_vectors_match_the_host_lookup() {
         vectors::VECTORS.len()
     );
 }
+
+mod fluxmap {
+    include!("../firmware/fixtures/pm270l8_table.rs");
+}
+#[path = "../firmware/fixtures/fluxmap_vectors.rs"]
+mod fluxmap_vectors;
+
+#[test]
+fn shipped_flux_map_vectors_match_the_host_lookup_and_the_table_is_tablegens() {
+    use lmc::core::fluxmap_table::FluxTable;
+    let table = FluxTable::new(
+        fluxmap::FLUX_TABLE_HEADER,
+        &fluxmap::FLUX_TMAX_NM,
+        &fluxmap::FLUX_ID_A,
+        &fluxmap::FLUX_TENV_NM,
+        &fluxmap::FLUX_ID_FW_A,
+        &fluxmap::FLUX_PSI,
+    )
+    .unwrap();
+    let stale = fluxmap_vectors::FLUX_VECTORS
+        .iter()
+        .filter(|&&(t, s, v, id, iq, flags)| {
+            let c = table.lookup(t, s, v);
+            (c.id_a.to_bits(), c.iq_a.to_bits(), c.flags.bits()) != (id, iq, flags)
+        })
+        .count();
+    assert_eq!(
+        stale, 0,
+        "{stale} flux-map firmware vectors are stale (firmware/fixtures/regen.sh)"
+    );
+    // The committed table is what tablegen fills today from the committed map.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/flux-maps/pm270l8/pm270l8.toml"
+    );
+    let lmc_tablegen::lmc_io::MotorSpec::FluxMap(m) =
+        lmc_tablegen::lmc_io::load_motor_spec(std::path::Path::new(path)).unwrap()
+    else {
+        panic!("a flux-map motor")
+    };
+    let fresh = lmc_tablegen::fluxmap_table::PerTickTable::fill(m.motor()).unwrap();
+    let committed: [&[f32]; 5] = [
+        &fluxmap::FLUX_TMAX_NM,
+        &fluxmap::FLUX_ID_A,
+        &fluxmap::FLUX_TENV_NM,
+        &fluxmap::FLUX_ID_FW_A,
+        &fluxmap::FLUX_PSI,
+    ];
+    for (k, (a, b)) in fresh.arrays.iter().zip(committed).enumerate() {
+        assert!(
+            a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "array {k} differs"
+        );
+    }
+}

@@ -1,7 +1,8 @@
-//! Cortex-M4F firmware example for QEMU (`mps2-an386`): the paper motor's table, compiled in
-//! from `tablegen`'s Rust export, looked up over fixed inputs; every output must equal,
-//! bit for bit, what the host computed (`vectors.rs`). Exits through semihosting with
-//! status 0 on success, 1 on any mismatch.
+//! Cortex-M4F firmware example for QEMU (`mps2-an386`): the paper motor's table and the
+//! PM270L8 flux-map table, compiled in from `tablegen`'s Rust exports, looked up over fixed
+//! inputs; every output must equal, bit for bit, what the host computed (`vectors.rs`,
+//! `fluxmap_vectors.rs`). Exits through semihosting with status 0 on success, 1 on any
+//! mismatch.
 //!
 //! It also estimates instructions per lookup: under `qemu -icount shift=0` one instruction
 //! takes 1 ns of virtual time, and SysTick (25 MHz core clock on this board) counts it.
@@ -11,7 +12,8 @@
 use cortex_m::peripheral::{SYST, syst::SystClkSource};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
-use lmc_core::Table;
+use lmc_core::fluxmap_table::FluxTable;
+use lmc_core::{Command, Table};
 use panic_semihosting as _;
 
 mod generated {
@@ -19,6 +21,52 @@ mod generated {
 }
 #[path = "../fixtures/vectors.rs"]
 mod vectors;
+mod fluxmap {
+    include!("../fixtures/pm270l8_table.rs");
+}
+#[path = "../fixtures/fluxmap_vectors.rs"]
+mod fluxmap_vectors;
+
+/// A host vector: `(torque_nm, speed_rpm, vdc, id bits, iq bits, flags)`.
+type Vector = (f32, f32, f32, u32, u32, u16);
+
+/// Mismatches of `lookup` against `vectors`, and instructions per lookup (min, median, max)
+/// measured by SysTick under `qemu -icount shift=0`, loop overhead `overhead` removed.
+fn run_vectors(
+    syst: &mut SYST,
+    vectors: &[Vector],
+    per_call: &mut [u32],
+    overhead: u32,
+    lookup: impl Fn(f32, f32, f32) -> Command,
+) -> (u32, u32, u32, u32) {
+    let ns_per_tick = 1_000_000_000 / CORE_HZ;
+    let mut mismatches = 0u32;
+    for (k, &(t, s, v, id, iq, flags)) in vectors.iter().enumerate() {
+        let c = lookup(t, s, v);
+        if c.id_a.to_bits() != id || c.iq_a.to_bits() != iq || c.flags.bits() != flags {
+            mismatches += 1;
+            hprintln!(
+                "mismatch #{}: lookup({}, {}, {}) = ({}, {}, {:#x}), host ({}, {}, {:#x})",
+                k, t, s, v, c.id_a, c.iq_a, c.flags.bits(), f32::from_bits(id), f32::from_bits(iq), flags
+            );
+        }
+        syst.clear_current();
+        let start = SYST::get_current();
+        for _ in 0..REPEAT {
+            core::hint::black_box(lookup(
+                core::hint::black_box(t),
+                core::hint::black_box(s),
+                core::hint::black_box(v),
+            ));
+        }
+        let end = SYST::get_current();
+        per_call[k] = (elapsed_ticks(start, end) * ns_per_tick / REPEAT).saturating_sub(overhead);
+    }
+    let per_call = &mut per_call[..vectors.len()];
+    per_call.sort_unstable();
+    let n = per_call.len();
+    (mismatches, per_call[0], per_call[n / 2], per_call[n - 1])
+}
 
 /// QEMU's MPS2 core clock (Hz): one SysTick tick is 40 ns, i.e. 40 instructions at shift=0.
 const CORE_HZ: u32 = 25_000_000;
@@ -56,60 +104,44 @@ fn main() -> ! {
         }
     };
     let table_new_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
-    let mut mismatches = 0u32;
-    for (k, &(t, s, v, id, iq, flags)) in vectors::VECTORS.iter().enumerate() {
-        let c = table.lookup(t, s, v);
-        if c.id_a.to_bits() != id || c.iq_a.to_bits() != iq || c.flags.bits() != flags {
-            mismatches += 1;
-            hprintln!(
-                "mismatch #{}: lookup({}, {}, {}) = ({}, {}, {:#x}), host ({}, {}, {:#x})",
-                k,
-                t,
-                s,
-                v,
-                c.id_a,
-                c.iq_a,
-                c.flags.bits(),
-                f32::from_bits(id),
-                f32::from_bits(iq),
-                flags
-            );
+    let flux = match FluxTable::new(
+        fluxmap::FLUX_TABLE_HEADER,
+        &fluxmap::FLUX_TMAX_NM,
+        &fluxmap::FLUX_ID_A,
+        &fluxmap::FLUX_TENV_NM,
+        &fluxmap::FLUX_ID_FW_A,
+        &fluxmap::FLUX_PSI,
+    ) {
+        Ok(t) => t,
+        Err(_) => {
+            hprintln!("lmc firmware: flux-map table rejected");
+            debug::exit(debug::EXIT_FAILURE);
+            loop {
+                cortex_m::asm::wfi();
+            }
         }
-    }
-
-    // Instructions per lookup, per vector (min / median / max over the set).
+    };
     // Loop overhead: the same batch with a trivial body.
     let start = SYST::get_current();
     for _ in 0..REPEAT {
         core::hint::black_box(core::hint::black_box(1.0f32) + core::hint::black_box(2.0f32));
     }
     let overhead = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / REPEAT;
-    let mut per_call = [0u32; vectors::VECTORS.len()];
-    for (k, &(t, s, v, ..)) in vectors::VECTORS.iter().enumerate() {
-        syst.clear_current();
-        let start = SYST::get_current();
-        for _ in 0..REPEAT {
-            core::hint::black_box(table.lookup(
-                core::hint::black_box(t),
-                core::hint::black_box(s),
-                core::hint::black_box(v),
-            ));
-        }
-        let end = SYST::get_current();
-        per_call[k] = (elapsed_ticks(start, end) * ns_per_tick / REPEAT).saturating_sub(overhead);
+    let mut per_call = [0u32; 256];
+    let mut mismatches = 0;
+    let runs: [(&str, &[Vector]); 2] = [("paper table", &vectors::VECTORS), ("flux-map table (PM270L8)", &fluxmap_vectors::FLUX_VECTORS)];
+    for (k, (name, set)) in runs.iter().enumerate() {
+        let (bad, min, median, max) = if k == 0 {
+            run_vectors(syst, set, &mut per_call, overhead, |t, s, v| table.lookup(t, s, v))
+        } else {
+            run_vectors(syst, set, &mut per_call, overhead, |t, s, v| flux.lookup(t, s, v))
+        };
+        mismatches += bad;
+        hprintln!(
+            "lmc firmware: {}: {} vectors, {} mismatches; instructions per lookup (qemu -icount, loop overhead {} removed, +-{}): min {} median {} max {}",
+            name, set.len(), bad, overhead, ns_per_tick / REPEAT + 1, min, median, max
+        );
     }
-    per_call.sort_unstable();
-    let n = per_call.len();
-    hprintln!(
-        "lmc firmware: {} vectors, {} mismatches; instructions per lookup (qemu -icount, loop overhead {} removed, +-{}): min {} median {} max {}",
-        n,
-        mismatches,
-        overhead,
-        ns_per_tick / REPEAT + 1,
-        per_call[0],
-        per_call[n / 2],
-        per_call[n - 1]
-    );
     hprintln!(
         "lmc firmware: Table::new {} instructions (+-{})",
         table_new_instructions,

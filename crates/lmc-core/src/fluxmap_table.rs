@@ -102,6 +102,9 @@ pub struct FluxTableHeader {
 #[derive(Clone, Copy, Debug)]
 pub struct FluxTable<'a> {
     h: FluxTableHeader,
+    /// `1/Δid`, `1/Δiq` of the flux grid (1/A).
+    inv_hd: f32,
+    inv_hq: f32,
     tmax_nm: &'a [f32],
     id_a: &'a [f32],
     tenv_nm: &'a [f32],
@@ -168,8 +171,11 @@ impl<'a> FluxTable<'a> {
         if constants.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
             return Err(FluxTableError::BadValue(5));
         }
+        let l = h.layout;
         Ok(FluxTable {
             h,
+            inv_hd: (l.n_fd - 1) as f32 / h.i_max,
+            inv_hq: (l.n_fq - 1) as f32 / h.i_max,
             tmax_nm,
             id_a,
             tenv_nm,
@@ -188,10 +194,8 @@ impl<'a> FluxTable<'a> {
     fn flux(&self, id: f32, iq: f32) -> [f32; 6] {
         let l = self.h.layout;
         let (sign, q) = if iq < 0.0 { (-1.0, -iq) } else { (1.0, iq) };
-        let hd = self.h.i_max / (l.n_fd - 1) as f32;
-        let hq = self.h.i_max / (l.n_fq - 1) as f32;
-        let (i, fx) = cell((id + self.h.i_max) / hd, l.n_fd);
-        let (j, fy) = cell(q / hq, l.n_fq);
+        let (i, fx) = cell((id + self.h.i_max) * self.inv_hd, l.n_fd);
+        let (j, fy) = cell(q * self.inv_hq, l.n_fq);
         let at = |plane: usize, i: usize, j: usize| {
             self.psi
                 .get(plane * l.n_fd * l.n_fq + j * l.n_fd + i)
@@ -207,8 +211,8 @@ impl<'a> FluxTable<'a> {
                 at(plane, i + 1, j + 1),
             );
             let v = lerp(lerp(a, b, fx), lerp(c, d, fx), fy);
-            let dv_d = lerp(b - a, d - c, fy) / hd;
-            let dv_q = lerp(c - a, d - b, fx) / hq;
+            let dv_d = lerp(b - a, d - c, fy) * self.inv_hd;
+            let dv_q = lerp(c - a, d - b, fx) * self.inv_hq;
             out[plane] = v;
             out[2 + 2 * plane] = dv_d;
             out[3 + 2 * plane] = dv_q;
