@@ -41,15 +41,7 @@ mod fluxmap_vectors;
 #[test]
 fn shipped_flux_map_vectors_match_the_host_lookup_and_the_table_is_tablegens() {
     use lmc::core::fluxmap_table::FluxTable;
-    let table = FluxTable::new(
-        fluxmap::FLUX_TABLE_HEADER,
-        &fluxmap::FLUX_TMAX_NM,
-        &fluxmap::FLUX_ID_A,
-        &fluxmap::FLUX_TENV_NM,
-        &fluxmap::FLUX_ID_FW_A,
-        &fluxmap::FLUX_PSI,
-    )
-    .unwrap();
+    let table = FluxTable::new(fluxmap::FLUX_TABLE_HEADER, fluxmap::FLUX_ARRAYS).unwrap();
     let stale = fluxmap_vectors::FLUX_VECTORS
         .iter()
         .filter(|&&(t, s, v, id, iq, flags)| {
@@ -72,13 +64,7 @@ fn shipped_flux_map_vectors_match_the_host_lookup_and_the_table_is_tablegens() {
         panic!("a flux-map motor")
     };
     let fresh = lmc_tablegen::fluxmap_table::PerTickTable::fill(m.motor()).unwrap();
-    let committed: [&[f32]; 5] = [
-        &fluxmap::FLUX_TMAX_NM,
-        &fluxmap::FLUX_ID_A,
-        &fluxmap::FLUX_TENV_NM,
-        &fluxmap::FLUX_ID_FW_A,
-        &fluxmap::FLUX_PSI,
-    ];
+    let committed = fluxmap::FLUX_ARRAYS;
     for (k, (a, b)) in fresh.arrays.iter().zip(committed).enumerate() {
         assert!(
             a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),

@@ -26,21 +26,13 @@ pub fn pm270l8() -> &'static NamedFluxMapMotor {
 pub fn table() -> FluxTable<'static> {
     let m = pm270l8();
     let layout = FluxTableLayout::DEFAULT;
-    let bufs: Vec<&'static mut [f32]> = layout
-        .lengths()
-        .iter()
-        .map(|&n| &mut *Box::leak(vec![0.0f32; n].into_boxed_slice()))
-        .collect();
-    let [a, b, c, d, e]: [&'static mut [f32]; 5] = bufs.try_into().expect("five arrays");
+    let arrays: &'static mut [Vec<f32>; 7] =
+        Box::leak(Box::new(layout.lengths().map(|n| vec![0.0f32; n])));
     let rpm_max = m.params().rpm_max;
-    let header = fill(
-        m.motor(),
-        layout,
-        rpm_max / 0.55,
-        [&mut *a, &mut *b, &mut *c, &mut *d, &mut *e],
-    )
-    .expect("fills");
-    FluxTable::new(header, a, b, c, d, e).expect("valid")
+    let out = arrays.each_mut().map(|v| v.as_mut_slice());
+    let header = fill(m.motor(), layout, rpm_max / 0.55, out).expect("fills");
+    let arrays: &'static [Vec<f32>; 7] = arrays;
+    FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).expect("valid")
 }
 
 fn draw(n: usize, seed: u64, vdc_range: (f64, f64), keep: impl Fn(Flags) -> bool) -> Vec<Input> {

@@ -104,14 +104,7 @@ fn main() -> ! {
         }
     };
     let table_new_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
-    let flux = match FluxTable::new(
-        fluxmap::FLUX_TABLE_HEADER,
-        &fluxmap::FLUX_TMAX_NM,
-        &fluxmap::FLUX_ID_A,
-        &fluxmap::FLUX_TENV_NM,
-        &fluxmap::FLUX_ID_FW_A,
-        &fluxmap::FLUX_PSI,
-    ) {
+    let flux = match FluxTable::new(fluxmap::FLUX_TABLE_HEADER, fluxmap::FLUX_ARRAYS) {
         Ok(t) => t,
         Err(_) => {
             hprintln!("lmc firmware: flux-map table rejected");

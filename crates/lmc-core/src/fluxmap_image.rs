@@ -14,11 +14,11 @@
 //! | 52 | 4 | poles `u32` |
 //! | 56 | 4 | data bytes `u32` |
 //! | 60 | 4 | reserved, zero |
-//! | 64 | data | `tmax_nm`, `id_a`, `tenv_nm`, `id_fw_a`, `psi` (`f32`, lengths of [`FluxTableLayout::lengths`]) |
+//! | 64 | data | the arrays of [`crate::fluxmap_table::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]) |
 //! | end−4 | 4 | CRC-32 (ISO-HDLC) of every byte before it |
 use crc::{CRC_32_ISO_HDLC, Crc};
 
-use crate::fluxmap_table::{FluxTable, FluxTableError, FluxTableHeader, FluxTableLayout};
+use crate::fluxmap_table::{FluxTable, FluxTableError, FluxTableHeader, FluxTableLayout, N_ARRAYS};
 use crate::image::MAGIC;
 
 /// The format version of flux-map images.
@@ -74,11 +74,10 @@ pub fn version_and_kind(bytes: &[u8]) -> Option<(u16, u16)> {
 pub fn encode_flux(
     h: &FluxTableHeader,
     poles: u32,
-    arrays: [&[f32]; 5],
+    arrays: [&[f32]; N_ARRAYS],
     out: &mut [u8],
 ) -> Result<usize, FluxImageError> {
-    let [a, b, c, d, e] = arrays;
-    FluxTable::new(*h, a, b, c, d, e).map_err(FluxImageError::Table)?;
+    FluxTable::new(*h, arrays).map_err(FluxImageError::Table)?;
     let l = h.layout;
     let len = flux_image_len(l);
     if out.len() < len {
@@ -194,8 +193,8 @@ impl<'a> FluxImage<'a> {
         Ok(())
     }
 
-    /// Copy the five arrays into caller buffers (lengths of [`FluxTableLayout::lengths`]).
-    pub fn copy_into(&self, out: [&mut [f32]; 5]) -> Result<(), FluxImageError> {
+    /// Copy the arrays into caller buffers (lengths of [`FluxTableLayout::lengths`]).
+    pub fn copy_into(&self, out: [&mut [f32]; N_ARRAYS]) -> Result<(), FluxImageError> {
         let mut k = 0;
         for (buf, n) in out.into_iter().zip(self.header.layout.lengths()) {
             if buf.len() != n {

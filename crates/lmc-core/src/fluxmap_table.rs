@@ -5,30 +5,36 @@
 //! Without ohmic drop the voltage limit is the flux limit `|ψ(id, iq)| ≤ λ = Vmax/|ω|`, so
 //! the voltage-limited point of a torque curve depends on (torque, λ) alone. λ is indexed by
 //! the **equivalent speed** `n_eq = |n|·Vdc_table/Vdc`: the speed at which the table's DC-link
-//! voltage gives the same λ. Four arrays, all f32:
+//! voltage gives the same λ. Seven arrays, all f32:
 //!
-//! * `tmax_nm[n_speed]`, `id_a[n_speed × n_torque]`: the envelope at the table's Vdc and the
-//!   loss-minimizing `id` with the current limit only (no voltage limit) at `τ = |T|/T_max`;
-//! * `tenv_nm[n_eq]`, `id_fw_a[n_eq × n_torque]`: the envelope at equivalent speed and the
-//!   `id` of the loss-minimizing point on the flux limit (where the torque curve crosses
+//! * `tmax_nm[n_speed]`, `id_a`, `iq_a[n_speed × n_torque]`: the envelope at the table's Vdc
+//!   and the loss-minimizing point with the current limit only (no voltage limit) at
+//!   `τ = |T|/T_max`;
+//! * `tenv_nm[n_eq]`, `id_fw_a`, `iq_fw_a[n_eq × n_torque]`: the envelope at equivalent speed
+//!   and the loss-minimizing point on the flux limit (where the torque curve crosses
 //!   `|ψ| = λ` on the side of less field weakening), at `τ = |T|/T_env`;
 //! * `psi_a[2 × n_fd × n_fq]`: ψd and ψq on a uniform grid of `id ∈ [−Imax, 0]`,
 //!   `iq ∈ [0, Imax]` (ψd even and ψq odd in iq give the other half), bilinear.
 //!
-//! Per tick: the interior `id` from the first table, `iq` by Newton on the torque through
-//! the flux grid ([`TORQUE_NEWTON_STEPS`]); if the flux limit is exceeded, the second table's
-//! `id` for the equivalent speed (derated to `T_env` beyond it), `iq` again by Newton, then
-//! [`FLUX_NEWTON_STEPS`] Newton steps along the torque curve onto `|ψ| = λ`; last, a point
-//! outside the current circle is scaled onto it. Every output is flagged as in
+//! Both tables store `iq` beside `id`. Per tick: the interior point and one Newton step on
+//! the torque through the flux grid (the fluxes updated to first order); if the flux limit is
+//! exceeded, the second table's point for the equivalent speed (derated to `T_env` beyond
+//! it) and [`FLUX_NEWTON_STEPS`] Newton steps on torque and flux limit together; last, a
+//! point outside the current circle is scaled onto it. Every output is flagged as in
 //! [`crate::table::Flags`].
 use crate::table::{Command, Flags};
 
-/// Newton steps of the torque solve for iq.
-pub const TORQUE_NEWTON_STEPS: usize = 6;
-/// Newton steps onto the flux limit.
-pub const FLUX_NEWTON_STEPS: usize = 3;
+/// Newton steps (torque and flux limit together) from the flux-limit table's point.
+pub const FLUX_NEWTON_STEPS: usize = 2;
 /// Relative inward margin on both limits.
 pub const MARGIN: f32 = 1e-4;
+
+/// Arrays of a flux-map table.
+pub const N_ARRAYS: usize = 7;
+/// Their names (as in exports and images), in order.
+pub const ARRAY_NAMES: [&str; N_ARRAYS] = [
+    "tmax_nm", "id_a", "iq_a", "tenv_nm", "id_fw_a", "iq_fw_a", "psi",
+];
 
 /// Grid sizes of a flux-map table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -46,7 +52,7 @@ pub struct FluxTableLayout {
 }
 
 impl FluxTableLayout {
-    /// 48 speeds, 24 torques, 48 equivalent speeds, a 21 × 21 flux grid: 4.3 K values.
+    /// 48 speeds, 24 torques, 48 equivalent speeds, a 21 × 21 flux grid: 5.5 K values (22 KiB).
     pub const DEFAULT: FluxTableLayout = FluxTableLayout {
         n_speed: 48,
         n_torque: 24,
@@ -55,13 +61,16 @@ impl FluxTableLayout {
         n_fq: 21,
     };
 
-    /// Values of each array: `(tmax, id, tenv, id_fw, psi)`.
-    pub fn lengths(&self) -> [usize; 5] {
+    /// Values of each array, in the order of [`ARRAY_NAMES`].
+    pub fn lengths(&self) -> [usize; N_ARRAYS] {
+        let (int, fw) = (self.n_speed * self.n_torque, self.n_eq * self.n_torque);
         [
             self.n_speed,
-            self.n_speed * self.n_torque,
+            int,
+            int,
             self.n_eq,
-            self.n_eq * self.n_torque,
+            fw,
+            fw,
             2 * self.n_fd * self.n_fq,
         ]
     }
@@ -107,8 +116,10 @@ pub struct FluxTable<'a> {
     inv_hq: f32,
     tmax_nm: &'a [f32],
     id_a: &'a [f32],
+    iq_a: &'a [f32],
     tenv_nm: &'a [f32],
     id_fw_a: &'a [f32],
+    iq_fw_a: &'a [f32],
     psi: &'a [f32],
 }
 
@@ -139,19 +150,11 @@ pub enum FluxTableError {
 }
 
 impl<'a> FluxTable<'a> {
-    /// Validate and wrap table data.
-    pub fn new(
-        h: FluxTableHeader,
-        tmax_nm: &'a [f32],
-        id_a: &'a [f32],
-        tenv_nm: &'a [f32],
-        id_fw_a: &'a [f32],
-        psi: &'a [f32],
-    ) -> Result<Self, FluxTableError> {
+    /// Validate and wrap table data (`arrays` in the order of [`ARRAY_NAMES`]).
+    pub fn new(h: FluxTableHeader, arrays: [&'a [f32]; N_ARRAYS]) -> Result<Self, FluxTableError> {
         if !h.layout.is_valid() {
             return Err(FluxTableError::BadLayout);
         }
-        let arrays = [tmax_nm, id_a, tenv_nm, id_fw_a, psi];
         for (k, (a, n)) in arrays.iter().zip(h.layout.lengths()).enumerate() {
             if a.len() != n {
                 return Err(FluxTableError::LengthMismatch(k));
@@ -169,17 +172,20 @@ impl<'a> FluxTable<'a> {
             h.rad_s_per_rpm,
         ];
         if constants.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-            return Err(FluxTableError::BadValue(5));
+            return Err(FluxTableError::BadValue(N_ARRAYS));
         }
         let l = h.layout;
+        let [tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi] = arrays;
         Ok(FluxTable {
             h,
             inv_hd: (l.n_fd - 1) as f32 / h.i_max,
             inv_hq: (l.n_fq - 1) as f32 / h.i_max,
             tmax_nm,
             id_a,
+            iq_a,
             tenv_nm,
             id_fw_a,
+            iq_fw_a,
             psi,
         })
     }
@@ -224,38 +230,16 @@ impl<'a> FluxTable<'a> {
         out
     }
 
-    /// iq ≥ 0 with torque `t ≥ 0` at `id` by Newton on the flux grid, from `iq0`.
+    /// `(id, iq, T_scale)`: the two tables `a`, `b` (rows of `n_torque`, normalised by `scale`)
+    /// bilinearly at row position `row_pos` and torque `torque ≥ 0` (τ clamped to 1).
     #[inline]
-    #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN slope must take the stopping branch
-    fn iq_for_torque(&self, t: f32, id: f32, iq0: f32) -> f32 {
-        let k = self.h.torque_const;
-        let tol = 1e-5 * self.h.i_max;
-        let mut iq = iq0;
-        for _ in 0..TORQUE_NEWTON_STEPS {
-            let f = self.flux(id, iq);
-            let g = k * (f[0] * iq - f[1] * id) - t;
-            let dg = k * (f[3] * iq + f[0] - f[5] * id);
-            if !(dg > 1e-9) {
-                break;
-            }
-            let step = g / dg;
-            let next = iq - step;
-            iq = if next > 0.0 { next } else { 0.5 * iq };
-            if step.abs() <= tol {
-                break;
-            }
-        }
-        iq
-    }
-
     fn interpolate(
         &self,
-        table: &[f32],
-        scale: &[f32],
+        (a, b, scale): (&[f32], &[f32], &[f32]),
         n_rows: usize,
         row_pos: f32,
         torque: f32,
-    ) -> (f32, f32) {
+    ) -> (f32, f32, f32) {
         let n_t = self.h.layout.n_torque;
         let (r, fr) = cell(row_pos, n_rows);
         let s0 = scale.get(r).copied().unwrap_or(0.0);
@@ -264,124 +248,81 @@ impl<'a> FluxTable<'a> {
         let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
         let tau = if tau < 1.0 { tau } else { 1.0 };
         let (c, fc) = cell(tau * (n_t - 1) as f32, n_t);
-        let at = |r: usize, c: usize| table.get(r * n_t + c).copied().unwrap_or(0.0);
-        let lo = lerp(at(r, c), at(r, c + 1), fc);
-        let hi = lerp(at(r + 1, c), at(r + 1, c + 1), fc);
-        (lerp(lo, hi, fr), tmax)
+        let two = |t: &[f32]| {
+            let at = |r: usize, c: usize| t.get(r * n_t + c).copied().unwrap_or(0.0);
+            lerp(
+                lerp(at(r, c), at(r, c + 1), fc),
+                lerp(at(r + 1, c), at(r + 1, c + 1), fc),
+                fr,
+            )
+        };
+        (two(a), two(b), tmax)
     }
 
     /// The per-tick path: current references for `torque_nm` (either sign) at `speed_rpm`
     /// (either sign) and the actual DC-link voltage `vdc`. Never panics, never NaN.
+    ///
+    /// One flux-grid evaluation where the interior point is feasible (a Newton step on the
+    /// torque, the fluxes updated to first order), [`FLUX_NEWTON_STEPS`] more where it is
+    /// not: Newton on torque and flux limit together (2 × 2) from the flux-limit table's point.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN slopes must take the stopping branch
     pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
         let h = &self.h;
-        let mut flags = Flags::empty();
-        let torque = if torque_nm.is_finite() {
-            torque_nm
-        } else {
-            flags |= Flags::TORQUE_INVALID;
-            0.0
-        };
-        let speed = if speed_rpm.is_finite() {
-            speed_rpm.abs()
-        } else {
-            flags |= Flags::SPEED_INVALID | Flags::TORQUE_INVALID;
-            h.rpm_max
-        };
-        let torque = if flags.contains(Flags::SPEED_INVALID) {
-            0.0
-        } else {
-            torque
-        };
-        let vdc = if vdc.is_finite() && vdc > 0.0 {
-            vdc
-        } else {
-            flags |= Flags::VDC_INVALID;
-            0.0
-        };
-        if speed > h.rpm_max {
-            flags |= Flags::SPEED_BEYOND_TABLE;
-        }
+        let l = h.layout;
+        let k = h.torque_const;
+        let (torque, speed, vdc, mut flags) = sanitise(torque_nm, speed_rpm, vdc, h.rpm_max);
         let sign = if torque < 0.0 { -1.0 } else { 1.0 };
         let mut t = torque.abs();
-        let l = h.layout;
         let row = (if speed < h.rpm_max { speed } else { h.rpm_max }) * (l.n_speed - 1) as f32
             / h.rpm_max;
-        let (id0, _) = self.interpolate(self.id_a, self.tmax_nm, l.n_speed, row, t);
-        let mut id = id0;
-        // Start from the torque factor at iq = 0 (exact without saturation along iq).
-        let f0 = self.flux(id, 0.0);
-        let factor = h.torque_const * (f0[0] - f0[4] * id);
-        let iq0 = if factor > 1e-9 {
-            t / factor
-        } else {
-            0.5 * h.i_max
-        };
-        let iq0 = if iq0 < h.i_max { iq0 } else { h.i_max };
-        let mut iq = self.iq_for_torque(t, id, iq0);
-        // Flux limit λ = Vmax/|ω| (with margin); |ψ|² ≤ λ² ⇔ ω²|ψ|² ≤ Vmax².
+        let (mut id, mut iq, _) =
+            self.interpolate((self.id_a, self.iq_a, self.tmax_nm), l.n_speed, row, t);
+        // Torque Newton step in iq; fluxes to first order.
+        let f = self.flux(id, iq);
+        let (mut pd, mut pq) = (f[0], f[1]);
+        let dg = k * (f[3] * iq + f[0] - f[5] * id);
+        if dg > 1e-9 {
+            let diq = -(k * (f[0] * iq - f[1] * id) - t) / dg;
+            iq += diq;
+            pd += f[3] * diq;
+            pq += f[5] * diq;
+        }
         let omega = speed * h.rad_s_per_rpm;
         let vmax = vdc * (1.0 - MARGIN) * 0.577_350_26;
-        let psi_sq = |f: &[f32; 6]| f[0] * f[0] + f[1] * f[1];
-        let f = self.flux(id, iq);
-        if omega * omega * psi_sq(&f) > vmax * vmax {
+        if omega * omega * (pd * pd + pq * pq) > vmax * vmax {
             flags |= Flags::VOLTAGE_LIMITED;
             let eq = if vdc > 0.0 {
                 speed * h.vdc / vdc
             } else {
                 f32::INFINITY
             };
-            let eq_pos = if eq < h.eq_speed_max {
+            let eq_pos = (if eq < h.eq_speed_max {
                 eq
             } else {
                 h.eq_speed_max
-            };
-            let (id_fw, tenv) = self.interpolate(
-                self.id_fw_a,
-                self.tenv_nm,
+            }) * (l.n_eq - 1) as f32
+                / h.eq_speed_max;
+            let (id_fw, iq_fw, tenv) = self.interpolate(
+                (self.id_fw_a, self.iq_fw_a, self.tenv_nm),
                 l.n_eq,
-                eq_pos * (l.n_eq - 1) as f32 / h.eq_speed_max,
+                eq_pos,
                 t,
             );
             if t > tenv || eq > h.eq_speed_max {
                 flags |= Flags::DERATED;
-                t = if tenv > 0.0 && eq <= h.eq_speed_max {
+                t = if eq <= h.eq_speed_max && tenv > 0.0 {
                     tenv
                 } else {
                     0.0
                 };
             }
-            id = id_fw;
-            iq = self.iq_for_torque(t, id, iq);
+            (id, iq) = (id_fw, iq_fw);
             let lambda = if omega > 0.0 {
                 vmax / omega
             } else {
                 f32::INFINITY
             };
-            for _ in 0..FLUX_NEWTON_STEPS {
-                // g(id) = |ψ|² − λ² along the torque curve: dg/did through diq/did = −∂T/∂id / ∂T/∂iq.
-                let f = self.flux(id, iq);
-                let g = psi_sq(&f) - lambda * lambda;
-                let k = h.torque_const;
-                let dt_did = k * (f[2] * iq - f[4] * id - f[1]);
-                let dt_diq = k * (f[3] * iq + f[0] - f[5] * id);
-                if !(dt_diq > 1e-9) || g.abs() < 1e-7 * lambda * lambda {
-                    break;
-                }
-                let diq_did = -dt_did / dt_diq;
-                let dpsi = 2.0 * (f[0] * (f[2] + f[3] * diq_did) + f[1] * (f[4] + f[5] * diq_did));
-                if !(dpsi.abs() > 1e-12) {
-                    break;
-                }
-                let step = g / dpsi;
-                let next = id - step;
-                id = if next < 0.0 {
-                    if next > -h.i_max { next } else { -h.i_max }
-                } else {
-                    0.0
-                };
-                iq = self.iq_for_torque(t, id, iq);
-            }
+            (pd, pq) = self.onto_flux_limit(&mut id, &mut iq, t, lambda);
         }
         let i_lim = h.i_max * (1.0 - MARGIN);
         let i2 = id * id + iq * iq;
@@ -396,14 +337,85 @@ impl<'a> FluxTable<'a> {
         } else {
             (0.0, 0.0)
         };
-        let f = self.flux(id, sign * iq);
         Command {
             id_a: id,
             iq_a: sign * iq,
-            torque_nm: h.torque_const * (f[0] * sign * iq - f[1] * id),
+            torque_nm: sign * k * (pd * iq - pq * id),
             flags,
         }
     }
+
+    /// Newton steps on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)`; returns the fluxes at
+    /// the result to first order.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN determinant must take the stopping branch
+    fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) -> (f32, f32) {
+        let k = self.h.torque_const;
+        let (mut pd, mut pq) = (0.0, 0.0);
+        for _ in 0..FLUX_NEWTON_STEPS {
+            let f = self.flux(*id, *iq);
+            let r1 = k * (f[0] * *iq - f[1] * *id) - t;
+            let r2 = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
+            let (t_d, t_q) = (
+                k * (f[2] * *iq - f[4] * *id - f[1]),
+                k * (f[3] * *iq + f[0] - f[5] * *id),
+            );
+            let (p_d, p_q) = (
+                2.0 * (f[0] * f[2] + f[1] * f[4]),
+                2.0 * (f[0] * f[3] + f[1] * f[5]),
+            );
+            let det = t_d * p_q - t_q * p_d;
+            if !(det.abs() > 1e-12) {
+                (pd, pq) = (f[0], f[1]);
+                break;
+            }
+            let did = -(r1 * p_q - r2 * t_q) / det;
+            let diq = -(t_d * r2 - p_d * r1) / det;
+            let id_next = *id + did;
+            *id = if id_next < 0.0 {
+                if id_next > -self.h.i_max {
+                    id_next
+                } else {
+                    -self.h.i_max
+                }
+            } else {
+                0.0
+            };
+            *iq = if *iq + diq > 0.0 { *iq + diq } else { 0.0 };
+            pd = f[0] + f[2] * did + f[3] * diq;
+            pq = f[1] + f[4] * did + f[5] * diq;
+        }
+        (pd, pq)
+    }
+}
+
+/// Sanitised inputs `(torque, |speed|, vdc, flags)`: NaN/∞ torque → 0; NaN/∞ speed →
+/// `rpm_max` with zero torque; Vdc NaN/∞/≤ 0 → 0 V; each flagged, and speeds beyond the
+/// table flagged.
+fn sanitise(torque_nm: f32, speed_rpm: f32, vdc: f32, rpm_max: f32) -> (f32, f32, f32, Flags) {
+    let mut flags = Flags::empty();
+    let mut torque = if torque_nm.is_finite() {
+        torque_nm
+    } else {
+        flags |= Flags::TORQUE_INVALID;
+        0.0
+    };
+    let speed = if speed_rpm.is_finite() {
+        speed_rpm.abs()
+    } else {
+        flags |= Flags::SPEED_INVALID | Flags::TORQUE_INVALID;
+        torque = 0.0;
+        rpm_max
+    };
+    let vdc = if vdc.is_finite() && vdc > 0.0 {
+        vdc
+    } else {
+        flags |= Flags::VDC_INVALID;
+        0.0
+    };
+    if speed > rpm_max {
+        flags |= Flags::SPEED_BEYOND_TABLE;
+    }
+    (torque, speed, vdc, flags)
 }
 
 /// Fill a flux-map table for `motor` at its Vdc into caller buffers `out` (lengths
@@ -413,12 +425,12 @@ pub fn fill(
     motor: &crate::fluxmap_motor::FluxMapMotor<'_>,
     layout: FluxTableLayout,
     eq_speed_max: f64,
-    out: [&mut [f32]; 5],
+    out: [&mut [f32]; N_ARRAYS],
 ) -> Result<FluxTableHeader, crate::SolveError> {
     use crate::MachineModel;
     use crate::fluxmap_solver::{max_torque, optimal_current};
     let p = *motor.params();
-    let [tmax, ids, tenv, id_fw, psi] = out;
+    let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi] = out;
     let n_t = layout.n_torque;
     let tau = |j: usize| j as f64 / (n_t - 1) as f64;
     for i in 0..layout.n_speed {
@@ -429,6 +441,7 @@ pub fn fill(
             // The optimum with the current limit only: an unbounded DC link.
             let op = optimal_current(motor, tau(j) * env.torque_nm, speed, 1e12)?;
             ids[i * n_t + j] = op.id_a as f32;
+            iqs[i * n_t + j] = op.iq_a as f32;
         }
     }
     for k in 0..layout.n_eq {
@@ -442,7 +455,11 @@ pub fn fill(
             let t = tau(j) * t_env;
             let crossing = flux_limit_crossing(motor, t, lambda);
             let id = crossing.or_else(|| env.map(|e| e.id)).unwrap_or(0.0);
+            let iq = crate::fluxmap_solver::iq_on_torque_curve(motor, t, id)
+                .or_else(|| env.map(|e| e.iq))
+                .unwrap_or(0.0);
             id_fw[k * n_t + j] = id as f32;
+            iq_fw[k * n_t + j] = iq as f32;
         }
     }
     let plane = layout.n_fd * layout.n_fq;

@@ -309,22 +309,15 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
     let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
     let motor = FluxMapMotor::new(grid.map(), params(i_max)).unwrap();
     let layout = FluxTableLayout::DEFAULT;
-    let [a, b, c, d, e] = layout.lengths();
-    let (mut tmax, mut ids, mut tenv, mut idfw, mut psi) = (
-        vec![0.0; a],
-        vec![0.0; b],
-        vec![0.0; c],
-        vec![0.0; d],
-        vec![0.0; e],
-    );
+    let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
     let header = fill(
         &motor,
         layout,
         11_000.0 / 0.55,
-        [&mut tmax, &mut ids, &mut tenv, &mut idfw, &mut psi],
+        arrays.each_mut().map(|v| v.as_mut_slice()),
     )
     .unwrap();
-    let table = FluxTable::new(header, &tmax, &ids, &tenv, &idfw, &psi).unwrap();
+    let table = FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).unwrap();
     let truth = Truth { a: SAT, i_max };
     let mut rng = StdRng::seed_from_u64(11);
     let (mut excess, mut worst_t, mut worst_v, mut n, mut derated) =

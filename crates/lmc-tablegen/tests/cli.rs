@@ -210,23 +210,12 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
         Some((2, 1))
     );
     let img = lmc_core::fluxmap_image::FluxImage::parse(&bin).unwrap();
-    let mut bufs: Vec<Vec<f32>> = img
-        .header
-        .layout
-        .lengths()
-        .iter()
-        .map(|&n| vec![0.0; n])
-        .collect();
-    {
-        let [a, b, c, d, e] = &mut bufs[..] else {
-            panic!()
-        };
-        img.copy_into([a, b, c, d, e]).unwrap();
-    }
-    let from_file = lmc_core::fluxmap_table::FluxTable::new(
-        img.header, &bufs[0], &bufs[1], &bufs[2], &bufs[3], &bufs[4],
-    )
-    .unwrap();
+    let mut bufs = img.header.layout.lengths().map(|n| vec![0.0f32; n]);
+    img.copy_into(bufs.each_mut().map(|v| v.as_mut_slice()))
+        .unwrap();
+    let from_file =
+        lmc_core::fluxmap_table::FluxTable::new(img.header, bufs.each_ref().map(|v| v.as_slice()))
+            .unwrap();
     let spec = lmc_tablegen::lmc_io::load_motor_spec(&toml).unwrap();
     let lmc_tablegen::lmc_io::MotorSpec::FluxMap(m) = spec else {
         panic!()
