@@ -26,6 +26,8 @@ use crate::table::{Command, Flags};
 
 /// Newton steps (torque and flux limit together) from the flux-limit table's point.
 pub const FLUX_NEWTON_STEPS: usize = 2;
+/// Longest Newton step onto the flux limit, as a fraction of `Imax`.
+pub const MAX_STEP: f32 = 0.05;
 /// Relative inward margin on both limits.
 pub const MARGIN: f32 = 1e-4;
 
@@ -317,12 +319,17 @@ impl<'a> FluxTable<'a> {
                 };
             }
             (id, iq) = (id_fw, iq_fw);
-            let lambda = if omega > 0.0 {
-                vmax / omega
-            } else {
-                f32::INFINITY
-            };
-            (pd, pq) = self.onto_flux_limit(&mut id, &mut iq, t, lambda);
+            // On the envelope (derated) the Jacobian is singular: keep the table's point.
+            if !flags.contains(Flags::DERATED) {
+                let lambda = if omega > 0.0 {
+                    vmax / omega
+                } else {
+                    f32::INFINITY
+                };
+                self.onto_flux_limit(&mut id, &mut iq, t, lambda);
+            }
+            let f = self.flux(id, iq);
+            (pd, pq) = (f[0], f[1]);
         }
         let i_lim = h.i_max * (1.0 - MARGIN);
         let i2 = id * id + iq * iq;
@@ -345,46 +352,40 @@ impl<'a> FluxTable<'a> {
         }
     }
 
-    /// Newton steps on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)`; returns the fluxes at
-    /// the result to first order.
+    /// Newton steps on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)`, each at most
+    /// [`MAX_STEP`] of `Imax` long (the table's point is close; a long step means a near-singular
+    /// Jacobian, near the envelope).
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN determinant must take the stopping branch
-    fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) -> (f32, f32) {
+    fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) {
         let k = self.h.torque_const;
-        let (mut pd, mut pq) = (0.0, 0.0);
+        let max_step = MAX_STEP * self.h.i_max;
         for _ in 0..FLUX_NEWTON_STEPS {
             let f = self.flux(*id, *iq);
             let r1 = k * (f[0] * *iq - f[1] * *id) - t;
             let r2 = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
-            let (t_d, t_q) = (
-                k * (f[2] * *iq - f[4] * *id - f[1]),
-                k * (f[3] * *iq + f[0] - f[5] * *id),
-            );
-            let (p_d, p_q) = (
-                2.0 * (f[0] * f[2] + f[1] * f[4]),
-                2.0 * (f[0] * f[3] + f[1] * f[5]),
-            );
+            let t_d = k * (f[2] * *iq - f[4] * *id - f[1]);
+            let t_q = k * (f[3] * *iq + f[0] - f[5] * *id);
+            let p_d = 2.0 * (f[0] * f[2] + f[1] * f[4]);
+            let p_q = 2.0 * (f[0] * f[3] + f[1] * f[5]);
             let det = t_d * p_q - t_q * p_d;
             if !(det.abs() > 1e-12) {
-                (pd, pq) = (f[0], f[1]);
                 break;
             }
             let did = -(r1 * p_q - r2 * t_q) / det;
             let diq = -(t_d * r2 - p_d * r1) / det;
+            if !(did.abs() <= max_step && diq.abs() <= max_step) {
+                break;
+            }
             let id_next = *id + did;
-            *id = if id_next < 0.0 {
-                if id_next > -self.h.i_max {
-                    id_next
-                } else {
-                    -self.h.i_max
-                }
-            } else {
+            *id = if id_next >= 0.0 {
                 0.0
+            } else if id_next > -self.h.i_max {
+                id_next
+            } else {
+                -self.h.i_max
             };
             *iq = if *iq + diq > 0.0 { *iq + diq } else { 0.0 };
-            pd = f[0] + f[2] * did + f[3] * diq;
-            pq = f[1] + f[4] * did + f[5] * diq;
         }
-        (pd, pq)
     }
 }
 

@@ -1,6 +1,8 @@
 //! [`OwnedTable`]: table data owned on the heap together with the validated
 //! [`lmc_core::Table`] that borrows it, for std programs (simulator, Python) that keep a
 //! table for many lookups. Validation runs once, at construction.
+use lmc_core::fluxmap_motor::FluxMapMotor;
+use lmc_core::fluxmap_table::FluxTable;
 use lmc_core::image::MotorRecord;
 use lmc_core::table::fill;
 use lmc_core::{Motor, Table, TableError, TableHeader, TableLayout};
@@ -55,5 +57,70 @@ impl OwnedTable {
     /// The table (cheap: no validation).
     pub fn table(&self) -> &Table<'_> {
         self.cell.borrow_dependent()
+    }
+}
+
+/// The arrays of a flux-map table, owned.
+#[derive(Debug)]
+pub struct FluxTableData {
+    /// The lookup constants.
+    pub header: lmc_core::fluxmap_table::FluxTableHeader,
+    /// The arrays of [`lmc_core::fluxmap_table::ARRAY_NAMES`], in order.
+    pub arrays: [Vec<f32>; lmc_core::fluxmap_table::N_ARRAYS],
+    /// Number of poles (for the image).
+    pub poles: u32,
+}
+
+self_cell!(
+    struct FluxCell {
+        owner: FluxTableData,
+        #[covariant]
+        dependent: FluxTable,
+    }
+    impl {Debug}
+);
+
+/// A validated flux-map table that owns its data.
+#[derive(Debug)]
+pub struct OwnedFluxTable {
+    cell: FluxCell,
+}
+
+impl OwnedFluxTable {
+    /// Validate `data` (as [`FluxTable::new`]).
+    pub fn new(data: FluxTableData) -> Result<Self, lmc_core::fluxmap_table::FluxTableError> {
+        let cell = FluxCell::try_new(data, |d| {
+            FluxTable::new(d.header, d.arrays.each_ref().map(|v| v.as_slice()))
+        })?;
+        Ok(OwnedFluxTable { cell })
+    }
+
+    /// Fill the default layout for `motor` (DC-link voltages down to 55 % of its own).
+    pub fn generate(motor: &FluxMapMotor<'_>) -> Result<Self, crate::Error> {
+        let layout = lmc_core::fluxmap_table::FluxTableLayout::DEFAULT;
+        let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
+        let out = arrays.each_mut().map(|v| v.as_mut_slice());
+        let header =
+            lmc_core::fluxmap_table::fill(motor, layout, motor.params().rpm_max / 0.55, out)
+                .map_err(|e| crate::Error::Table(lmc_core::TableError::Solve(e)))?;
+        Self::new(FluxTableData {
+            header,
+            arrays,
+            poles: motor.params().poles,
+        })
+        .map_err(|e| crate::Error::MotorFile {
+            path: "<flux-map table>".into(),
+            message: format!("{e:?}"),
+        })
+    }
+
+    /// The table (cheap: no validation).
+    pub fn table(&self) -> &FluxTable<'_> {
+        self.cell.borrow_dependent()
+    }
+
+    /// The data.
+    pub fn data(&self) -> &FluxTableData {
+        self.cell.borrow_owner()
     }
 }

@@ -202,6 +202,14 @@ impl PyMotor {
         }
     }
 
+    /// The flux-map motor, if this is one.
+    pub(crate) fn flux_map(&self) -> Option<&lmc_io::NamedFluxMapMotor> {
+        match &self.kind {
+            Kind::FluxMap(m) => Some(m),
+            Kind::Constant(_) => None,
+        }
+    }
+
     /// The constant-parameter motor, or a `ValueError` naming what needs one.
     pub(crate) fn constant(&self, what: &str) -> PyResult<Motor> {
         match &self.kind {

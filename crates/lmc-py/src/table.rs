@@ -1,9 +1,10 @@
 //! `lmc.Table`: the per-tick table from Python (generate, look up, save, load).
 use std::path::PathBuf;
 
+use lmc_core::TableLayout;
+use lmc_core::fluxmap_image::{FluxImage, encode_flux, flux_image_len, version_and_kind};
 use lmc_core::image::{TableImage, encode, image_len};
-use lmc_core::{Table, TableLayout};
-use lmc_io::owned::{OwnedTable, TableData};
+use lmc_io::owned::{FluxTableData, OwnedFluxTable, OwnedTable, TableData};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -35,15 +36,56 @@ impl PyLookup {
     }
 }
 
-/// The flash table of a motor and its per-tick lookup (f32, run-time Vdc correction).
+/// The flash table of a motor and its per-tick lookup (f32, run-time Vdc correction): the
+/// constant-parameter table, or a flux-map motor's ([`lmc_core::fluxmap_table`]).
 #[pyclass(name = "Table", module = "lmc._lmc", frozen)]
 pub struct PyTable {
-    owned: OwnedTable,
+    owned: Owned,
+}
+
+enum Owned {
+    Constant(OwnedTable),
+    FluxMap(OwnedFluxTable),
 }
 
 impl PyTable {
-    fn table(&self) -> &Table<'_> {
-        self.owned.table()
+    fn lookup_one(&self, t: f32, s: f32, v: f32) -> lmc_core::Command {
+        match &self.owned {
+            Owned::Constant(o) => o.table().lookup(t, s, v),
+            Owned::FluxMap(o) => o.table().lookup(t, s, v),
+        }
+    }
+
+    /// `(layout n_speed, n_torque, vdc, rpm_max, data bytes, tmax_nm, id_a)` of either kind.
+    fn summary(&self) -> (usize, usize, f32, f32, usize, &[f32], &[f32]) {
+        match &self.owned {
+            Owned::Constant(o) => {
+                let t = o.table();
+                let h = t.header();
+                (
+                    h.layout.n_speed,
+                    h.layout.n_torque,
+                    h.vdc,
+                    h.rpm_max,
+                    h.layout.data_bytes(),
+                    t.tmax_nm(),
+                    t.id_a(),
+                )
+            }
+            Owned::FluxMap(o) => {
+                let d = o.data();
+                let h = d.header;
+                (
+                    h.layout.n_speed,
+                    h.layout.n_torque,
+                    h.vdc,
+                    h.rpm_max,
+                    h.layout.data_bytes(),
+                    &d.arrays[0],
+                    &d.arrays[1],
+                )
+            }
+        }
     }
 }
 
@@ -59,20 +101,28 @@ impl PyTable {
         n_speed: usize,
         n_torque: usize,
     ) -> PyResult<Self> {
+        if let Some(fm) = motor.flux_map() {
+            let owned = py
+                .detach(|| OwnedFluxTable::generate(fm.motor()))
+                .map_err(io_error)?;
+            return Ok(PyTable {
+                owned: Owned::FluxMap(owned),
+            });
+        }
         let layout = TableLayout { n_speed, n_torque };
         let m = motor.constant("Table.generate")?;
         let owned = py
             .detach(|| OwnedTable::generate(&m, layout))
             .map_err(value_error)?;
-        Ok(PyTable { owned })
+        Ok(PyTable {
+            owned: Owned::Constant(owned),
+        })
     }
 
     /// Current references for `torque_nm` at `speed_rpm` and DC-link voltage `vdc` — the
     /// firmware's per-tick path. Never raises: invalid inputs are saturated and flagged.
     fn lookup(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> PyLookup {
-        let c = self
-            .table()
-            .lookup(torque_nm as f32, speed_rpm as f32, vdc as f32);
+        let c = self.lookup_one(torque_nm as f32, speed_rpm as f32, vdc as f32);
         PyLookup {
             id: c.id_a,
             iq: c.iq_a,
@@ -102,7 +152,6 @@ impl PyTable {
             vdc.as_slice()?,
         );
         same_len(&[t.len(), s.len(), v.len()])?;
-        let table = *self.table();
         let n = t.len();
         let (mut id, mut iq, mut torque, mut flags) =
             (vec![0f32; n], vec![0f32; n], vec![0f32; n], vec![0u16; n]);
@@ -116,7 +165,7 @@ impl PyTable {
                 .for_each(|(c, (((id, iq), torque), flags))| {
                     for k in 0..id.len() {
                         let g = c * CHUNK + k;
-                        let r = table.lookup(t[g], s[g], v[g]);
+                        let r = self.lookup_one(t[g], s[g], v[g]);
                         id[k] = r.id_a;
                         iq[k] = r.iq_a;
                         torque[k] = r.torque_nm;
@@ -132,89 +181,127 @@ impl PyTable {
         ))
     }
 
-    /// Write the binary firmware image (`table.bin` format), atomically.
+    /// Write the binary firmware image (`table.bin` format: version 1 for a constant-parameter
+    /// table, version 2 with the flux-map kind tag), atomically.
     fn save(&self, path: PathBuf) -> PyResult<()> {
-        let t = self.table();
-        let mut bytes = vec![0u8; image_len(t.header().layout)];
-        encode(
-            t.header(),
-            &self.owned.record,
-            t.tmax_nm(),
-            t.id_a(),
-            &mut bytes,
-        )
-        .map_err(value_error)?;
+        let bytes = match &self.owned {
+            Owned::Constant(o) => {
+                let t = o.table();
+                let mut bytes = vec![0u8; image_len(t.header().layout)];
+                encode(t.header(), &o.record, t.tmax_nm(), t.id_a(), &mut bytes)
+                    .map_err(value_error)?;
+                bytes
+            }
+            Owned::FluxMap(o) => {
+                let d = o.data();
+                let mut bytes = vec![0u8; flux_image_len(d.header.layout)];
+                let arrays = d.arrays.each_ref().map(|v| v.as_slice());
+                encode_flux(&d.header, d.poles, arrays, &mut bytes)
+                    .map_err(|e| value_error(format!("{e:?}")))?;
+                bytes
+            }
+        };
         lmc_io::atomic::write_atomic(&path, &bytes).map_err(io_error)
     }
 
-    /// Read and validate a binary image (magic, version, size, CRC-32, values).
+    /// Read and validate a binary image of either kind (magic, version and kind, size,
+    /// CRC-32, values).
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
         let bytes = std::fs::read(&path)
             .map_err(|e| PyOSError::new_err(format!("{}: cannot read: {e}", path.display())))?;
-        let img = TableImage::parse(&bytes)
-            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+        let bad = |e: String| PyValueError::new_err(format!("{}: {e}", path.display()));
+        if version_and_kind(&bytes).is_some_and(|(v, _)| v >= 2) {
+            let img = FluxImage::parse(&bytes).map_err(|e| bad(format!("{e:?}")))?;
+            let mut arrays = img.header.layout.lengths().map(|n| vec![0.0f32; n]);
+            img.copy_into(arrays.each_mut().map(|v| v.as_mut_slice()))
+                .map_err(|e| bad(format!("{e:?}")))?;
+            let data = FluxTableData {
+                header: img.header,
+                arrays,
+                poles: img.poles,
+            };
+            let owned = OwnedFluxTable::new(data).map_err(|e| bad(format!("{e:?}")))?;
+            return Ok(PyTable {
+                owned: Owned::FluxMap(owned),
+            });
+        }
+        let img = TableImage::parse(&bytes).map_err(|e| bad(e.to_string()))?;
         let layout = img.header.layout;
         let (mut tmax_nm, mut id_a) = (vec![0.0; layout.n_speed], vec![0.0; layout.id_len()]);
         img.copy_into(&mut tmax_nm, &mut id_a)
             .map_err(value_error)?;
         let owned = OwnedTable::new(img.header, img.record, TableData { tmax_nm, id_a })
             .map_err(value_error)?;
-        Ok(PyTable { owned })
+        Ok(PyTable {
+            owned: Owned::Constant(owned),
+        })
+    }
+
+    /// `"constant"` or `"flux-map"`.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        match &self.owned {
+            Owned::Constant(_) => "constant",
+            Owned::FluxMap(_) => "flux-map",
+        }
     }
 
     /// Maximum torque (N·m) at each speed node.
     #[getter]
     fn tmax_nm<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        self.table().tmax_nm().to_vec().into_pyarray(py)
+        self.summary().5.to_vec().into_pyarray(py)
     }
 
     /// Table values (A), shape (n_speed, n_torque): the interior optimum id*.
     #[getter]
     fn id_a<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let t = self.table();
-        let l = t.header().layout;
-        let rows: Vec<Vec<f32>> = t.id_a().chunks(l.n_torque).map(<[f32]>::to_vec).collect();
+        let (_, n_torque, .., id) = self.summary();
+        let rows: Vec<Vec<f32>> = id.chunks(n_torque).map(<[f32]>::to_vec).collect();
         PyArray2::from_vec2(py, &rows).map_err(value_error)
     }
 
     /// Speed nodes (rpm).
     #[getter]
     fn speed_rpm<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let h = self.table().header();
-        (0..h.layout.n_speed)
-            .map(|i| h.layout.speed_rpm(f64::from(h.rpm_max), i))
+        let (n, _, _, rpm_max, ..) = self.summary();
+        let layout = TableLayout {
+            n_speed: n,
+            n_torque: 2,
+        };
+        (0..n)
+            .map(|i| layout.speed_rpm(f64::from(rpm_max), i))
             .collect::<Vec<_>>()
             .into_pyarray(py)
     }
 
     #[getter]
     fn n_speed(&self) -> usize {
-        self.table().header().layout.n_speed
+        self.summary().0
     }
     #[getter]
     fn n_torque(&self) -> usize {
-        self.table().header().layout.n_torque
+        self.summary().1
     }
     #[getter]
     fn vdc(&self) -> f32 {
-        self.table().header().vdc
+        self.summary().2
     }
     #[getter]
     fn rpm_max(&self) -> f32 {
-        self.table().header().rpm_max
+        self.summary().3
     }
     /// Bytes of f32 data.
     #[getter]
     fn nbytes(&self) -> usize {
-        self.table().header().layout.data_bytes()
+        self.summary().4
     }
 
     fn __repr__(&self) -> String {
-        let h = self.table().header();
+        let (n_speed, n_torque, vdc, rpm_max, ..) = self.summary();
         format!(
-            "Table(n_speed={}, n_torque={}, vdc={}, rpm_max={})",
-            h.layout.n_speed, h.layout.n_torque, h.vdc, h.rpm_max
+            "Table(kind='{}', n_speed={n_speed}, n_torque={n_torque}, vdc={vdc}, rpm_max={rpm_max})",
+            self.kind()
         )
     }
 }

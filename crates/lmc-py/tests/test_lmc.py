@@ -356,7 +356,7 @@ def test_flux_map_motor_from_toml_has_the_same_methods():
     assert op.loss_w <= m.loss(id, iq, 6000.0).total * (1 + 1e-9)
     r = m.optimal_currents([50.0, 20.0], [3000.0, 9000.0])
     assert r.id.shape == (2,) and np.all(r.feasible)
-    for call in (lambda: lmc.Table.generate(m), lambda: m.quartic_coefficients(10.0, 1000.0), lambda: lmc.simulate("vdc-sag", motor=m)):
+    for call in (lambda: m.quartic_coefficients(10.0, 1000.0), lambda: lmc.simulate("vdc-sag", motor=m)):
         with pytest.raises(ValueError, match="flux-map"):
             call()
     with pytest.raises(AttributeError):
@@ -422,3 +422,38 @@ def test_flux_map_plots_draw(tmp_path):
     assert os.path.getsize(tmp_path / "d.png") > 5000 and len(np.ravel(axs)) == 4
     ax = plot.efficiency_map(pm270l8(), n_speed=8, n_torque=6)
     assert ax.get_title() == "efficiency map (LMC)"
+
+
+def test_flux_map_table_generates_looks_up_saves_and_loads(tmp_path):
+    m = pm270l8()
+    tab = lmc.Table.generate(m)
+    assert tab.kind == "flux-map" and tab.nbytes <= 24 * 1024 and tab.vdc == 400.0
+    # At the table's Vdc the lookup makes the torque within the limits, near the exact optimum.
+    for t, s in [(100.0, 2000.0), (40.0, 7000.0), (-100.0, 3000.0)]:
+        c = tab.lookup(t, s, 400.0)
+        op = m.optimal_current(t, s)
+        assert abs(c.torque_nm - t) < 5e-3 * abs(t), (c, op)
+        assert math.hypot(c.id, c.iq) <= 200.0 * (1 + 1e-6)
+        assert m.loss(c.id, c.iq, s).total <= op.loss_w * 1.02
+    # At 60 % Vdc the voltage limit holds (checked on the map's own fluxes).
+    c = tab.lookup(40.0, 7000.0, 240.0)
+    pd, pq = m.flux(c.id, c.iq)
+    assert m.omega(7000.0) * math.hypot(pd, pq) <= 240.0 / math.sqrt(3) * 1.005
+    assert c.flags & lmc.FLAG_VOLTAGE_LIMITED
+    # Beyond the envelope: derated to it, flagged, on the map's own torque.
+    d = tab.lookup(-1000.0, 3000.0, 400.0)
+    assert d.flags & lmc.FLAG_DERATED and abs(d.torque_nm - m.torque(d.id, d.iq)) < 1e-3 * abs(d.torque_nm)
+    assert abs(abs(d.torque_nm) - m.max_torque(3000.0)) < 0.01 * m.max_torque(3000.0)
+    bad = tab.lookup(float("nan"), 1000.0, 400.0)
+    assert bad.flags & lmc.FLAG_TORQUE_INVALID and math.isfinite(bad.id)
+    tab.save(tmp_path / "t.bin")
+    again = lmc.Table.load(tmp_path / "t.bin")
+    assert again.kind == "flux-map"
+    r1 = tab.lookup_many([100.0, 40.0], [2000.0, 7000.0], [400.0, 240.0])
+    r2 = again.lookup_many([100.0, 40.0], [2000.0, 7000.0], [400.0, 240.0])
+    assert np.array_equal(r1.id, r2.id) and np.array_equal(r1.flags, r2.flags)
+    raw = bytearray(open(tmp_path / "t.bin", "rb").read())
+    raw[300] ^= 1
+    open(tmp_path / "bad.bin", "wb").write(bytes(raw))
+    with pytest.raises(ValueError, match="Crc"):
+        lmc.Table.load(tmp_path / "bad.bin")

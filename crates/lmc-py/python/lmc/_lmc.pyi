@@ -109,3 +109,4 @@ class Table:
     vdc: float
     rpm_max: float
     nbytes: int
+    kind: str  # "constant" or "flux-map"
