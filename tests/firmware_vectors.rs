@@ -65,7 +65,7 @@ fn shipped_flux_map_vectors_match_the_host_lookup_and_the_table_is_tablegens() {
     };
     let fresh = lmc_tablegen::fluxmap_table::PerTickTable::fill(m.motor()).unwrap();
     let committed = fluxmap::FLUX_ARRAYS;
-    for (k, (a, b)) in fresh.arrays.iter().zip(committed).enumerate() {
+    for (k, (a, b)) in fresh.arrays().iter().zip(committed).enumerate() {
         assert!(
             a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
             "array {k} differs"

@@ -3,7 +3,8 @@
 
 use lmc::core::Flags;
 use lmc::core::fluxmap_solver::max_torque;
-use lmc::core::fluxmap_table::{FluxTable, FluxTableLayout, fill};
+use lmc::core::fluxmap_table::FluxTable;
+use lmc_tablegen::lmc_io::owned::OwnedFluxTable;
 use lmc_tablegen::lmc_io::{MotorSpec, NamedFluxMapMotor, load_motor_spec};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
@@ -24,15 +25,8 @@ pub fn pm270l8() -> &'static NamedFluxMapMotor {
 
 /// Its default per-tick table, kept for the whole run.
 pub fn table() -> FluxTable<'static> {
-    let m = pm270l8();
-    let layout = FluxTableLayout::DEFAULT;
-    let arrays: &'static mut [Vec<f32>; 7] =
-        Box::leak(Box::new(layout.lengths().map(|n| vec![0.0f32; n])));
-    let rpm_max = m.params().rpm_max;
-    let out = arrays.each_mut().map(|v| v.as_mut_slice());
-    let header = fill(m.motor(), layout, rpm_max / 0.55, out).expect("fills");
-    let arrays: &'static [Vec<f32>; 7] = arrays;
-    FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).expect("valid")
+    let owned = OwnedFluxTable::generate(pm270l8().motor()).expect("fills");
+    *Box::leak(Box::new(owned)).table()
 }
 
 fn draw(n: usize, seed: u64, vdc_range: (f64, f64), keep: impl Fn(Flags) -> bool) -> Vec<Input> {

@@ -226,7 +226,18 @@ pub fn max_torque(
 ) -> Result<EnvelopePoint<f64>, SolveError> {
     check_inputs(motor, 0.0, speed_rpm, vdc)?;
     let omega = motor.omega(speed_rpm.abs());
-    let vmax = motor.vmax(vdc);
+    max_torque_at(motor, omega, motor.vmax(vdc))
+        .ok_or(SolveError::NoFeasiblePoint { speed_rpm, vdc })
+}
+
+/// [`max_torque`] at electrical speed `omega` (rad/s) and voltage limit `vmax` (V), without
+/// the API-edge checks (any speed, e.g. the equivalent speeds of a flux-limit table); `None`
+/// where no current in the circle meets the voltage limit.
+pub fn max_torque_at(
+    motor: &FluxMapMotor<'_>,
+    omega: f64,
+    vmax: f64,
+) -> Option<EnvelopePoint<f64>> {
     let i_max = motor.params().i_max;
     let neg_torque = |id: f64| match iq_limit(motor, id, omega, vmax) {
         Some(iq) => -motor.torque_nm(id, iq),
@@ -236,8 +247,7 @@ pub fn max_torque(
     let k = (0..=SCAN_POINTS)
         .map(|k| (k, neg_torque(node(k))))
         .filter(|c| c.1.is_finite())
-        .min_by(|p, q| p.1.total_cmp(&q.1))
-        .ok_or(SolveError::NoFeasiblePoint { speed_rpm, vdc })?
+        .min_by(|p, q| p.1.total_cmp(&q.1))?
         .0;
     let (a, b) = (node(k.saturating_sub(1)), node((k + 1).min(SCAN_POINTS)));
     let (x, fx) = golden_section_min(neg_torque, (a, b), REFINE_ITERATIONS);
@@ -254,7 +264,7 @@ pub fn max_torque(
         (true, false) => EnvelopeRegion::Mtpv,
         _ => EnvelopeRegion::MtpaCircle,
     };
-    Ok(EnvelopePoint {
+    Some(EnvelopePoint {
         id,
         iq,
         torque_nm: motor.torque_nm(id, iq),

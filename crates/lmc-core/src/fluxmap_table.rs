@@ -22,6 +22,8 @@
 //! it) and [`FLUX_NEWTON_STEPS`] Newton steps on torque and flux limit together; last, a
 //! point outside the current circle is scaled onto it. Every output is flagged as in
 //! [`crate::table::Flags`].
+use crate::conventions::INV_SQRT_3;
+use crate::interp::{self, lerp};
 use crate::table::{Command, Flags};
 
 /// Newton steps (torque and flux limit together) from the flux-limit table's point.
@@ -125,19 +127,11 @@ pub struct FluxTable<'a> {
     psi: &'a [f32],
 }
 
-/// `(cell, fraction)` of `pos` (in node spacings) on an axis with `last_cell` cells − 1.
+/// `(cell, fraction)` of axis position `pos` (in node spacings, any sign or NaN) on an axis of
+/// `n` nodes: the shared [`crate::interp::cell`], clamped at both ends.
 #[inline]
 fn cell(pos: f32, n: usize) -> (usize, f32) {
-    let pos = if pos > 0.0 { pos } else { 0.0 };
-    let last = (n - 2) as f32;
-    let p = if pos < last + 1.0 { pos } else { last + 1.0 };
-    let i = if p < last { p as usize } else { n - 2 };
-    (i, p - i as f32)
-}
-
-#[inline]
-fn lerp(a: f32, b: f32, f: f32) -> f32 {
-    a + f * (b - a)
+    interp::cell(interp::at_least_zero(pos), (n - 2) as i32)
 }
 
 /// Why a table's data was rejected.
@@ -290,7 +284,7 @@ impl<'a> FluxTable<'a> {
             pq += f[5] * diq;
         }
         let omega = speed * h.rad_s_per_rpm;
-        let vmax = vdc * (1.0 - MARGIN) * 0.577_350_26;
+        let vmax = vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32;
         if omega * omega * (pd * pd + pq * pq) > vmax * vmax {
             flags |= Flags::VOLTAGE_LIMITED;
             let eq = if vdc > 0.0 {
@@ -419,6 +413,10 @@ fn sanitise(torque_nm: f32, speed_rpm: f32, vdc: f32, rpm_max: f32) -> (f32, f32
     (torque, speed, vdc, flags)
 }
 
+/// The smallest DC-link voltage, as a fraction of the table's, that a default flux-map table
+/// serves: its flux-limit table reaches the equivalent speed `rpm_max / MIN_VDC_FRACTION`.
+pub const MIN_VDC_FRACTION: f64 = 0.55;
+
 /// Fill a flux-map table for `motor` at its Vdc into caller buffers `out` (lengths
 /// [`FluxTableLayout::lengths`]), the flux-limit table up to the equivalent speed
 /// `eq_speed_max` (rpm; `rpm_max/0.5` serves DC-link voltages down to half the table's).
@@ -429,7 +427,7 @@ pub fn fill(
     out: [&mut [f32]; N_ARRAYS],
 ) -> Result<FluxTableHeader, crate::SolveError> {
     use crate::MachineModel;
-    use crate::fluxmap_solver::{max_torque, optimal_current};
+    use crate::fluxmap_solver::{max_torque, max_torque_at, optimal_current};
     let p = *motor.params();
     let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi] = out;
     let n_t = layout.n_torque;
@@ -447,7 +445,7 @@ pub fn fill(
     }
     for k in 0..layout.n_eq {
         let speed = eq_speed_max * k as f64 / (layout.n_eq - 1) as f64;
-        let env = max_torque(&unlimited_speed(motor), speed, p.vdc).ok();
+        let env = max_torque_at(motor, motor.omega(speed), motor.vmax(p.vdc));
         let t_env = env.map_or(0.0, |e| e.torque_nm);
         tenv[k] = t_env as f32;
         let omega = motor.omega(speed);
@@ -482,16 +480,6 @@ pub fn fill(
         rad_s_per_rpm: crate::conventions::electrical_rad_s_per_rpm(p.poles) as f32,
         layout,
     })
-}
-
-/// The same motor with its speed limit lifted (the flux-limit table spans equivalent speeds
-/// beyond `rpm_max`).
-fn unlimited_speed<'a>(
-    motor: &crate::fluxmap_motor::FluxMapMotor<'a>,
-) -> crate::fluxmap_motor::FluxMapMotor<'a> {
-    let mut p = *motor.params();
-    p.rpm_max = f64::MAX;
-    crate::fluxmap_motor::FluxMapMotor::new(*motor.map(), p).unwrap_or(*motor)
 }
 
 /// The largest `id ≤ 0` where the torque curve of `t` crosses the flux limit `|ψ| = λ`

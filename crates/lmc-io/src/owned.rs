@@ -123,4 +123,14 @@ impl OwnedFluxTable {
     pub fn data(&self) -> &FluxTableData {
         self.cell.borrow_owner()
     }
+
+    /// The binary image (`table.bin`, format version 2, kind flux map).
+    pub fn image(&self) -> Vec<u8> {
+        let d = self.data();
+        let mut out = vec![0u8; lmc_core::fluxmap_image::flux_image_len(d.header.layout)];
+        let arrays = d.arrays.each_ref().map(|v| v.as_slice());
+        // The data passed `FluxTable::new` at construction, so encoding cannot fail.
+        let _ = lmc_core::fluxmap_image::encode_flux(&d.header, d.poles, arrays, &mut out);
+        out
+    }
 }

@@ -2,7 +2,7 @@
 use std::path::PathBuf;
 
 use lmc_core::TableLayout;
-use lmc_core::fluxmap_image::{FluxImage, encode_flux, flux_image_len, version_and_kind};
+use lmc_core::fluxmap_image::{FluxImage, version_and_kind};
 use lmc_core::image::{TableImage, encode, image_len};
 use lmc_io::owned::{FluxTableData, OwnedFluxTable, OwnedTable, TableData};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
@@ -192,14 +192,7 @@ impl PyTable {
                     .map_err(value_error)?;
                 bytes
             }
-            Owned::FluxMap(o) => {
-                let d = o.data();
-                let mut bytes = vec![0u8; flux_image_len(d.header.layout)];
-                let arrays = d.arrays.each_ref().map(|v| v.as_slice());
-                encode_flux(&d.header, d.poles, arrays, &mut bytes)
-                    .map_err(|e| value_error(format!("{e:?}")))?;
-                bytes
-            }
+            Owned::FluxMap(o) => o.image(),
         };
         lmc_io::atomic::write_atomic(&path, &bytes).map_err(io_error)
     }

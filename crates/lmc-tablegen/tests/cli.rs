@@ -221,7 +221,7 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
         panic!()
     };
     let fresh = lmc_tablegen::fluxmap_table::PerTickTable::fill(m.motor()).unwrap();
-    let fresh = fresh.table().unwrap();
+    let fresh = fresh.table();
     for (t, n, v) in [
         (100.0f32, 2000.0f32, 400.0f32),
         (60.0, 7000.0, 300.0),

@@ -285,10 +285,9 @@ fn run_generate_fluxmap(args: &GenerateArgs, m: &NamedFluxMapMotor) -> Result<Ex
         return Ok(ExitCode::from(2));
     }
     let per_tick = fluxmap_table::PerTickTable::fill(motor)?;
-    per_tick.table()?;
     let files: [(&str, Vec<u8>); 7] = [
         ("table.csv", export::table_csv(&g.points)),
-        ("table.bin", per_tick.image()?),
+        ("table.bin", per_tick.image()),
         ("table.rs", per_tick.rust_source(&m.name).into_bytes()),
         ("table.h", per_tick.c_header(&m.name).into_bytes()),
         ("efficiency_map.csv", export::efficiency_csv(&map)),
@@ -324,7 +323,7 @@ fn run_generate_fluxmap(args: &GenerateArgs, m: &NamedFluxMapMotor) -> Result<Ex
         } else {
             ""
         },
-        per_tick.header.layout.data_bytes(),
+        per_tick.header().layout.data_bytes(),
         t_gen.as_secs_f64(),
         t_check.as_secs_f64(),
         start.elapsed().as_secs_f64()
