@@ -379,3 +379,125 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
         pct(0.99)
     );
 }
+
+/// A seeded family of saturated machines of the co-energy kind above (ψm 0.05–0.09 Wb, Ld
+/// 250–450 µH, Lq/Ld 1.5–3, self-saturation α, β 0–0.25, cross-saturation κ 0–0.4), each
+/// sampled on an *uneven* 21 × 31 grid, through the exact solver and the per-tick table,
+/// judged on each machine's analytic truth.
+#[test]
+fn a_family_of_saturated_machines_on_uneven_maps_meets_the_targets() {
+    use lmc_core::fluxmap_table::{FluxTable, FluxTableLayout, MIN_VDC_FRACTION, fill};
+    let i_max = 400.0;
+    let mut rng = StdRng::seed_from_u64(99);
+    let (mut solver_excess, mut tick_excess) = (Vec::new(), Vec::new());
+    let (mut worst_t, mut worst_v, mut worst_tick_t, mut worst_tick_v) =
+        (0.0f64, f64::NEG_INFINITY, 0.0f64, f64::NEG_INFINITY);
+    for _ in 0..5 {
+        let ld = rng.random_range(250e-6..450e-6);
+        let a = Analytic {
+            psi_m: rng.random_range(0.05..0.09),
+            ld,
+            lq: ld * rng.random_range(1.5..3.0),
+            i0: i_max,
+            alpha: rng.random_range(0.0..0.25),
+            beta: rng.random_range(0.0..0.25),
+            kappa: rng.random_range(0.0..0.4),
+        };
+        // Uneven axes: denser towards -Imax in id and towards 0 in iq.
+        let id: Vec<f64> = (0..21)
+            .map(|k| -i_max + i_max * (k as f64 / 20.0).powf(1.3))
+            .collect();
+        let iq: Vec<f64> = (0..31)
+            .map(|k| {
+                let u = -1.0 + 2.0 * k as f64 / 30.0;
+                i_max * u.signum() * u.abs().powf(1.2)
+            })
+            .collect();
+        let (mut psi_d, mut psi_q) = (Vec::new(), Vec::new());
+        for &q in &iq {
+            for &d in &id {
+                let (x, y) = a.flux(d, q);
+                psi_d.push(x);
+                psi_q.push(y);
+            }
+        }
+        let grid = Grid {
+            id,
+            iq,
+            psi_d,
+            psi_q,
+        };
+        // rpm_max below the top speed (ψd at id = −Imax, iq = 0) if there is one.
+        let residual = a.flux(-i_max, 0.0).0;
+        let per_rpm = std::f64::consts::PI / 30.0 * f64::from(POLES) / 2.0;
+        let top = if residual > 0.0 {
+            240.0 / 3f64.sqrt() / residual / per_rpm
+        } else {
+            f64::INFINITY
+        };
+        let p = FluxMapParams {
+            rpm_max: (0.9 * top).min(11_000.0),
+            ..params(i_max)
+        };
+        let motor = FluxMapMotor::new(grid.map(), p).unwrap();
+        let layout = FluxTableLayout::DEFAULT;
+        let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
+        let header = fill(
+            &motor,
+            layout,
+            p.rpm_max / MIN_VDC_FRACTION,
+            arrays.each_mut().map(|v| v.as_mut_slice()),
+        )
+        .unwrap();
+        let table = FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).unwrap();
+        let truth = Truth { a, i_max };
+        let mut n = 0;
+        while n < 30 {
+            let speed = rng.random_range(0.0..p.rpm_max);
+            let vdc = 240.0 * rng.random_range(0.6..1.0);
+            let Ok(env) = max_torque(&motor, speed, vdc) else {
+                continue;
+            };
+            let t = rng.random_range(0.02..0.98) * env.torque_nm;
+            let Some((_, _, l_true)) = truth.optimum(t, speed, vdc) else {
+                continue;
+            };
+            let w = Truth::omega(speed);
+            let vlim = vdc / 3f64.sqrt();
+            let op = optimal_current(&motor, t, speed, vdc).unwrap();
+            worst_t = worst_t.max((truth.torque(op.id_a, op.iq_a) - t).abs() / t);
+            worst_v = worst_v.max(truth.voltage(op.id_a, op.iq_a, w) / vlim - 1.0);
+            solver_excess.push((truth.loss(op.id_a, op.iq_a, w) - l_true) / l_true);
+            let c = table.lookup(t as f32, speed as f32, vdc as f32);
+            let (id, iq) = (f64::from(c.id_a), f64::from(c.iq_a));
+            assert!(id.hypot(iq) <= i_max * (1.0 + 1e-6), "{c:?}");
+            let t_out = truth.torque(id, iq);
+            worst_tick_t = worst_tick_t.max((t_out - t).abs() / t);
+            worst_tick_v = worst_tick_v.max(truth.voltage(id, iq, w) / vlim - 1.0);
+            let l_ref = truth
+                .optimum(t_out.min(t), speed, vdc)
+                .map_or(l_true, |o| o.2);
+            tick_excess.push((truth.loss(id, iq, w) - l_ref) / l_ref);
+            n += 1;
+        }
+    }
+    for v in [&mut solver_excess, &mut tick_excess] {
+        v.sort_by(f64::total_cmp);
+    }
+    let q = |v: &[f64], f: f64| v[((v.len() - 1) as f64 * f).round() as usize];
+    println!(
+        "5 saturated machines, uneven 21x31 maps, 150 points: solver excess median {:.4} %, max {:.4} %, torque {:.3} %, voltage {:.3} %; per tick excess median {:.4} %, p99 {:.4} %, torque {:.3} %, voltage {:.3} %",
+        100.0 * q(&solver_excess, 0.5),
+        100.0 * q(&solver_excess, 1.0),
+        100.0 * worst_t,
+        100.0 * worst_v,
+        100.0 * q(&tick_excess, 0.5),
+        100.0 * q(&tick_excess, 0.99),
+        100.0 * worst_tick_t,
+        100.0 * worst_tick_v
+    );
+    assert!(q(&solver_excess, 0.5) <= 1e-3 && q(&solver_excess, 1.0) <= 1e-2);
+    assert!(worst_t <= 2e-3 && worst_v <= 3e-3);
+    assert!(q(&tick_excess, 0.5) <= 2e-3 && q(&tick_excess, 0.99) <= 2e-2);
+    assert!(worst_tick_t <= 5e-3 && worst_tick_v <= 5e-3);
+}

@@ -322,6 +322,29 @@ def test_no_public_entry_point_panics_on_extreme_arguments(tmp_path):
             lambda x=x: lmc.Motor.from_toml_str(x),
             lambda x=x: lmc.flag_names(x),
         ]
+    # The flux-map kinds: a motor, its table, the map constructors.
+    fmm = lmc.Motor.from_toml(os.path.join(REPO, "data", "flux-maps", "pm270l8", "pm270l8.toml"))
+    ft = lmc.Table.generate(fmm)
+    fmap = lmc.FluxMap.from_csv(os.path.join(REPO, "data", "flux-maps", "pm270l8", "pm270l8.csv"))
+    base = dict(rs=0.02, poles=8, i_max=200.0, vdc=400.0, rpm_max=12000.0, loss_ref_rpm=3000.0)
+    for x in EXTREMES:
+        calls += [
+            lambda x=x: fmm.optimal_current(x, 1000.0),
+            lambda x=x: fmm.optimal_current(10.0, x, x),
+            lambda x=x: fmm.optimal_currents([x], [1000.0]),
+            lambda x=x: fmm.max_torque(x),
+            lambda x=x: fmm.max_torque_point(x, x),
+            lambda x=x: fmm.mtpa(x),
+            lambda x=x: fmm.mtpa_field_weakening(x, 1000.0),
+            lambda x=x: fmm.loss(x, 1.0, 1000.0),
+            lambda x=x: fmm.flux(x, x),
+            lambda x=x: fmm.torque(x, 1.0),
+            lambda x=x: ft.lookup(x, x, x),
+            lambda x=x: ft.lookup_many([x], [x], [x]),
+            lambda x=x: lmc.Motor.from_toml_str("flux_map = 'x.csv'\nname = 'a'", base_dir=x),
+        ]
+        for key in base:
+            calls.append(lambda x=x, key=key: lmc.Motor.from_flux_map(fmap, **{**base, key: x}))
     for call in calls:
         try:
             call()
