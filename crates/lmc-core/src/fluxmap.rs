@@ -10,6 +10,13 @@
 //! smooth saturated machine is measured in `tests/fluxmap.rs` (every other node of a fine map
 //! held out).
 //!
+//! The tensor product is a bicubic Hermite patch per cell whose corner data are the node
+//! value, the two node slopes and the slope of the slopes ([`NodeData`], linear in the
+//! values). An owner that can store them ([`FluxMap::node_data`], then
+//! [`FluxMap::with_node_data`]) gets the same interpolant about six times faster (the
+//! simulator's plant, which evaluates the map every 125 µs); without them every sample
+//! recomputes the slopes it needs. The unit tests check that both agree to rounding.
+//!
 //! Grid layout: `values[j·n_id + i]` is the value at `(id_a[i], iq_a[j])` (iq-major, as
 //! femagtools writes them); both axes strictly ascending. The map borrows its data, so it
 //! lives in flash or in an owner elsewhere (`lmc_io`).
@@ -24,7 +31,16 @@ pub struct FluxMap<'a> {
     psi_q_wb: &'a [f64],
     /// Hysteresis, eddy-current and magnet loss (W) at the reference speed, or empty.
     losses_w: [&'a [f64]; 3],
+    /// Precomputed corner data of the columns ψd, ψq, losses (empty: computed per sample).
+    nodes: [&'a [NodeData]; COLUMNS],
 }
+
+/// Number of value columns: ψd, ψq and the three losses.
+pub const COLUMNS: usize = 5;
+
+/// A node's corner data of the bicubic Hermite form of one column:
+/// `[value, ∂/∂id, ∂/∂iq, ∂²/∂id∂iq]` (the node slopes of the module docs).
+pub type NodeData = [f64; 4];
 
 /// Value and its two partial derivatives of an interpolated map at one point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,7 +97,54 @@ impl<'a> FluxMap<'a> {
             psi_d_wb,
             psi_q_wb,
             losses_w,
+            nodes: [&[]; COLUMNS],
         })
+    }
+
+    /// The value columns in the order of [`COLUMNS`] (loss columns empty without losses).
+    pub fn columns(&self) -> [&'a [f64]; COLUMNS] {
+        let l = self.losses_w;
+        [self.psi_d_wb, self.psi_q_wb, l[0], l[1], l[2]]
+    }
+
+    /// The corner data of column `c` (see [`FluxMap::columns`]) at every node, in grid order;
+    /// empty for an empty column.
+    pub fn node_data(&self, c: usize) -> impl Iterator<Item = NodeData> + '_ {
+        let z = self.columns().get(c).copied().unwrap_or(&[]);
+        let n_id = self.id_a.len();
+        let count = if z.is_empty() { 0 } else { z.len() };
+        (0..count).map(move |k| {
+            let (i, j) = (k % n_id, k / n_id);
+            let row = |r: usize| move |m: usize| z[r * n_id + m];
+            let along_id = |r: usize| node_slope(self.id_a, &row(r), i);
+            [
+                z[k],
+                along_id(j),
+                node_slope(self.iq_a, &|r: usize| z[r * n_id + i], j),
+                node_slope(self.iq_a, &along_id, j),
+            ]
+        })
+    }
+
+    /// The same map with precomputed corner data (from [`FluxMap::node_data`]) for each
+    /// column: `n_id·n_iq` entries for every non-empty column, none for an empty one.
+    pub fn with_node_data(
+        mut self,
+        nodes: [&'a [NodeData]; COLUMNS],
+    ) -> Result<Self, FluxMapError> {
+        const NAMES: [&str; COLUMNS] =
+            ["psi_d_wb", "psi_q_wb", "p_hyst_w", "p_eddy_w", "p_magnet_w"];
+        for ((z, n), column) in self.columns().iter().zip(nodes).zip(NAMES) {
+            if n.len() != z.len() {
+                return Err(FluxMapError::LengthMismatch {
+                    column,
+                    expected: z.len(),
+                    got: n.len(),
+                });
+            }
+        }
+        self.nodes = nodes;
+        Ok(self)
     }
 
     /// The d-current axis (A).
@@ -101,10 +164,14 @@ impl<'a> FluxMap<'a> {
 
     /// `(ψd, ψq)` (Wb) with their partial derivatives (the incremental inductances, H).
     pub fn flux(&self, id_a: f64, iq_a: f64) -> (Sample, Sample) {
-        (
-            self.sample(self.psi_d_wb, id_a, iq_a),
-            self.sample(self.psi_q_wb, id_a, iq_a),
-        )
+        if self.nodes[0].is_empty() {
+            return (
+                self.sample(self.psi_d_wb, id_a, iq_a),
+                self.sample(self.psi_q_wb, id_a, iq_a),
+            );
+        }
+        let w = PatchWeights::new(self.id_a, self.iq_a, id_a, iq_a);
+        (w.apply(self.nodes[0]), w.apply(self.nodes[1]))
     }
 
     /// The hysteresis, eddy and magnet losses (W) at the reference speed; zeros without
@@ -113,7 +180,11 @@ impl<'a> FluxMap<'a> {
         if !self.has_losses() {
             return [0.0; 3];
         }
-        self.losses_w.map(|z| self.sample(z, id_a, iq_a).value)
+        if self.nodes[2].is_empty() {
+            return self.losses_w.map(|z| self.sample(z, id_a, iq_a).value);
+        }
+        let w = PatchWeights::new(self.id_a, self.iq_a, id_a, iq_a);
+        [2, 3, 4].map(|c| w.apply(self.nodes[c]).value)
     }
 
     /// The interpolated value of `z` (grid layout as in the module docs) at `(id, iq)`.
@@ -128,6 +199,94 @@ impl<'a> FluxMap<'a> {
         let (value, d_iq) = hermite(axis, |r| rows[r].0, iq_a);
         let (d_id, _) = hermite(axis, |r| rows[r].1, iq_a);
         Sample { value, d_id, d_iq }
+    }
+}
+
+/// The weights of the bicubic Hermite patch at a point, shared by every column: the cell,
+/// the 1-D basis values and derivatives along each axis, and the distance beyond the grid
+/// (linear continuation, as [`hermite`]).
+struct PatchWeights {
+    n_id: usize,
+    cell: (usize, usize),
+    /// `[value weights (k, k+1), slope weights (k, k+1)]` along id, and their d/did.
+    id: ([f64; 4], [f64; 4]),
+    /// The same along iq.
+    iq: ([f64; 4], [f64; 4]),
+    /// Distance beyond the grid along id and iq (0 inside).
+    beyond: (f64, f64),
+}
+
+/// Basis weights `[h00, h01, h10·h, h11·h]` and their derivatives d/dx at `x` in the cell of
+/// `axis` holding `x` (clamped to the grid), the cell and the distance beyond the grid.
+fn axis_weights(axis: &[f64], x: f64) -> (usize, [f64; 4], [f64; 4], f64) {
+    let (lo, hi) = (axis[0], axis[axis.len() - 1]);
+    let xc = x.clamp(lo, hi);
+    let k = cell(axis, xc);
+    let h = axis[k + 1] - axis[k];
+    let t = (xc - axis[k]) / h;
+    let (t2, t3) = (t * t, t * t * t);
+    let value = [
+        2.0 * t3 - 3.0 * t2 + 1.0,
+        -2.0 * t3 + 3.0 * t2,
+        (t3 - 2.0 * t2 + t) * h,
+        (t3 - t2) * h,
+    ];
+    let slope = [
+        (6.0 * t2 - 6.0 * t) / h,
+        (-6.0 * t2 + 6.0 * t) / h,
+        3.0 * t2 - 4.0 * t + 1.0,
+        3.0 * t2 - 2.0 * t,
+    ];
+    (k, value, slope, x - xc)
+}
+
+impl PatchWeights {
+    fn new(id_axis: &[f64], iq_axis: &[f64], id_a: f64, iq_a: f64) -> Self {
+        let (k, vx, sx, bx) = axis_weights(id_axis, id_a);
+        let (l, vy, sy, by) = axis_weights(iq_axis, iq_a);
+        PatchWeights {
+            n_id: id_axis.len(),
+            cell: (k, l),
+            id: (vx, sx),
+            iq: (vy, sy),
+            beyond: (bx, by),
+        }
+    }
+
+    /// `Σ wx·wy·corner` over the cell's four corners for x-weights `wx` and y-weights `wy`.
+    fn combine(&self, nodes: &[NodeData], wx: &[f64; 4], wy: &[f64; 4]) -> f64 {
+        let (k, l) = self.cell;
+        let mut sum = 0.0;
+        for (a, b) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+            let n = nodes[(l + b) * self.n_id + k + a];
+            sum += wx[a] * wy[b] * n[0]
+                + wx[a + 2] * wy[b] * n[1]
+                + wx[a] * wy[b + 2] * n[2]
+                + wx[a + 2] * wy[b + 2] * n[3];
+        }
+        sum
+    }
+
+    /// Value and slopes of one column, continued linearly beyond the grid.
+    fn apply(&self, nodes: &[NodeData]) -> Sample {
+        let ((vx, sx), (vy, sy)) = (&self.id, &self.iq);
+        let p = self.combine(nodes, vx, vy);
+        let px = self.combine(nodes, sx, vy);
+        let py = self.combine(nodes, vx, sy);
+        let (bx, by) = self.beyond;
+        if bx == 0.0 && by == 0.0 {
+            return Sample {
+                value: p,
+                d_id: px,
+                d_iq: py,
+            };
+        }
+        let pxy = self.combine(nodes, sx, sy);
+        Sample {
+            value: p + bx * px + by * py + bx * by * pxy,
+            d_id: px + by * pxy,
+            d_iq: py + bx * pxy,
+        }
     }
 }
 
@@ -216,6 +375,58 @@ mod tests {
             assert!((s.d_id - (1e-3 + 8e-6 * x + 3e-6 * y)).abs() < 1e-12);
             assert!((s.d_iq - (-2e-3 + 3e-6 * x - 1e-5 * y)).abs() < 1e-12);
         }
+    }
+
+    /// The precomputed bicubic patches and the per-sample tensor product are one interpolant:
+    /// equal to rounding inside the grid and beyond it (linear continuation), for every
+    /// column, on an uneven grid of a non-polynomial function.
+    #[test]
+    fn precomputed_node_data_gives_the_same_interpolant() {
+        let id = [-210.0, -180.0, -150.0, -90.0, -60.0, -20.0, 0.0, 15.0];
+        let iq = [-200.0, -120.0, -70.0, 0.0, 50.0, 130.0, 170.0, 200.0];
+        let f = |x: f64, y: f64, c: f64| (c + 1e-3 * x + 2e-5 * x * y).tanh() + (2e-3 * y).sin();
+        let col = |c: f64| -> Vec<f64> {
+            iq.iter()
+                .flat_map(|&y| id.iter().map(move |&x| f(x, y, c)))
+                .collect()
+        };
+        let cols: Vec<Vec<f64>> = (0..COLUMNS).map(|c| col(0.1 * c as f64)).collect();
+        let plain =
+            FluxMap::new(&id, &iq, &cols[0], &cols[1], [&cols[2], &cols[3], &cols[4]]).unwrap();
+        let nodes: Vec<Vec<NodeData>> =
+            (0..COLUMNS).map(|c| plain.node_data(c).collect()).collect();
+        let fast = plain
+            .with_node_data(core::array::from_fn(|c| nodes[c].as_slice()))
+            .unwrap();
+        let mut worst: f64 = 0.0;
+        for a in 0..=40 {
+            for b in 0..=40 {
+                let x = -260.0 + 300.0 * f64::from(a) / 40.0;
+                let y = -260.0 + 520.0 * f64::from(b) / 40.0;
+                let (d0, q0) = plain.flux(x, y);
+                let (d1, q1) = fast.flux(x, y);
+                for (u, v) in [(d0, d1), (q0, q1)] {
+                    worst = worst
+                        .max((u.value - v.value).abs())
+                        .max((u.d_id - v.d_id).abs() * 100.0)
+                        .max((u.d_iq - v.d_iq).abs() * 100.0);
+                }
+                let (l0, l1) = (plain.losses_w(x, y), fast.losses_w(x, y));
+                for k in 0..3 {
+                    worst = worst.max((l0[k] - l1[k]).abs());
+                }
+            }
+        }
+        assert!(worst < 1e-12, "paths differ by {worst}");
+        let short: [&[NodeData]; COLUMNS] =
+            [&nodes[0][1..], &nodes[1], &nodes[2], &nodes[3], &nodes[4]];
+        assert!(matches!(
+            plain.with_node_data(short),
+            Err(FluxMapError::LengthMismatch {
+                column: "psi_d_wb",
+                ..
+            })
+        ));
     }
 
     #[test]

@@ -21,6 +21,7 @@
 use std::path::{Path, PathBuf};
 
 use lmc_core::VoltageModel;
+use lmc_core::fluxmap::{COLUMNS, NodeData};
 use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams, IronLoss};
 use self_cell::self_cell;
 use toml::{Table, Value};
@@ -49,6 +50,8 @@ pub const KEYS: [(&str, Option<f64>); 14] = [
 struct Owner {
     map: OwnedFluxMap,
     params: FluxMapParams,
+    /// The interpolant's corner data per column ([`lmc_core::fluxmap::FluxMap::node_data`]).
+    nodes: Vec<Vec<NodeData>>,
 }
 
 self_cell!(
@@ -95,8 +98,14 @@ impl NamedFluxMapMotor {
                 csv_path.display()
             ));
         }
-        let cell = Cell::try_new(Owner { map, params }, |o| {
-            let m = o.map.map()?;
+        let nodes = match map.map() {
+            Ok(m) => (0..COLUMNS).map(|c| m.node_data(c).collect()).collect(),
+            Err(_) => vec![Vec::new(); COLUMNS],
+        };
+        let owner = Owner { map, params, nodes };
+        let cell = Cell::try_new(owner, |o| {
+            let nodes: [&[NodeData]; COLUMNS] = std::array::from_fn(|c| o.nodes[c].as_slice());
+            let m = o.map.map()?.with_node_data(nodes)?;
             FluxMapMotor::new(m, o.params)
         })
         .map_err(|e| Error::MotorFile {

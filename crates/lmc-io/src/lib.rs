@@ -9,9 +9,11 @@
 //! |---|---|
 //! | [`motor_file`] | the motor TOML format, presets, [`NamedMotor`] |
 //! | [`owned`] | [`owned::OwnedTable`]: a validated table owning its data |
+//! | [`any_motor`] | [`AnyMotor`]: either kind behind one set of solver calls |
 //! | [`atomic`] | [`atomic::write_atomic`]: temporary file + rename |
 //! | [`fluxmap_file`] | flux-map CSV files: grid, mirroring, validation |
 //! | [`fluxmap_motor_file`] | flux-map motor TOML files; [`MotorSpec`] for either kind |
+pub mod any_motor;
 pub mod atomic;
 pub mod error;
 pub mod fluxmap_file;
@@ -19,6 +21,7 @@ pub mod fluxmap_motor_file;
 pub mod motor_file;
 pub mod owned;
 
+pub use any_motor::AnyMotor;
 pub use error::Error;
 pub use fluxmap_file::OwnedFluxMap;
 pub use fluxmap_motor_file::{MotorSpec, NamedFluxMapMotor, load_motor_spec, parse_motor_spec};

@@ -6,7 +6,6 @@
 //! flags, as on the firmware path.
 use pyo3::prelude::*;
 
-mod kind;
 mod motor;
 mod sim;
 mod table;

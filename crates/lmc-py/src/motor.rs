@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use lmc_io::{MotorSpec, NamedMotor, load_motor_spec, parse_motor_spec};
 
-use crate::kind::Kind;
+use lmc_io::AnyMotor;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -34,7 +34,7 @@ pub(crate) fn io_error(e: lmc_io::Error) -> PyErr {
 #[derive(Clone)]
 pub struct PyMotor {
     pub(crate) name: String,
-    pub(crate) kind: Kind,
+    pub(crate) kind: AnyMotor,
 }
 
 /// The loss-minimizing operating point of `Motor.optimal_current`.
@@ -188,7 +188,7 @@ impl PyMotor {
     fn constant_motor(name: String, motor: Motor) -> Self {
         PyMotor {
             name,
-            kind: Kind::Constant(motor),
+            kind: AnyMotor::Constant(motor),
         }
     }
 
@@ -197,7 +197,7 @@ impl PyMotor {
             MotorSpec::Constant(m) => PyMotor::constant_motor(m.name, m.motor),
             MotorSpec::FluxMap(m) => PyMotor {
                 name: m.name.clone(),
-                kind: Kind::FluxMap(Arc::new(m)),
+                kind: AnyMotor::FluxMap(Arc::new(m)),
             },
         }
     }
@@ -205,16 +205,16 @@ impl PyMotor {
     /// The flux-map motor, if this is one.
     pub(crate) fn flux_map(&self) -> Option<&lmc_io::NamedFluxMapMotor> {
         match &self.kind {
-            Kind::FluxMap(m) => Some(m),
-            Kind::Constant(_) => None,
+            AnyMotor::FluxMap(m) => Some(m),
+            AnyMotor::Constant(_) => None,
         }
     }
 
     /// The constant-parameter motor, or a `ValueError` naming what needs one.
     pub(crate) fn constant(&self, what: &str) -> PyResult<Motor> {
         match &self.kind {
-            Kind::Constant(m) => Ok(*m),
-            Kind::FluxMap(_) => Err(value_error(format!(
+            AnyMotor::Constant(m) => Ok(*m),
+            AnyMotor::FluxMap(_) => Err(value_error(format!(
                 "{what} is not available for flux-map motors yet (motor `{}`)",
                 self.name
             ))),
@@ -300,12 +300,12 @@ impl PyMotor {
     /// The motor as TOML text (a flux-map motor's names its CSV by file name).
     fn to_toml(&self) -> String {
         match &self.kind {
-            Kind::Constant(m) => NamedMotor {
+            AnyMotor::Constant(m) => NamedMotor {
                 name: self.name.clone(),
                 motor: *m,
             }
             .to_toml(),
-            Kind::FluxMap(m) => {
+            AnyMotor::FluxMap(m) => {
                 let csv = m
                     .csv_path
                     .file_name()
@@ -345,8 +345,8 @@ impl PyMotor {
         };
         let param: Param = attr.parse().map_err(|_| missing())?;
         let v = match &self.kind {
-            Kind::Constant(m) => m.params().get(param),
-            Kind::FluxMap(m) => {
+            AnyMotor::Constant(m) => m.params().get(param),
+            AnyMotor::FluxMap(m) => {
                 let p = m.params();
                 match param {
                     Param::Poles => f64::from(p.poles),
@@ -369,8 +369,8 @@ impl PyMotor {
     #[getter]
     fn voltage_model(&self) -> &'static str {
         match &self.kind {
-            Kind::Constant(m) => m.params().voltage_model.name(),
-            Kind::FluxMap(m) => m.params().voltage_model.name(),
+            AnyMotor::Constant(m) => m.params().voltage_model.name(),
+            AnyMotor::FluxMap(m) => m.params().voltage_model.name(),
         }
     }
 
@@ -607,7 +607,7 @@ impl PyMotor {
 
     fn __repr__(&self) -> String {
         match &self.kind {
-            Kind::Constant(m) => {
+            AnyMotor::Constant(m) => {
                 let p = m.params();
                 let params: Vec<String> = Param::ALL
                     .iter()
@@ -615,7 +615,7 @@ impl PyMotor {
                     .collect();
                 format!("Motor(name={:?}, {})", self.name, params.join(", "))
             }
-            Kind::FluxMap(m) => {
+            AnyMotor::FluxMap(m) => {
                 let p = m.params();
                 format!(
                     "Motor(name={:?}, kind='flux-map', flux_map={:?}, poles={}, rs={}, i_max={}, vdc={}, rpm_max={})",

@@ -34,8 +34,8 @@ pub fn simulate<'py>(
         .parse()
         .map_err(|e| value_error(format!("{e} (got {scenario_name:?})")))?;
     let m = match motor {
-        Some(m) => m.constant("simulate")?,
-        None => lmc_core::Motor::paper(),
+        Some(m) => m.kind.clone(),
+        None => lmc_io::AnyMotor::Constant(lmc_core::Motor::paper()),
     };
     let options = ScenarioOptions {
         speed_rpm,

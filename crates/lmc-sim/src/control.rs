@@ -1,19 +1,23 @@
 //! The controller of the paper's Fig. 4: a torque command turned into current references by
 //! a strategy, and PI current controllers with decoupling and back-EMF compensation.
-use lmc_core::{Flags, Motor, MotorParams, TableLayout};
-use lmc_io::owned::OwnedTable;
-use nalgebra::Vector2;
+use lmc_core::{Flags, TableLayout};
+use lmc_io::AnyMotor;
+use lmc_io::owned::{OwnedFluxTable, OwnedTable};
+use nalgebra::{Matrix2, Vector2};
+
+use crate::Error;
 
 lmc_core::vocabulary! {
     /// How torque commands become current references.
     #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
     pub enum StrategyKind("strategy") {
-        /// The lmc table (the motor's losses) with the run-time Vdc correction — the firmware path.
+        /// The lmc table (the motor's losses) with the run-time Vdc correction — the firmware
+        /// path (the ellipse table of a constant-parameter motor, the flux table of a map).
         Lmc = "lmc",
         /// MTPA with exact field weakening: the same table machinery for a copper-only loss,
         /// i.e. least current, moved onto the voltage limit when needed (the industrial baseline).
         Mtpa = "mtpa",
-        /// The exact solver (f64) at every torque refresh.
+        /// The exact solver (f64, the motor's kind) at every torque refresh.
         Exact = "exact",
     }
 }
@@ -23,12 +27,22 @@ lmc_core::vocabulary! {
 /// the PI controllers no voltage to act with, and they saturate).
 pub const VOLTAGE_HEADROOM: f64 = 0.05;
 
+/// Where a strategy's references come from.
+#[derive(Debug)]
+enum Source {
+    /// A constant-parameter table.
+    Table(OwnedTable),
+    /// A flux-map table.
+    FluxTable(Box<OwnedFluxTable>),
+    /// The exact solver of the motor.
+    Exact(AnyMotor),
+}
+
 /// A reference strategy, ready to run.
 #[derive(Debug)]
 pub struct Strategy {
     kind: StrategyKind,
-    motor: Motor,
-    table: Option<OwnedTable>,
+    source: Source,
 }
 
 /// Current references from a strategy.
@@ -47,25 +61,23 @@ pub struct References {
 impl Strategy {
     /// Build `kind` for `motor` (tables are made at the motor's `vdc`, the largest DC-link
     /// voltage, and corrected on line).
-    pub fn new(kind: StrategyKind, motor: &Motor) -> Result<Self, lmc_core::TableError> {
-        let table = match kind {
-            StrategyKind::Lmc => Some(OwnedTable::generate(motor, TableLayout::DEFAULT)?),
-            StrategyKind::Mtpa => {
-                let copper_only = Motor::new(MotorParams {
-                    c_fe: 0.0,
-                    c_str: 0.0,
-                    ..*motor.params()
-                })
-                .expect("same motor without iron/stray loss is valid");
-                Some(OwnedTable::generate(&copper_only, TableLayout::DEFAULT)?)
-            }
-            StrategyKind::Exact => None,
+    pub fn new(kind: StrategyKind, motor: &AnyMotor) -> Result<Self, Error> {
+        let table_of = |m: &AnyMotor| -> Result<Source, Error> {
+            Ok(match m {
+                AnyMotor::Constant(c) => {
+                    Source::Table(OwnedTable::generate(c, TableLayout::DEFAULT)?)
+                }
+                AnyMotor::FluxMap(f) => {
+                    Source::FluxTable(Box::new(OwnedFluxTable::generate(f.motor())?))
+                }
+            })
         };
-        Ok(Strategy {
-            kind,
-            motor: *motor,
-            table,
-        })
+        let source = match kind {
+            StrategyKind::Lmc => table_of(motor)?,
+            StrategyKind::Mtpa => table_of(&motor.copper_only()?)?,
+            StrategyKind::Exact => Source::Exact(motor.clone()),
+        };
+        Ok(Strategy { kind, source })
     }
 
     /// Which strategy.
@@ -77,74 +89,108 @@ impl Strategy {
     /// [`VOLTAGE_HEADROOM`] of the voltage for the current controllers' dynamics.
     pub fn references(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> References {
         let vdc = vdc * (1.0 - VOLTAGE_HEADROOM);
-        match &self.table {
-            Some(t) => {
-                let c = t
-                    .table()
-                    .lookup(torque_nm as f32, speed_rpm as f32, vdc as f32);
-                References {
-                    id_a: f64::from(c.id_a),
-                    iq_a: f64::from(c.iq_a),
-                    torque_nm: f64::from(c.torque_nm),
-                    flags: c.flags,
-                }
-            }
-            None => {
-                let p = self.motor.params();
-                let speed = speed_rpm.clamp(-p.rpm_max, p.rpm_max);
-                let t = if torque_nm.is_finite() {
-                    torque_nm
-                } else {
-                    0.0
-                };
-                match self.motor.optimal_current(t, speed, vdc.max(1e-3)) {
-                    Ok(op) => References {
-                        id_a: op.id_a,
-                        iq_a: op.iq_a,
-                        torque_nm: op.torque_nm,
-                        flags: if op.derated {
-                            Flags::DERATED
-                        } else {
-                            Flags::empty()
-                        },
-                    },
-                    Err(_) => References {
-                        id_a: (-p.psi_m / p.ld).max(-p.i_max),
-                        iq_a: 0.0,
-                        torque_nm: 0.0,
-                        flags: Flags::UNREACHABLE | Flags::DERATED,
-                    },
-                }
-            }
+        let (t, n, v) = (torque_nm as f32, speed_rpm as f32, vdc as f32);
+        let c = match &self.source {
+            Source::Table(table) => table.table().lookup(t, n, v),
+            Source::FluxTable(table) => table.table().lookup(t, n, v),
+            Source::Exact(m) => return exact(m, torque_nm, speed_rpm, vdc),
+        };
+        References {
+            id_a: f64::from(c.id_a),
+            iq_a: f64::from(c.iq_a),
+            torque_nm: f64::from(c.torque_nm),
+            flags: c.flags,
         }
     }
 }
 
-/// PI current controllers (d and q) with decoupling and back-EMF feed-forward, designed
-/// by pole-zero cancellation for a closed-loop bandwidth `bandwidth_hz`:
-/// `Kp = L·ωc`, `Ki = rs·ωc`. Conditional integration stops the integrators while the
-/// inverter saturates (anti-windup).
+/// The exact solver's references; on an input it rejects, zero torque at the current that
+/// cancels the magnet's flux as far as the current limit allows, flagged.
+fn exact(m: &AnyMotor, torque_nm: f64, speed_rpm: f64, vdc: f64) -> References {
+    let speed = speed_rpm.clamp(-m.rpm_max(), m.rpm_max());
+    let t = if torque_nm.is_finite() {
+        torque_nm
+    } else {
+        0.0
+    };
+    match m.optimal_current(t, speed, vdc.max(1e-3)) {
+        Ok(op) => References {
+            id_a: op.id_a,
+            iq_a: op.iq_a,
+            torque_nm: op.torque_nm,
+            flags: if op.derated {
+                Flags::DERATED
+            } else {
+                Flags::empty()
+            },
+        },
+        Err(_) => References {
+            id_a: demagnetising_current(m),
+            iq_a: 0.0,
+            torque_nm: 0.0,
+            flags: Flags::UNREACHABLE | Flags::DERATED,
+        },
+    }
+}
+
+/// The d current (A, ≤ 0, at most the current limit) that brings ψd nearest zero at iq = 0.
+fn demagnetising_current(m: &AnyMotor) -> f64 {
+    let i_max = m.i_max();
+    let psi_d = |id: f64| m.flux_and_inductance(id, 0.0).0[0];
+    if psi_d(-i_max) >= 0.0 {
+        return -i_max;
+    }
+    lmc_core::numeric::bisect_to_edge(|id| psi_d(id) >= 0.0, (0.0, -i_max), 60)
+}
+
+/// PI current controllers with decoupling and back-EMF feed-forward, designed by pole-zero
+/// cancellation for a closed-loop bandwidth `ωc = 2π·bandwidth_hz`:
+///
+/// ```text
+/// v = Kp·(i_ref − i) + Ki·∫(i_ref − i)dt + ω·(−ψq(i), ψd(i)),   Kp = ωc·L_inc,  Ki = ωc·rs
+/// ```
+///
+/// `L_inc = ∂ψ/∂i` is the incremental inductance matrix (cross-saturation terms included)
+/// at the **current reference**, re-evaluated at every reference refresh
+/// ([`CurrentController::set_operating_point`]): the small-signal plant about the
+/// reference is `L_inc·di/dt = v − rs·i − (rotation)`, so this gain cancels its pole and the
+/// loop is first order with bandwidth ωc wherever the machine saturates. For constant
+/// parameters `L_inc = diag(Ld, Lq)` and `ψ(i) = (Ld·id + ψm, Lq·iq)`: the textbook
+/// design. The feed-forward uses the map's flux at the measured current. Conditional
+/// integration stops the integrators while the inverter saturates (anti-windup).
 #[derive(Clone, Debug)]
 pub struct CurrentController {
-    motor: Motor,
-    kp: Vector2<f64>,
-    ki: Vector2<f64>,
+    motor: AnyMotor,
+    wc: f64,
+    kp: Matrix2<f64>,
+    ki: f64,
     integral: Vector2<f64>,
     step_s: f64,
 }
 
+fn inductance(motor: &AnyMotor, i: Vector2<f64>) -> Matrix2<f64> {
+    let l = motor.flux_and_inductance(i.x, i.y).1;
+    Matrix2::new(l[0][0], l[0][1], l[1][0], l[1][1])
+}
+
 impl CurrentController {
-    /// Controller for `motor` sampled every `step_s` s with bandwidth `bandwidth_hz`.
-    pub fn new(motor: &Motor, step_s: f64, bandwidth_hz: f64) -> Self {
-        let p = motor.params();
+    /// Controller for `motor` sampled every `step_s` s with bandwidth `bandwidth_hz`, its
+    /// gains set at zero current.
+    pub fn new(motor: &AnyMotor, step_s: f64, bandwidth_hz: f64) -> Self {
         let wc = 2.0 * std::f64::consts::PI * bandwidth_hz;
         CurrentController {
-            motor: *motor,
-            kp: Vector2::new(p.ld * wc, p.lq * wc),
-            ki: Vector2::new(p.rs * wc, p.rs * wc),
+            motor: motor.clone(),
+            wc,
+            kp: inductance(motor, Vector2::zeros()) * wc,
+            ki: motor.rs() * wc,
             integral: Vector2::zeros(),
             step_s,
         }
+    }
+
+    /// Re-tune the proportional gain for the incremental inductances at `i_ref` (A).
+    pub fn set_operating_point(&mut self, i_ref: Vector2<f64>) {
+        self.kp = inductance(&self.motor, i_ref) * self.wc;
     }
 
     /// Voltage request (V) for references `i_ref` given measured currents `i` at electrical
@@ -156,12 +202,12 @@ impl CurrentController {
         omega: f64,
         saturated: bool,
     ) -> Vector2<f64> {
-        let p = self.motor.params();
         let e = i_ref - i;
         if !saturated {
-            self.integral += self.ki.component_mul(&e) * self.step_s;
+            self.integral += e * (self.ki * self.step_s);
         }
-        let ff = Vector2::new(-omega * p.lq * i.y, omega * (p.ld * i.x + p.psi_m));
-        self.kp.component_mul(&e) + self.integral + ff
+        let psi = self.motor.flux_and_inductance(i.x, i.y).0;
+        let ff = Vector2::new(-omega * psi[1], omega * psi[0]);
+        self.kp * e + self.integral + ff
     }
 }

@@ -140,10 +140,11 @@ impl DcLink {
 
 /// Linear interpolation of `(x, y)` points (clamped at the ends).
 pub fn interpolate(pts: &[(f64, f64)], x: f64) -> f64 {
-    match pts.iter().position(|p| p.0 > x) {
-        None => pts.last().map_or(0.0, |p| p.1),
-        Some(0) => pts[0].1,
-        Some(k) => {
+    // The first point after `x` (the points ascend in x; binary search).
+    match pts.partition_point(|p| p.0 <= x) {
+        k if k == pts.len() => pts.last().map_or(0.0, |p| p.1),
+        0 => pts[0].1,
+        k => {
             let (a, b) = (pts[k - 1], pts[k]);
             a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0)
         }

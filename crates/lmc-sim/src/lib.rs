@@ -1,14 +1,16 @@
 //! # lmc-sim
 //!
-//! Simulation of an IPMSM drive under current control, for checking loss-minimizing tables
+//! Simulation of an IPMSM drive — constant parameters or flux maps — under current control, for checking loss-minimizing tables
 //! before they are flashed: the paper's dynamo-bench experiments (Figs. 9–11, the Vdc sag of
 //! Fig. 2) and real drive cycles with a fuel-cell DC link, logged to MCAP.
 //!
 //! | module | content |
 //! |---|---|
-//! | [`plant`] | dq electrical dynamics (eqs. 1–2), exact discretisation at the control rate (nalgebra) |
+//! | [`plant`] | dq electrical dynamics of either kind of motor; eqs. 1–2 discretised exactly (nalgebra) |
+//! | [`flux_plant`] | the flux-map plant: flux linkages as the state, exponential integrator |
+//! | [`inverse_map`] | the inverted flux map `(ψd, ψq) → (id, iq)` the flux-map plant reads |
 //! | [`inverter`] | voltage limit Vdc/√3 and the paper's inverter loss model |
-//! | [`control`] | PI current control with decoupling and back-EMF compensation; reference strategies |
+//! | [`control`] | PI current control (gains from the incremental inductances), flux feed-forward; reference strategies |
 //! | [`dclink`] | constant, scripted, or fuel-cell (Larminie–Dicks) DC link |
 //! | [`vehicle`] | drive cycles, road load, driveline, driver |
 //! | [`sim`] | the loop: timing, power accounting, summary |
@@ -16,6 +18,8 @@
 //! | [`scenario`] | the named scenarios of the CLI |
 pub mod control;
 pub mod dclink;
+pub mod flux_plant;
+pub mod inverse_map;
 pub mod inverter;
 pub mod log;
 pub mod plant;

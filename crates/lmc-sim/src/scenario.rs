@@ -1,7 +1,7 @@
 //! The named scenarios of `lmc-sim` (paper Figs. 9–11, Fig. 2, and drive cycles).
 use std::path::Path;
 
-use lmc_core::{Motor, MotorParams};
+use lmc_io::AnyMotor;
 
 use crate::Error;
 use crate::control::StrategyKind;
@@ -15,7 +15,7 @@ pub const BANDWIDTH_HZ: f64 = 400.0;
 
 /// A dynamo-bench configuration: `speed_rpm` points (linear), `torque_nm` steps, a DC link.
 pub fn dynamo(
-    motor: &Motor,
+    motor: &AnyMotor,
     strategy: StrategyKind,
     speed_rpm: Vec<(f64, f64)>,
     torque_nm: Vec<(f64, f64)>,
@@ -23,7 +23,7 @@ pub fn dynamo(
     duration_s: f64,
 ) -> Config {
     Config {
-        motor: *motor,
+        motor: motor.clone(),
         strategy,
         dc_link,
         inverter: Inverter::default(),
@@ -41,11 +41,11 @@ pub fn dynamo(
 /// Paper Fig. 9 (2000 rpm) / Fig. 10 (6000 rpm): torque steps up to 75 % of the envelope and
 /// back, 0.2 s each, at constant speed and Vdc.
 pub fn torque_steps(
-    motor: &Motor,
+    motor: &AnyMotor,
     strategy: StrategyKind,
     speed_rpm: f64,
 ) -> Result<Config, Error> {
-    let vdc = motor.params().vdc;
+    let vdc = motor.vdc();
     let tmax = motor.max_torque(speed_rpm, vdc)?.torque_nm;
     let steps = [0.0, 0.25, 0.5, 0.75, 0.5, 0.25, 0.0];
     let torque = steps
@@ -70,36 +70,43 @@ pub fn torque_steps(
 
 /// Paper Fig. 11: the maximum torque, then power-limited operation while the dynamo ramps
 /// the speed from 0 to rpm_max over 3 s (the request is above the envelope throughout).
-pub fn envelope(motor: &Motor, strategy: StrategyKind) -> Config {
-    let p = motor.params();
+pub fn envelope(motor: &AnyMotor, strategy: StrategyKind) -> Config {
     dynamo(
         motor,
         strategy,
-        vec![(0.0, 0.0), (0.1, 0.0), (3.1, p.rpm_max)],
+        vec![(0.0, 0.0), (0.1, 0.0), (3.1, motor.rpm_max())],
         vec![(0.0, 1e4)],
-        DcLink::Constant(p.vdc),
+        DcLink::Constant(motor.vdc()),
         3.1,
     )
 }
 
-/// Paper Fig. 2: 80 N·m at 3000 rpm while Vdc drops from 240 V to 210 V in 20 ms.
-pub fn vdc_sag(motor: &Motor, strategy: StrategyKind) -> Config {
-    let v = motor.params().vdc;
+/// Paper Fig. 2: 80 N·m at 3000 rpm while Vdc drops from 240 V to 210 V in 20 ms. On another
+/// motor the same drop relative to its `vdc` (by 12.5 %), at 3000 rpm (at most half its
+/// top speed) and 80 N·m (at most 60 % of its maximum torque there).
+pub fn vdc_sag(motor: &AnyMotor, strategy: StrategyKind) -> Result<Config, Error> {
+    let v = motor.vdc();
+    let speed_rpm = VDC_SAG_RPM.min(0.5 * motor.rpm_max());
+    let torque_nm = VDC_SAG_NM.min(0.6 * motor.max_torque(speed_rpm, v)?.torque_nm);
     let profile = vec![
         (0.0, v),
         (0.1, v),
         (0.12, v * 210.0 / 240.0),
         (0.3, v * 210.0 / 240.0),
     ];
-    dynamo(
+    Ok(dynamo(
         motor,
         strategy,
-        vec![(0.0, 3000.0)],
-        vec![(0.0, 0.0), (0.02, 80.0)],
+        vec![(0.0, speed_rpm)],
+        vec![(0.0, 0.0), (0.02, torque_nm)],
         DcLink::Profile(profile),
         0.3,
-    )
+    ))
 }
+
+/// Speed (rpm) and torque (N·m) of the paper's Fig. 2.
+const VDC_SAG_RPM: f64 = 3000.0;
+const VDC_SAG_NM: f64 = 80.0;
 
 /// The cycles shipped in `data/cycles`.
 pub const CYCLES: [(&str, &str); 4] = [
@@ -113,7 +120,7 @@ pub const CYCLES: [(&str, &str); 4] = [
 /// `data/fuel_cell_stack.toml`; the table is made at the stack's open-circuit voltage (its
 /// largest) and corrected on line, as the paper proposes. Logs at 100 Hz by default.
 pub fn drive_cycle(
-    motor: &Motor,
+    motor: &AnyMotor,
     strategy: StrategyKind,
     cycle: &str,
     data_dir: &Path,
@@ -129,14 +136,7 @@ pub fn drive_cycle(
     let cycle = Cycle::load(cycle, &data_dir.join("cycles").join(file))?;
     let vehicle = Vehicle::load(&data_dir.join("vehicle_fcev.toml"))?;
     let fc = FuelCell::load(&data_dir.join("fuel_cell_stack.toml"))?;
-    let motor = Motor::new(MotorParams {
-        vdc: fc.open_circuit_voltage(),
-        ..*motor.params()
-    })
-    .map_err(|e| Error::Data {
-        path: "motor".into(),
-        message: e.to_string(),
-    })?;
+    let motor = motor.with_vdc(fc.open_circuit_voltage())?;
     let duration_s = cycle.duration_s();
     Ok(Config {
         motor,
@@ -180,14 +180,14 @@ pub struct ScenarioOptions<'a> {
 /// The configuration of `kind` for `motor` and `strategy`.
 pub fn config(
     kind: ScenarioKind,
-    motor: &Motor,
+    motor: &AnyMotor,
     strategy: StrategyKind,
     o: &ScenarioOptions<'_>,
 ) -> Result<Config, Error> {
     Ok(match kind {
         ScenarioKind::TorqueSteps => torque_steps(motor, strategy, o.speed_rpm)?,
         ScenarioKind::Envelope => envelope(motor, strategy),
-        ScenarioKind::VdcSag => vdc_sag(motor, strategy),
+        ScenarioKind::VdcSag => vdc_sag(motor, strategy)?,
         ScenarioKind::DriveCycle => {
             let dir = o.data_dir.ok_or_else(|| Error::Input {
                 message: "drive-cycle needs the data folder (the repository's data/)".into(),

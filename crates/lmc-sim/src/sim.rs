@@ -9,8 +9,9 @@
 //! balance the tests check.
 use std::time::Instant;
 
+use lmc_core::Flags;
 use lmc_core::conventions::{INV_SQRT_3, RPM_TO_RAD_S};
-use lmc_core::{Flags, MachineModel, Motor};
+use lmc_io::AnyMotor;
 use nalgebra::Vector2;
 
 use crate::Error;
@@ -18,7 +19,7 @@ use crate::control::{CurrentController, References, Strategy, StrategyKind};
 use crate::dclink::DcLink;
 use crate::inverter::Inverter;
 use crate::log::{McapLog, Sample};
-use crate::plant::Plant;
+use crate::plant::{Plant, PlantStep};
 use crate::vehicle::VehicleSim;
 
 /// Current-control sampling rate (Hz): 125 µs, the paper's.
@@ -44,8 +45,8 @@ pub enum Mechanics {
 /// A simulation set-up.
 #[derive(Clone, Debug)]
 pub struct Config {
-    /// The motor (plant and strategies).
-    pub motor: Motor,
+    /// The motor (plant and strategies), of either kind.
+    pub motor: AnyMotor,
     /// The reference strategy.
     pub strategy: StrategyKind,
     /// The DC link.
@@ -92,7 +93,8 @@ pub struct Summary {
     pub inverter_j: f64,
     /// Paper's measured motor loss `∫(Vdc·Idc − T_shaft·ω_r − P_inv) dt` (J).
     pub measured_loss_j: f64,
-    /// Change of stored magnetic energy over the run (J).
+    /// Energy put into the magnetic field over the run, `∫1.5·i·dψ` (J; for constant
+    /// parameters the change of `0.75·(Ld·id² + Lq·iq²)`).
     pub magnetic_j: f64,
     /// Energy not delivered because the demand was beyond the envelope,
     /// `(|T_demand| − |T_ref|)·|ω_r|` (J); the demand is the torque command on the dynamo and
@@ -150,12 +152,12 @@ fn step_value(pts: &[(f64, f64)], t: f64) -> f64 {
 /// Run `cfg`, logging to `log` if given.
 pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error> {
     let wall = Instant::now();
-    let motor = cfg.motor;
+    let motor = &cfg.motor;
     let dt = 1.0 / CONTROL_HZ;
-    let strategy = Strategy::new(cfg.strategy, &motor)?;
+    let strategy = Strategy::new(cfg.strategy, motor)?;
     let mut st = State {
-        plant: Plant::new(motor, dt),
-        ctrl: CurrentController::new(&motor, dt, cfg.bandwidth_hz),
+        plant: Plant::new(motor, dt)?,
+        ctrl: CurrentController::new(motor, dt, cfg.bandwidth_hz),
         mech: cfg.mechanics.clone(),
         vdc: cfg.dc_link.largest_voltage(),
         p_dc_prev: 0.0,
@@ -164,12 +166,10 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         duty_pending: Vector2::zeros(),
         saturated: false,
         err2: 0.0,
-        iron: IronCache::new(),
         p_dc_window: 0.0,
     };
     let ticks = (cfg.duration_s * CONTROL_HZ).round() as u64;
     let mut s = Summary::default();
-    let w0 = st.plant.magnetic_energy_j();
     for k in 0..ticks {
         let t = k as f64 * dt;
         let speed_rpm = st.speed_rpm(t);
@@ -177,7 +177,7 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
             st.refresh_references(&strategy, &mut s, t, dt, speed_rpm);
         }
         let tick = st.control_and_plant(cfg, &mut s, t, speed_rpm);
-        let power = Power::account(cfg, &motor, &mut st.iron, &tick);
+        let power = Power::account(cfg, &tick);
         s.add(&power, dt);
         st.account_clipping(&mut s, &power, tick.w_mech, dt);
         if let Some(log) = log.as_deref_mut() {
@@ -188,35 +188,10 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         st.update_dc_link(cfg, k, t + dt, power.p_dc);
     }
     s.simulated_s = ticks as f64 * dt;
-    s.magnetic_j = st.plant.magnetic_energy_j() - w0;
     s.rms_tracking_a = (st.err2 / ticks.max(1) as f64).sqrt();
     s.messages = log.map_or(0, |l| l.messages);
     s.wall_s = wall.elapsed().as_secs_f64();
     Ok(s)
-}
-
-/// The iron-loss factor `c_fe·|ω|^γ`, recomputed only when ω moves by 1e-4 relative.
-struct IronCache {
-    omega: f64,
-    factor: f64,
-}
-
-impl IronCache {
-    fn new() -> Self {
-        IronCache {
-            omega: f64::NAN,
-            factor: 0.0,
-        }
-    }
-
-    fn factor(&mut self, motor: &Motor, omega: f64) -> f64 {
-        if crate::plant::speed_moved(omega, self.omega, 1e-4) {
-            let p = motor.params();
-            self.omega = omega;
-            self.factor = p.c_fe * omega.abs().powf(p.gamma);
-        }
-        self.factor
-    }
 }
 
 /// Everything that evolves from tick to tick.
@@ -234,7 +209,6 @@ struct State {
     duty_pending: Vector2<f64>,
     saturated: bool,
     err2: f64,
-    iron: IronCache,
     p_dc_window: f64,
 }
 
@@ -246,10 +220,8 @@ struct Tick {
     w_mech: f64,
     v_apply: Vector2<f64>,
     saturated: bool,
-    /// Currents at the start and end of the period and their exact mean (A).
-    i0: Vector2<f64>,
-    i1: Vector2<f64>,
-    i_mean: Vector2<f64>,
+    /// The plant's step over the period.
+    step: PlantStep,
 }
 
 /// The power accounting of one period (W; torques N·m). Iron and stray losses act as shaft
@@ -265,24 +237,22 @@ struct Power {
     t_em: f64,
     t_shaft: f64,
     w_mech: f64,
+    /// Energy into the magnetic field over the period (J).
+    field_j: f64,
 }
 
 impl Power {
-    fn account(cfg: &Config, motor: &Motor, iron: &mut IronCache, tick: &Tick) -> Power {
-        let p = motor.params();
-        let m = motor.machine();
-        let (i0, i1, i_mean, omega, w_mech) =
-            (tick.i0, tick.i1, tick.i_mean, tick.omega, tick.w_mech);
-        let i2_mean = 0.5 * (i0.norm_squared() + i1.norm_squared());
+    /// The period's powers: copper loss from the trapezoid of `|i|²`, iron and stray loss
+    /// from the motor's loss model at the mean current, torque from the mean flux and current.
+    fn account(cfg: &Config, tick: &Tick) -> Power {
+        let step = &tick.step;
+        let (i_mean, omega, w_mech) = (step.i_mean, tick.omega, tick.w_mech);
+        let i2_mean = 0.5 * (step.i0.norm_squared() + step.i1.norm_squared());
         let p_elec = 1.5 * tick.v_apply.dot(&i_mean);
-        let p_cu = 1.5 * p.rs * i2_mean;
-        let fe_coeff = iron.factor(motor, omega);
-        let lambda2 = m.flux_sq(i_mean.x, i_mean.y);
-        let (p_fe, p_str) = (
-            fe_coeff * lambda2,
-            p.c_str * omega * omega * i_mean.norm_squared(),
-        );
-        let t_em = motor.torque_nm(i_mean.x, i_mean.y);
+        let p_cu = 1.5 * cfg.motor.rs() * i2_mean;
+        let loss = cfg.motor.model().loss(i_mean.x, i_mean.y, omega);
+        let (p_fe, p_str) = (loss.iron_w, loss.stray_w);
+        let t_em = step.torque_nm(cfg.motor.poles());
         let t_shaft = if w_mech.abs() > 1e-3 {
             t_em - (p_fe + p_str) / w_mech
         } else {
@@ -300,6 +270,7 @@ impl Power {
             t_em,
             t_shaft,
             w_mech,
+            field_j: step.field_energy_j,
         }
     }
 }
@@ -314,6 +285,7 @@ impl Summary {
         self.stray_j += pw.p_str * dt;
         self.inverter_j += pw.p_inv * dt;
         self.measured_loss_j += pw.p_meas * dt;
+        self.magnetic_j += pw.field_j;
     }
 }
 
@@ -339,6 +311,8 @@ impl State {
             Mechanics::Vehicle(v) => v.torque_command(t, dt * REFRESH_TICKS as f64),
         };
         self.refs = strategy.references(self.t_cmd, speed_rpm, self.vdc);
+        self.ctrl
+            .set_operating_point(Vector2::new(self.refs.id_a, self.refs.iq_a));
         let flags = self.refs.flags;
         if flags.contains(Flags::VOLTAGE_LIMITED) {
             s.voltage_limited_refreshes += 1;
@@ -360,7 +334,7 @@ impl State {
         let omega = cfg.motor.omega(speed_rpm);
         let i_meas = match cfg.faults.sensor_stuck {
             Some((t0, id, iq)) if t >= t0 => Vector2::new(id, iq),
-            _ => self.plant.current,
+            _ => self.plant.current(),
         };
         let i_ref = Vector2::new(self.refs.id_a, self.refs.iq_a);
         self.err2 += (i_ref - i_meas).norm_squared();
@@ -379,10 +353,8 @@ impl State {
         } else {
             Vector2::zeros()
         };
-        let i0 = self.plant.current;
-        let i_mean = self.plant.step(v_apply, omega);
-        let i1 = self.plant.current;
-        s.max_current_a = s.max_current_a.max(i1.norm());
+        let step = self.plant.step(v_apply, omega);
+        s.max_current_a = s.max_current_a.max(step.i1.norm());
         if vdc > 0.0 {
             s.max_applied_ratio = s.max_applied_ratio.max(v_apply.norm() / vmax_of(vdc));
         }
@@ -392,9 +364,7 @@ impl State {
             w_mech: speed_rpm * RPM_TO_RAD_S,
             v_apply,
             saturated: sat,
-            i0,
-            i1,
-            i_mean,
+            step,
         }
     }
 
@@ -418,7 +388,7 @@ impl State {
         let refs = &self.refs;
         let idc = pw.p_dc / self.vdc.max(1e-9);
         [
-            vec![tick.i1.x, tick.i1.y],
+            vec![tick.step.i1.x, tick.step.i1.y],
             vec![refs.id_a, refs.iq_a, f64::from(refs.flags.bits())],
             vec![
                 tick.v_apply.x,
@@ -492,23 +462,10 @@ pub fn print_summary(name: &str, s: &Summary) {
     );
 }
 
-/// Parse a motor from `--motor` or the preset.
-/// A flux-map motor file is read and validated, then refused: the simulator's plant is the
-/// constant-parameter one (a flux-map plant is the next step).
-pub fn motor_of(path: Option<&std::path::Path>) -> Result<Motor, Error> {
+/// The motor of `--motor` (either kind) or the paper's.
+pub fn motor_of(path: Option<&std::path::Path>) -> Result<AnyMotor, Error> {
     Ok(match path {
-        Some(p) => match lmc_io::load_motor_spec(p)? {
-            lmc_io::MotorSpec::Constant(m) => m.motor,
-            lmc_io::MotorSpec::FluxMap(m) => {
-                return Err(Error::Input {
-                    message: format!(
-                        "{}: `{}` is a flux-map motor; the simulator's plant is constant-parameter (Ld, Lq, psi_m) so far, so it cannot run it yet",
-                        p.display(),
-                        m.name
-                    ),
-                });
-            }
-        },
-        None => Motor::paper(),
+        Some(p) => lmc_io::load_motor_spec(p)?.into(),
+        None => AnyMotor::Constant(lmc_core::Motor::paper()),
     })
 }

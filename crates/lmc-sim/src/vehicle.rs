@@ -60,9 +60,8 @@ impl Cycle {
         let v = interpolate(&self.points, t_s);
         let k = self
             .points
-            .iter()
-            .position(|p| p.0 > t_s)
-            .unwrap_or(self.points.len() - 1)
+            .partition_point(|p| p.0 <= t_s)
+            .min(self.points.len() - 1)
             .max(1);
         let (a, b) = (self.points[k - 1], self.points[k]);
         (v, (b.1 - a.1) / (b.0 - a.0))

@@ -23,13 +23,32 @@ fn vdc_sag_run_prints_a_summary_and_writes_the_log() {
     assert!(mcap::MessageStream::new(&bytes).unwrap().count() > 1000);
 }
 
+/// A flux-map motor runs every strategy side by side (the PM270L8 of `data/flux-maps`).
+#[test]
+fn a_flux_map_motor_runs_with_compare() {
+    let pm270l8 = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/flux-maps/pm270l8/pm270l8.toml");
+    let o = sim()
+        .args(["vdc-sag", "--compare", "--motor", pm270l8.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    for needle in [
+        "VdcSag / lmc",
+        "VdcSag / mtpa",
+        "VdcSag / exact",
+        "lmc saves",
+    ] {
+        assert!(text.contains(needle), "{needle}: {text}");
+    }
+}
+
 #[test]
 fn bad_inputs_are_errors() {
     let dir = tempfile::tempdir().unwrap();
     let bad_motor = dir.path().join("m.toml");
     std::fs::write(&bad_motor, "name = \"x\"\nld = 1.0\n").unwrap();
-    let pm270l8 = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data/flux-maps/pm270l8/pm270l8.toml");
     for (args, needle) in [
         (
             vec!["torque-steps", "--motor", bad_motor.to_str().unwrap()],
@@ -40,10 +59,6 @@ fn bad_inputs_are_errors() {
             "cannot read",
         ),
         (vec!["drive-cycle", "--cycle", "nope"], "unknown cycle"),
-        (
-            vec!["torque-steps", "--motor", pm270l8.to_str().unwrap()],
-            "is a flux-map motor",
-        ),
         (
             vec!["drive-cycle", "--data", dir.path().to_str().unwrap()],
             "cannot read",

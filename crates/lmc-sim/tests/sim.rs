@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use lmc_core::{Motor, MotorParams};
+use lmc_io::AnyMotor;
 use lmc_sim::control::StrategyKind;
 use lmc_sim::log::{CHANNELS, McapLog};
 use lmc_sim::plant::{expm2, expm2_reference};
@@ -51,7 +52,8 @@ fn torque_step_settles_and_energy_balances() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("steps.mcap");
     let motor = Motor::paper();
-    let cfg = scenario::torque_steps(&motor, StrategyKind::Lmc, 2000.0).unwrap();
+    let cfg =
+        scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Lmc, 2000.0).unwrap();
     let mut log = McapLog::create(&path).unwrap();
     let s = run(&cfg, Some(&mut log)).unwrap();
     log.finish().unwrap();
@@ -93,7 +95,7 @@ fn vdc_sag_keeps_references_inside_the_shrunken_ellipse() {
     let path = dir.path().join("sag.mcap");
     let motor = Motor::paper();
     let m = motor.machine();
-    let cfg = scenario::vdc_sag(&motor, StrategyKind::Lmc);
+    let cfg = scenario::vdc_sag(&AnyMotor::Constant(motor), StrategyKind::Lmc).unwrap();
     let mut log = McapLog::create(&path).unwrap();
     run(&cfg, Some(&mut log)).unwrap();
     log.finish().unwrap();
@@ -129,17 +131,17 @@ fn vdc_sag_keeps_references_inside_the_shrunken_ellipse() {
 fn lmc_loses_less_than_mtpa_on_the_strong_iron_motor() {
     let motor = Motor::new(MotorParams::STRONG_IRON_LOSS).unwrap();
     let lmc = run(
-        &scenario::torque_steps(&motor, StrategyKind::Lmc, 2000.0).unwrap(),
+        &scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Lmc, 2000.0).unwrap(),
         None,
     )
     .unwrap();
     let mtpa = run(
-        &scenario::torque_steps(&motor, StrategyKind::Mtpa, 2000.0).unwrap(),
+        &scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Mtpa, 2000.0).unwrap(),
         None,
     )
     .unwrap();
     let exact = run(
-        &scenario::torque_steps(&motor, StrategyKind::Exact, 2000.0).unwrap(),
+        &scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Exact, 2000.0).unwrap(),
         None,
     )
     .unwrap();
@@ -156,11 +158,25 @@ fn lmc_loses_less_than_mtpa_on_the_strong_iron_motor() {
 #[test]
 fn drive_cycle_data_loads_and_a_short_run_is_sane() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data");
-    let mut cfg = scenario::drive_cycle(&Motor::paper(), StrategyKind::Lmc, "udds", &data).unwrap();
+    let mut cfg = scenario::drive_cycle(
+        &AnyMotor::Constant(Motor::paper()),
+        StrategyKind::Lmc,
+        "udds",
+        &data,
+    )
+    .unwrap();
     cfg.duration_s = 60.0;
     let s = run(&cfg, None).unwrap();
     assert!(s.dc_j > 0.0 && s.energy_balance_error().abs() < 1e-4);
-    assert!(scenario::drive_cycle(&Motor::paper(), StrategyKind::Lmc, "nope", &data).is_err());
+    assert!(
+        scenario::drive_cycle(
+            &AnyMotor::Constant(Motor::paper()),
+            StrategyKind::Lmc,
+            "nope",
+            &data
+        )
+        .is_err()
+    );
 }
 
 /// Faults: the run goes on, nothing becomes NaN, the inverter never applies more than
@@ -194,7 +210,7 @@ fn faults_keep_the_simulation_bounded_and_flagged() {
     };
     // Vdc collapsing to near zero at 3000 rpm, 80 N·m.
     let collapse = scenario::dynamo(
-        &motor,
+        &AnyMotor::Constant(motor),
         StrategyKind::Lmc,
         vec![(0.0, 3000.0)],
         vec![(0.0, 80.0)],
@@ -206,7 +222,7 @@ fn faults_keep_the_simulation_bounded_and_flagged() {
     assert!(s.voltage_limited_refreshes > 0);
     // A NaN torque command.
     let nan = scenario::dynamo(
-        &motor,
+        &AnyMotor::Constant(motor),
         StrategyKind::Lmc,
         vec![(0.0, 2000.0)],
         vec![(0.0, 50.0), (0.05, f64::NAN), (0.1, 50.0)],
@@ -222,7 +238,7 @@ fn faults_keep_the_simulation_bounded_and_flagged() {
     );
     // A speed above rpm_max.
     let over = scenario::dynamo(
-        &motor,
+        &AnyMotor::Constant(motor),
         StrategyKind::Lmc,
         vec![(0.0, 10_000.0), (0.1, 14_000.0)],
         vec![(0.0, 30.0)],
@@ -233,7 +249,8 @@ fn faults_keep_the_simulation_bounded_and_flagged() {
     check("over-speed", &s);
     assert!(s.invalid_input_refreshes > 0, "over-speed not flagged");
     // A current sensor stuck at zero from 50 ms on.
-    let mut stuck = scenario::torque_steps(&motor, StrategyKind::Lmc, 2000.0).unwrap();
+    let mut stuck =
+        scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Lmc, 2000.0).unwrap();
     stuck.duration_s = 0.3;
     stuck.faults = Faults {
         sensor_stuck: Some((0.05, 0.0, 0.0)),

@@ -1,0 +1,322 @@
+//! The flux-map plant against analytic truth: a constant-parameter machine sampled as a map
+//! must behave as the exact linear plant; on a strongly saturated machine (flux from a
+//! co-energy, so reciprocal) the inverted map must invert the analytic flux, the energy
+//! must balance and torque steps must settle on their commands.
+use std::sync::Arc;
+
+use lmc_core::fluxmap_motor::{FluxMapParams, IronLoss};
+use lmc_core::{Motor, VoltageModel};
+use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};
+use lmc_sim::control::StrategyKind;
+use lmc_sim::inverse_map::InverseFluxMap;
+use lmc_sim::log::McapLog;
+use lmc_sim::plant::Plant;
+use lmc_sim::scenario;
+use lmc_sim::sim::run;
+use nalgebra::Vector2;
+
+/// The strongly saturated machine: `W' = ψm·id + Ld/2·id² − (a/3)·Ld·id³/I0 + Lq/2·iq²
+/// − (b/4)·Lq·iq⁴/I0² − (k/2)·(Ld/I0)·id·iq²` with a = k = 0.3, b = 0.25 (the incremental
+/// Lq falls to 25 % of its small-signal value at 400 A and stays positive over the whole
+/// grid, to 1.1·Imax), the fluxes its partial derivatives.
+fn saturated(id: f64, iq: f64) -> (f64, f64) {
+    let (psi_m, ld, lq, i0, a, b, k) = (0.074, 375e-6, 835e-6, 400.0, 0.3, 0.25, 0.3);
+    (
+        psi_m + ld * id - a * ld * id * id / i0 - 0.5 * k * ld / i0 * iq * iq,
+        lq * iq - b * lq * iq.powi(3) / (i0 * i0) - k * ld / i0 * id * iq,
+    )
+}
+
+/// The paper's motor as flux: `(Ld·id + ψm, Lq·iq)`.
+fn linear(id: f64, iq: f64) -> (f64, f64) {
+    let m = Motor::paper();
+    let p = m.params();
+    (p.ld * id + p.psi_m, p.lq * iq)
+}
+
+/// A flux-map motor of `flux` sampled on an `n × n` grid over id ∈ [−1.1·Imax, 0.1·Imax],
+/// iq ∈ [−1.1·Imax, 1.1·Imax], with the paper motor's constants and eq. 7 iron loss.
+fn map_motor(flux: impl Fn(f64, f64) -> (f64, f64), n: usize, c_fe: f64) -> AnyMotor {
+    let p = *Motor::paper().params();
+    let axis = |lo: f64, hi: f64| -> Vec<f64> {
+        (0..n)
+            .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
+            .collect()
+    };
+    let (id_a, iq_a) = (
+        axis(-1.1 * p.i_max, 0.1 * p.i_max),
+        axis(-1.1 * p.i_max, 1.1 * p.i_max),
+    );
+    let (mut psi_d_wb, mut psi_q_wb) = (Vec::new(), Vec::new());
+    for &iq in &iq_a {
+        for &id in &id_a {
+            let (d, q) = flux(id, iq);
+            psi_d_wb.push(d);
+            psi_q_wb.push(q);
+        }
+    }
+    let map = OwnedFluxMap {
+        id_a,
+        iq_a,
+        psi_d_wb,
+        psi_q_wb,
+        torque_nm: None,
+        losses_w: [Vec::new(), Vec::new(), Vec::new()],
+        mirrored: false,
+    };
+    let params = FluxMapParams {
+        poles: p.poles,
+        rs: p.rs,
+        i_max: p.i_max,
+        vdc: p.vdc,
+        rpm_max: p.rpm_max,
+        c_str: p.c_str,
+        iron: IronLoss::Steinmetz {
+            c_fe,
+            gamma: p.gamma,
+        },
+        voltage_model: VoltageModel::NoOhmicDrop,
+    };
+    let m = NamedFluxMapMotor::new("test".into(), "test.csv".into(), map, params).unwrap();
+    AnyMotor::FluxMap(Arc::new(m))
+}
+
+/// A deterministic pseudo-random sequence in [−1, 1).
+fn noise(seed: &mut u64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    (*seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
+/// Exactness: with the current affine in the flux, the exponential integrator of the
+/// flux-map plant is the exact solution, so it must follow the closed-form linear plant
+/// step for step under any voltage (here the steady-state voltage of a wandering current
+/// target plus ±5 V noise, at speeds from standstill to 9000 rpm).
+#[test]
+fn a_linear_machine_as_a_map_follows_the_exact_linear_plant() {
+    let paper = Motor::paper();
+    let constant = AnyMotor::Constant(paper);
+    let mapped = map_motor(linear, 9, paper.params().c_fe);
+    let dt = 125e-6;
+    let (mut a, mut b) = (
+        Plant::new(&constant, dt).unwrap(),
+        Plant::new(&mapped, dt).unwrap(),
+    );
+    let mut seed = 7;
+    let mut worst: f64 = 0.0;
+    for (k, rpm) in (0..6000).map(|k| (k, 1500.0 * (k / 1000) as f64)) {
+        let omega = paper.omega(rpm);
+        let phase = k as f64 * 2e-3;
+        let (id_t, iq_t) = (-150.0 + 100.0 * phase.sin(), 200.0 * (0.7 * phase).cos());
+        let (vd, vq) = paper.steady_state_voltage(id_t, iq_t, omega);
+        let v = Vector2::new(vd + 5.0 * noise(&mut seed), vq + 5.0 * noise(&mut seed));
+        let (sa, sb) = (a.step(v, omega), b.step(v, omega));
+        worst = worst
+            .max((sa.i1 - sb.i1).norm())
+            .max((sa.psi_mean - sb.psi_mean).norm() * 1e3);
+        assert!((sa.field_energy_j - sb.field_energy_j).abs() < 1e-6);
+    }
+    println!("largest current difference {worst:.2e} A");
+    assert!(
+        worst < 1e-6,
+        "flux-map plant departs from the exact plant by {worst} A"
+    );
+}
+
+/// The inverted table of the saturated machine against the analytic flux: within 0.1 A
+/// over 80 % of the current circle, and within 20 A up to the circle, where the flux
+/// rectangle's unreachable corners bend it (the plant polishes its value by Newton steps on
+/// the forward map, checked below); its slopes invert the incremental inductances.
+#[test]
+fn the_inverted_table_inverts_the_saturated_flux() {
+    let m = map_motor(saturated, 25, 1.5);
+    let AnyMotor::FluxMap(named) = &m else {
+        unreachable!()
+    };
+    let inverse = InverseFluxMap::new(named.motor()).unwrap();
+    let (mut inner, mut outer, mut worst_slope): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut seed = 3;
+    for _ in 0..2000 {
+        // Uniform over the half disc id ≤ 0 of radius Imax.
+        let r = 400.0 * (0.5 + 0.5 * noise(&mut seed)).sqrt();
+        let phi = std::f64::consts::FRAC_PI_2 * (2.0 + noise(&mut seed));
+        let (id, iq) = (r * phi.cos(), r * phi.sin());
+        let (d, q) = saturated(id, iq);
+        let (ci, cq) = inverse.current(d, q);
+        let e = (ci.value - id).hypot(cq.value - iq);
+        if r <= 320.0 {
+            inner = inner.max(e);
+            // (∂i/∂ψ)·(∂ψ/∂i) = I, the latter by central differences of the analytic flux.
+            let h = 1e-3;
+            let (dp, dm) = (saturated(id + h, iq), saturated(id - h, iq));
+            let (qp, qm) = (saturated(id, iq + h), saturated(id, iq - h));
+            let l = [
+                [(dp.0 - dm.0) / (2.0 * h), (qp.0 - qm.0) / (2.0 * h)],
+                [(dp.1 - dm.1) / (2.0 * h), (qp.1 - qm.1) / (2.0 * h)],
+            ];
+            let g = nalgebra::Matrix2::new(ci.d_id, ci.d_iq, cq.d_id, cq.d_iq);
+            let l = nalgebra::Matrix2::new(l[0][0], l[0][1], l[1][0], l[1][1]);
+            let e = (g * l - nalgebra::Matrix2::identity()).abs().max();
+            worst_slope = worst_slope.max(e);
+        } else {
+            outer = outer.max(e);
+        }
+    }
+    println!(
+        "inverted table: {inner:.2e} A within 0.8·Imax, {outer:.2e} A beyond; slope product error {worst_slope:.2e}"
+    );
+    assert!(inner < 0.1, "inverse current error {inner} A");
+    assert!(
+        outer < 20.0,
+        "inverse current error {outer} A near the circle"
+    );
+    assert!(worst_slope < 0.02, "inverse slopes off by {worst_slope}");
+}
+
+/// The saturated plant, its flux steered along a wandering target, against the analytic machine: its current
+/// reproduces its flux state through the analytic flux (to the map's interpolation error,
+/// 2e-5 Wb), and the field energy it reports, `Σ 1.5·ī·Δψ`, is the change of the analytic
+/// magnetic energy `1.5·(ψ·i − W'(i))` (the machine is reciprocal, so that is a state
+/// function) to 1e-4 of the energy swing.
+#[test]
+fn the_saturated_plant_keeps_flux_current_and_energy_consistent() {
+    let (psi_m, ld, lq, i0, a, b, k) = (0.074, 375e-6, 835e-6, 400.0, 0.3, 0.25, 0.3);
+    let coenergy = |id: f64, iq: f64| {
+        psi_m * id + 0.5 * ld * id * id - a / 3.0 * ld * id.powi(3) / i0 + 0.5 * lq * iq * iq
+            - 0.25 * b * lq * iq.powi(4) / (i0 * i0)
+            - 0.5 * k * ld / i0 * id * iq * iq
+    };
+    let energy = |i: Vector2<f64>| {
+        let (d, q) = saturated(i.x, i.y);
+        1.5 * (d * i.x + q * i.y - coenergy(i.x, i.y))
+    };
+    let m = map_motor(saturated, 25, 1.5);
+    let mut plant = Plant::new(&m, 125e-6).unwrap();
+    let w0 = energy(plant.current());
+    let (mut sum, mut swing, mut worst_flux): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut seed = 11;
+    let omega = m.omega(3000.0);
+    for k in 0..8000 {
+        let phase = k as f64 * 1.5e-3;
+        let (id_t, iq_t) = (-200.0 + 150.0 * phase.sin(), 380.0 * (0.6 * phase).cos());
+        // Flux tracking: v = rs·i_t − (ω·ψq, −ω·ψd) + g·(ψ_t − ψ) + noise.
+        let (d, q) = saturated(id_t, iq_t);
+        let psi = plant.flux();
+        let g = 300.0;
+        let v = Vector2::new(
+            0.0095 * id_t - omega * psi.y + g * (d - psi.x) + 3.0 * noise(&mut seed),
+            0.0095 * iq_t + omega * psi.x + g * (q - psi.y) + 3.0 * noise(&mut seed),
+        );
+        let step = plant.step(v, omega);
+        sum += step.field_energy_j;
+        swing = swing.max((energy(step.i1) - w0).abs());
+        let (d, q) = saturated(step.i1.x, step.i1.y);
+        worst_flux = worst_flux.max((Vector2::new(d, q) - plant.flux()).norm());
+    }
+    let analytic = energy(plant.current()) - w0;
+    println!(
+        "flux mismatch {worst_flux:.2e} Wb; field energy {sum:.4} J vs analytic {analytic:.4} J (swing {swing:.3} J)"
+    );
+    assert!(
+        worst_flux < 2e-5,
+        "current and flux disagree by {worst_flux} Wb"
+    );
+    assert!(
+        swing > 1.0,
+        "the run should move the field energy (swing {swing} J)"
+    );
+    assert!((sum - analytic).abs() < 1e-4 * swing);
+}
+
+/// Torque steps on the saturated machine with the lmc flux table: the energy balance of the
+/// paper's measured loss closes, and the electromagnetic torque (from the plant's flux and
+/// current) settles on each command within 1 % of the largest step.
+#[test]
+fn torque_steps_on_a_saturated_map_settle_and_balance() {
+    let m = map_motor(saturated, 25, 1.5);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("steps.mcap");
+    let cfg = scenario::torque_steps(&m, StrategyKind::Lmc, 3000.0).unwrap();
+    let mut log = McapLog::create(&path).unwrap();
+    let s = run(&cfg, Some(&mut log)).unwrap();
+    log.finish().unwrap();
+    println!("energy balance error {:.2e}", s.energy_balance_error());
+    assert!(s.energy_balance_error().abs() < 1e-6);
+    assert!(s.iron_j > 0.0 && s.copper_j > 0.0 && s.shaft_j > 0.0);
+    let bytes = std::fs::read(&path).unwrap();
+    let mut torque = Vec::new();
+    for msg in mcap::MessageStream::new(&bytes).unwrap() {
+        let msg = msg.unwrap();
+        if msg.channel.topic == "/torque" {
+            let v: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
+            let g = |k: &str| v[k].as_f64().unwrap();
+            torque.push((
+                msg.log_time as f64 * 1e-9,
+                g("command_nm"),
+                g("electromagnetic_nm"),
+            ));
+        }
+    }
+    let t_max = torque.iter().map(|t| t.1.abs()).fold(0.0, f64::max);
+    assert!(t_max > 50.0, "largest command {t_max} N·m");
+    // 10 ms before each step change (steps every 0.2 s from 0.05 s on).
+    for k in 0..6 {
+        let t_check = 0.24 + 0.2 * k as f64;
+        let row = torque.iter().find(|t| t.0 >= t_check).unwrap();
+        let err = (row.2 - row.1).abs();
+        assert!(
+            err < 0.01 * t_max,
+            "at {t_check} s: torque {} vs command {} N·m",
+            row.2,
+            row.1
+        );
+    }
+}
+
+/// The current controller's gains follow the incremental inductances: at a saturated
+/// operating point a q-current step settles to 2 % within 3 ms, as on the linear machine.
+#[test]
+fn a_current_step_on_the_saturated_machine_settles_fast() {
+    let m = map_motor(saturated, 25, 1.5);
+    let mut cfg = scenario::dynamo(
+        &m,
+        StrategyKind::Exact,
+        vec![(0.0, 2000.0)],
+        vec![(0.0, 60.0), (0.05, 140.0)],
+        lmc_sim::dclink::DcLink::Constant(240.0),
+        0.08,
+    );
+    cfg.log_every = 1;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("step.mcap");
+    let mut log = McapLog::create(&path).unwrap();
+    run(&cfg, Some(&mut log)).unwrap();
+    log.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let (mut meas, mut refs) = (Vec::new(), Vec::new());
+    for msg in mcap::MessageStream::new(&bytes).unwrap() {
+        let msg = msg.unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
+        let t = msg.log_time as f64 * 1e-9;
+        match msg.channel.topic.as_str() {
+            "/plant/current" => meas.push((t, v["iq_a"].as_f64().unwrap())),
+            "/control/current_ref" => refs.push((t, v["iq_a"].as_f64().unwrap())),
+            _ => {}
+        }
+    }
+    let at = |t: f64| meas.iter().position(|m| m.0 >= t).unwrap();
+    let (k0, k1) = (at(0.05), at(0.079));
+    let (before, target) = (meas[k0 - 1].1, refs[k0 + 20].1);
+    let step = (target - before).abs();
+    assert!(step > 50.0, "step {step} A");
+    let settled = (k0..k1)
+        .find(|&k| (k..k1).all(|j| (meas[j].1 - target).abs() <= 0.02 * step))
+        .unwrap();
+    let settle_s = meas[settled].0 - meas[k0].0;
+    println!(
+        "iq step {step:.1} A settles to 2 % in {:.2} ms",
+        settle_s * 1e3
+    );
+    assert!(settle_s < 3e-3, "settling {settle_s} s");
+}
