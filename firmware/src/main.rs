@@ -13,7 +13,7 @@ use cortex_m::peripheral::{SYST, syst::SystClkSource};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use lmc_core::fluxmap_table::FluxTable;
-use lmc_core::{Command, Table};
+use lmc_core::{Command, Flags, Table};
 use panic_semihosting as _;
 
 mod generated {
@@ -30,15 +30,49 @@ mod fluxmap_vectors;
 /// A host vector: `(torque_nm, speed_rpm, vdc, id bits, iq bits, flags)`.
 type Vector = (f32, f32, f32, u32, u32, u16);
 
-/// Mismatches of `lookup` against `vectors`, and instructions per lookup (min, median, max)
-/// measured by SysTick under `qemu -icount shift=0`, loop overhead `overhead` removed.
+/// The per-tick paths a vector takes, by its host flags: interior (neither voltage-limited
+/// nor derated), on the voltage (flux) limit, derated.
+const PATHS: [&str; 3] = ["interior", "voltage-limited", "derated"];
+
+fn path_of(flags: u16) -> usize {
+    let f = Flags::from_bits_truncate(flags);
+    if f.contains(Flags::DERATED) {
+        2
+    } else if f.contains(Flags::VOLTAGE_LIMITED) {
+        1
+    } else {
+        0
+    }
+}
+
+/// `(count, median)` of the instructions of the vectors that take `path`.
+fn path_median(
+    vectors: &[Vector],
+    per_call: &[u32],
+    path: usize,
+    scratch: &mut [u32],
+) -> (usize, u32) {
+    let mut n = 0;
+    for (v, &c) in vectors.iter().zip(per_call) {
+        if path_of(v.5) == path {
+            scratch[n] = c;
+            n += 1;
+        }
+    }
+    scratch[..n].sort_unstable();
+    (n, if n > 0 { scratch[n / 2] } else { 0 })
+}
+
+/// Mismatches of `lookup` against `vectors`, and instructions per lookup (min, median, max;
+/// and `(count, median)` per path of [`PATHS`]) measured by SysTick under
+/// `qemu -icount shift=0`, loop overhead `overhead` removed.
 fn run_vectors(
     syst: &mut SYST,
     vectors: &[Vector],
     per_call: &mut [u32],
     overhead: u32,
     lookup: impl Fn(f32, f32, f32) -> Command,
-) -> (u32, u32, u32, u32) {
+) -> (u32, u32, u32, u32, [(usize, u32); 3]) {
     let ns_per_tick = 1_000_000_000 / CORE_HZ;
     let mut mismatches = 0u32;
     for (k, &(t, s, v, id, iq, flags)) in vectors.iter().enumerate() {
@@ -47,7 +81,16 @@ fn run_vectors(
             mismatches += 1;
             hprintln!(
                 "mismatch #{}: lookup({}, {}, {}) = ({}, {}, {:#x}), host ({}, {}, {:#x})",
-                k, t, s, v, c.id_a, c.iq_a, c.flags.bits(), f32::from_bits(id), f32::from_bits(iq), flags
+                k,
+                t,
+                s,
+                v,
+                c.id_a,
+                c.iq_a,
+                c.flags.bits(),
+                f32::from_bits(id),
+                f32::from_bits(iq),
+                flags
             );
         }
         syst.clear_current();
@@ -62,10 +105,18 @@ fn run_vectors(
         let end = SYST::get_current();
         per_call[k] = (elapsed_ticks(start, end) * ns_per_tick / REPEAT).saturating_sub(overhead);
     }
-    let per_call = &mut per_call[..vectors.len()];
+    let n = vectors.len();
+    let mut scratch = [0u32; 256];
+    let paths = [0, 1, 2].map(|p| path_median(vectors, &per_call[..n], p, &mut scratch));
+    let per_call = &mut per_call[..n];
     per_call.sort_unstable();
-    let n = per_call.len();
-    (mismatches, per_call[0], per_call[n / 2], per_call[n - 1])
+    (
+        mismatches,
+        per_call[0],
+        per_call[n / 2],
+        per_call[n - 1],
+        paths,
+    )
 }
 
 /// QEMU's MPS2 core clock (Hz): one SysTick tick is 40 ns, i.e. 40 instructions at shift=0.
@@ -122,18 +173,40 @@ fn main() -> ! {
     let overhead = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / REPEAT;
     let mut per_call = [0u32; 256];
     let mut mismatches = 0;
-    let runs: [(&str, &[Vector]); 2] = [("paper table", &vectors::VECTORS), ("flux-map table (PM270L8)", &fluxmap_vectors::FLUX_VECTORS)];
+    let runs: [(&str, &[Vector]); 2] = [
+        ("paper table", &vectors::VECTORS),
+        ("flux-map table (PM270L8)", &fluxmap_vectors::FLUX_VECTORS),
+    ];
     for (k, (name, set)) in runs.iter().enumerate() {
-        let (bad, min, median, max) = if k == 0 {
-            run_vectors(syst, set, &mut per_call, overhead, |t, s, v| table.lookup(t, s, v))
+        let (bad, min, median, max, paths) = if k == 0 {
+            run_vectors(syst, set, &mut per_call, overhead, |t, s, v| {
+                table.lookup(t, s, v)
+            })
         } else {
-            run_vectors(syst, set, &mut per_call, overhead, |t, s, v| flux.lookup(t, s, v))
+            run_vectors(syst, set, &mut per_call, overhead, |t, s, v| {
+                flux.lookup(t, s, v)
+            })
         };
         mismatches += bad;
         hprintln!(
             "lmc firmware: {}: {} vectors, {} mismatches; instructions per lookup (qemu -icount, loop overhead {} removed, +-{}): min {} median {} max {}",
-            name, set.len(), bad, overhead, ns_per_tick / REPEAT + 1, min, median, max
+            name,
+            set.len(),
+            bad,
+            overhead,
+            ns_per_tick / REPEAT + 1,
+            min,
+            median,
+            max
         );
+        for (path, (count, median)) in PATHS.iter().zip(paths) {
+            hprintln!(
+                "lmc firmware:   {}: {} vectors, median {}",
+                path,
+                count,
+                median
+            );
+        }
     }
     hprintln!(
         "lmc firmware: Table::new {} instructions (+-{})",

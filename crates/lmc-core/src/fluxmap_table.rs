@@ -134,6 +134,24 @@ fn cell(pos: f32, n: usize) -> (usize, f32) {
     interp::cell(interp::at_least_zero(pos), (n - 2) as i32)
 }
 
+/// `[t[k], t[k + 1]]`, zeros where out of range (never for a validated table: one bounds
+/// check per pair of neighbours).
+#[inline]
+fn pair(t: &[f32], k: usize) -> [f32; 2] {
+    match t.get(k..k + 2) {
+        Some(&[a, b]) => [a, b],
+        _ => [0.0; 2],
+    }
+}
+
+/// How a command's torque is known: from the fluxes at its currents, or as the table's
+/// envelope torque.
+#[derive(Clone, Copy)]
+enum Made {
+    Flux(f32, f32),
+    Torque(f32),
+}
+
 /// Why a table's data was rejected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FluxTableError {
@@ -198,26 +216,15 @@ impl<'a> FluxTable<'a> {
         let (sign, q) = if iq < 0.0 { (-1.0, -iq) } else { (1.0, iq) };
         let (i, fx) = cell((id + self.h.i_max) * self.inv_hd, l.n_fd);
         let (j, fy) = cell(q * self.inv_hq, l.n_fq);
-        let at = |plane: usize, i: usize, j: usize| {
-            self.psi
-                .get(plane * l.n_fd * l.n_fq + j * l.n_fd + i)
-                .copied()
-                .unwrap_or(0.0)
-        };
+        let plane = l.n_fd * l.n_fq;
         let mut out = [0.0f32; 6];
-        for plane in 0..2 {
-            let (a, b, c, d) = (
-                at(plane, i, j),
-                at(plane, i + 1, j),
-                at(plane, i, j + 1),
-                at(plane, i + 1, j + 1),
-            );
-            let v = lerp(lerp(a, b, fx), lerp(c, d, fx), fy);
-            let dv_d = lerp(b - a, d - c, fy) * self.inv_hd;
-            let dv_q = lerp(c - a, d - b, fx) * self.inv_hq;
-            out[plane] = v;
-            out[2 + 2 * plane] = dv_d;
-            out[3 + 2 * plane] = dv_q;
+        for p in 0..2 {
+            let base = p * plane + j * l.n_fd + i;
+            let ([a, b], [c, d]) = (pair(self.psi, base), pair(self.psi, base + l.n_fd));
+            let (lo, hi) = (lerp(a, b, fx), lerp(c, d, fx));
+            out[p] = lerp(lo, hi, fy);
+            out[2 + 2 * p] = lerp(b - a, d - c, fy) * self.inv_hd;
+            out[3 + 2 * p] = (hi - lo) * self.inv_hq;
         }
         // ψd even, ψq odd in iq.
         out[1] *= sign;
@@ -238,19 +245,14 @@ impl<'a> FluxTable<'a> {
     ) -> (f32, f32, f32) {
         let n_t = self.h.layout.n_torque;
         let (r, fr) = cell(row_pos, n_rows);
-        let s0 = scale.get(r).copied().unwrap_or(0.0);
-        let s1 = scale.get(r + 1).copied().unwrap_or(0.0);
+        let [s0, s1] = pair(scale, r);
         let tmax = lerp(s0, s1, fr);
         let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
         let tau = if tau < 1.0 { tau } else { 1.0 };
         let (c, fc) = cell(tau * (n_t - 1) as f32, n_t);
         let two = |t: &[f32]| {
-            let at = |r: usize, c: usize| t.get(r * n_t + c).copied().unwrap_or(0.0);
-            lerp(
-                lerp(at(r, c), at(r, c + 1), fc),
-                lerp(at(r + 1, c), at(r + 1, c + 1), fc),
-                fr,
-            )
+            let ([a, b], [c0, d]) = (pair(t, r * n_t + c), pair(t, (r + 1) * n_t + c));
+            lerp(lerp(a, b, fc), lerp(c0, d, fc), fr)
         };
         (two(a), two(b), tmax)
     }
@@ -258,24 +260,89 @@ impl<'a> FluxTable<'a> {
     /// The per-tick path: current references for `torque_nm` (either sign) at `speed_rpm`
     /// (either sign) and the actual DC-link voltage `vdc`. Never panics, never NaN.
     ///
-    /// One flux-grid evaluation where the interior point is feasible (a Newton step on the
-    /// torque, the fluxes updated to first order), [`FLUX_NEWTON_STEPS`] more where it is
-    /// not: Newton on torque and flux limit together (2 × 2) from the flux-limit table's point.
+    /// The envelope `T_env` at the equivalent speed first: beyond it the request derates to
+    /// the flux-limit table's envelope point (no flux-grid evaluation). Otherwise the interior
+    /// point with a Newton step on the torque (one flux-grid evaluation, the fluxes updated
+    /// to first order) and the voltage check; where that fails, [`FLUX_NEWTON_STEPS`] Newton
+    /// steps on torque and flux limit together (2 × 2) from the flux-limit table's point.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN slopes must take the stopping branch
     pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
         let h = &self.h;
         let l = h.layout;
-        let k = h.torque_const;
         let (torque, speed, vdc, mut flags) = sanitise(torque_nm, speed_rpm, vdc, h.rpm_max);
         let sign = if torque < 0.0 { -1.0 } else { 1.0 };
-        let mut t = torque.abs();
-        let row = (if speed < h.rpm_max { speed } else { h.rpm_max }) * (l.n_speed - 1) as f32
+        let t = torque.abs();
+        let omega = speed * h.rad_s_per_rpm;
+        let vmax = vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32;
+        let eq = if vdc > 0.0 {
+            speed * h.vdc / vdc
+        } else {
+            f32::INFINITY
+        };
+        let eq_pos = (if eq < h.eq_speed_max {
+            eq
+        } else {
+            h.eq_speed_max
+        }) * (l.n_eq - 1) as f32
+            / h.eq_speed_max;
+        let fw = (self.id_fw_a, self.iq_fw_a, self.tenv_nm);
+        let (r, fr) = cell(eq_pos, l.n_eq);
+        let [e0, e1] = pair(self.tenv_nm, r);
+        let tenv = lerp(e0, e1, fr);
+        if t > tenv || eq > h.eq_speed_max {
+            // The envelope point, as the table holds it (on the envelope the Jacobian is
+            // singular: no Newton step); it makes the envelope torque. The envelope is on
+            // the flux limit where it is below the current-limited maximum.
+            flags |= Flags::DERATED;
+            let current_limited = self.tmax_nm.first().copied().unwrap_or(0.0);
+            if tenv < (1.0 - MARGIN) * current_limited || eq > h.eq_speed_max {
+                flags |= Flags::VOLTAGE_LIMITED;
+            }
+            let (id, iq, _) = self.interpolate(fw, l.n_eq, eq_pos, f32::INFINITY);
+            return self.finish(id, iq, Made::Torque(tenv), sign, flags);
+        }
+        let (id0, iq0) = self.interior(t, speed);
+        let (id, iq, pd, pq) = self.torque_step(id0, iq0, t);
+        let (id, iq, pd, pq) = if omega * omega * (pd * pd + pq * pq) > vmax * vmax {
+            flags |= Flags::VOLTAGE_LIMITED;
+            let (mut id, mut iq, _) = self.interpolate(fw, l.n_eq, eq_pos, t);
+            let lambda = if omega > 0.0 {
+                vmax / omega
+            } else {
+                f32::INFINITY
+            };
+            let (pd, pq) = self.onto_flux_limit(&mut id, &mut iq, t, lambda);
+            (id, iq, pd, pq)
+        } else {
+            (id, iq, pd, pq)
+        };
+        self.finish(id, iq, Made::Flux(pd, pq), sign, flags)
+    }
+
+    /// The interior (current-limit only) point `(id, iq)` for torque `t ≥ 0` at `speed` (rpm,
+    /// ≥ 0), interpolated.
+    #[inline]
+    fn interior(&self, t: f32, speed: f32) -> (f32, f32) {
+        let h = &self.h;
+        let row = (if speed < h.rpm_max { speed } else { h.rpm_max })
+            * (h.layout.n_speed - 1) as f32
             / h.rpm_max;
-        let (mut id, mut iq, _) =
-            self.interpolate((self.id_a, self.iq_a, self.tmax_nm), l.n_speed, row, t);
-        // Torque Newton step in iq; fluxes to first order.
+        let (id, iq, _) = self.interpolate(
+            (self.id_a, self.iq_a, self.tmax_nm),
+            h.layout.n_speed,
+            row,
+            t,
+        );
+        (id, iq)
+    }
+
+    /// A Newton step on the torque `t` in iq from `(id, iq)` through the flux grid:
+    /// `(id, iq, ψd, ψq)`, the fluxes updated to first order.
+    #[inline]
+    fn torque_step(&self, id: f32, iq: f32, t: f32) -> (f32, f32, f32, f32) {
+        let k = self.h.torque_const;
         let f = self.flux(id, iq);
-        let (mut pd, mut pq) = (f[0], f[1]);
+        let (mut iq, mut pd, mut pq) = (iq, f[0], f[1]);
         let dg = k * (f[3] * iq + f[0] - f[5] * id);
         if dg > 1e-9 {
             let diq = -(k * (f[0] * iq - f[1] * id) - t) / dg;
@@ -283,48 +350,15 @@ impl<'a> FluxTable<'a> {
             pd += f[3] * diq;
             pq += f[5] * diq;
         }
-        let omega = speed * h.rad_s_per_rpm;
-        let vmax = vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32;
-        if omega * omega * (pd * pd + pq * pq) > vmax * vmax {
-            flags |= Flags::VOLTAGE_LIMITED;
-            let eq = if vdc > 0.0 {
-                speed * h.vdc / vdc
-            } else {
-                f32::INFINITY
-            };
-            let eq_pos = (if eq < h.eq_speed_max {
-                eq
-            } else {
-                h.eq_speed_max
-            }) * (l.n_eq - 1) as f32
-                / h.eq_speed_max;
-            let (id_fw, iq_fw, tenv) = self.interpolate(
-                (self.id_fw_a, self.iq_fw_a, self.tenv_nm),
-                l.n_eq,
-                eq_pos,
-                t,
-            );
-            if t > tenv || eq > h.eq_speed_max {
-                flags |= Flags::DERATED;
-                t = if eq <= h.eq_speed_max && tenv > 0.0 {
-                    tenv
-                } else {
-                    0.0
-                };
-            }
-            (id, iq) = (id_fw, iq_fw);
-            // On the envelope (derated) the Jacobian is singular: keep the table's point.
-            if !flags.contains(Flags::DERATED) {
-                let lambda = if omega > 0.0 {
-                    vmax / omega
-                } else {
-                    f32::INFINITY
-                };
-                self.onto_flux_limit(&mut id, &mut iq, t, lambda);
-            }
-            let f = self.flux(id, iq);
-            (pd, pq) = (f[0], f[1]);
-        }
+        (id, iq, pd, pq)
+    }
+
+    /// The command: `(id, iq)` scaled onto the current circle if outside it (flagged), the
+    /// torque these currents make, the sign of the request restored.
+    #[inline]
+    fn finish(&self, id: f32, iq: f32, made: Made, sign: f32, mut flags: Flags) -> Command {
+        let h = &self.h;
+        let (mut id, mut iq) = (id, iq);
         let i_lim = h.i_max * (1.0 - MARGIN);
         let i2 = id * id + iq * iq;
         if i2 > i_lim * i_lim {
@@ -338,23 +372,30 @@ impl<'a> FluxTable<'a> {
         } else {
             (0.0, 0.0)
         };
+        let torque = match made {
+            Made::Flux(pd, pq) => h.torque_const * (pd * iq - pq * id),
+            Made::Torque(t) => t,
+        };
         Command {
             id_a: id,
             iq_a: sign * iq,
-            torque_nm: sign * k * (pd * iq - pq * id),
+            torque_nm: sign * if torque.is_finite() { torque } else { 0.0 },
             flags,
         }
     }
 
     /// Newton steps on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)`, each at most
     /// [`MAX_STEP`] of `Imax` long (the table's point is close; a long step means a near-singular
-    /// Jacobian, near the envelope).
+    /// Jacobian, near the envelope). Returns `(ψd, ψq)` at the final point: the last flux-grid
+    /// evaluation moved to first order by the last step.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN determinant must take the stopping branch
-    fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) {
+    fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) -> (f32, f32) {
         let k = self.h.torque_const;
         let max_step = MAX_STEP * self.h.i_max;
+        let mut psi = (0.0, 0.0);
         for _ in 0..FLUX_NEWTON_STEPS {
             let f = self.flux(*id, *iq);
+            psi = (f[0], f[1]);
             let r1 = k * (f[0] * *iq - f[1] * *id) - t;
             let r2 = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
             let t_d = k * (f[2] * *iq - f[4] * *id - f[1]);
@@ -371,15 +412,19 @@ impl<'a> FluxTable<'a> {
                 break;
             }
             let id_next = *id + did;
-            *id = if id_next >= 0.0 {
+            let id_next = if id_next >= 0.0 {
                 0.0
             } else if id_next > -self.h.i_max {
                 id_next
             } else {
                 -self.h.i_max
             };
-            *iq = if *iq + diq > 0.0 { *iq + diq } else { 0.0 };
+            let iq_next = if *iq + diq > 0.0 { *iq + diq } else { 0.0 };
+            let (dd, dq) = (id_next - *id, iq_next - *iq);
+            psi = (f[0] + f[2] * dd + f[3] * dq, f[1] + f[4] * dd + f[5] * dq);
+            (*id, *iq) = (id_next, iq_next);
         }
+        psi
     }
 }
 

@@ -379,9 +379,11 @@ def test_flux_map_motor_from_toml_has_the_same_methods():
     assert op.loss_w <= m.loss(id, iq, 6000.0).total * (1 + 1e-9)
     r = m.optimal_currents([50.0, 20.0], [3000.0, 9000.0])
     assert r.id.shape == (2,) and np.all(r.feasible)
-    for call in (lambda: m.quartic_coefficients(10.0, 1000.0), lambda: lmc.simulate("vdc-sag", motor=m)):
-        with pytest.raises(ValueError, match="flux-map"):
-            call()
+    with pytest.raises(ValueError, match="flux-map"):
+        m.quartic_coefficients(10.0, 1000.0)
+    # The simulator's flux-map plant: the paper's measured loss closes on the model's.
+    sim = lmc.simulate("vdc-sag", motor=m)
+    assert abs(sim["energy_balance_error"]) < 1e-6 and sim["iron_j"] > 0.0
     with pytest.raises(AttributeError):
         m.ld
     assert "flux_map" in m.to_toml() and "flux-map" in repr(m)

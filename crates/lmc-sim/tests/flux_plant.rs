@@ -320,3 +320,39 @@ fn a_current_step_on_the_saturated_machine_settles_fast() {
     );
     assert!(settle_s < 3e-3, "settling {settle_s} s");
 }
+
+/// The PM270L8 flux map (data/flux-maps) in the FCEV on the first 200 s of UDDS with the
+/// fuel-cell DC link: every strategy's energy balance closes, the vehicle follows the trace
+/// and the lmc table loses no more in the motor than MTPA with exact field weakening.
+#[test]
+fn a_flux_map_motor_drives_a_cycle() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let motor =
+        lmc_sim::sim::motor_of(Some(&root.join("data/flux-maps/pm270l8/pm270l8.toml"))).unwrap();
+    let summary = |kind| {
+        let mut cfg = scenario::drive_cycle(&motor, kind, "udds", &root.join("data")).unwrap();
+        cfg.duration_s = 200.0;
+        cfg.log_every = 0;
+        run(&cfg, None).unwrap()
+    };
+    let (lmc, mtpa) = (summary(StrategyKind::Lmc), summary(StrategyKind::Mtpa));
+    for (name, s) in [("lmc", &lmc), ("mtpa", &mtpa)] {
+        println!(
+            "{name}: dc {:.2} Wh, motor loss {:.3} Wh, inverter {:.3} Wh, balance {:.1e}, rms {:.3} A",
+            s.dc_j / 3600.0,
+            s.motor_loss_j() / 3600.0,
+            s.inverter_j / 3600.0,
+            s.energy_balance_error(),
+            s.rms_tracking_a
+        );
+        assert!(s.energy_balance_error().abs() < 1e-6, "{name}: {s:?}");
+        assert!(
+            s.dc_j > 0.0 && s.iron_j > 0.0 && s.rms_tracking_a < 2.0,
+            "{name}: {s:?}"
+        );
+        assert!(s.max_current_a < 1.05 * motor.i_max(), "{name}: {s:?}");
+    }
+    // Same trace, same shaft work to 0.5 %; the lmc table's motor loss is not above MTPA's.
+    assert!((lmc.shaft_j - mtpa.shaft_j).abs() < 5e-3 * mtpa.shaft_j.abs());
+    assert!(lmc.motor_loss_j() <= mtpa.motor_loss_j() * (1.0 + 1e-4));
+}

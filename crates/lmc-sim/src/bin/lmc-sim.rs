@@ -1,6 +1,6 @@
 //! `lmc-sim`: run a scenario, print its summary, log it to MCAP.
 //!
-//! `lmc-sim SCENARIO [--motor FILE] [--strategy lmc|mtpa|exact] [--compare] --out run.mcap`
+//! `lmc-sim SCENARIO [--motor FILE] [--strategy lmc|mtpa|exact] [--compare [--no-exact]] --out run.mcap`
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -28,6 +28,9 @@ struct Cli {
     /// Run every strategy and print them side by side (logs only the selected one).
     #[arg(long)]
     compare: bool,
+    /// With --compare, leave out the exact solver (minutes on a drive cycle).
+    #[arg(long, requires = "compare")]
+    no_exact: bool,
     /// MCAP log to write.
     #[arg(long, value_name = "FILE.mcap")]
     out: Option<PathBuf>,
@@ -82,7 +85,9 @@ fn main() -> ExitCode {
 }
 
 fn real_main(cli: &Cli) -> Result<(), Error> {
-    let strategies = if cli.compare {
+    let strategies = if cli.compare && cli.no_exact {
+        vec![StrategyKind::Lmc, StrategyKind::Mtpa]
+    } else if cli.compare {
         vec![StrategyKind::Lmc, StrategyKind::Mtpa, StrategyKind::Exact]
     } else {
         vec![cli.strategy]

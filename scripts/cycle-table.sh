@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# LMC against MTPA (same map, exact field weakening) on the four drive cycles for the PM270L8
+# flux map and a strongly saturated synthetic machine (scripts/synthetic_fluxmap.py --strong):
+# DC-link energy, motor + inverter loss and the saving, as a Markdown table.
+#   scripts/cycle-table.sh            (about 3 minutes on 2 cores)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet --bin lmc-sim
+work=target/cycle-table
+mkdir -p "$work"
+python3 scripts/synthetic_fluxmap.py "$work/strong" --strong > /dev/null
+motors=("data/flux-maps/pm270l8/pm270l8.toml" "$work/strong/synthetic.toml")
+echo "| motor | cycle | strategy | DC energy (Wh) | motor loss (Wh) | inverter loss (Wh) | motor + inverter (Wh) | not delivered (Wh) | wall (s) |"
+echo "|---|---|---|---:|---:|---:|---:|---:|---:|"
+for motor in "${motors[@]}"; do
+  name=$(sed -n 's/^name = "\(.*\)"/\1/p' "$motor")
+  for cycle in wltc3b udds hwfet us06; do
+    out="$work/$name-$cycle.txt"
+    ./target/release/lmc-sim drive-cycle --cycle "$cycle" --motor "$motor" --compare --no-exact > "$out"
+    # The per-strategy summaries: wall time, DC energy, motor loss, inverter loss, clipped.
+    awk -v motor="$name" -v cycle="$cycle" '
+      / \/ (lmc|mtpa):$/ { split($3, a, ":"); st = a[1] }
+      /simulated/ { wall[st] = $5 }
+      /^  DC-link energy/ { dc[st] = $3 }
+      /motor loss \(model\)/ { loss[st] = $4; inv[st] = $(NF-1) }
+      /beyond envelope/ { clip[st] = $(NF-3); sub(/\(/, "", clip[st]) }
+      END {
+        for (k = 1; k <= 2; k++) {
+          s = (k == 1) ? "lmc" : "mtpa"
+          printf "| %s | %s | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", motor, cycle, s, dc[s], loss[s], inv[s], loss[s] + inv[s], clip[s], wall[s]
+        }
+        printf "| %s | %s | **saving** | **%.2f %%** | %.2f %% | | **%.2f %%** | | |\n", motor, cycle,
+          100 * (dc["mtpa"] - dc["lmc"]) / dc["mtpa"], 100 * (loss["mtpa"] - loss["lmc"]) / loss["mtpa"],
+          100 * (loss["mtpa"] + inv["mtpa"] - loss["lmc"] - inv["lmc"]) / (loss["mtpa"] + inv["mtpa"])
+      }' "$out"
+  done
+done
