@@ -5,11 +5,13 @@
 //! dψq/dt = vq − rs·iq(ψ) − ω·ψd
 //! ```
 //!
-//! with the currents from the inverted map ([`crate::inverse_map`]), polished by Newton steps
-//! on the forward map until `|ψ(i) − ψ| < 1e-9 Wb` (at most [`POLISH_STEPS`]), so the plant's
+//! with the currents from the inverted map ([`crate::inverse_map`]) as the starting value,
+//! polished by Newton steps on the forward map (at most [`POLISH_STEPS`]), so the plant's
 //! current is the exact inverse of the same interpolant the controller and the tables use —
 //! the table alone is a few amperes off where the map saturates hard (measured in
-//! `tests/flux_plant.rs`), the polish makes that irrelevant. One step of length `T`
+//! `tests/flux_plant.rs`). From tick to tick the previous current moved by `∂i/∂ψ` is a
+//! closer start (second-order close: one Newton step, one map evaluation); the table is
+//! the start at rest and wherever that does not converge. One step of length `T`
 //! is the exponential Rosenbrock–Euler method: with `f(ψ)` the right-hand side and its
 //! Jacobian `A = −rs·∂i/∂ψ + ω·[[0, 1], [−1, 0]]` at the start of the step,
 //! `ψ⁺ = ψ + Γ·f(ψ)`, `Γ = ∫₀ᵀ e^{Aτ}dτ` ([`crate::plant::zero_order_hold`]). It is exact
@@ -29,6 +31,8 @@ use crate::plant::{PlantStep, zero_order_hold};
 pub const POLISH_STEPS: usize = 4;
 /// Flux residual (Wb) at which the polish stops.
 const POLISH_TOL_WB: f64 = 1e-9;
+/// Newton step (A) below which the polish stops.
+const POLISH_STEP_A: f64 = 1e-4;
 
 /// The electrical state of a flux-map motor.
 #[derive(Debug)]
@@ -60,19 +64,32 @@ impl FluxPlant {
             current: Vector2::zeros(),
             di_dpsi: Matrix2::zeros(),
         };
-        p.evaluate();
+        p.evaluate(None);
         Ok(p)
     }
 
-    /// The current at the state's flux and `∂i/∂ψ` there: the inverted map's value, then
-    /// Newton steps on the forward map; `∂i/∂ψ` is the inverse of the forward map's
-    /// incremental inductances at the result.
-    fn evaluate(&mut self) {
+    /// The current at the state's flux and `∂i/∂ψ` there: Newton steps on the forward map
+    /// from `guess` (or, if they do not converge from there, from the inverted map's value);
+    /// `∂i/∂ψ` is the inverse of the forward map's incremental inductances at the result.
+    fn evaluate(&mut self, guess: Option<Vector2<f64>>) {
+        if let Some(g) = guess {
+            if self.polish(g) {
+                return;
+            }
+        }
         let (id, iq) = self.inverse.current(self.psi.x, self.psi.y);
-        let mut i = Vector2::new(id.value, iq.value);
-        let mut inv = Matrix2::new(id.d_id, id.d_iq, iq.d_id, iq.d_iq);
+        self.di_dpsi = Matrix2::new(id.d_id, id.d_iq, iq.d_id, iq.d_iq);
+        self.polish(Vector2::new(id.value, iq.value));
+    }
+
+    /// Newton steps on `ψ(i) = ψ` from `i`, stopping when the flux residual is below
+    /// [`POLISH_TOL_WB`] or a step is shorter than [`POLISH_STEP_A`] (the next residual is
+    /// then of the order of its square). Sets the current and `∂i/∂ψ`; `false` if that did
+    /// not converge within [`POLISH_STEPS`] (the last improving current is kept).
+    fn polish(&mut self, mut i: Vector2<f64>) -> bool {
         let map = self.motor.motor().map();
         let (mut last, mut previous) = (f64::INFINITY, i);
+        let mut converged = false;
         for _ in 0..POLISH_STEPS {
             let (d, q) = map.flux(i.x, i.y);
             let r = Vector2::new(d.value, q.value) - self.psi;
@@ -84,16 +101,22 @@ impl FluxPlant {
                 break;
             }
             if let Some(l_inv) = Matrix2::new(d.d_id, d.d_iq, q.d_id, q.d_iq).try_inverse() {
-                inv = l_inv;
+                self.di_dpsi = l_inv;
             }
             if norm < POLISH_TOL_WB {
+                converged = true;
                 break;
             }
             (last, previous) = (norm, i);
-            i -= inv * r;
+            let step = self.di_dpsi * r;
+            i -= step;
+            if step.norm() < POLISH_STEP_A {
+                converged = true;
+                break;
+            }
         }
         self.current = i;
-        self.di_dpsi = inv;
+        converged
     }
 
     /// Currents (id, iq) (A), from the inverted map.
@@ -114,7 +137,8 @@ impl FluxPlant {
         let (_, gamma) = zero_order_hold(&a, self.step_s);
         let (i0, psi0) = (self.current, self.psi);
         self.psi += gamma * f;
-        self.evaluate();
+        // Start from the current moved by ∂i/∂ψ: second-order close, one Newton step.
+        self.evaluate(Some(i0 + self.di_dpsi * (self.psi - psi0)));
         PlantStep::new([i0, self.current], [psi0, self.psi])
     }
 }
