@@ -460,6 +460,11 @@ pub fn print_summary(name: &str, s: &Summary) {
         s.clipped_s,
         wh(s.clipped_j)
     );
+    let refreshes = (s.simulated_s * CONTROL_HZ / REFRESH_TICKS as f64).max(1.0);
+    println!(
+        "  references on the voltage limit in {:.1} % of the torque refreshes",
+        100.0 * s.voltage_limited_refreshes as f64 / refreshes
+    );
 }
 
 /// The motor of `--motor` (either kind) or the paper's.
