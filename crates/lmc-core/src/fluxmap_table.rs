@@ -243,8 +243,18 @@ impl<'a> FluxTable<'a> {
         row_pos: f32,
         torque: f32,
     ) -> (f32, f32, f32) {
+        self.interpolate_in_cell((a, b, scale), cell(row_pos, n_rows), torque)
+    }
+
+    /// [`FluxTable::interpolate`] in row cell `r` at fraction `fr`.
+    #[inline]
+    fn interpolate_in_cell(
+        &self,
+        (a, b, scale): (&[f32], &[f32], &[f32]),
+        (r, fr): (usize, f32),
+        torque: f32,
+    ) -> (f32, f32, f32) {
         let n_t = self.h.layout.n_torque;
-        let (r, fr) = cell(row_pos, n_rows);
         let [s0, s1] = pair(scale, r);
         let tmax = lerp(s0, s1, fr);
         let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
@@ -290,16 +300,26 @@ impl<'a> FluxTable<'a> {
         let [e0, e1] = pair(self.tenv_nm, r);
         let tenv = lerp(e0, e1, fr);
         if t > tenv || eq > h.eq_speed_max {
-            // The envelope point, as the table holds it (on the envelope the Jacobian is
-            // singular: no Newton step); it makes the envelope torque. The envelope is on
-            // the flux limit where it is below the current-limited maximum.
             flags |= Flags::DERATED;
+            let (id, iq, _) = self.interpolate_in_cell(fw, (r, fr), f32::INFINITY);
+            // The envelope is on the flux limit where it is below the current-limited maximum.
             let current_limited = self.tmax_nm.first().copied().unwrap_or(0.0);
             if tenv < (1.0 - MARGIN) * current_limited || eq > h.eq_speed_max {
                 flags |= Flags::VOLTAGE_LIMITED;
+                let lambda = if omega > 0.0 {
+                    vmax / omega
+                } else {
+                    f32::INFINITY
+                };
+                let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, lambda);
+                return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
             }
-            let (id, iq, _) = self.interpolate(fw, l.n_eq, eq_pos, f32::INFINITY);
-            return self.finish(id, iq, Made::Torque(tenv), sign, flags);
+            // On the current circle: the interpolated envelope point (a chord) scaled onto it
+            // makes the envelope torque (stationary along the circle at its maximum).
+            let i_lim = h.i_max * (1.0 - MARGIN);
+            let r = num_traits::Float::sqrt(id * id + iq * iq);
+            let s = if r > 0.0 { i_lim / r } else { 1.0 };
+            return self.finish(id * s, iq * s, Made::Torque(tenv), sign, flags);
         }
         let (id0, iq0) = self.interior(t, speed);
         let (id, iq, pd, pq) = self.torque_step(id0, iq0, t);
@@ -382,6 +402,41 @@ impl<'a> FluxTable<'a> {
             torque_nm: sign * if torque.is_finite() { torque } else { 0.0 },
             flags,
         }
+    }
+
+    /// The envelope point `(id, iq)` moved onto the flux limit `|ψ| = λ` if beyond it: one
+    /// Newton step along the gradient of `|ψ|²` (at most [`MAX_STEP`] of `Imax`; at the
+    /// maximum torque per flux the torque is stationary along the limit, so this costs little
+    /// torque). Between the table's equivalent speeds the interpolated envelope point lies up
+    /// to ~1 % beyond the limit; this brings it back. Returns `(id, iq, ψd, ψq)`, the fluxes
+    /// to first order.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must take the no-move branch
+    fn onto_flux_circle(&self, id: f32, iq: f32, lambda: f32) -> (f32, f32, f32, f32) {
+        let f = self.flux(id, iq);
+        let excess = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
+        let gd = 2.0 * (f[0] * f[2] + f[1] * f[4]);
+        let gq = 2.0 * (f[0] * f[3] + f[1] * f[5]);
+        let g2 = gd * gd + gq * gq;
+        if !(excess > 0.0 && g2 > 1e-12) {
+            return (id, iq, f[0], f[1]);
+        }
+        let max_step = MAX_STEP * self.h.i_max;
+        let clamp = |v: f32| {
+            if v > max_step {
+                max_step
+            } else if v < -max_step {
+                -max_step
+            } else {
+                v
+            }
+        };
+        let (dd, dq) = (clamp(-excess / g2 * gd), clamp(-excess / g2 * gq));
+        (
+            id + dd,
+            iq + dq,
+            f[0] + f[2] * dd + f[3] * dq,
+            f[1] + f[4] * dd + f[5] * dq,
+        )
     }
 
     /// Newton steps on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)`, each at most

@@ -378,6 +378,38 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
         pct(0.5),
         pct(0.99)
     );
+    // Beyond the envelope (110–300 % of it): derated, flagged, inside both true limits (0.5 %),
+    // making the true envelope torque within 2 % (the chord between the table's envelope
+    // points near the base speed, where the envelope is on both limits, lies inside them).
+    let (mut worst_v, mut worst_t, mut worst_above) =
+        (f64::NEG_INFINITY, 0.0f64, f64::NEG_INFINITY);
+    for _ in 0..300 {
+        let speed = rng.random_range(0.0..11_000.0f64);
+        let vdc = 240.0 * rng.random_range(0.6..1.0f64);
+        let Ok(env) = max_torque(&motor, speed, vdc) else {
+            continue;
+        };
+        let t = rng.random_range(1.1..3.0) * env.torque_nm;
+        let cmd = table.lookup(t as f32, speed as f32, vdc as f32);
+        let (id, iq) = (f64::from(cmd.id_a), f64::from(cmd.iq_a));
+        assert!(cmd.flags.contains(lmc_core::Flags::DERATED), "{cmd:?}");
+        assert!(id.hypot(iq) <= i_max * (1.0 + 1e-6), "{cmd:?}");
+        worst_v =
+            worst_v.max(truth.voltage(id, iq, Truth::omega(speed)) / (vdc / 3f64.sqrt()) - 1.0);
+        let e = (truth.torque(id, iq) - env.torque_nm) / env.torque_nm;
+        worst_t = worst_t.max(e.abs());
+        worst_above = worst_above.max(e);
+    }
+    println!(
+        "beyond the envelope: voltage beyond the true limit max {:.3} %, torque off the envelope max {:.3} % (above it at most {:.3} %)",
+        100.0 * worst_v,
+        100.0 * worst_t,
+        100.0 * worst_above
+    );
+    assert!(
+        worst_v <= 5e-3 && worst_t <= 2e-2 && worst_above <= 5e-3,
+        "voltage {worst_v:e}, torque {worst_t:e}, above {worst_above:e}"
+    );
 }
 
 /// A seeded family of saturated machines of the co-energy kind above (ψm 0.05–0.09 Wb, Ld

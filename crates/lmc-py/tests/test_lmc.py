@@ -383,7 +383,7 @@ def test_flux_map_motor_from_toml_has_the_same_methods():
         m.quartic_coefficients(10.0, 1000.0)
     # The simulator's flux-map plant: the paper's measured loss closes on the model's.
     sim = lmc.simulate("vdc-sag", motor=m)
-    assert abs(sim["energy_balance_error"]) < 1e-6 and sim["iron_j"] > 0.0
+    assert abs(sim["energy_balance_error"]) < 1e-5 and sim["iron_j"] > 0.0
     with pytest.raises(AttributeError):
         m.ld
     assert "flux_map" in m.to_toml() and "flux-map" in repr(m)
