@@ -118,6 +118,10 @@ pub struct FluxTable<'a> {
     /// `1/Δid`, `1/Δiq` of the flux grid (1/A).
     inv_hd: f32,
     inv_hq: f32,
+    /// Nodes per rpm of the interior rows and of the flux-limit rows; torque cells per τ.
+    speed_scale: f32,
+    eq_scale: f32,
+    tau_scale: f32,
     tmax_nm: &'a [f32],
     id_a: &'a [f32],
     iq_a: &'a [f32],
@@ -194,6 +198,9 @@ impl<'a> FluxTable<'a> {
             h,
             inv_hd: (l.n_fd - 1) as f32 / h.i_max,
             inv_hq: (l.n_fq - 1) as f32 / h.i_max,
+            speed_scale: (l.n_speed - 1) as f32 / h.rpm_max,
+            eq_scale: (l.n_eq - 1) as f32 / h.eq_speed_max,
+            tau_scale: (l.n_torque - 1) as f32,
             tmax_nm,
             id_a,
             iq_a,
@@ -210,7 +217,7 @@ impl<'a> FluxTable<'a> {
     }
 
     /// `(ψd, ψq, ∂ψd/∂id, ∂ψd/∂iq, ∂ψq/∂id, ∂ψq/∂iq)` at `(id, iq)` from the flux grid.
-    #[inline]
+    #[inline(always)]
     fn flux(&self, id: f32, iq: f32) -> [f32; 6] {
         let l = self.h.layout;
         let (sign, q) = if iq < 0.0 { (-1.0, -iq) } else { (1.0, iq) };
@@ -247,7 +254,7 @@ impl<'a> FluxTable<'a> {
     }
 
     /// [`FluxTable::interpolate`] in row cell `r` at fraction `fr`.
-    #[inline]
+    #[inline(always)]
     fn interpolate_in_cell(
         &self,
         (a, b, scale): (&[f32], &[f32], &[f32]),
@@ -259,7 +266,7 @@ impl<'a> FluxTable<'a> {
         let tmax = lerp(s0, s1, fr);
         let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
         let tau = if tau < 1.0 { tau } else { 1.0 };
-        let (c, fc) = cell(tau * (n_t - 1) as f32, n_t);
+        let (c, fc) = cell(tau * self.tau_scale, n_t);
         let two = |t: &[f32]| {
             let ([a, b], [c0, d]) = (pair(t, r * n_t + c), pair(t, (r + 1) * n_t + c));
             lerp(lerp(a, b, fc), lerp(c0, d, fc), fr)
@@ -293,15 +300,14 @@ impl<'a> FluxTable<'a> {
             eq
         } else {
             h.eq_speed_max
-        }) * (l.n_eq - 1) as f32
-            / h.eq_speed_max;
+        }) * self.eq_scale;
         let fw = (self.id_fw_a, self.iq_fw_a, self.tenv_nm);
         let (r, fr) = cell(eq_pos, l.n_eq);
         let [e0, e1] = pair(self.tenv_nm, r);
         let tenv = lerp(e0, e1, fr);
         if t > tenv || eq > h.eq_speed_max {
             flags |= Flags::DERATED;
-            let (id, iq, _) = self.interpolate_in_cell(fw, (r, fr), f32::INFINITY);
+            let (id, iq) = self.envelope_point(r, fr);
             // The envelope is on the flux limit where it is below the current-limited maximum.
             let current_limited = self.tmax_nm.first().copied().unwrap_or(0.0);
             if tenv < (1.0 - MARGIN) * current_limited || eq > h.eq_speed_max {
@@ -344,9 +350,7 @@ impl<'a> FluxTable<'a> {
     #[inline]
     fn interior(&self, t: f32, speed: f32) -> (f32, f32) {
         let h = &self.h;
-        let row = (if speed < h.rpm_max { speed } else { h.rpm_max })
-            * (h.layout.n_speed - 1) as f32
-            / h.rpm_max;
+        let row = (if speed < h.rpm_max { speed } else { h.rpm_max }) * self.speed_scale;
         let (id, iq, _) = self.interpolate(
             (self.id_a, self.iq_a, self.tmax_nm),
             h.layout.n_speed,
@@ -402,6 +406,18 @@ impl<'a> FluxTable<'a> {
             torque_nm: sign * if torque.is_finite() { torque } else { 0.0 },
             flags,
         }
+    }
+
+    /// The envelope point (τ = 1) of the flux-limit table between rows `r` and `r + 1` at
+    /// fraction `fr`: one column, interpolated linearly.
+    #[inline]
+    fn envelope_point(&self, r: usize, fr: f32) -> (f32, f32) {
+        let n_t = self.h.layout.n_torque;
+        let at = |t: &[f32], row: usize| t.get(row * n_t + n_t - 1).copied().unwrap_or(0.0);
+        (
+            lerp(at(self.id_fw_a, r), at(self.id_fw_a, r + 1), fr),
+            lerp(at(self.iq_fw_a, r), at(self.iq_fw_a, r + 1), fr),
+        )
     }
 
     /// The envelope point `(id, iq)` moved onto the flux limit `|ψ| = λ` if beyond it: one
