@@ -16,12 +16,15 @@
 //! * `psi_a[2 × n_fd × n_fq]`: ψd and ψq on a uniform grid of `id ∈ [−Imax, 0]`,
 //!   `iq ∈ [0, Imax]` (ψd even and ψq odd in iq give the other half), bilinear.
 //!
-//! Both tables store `iq` beside `id`. Per tick: the interior point and one Newton step on
-//! the torque through the flux grid (the fluxes updated to first order); if the flux limit is
-//! exceeded, the second table's point for the equivalent speed (derated to `T_env` beyond
-//! it) and [`FLUX_NEWTON_STEPS`] Newton steps on torque and flux limit together; last, a
-//! point outside the current circle is scaled onto it. Every output is flagged as in
-//! [`crate::table::Flags`].
+//! Both tables store `iq` beside `id`. Per tick: first `T_env` at the equivalent speed — a
+//! request beyond it takes the envelope point of the second table (one column), moved onto
+//! the flux limit by one gradient step where the envelope is voltage-limited (between nodes
+//! the interpolated envelope lies up to ~1 % beyond it), scaled onto the current circle where
+//! it is current-limited; otherwise the interior point and one Newton step on the torque
+//! through the flux grid (the fluxes updated to first order); if the flux limit is exceeded,
+//! the second table's point and [`FLUX_NEWTON_STEPS`] Newton steps on torque and flux limit
+//! together; last, a point outside the current circle is scaled onto it. Every output is
+//! flagged as in [`crate::table::Flags`].
 use crate::conventions::INV_SQRT_3;
 use crate::interp::{self, lerp};
 use crate::table::{Command, Flags};

@@ -20,7 +20,7 @@ pub struct A2Result<F> {
 /// The paper's algorithm A2: starting at `id_start` on the torque curve of `torque_nm`,
 /// step `id ← id − Δid` (recomputing `iq` from the torque equation) until the point is
 /// inside the flux limit `ρ` (Wb), at most `max_steps` steps. Its error is up to one step
-/// Δid; [`TorqueConic::solve`] is the exact intersection used everywhere else.
+/// Δid; [`crate::conic::TorqueConic::solve`] is the exact intersection used everywhere else.
 pub fn a2_march<F: Float>(
     m: &Machine<F>,
     torque_nm: F,

@@ -227,7 +227,7 @@ impl<'a> Table<'a> {
 
     /// The per-tick path: current references for `torque_nm` (N·m, either sign) at
     /// `speed_rpm` (rpm, either sign) and the actual DC-link voltage `vdc` (V), with the
-    /// run-time correction described in the [module docs](self). Never panics, never
+    /// run-time correction described in the [module docs](crate::table). Never panics, never
     /// returns NaN, bounded work.
     pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
         let h = &self.header;
