@@ -125,6 +125,9 @@ pub struct FluxTable<'a> {
     speed_scale: f32,
     eq_scale: f32,
     tau_scale: f32,
+    /// The current-limited maximum torque `T_max(0)`, less the limit margin (N·m): an
+    /// envelope below it is on the flux limit.
+    current_limited_nm: f32,
     tmax_nm: &'a [f32],
     id_a: &'a [f32],
     iq_a: &'a [f32],
@@ -204,6 +207,7 @@ impl<'a> FluxTable<'a> {
             speed_scale: (l.n_speed - 1) as f32 / h.rpm_max,
             eq_scale: (l.n_eq - 1) as f32 / h.eq_speed_max,
             tau_scale: (l.n_torque - 1) as f32,
+            current_limited_nm: (1.0 - MARGIN) * tmax_nm.first().copied().unwrap_or(0.0),
             tmax_nm,
             id_a,
             iq_a,
@@ -308,12 +312,12 @@ impl<'a> FluxTable<'a> {
         let (r, fr) = cell(eq_pos, l.n_eq);
         let [e0, e1] = pair(self.tenv_nm, r);
         let tenv = lerp(e0, e1, fr);
-        if t > tenv || eq > h.eq_speed_max {
+        let beyond_table = eq > h.eq_speed_max;
+        if t > tenv || beyond_table {
             flags |= Flags::DERATED;
             let (id, iq) = self.envelope_point(r, fr);
             // The envelope is on the flux limit where it is below the current-limited maximum.
-            let current_limited = self.tmax_nm.first().copied().unwrap_or(0.0);
-            if tenv < (1.0 - MARGIN) * current_limited || eq > h.eq_speed_max {
+            if tenv < self.current_limited_nm || beyond_table {
                 flags |= Flags::VOLTAGE_LIMITED;
                 let lambda = if omega > 0.0 {
                     vmax / omega
@@ -439,17 +443,15 @@ impl<'a> FluxTable<'a> {
         if !(excess > 0.0 && g2 > 1e-12) {
             return (id, iq, f[0], f[1]);
         }
+        // The step −(excess/|g|²)·g, shortened to MAX_STEP·Imax if longer.
         let max_step = MAX_STEP * self.h.i_max;
-        let clamp = |v: f32| {
-            if v > max_step {
-                max_step
-            } else if v < -max_step {
-                -max_step
-            } else {
-                v
-            }
+        let scale = excess / g2;
+        let scale = if scale * scale * g2 > max_step * max_step {
+            max_step / num_traits::Float::sqrt(g2)
+        } else {
+            scale
         };
-        let (dd, dq) = (clamp(-excess / g2 * gd), clamp(-excess / g2 * gq));
+        let (dd, dq) = (-scale * gd, -scale * gq);
         (
             id + dd,
             iq + dq,
