@@ -11,7 +11,8 @@ use pyo3::types::PyDict;
 use crate::motor::{PyMotor, value_error};
 
 /// Run a scenario ("torque-steps", "envelope", "vdc-sag", "drive-cycle") with a strategy
-/// ("lmc", "mtpa", "exact") and return its summary (energies in J). With `out`, the run is
+/// ("lmc", "mtpa", "exact") on `motor` (either kind: a flux-map motor runs on the flux-linkage
+/// plant) and return its summary (energies in J). With `out`, the run is
 /// logged to that MCAP file (read it with `lmc.read_mcap`). Releases the GIL.
 #[pyfunction]
 #[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", data_dir = None, out = None, log_every = None))]
