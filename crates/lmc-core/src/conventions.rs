@@ -36,6 +36,12 @@ pub fn electrical_rad_s_per_rpm(poles: u32) -> f64 {
     RPM_TO_RAD_S * f64::from(poles) / 2.0
 }
 
+/// Torque constant `(3/2)·(p/2) = 3p/4` of `T = (3/2)(p/2)(ψd·iq − ψq·id)` (eq. 5 in its flux
+/// form; peak dq amplitudes, three phases).
+pub fn torque_const(poles: u32) -> f64 {
+    0.75 * f64::from(poles)
+}
+
 /// Largest peak phase voltage (V) that linear SVPWM makes from the DC link: `Vdc/√3`.
 pub fn vmax_from_vdc<F: Float>(vdc: F) -> F {
     vdc / (F::one() + F::one() + F::one()).sqrt()

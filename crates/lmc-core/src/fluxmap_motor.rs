@@ -156,7 +156,7 @@ impl<'a> FluxMapMotor<'a> {
 
     /// Torque constant `(3/2)·(p/2)` of `T = (3/2)(p/2)(ψd·iq − ψq·id)`.
     pub fn torque_const(&self) -> f64 {
-        0.75 * f64::from(self.p.poles)
+        crate::conventions::torque_const(self.p.poles)
     }
 
     /// Torque (N·m) and `∂T/∂iq` at `(id, iq)`.

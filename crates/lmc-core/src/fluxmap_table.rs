@@ -25,7 +25,7 @@
 //! the second table's point and [`FLUX_NEWTON_STEPS`] Newton steps on torque and flux limit
 //! together; last, a point outside the current circle is scaled onto it. Every output is
 //! flagged as in [`crate::table::Flags`].
-use crate::conventions::INV_SQRT_3;
+use crate::conventions::{INV_SQRT_3, flux_limit_wb};
 use crate::interp::{self, lerp};
 use crate::table::{Command, Flags};
 
@@ -319,12 +319,7 @@ impl<'a> FluxTable<'a> {
             // The envelope is on the flux limit where it is below the current-limited maximum.
             if tenv < self.current_limited_nm || beyond_table {
                 flags |= Flags::VOLTAGE_LIMITED;
-                let lambda = if omega > 0.0 {
-                    vmax / omega
-                } else {
-                    f32::INFINITY
-                };
-                let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, lambda);
+                let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, flux_limit_wb(vmax, omega));
                 return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
             }
             // On the current circle: the interpolated envelope point (a chord) scaled onto it
@@ -339,12 +334,7 @@ impl<'a> FluxTable<'a> {
         let (id, iq, pd, pq) = if omega * omega * (pd * pd + pq * pq) > vmax * vmax {
             flags |= Flags::VOLTAGE_LIMITED;
             let (mut id, mut iq, _) = self.interpolate(fw, l.n_eq, eq_pos, t);
-            let lambda = if omega > 0.0 {
-                vmax / omega
-            } else {
-                f32::INFINITY
-            };
-            let (pd, pq) = self.onto_flux_limit(&mut id, &mut iq, t, lambda);
+            let (pd, pq) = self.onto_flux_limit(&mut id, &mut iq, t, flux_limit_wb(vmax, omega));
             (id, iq, pd, pq)
         } else {
             (id, iq, pd, pq)

@@ -76,7 +76,7 @@ impl Motor {
     /// The electrical constants (torque constant 3p/4, ψm, Ld, Lq, Imax) in f64.
     pub fn machine(&self) -> Machine<f64> {
         Machine {
-            torque_const: 0.75 * f64::from(self.p.poles),
+            torque_const: crate::conventions::torque_const(self.p.poles),
             psi_m: self.p.psi_m,
             ld: self.p.ld,
             lq: self.p.lq,

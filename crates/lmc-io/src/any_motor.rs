@@ -203,14 +203,8 @@ impl AnyMotor {
     /// both limits, if any.
     pub fn mtpa_field_weakening(&self, t: f64, s: f64, v: f64) -> Option<(f64, f64)> {
         match self {
-            AnyMotor::Constant(m) => {
-                let copper = Motor::new(lmc_core::MotorParams {
-                    c_fe: 0.0,
-                    c_str: 0.0,
-                    ..*m.params()
-                })
-                .ok()?;
-                let op = copper.optimal_current(t, s, v).ok()?;
+            AnyMotor::Constant(_) => {
+                let op = self.copper_only().ok()?.optimal_current(t, s, v).ok()?;
                 (!op.derated).then_some((op.id_a, op.iq_a))
             }
             AnyMotor::FluxMap(m) => fluxmap_solver::mtpa_field_weakening(m.motor(), t, s, v),

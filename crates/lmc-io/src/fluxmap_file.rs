@@ -349,7 +349,7 @@ impl OwnedFluxMap {
     /// map's largest torque: `(id, iq, fea, computed)` of the worst point.
     pub fn torque_mismatch(&self, poles: u32) -> Option<(f64, f64, f64, f64)> {
         let t = self.torque_nm.as_ref()?;
-        let k = 0.75 * f64::from(poles);
+        let k = lmc_core::conventions::torque_const(poles);
         let n_id = self.id_a.len();
         let peak = t.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         let mut worst = None;

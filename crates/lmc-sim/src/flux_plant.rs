@@ -39,7 +39,6 @@ const POLISH_STEP_A: f64 = 1e-4;
 pub struct FluxPlant {
     motor: Arc<NamedFluxMapMotor>,
     inverse: InverseFluxMap,
-    rs: f64,
     step_s: f64,
     psi: Vector2<f64>,
     /// Current at `psi` and `∂i/∂ψ` there (cached from the last inverse evaluation).
@@ -54,11 +53,9 @@ impl FluxPlant {
         let m = motor.motor();
         let inverse = InverseFluxMap::new(m)?;
         let (d, q) = m.map().flux(0.0, 0.0);
-        let rs = m.params().rs;
         let mut p = FluxPlant {
             motor: motor.clone(),
             inverse,
-            rs,
             step_s,
             psi: Vector2::new(d.value, q.value),
             current: Vector2::zeros(),
@@ -132,8 +129,9 @@ impl FluxPlant {
     /// Advance one step with voltage `v` (V, dq, held) at electrical speed `omega` (rad/s).
     pub fn step(&mut self, v: Vector2<f64>, omega: f64) -> PlantStep {
         let rotation = Matrix2::new(0.0, omega, -omega, 0.0);
-        let a = rotation - self.di_dpsi * self.rs;
-        let f = v - self.current * self.rs + rotation * self.psi;
+        let rs = self.motor.motor().params().rs;
+        let a = rotation - self.di_dpsi * rs;
+        let f = v - self.current * rs + rotation * self.psi;
         let (_, gamma) = zero_order_hold(&a, self.step_s);
         let (i0, psi0) = (self.current, self.psi);
         self.psi += gamma * f;

@@ -104,7 +104,7 @@ impl PlantStep {
     /// Electromagnetic torque (N·m) of the mean current and flux,
     /// `(3/2)(p/2)(ψd·iq − ψq·id)` (eq. 5 in its flux form).
     pub fn torque_nm(&self, poles: u32) -> f64 {
-        0.75 * f64::from(poles)
+        lmc_core::conventions::torque_const(poles)
             * (self.psi_mean.x * self.i_mean.y - self.psi_mean.y * self.i_mean.x)
     }
 }

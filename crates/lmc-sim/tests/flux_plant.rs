@@ -15,6 +15,8 @@ use lmc_sim::scenario;
 use lmc_sim::sim::run;
 use nalgebra::Vector2;
 
+mod common;
+
 /// The strongly saturated machine: `W' = ψm·id + Ld/2·id² − (a/3)·Ld·id³/I0 + Lq/2·iq²
 /// − (b/4)·Lq·iq⁴/I0² − (k/2)·(Ld/I0)·id·iq²` with a = k = 0.3, b = 0.25 (the incremental
 /// Lq falls to 25 % of its small-signal value at 400 A and stays positive over the whole
@@ -244,20 +246,16 @@ fn torque_steps_on_a_saturated_map_settle_and_balance() {
     println!("energy balance error {:.2e}", s.energy_balance_error());
     assert!(s.energy_balance_error().abs() < 1e-6);
     assert!(s.iron_j > 0.0 && s.copper_j > 0.0 && s.shaft_j > 0.0);
-    let bytes = std::fs::read(&path).unwrap();
-    let mut torque = Vec::new();
-    for msg in mcap::MessageStream::new(&bytes).unwrap() {
-        let msg = msg.unwrap();
-        if msg.channel.topic == "/torque" {
-            let v: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
-            let g = |k: &str| v[k].as_f64().unwrap();
-            torque.push((
-                msg.log_time as f64 * 1e-9,
-                g("command_nm"),
-                g("electromagnetic_nm"),
-            ));
-        }
-    }
+    let torque: Vec<(f64, f64, f64)> = common::read_topic(&path, "/torque")
+        .iter()
+        .map(|(t, m)| {
+            (
+                *t,
+                common::f(m, "command_nm"),
+                common::f(m, "electromagnetic_nm"),
+            )
+        })
+        .collect();
     let t_max = torque.iter().map(|t| t.1.abs()).fold(0.0, f64::max);
     assert!(t_max > 50.0, "largest command {t_max} N·m");
     // 10 ms before each step change (steps every 0.2 s from 0.05 s on).
@@ -293,18 +291,8 @@ fn a_current_step_on_the_saturated_machine_settles_fast() {
     let mut log = McapLog::create(&path).unwrap();
     run(&cfg, Some(&mut log)).unwrap();
     log.finish().unwrap();
-    let bytes = std::fs::read(&path).unwrap();
-    let (mut meas, mut refs) = (Vec::new(), Vec::new());
-    for msg in mcap::MessageStream::new(&bytes).unwrap() {
-        let msg = msg.unwrap();
-        let v: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
-        let t = msg.log_time as f64 * 1e-9;
-        match msg.channel.topic.as_str() {
-            "/plant/current" => meas.push((t, v["iq_a"].as_f64().unwrap())),
-            "/control/current_ref" => refs.push((t, v["iq_a"].as_f64().unwrap())),
-            _ => {}
-        }
-    }
+    let meas = common::series(&path, "/plant/current", "iq_a");
+    let refs = common::series(&path, "/control/current_ref", "iq_a");
     let at = |t: f64| meas.iter().position(|m| m.0 >= t).unwrap();
     let (k0, k1) = (at(0.05), at(0.079));
     let (before, target) = (meas[k0 - 1].1, refs[k0 + 20].1);

@@ -2,6 +2,9 @@
 //! loss ordering of strategies, and MCAP logs read back.
 use std::path::Path;
 
+mod common;
+use common::{f, read_topic};
+
 use lmc_core::{Motor, MotorParams};
 use lmc_io::AnyMotor;
 use lmc_sim::control::StrategyKind;
@@ -10,24 +13,6 @@ use lmc_sim::plant::{expm2, expm2_reference};
 use lmc_sim::scenario;
 use lmc_sim::sim::run;
 use nalgebra::Matrix2;
-
-/// Messages of one topic: (t_s, fields).
-fn read_topic(path: &Path, topic: &str) -> Vec<(f64, serde_json::Map<String, serde_json::Value>)> {
-    let bytes = std::fs::read(path).unwrap();
-    let mut out = Vec::new();
-    for msg in mcap::MessageStream::new(&bytes).unwrap() {
-        let msg = msg.unwrap();
-        if msg.channel.topic == topic {
-            let v: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
-            out.push((msg.log_time as f64 * 1e-9, v.as_object().unwrap().clone()));
-        }
-    }
-    out
-}
-
-fn f(m: &serde_json::Map<String, serde_json::Value>, k: &str) -> f64 {
-    m[k].as_f64().unwrap()
-}
 
 #[test]
 fn closed_form_exponential_matches_nalgebra() {
