@@ -344,3 +344,67 @@ fn a_flux_map_motor_drives_a_cycle() {
     assert!((lmc.shaft_j - mtpa.shaft_j).abs() < 5e-3 * mtpa.shaft_j.abs());
     assert!(lmc.motor_loss_j() <= mtpa.motor_loss_j() * (1.0 + 1e-4));
 }
+
+/// A seeded family of co-energy machines (ψm 0.05–0.09 Wb, Ld 250–450 µH, Lq/Ld 1.5–3,
+/// self-saturation α, β 0–0.2, cross-saturation κ 0–0.3: incremental inductances positive
+/// definite over the whole grid), each sampled on a 21 × 25 map, through torque steps at a
+/// random speed with the lmc flux table: the energy balance closes, the current stays in its
+/// limit and the torque made by the plant settles on each command.
+#[test]
+fn a_family_of_saturated_maps_runs_torque_steps() {
+    let mut seed = 2026;
+    let mut draw = |lo: f64, hi: f64| lo + (hi - lo) * 0.5 * (1.0 + noise(&mut seed));
+    for k in 0..4 {
+        let (psi_m, ld) = (draw(0.05, 0.09), draw(250e-6, 450e-6));
+        let lq = ld * draw(1.5, 3.0);
+        let (a, b, kappa) = (draw(0.0, 0.2), draw(0.0, 0.2), draw(0.0, 0.3));
+        let i0 = 400.0;
+        let flux = move |id: f64, iq: f64| {
+            (
+                psi_m + ld * id - a * ld * id * id / i0 - 0.5 * kappa * ld / i0 * iq * iq,
+                lq * iq - b * lq * iq.powi(3) / (i0 * i0) - kappa * ld / i0 * id * iq,
+            )
+        };
+        let m = map_motor(flux, 21, 1.5);
+        let speed = draw(1000.0, 9000.0);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("steps.mcap");
+        let cfg = scenario::torque_steps(&m, StrategyKind::Lmc, speed).unwrap();
+        let mut log = McapLog::create(&path).unwrap();
+        let s = run(&cfg, Some(&mut log)).unwrap();
+        log.finish().unwrap();
+        let torque: Vec<(f64, f64, f64)> = common::read_topic(&path, "/torque")
+            .iter()
+            .map(|(t, m)| {
+                (
+                    *t,
+                    common::f(m, "command_nm"),
+                    common::f(m, "electromagnetic_nm"),
+                )
+            })
+            .collect();
+        let t_max = torque.iter().map(|t| t.1.abs()).fold(0.0, f64::max);
+        let worst = (0..6)
+            .map(|j| {
+                let row = torque
+                    .iter()
+                    .find(|t| t.0 >= 0.24 + 0.2 * j as f64)
+                    .unwrap();
+                (row.2 - row.1).abs() / t_max
+            })
+            .fold(0.0, f64::max);
+        println!(
+            "machine {k} (psi_m {psi_m:.3}, Ld {:.0} uH, Lq/Ld {:.2}, a {a:.2}, b {b:.2}, k {kappa:.2}) at {speed:.0} rpm: balance {:.1e}, torque settles within {:.3} % of {t_max:.1} N·m",
+            ld * 1e6,
+            lq / ld,
+            s.energy_balance_error(),
+            100.0 * worst
+        );
+        assert!(s.energy_balance_error().abs() < 1e-6, "machine {k}: {s:?}");
+        assert!(s.max_current_a < 1.05 * 400.0, "machine {k}: {s:?}");
+        assert!(
+            t_max > 20.0 && worst < 0.01,
+            "machine {k}: torque off by {worst}"
+        );
+    }
+}
