@@ -26,7 +26,7 @@ pub fn simulate<'py>(
     cycle: &str,
     data_dir: Option<PathBuf>,
     out: Option<PathBuf>,
-    log_every: Option<u64>,
+    log_every: Option<i64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind: StrategyKind = strategy
         .parse()
@@ -45,7 +45,11 @@ pub fn simulate<'py>(
     };
     let mut cfg = scenario::config(scenario_kind, &m, kind, &options).map_err(value_error)?;
     if let Some(n) = log_every {
-        cfg.log_every = n;
+        cfg.log_every = u64::try_from(n).map_err(|_| {
+            value_error(format!(
+                "`log_every` must be 0 (no log) or a positive tick count (got {n})"
+            ))
+        })?;
     }
     let summary = py
         .detach(|| -> Result<_, lmc_sim::Error> {

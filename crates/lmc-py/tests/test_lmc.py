@@ -256,6 +256,8 @@ def test_simulate_and_read_mcap(tmp_path):
         lmc.simulate("nope")
     with pytest.raises(ValueError):
         lmc.simulate("torque-steps", strategy="fast")
+    with pytest.raises(ValueError, match="log_every"):
+        lmc.simulate("vdc-sag", log_every=-1)
 
 
 def test_parameter_vocabulary_is_the_stubs_and_the_constructor():
