@@ -168,6 +168,45 @@ impl Truth {
     }
 }
 
+/// A reachable request drawn at 60–100 % of 240 V: `(speed, vdc, t, envelope, true optimum's
+/// loss)` with `t` a fraction in `frac` of the envelope; `None` (draws consumed) where the
+/// motor or the truth has no answer.
+fn reachable_request(
+    rng: &mut StdRng,
+    motor: &FluxMapMotor<'_>,
+    truth: &Truth,
+    speed_max: f64,
+    frac: std::ops::Range<f64>,
+) -> Option<(f64, f64, f64, f64, f64)> {
+    let speed = rng.random_range(0.0..speed_max);
+    let vdc = 240.0 * rng.random_range(0.6..1.0);
+    let env = max_torque(motor, speed, vdc).ok()?;
+    let t = rng.random_range(frac) * env.torque_nm;
+    let (_, _, l_true) = truth.optimum(t, speed, vdc)?;
+    Some((speed, vdc, t, env.torque_nm, l_true))
+}
+
+/// The default per-tick table of `motor`, its flux-limit table up to `eq_speed_max` (rpm):
+/// header and arrays.
+fn per_tick_arrays(
+    motor: &FluxMapMotor<'_>,
+    eq_speed_max: f64,
+) -> (
+    lmc_core::fluxmap_table::FluxTableHeader,
+    [Vec<f32>; lmc_core::fluxmap_table::N_ARRAYS],
+) {
+    let layout = lmc_core::fluxmap_table::FluxTableLayout::DEFAULT;
+    let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
+    let header = lmc_core::fluxmap_table::fill(
+        motor,
+        layout,
+        eq_speed_max,
+        arrays.each_mut().map(|v| v.as_mut_slice()),
+    )
+    .unwrap();
+    (header, arrays)
+}
+
 #[test]
 fn interpolation_error_on_held_out_nodes_of_a_fine_map() {
     let i_max = 400.0;
@@ -248,13 +287,9 @@ fn saturated_machine_on_a_25x25_map_meets_the_accuracy_targets() {
     let mut rng = StdRng::seed_from_u64(7);
     let (mut excess, mut worst_t, mut worst_v, mut n) = (Vec::new(), 0.0f64, f64::NEG_INFINITY, 0);
     while n < 150 {
-        let speed = rng.random_range(0.0..11_000.0);
-        let vdc = 240.0 * rng.random_range(0.6..1.0);
-        let Ok(env) = max_torque(&motor, speed, vdc) else {
-            continue;
-        };
-        let t = rng.random_range(0.02..0.98) * env.torque_nm;
-        let Some((_, _, l_true)) = truth.optimum(t, speed, vdc) else {
+        let Some((speed, vdc, t, _, l_true)) =
+            reachable_request(&mut rng, &motor, &truth, 11_000.0, 0.02..0.98)
+        else {
             continue;
         };
         let op = optimal_current(&motor, t, speed, vdc).unwrap();
@@ -304,32 +339,21 @@ fn beyond_the_envelope_a_map_motor_derates_with_the_same_sign() {
 
 #[test]
 fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
-    use lmc_core::fluxmap_table::{FluxTable, FluxTableLayout, fill};
+    use lmc_core::fluxmap_table::{FluxTable, FluxTableLayout};
     let i_max = 400.0;
     let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
     let motor = FluxMapMotor::new(grid.map(), params(i_max)).unwrap();
     let layout = FluxTableLayout::DEFAULT;
-    let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
-    let header = fill(
-        &motor,
-        layout,
-        11_000.0 / 0.55,
-        arrays.each_mut().map(|v| v.as_mut_slice()),
-    )
-    .unwrap();
+    let (header, arrays) = per_tick_arrays(&motor, 11_000.0 / 0.55);
     let table = FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).unwrap();
     let truth = Truth { a: SAT, i_max };
     let mut rng = StdRng::seed_from_u64(11);
     let (mut excess, mut worst_t, mut worst_v, mut n, mut derated) =
         (Vec::new(), 0.0f64, f64::NEG_INFINITY, 0, 0);
     while n < 400 {
-        let speed = rng.random_range(0.0..11_000.0f64);
-        let vdc = 240.0 * rng.random_range(0.6..1.0f64);
-        let Ok(env) = max_torque(&motor, speed, vdc) else {
-            continue;
-        };
-        let t = rng.random_range(0.02..1.0) * env.torque_nm;
-        let Some((_, _, l_true)) = truth.optimum(t, speed, vdc) else {
+        let Some((speed, vdc, t, env_nm, l_true)) =
+            reachable_request(&mut rng, &motor, &truth, 11_000.0, 0.02..1.0)
+        else {
             continue;
         };
         let cmd = table.lookup(t as f32, speed as f32, vdc as f32);
@@ -344,7 +368,7 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
             if (t_out - t).abs() / t > 5e-3 {
                 eprintln!(
                     "torque {t:.3} -> {t_out:.3} at {speed:.0} rpm {vdc:.1} V: {cmd:?}; env {:.2}",
-                    env.torque_nm
+                    env_nm
                 );
             }
             worst_t = worst_t.max((t_out - t).abs() / t);
@@ -418,7 +442,7 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
 /// judged on each machine's analytic truth.
 #[test]
 fn a_family_of_saturated_machines_on_uneven_maps_meets_the_targets() {
-    use lmc_core::fluxmap_table::{FluxTable, FluxTableLayout, MIN_VDC_FRACTION, fill};
+    use lmc_core::fluxmap_table::{FluxTable, MIN_VDC_FRACTION};
     let i_max = 400.0;
     let mut rng = StdRng::seed_from_u64(99);
     let (mut solver_excess, mut tick_excess) = (Vec::new(), Vec::new());
@@ -472,26 +496,14 @@ fn a_family_of_saturated_machines_on_uneven_maps_meets_the_targets() {
             ..params(i_max)
         };
         let motor = FluxMapMotor::new(grid.map(), p).unwrap();
-        let layout = FluxTableLayout::DEFAULT;
-        let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
-        let header = fill(
-            &motor,
-            layout,
-            p.rpm_max / MIN_VDC_FRACTION,
-            arrays.each_mut().map(|v| v.as_mut_slice()),
-        )
-        .unwrap();
+        let (header, arrays) = per_tick_arrays(&motor, p.rpm_max / MIN_VDC_FRACTION);
         let table = FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).unwrap();
         let truth = Truth { a, i_max };
         let mut n = 0;
         while n < 30 {
-            let speed = rng.random_range(0.0..p.rpm_max);
-            let vdc = 240.0 * rng.random_range(0.6..1.0);
-            let Ok(env) = max_torque(&motor, speed, vdc) else {
-                continue;
-            };
-            let t = rng.random_range(0.02..0.98) * env.torque_nm;
-            let Some((_, _, l_true)) = truth.optimum(t, speed, vdc) else {
+            let Some((speed, vdc, t, _, l_true)) =
+                reachable_request(&mut rng, &motor, &truth, p.rpm_max, 0.02..0.98)
+            else {
                 continue;
             };
             let w = Truth::omega(speed);
