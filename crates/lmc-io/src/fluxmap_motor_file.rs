@@ -268,6 +268,22 @@ fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, Str
 
 /// Parse a motor file of either kind; `path` names it and anchors the map's relative path.
 pub fn parse_motor_spec(text: &str, path: &Path) -> Result<MotorSpec, Error> {
+    parse_motor_spec_with(text, path, OwnedFluxMap::read)
+}
+
+/// Parse a motor file of either kind whose flux map (if it names one) comes as CSV text
+/// `csv`, not from a file: how a motor travels as plain text (pickling, remote workers). The
+/// motor then names the map `path`'s sibling as given in the file, as if read from disk.
+pub fn parse_motor_spec_texts(text: &str, csv: &str, path: &Path) -> Result<MotorSpec, Error> {
+    parse_motor_spec_with(text, path, |p| OwnedFluxMap::parse(csv, p))
+}
+
+/// [`parse_motor_spec`] with the flux map read by `read_map` from its path.
+fn parse_motor_spec_with(
+    text: &str,
+    path: &Path,
+    read_map: impl FnOnce(&Path) -> Result<OwnedFluxMap, Error>,
+) -> Result<MotorSpec, Error> {
     let bad = |message: String| Error::MotorFile {
         path: path.to_path_buf(),
         message,
@@ -293,7 +309,7 @@ pub fn parse_motor_spec(text: &str, path: &Path) -> Result<MotorSpec, Error> {
         }
     };
     let csv_path = beside(path, csv);
-    let map = OwnedFluxMap::read(&csv_path)?;
+    let map = read_map(&csv_path)?;
     let params = flux_map_params(&table, map.has_losses()).map_err(bad)?;
     NamedFluxMapMotor::new(name, csv_path, map, params).map(MotorSpec::FluxMap)
 }

@@ -24,5 +24,7 @@ pub mod owned;
 pub use any_motor::AnyMotor;
 pub use error::Error;
 pub use fluxmap_file::OwnedFluxMap;
-pub use fluxmap_motor_file::{MotorSpec, NamedFluxMapMotor, load_motor_spec, parse_motor_spec};
+pub use fluxmap_motor_file::{
+    MotorSpec, NamedFluxMapMotor, load_motor_spec, parse_motor_spec, parse_motor_spec_texts,
+};
 pub use motor_file::{NamedMotor, load_motor, parse_motor, preset};

@@ -46,6 +46,7 @@ fn _lmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<table::PyLookup>()?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
+    m.add("SIMULATE_KEYS", sim::summary_keys())?;
     for (name, f) in FLAGS {
         m.add(name, f.bits())?;
     }

@@ -6,7 +6,7 @@ use lmc_core::quartic::{Quartic, loss_slope_on_curve};
 use lmc_core::{ActiveConstraint, Motor, MotorParams, OperatingPoint, SolveError};
 use std::sync::Arc;
 
-use lmc_io::{MotorSpec, NamedMotor, load_motor_spec, parse_motor_spec};
+use lmc_io::{MotorSpec, NamedMotor, load_motor_spec, parse_motor_spec, parse_motor_spec_texts};
 
 use lmc_io::AnyMotor;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
@@ -27,6 +27,9 @@ pub(crate) fn io_error(e: lmc_io::Error) -> PyErr {
         value_error(e)
     }
 }
+
+/// A motor as plain text: its TOML and, for a flux-map motor, the map's CSV.
+type MotorTexts = (String, Option<String>);
 
 /// A validated motor (SI units; currents are peak dq amplitudes; `poles` is the number of
 /// poles, not pole pairs). Construct with keywords, `Motor.paper()` or `Motor.from_toml(path)`.
@@ -295,6 +298,47 @@ impl PyMotor {
         Ok(PyMotor::of_spec(
             parse_motor_spec(text, &origin).map_err(io_error)?,
         ))
+    }
+
+    /// Build a motor from its plain text: motor TOML and, for a flux-map motor, the map's CSV
+    /// text (`None` for constant parameters). The inverse of `to_texts`; how a motor travels
+    /// to another process or machine (pickle, a sweep's workers) without files.
+    #[staticmethod]
+    #[pyo3(signature = (toml, csv = None))]
+    fn from_texts(toml: &str, csv: Option<&str>) -> PyResult<Self> {
+        let origin = PathBuf::from("<string>");
+        let spec = match csv {
+            Some(csv) => parse_motor_spec_texts(toml, csv, &origin),
+            None => parse_motor_spec(toml, &origin),
+        };
+        Ok(PyMotor::of_spec(spec.map_err(io_error)?))
+    }
+
+    /// `(toml, csv)`: the motor as plain text, `csv` the flux map's CSV text (`None` for a
+    /// constant-parameter motor). `Motor.from_texts(*m.to_texts())` rebuilds an equal motor.
+    fn to_texts(&self) -> MotorTexts {
+        let csv = self.flux_map().map(|m| m.map().to_csv());
+        (self.to_toml(), csv)
+    }
+
+    /// Pickling: the motor travels as its plain text (`to_texts`).
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(Py<PyAny>, MotorTexts)> {
+        let ctor = slf.get_type().getattr("from_texts")?.unbind();
+        Ok((ctor, slf.get().to_texts()))
+    }
+
+    /// Motors are equal when their plain text (`to_texts`) is.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PyMotor>()
+            .is_ok_and(|o| o.get().to_texts() == self.to_texts())
+    }
+
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.to_texts().hash(&mut h);
+        h.finish()
     }
 
     /// The motor as TOML text (a flux-map motor's names its CSV by file name).

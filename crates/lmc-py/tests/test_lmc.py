@@ -344,6 +344,12 @@ def test_no_public_entry_point_panics_on_extreme_arguments(tmp_path):
             lambda x=x: ft.lookup(x, x, x),
             lambda x=x: ft.lookup_many([x], [x], [x]),
             lambda x=x: lmc.Motor.from_toml_str("flux_map = 'x.csv'\nname = 'a'", base_dir=x),
+            lambda x=x: lmc.Motor.from_texts(x),
+            lambda x=x: lmc.Motor.from_texts(fmm.to_texts()[0], x),
+            lambda x=x: lmc.Motor.from_texts(fmm.to_texts()[0], str(x)),
+            lambda x=x: lmc.simulate("torque-steps", vdc=x, log_every=0),
+            lambda x=x: lmc.simulate("drive-cycle", cycle="us06", gear_ratio=x, vdc=1.0, log_every=0),
+            lambda x=x: lmc.simulate("drive-cycle", vehicle_toml=x, vdc=1.0, log_every=0),
         ]
         for key in base:
             calls.append(lambda x=x, key=key: lmc.Motor.from_flux_map(fmap, **{**base, key: x}))

@@ -64,8 +64,14 @@ impl FuelCell {
             path: path.into(),
             source,
         })?;
-        let f: StackFile = toml::from_str(&text).map_err(|e| Error::Data {
-            path: path.into(),
+        FuelCell::parse(&text, path)
+    }
+
+    /// Parse stack TOML text (the layout of `data/fuel_cell_stack.toml`); `origin` names it
+    /// in errors.
+    pub fn parse(text: &str, origin: &Path) -> Result<Self, Error> {
+        let f: StackFile = toml::from_str(text).map_err(|e| Error::Data {
+            path: origin.into(),
             message: e.to_string(),
         })?;
         Ok(FuelCell {

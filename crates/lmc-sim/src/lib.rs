@@ -11,12 +11,14 @@
 //! | [`inverse_map`] | the inverted flux map `(ψd, ψq) → (id, iq)` the flux-map plant reads |
 //! | [`inverter`] | voltage limit Vdc/√3 and the paper's inverter loss model |
 //! | [`control`] | PI current control (gains from the incremental inductances), flux feed-forward; reference strategies |
+//! | [`data`] | the drive cycles, vehicle and fuel-cell stack of `data/`, built in |
 //! | [`dclink`] | constant, scripted, or fuel-cell (Larminie–Dicks) DC link |
 //! | [`vehicle`] | drive cycles, road load, driveline, driver |
 //! | [`sim`] | the loop: timing, power accounting, summary |
 //! | [`log`] | MCAP logging (JSON + JSON Schema, Foxglove-ready) |
 //! | [`scenario`] | the named scenarios of the CLI |
 pub mod control;
+pub mod data;
 pub mod dclink;
 pub mod flux_plant;
 pub mod inverse_map;

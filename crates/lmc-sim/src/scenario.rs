@@ -5,10 +5,11 @@ use lmc_io::AnyMotor;
 
 use crate::Error;
 use crate::control::StrategyKind;
-use crate::dclink::{DcLink, FuelCell};
+use crate::data::DataSource;
+use crate::dclink::DcLink;
 use crate::inverter::Inverter;
 use crate::sim::{Config, Mechanics};
-use crate::vehicle::{Cycle, Vehicle, VehicleSim};
+use crate::vehicle::{Vehicle, VehicleSim};
 
 /// Current-loop bandwidth of every scenario (Hz).
 pub const BANDWIDTH_HZ: f64 = 400.0;
@@ -108,40 +109,40 @@ pub fn vdc_sag(motor: &AnyMotor, strategy: StrategyKind) -> Result<Config, Error
 const VDC_SAG_RPM: f64 = 3000.0;
 const VDC_SAG_NM: f64 = 80.0;
 
-/// The cycles shipped in `data/cycles`.
-pub const CYCLES: [(&str, &str); 4] = [
-    ("wltc3b", "wltc_class3b.csv"),
-    ("udds", "udds.csv"),
-    ("hwfet", "hwfet.csv"),
-    ("us06", "us06.csv"),
-];
-
-/// The FCEV of `data/vehicle_fcev.toml` on a cycle with the fuel-cell DC link of
-/// `data/fuel_cell_stack.toml`; the table is made at the stack's open-circuit voltage (its
-/// largest) and corrected on line, as the paper proposes. Logs at 100 Hz by default.
+/// The FCEV of `data/vehicle_fcev.toml` (or `o.vehicle_toml`, with `o.gear_ratio`) on a
+/// cycle with the fuel-cell DC link of `data/fuel_cell_stack.toml`; the table is made at the
+/// stack's open-circuit voltage (its largest) and corrected on line, as the paper proposes.
+/// With `o.vdc` the DC link is stiff at that voltage instead and the table is made there.
+/// Logs at 100 Hz by default.
 pub fn drive_cycle(
     motor: &AnyMotor,
     strategy: StrategyKind,
-    cycle: &str,
-    data_dir: &Path,
+    o: &ScenarioOptions<'_>,
 ) -> Result<Config, Error> {
-    let file = CYCLES
-        .iter()
-        .find(|c| c.0 == cycle)
-        .map(|c| c.1)
-        .ok_or_else(|| Error::Data {
-            path: data_dir.join("cycles"),
-            message: format!("unknown cycle `{cycle}` (known: wltc3b, udds, hwfet, us06)"),
-        })?;
-    let cycle = Cycle::load(cycle, &data_dir.join("cycles").join(file))?;
-    let vehicle = Vehicle::load(&data_dir.join("vehicle_fcev.toml"))?;
-    let fc = FuelCell::load(&data_dir.join("fuel_cell_stack.toml"))?;
-    let motor = motor.with_vdc(fc.open_circuit_voltage())?;
+    let data = o.data;
+    let cycle = data.cycle(o.cycle)?;
+    let mut vehicle = match o.vehicle_toml {
+        Some(text) => Vehicle::parse(text, Path::new("<vehicle_toml>"))?,
+        None => data.vehicle()?,
+    };
+    if let Some(g) = o.gear_ratio {
+        vehicle = vehicle.with_gear_ratio(g)?;
+    }
+    let (motor, dc_link) = match o.vdc {
+        Some(v) => (motor.with_vdc(v)?, DcLink::Constant(v)),
+        None => {
+            let fc = data.fuel_cell()?;
+            (
+                motor.with_vdc(fc.open_circuit_voltage())?,
+                DcLink::FuelCell(fc),
+            )
+        }
+    };
     let duration_s = cycle.duration_s();
     Ok(Config {
         motor,
         strategy,
-        dc_link: DcLink::FuelCell(fc),
+        dc_link,
         inverter: Inverter::default(),
         mechanics: Mechanics::Vehicle(Box::new(VehicleSim::new(vehicle, cycle))),
         duration_s,
@@ -173,8 +174,28 @@ pub struct ScenarioOptions<'a> {
     pub speed_rpm: f64,
     /// Drive cycle name of `drive-cycle` (wltc3b, udds, hwfet, us06).
     pub cycle: &'a str,
-    /// Folder with cycles/, vehicle_fcev.toml and fuel_cell_stack.toml (`drive-cycle`).
-    pub data_dir: Option<&'a Path>,
+    /// Where the cycle, vehicle and fuel-cell data come from (`drive-cycle`).
+    pub data: DataSource<'a>,
+    /// A stiff DC link at this voltage (V) instead of the scenario's own (the fuel-cell stack
+    /// on drive cycles, the motor's `vdc` elsewhere); the table is made at it.
+    pub vdc: Option<f64>,
+    /// Vehicle TOML text instead of the data's vehicle file (`drive-cycle`).
+    pub vehicle_toml: Option<&'a str>,
+    /// Reducer ratio instead of the vehicle file's (`drive-cycle`).
+    pub gear_ratio: Option<f64>,
+}
+
+impl Default for ScenarioOptions<'_> {
+    fn default() -> Self {
+        ScenarioOptions {
+            speed_rpm: 2000.0,
+            cycle: "wltc3b",
+            data: DataSource::Builtin,
+            vdc: None,
+            vehicle_toml: None,
+            gear_ratio: None,
+        }
+    }
 }
 
 /// The configuration of `kind` for `motor` and `strategy`.
@@ -184,15 +205,15 @@ pub fn config(
     strategy: StrategyKind,
     o: &ScenarioOptions<'_>,
 ) -> Result<Config, Error> {
+    let stiff = match (kind, o.vdc) {
+        (ScenarioKind::DriveCycle, _) | (_, None) => None,
+        (_, Some(v)) => Some(motor.with_vdc(v)?),
+    };
+    let m = stiff.as_ref().unwrap_or(motor);
     Ok(match kind {
-        ScenarioKind::TorqueSteps => torque_steps(motor, strategy, o.speed_rpm)?,
-        ScenarioKind::Envelope => envelope(motor, strategy),
-        ScenarioKind::VdcSag => vdc_sag(motor, strategy)?,
-        ScenarioKind::DriveCycle => {
-            let dir = o.data_dir.ok_or_else(|| Error::Input {
-                message: "drive-cycle needs the data folder (the repository's data/)".into(),
-            })?;
-            drive_cycle(motor, strategy, o.cycle, dir)?
-        }
+        ScenarioKind::TorqueSteps => torque_steps(m, strategy, o.speed_rpm)?,
+        ScenarioKind::Envelope => envelope(m, strategy),
+        ScenarioKind::VdcSag => vdc_sag(m, strategy)?,
+        ScenarioKind::DriveCycle => drive_cycle(motor, strategy, o)?,
     })
 }

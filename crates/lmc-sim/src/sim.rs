@@ -135,6 +135,12 @@ impl Summary {
         (self.measured_loss_j - self.motor_loss_j() - self.magnetic_j) / self.dc_j.abs().max(1e-9)
     }
 
+    /// Share of the torque refreshes whose reference is on the voltage limit (0..=1).
+    pub fn voltage_limited_share(&self) -> f64 {
+        let refreshes = (self.simulated_s * CONTROL_HZ / REFRESH_TICKS as f64).max(1.0);
+        self.voltage_limited_refreshes as f64 / refreshes
+    }
+
     /// Simulated seconds per wall second.
     pub fn real_time_factor(&self) -> f64 {
         self.simulated_s / self.wall_s.max(1e-9)
@@ -460,10 +466,9 @@ pub fn print_summary(name: &str, s: &Summary) {
         s.clipped_s,
         wh(s.clipped_j)
     );
-    let refreshes = (s.simulated_s * CONTROL_HZ / REFRESH_TICKS as f64).max(1.0);
     println!(
         "  references on the voltage limit in {:.1} % of the torque refreshes",
-        100.0 * s.voltage_limited_refreshes as f64 / refreshes
+        100.0 * s.voltage_limited_share()
     );
 }
 

@@ -25,14 +25,20 @@ struct CycleRow {
 impl Cycle {
     /// Read a `time_s,speed_kmh` CSV.
     pub fn load(name: &str, path: &Path) -> Result<Self, Error> {
-        let bad = |message: String| Error::Data {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
             path: path.into(),
+            source,
+        })?;
+        Cycle::parse(name, &text, path)
+    }
+
+    /// Parse `time_s,speed_kmh` CSV text; `origin` names it in errors.
+    pub fn parse(name: &str, text: &str, origin: &Path) -> Result<Self, Error> {
+        let bad = |message: String| Error::Data {
+            path: origin.into(),
             message,
         };
-        let mut r = csv::Reader::from_path(path).map_err(|e| Error::Read {
-            path: path.into(),
-            source: std::io::Error::other(e.to_string()),
-        })?;
+        let mut r = csv::Reader::from_reader(text.as_bytes());
         let mut points = Vec::new();
         for (k, row) in r.deserialize::<CycleRow>().enumerate() {
             let row = row.map_err(|e| bad(format!("line {}: {e}", k + 2)))?;
@@ -94,6 +100,8 @@ pub struct Vehicle {
     pub gear_over_radius: f64,
     /// Driveline efficiency.
     pub gear_efficiency: f64,
+    /// Dynamic wheel radius (m), if the file gives it (needed to change the gear ratio).
+    pub wheel_radius_m: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -118,6 +126,7 @@ struct RoadSec {
 struct DriveSec {
     gear_over_radius_per_m: f64,
     gear_efficiency: f64,
+    wheel_radius_m: Option<f64>,
 }
 
 impl Vehicle {
@@ -127,8 +136,14 @@ impl Vehicle {
             path: path.into(),
             source,
         })?;
-        let f: VehicleFile = toml::from_str(&text).map_err(|e| Error::Data {
-            path: path.into(),
+        Vehicle::parse(&text, path)
+    }
+
+    /// Parse vehicle TOML text (the layout of `data/vehicle_fcev.toml`); `origin` names it
+    /// in errors.
+    pub fn parse(text: &str, origin: &Path) -> Result<Self, Error> {
+        let f: VehicleFile = toml::from_str(text).map_err(|e| Error::Data {
+            path: origin.into(),
             message: e.to_string(),
         })?;
         Ok(Vehicle {
@@ -139,6 +154,25 @@ impl Vehicle {
             road_c: f.road_load_epa.C_N_per_mps2,
             gear_over_radius: f.driveline.gear_over_radius_per_m,
             gear_efficiency: f.driveline.gear_efficiency,
+            wheel_radius_m: f.driveline.wheel_radius_m,
+        })
+    }
+
+    /// The same vehicle with the reducer's ratio `gear_ratio` (motor speed over wheel speed):
+    /// `gear_over_radius = gear_ratio / wheel_radius_m`. An error when the ratio is not
+    /// finite and positive or the vehicle file gives no `wheel_radius_m`.
+    pub fn with_gear_ratio(self, gear_ratio: f64) -> Result<Self, Error> {
+        if !(gear_ratio.is_finite() && gear_ratio > 0.0) {
+            return Err(Error::Input {
+                message: format!("`gear_ratio` must be finite and > 0 (got {gear_ratio})"),
+            });
+        }
+        let r = self.wheel_radius_m.ok_or_else(|| Error::Input {
+            message: "`gear_ratio` needs `wheel_radius_m` in the vehicle file's [driveline]".into(),
+        })?;
+        Ok(Vehicle {
+            gear_over_radius: gear_ratio / r,
+            ..self
         })
     }
 

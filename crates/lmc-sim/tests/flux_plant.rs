@@ -8,10 +8,11 @@ use lmc_core::fluxmap_motor::{FluxMapParams, IronLoss};
 use lmc_core::{Motor, VoltageModel};
 use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};
 use lmc_sim::control::StrategyKind;
+use lmc_sim::data::DataSource;
 use lmc_sim::inverse_map::InverseFluxMap;
 use lmc_sim::log::McapLog;
 use lmc_sim::plant::Plant;
-use lmc_sim::scenario;
+use lmc_sim::scenario::{self, ScenarioOptions};
 use lmc_sim::sim::run;
 use nalgebra::Vector2;
 
@@ -318,7 +319,13 @@ fn a_flux_map_motor_drives_a_cycle() {
     let motor =
         lmc_sim::sim::motor_of(Some(&root.join("data/flux-maps/pm270l8/pm270l8.toml"))).unwrap();
     let summary = |kind| {
-        let mut cfg = scenario::drive_cycle(&motor, kind, "udds", &root.join("data")).unwrap();
+        let data = root.join("data");
+        let o = ScenarioOptions {
+            cycle: "udds",
+            data: DataSource::Dir(&data),
+            ..Default::default()
+        };
+        let mut cfg = scenario::drive_cycle(&motor, kind, &o).unwrap();
         cfg.duration_s = 200.0;
         cfg.log_every = 0;
         run(&cfg, None).unwrap()

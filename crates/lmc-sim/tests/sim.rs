@@ -8,9 +8,10 @@ use common::{f, read_topic};
 use lmc_core::{Motor, MotorParams};
 use lmc_io::AnyMotor;
 use lmc_sim::control::StrategyKind;
+use lmc_sim::data::DataSource;
 use lmc_sim::log::{CHANNELS, McapLog};
 use lmc_sim::plant::{expm2, expm2_reference};
-use lmc_sim::scenario;
+use lmc_sim::scenario::{self, ScenarioOptions};
 use lmc_sim::sim::run;
 use nalgebra::Matrix2;
 
@@ -143,25 +144,79 @@ fn lmc_loses_less_than_mtpa_on_the_strong_iron_motor() {
 #[test]
 fn drive_cycle_data_loads_and_a_short_run_is_sane() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data");
-    let mut cfg = scenario::drive_cycle(
-        &AnyMotor::Constant(Motor::paper()),
-        StrategyKind::Lmc,
-        "udds",
-        &data,
-    )
-    .unwrap();
+    let paper = AnyMotor::Constant(Motor::paper());
+    let o = |cycle| ScenarioOptions {
+        cycle,
+        data: DataSource::Dir(&data),
+        ..Default::default()
+    };
+    let mut cfg = scenario::drive_cycle(&paper, StrategyKind::Lmc, &o("udds")).unwrap();
     cfg.duration_s = 60.0;
     let s = run(&cfg, None).unwrap();
     assert!(s.dc_j > 0.0 && s.energy_balance_error().abs() < 1e-4);
-    assert!(
-        scenario::drive_cycle(
-            &AnyMotor::Constant(Motor::paper()),
-            StrategyKind::Lmc,
-            "nope",
-            &data
-        )
-        .is_err()
-    );
+    let err = scenario::drive_cycle(&paper, StrategyKind::Lmc, &o("nope")).unwrap_err();
+    assert!(err.to_string().contains("unknown cycle `nope`"), "{err}");
+}
+
+/// The built-in data are the files of `data/`, parsed alike.
+#[test]
+fn builtin_data_equal_the_data_folder() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data");
+    let (b, d) = (DataSource::Builtin, DataSource::Dir(&dir));
+    for (name, file, text) in lmc_sim::data::CYCLES {
+        assert_eq!(
+            std::fs::read_to_string(dir.join("cycles").join(file)).unwrap(),
+            text
+        );
+        assert_eq!(b.cycle(name).unwrap().points, d.cycle(name).unwrap().points);
+    }
+    assert_eq!(b.vehicle().unwrap(), d.vehicle().unwrap());
+    assert_eq!(b.fuel_cell().unwrap(), d.fuel_cell().unwrap());
+}
+
+/// `vdc` makes the DC link stiff and the table is made at it; `gear_ratio` rescales the
+/// motor speed of the same trace (speed ∝ ratio at equal wheel speed); bad values are errors.
+#[test]
+fn drive_cycle_options_stiff_dc_link_and_gear_ratio() {
+    let paper = AnyMotor::Constant(Motor::paper());
+    let base = ScenarioOptions {
+        cycle: "udds",
+        ..Default::default()
+    };
+    let stiff = ScenarioOptions {
+        vdc: Some(200.0),
+        ..base.clone()
+    };
+    let cfg = scenario::drive_cycle(&paper, StrategyKind::Lmc, &stiff).unwrap();
+    assert!(matches!(cfg.dc_link, lmc_sim::dclink::DcLink::Constant(v) if v == 200.0));
+    assert_eq!(cfg.motor.vdc(), 200.0);
+    let veh = |o: &ScenarioOptions<'_>| match scenario::drive_cycle(&paper, StrategyKind::Lmc, o)
+        .unwrap()
+        .mechanics
+    {
+        lmc_sim::sim::Mechanics::Vehicle(v) => v.vehicle,
+        _ => panic!("a drive cycle has a vehicle"),
+    };
+    let v0 = veh(&base);
+    let r0 = v0.gear_over_radius * v0.wheel_radius_m.unwrap();
+    let v1 = veh(&ScenarioOptions {
+        gear_ratio: Some(2.0 * r0),
+        ..base.clone()
+    });
+    assert!((v1.gear_over_radius / v0.gear_over_radius - 2.0).abs() < 1e-12);
+    for bad in [0.0, -1.0, f64::NAN] {
+        let o = ScenarioOptions {
+            gear_ratio: Some(bad),
+            ..base.clone()
+        };
+        let e = scenario::drive_cycle(&paper, StrategyKind::Lmc, &o).unwrap_err();
+        assert!(e.to_string().contains("gear_ratio"), "{e}");
+    }
+    let o = ScenarioOptions {
+        vehicle_toml: Some("[vehicle]\n"),
+        ..base
+    };
+    assert!(scenario::drive_cycle(&paper, StrategyKind::Lmc, &o).is_err());
 }
 
 /// Faults: the run goes on, nothing becomes NaN, the inverter never applies more than

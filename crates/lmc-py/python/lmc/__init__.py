@@ -34,6 +34,7 @@ from ._lmc import (
     Motor,
     OperatingPoint,
     PARAMETERS,
+    SIMULATE_KEYS,
     Table,
     flag_names,
     simulate,
@@ -146,6 +147,7 @@ def read_mcap(path) -> dict:
 
 
 from .fluxmap import FluxMap, motor_from_flux_map  # noqa: E402
+from .sweeps import Design, design_family, savings, sweep  # noqa: E402  (pandas etc. load on use)
 
 Motor.from_flux_map = staticmethod(motor_from_flux_map)
 Motor.optimal_currents = _optimal_currents
@@ -155,8 +157,10 @@ Motor.loss_slope = _loss_slope
 Table.lookup_many = _lookup_many
 
 __all__ = [
+    "Design",
     "FluxMap",
     "PARAMETERS",
+    "SIMULATE_KEYS",
     "FLAG_CURRENT_LIMITED",
     "FLAG_DERATED",
     "FLAG_FALLBACK",
@@ -174,7 +178,10 @@ __all__ = [
     "OperatingPoint",
     "OperatingPoints",
     "Table",
+    "design_family",
     "flag_names",
     "read_mcap",
+    "savings",
     "simulate",
+    "sweep",
 ]

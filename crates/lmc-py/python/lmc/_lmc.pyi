@@ -21,8 +21,12 @@ FLAG_FALLBACK: int
 def flag_names(flags: int) -> list[str]:
     """Names of the flag bits set in ``flags``."""
 
-def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Optional["Motor"] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None) -> dict:
-    """Run an lmc-sim scenario; energies in J. With ``out``, log to MCAP."""
+SIMULATE_KEYS: list[str]  # every key of simulate()'s result, in order
+
+def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Optional["Motor"] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None) -> dict:
+    """Run an lmc-sim scenario; energies in J. ``vdc`` (V): a stiff DC link at that voltage
+    (default: the fuel-cell stack on drive cycles, the motor's vdc elsewhere). Cycle, vehicle
+    and stack data are built in unless ``data_dir`` is given. With ``out``, log to MCAP."""
 
 class OperatingPoint:
     """Loss-minimizing operating point."""
@@ -57,6 +61,14 @@ class Motor:
     def paper() -> Motor: ...
     @staticmethod
     def strong_iron() -> Motor: ...
+    @staticmethod
+    def from_texts(toml: str, csv: Optional[str] = None) -> Motor:
+        """A motor from its TOML text and (flux-map kind) its map's CSV text."""
+    def to_texts(self) -> tuple[str, Optional[str]]:
+        """``(toml, csv)``: the motor as plain text (csv None for constant parameters)."""
+    def __reduce__(self) -> tuple: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
     @staticmethod
     def from_toml(path: Union[str, PathLike[str]]) -> Motor: ...
     @staticmethod

@@ -264,3 +264,32 @@ def loss_difference_map(motor: Motor, vdc: Optional[float] = None, n_speed: int 
 
 
 __all__ = ["current_plane", "excursion", "flux_map_surfaces", "loss_difference_map", "loss_vs_id", "torque_steps", "efficiency_map", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]
+
+
+def sweep_savings(frame, baseline: str = "mtpa", strategy: str = "lmc", ax=None):
+    """DC-link energy saved by ``strategy`` against ``baseline`` (% of the baseline's) per
+    design (x) and cycle (one bar each), from an `lmc.sweep` result (or its `lmc.savings`
+    table). Several DC links or gear ratios give one bar group per combination."""
+    from .sweeps import savings
+
+    ax = _axes(ax)
+    s = frame if "saving_pct" in frame.columns else savings(frame, baseline, strategy)
+    if len(s) == 0:
+        ax.set_title("no design with both strategies ok")
+        return ax
+    s = s.copy()
+    vdc = s["vdc"].map(lambda v: "fuel cell" if v != v else f"{v:g} V")
+    s["series"] = s["cycle"] + " (" + vdc + ")"
+    designs = list(dict.fromkeys(s["design"]))
+    series = list(dict.fromkeys(s["series"]))
+    width = 0.8 / len(series)
+    x = np.arange(len(designs))
+    for k, name in enumerate(series):
+        part = s[s["series"] == name].groupby("design")["saving_pct"].mean()
+        ax.bar(x + (k - (len(series) - 1) / 2) * width, [part.get(d, np.nan) for d in designs], width, label=name)
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xticks(x)
+    ax.set_xticklabels(designs, rotation=45 if len(designs) > 6 else 0, ha="right" if len(designs) > 6 else "center")
+    ax.set_ylabel(f"DC energy saved by {strategy} vs {baseline} (%)")
+    ax.legend(fontsize="small")
+    return ax

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use clap::builder::TypedValueParser as _;
 use lmc_sim::control::StrategyKind;
+use lmc_sim::data::DataSource;
 use lmc_sim::log::McapLog;
 use lmc_sim::scenario::{ScenarioKind, ScenarioOptions};
 use lmc_sim::sim::{Config, Summary, motor_of, print_summary, run};
@@ -43,9 +44,20 @@ struct Cli {
     /// Log every n-th 125 us control tick [default: 1, drive cycles 80].
     #[arg(long)]
     log_every: Option<u64>,
-    /// Folder with cycles/, vehicle_fcev.toml and fuel_cell_stack.toml.
-    #[arg(long, default_value = "data")]
-    data: PathBuf,
+    /// Folder with cycles/, vehicle_fcev.toml and fuel_cell_stack.toml [default: the
+    /// built-in copies of the repository's data/].
+    #[arg(long, value_name = "DIR")]
+    data: Option<PathBuf>,
+    /// A stiff DC link at this voltage (V) instead of the scenario's own (drive cycles: the
+    /// fuel-cell stack); the table is made at it.
+    #[arg(long, value_name = "V")]
+    vdc: Option<f64>,
+    /// Vehicle TOML file of drive-cycle [default: the FCEV of data/].
+    #[arg(long, value_name = "FILE")]
+    vehicle: Option<PathBuf>,
+    /// Reducer ratio of drive-cycle [default: the vehicle file's].
+    #[arg(long)]
+    gear_ratio: Option<f64>,
 }
 
 /// A clap parser of a vocabulary's names (help lists them; parsing is the enum's `FromStr`).
@@ -61,10 +73,26 @@ where
 
 fn config(cli: &Cli, strategy: StrategyKind) -> Result<Config, Error> {
     let motor = motor_of(cli.motor.as_deref())?;
+    let vehicle = cli
+        .vehicle
+        .as_deref()
+        .map(|p| {
+            std::fs::read_to_string(p).map_err(|source| Error::Read {
+                path: p.into(),
+                source,
+            })
+        })
+        .transpose()?;
     let options = ScenarioOptions {
         speed_rpm: cli.speed_rpm,
         cycle: &cli.cycle,
-        data_dir: Some(&cli.data),
+        data: cli
+            .data
+            .as_deref()
+            .map_or(DataSource::Builtin, DataSource::Dir),
+        vdc: cli.vdc,
+        vehicle_toml: vehicle.as_deref(),
+        gear_ratio: cli.gear_ratio,
     };
     let mut cfg = scenario::config(cli.scenario, &motor, strategy, &options)?;
     if let Some(n) = cli.log_every {

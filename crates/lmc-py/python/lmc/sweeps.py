@@ -1,0 +1,520 @@
+"""Design sweeps: designs × cycles × strategies × DC-link voltages, locally or on Dask.
+
+``lmc.sweep`` runs :func:`lmc.simulate` once per task and returns one row per task in a
+pandas DataFrame. Designs travel as plain text (motor TOML and, for a flux-map motor, its map's
+CSV) and are rebuilt where the task runs, so workers need no shared file system; the drive
+cycles, the vehicle and the fuel-cell stack are built into the package. With ``out=DIR`` every
+finished row is written at once as its own Parquet part (to a temporary name, then renamed:
+whole or not at all), named by the row's key, so a rerun with the same ``out`` runs only what
+is missing and no row can be there twice.
+
+Needs the ``sweep`` extra (``pip install lmc[sweep]``: Dask ``distributed``, pandas, pyarrow,
+tqdm); ``import lmc`` does not.
+"""
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import os
+import socket
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping, Optional, Sequence, Union
+
+from . import _lmc
+
+#: Keys of the task that identify a row (with the lmc version).
+KEY_COLUMNS = ("design_hash", "cycle", "strategy", "vdc", "gear_ratio", "vehicle_hash", "lmc_version")
+
+#: Text columns of a row; every other column is a number.
+TEXT_COLUMNS = (
+    "design", "design_hash", "cycle", "strategy", "dc_link", "vehicle", "vehicle_hash",
+    "status", "error", "lmc_version", "worker", "key",
+)
+
+#: The cycles `lmc.simulate` knows.
+CYCLES = ("wltc3b", "udds", "hwfet", "us06")
+
+#: The reference strategies.
+STRATEGIES = ("lmc", "mtpa", "exact")
+
+
+@dataclass(frozen=True)
+class Design:
+    """A design as plain text: its name, motor TOML and, for a flux-map motor, the map's CSV.
+
+    ``error`` is set when the design could not even be read (a missing file): its rows then
+    carry that error. Build one with :func:`as_design`.
+    """
+
+    name: str
+    toml: str
+    csv: Optional[str] = None
+    error: Optional[str] = None
+
+    @property
+    def hash(self) -> str:
+        """Content hash (hex, 16 digits) of the TOML and CSV text (or of the error)."""
+        h = hashlib.sha256()
+        for part in (self.toml, self.csv or "", self.error or ""):
+            h.update(part.encode())
+            h.update(b"\0")
+        return h.hexdigest()[:16]
+
+    def motor(self) -> "_lmc.Motor":
+        """The motor (raises what `Motor.from_texts` raises, or the reading error)."""
+        if self.error is not None:
+            raise ValueError(self.error)
+        return _lmc.Motor.from_texts(self.toml, self.csv)
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf") if math.isinf(v) else repr(v)
+    return json.dumps(str(v))
+
+
+def params_toml(params: Mapping[str, Any]) -> str:
+    """Flat motor TOML text from a parameter dict (``{"ld": 0.0004, ..., "name": "x"}``)."""
+    return "".join(f"{k} = {_toml_value(v)}\n" for k, v in params.items())
+
+
+def _read_design_file(path: Path) -> Design:
+    text = path.read_text()
+    csv = None
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        import tomli as tomllib  # type: ignore[no-redef]
+    try:
+        flux_map = tomllib.loads(text).get("flux_map")
+    except tomllib.TOMLDecodeError:
+        flux_map = None  # the worker's parser gives the error with its line
+    if isinstance(flux_map, str):
+        csv = (path.parent / flux_map).read_text()
+    return Design(path.stem, text, csv)
+
+
+def as_design(obj: Any, index: int = 0) -> Design:
+    """A :class:`Design` from a motor file path, an :class:`lmc.Motor`, a parameter dict or a
+    ``Design``. Never raises: an unreadable file gives a design whose rows are errors."""
+    if isinstance(obj, Design):
+        return obj
+    if isinstance(obj, _lmc.Motor):
+        toml, csv = obj.to_texts()
+        return Design(obj.name, toml, csv)
+    if isinstance(obj, Mapping):
+        params = dict(obj)
+        params.setdefault("name", f"design-{index}")
+        return Design(str(params["name"]), params_toml(params))
+    if isinstance(obj, (str, os.PathLike)):
+        path = Path(obj)
+        try:
+            return _read_design_file(path)
+        except (OSError, UnicodeDecodeError) as e:
+            return Design(path.stem, "", None, f"{type(e).__name__}: {e}")
+    return Design(f"design-{index}", "", None, f"TypeError: not a design: {type(obj).__name__}")
+
+
+def design_family(
+    base: Any,
+    *,
+    grid: Optional[Mapping[str, Sequence[Any]]] = None,
+    random: Optional[Mapping[str, tuple]] = None,
+    n: int = 0,
+    seed: int = 0,
+) -> list:
+    """Designs around ``base`` (anything :func:`as_design` takes) with top-level motor keys
+    changed: every combination of ``grid``'s value lists, then (if ``random``) ``n`` seeded
+    uniform draws of each ``random`` key from its ``(low, high)`` (``poles``: an even integer
+    in the range). Both may be given: each grid point gets the random draws. Names are the
+    base's with ``-k`` appended. A flux-map design keeps its map."""
+    import numpy as np
+
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        import tomli as tomllib  # type: ignore[no-redef]
+    b = as_design(base)
+    if b.error is not None:
+        raise ValueError(f"base design: {b.error}")
+    params = tomllib.loads(b.toml)
+    if any(isinstance(v, dict) for v in params.values()):
+        raise ValueError("design_family needs a flat motor file (top-level keys only)")
+    grid = dict(grid or {})
+    random = dict(random or {})
+    for key in (*grid, *random):
+        if key == "name" or key == "flux_map":
+            raise ValueError(f"`{key}` cannot be varied")
+    if random and n < 1:
+        raise ValueError(f"`n` must be >= 1 with `random` (got {n})")
+    rng = np.random.default_rng(seed)
+    out = []
+    for point in itertools.product(*grid.values()):
+        for _ in range(n if random else 1):
+            p = dict(params)
+            p.update(zip(grid, point))
+            for key, (lo, hi) in random.items():
+                if key == "poles":
+                    p[key] = 2 * int(rng.integers(math.ceil(lo / 2), math.floor(hi / 2) + 1))
+                else:
+                    p[key] = float(rng.uniform(lo, hi))
+            p["name"] = f"{b.name}-{len(out)}"
+            out.append(Design(p["name"], params_toml(p), b.csv))
+    return out
+
+
+@dataclass(frozen=True)
+class Task:
+    """One simulation of a sweep: a design on a cycle with a strategy at a DC link."""
+
+    design: Design
+    cycle: str
+    strategy: str
+    vdc: Optional[float]
+    gear_ratio: Optional[float]
+    vehicle_name: str
+    vehicle_toml: Optional[str]
+    version: str
+
+    @property
+    def vehicle_hash(self) -> str:
+        return hashlib.sha256((self.vehicle_toml or "").encode()).hexdigest()[:16]
+
+    @property
+    def key(self) -> str:
+        """Hex key of the row: design hash, cycle, strategy, vdc, gear ratio, vehicle, version."""
+        ident = [self.design.hash, self.cycle, self.strategy, self.vdc, self.gear_ratio, self.vehicle_hash, self.version]
+        return hashlib.sha256(json.dumps(ident).encode()).hexdigest()[:24]
+
+    def identity(self) -> dict:
+        """The row's identifying columns."""
+        nan = float("nan")
+        return {
+            "key": self.key,
+            "design": self.design.name,
+            "design_hash": self.design.hash,
+            "cycle": self.cycle,
+            "strategy": self.strategy,
+            "vdc": nan if self.vdc is None else float(self.vdc),
+            "dc_link": "fuel-cell" if self.vdc is None else "stiff",
+            "gear_ratio": nan if self.gear_ratio is None else float(self.gear_ratio),
+            "vehicle": self.vehicle_name,
+            "vehicle_hash": self.vehicle_hash,
+            "lmc_version": self.version,
+        }
+
+    def simulate_kwargs(self) -> dict:
+        """The keywords of the `lmc.simulate` call this task makes (besides the motor)."""
+        return dict(
+            strategy=self.strategy, cycle=self.cycle, vdc=self.vdc,
+            gear_ratio=self.gear_ratio, vehicle_toml=self.vehicle_toml, log_every=0,
+        )
+
+
+def run_task(task: Task) -> dict:
+    """Run one task and return its row. Never raises for a bad design or a failed run: the row
+    then has ``status = "error"`` and the message (a Rust panic too); only interpreter exits
+    pass through."""
+    t0 = time.perf_counter()
+    row = task.identity()
+    row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
+    try:
+        result = _lmc.simulate("drive-cycle", motor=task.design.motor(), **task.simulate_kwargs())
+        row.update({k: float(v) for k, v in result.items()})
+        row.update(status="ok", error=None)
+    except (KeyboardInterrupt, SystemExit):
+        raise
+    except BaseException as e:  # noqa: BLE001 - pyo3's PanicException is a BaseException
+        row.update(status="error", error=f"{type(e).__name__}: {e}")
+    row["task_wall_s"] = time.perf_counter() - t0
+    return row
+
+
+def _schema_of(row: Mapping[str, Any]):
+    import pyarrow as pa
+
+    fields = []
+    for k in row:
+        t = pa.string() if k in TEXT_COLUMNS else pa.int64() if k == "messages" else pa.float64()
+        fields.append(pa.field(k, t))
+    return pa.schema(fields)
+
+
+#: Leading columns of every row, in order; `lmc.SIMULATE_KEYS`, ``task_wall_s`` and
+#: ``worker`` follow.
+ROW_COLUMNS = (
+    "key", "design", "design_hash", "cycle", "strategy", "vdc", "dc_link", "gear_ratio",
+    "vehicle", "vehicle_hash", "lmc_version", "status", "error",
+)
+
+
+def _complete(row: Mapping[str, Any]) -> dict:
+    """The row with every column in order (NaN or None where an error row has none)."""
+    nan = float("nan")
+    full = {k: row.get(k) for k in ROW_COLUMNS}
+    for k in _lmc.SIMULATE_KEYS:
+        v = row.get(k)
+        if k == "messages":
+            full[k] = None if v is None or v != v else int(v)
+        else:
+            full[k] = nan if v is None else float(v)
+    full["task_wall_s"] = float(row.get("task_wall_s", nan))
+    full["worker"] = row.get("worker")
+    return full
+
+
+class _Store:
+    """The Parquet dataset of ``out``: one part per row, ``part-<key>.parquet``."""
+
+    def __init__(self, out: Union[str, os.PathLike]):
+        self.dir = Path(out)
+        self.dir.mkdir(parents=True, exist_ok=True)
+
+    def path(self, key: str) -> Path:
+        return self.dir / f"part-{key}.parquet"
+
+    def done(self) -> dict:
+        """Key → row of every part with status ok."""
+        import pyarrow.parquet as pq
+
+        rows = {}
+        for f in sorted(self.dir.glob("part-*.parquet")):
+            for r in pq.read_table(f).to_pylist():
+                if r.get("status") == "ok":
+                    rows[r["key"]] = r
+        return rows
+
+    def write(self, row: dict) -> None:
+        """Write ``row`` whole or not at all (temporary file, fsync, rename)."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        row = _complete(row)
+        table = pa.Table.from_pylist([row], schema=_schema_of(row))
+        final = self.path(row["key"])
+        tmp = final.with_name(f".{final.name}.{os.getpid()}.tmp")
+        with open(tmp, "wb") as f:
+            pq.write_table(table, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, final)
+
+
+def _progress(total: int, initial: int, enabled: bool):
+    if not enabled:
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, initial=initial, unit="run", desc="lmc.sweep")
+
+
+def _run_local(tasks: Sequence[Task], workers: Optional[int], sink: Callable[[dict], None]) -> None:
+    """Threads: `simulate` releases the GIL for the whole run (see ``scripts/sweep_bench.py``)."""
+    n = workers or os.cpu_count() or 1
+    with ThreadPoolExecutor(max_workers=n) as pool:
+        for f in as_completed([pool.submit(run_task, t) for t in tasks]):
+            sink(f.result())
+
+
+def _run_dask(tasks: Sequence[Task], client, retries: int, sink: Callable[[dict], None]) -> None:
+    """On a Dask client: tasks on a killed worker are rescheduled by the scheduler; one that
+    still fails (KilledWorker after its allowed failures, a lost connection) becomes an error row."""
+    from distributed import as_completed as dask_completed
+
+    futures = client.map(run_task, tasks, key=[f"lmc-sweep-{t.key}" for t in tasks], retries=retries, pure=False)
+    by_key = {f.key: t for f, t in zip(futures, tasks)}
+    for f in dask_completed(futures):
+        try:
+            row = f.result()
+        except Exception as e:  # noqa: BLE001 - the engine's failure, not the design's
+            t = by_key[f.key]
+            row = {**t.identity(), "status": "error", "error": f"{type(e).__name__}: {e}", "worker": None}
+        sink(row)
+        f.release()
+
+
+def _tasks(designs, cycles, strategies, vdc, gear_ratio, vehicle) -> list:
+    if isinstance(designs, (str, os.PathLike, Mapping, Design, _lmc.Motor)):
+        designs = [designs]
+    ds = [as_design(d, k) for k, d in enumerate(designs)]
+    cycles = [cycles] if isinstance(cycles, str) else list(cycles)
+    strategies = [strategies] if isinstance(strategies, str) else list(strategies)
+    for c in cycles:
+        if c not in CYCLES:
+            raise ValueError(f"`cycles`: unknown cycle {c!r} (known: {', '.join(CYCLES)})")
+    for s in strategies:
+        if s not in STRATEGIES:
+            raise ValueError(f"`strategies`: unknown strategy {s!r} (known: {', '.join(STRATEGIES)})")
+    vdcs = list(vdc) if isinstance(vdc, Iterable) else [vdc]
+    gears = list(gear_ratio) if isinstance(gear_ratio, Iterable) else [gear_ratio]
+    for name, values in (("vdc", vdcs), ("gear_ratio", gears)):
+        for v in values:
+            if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"`{name}` must be None or finite numbers > 0 (got {v!r})")
+    if vehicle is None:
+        vehicle_name, vehicle_toml = "fcev", None
+    else:
+        p = Path(vehicle)
+        vehicle_name, vehicle_toml = p.stem, p.read_text()
+    version = _lmc.__version__
+    return [
+        Task(d, c, s, v, g, vehicle_name, vehicle_toml, version)
+        for d, c, s, v, g in itertools.product(ds, cycles, strategies, vdcs, gears)
+    ]
+
+
+def sweep(
+    designs,
+    cycles: Union[str, Sequence[str]] = ("wltc3b",),
+    strategies: Union[str, Sequence[str]] = ("lmc", "mtpa"),
+    vdc: Union[None, float, Sequence[Optional[float]]] = None,
+    client=None,
+    out: Union[None, str, os.PathLike] = None,
+    retries: int = 2,
+    progress: bool = True,
+    *,
+    gear_ratio: Union[None, float, Sequence[Optional[float]]] = None,
+    vehicle: Union[None, str, os.PathLike] = None,
+    workers: Optional[int] = None,
+):
+    """Simulate every design on every cycle with every strategy at every DC-link voltage.
+
+    - ``designs``: motor files (either kind), :class:`lmc.Motor` objects, parameter dicts or
+      :class:`Design` objects (one, or a list; see :func:`design_family`).
+    - ``cycles``: names of `lmc.simulate`'s cycles; ``strategies``: "lmc", "mtpa", "exact".
+    - ``vdc``: ``None`` keeps the scenario's fuel-cell stack, a number (V) is a stiff DC link
+      at that voltage (the table is made there); a list sweeps them. ``gear_ratio`` (reducer
+      ratio; ``None``: the vehicle file's) and ``vehicle`` (a vehicle TOML file; ``None``: the
+      built-in FCEV) likewise.
+    - ``client``: ``None`` runs here on ``workers`` threads (default: all cores); a
+      ``dask.distributed.Client`` runs there, each task retried up to ``retries`` times.
+    - ``out``: a folder; each finished row is written to it at once as a Parquet part, and a
+      rerun with the same ``out`` skips the rows already there with status "ok" (error rows
+      are run again).
+
+    Returns a pandas DataFrame, one row per task in the order designs × cycles × strategies ×
+    vdc × gear ratios: the task's columns (``design``, ``design_hash``, ``cycle``,
+    ``strategy``, ``vdc`` (NaN: the fuel-cell stack), ``dc_link``, ``gear_ratio``,
+    ``vehicle``), ``status`` ("ok" or "error"), ``error``, every key of `lmc.simulate`'s
+    result (``lmc.SIMULATE_KEYS``: ``dc_j``, ``motor_loss_j``, ``clipped_j`` — the energy not
+    delivered —, ``voltage_limited_share``, …), ``task_wall_s``, ``worker``, ``lmc_version``
+    and ``key``. A design that fails gives error rows; the others finish.
+    """
+    import pandas as pd
+
+    if not (isinstance(retries, int) and retries >= 0):
+        raise ValueError(f"`retries` must be an int >= 0 (got {retries!r})")
+    tasks = _tasks(designs, cycles, strategies, vdc, gear_ratio, vehicle)
+    store = _Store(out) if out is not None else None
+    rows = store.done() if store is not None else {}
+    todo = [t for t in tasks if t.key not in rows]
+    bar = _progress(len(tasks), len(tasks) - len(todo), progress)
+
+    def sink(row: dict) -> None:
+        if store is not None:
+            store.write(row)
+        rows[row["key"]] = row
+        if bar is not None:
+            bar.update(1)
+
+    try:
+        if client is None:
+            _run_local(todo, workers, sink)
+        else:
+            _run_dask(todo, client, retries, sink)
+    finally:
+        if bar is not None:
+            bar.close()
+    frame = pd.DataFrame([_complete(rows[t.key]) for t in tasks])
+    return frame
+
+
+def savings(frame, baseline: str = "mtpa", strategy: str = "lmc"):
+    """Per design, cycle and DC link: DC-link energy of ``strategy`` and ``baseline`` (Wh), the
+    saving in Wh and in % of the baseline, and the energy not delivered (Wh) by each; rows
+    whose runs are not both ok are left out."""
+    import pandas as pd
+
+    ok = frame[frame["status"] == "ok"].copy()
+    ok["vdc"] = ok["vdc"].fillna(-1.0)  # NaN does not group; -1 marks the fuel-cell stack
+    ok["gear_ratio"] = ok["gear_ratio"].fillna(-1.0)
+    idx = ["design", "cycle", "vdc", "gear_ratio"]
+    a = ok[ok["strategy"] == strategy].set_index(idx)
+    b = ok[ok["strategy"] == baseline].set_index(idx)
+    both = a.index.intersection(b.index)
+    a, b = a.loc[both], b.loc[both]
+    out = pd.DataFrame(
+        {
+            f"{strategy}_dc_wh": a["dc_j"] / 3600.0,
+            f"{baseline}_dc_wh": b["dc_j"] / 3600.0,
+            "saving_wh": (b["dc_j"] - a["dc_j"]) / 3600.0,
+            "saving_pct": 100.0 * (b["dc_j"] - a["dc_j"]) / b["dc_j"].abs(),
+            f"{strategy}_not_delivered_wh": a["clipped_j"] / 3600.0,
+            f"{baseline}_not_delivered_wh": b["clipped_j"] / 3600.0,
+        }
+    ).reset_index()
+    out["vdc"] = out["vdc"].where(out["vdc"] > 0)
+    out["gear_ratio"] = out["gear_ratio"].where(out["gear_ratio"] > 0)
+    return out
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``python -m lmc sweep DESIGN... [--cycles ...] [--strategies ...] [--vdc ...] --out DIR
+    [--scheduler ADDRESS]``: run a sweep and print the savings table."""
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python -m lmc sweep", description=main.__doc__)
+    ap.add_argument("designs", nargs="+", help="motor TOML files (either kind)")
+    ap.add_argument("--cycles", default="wltc3b", help=f"comma-separated, of {','.join(CYCLES)}")
+    ap.add_argument("--strategies", default="lmc,mtpa", help="comma-separated, of lmc,mtpa,exact")
+    ap.add_argument("--vdc", default="", help="comma-separated stiff DC-link voltages (V); none: the fuel-cell stack")
+    ap.add_argument("--gear-ratio", type=float, default=None)
+    ap.add_argument("--vehicle", default=None, help="vehicle TOML file (default: the built-in FCEV)")
+    ap.add_argument("--out", default=None, help="Parquet dataset folder (resumable)")
+    ap.add_argument("--scheduler", default=None, help="address of a Dask scheduler (default: local threads)")
+    ap.add_argument("--workers", type=int, default=None, help="local threads (default: all cores)")
+    ap.add_argument("--retries", type=int, default=2)
+    ap.add_argument("--no-progress", action="store_true")
+    a = ap.parse_args(argv)
+    try:
+        vdc = [float(v) for v in a.vdc.split(",") if v.strip()] or None
+    except ValueError:
+        ap.error(f"--vdc: not a list of numbers: {a.vdc!r}")
+    client = None
+    if a.scheduler:
+        from distributed import Client
+
+        client = Client(a.scheduler)
+    try:
+        frame = sweep(
+            a.designs, cycles=a.cycles.split(","), strategies=a.strategies.split(","), vdc=vdc,
+            client=client, out=a.out, retries=a.retries, progress=not a.no_progress,
+            gear_ratio=a.gear_ratio, vehicle=a.vehicle, workers=a.workers,
+        )
+    except (ValueError, OSError) as e:
+        print(f"lmc sweep: error: {e}", file=sys.stderr)
+        return 1
+    finally:
+        if client is not None:
+            client.close()
+    errors = frame[frame["status"] != "ok"]
+    for _, r in errors.iterrows():
+        print(f"error: {r['design']} / {r['cycle']} / {r['strategy']}: {r['error']}", file=sys.stderr)
+    s = savings(frame)
+    import pandas as pd
+
+    with pd.option_context("display.width", 200, "display.max_rows", 500):
+        print(s.to_string(index=False, float_format=lambda x: f"{x:.3f}") if len(s) else frame.to_string())
+    return 1 if len(errors) else 0

@@ -1,0 +1,237 @@
+"""lmc.sweep: local and Dask engines, a killed worker, resume, error rows, pickling, CLI.
+
+Bounded to about a minute: 2 designs × 2 short cycles (hwfet, us06) × 2 strategies on the
+paper motor's family. Rows are compared with the serial run and with direct `lmc.simulate`
+calls (wall-clock and worker columns excepted).
+"""
+import math
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import lmc
+
+pd = pytest.importorskip("pandas")
+distributed = pytest.importorskip("distributed")
+
+ROOT = Path(__file__).resolve().parents[3]
+PM270 = ROOT / "data" / "flux-maps" / "pm270l8" / "pm270l8.toml"
+CYCLES = ["hwfet", "us06"]
+STRATEGIES = ["lmc", "mtpa"]
+VARYING = {"wall_s", "task_wall_s", "worker"}
+
+
+def _designs():
+    return [lmc.Motor.paper(), lmc.Motor.strong_iron()]
+
+
+def _comparable(frame):
+    cols = [c for c in frame.columns if c not in VARYING]
+    return frame[cols].reset_index(drop=True)
+
+
+def _assert_same_rows(a, b):
+    pd.testing.assert_frame_equal(_comparable(a), _comparable(b), check_exact=True)
+
+
+@pytest.fixture(scope="module")
+def serial():
+    return lmc.sweep(_designs(), cycles=CYCLES, strategies=STRATEGIES, workers=1, progress=False)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None) as c:
+        with Client(c) as client:
+            yield client
+
+
+def test_serial_rows_equal_direct_simulate_calls(serial):
+    assert len(serial) == 8 and (serial["status"] == "ok").all(), serial[["design", "error"]]
+    assert serial["key"].is_unique
+    assert set(serial["cycle"]) == set(CYCLES) and set(serial["strategy"]) == set(STRATEGIES)
+    assert serial["vdc"].isna().all() and (serial["dc_link"] == "fuel-cell").all()
+    for col in lmc.SIMULATE_KEYS:
+        assert col in serial.columns
+    row = serial.iloc[5]
+    motor = _designs()[1] if row["design"] == "strong-iron" else _designs()[0]
+    direct = lmc.simulate("drive-cycle", motor=motor, cycle=row["cycle"], strategy=row["strategy"], log_every=0)
+    for k, v in direct.items():
+        if k != "wall_s":
+            assert row[k] == v, k
+    assert row["lmc_version"] == lmc.__version__
+    assert 0.0 <= row["voltage_limited_share"] <= 1.0
+
+
+def test_threads_give_the_serial_rows(serial):
+    threaded = lmc.sweep(_designs(), cycles=CYCLES, strategies=STRATEGIES, workers=2, progress=False)
+    _assert_same_rows(serial, threaded)
+
+
+def test_local_cluster_of_two_processes_gives_the_serial_rows(serial, cluster):
+    frame = lmc.sweep(_designs(), cycles=CYCLES, strategies=STRATEGIES, client=cluster, progress=False)
+    _assert_same_rows(serial, frame)
+    pids = {w.split(":")[1] for w in frame["worker"]}
+    assert str(os.getpid()) not in pids
+    assert len(pids) == 2, pids
+
+
+def _executing(dask_worker):
+    return os.getpid(), len(dask_worker.state.executing)
+
+
+def test_a_worker_killed_mid_task_loses_and_duplicates_nothing(serial, cluster):
+    result = {}
+
+    def run():
+        result["frame"] = lmc.sweep(_designs(), cycles=CYCLES, strategies=STRATEGIES, client=cluster, progress=False)
+
+    t = threading.Thread(target=run)
+    t.start()
+    killed = None
+    deadline = time.monotonic() + 30.0
+    while killed is None and time.monotonic() < deadline and t.is_alive():
+        busy = [pid for pid, n in cluster.run(_executing).values() if n > 0]
+        if busy:
+            time.sleep(0.2)  # well inside a run of about a second
+            os.kill(busy[0], signal.SIGKILL)
+            killed = busy[0]
+        else:
+            time.sleep(0.05)
+    t.join(120.0)
+    assert killed is not None, "no worker was seen executing"
+    frame = result["frame"]
+    assert len(frame) == 8 and frame["key"].is_unique
+    assert (frame["status"] == "ok").all(), frame[["design", "cycle", "strategy", "error"]]
+    _assert_same_rows(serial, frame)
+
+
+def test_resume_runs_only_the_rows_not_yet_written(serial, tmp_path):
+    out = tmp_path / "sweep"
+    designs = [ROOT / "motors" / "paper-fcev.toml", ROOT / "motors" / "strong-iron.toml"]
+    cmd = [sys.executable, "-m", "lmc", "sweep", *map(str, designs), "--cycles", ",".join(CYCLES),
+           "--out", str(out), "--workers", "1", "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60.0
+    while time.monotonic() < deadline and len(list(out.glob("part-*.parquet"))) < 3:
+        time.sleep(0.02)
+    proc.kill()
+    proc.wait()
+    k = len(list(out.glob("part-*.parquet")))
+    assert 3 <= k < 8, k
+    frame = lmc.sweep(designs, cycles=CYCLES, strategies=STRATEGIES, out=out, workers=2, progress=False)
+    here = frame["worker"].str.endswith(f":{os.getpid()}")
+    assert here.sum() == 8 - k
+    assert len(list(out.glob("part-*.parquet"))) == 8
+    assert not list(out.glob(".*tmp"))
+    _assert_same_rows(serial.drop(columns=["design", "design_hash", "key"]),
+                      frame.drop(columns=["design", "design_hash", "key"]))
+    stamps = {f: f.stat().st_mtime_ns for f in out.glob("part-*.parquet")}
+    again = lmc.sweep(designs, cycles=CYCLES, strategies=STRATEGIES, out=out, progress=False)
+    pd.testing.assert_frame_equal(again, frame)  # wall times too: read back, not run again
+    assert stamps == {f: f.stat().st_mtime_ns for f in out.glob("part-*.parquet")}
+    dataset = pd.read_parquet(out)
+    assert len(dataset) == 8 and set(dataset["key"]) == set(frame["key"])
+
+
+def test_a_failing_design_gives_error_rows_and_the_others_finish(tmp_path):
+    bad = {n: getattr(lmc.Motor.paper(), n) for n, _, _ in lmc.PARAMETERS}
+    bad.update(ld=-1.0, name="negative-ld")
+    designs = [bad, tmp_path / "missing.toml", lmc.Motor.paper()]
+    frame = lmc.sweep(designs, cycles="us06", strategies="mtpa", out=tmp_path / "o", progress=False)
+    assert list(frame["status"]) == ["error", "error", "ok"]
+    assert "ld" in frame["error"][0]
+    assert "missing.toml" in frame["error"][1] and "FileNotFoundError" in frame["error"][1]
+    assert math.isnan(frame["dc_j"][0]) and frame["dc_j"][2] > 0
+
+
+def test_bad_sweep_arguments_are_value_errors():
+    m = lmc.Motor.paper()
+    with pytest.raises(ValueError, match="cycles"):
+        lmc.sweep(m, cycles="nope", progress=False)
+    with pytest.raises(ValueError, match="strategies"):
+        lmc.sweep(m, strategies="fast", progress=False)
+    with pytest.raises(ValueError, match="vdc"):
+        lmc.sweep(m, vdc=[-5.0], progress=False)
+    with pytest.raises(ValueError, match="retries"):
+        lmc.sweep(m, retries=-1, progress=False)
+    with pytest.raises(ValueError, match="vdc"):
+        lmc.simulate("drive-cycle", vdc=float("nan"))
+    with pytest.raises(ValueError, match="gear_ratio"):
+        lmc.simulate("drive-cycle", cycle="us06", gear_ratio=0.0)
+
+
+def test_stiff_dc_link_and_gear_ratio_reach_the_simulation():
+    m = lmc.Motor.paper()
+    frame = lmc.sweep(m, cycles="us06", strategies="lmc", vdc=[None, 200.0], gear_ratio=[None, 8.0], progress=False)
+    assert len(frame) == 4 and (frame["status"] == "ok").all()
+    assert list(frame["dc_link"]) == ["fuel-cell", "fuel-cell", "stiff", "stiff"]
+    direct = lmc.simulate("drive-cycle", motor=m, cycle="us06", vdc=200.0, gear_ratio=8.0, log_every=0)
+    assert frame["dc_j"][3] == direct["dc_j"]
+    assert len(set(frame["dc_j"])) == 4
+
+
+@pytest.mark.parametrize("which", ["constant", "flux-map"])
+def test_motors_pickle_to_equal_motors_with_identical_simulations(which):
+    m = lmc.Motor.strong_iron() if which == "constant" else lmc.Motor.from_toml(PM270)
+    back = pickle.loads(pickle.dumps(m))
+    assert back == m and back.kind == m.kind and back.name == m.name
+    assert back.to_texts() == m.to_texts()
+    a = lmc.simulate("torque-steps", motor=m, log_every=0)
+    b = lmc.simulate("torque-steps", motor=back, log_every=0)
+    a.pop("wall_s"), b.pop("wall_s")
+    assert a == b
+    assert m != lmc.Motor.paper()
+
+
+def test_design_family_grid_and_seeded_random():
+    base = lmc.Motor.paper()
+    grid = lmc.design_family(base, grid={"psi_m": [0.08, 0.1], "poles": [4, 8]})
+    assert len(grid) == 4 and len({d.hash for d in grid}) == 4
+    motors = [d.motor() for d in grid]
+    assert sorted((m.psi_m, m.poles) for m in motors) == [(0.08, 4), (0.08, 8), (0.1, 4), (0.1, 8)]
+    r1 = lmc.design_family(base, random={"rs": (0.01, 0.02), "poles": (4, 10)}, n=6, seed=7)
+    r2 = lmc.design_family(base, random={"rs": (0.01, 0.02), "poles": (4, 10)}, n=6, seed=7)
+    assert [d.toml for d in r1] == [d.toml for d in r2]
+    for m in (d.motor() for d in r1):
+        assert 0.01 <= m.rs <= 0.02 and m.poles in (4, 6, 8, 10)
+        assert m.ld == base.ld
+    flux = lmc.design_family(lmc.Motor.from_toml(PM270), grid={"i_max": [150.0, 200.0]})
+    assert [d.motor().i_max for d in flux] == [150.0, 200.0] and flux[0].csv is not None
+    with pytest.raises(ValueError, match="`n`"):
+        lmc.design_family(base, random={"rs": (0.01, 0.02)})
+
+
+def test_cli_prints_the_savings_table(tmp_path):
+    cmd = [sys.executable, "-m", "lmc", "sweep", str(ROOT / "motors" / "strong-iron.toml"),
+           "--cycles", "us06", "--no-progress"]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert "saving_pct" in p.stdout and "strong-iron" in p.stdout
+
+
+def test_savings_and_plot(serial):
+    s = lmc.savings(serial)
+    assert len(s) == 4
+    a = serial[(serial.strategy == "lmc")].set_index(["design", "cycle"])["dc_j"]
+    b = serial[(serial.strategy == "mtpa")].set_index(["design", "cycle"])["dc_j"]
+    want = 100.0 * (b - a) / b.abs()
+    got = s.set_index(["design", "cycle"])["saving_pct"]
+    assert np.allclose(got.loc[want.index].to_numpy(), want.to_numpy())
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from lmc.plot import sweep_savings
+
+    ax = sweep_savings(serial)
+    assert len(ax.patches) == 4
