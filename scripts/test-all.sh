@@ -32,6 +32,13 @@ step "Python package: pip install ./crates/lmc-py into a venv, then pytest"
 python3 -m venv target/venv
 target/venv/bin/python -m pip install --quiet --upgrade pip
 target/venv/bin/python -m pip install --quiet "./crates/lmc-py[test]"
+# motulator (Python >= 3.12) for the SyR-e import cross-check, where a Python 3.12 is at hand.
+py312="$(command -v python3.12 || ls -d "$HOME"/.pyenv/versions/3.12*/bin/python 2>/dev/null | tail -1 || true)"
+if [ -n "$py312" ] && "$py312" -m venv target/venv312 && target/venv312/bin/python -m pip install --quiet motulator; then
+    export LMC_MOTULATOR_PYTHON="$PWD/target/venv312/bin/python"
+else
+    echo "no Python 3.12 with motulator: the motulator cross-check is skipped"
+fi
 (cd target && venv/bin/python -m pytest -q ../crates/lmc-py/tests)
 
 step "tablegen --report opened in headless Chromium (installs Debian's chromium itself)"

@@ -25,7 +25,11 @@ pub fn pm270l8() -> &'static NamedFluxMapMotor {
 
 /// Its default per-tick table, kept for the whole run.
 pub fn table() -> FluxTable<'static> {
-    let owned = OwnedFluxTable::generate(pm270l8().motor()).expect("fills");
+    let owned = OwnedFluxTable::generate(
+        pm270l8().motor(),
+        lmc_core::fluxmap_table::FluxTableLayout::DEFAULT,
+    )
+    .expect("fills");
     *Box::leak(Box::new(owned)).table()
 }
 

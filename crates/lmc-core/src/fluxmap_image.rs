@@ -18,7 +18,9 @@
 //! | end−4 | 4 | CRC-32 (ISO-HDLC) of every byte before it |
 use crc::{CRC_32_ISO_HDLC, Crc};
 
-use crate::fluxmap_table::{FluxTable, FluxTableError, FluxTableHeader, FluxTableLayout, N_ARRAYS};
+use crate::fluxmap_table::{
+    ARRAY_NAMES, FluxTable, FluxTableError, FluxTableHeader, FluxTableLayout, N_ARRAYS,
+};
 use crate::image::MAGIC;
 
 /// The format version of flux-map images.
@@ -30,10 +32,10 @@ pub const KIND_FLUX_MAP: u16 = 1;
 
 const CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
 
-/// Why an image was rejected.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Why an image was rejected (each variant with the values that were wrong).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FluxImageError {
-    /// Not an lmc table.
+    /// Not an lmc table (no `LMCTABLE` magic, or shorter than its version field).
     BadMagic,
     /// Another version or kind (a constant-parameter table is version 1).
     UnsupportedVersion {
@@ -42,13 +44,54 @@ pub enum FluxImageError {
         /// Kind found (0 for version 1).
         kind: u16,
     },
-    /// The size disagrees with the header.
-    BadSize,
+    /// The header's size field is not this format's.
+    BadHeaderSize {
+        /// The size field.
+        got: usize,
+    },
+    /// The length disagrees with the header (or a buffer with the layout).
+    BadSize {
+        /// Bytes the header (layout) needs.
+        expected: usize,
+        /// Bytes there are.
+        got: usize,
+    },
     /// The CRC does not match.
-    BadCrc,
+    BadCrc {
+        /// CRC-32 stored in the image.
+        stored: u32,
+        /// CRC-32 of the bytes before it.
+        computed: u32,
+    },
     /// The table rejected the data.
     Table(FluxTableError),
 }
+
+impl core::fmt::Display for FluxImageError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            FluxImageError::BadMagic => f.write_str("not an lmc table image (no LMCTABLE magic)"),
+            FluxImageError::UnsupportedVersion { version, kind } => write!(
+                f,
+                "table image version {version}, kind {kind}: a flux-map table is version {FLUX_FORMAT_VERSION}, kind {KIND_FLUX_MAP}"
+            ),
+            FluxImageError::BadHeaderSize { got } => write!(
+                f,
+                "table image header size {got}, this format's is {FLUX_HEADER_BYTES}"
+            ),
+            FluxImageError::BadSize { expected, got } => {
+                write!(f, "table image of {got} bytes, its header needs {expected}")
+            }
+            FluxImageError::BadCrc { stored, computed } => write!(
+                f,
+                "table image CRC-32 {stored:#010x} does not match its bytes ({computed:#010x})"
+            ),
+            FluxImageError::Table(e) => write!(f, "table image: {e}"),
+        }
+    }
+}
+
+impl core::error::Error for FluxImageError {}
 
 /// Size of the image of a table with `layout`.
 pub fn flux_image_len(layout: FluxTableLayout) -> usize {
@@ -81,7 +124,10 @@ pub fn encode_flux(
     let l = h.layout;
     let len = flux_image_len(l);
     if out.len() < len {
-        return Err(FluxImageError::BadSize);
+        return Err(FluxImageError::BadSize {
+            expected: len,
+            got: out.len(),
+        });
     }
     let out = &mut out[..len];
     out.fill(0);
@@ -138,7 +184,10 @@ impl<'a> FluxImage<'a> {
             return Err(FluxImageError::UnsupportedVersion { version, kind });
         }
         if bytes.len() < FLUX_HEADER_BYTES + 4 {
-            return Err(FluxImageError::BadSize);
+            return Err(FluxImageError::BadSize {
+                expected: FLUX_HEADER_BYTES + 4,
+                got: bytes.len(),
+            });
         }
         let u16_at = |at: usize| u16::from_le_bytes([bytes[at], bytes[at + 1]]) as usize;
         let u32_at = |at: usize| {
@@ -151,15 +200,28 @@ impl<'a> FluxImage<'a> {
             n_fd: u16_at(22),
             n_fq: u16_at(24),
         };
-        if !layout.is_valid() || u16_at(10) != FLUX_HEADER_BYTES {
-            return Err(FluxImageError::BadSize);
+        if u16_at(10) != FLUX_HEADER_BYTES {
+            return Err(FluxImageError::BadHeaderSize { got: u16_at(10) });
+        }
+        if !layout.is_valid() {
+            return Err(FluxImageError::Table(FluxTableError::BadLayout { layout }));
         }
         let len = flux_image_len(layout);
-        if bytes.len() != len || u32_at(56) as usize != layout.data_bytes() {
-            return Err(FluxImageError::BadSize);
+        if bytes.len() != len {
+            return Err(FluxImageError::BadSize {
+                expected: len,
+                got: bytes.len(),
+            });
         }
-        if u32_at(len - 4) != CRC32.checksum(&bytes[..len - 4]) {
-            return Err(FluxImageError::BadCrc);
+        if u32_at(56) as usize != layout.data_bytes() {
+            return Err(FluxImageError::BadSize {
+                expected: flux_image_len(layout),
+                got: FLUX_HEADER_BYTES + u32_at(56) as usize + 4,
+            });
+        }
+        let (stored, computed) = (u32_at(len - 4), CRC32.checksum(&bytes[..len - 4]));
+        if stored != computed {
+            return Err(FluxImageError::BadCrc { stored, computed });
         }
         let f = |k: usize| f32::from_bits(u32_at(28 + 4 * k));
         let header = FluxTableHeader {
@@ -187,8 +249,17 @@ impl<'a> FluxImage<'a> {
     }
 
     fn check(&self) -> Result<(), FluxImageError> {
-        if (0..self.header.layout.data_bytes() / 4).any(|k| !self.value(k).is_finite()) {
-            return Err(FluxImageError::Table(FluxTableError::BadValue(0)));
+        let mut start = 0;
+        for (array, n) in ARRAY_NAMES.into_iter().zip(self.header.layout.lengths()) {
+            if let Some(index) = (0..n).find(|&i| !self.value(start + i).is_finite()) {
+                let value = self.value(start + index);
+                return Err(FluxImageError::Table(FluxTableError::NonFiniteValue {
+                    array,
+                    index,
+                    value,
+                }));
+            }
+            start += n;
         }
         Ok(())
     }
@@ -196,9 +267,17 @@ impl<'a> FluxImage<'a> {
     /// Copy the arrays into caller buffers (lengths of [`FluxTableLayout::lengths`]).
     pub fn copy_into(&self, out: [&mut [f32]; N_ARRAYS]) -> Result<(), FluxImageError> {
         let mut k = 0;
-        for (buf, n) in out.into_iter().zip(self.header.layout.lengths()) {
+        for ((buf, n), array) in out
+            .into_iter()
+            .zip(self.header.layout.lengths())
+            .zip(ARRAY_NAMES)
+        {
             if buf.len() != n {
-                return Err(FluxImageError::BadSize);
+                return Err(FluxImageError::Table(FluxTableError::LengthMismatch {
+                    array,
+                    expected: n,
+                    got: buf.len(),
+                }));
             }
             for v in buf.iter_mut() {
                 *v = self.value(k);

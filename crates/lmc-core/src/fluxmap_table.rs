@@ -162,41 +162,107 @@ enum Made {
     Torque(f32),
 }
 
-/// Why a table's data was rejected.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Why a table's data was rejected (each variant with the values that were wrong).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FluxTableError {
     /// A grid size out of 2 ..= 256.
-    BadLayout,
-    /// An array has the wrong length (which array: 0 tmax, 1 id, 2 tenv, 3 id_fw, 4 psi).
-    LengthMismatch(usize),
-    /// A value or header constant is NaN/∞ or out of range (which array, 5 = header).
-    BadValue(usize),
+    BadLayout {
+        /// The layout given.
+        layout: FluxTableLayout,
+    },
+    /// An array has the wrong length.
+    LengthMismatch {
+        /// Its name (of [`ARRAY_NAMES`]).
+        array: &'static str,
+        /// The length the layout needs.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// A value of an array is NaN or ±∞.
+    NonFiniteValue {
+        /// The array's name (of [`ARRAY_NAMES`]).
+        array: &'static str,
+        /// Index of the first such value.
+        index: usize,
+        /// The value.
+        value: f32,
+    },
+    /// A header constant is not finite and positive.
+    BadConstant {
+        /// Its name (a [`FluxTableHeader`] field).
+        name: &'static str,
+        /// The value.
+        value: f32,
+    },
 }
+
+impl core::fmt::Display for FluxTableError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            FluxTableError::BadLayout { layout: l } => write!(
+                f,
+                "flux-map table layout n_speed {}, n_torque {}, n_eq {}, n_fd {}, n_fq {}: every axis needs 2 ..= 256 nodes",
+                l.n_speed, l.n_torque, l.n_eq, l.n_fd, l.n_fq
+            ),
+            FluxTableError::LengthMismatch {
+                array,
+                expected,
+                got,
+            } => write!(
+                f,
+                "flux-map table array `{array}` has {got} values, its layout needs {expected}"
+            ),
+            FluxTableError::NonFiniteValue {
+                array,
+                index,
+                value,
+            } => write!(
+                f,
+                "flux-map table array `{array}` has the non-finite value {value} at index {index}"
+            ),
+            FluxTableError::BadConstant { name, value } => write!(
+                f,
+                "flux-map table constant `{name}` must be finite and > 0 (got {value})"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for FluxTableError {}
 
 impl<'a> FluxTable<'a> {
     /// Validate and wrap table data (`arrays` in the order of [`ARRAY_NAMES`]).
     pub fn new(h: FluxTableHeader, arrays: [&'a [f32]; N_ARRAYS]) -> Result<Self, FluxTableError> {
         if !h.layout.is_valid() {
-            return Err(FluxTableError::BadLayout);
+            return Err(FluxTableError::BadLayout { layout: h.layout });
         }
-        for (k, (a, n)) in arrays.iter().zip(h.layout.lengths()).enumerate() {
+        for ((a, n), array) in arrays.iter().zip(h.layout.lengths()).zip(ARRAY_NAMES) {
             if a.len() != n {
-                return Err(FluxTableError::LengthMismatch(k));
+                return Err(FluxTableError::LengthMismatch {
+                    array,
+                    expected: n,
+                    got: a.len(),
+                });
             }
-            if a.iter().any(|v| !v.is_finite()) {
-                return Err(FluxTableError::BadValue(k));
+            if let Some(index) = a.iter().position(|v| !v.is_finite()) {
+                return Err(FluxTableError::NonFiniteValue {
+                    array,
+                    index,
+                    value: a[index],
+                });
             }
         }
         let constants = [
-            h.torque_const,
-            h.i_max,
-            h.vdc,
-            h.rpm_max,
-            h.eq_speed_max,
-            h.rad_s_per_rpm,
+            ("torque_const", h.torque_const),
+            ("i_max", h.i_max),
+            ("vdc", h.vdc),
+            ("rpm_max", h.rpm_max),
+            ("eq_speed_max", h.eq_speed_max),
+            ("rad_s_per_rpm", h.rad_s_per_rpm),
         ];
-        if constants.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-            return Err(FluxTableError::BadValue(N_ARRAYS));
+        if let Some(&(name, value)) = constants.iter().find(|c| !(c.1.is_finite() && c.1 > 0.0)) {
+            return Err(FluxTableError::BadConstant { name, value });
         }
         let l = h.layout;
         let [tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi] = arrays;

@@ -93,9 +93,9 @@ impl AnyMotor {
             AnyMotor::Constant(m) => {
                 let mut p = *m.params();
                 constant(&mut p);
-                AnyMotor::Constant(Motor::new(p).map_err(|e| Error::MotorFile {
-                    path: "motor".into(),
-                    message: e.to_string(),
+                AnyMotor::Constant(Motor::new(p).map_err(|source| Error::Param {
+                    path: "<motor>".into(),
+                    source,
                 })?)
             }
             AnyMotor::FluxMap(m) => {

@@ -20,15 +20,41 @@ pub enum Error {
         /// The OS error.
         source: std::io::Error,
     },
-    /// A motor TOML file is malformed (syntax, missing or unknown key, wrong type) or
-    /// names a non-physical motor.
+    /// A motor TOML file is malformed: syntax, a missing or unknown key, a wrong type.
     #[error("{}: {message}", path.display())]
     MotorFile {
-        /// The file (or `<preset>` / `<string>`).
+        /// The file (or `<string>`).
         path: PathBuf,
         /// What is wrong, naming the key.
         message: String,
     },
+    /// A constant-parameter motor is not physical (a parameter out of its rule).
+    #[error("{}: {source}", path.display())]
+    Param {
+        /// The file (or `<preset>`, `<string>`, `<motor>`).
+        path: PathBuf,
+        /// The parameter, its value and its rule.
+        source: lmc_core::ParamError,
+    },
+    /// A flux-map CSV file is malformed: a column, a row, a grid point, a value.
+    #[error("{}: {message}", path.display())]
+    FluxMapFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, naming the row and column where there is one.
+        message: String,
+    },
+    /// A flux map and its constants do not make a valid motor.
+    #[error("{}: {source}", path.display())]
+    FluxMapMotor {
+        /// The map's file.
+        path: PathBuf,
+        /// The constant or map property at fault, with its value.
+        source: lmc_core::FluxMapError,
+    },
+    /// A flux-map table's data were rejected.
+    #[error("flux-map table: {0}")]
+    FluxTable(#[from] lmc_core::fluxmap_table::FluxTableError),
     /// No such preset.
     #[error("unknown preset `{0}` (known: paper, strong-iron)")]
     UnknownPreset(String),

@@ -1,6 +1,6 @@
 //! Flux-map CSV files: one row per grid point, `id_a, iq_a, psi_d_wb, psi_q_wb` required
 //! (peak A, peak Wb, d axis on the magnet), `torque_nm, p_hyst_w, p_eddy_w, p_magnet_w`
-//! optional (losses at the motor file's `loss_ref_rpm`). The points form a full rectangular
+//! optional (losses at the motor file's `loss_ref_rpm`; a loss column left out is zero). The points form a full rectangular
 //! grid in any row order, unequal spacing allowed. A map of `iq ≥ 0` only is mirrored (ψd
 //! even and ψq odd in iq, losses even). Every error names the file, and the row and column
 //! where there is one (rows counted from 1 at the header, as an editor shows them).
@@ -22,6 +22,10 @@ pub const COLUMNS: [(&str, bool); 8] = [
     ("p_eddy_w", false),
     ("p_magnet_w", false),
 ];
+
+/// The loss columns, in the order of [`OwnedFluxMap::losses_w`]: each optional; once one
+/// is there, a missing one is zero loss of that component.
+pub const LOSS_COLUMNS: [&str; 3] = ["p_hyst_w", "p_eddy_w", "p_magnet_w"];
 
 /// A flux map owning its grid (iq-major, see [`lmc_core::fluxmap`]).
 #[derive(Clone, Debug, PartialEq)]
@@ -48,7 +52,7 @@ struct Rows {
 }
 
 fn bad(path: &Path, message: String) -> Error {
-    Error::MotorFile {
+    Error::FluxMapFile {
         path: path.to_path_buf(),
         message,
     }
@@ -173,22 +177,18 @@ impl OwnedFluxMap {
                 v
             })
         };
-        let losses: Vec<Option<Vec<f64>>> = ["p_hyst_w", "p_eddy_w", "p_magnet_w"]
-            .iter()
-            .map(|c| grid_column(c))
-            .collect();
+        // Each loss column is optional; once one is there, a missing one is zero loss.
+        let losses = LOSS_COLUMNS.map(grid_column);
         let any = losses.iter().any(Option::is_some);
-        if any && losses.iter().any(Option::is_none) {
-            return Err(bad(
-                path,
-                "loss columns come together: p_hyst_w, p_eddy_w and p_magnet_w".into(),
-            ));
-        }
         let mut map = OwnedFluxMap {
             psi_d_wb: grid_column("psi_d_wb").unwrap_or_default(),
             psi_q_wb: grid_column("psi_q_wb").unwrap_or_default(),
             torque_nm: grid_column("torque_nm"),
-            losses_w: [0, 1, 2].map(|k| losses[k].clone().unwrap_or_default()),
+            losses_w: losses.map(|l| match l {
+                Some(v) => v,
+                None if any => vec![0.0; n],
+                None => Vec::new(),
+            }),
             id_a,
             iq_a,
             mirrored: false,
@@ -323,7 +323,7 @@ impl OwnedFluxMap {
             header.push("torque_nm");
         }
         if self.has_losses() {
-            header.extend(["p_hyst_w", "p_eddy_w", "p_magnet_w"]);
+            header.extend(LOSS_COLUMNS);
         }
         let mut s = header.join(",") + "\n";
         let n_id = self.id_a.len();

@@ -108,9 +108,9 @@ impl NamedFluxMapMotor {
             let m = o.map.map()?.with_node_data(nodes)?;
             FluxMapMotor::new(m, o.params)
         })
-        .map_err(|e| Error::MotorFile {
+        .map_err(|source| Error::FluxMapMotor {
             path: csv_path.clone(),
-            message: e.to_string(),
+            source,
         })?;
         Ok(NamedFluxMapMotor {
             name,

@@ -162,7 +162,10 @@ pub fn parse_motor(text: &str, origin: &Path) -> Result<NamedMotor, Error> {
         bad(format!("{}{}", place.unwrap_or_default(), e.message()))
     })?;
     let (name, params) = read_table(&table, text).map_err(bad)?;
-    let motor = Motor::new(params).map_err(|e| bad(e.to_string()))?;
+    let motor = Motor::new(params).map_err(|source| Error::Param {
+        path: origin.to_path_buf(),
+        source,
+    })?;
     if name.trim().is_empty() || name.contains(['/', '\\']) {
         return Err(bad(format!(
             "`{NAME_KEY}` must be a non-empty name without path separators (got {name:?})"
@@ -188,9 +191,9 @@ pub fn preset(name: &str) -> Result<NamedMotor, Error> {
         "strong-iron" => ("strong-iron", MotorParams::STRONG_IRON_LOSS),
         other => return Err(Error::UnknownPreset(other.to_string())),
     };
-    let motor = Motor::new(params).map_err(|e| Error::MotorFile {
+    let motor = Motor::new(params).map_err(|source| Error::Param {
         path: PathBuf::from("<preset>"),
-        message: e.to_string(),
+        source,
     })?;
     Ok(NamedMotor {
         name: name.to_string(),

@@ -61,7 +61,7 @@ impl OwnedTable {
 }
 
 /// The arrays of a flux-map table, owned.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct FluxTableData {
     /// The lookup constants.
     pub header: lmc_core::fluxmap_table::FluxTableHeader,
@@ -95,9 +95,15 @@ impl OwnedFluxTable {
         Ok(OwnedFluxTable { cell })
     }
 
-    /// Fill the default layout for `motor` (DC-link voltages down to 55 % of its own).
-    pub fn generate(motor: &FluxMapMotor<'_>) -> Result<Self, crate::Error> {
-        let layout = lmc_core::fluxmap_table::FluxTableLayout::DEFAULT;
+    /// Fill `layout` for `motor` (DC-link voltages down to 55 % of its own); a layout outside
+    /// the flux table's rule (every axis 2 ..= 256) is an error naming it.
+    pub fn generate(
+        motor: &FluxMapMotor<'_>,
+        layout: lmc_core::fluxmap_table::FluxTableLayout,
+    ) -> Result<Self, crate::Error> {
+        if !layout.is_valid() {
+            return Err(lmc_core::fluxmap_table::FluxTableError::BadLayout { layout }.into());
+        }
         let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
         let out = arrays.each_mut().map(|v| v.as_mut_slice());
         let header =
@@ -108,10 +114,7 @@ impl OwnedFluxTable {
             arrays,
             poles: motor.params().poles,
         })
-        .map_err(|e| crate::Error::MotorFile {
-            path: "<flux-map table>".into(),
-            message: format!("{e:?}"),
-        })
+        .map_err(crate::Error::FluxTable)
     }
 
     /// The table (cheap: no validation).

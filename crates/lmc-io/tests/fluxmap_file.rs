@@ -183,3 +183,50 @@ fn a_fea_torque_that_disagrees_with_the_fluxes_is_a_warning() {
         m.warnings
     );
 }
+
+/// Defect: a map with some loss columns (FEA often gives hysteresis and eddy loss and no
+/// magnet loss) was refused ("loss columns come together"); a missing column is zero loss.
+#[test]
+fn a_map_with_some_loss_columns_reads_missing_ones_as_zero() {
+    let full = OwnedFluxMap::parse(&pm270l8_csv(), Path::new("pm270l8.csv")).unwrap();
+    let no_magnet: String = pm270l8_csv()
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string() + "\n")
+        .collect();
+    assert!(no_magnet.starts_with("id_a,iq_a,psi_d_wb,psi_q_wb,torque_nm,p_hyst_w,p_eddy_w\n"));
+    let m = OwnedFluxMap::parse(&no_magnet, Path::new("m.csv")).unwrap();
+    assert!(m.has_losses());
+    assert_eq!(m.losses_w[0], full.losses_w[0]);
+    assert_eq!(m.losses_w[1], full.losses_w[1]);
+    assert!(
+        m.losses_w[2].iter().all(|&w| w == 0.0) && m.losses_w[2].len() == full.losses_w[2].len()
+    );
+    // The motor's iron loss is then the sum of the two components there are.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("pm270l8.csv"), &no_magnet).unwrap();
+    let MotorSpec::FluxMap(motor) =
+        parse_motor_spec(&pm270l8_toml(), &dir.path().join("m.toml")).unwrap()
+    else {
+        panic!("a flux-map motor")
+    };
+    let MotorSpec::FluxMap(reference) = load_motor_spec(&data().join("pm270l8.toml")).unwrap()
+    else {
+        panic!("a flux-map motor")
+    };
+    let omega = motor.motor().omega(3000.0);
+    let (id, iq) = (-80.0, 120.0);
+    let k = full.id_a.iter().position(|&x| x == id).unwrap()
+        + full.iq_a.iter().position(|&x| x == iq).unwrap() * full.id_a.len();
+    let magnet_w = full.losses_w[2][k];
+    let (a, b) = (
+        motor.motor().loss(id, iq, omega).iron_w,
+        reference.motor().loss(id, iq, omega).iron_w,
+    );
+    assert!((b - a - magnet_w).abs() < 1e-9 * b, "{a} {b} {magnet_w}");
+    // Without `loss_ref_rpm` a map with any loss column is an error naming the key.
+    expect_error(
+        &no_magnet,
+        &pm270l8_toml().replace("loss_ref_rpm = 3000.0", ""),
+        &["m.toml", "loss_ref_rpm"],
+    );
+}

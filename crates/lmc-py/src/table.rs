@@ -3,6 +3,7 @@ use std::path::PathBuf;
 
 use lmc_core::TableLayout;
 use lmc_core::fluxmap_image::{FluxImage, version_and_kind};
+use lmc_core::fluxmap_table::FluxTableLayout;
 use lmc_core::image::{TableImage, encode, image_len};
 use lmc_io::owned::{FluxTableData, OwnedFluxTable, OwnedTable, TableData};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
@@ -92,24 +93,38 @@ impl PyTable {
 #[pymethods]
 impl PyTable {
     /// Make the table of `motor` at its vdc: `n_speed` speeds over 0..=rpm_max and
-    /// `n_torque` torques normalised to the envelope.
+    /// `n_torque` torques normalised to the envelope (defaults: each kind's own layout,
+    /// 64 × 32 for constant parameters; 48 × 24, with 48 equivalent speeds, for a flux map).
+    /// For a flux map `n_speed` sets the interior and the flux-limit table's speeds alike;
+    /// limits: constant 2..=128 × 2..=512, flux map 2..=256 each.
     #[staticmethod]
-    #[pyo3(signature = (motor, *, n_speed = TableLayout::DEFAULT.n_speed, n_torque = TableLayout::DEFAULT.n_torque))]
+    #[pyo3(signature = (motor, *, n_speed = None, n_torque = None))]
     fn generate(
         py: Python<'_>,
         motor: PyRef<'_, PyMotor>,
-        n_speed: usize,
-        n_torque: usize,
+        n_speed: Option<usize>,
+        n_torque: Option<usize>,
     ) -> PyResult<Self> {
         if let Some(fm) = motor.flux_map() {
+            let d = FluxTableLayout::DEFAULT;
+            let layout = FluxTableLayout {
+                n_speed: n_speed.unwrap_or(d.n_speed),
+                n_torque: n_torque.unwrap_or(d.n_torque),
+                n_eq: n_speed.unwrap_or(d.n_eq),
+                ..d
+            };
             let owned = py
-                .detach(|| OwnedFluxTable::generate(fm.motor()))
+                .detach(|| OwnedFluxTable::generate(fm.motor(), layout))
                 .map_err(io_error)?;
             return Ok(PyTable {
                 owned: Owned::FluxMap(owned),
             });
         }
-        let layout = TableLayout { n_speed, n_torque };
+        let d = TableLayout::DEFAULT;
+        let layout = TableLayout {
+            n_speed: n_speed.unwrap_or(d.n_speed),
+            n_torque: n_torque.unwrap_or(d.n_torque),
+        };
         let m = motor.constant("Table.generate")?;
         let owned = py
             .detach(|| OwnedTable::generate(&m, layout))
@@ -205,16 +220,16 @@ impl PyTable {
             .map_err(|e| PyOSError::new_err(format!("{}: cannot read: {e}", path.display())))?;
         let bad = |e: String| PyValueError::new_err(format!("{}: {e}", path.display()));
         if version_and_kind(&bytes).is_some_and(|(v, _)| v >= 2) {
-            let img = FluxImage::parse(&bytes).map_err(|e| bad(format!("{e:?}")))?;
+            let img = FluxImage::parse(&bytes).map_err(|e| bad(e.to_string()))?;
             let mut arrays = img.header.layout.lengths().map(|n| vec![0.0f32; n]);
             img.copy_into(arrays.each_mut().map(|v| v.as_mut_slice()))
-                .map_err(|e| bad(format!("{e:?}")))?;
+                .map_err(|e| bad(e.to_string()))?;
             let data = FluxTableData {
                 header: img.header,
                 arrays,
                 poles: img.poles,
             };
-            let owned = OwnedFluxTable::new(data).map_err(|e| bad(format!("{e:?}")))?;
+            let owned = OwnedFluxTable::new(data).map_err(|e| bad(e.to_string()))?;
             return Ok(PyTable {
                 owned: Owned::FluxMap(owned),
             });

@@ -2,6 +2,7 @@
 written out here with numpy (not against lmc's own earlier output)."""
 import math
 import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -434,9 +435,98 @@ def test_motulator_and_syre_imports_read_their_grids(tmp_path):
     np.savez(tmp_path / "t.npz", i_s_dq=(D + 1j * Q).T, psi_s_dq=(csv.psi_d_wb + 1j * csv.psi_q_wb).T)
     assert np.array_equal(lmc.FluxMap.from_motulator(tmp_path / "t.npz").psi_d_wb, csv.psi_d_wb)
     scipy_io = pytest.importorskip("scipy.io")
-    scipy_io.savemat(tmp_path / "s.mat", {"motorModel": {"FluxMap_dq": {"Id": D, "Iq": Q, "Fd": csv.psi_d_wb, "Fq": csv.psi_q_wb}}})
+    pm = {"data": {"axisType": "PM"}, "FluxMap_dq": {"Id": D, "Iq": Q, "Fd": csv.psi_d_wb, "Fq": csv.psi_q_wb}}
+    scipy_io.savemat(tmp_path / "s.mat", {"motorModel": pm})
     s = lmc.FluxMap.from_syre(tmp_path / "s.mat")
     assert np.allclose(s.psi_d_wb, csv.psi_d_wb) and np.allclose(s.id_a, csv.id_a)
+
+
+# A linear IPM machine with a known answer in lmc's axes (d on the magnet).
+PSI_M, LD, LQ = 0.08, 2e-4, 5e-4
+
+
+def _syre_linear_mat(path, axis_type):
+    """The linear machine as SyR-e writes it: "SR" axes (d on the highest permeance, the
+    magnet along −q) or "PM" axes, meshgrid matrices, with the torque."""
+    scipy_io = pytest.importorskip("scipy.io")
+    a, b = np.meshgrid(np.linspace(0.0, 300.0, 7), np.linspace(0.0, 300.0, 6))
+    if axis_type == "SR":  # Id_SR = iq, Iq_SR = -id: Fd_SR = psi_q(iq), Fq_SR = -psi_d(id)
+        Id, Iq = a, b
+        Fd, Fq = LQ * Id, -(PSI_M + LD * (-Iq))
+        T = 1.5 * 4 * (Fd * Iq - Fq * Id)  # the same form in either axes
+    else:
+        Id, Iq = -b, a
+        Fd, Fq = PSI_M + LD * Id, LQ * Iq
+        T = 1.5 * 4 * (Fd * Iq - Fq * Id)
+    model = {"data": {"axisType": axis_type}, "FluxMap_dq": {"Id": Id, "Iq": Iq, "Fd": Fd, "Fq": Fq, "T": T}}
+    scipy_io.savemat(path, {"motorModel": model})
+
+
+@pytest.mark.parametrize("axis_type", ["SR", "PM"])
+def test_syre_maps_in_either_axis_convention_give_the_magnet_on_d(tmp_path, axis_type):
+    """Defect: SR maps (SyR-e's default) were read as if d were on the magnet."""
+    _syre_linear_mat(tmp_path / "m.mat", axis_type)
+    fm = lmc.FluxMap.from_syre(tmp_path / "m.mat")
+    ID, IQ = np.meshgrid(fm.id_a, fm.iq_a)
+    assert fm.id_a[0] == -300.0 and fm.id_a[-1] == 0.0 and fm.iq_a[-1] == 300.0
+    assert np.allclose(fm.psi_d_wb, PSI_M + LD * ID, atol=1e-15)
+    assert np.allclose(fm.psi_q_wb, LQ * IQ, atol=1e-15)
+    assert np.allclose(fm.torque_nm, 1.5 * 4 * (fm.psi_d_wb * IQ - fm.psi_q_wb * ID))
+    # Forcing the other convention reads another machine (the magnet on the wrong axis).
+    other = lmc.FluxMap.from_syre(tmp_path / "m.mat", axis_type="PM" if axis_type == "SR" else "SR")
+    assert not np.allclose(other.psi_d_wb.mean(), fm.psi_d_wb.mean())
+    with pytest.raises(ValueError, match="axis_type"):
+        lmc.FluxMap.from_syre(tmp_path / "m.mat", axis_type="dq")
+
+
+def _motulator_python():
+    """A Python with motulator (>= 3.12): $LMC_MOTULATOR_PYTHON, or None."""
+    exe = os.environ.get("LMC_MOTULATOR_PYTHON")
+    if not exe:
+        return None
+    ok = subprocess.run([exe, "-c", "import motulator"], capture_output=True).returncode == 0
+    return exe if ok else None
+
+
+def test_syre_import_agrees_with_motulators_import_syre_data(tmp_path):
+    exe = _motulator_python()
+    if exe is None:
+        pytest.skip("no Python with motulator (set LMC_MOTULATOR_PYTHON; scripts/test-all.sh does)")
+    _syre_linear_mat(tmp_path / "m.mat", "SR")
+    code = (
+        "import sys, numpy as np\n"
+        "from motulator.drive.utils import import_syre_data\n"
+        "m = import_syre_data(sys.argv[1], add_negative_q_axis=False)\n"
+        "np.savez(sys.argv[2], i=m.i_s_dq, psi=m.psi_s_dq)\n"
+    )
+    subprocess.run([exe, "-c", code, str(tmp_path / "m.mat"), str(tmp_path / "motulator.npz")], check=True)
+    z = np.load(tmp_path / "motulator.npz")
+    i, psi = z["i"].ravel(), z["psi"].ravel()
+    fm = lmc.FluxMap.from_syre(tmp_path / "m.mat")
+    ID, IQ = np.meshgrid(fm.id_a, fm.iq_a)
+    ours = {(a, b): (d, q) for a, b, d, q in zip(ID.ravel(), IQ.ravel(), fm.psi_d_wb.ravel(), fm.psi_q_wb.ravel())}
+    assert len(ours) == i.size
+    for cur, flux in zip(i, psi):
+        d, q = ours[(cur.real + 0.0, cur.imag)]
+        assert d == flux.real and q == flux.imag
+
+
+def test_flux_maps_with_some_loss_columns(tmp_path):
+    """Defect: a map without magnet loss was refused; a missing loss column is zero loss."""
+    full = lmc.FluxMap.from_csv(os.path.join(PM, "pm270l8.csv"))
+    part = lmc.FluxMap(full.id_a, full.iq_a, full.psi_d_wb, full.psi_q_wb, full.torque_nm,
+                       {k: full.losses_w[k] for k in ("p_hyst_w", "p_eddy_w")}, 3000.0)
+    text = part.to_csv(tmp_path / "m.csv")
+    assert text.splitlines()[0] == "id_a,iq_a,psi_d_wb,psi_q_wb,torque_nm,p_hyst_w,p_eddy_w"
+    assert set(lmc.FluxMap.from_csv(tmp_path / "m.csv").losses_w) == {"p_hyst_w", "p_eddy_w"}
+    base = dict(rs=0.02, poles=8, i_max=200.0, vdc=400.0, rpm_max=12000.0, loss_ref_rpm=3000.0)
+    a = lmc.Motor.from_flux_map(part, **base)
+    b = lmc.Motor.from_flux_map(full, **base)
+    ia, ib = a.loss(-80.0, 120.0, 3000.0).iron, b.loss(-80.0, 120.0, 3000.0).iron
+    j, i = list(full.iq_a).index(120.0), list(full.id_a).index(-80.0)
+    assert abs(ib - ia - full.losses_w["p_magnet_w"][j, i]) < 1e-9 * ib
+    with pytest.raises(ValueError, match="losses_w"):
+        lmc.FluxMap(full.id_a, full.iq_a, full.psi_d_wb, full.psi_q_wb, losses_w={"p_copper_w": full.psi_d_wb})
 
 
 def test_flux_map_plots_draw(tmp_path):
@@ -488,5 +578,26 @@ def test_flux_map_table_generates_looks_up_saves_and_loads(tmp_path):
     raw = bytearray(open(tmp_path / "t.bin", "rb").read())
     raw[300] ^= 1
     open(tmp_path / "bad.bin", "wb").write(bytes(raw))
-    with pytest.raises(ValueError, match="Crc"):
+    with pytest.raises(ValueError, match="CRC-32 0x"):
         lmc.Table.load(tmp_path / "bad.bin")
+
+
+def test_table_generate_honours_the_layout_for_both_kinds(tmp_path):
+    """Defect: `Table.generate(flux_motor, n_speed=…, n_torque=…)` ignored both arguments."""
+    paper = lmc.Motor.paper()
+    fmm = lmc.Motor.from_toml(os.path.join(REPO, "data", "flux-maps", "pm270l8", "pm270l8.toml"))
+    for m, default in ((paper, (64, 32)), (fmm, (48, 24))):
+        t = lmc.Table.generate(m)
+        assert (t.n_speed, t.n_torque) == default, m.kind
+        t = lmc.Table.generate(m, n_speed=20, n_torque=12)
+        assert (t.n_speed, t.n_torque) == (20, 12), m.kind
+        r = t.lookup(0.5 * m.max_torque(1000.0), 1000.0, m.vdc)
+        assert abs(r.torque_nm - 0.5 * m.max_torque(1000.0)) < 1e-3 * m.max_torque(1000.0)
+        for bad in ({"n_speed": 1}, {"n_torque": 1}, {"n_speed": 1000}):
+            with pytest.raises(ValueError, match="n_speed|n_torque|layout"):
+                lmc.Table.generate(m, **bad)
+    # The flux table's size follows the layout.
+    lmc.Table.generate(fmm, n_speed=16, n_torque=8).save(tmp_path / "s.bin")
+    lmc.Table.generate(fmm, n_speed=64, n_torque=32).save(tmp_path / "b.bin")
+    assert (tmp_path / "s.bin").stat().st_size < (tmp_path / "b.bin").stat().st_size
+    assert lmc.Table.load(tmp_path / "s.bin").n_speed == 16

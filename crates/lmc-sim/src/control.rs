@@ -1,5 +1,6 @@
 //! The controller of the paper's Fig. 4: a torque command turned into current references by
 //! a strategy, and PI current controllers with decoupling and back-EMF compensation.
+use lmc_core::fluxmap_table::FluxTableLayout;
 use lmc_core::{Flags, TableLayout};
 use lmc_io::AnyMotor;
 use lmc_io::owned::{OwnedFluxTable, OwnedTable};
@@ -67,9 +68,10 @@ impl Strategy {
                 AnyMotor::Constant(c) => {
                     Source::Table(OwnedTable::generate(c, TableLayout::DEFAULT)?)
                 }
-                AnyMotor::FluxMap(f) => {
-                    Source::FluxTable(Box::new(OwnedFluxTable::generate(f.motor())?))
-                }
+                AnyMotor::FluxMap(f) => Source::FluxTable(Box::new(OwnedFluxTable::generate(
+                    f.motor(),
+                    FluxTableLayout::DEFAULT,
+                )?)),
             })
         };
         let source = match kind {

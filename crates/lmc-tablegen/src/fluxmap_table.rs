@@ -229,7 +229,10 @@ impl PerTickTable {
     /// Fill the default layout for `motor` at its Vdc ([`OwnedFluxTable::generate`]).
     pub fn fill(motor: &FluxMapMotor<'_>) -> Result<Self, Error> {
         Ok(PerTickTable {
-            owned: OwnedFluxTable::generate(motor)?,
+            owned: OwnedFluxTable::generate(
+                motor,
+                lmc_core::fluxmap_table::FluxTableLayout::DEFAULT,
+            )?,
         })
     }
 

@@ -58,9 +58,10 @@ class FluxMap:
             setattr(self, name, v)
         if self.torque_nm is not None:
             self.torque_nm = np.asarray(self.torque_nm, dtype=float).reshape(shape)
+        unknown = set(self.losses_w) - set(LOSS_COLUMNS)
+        if unknown:
+            raise ValueError(f"losses_w takes any of {LOSS_COLUMNS} (got {sorted(unknown)}); a missing one is zero loss")
         self.losses_w = {k: np.asarray(v, dtype=float).reshape(shape) for k, v in self.losses_w.items()}
-        if self.losses_w and set(self.losses_w) != set(LOSS_COLUMNS):
-            raise ValueError(f"losses_w needs all of {LOSS_COLUMNS} (got {sorted(self.losses_w)})")
 
     # --- CSV -------------------------------------------------------------------------------
     def to_csv(self, path: Optional[str] = None) -> str:
@@ -68,15 +69,15 @@ class FluxMap:
         cols = ["id_a", "iq_a", "psi_d_wb", "psi_q_wb"]
         if self.torque_nm is not None:
             cols.append("torque_nm")
-        if self.losses_w:
-            cols += list(LOSS_COLUMNS)
+        losses = [k for k in LOSS_COLUMNS if k in self.losses_w]
+        cols += losses
         lines = [",".join(cols)]
         for j, iq in enumerate(self.iq_a):
             for i, id in enumerate(self.id_a):
                 v = [id, iq, self.psi_d_wb[j, i], self.psi_q_wb[j, i]]
                 if self.torque_nm is not None:
                     v.append(self.torque_nm[j, i])
-                v += [self.losses_w[k][j, i] for k in LOSS_COLUMNS if self.losses_w]
+                v += [self.losses_w[k][j, i] for k in losses]
                 lines.append(",".join(repr(float(x)) for x in v))
         text = "\n".join(lines) + "\n"
         if path is not None:
@@ -93,19 +94,32 @@ class FluxMap:
         for c in ("id_a", "iq_a", "psi_d_wb", "psi_q_wb"):
             if c not in col:
                 raise ValueError(f"{path}: missing column `{c}`")
-        ids, iqs = np.unique(rows[:, col["id_a"]]), np.unique(rows[:, col["iq_a"]])
-        if rows.shape[0] != ids.size * iqs.size:
-            raise ValueError(f"{path}: {rows.shape[0]} rows do not form a full {ids.size} x {iqs.size} grid")
-        i = np.searchsorted(ids, rows[:, col["id_a"]])
-        j = np.searchsorted(iqs, rows[:, col["iq_a"]])
+        extra = [c for c in ("torque_nm", *LOSS_COLUMNS) if c in col]
+        values = {c: rows[:, col[c]] for c in ("psi_d_wb", "psi_q_wb", *extra)}
+        try:
+            return cls.from_points(rows[:, col["id_a"]], rows[:, col["iq_a"]], values)
+        except ValueError as e:
+            raise ValueError(f"{path}: {e}") from None
 
-        def grid(c):
+    @classmethod
+    def from_points(cls, id_a, iq_a, values: dict, loss_ref_rpm: Optional[float] = None) -> "FluxMap":
+        """A map from scattered points of a full rectangular grid, in any order: ``id_a``,
+        ``iq_a`` and each of ``values`` (``psi_d_wb``, ``psi_q_wb`` and optionally
+        ``torque_nm`` and the loss columns) arrays of one length (or of one shape)."""
+        id_a, iq_a = np.ravel(id_a).astype(float), np.ravel(iq_a).astype(float)
+        ids, iqs = np.unique(id_a), np.unique(iq_a)
+        if id_a.size != ids.size * iqs.size or len({(a, b) for a, b in zip(id_a, iq_a)}) != id_a.size:
+            raise ValueError(f"{id_a.size} points do not form a full {ids.size} x {iqs.size} grid")
+        i, j = np.searchsorted(ids, id_a), np.searchsorted(iqs, iq_a)
+
+        def grid(v):
             g = np.full((iqs.size, ids.size), np.nan)
-            g[j, i] = rows[:, col[c]]
+            g[j, i] = np.ravel(v)
             return g
 
-        losses = {c: grid(c) for c in LOSS_COLUMNS if c in col}
-        return cls(ids, iqs, grid("psi_d_wb"), grid("psi_q_wb"), grid("torque_nm") if "torque_nm" in col else None, losses)
+        g = {k: grid(v) for k, v in values.items()}
+        losses = {c: g[c] for c in LOSS_COLUMNS if c in g}
+        return cls(ids, iqs, g["psi_d_wb"], g["psi_q_wb"], g.get("torque_nm"), losses, loss_ref_rpm)
 
     # --- other tools' files ------------------------------------------------------------------
     @classmethod
@@ -147,17 +161,33 @@ class FluxMap:
         return cls(i.real[0, :], i.imag[:, 0], psi.real, psi.imag)
 
     @classmethod
-    def from_syre(cls, path) -> "FluxMap":
-        """SyR-e's ``motorModel.FluxMap_dq`` (fields ``Id``, ``Iq``, ``Fd``, ``Fq``: meshgrid
-        matrices in A and Wb) from a ``.mat`` file, via scipy."""
+    def from_syre(cls, path, axis_type: Optional[str] = None) -> "FluxMap":
+        """SyR-e's ``motorModel.FluxMap_dq`` (fields ``Id``, ``Iq``, ``Fd``, ``Fq`` and
+        optionally ``T``: meshgrid matrices in A, Wb, N·m) from a ``.mat`` file, via scipy.
+
+        SyR-e's default axes are "SR" (d on the highest permeance, the magnet along −q):
+        such a map is converted to lmc's magnet-on-d axes, ``id = −Iq_SR``, ``iq = Id_SR``,
+        ``ψd = −Fq_SR``, ``ψq = Fd_SR`` (as motulator's ``import_syre_data``); a "PM" map is
+        taken as it is. ``axis_type`` ("SR" or "PM") overrides the file's
+        ``motorModel.data.axisType`` (default "SR", SyR-e's own)."""
         from scipy.io import loadmat
 
         m = loadmat(path, squeeze_me=True, struct_as_record=False)
-        fm = m["motorModel"].FluxMap_dq if "motorModel" in m else m["FluxMap_dq"]
+        model = m.get("motorModel")
+        fm = model.FluxMap_dq if model is not None else m["FluxMap_dq"]
+        if axis_type is None:
+            data = getattr(model, "data", None)
+            axis_type = str(getattr(data, "axisType", "SR"))
+        if axis_type not in ("SR", "PM"):
+            raise ValueError(f"`axis_type` must be 'SR' or 'PM' (got {axis_type!r})")
         Id, Iq, Fd, Fq = (np.asarray(getattr(fm, k), dtype=float) for k in ("Id", "Iq", "Fd", "Fq"))
-        if np.allclose(Id[:, 0], Id[0, 0]):  # id varies along axis 1 already: iq-major
-            return cls(Id[0, :], Iq[:, 0], Fd, Fq)
-        return cls(Id[:, 0], Iq[0, :], Fd.T, Fq.T)
+        T = getattr(fm, "T", None)
+        if axis_type == "SR":
+            Id, Iq, Fd, Fq = -Iq, Id, -Fq, Fd
+        values = {"psi_d_wb": Fd, "psi_q_wb": Fq}
+        if T is not None:
+            values["torque_nm"] = np.asarray(T, dtype=float)
+        return cls.from_points(Id, Iq, values)
 
     # --- derived ------------------------------------------------------------------------------
     def incremental_inductances(self):
@@ -201,11 +231,7 @@ def motor_from_flux_map(
     if voltage_model is not None:
         lines.append(f"voltage_model = {voltage_model!r}")
     toml = "\n".join(lines).replace("'", '"') + "\n"
-    with tempfile.TemporaryDirectory() as d:
-        fm.to_csv(os.path.join(d, "map.csv"))
-        with open(os.path.join(d, "motor.toml"), "w") as f:
-            f.write(toml)
-        return Motor.from_toml(os.path.join(d, "motor.toml"))
+    return Motor.from_texts(toml, fm.to_csv())
 
 
 __all__ = ["FluxMap", "LOSS_COLUMNS", "motor_from_flux_map"]
