@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     ] {
         let motor = Motor::new(params)?;
         let m = motor.machine();
-        let vdc = params.vdc;
+        let vdc = params.drive.vdc;
         println!("{label}, Vdc = {vdc} V");
         println!(
             "{:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  constraint",
@@ -31,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let omega = motor.omega(speed_rpm);
                 // MTPA ignores the voltage limit: show its loss only where it is feasible.
                 let mtpa_ok = motor.voltage_sq(id_mtpa, iq_mtpa, omega) <= motor.vmax(vdc).powi(2)
-                    && id_mtpa.hypot(iq_mtpa) <= params.i_max;
+                    && id_mtpa.hypot(iq_mtpa) <= params.drive.i_max;
                 let mtpa_loss = if mtpa_ok {
                     format!("{:9.1}", motor.loss(id_mtpa, iq_mtpa, omega).total_w)
                 } else {

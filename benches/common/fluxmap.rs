@@ -40,7 +40,7 @@ fn draw(n: usize, seed: u64, vdc_range: (f64, f64), keep: impl Fn(Flags) -> bool
     let mut rng = StdRng::seed_from_u64(seed);
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
-        let speed = rng.random_range(0.0..p.rpm_max);
+        let speed = rng.random_range(0.0..p.drive.rpm_max);
         let vdc = if vdc_range.1 > vdc_range.0 {
             rng.random_range(vdc_range.0..vdc_range.1)
         } else {

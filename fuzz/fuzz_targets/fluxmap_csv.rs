@@ -1,24 +1,33 @@
 //! The flux-map CSV reader with arbitrary text: a map or an error naming the file, never a
 //! panic; a map that reads gives finite interpolated fluxes and a valid motor or a typed error.
 #![no_main]
-use lmc_core::MachineModel;
-use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams, IronLoss};
-use lmc_core::VoltageModel;
 use libfuzzer_sys::fuzz_target;
+use lmc_core::MachineModel;
+use lmc_core::VoltageModel;
+use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams, IronLoss};
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else { return };
-    let Ok(owned) = lmc_io::OwnedFluxMap::parse(text, std::path::Path::new("fuzz.csv")) else { return };
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(owned) = lmc_io::OwnedFluxMap::parse(text, std::path::Path::new("fuzz.csv")) else {
+        return;
+    };
     let Ok(map) = owned.map() else { return };
     let params = FluxMapParams {
-        poles: 8,
-        rs: 0.02,
-        i_max: 1.0,
-        vdc: 400.0,
-        rpm_max: 1000.0,
-        c_str: 0.0,
-        iron: IronLoss::Steinmetz { c_fe: 0.0, gamma: 1.5 },
-        voltage_model: VoltageModel::NoOhmicDrop,
+        iron: IronLoss::Steinmetz {
+            c_fe: 0.0,
+            gamma: 1.5,
+        },
+        drive: lmc_core::DriveParams {
+            poles: 8,
+            rs: 0.02,
+            i_max: 1.0,
+            vdc: 400.0,
+            rpm_max: 1000.0,
+            c_str: 0.0,
+            voltage_model: VoltageModel::NoOhmicDrop,
+        },
     };
     if let Ok(m) = FluxMapMotor::new(map, params) {
         let (d, q) = m.flux_wb(-0.5, 0.5);

@@ -11,7 +11,8 @@ use lmc_io::owned::OwnedTable;
 static TABLE: OnceLock<OwnedTable> = OnceLock::new();
 
 fuzz_target!(|data: [u8; 12]| {
-    let owned = TABLE.get_or_init(|| OwnedTable::generate(&Motor::paper(), TableLayout::DEFAULT).unwrap());
+    let owned =
+        TABLE.get_or_init(|| OwnedTable::generate(&Motor::paper(), TableLayout::DEFAULT).unwrap());
     let f = |k: usize| f32::from_le_bytes([data[k], data[k + 1], data[k + 2], data[k + 3]]);
     let (t, s, v) = (f(0), f(4), f(8));
     let c = owned.table().lookup(t, s, v);
@@ -33,7 +34,10 @@ fuzz_target!(|data: [u8; 12]| {
         let m = Motor::paper();
         let omega = m.omega(f64::from(s));
         let vmax = f64::from(v) / 3f64.sqrt();
-        assert!(m.voltage_sq(id, iq, omega).sqrt() <= vmax + 1e-6, "{c:?} at {t} {s} {v}");
+        assert!(
+            m.voltage_sq(id, iq, omega).sqrt() <= vmax + 1e-6,
+            "{c:?} at {t} {s} {v}"
+        );
     }
     if t.is_finite() && c.flags.is_empty() {
         assert!((c.torque_nm - t).abs() <= 1e-3 * t.abs().max(1.0));

@@ -63,7 +63,7 @@ impl<'a> CurveLimits<'a> {
         let iq = self.iq(id);
         let p = self.motor.params();
         let v = self.motor.voltage_sq(id, iq, self.omega) / (self.vmax * self.vmax) - 1.0;
-        let i = (id * id + iq * iq) / (p.i_max * p.i_max) - 1.0;
+        let i = (id * id + iq * iq) / (p.drive.i_max * p.drive.i_max) - 1.0;
         if v > i { v } else { i }
     }
 

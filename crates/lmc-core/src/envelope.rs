@@ -7,36 +7,7 @@
 use num_traits::Float;
 
 use crate::machine::Machine;
-
-crate::vocabulary! {
-    /// Which limits bound the maximum torque (paper Fig. 3).
-    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-    pub enum EnvelopeRegion("envelope region") {
-        /// Constant-torque region: MTPA on the current circle, inside the voltage ellipse.
-        MtpaCircle = "mtpa-circle",
-        /// Both limits active: the intersection of circle and ellipse.
-        CircleEllipse = "circle-ellipse",
-        /// Maximum torque per volt: tangency of a torque curve with the ellipse, inside the
-        /// circle.
-        Mtpv = "mtpv",
-        /// No current inside the circle meets the voltage limit (possible only if
-        /// `ψm/Ld > Imax`); the point returned is the least-flux current in the circle.
-        Unreachable = "unreachable",
-    }
-}
-
-/// A point of the envelope, motoring side (`iq ≥ 0`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EnvelopePoint<F> {
-    /// d current (A).
-    pub id: F,
-    /// q current (A), ≥ 0.
-    pub iq: F,
-    /// Torque (N·m), ≥ 0.
-    pub torque_nm: F,
-    /// Which limits are active.
-    pub region: EnvelopeRegion,
-}
+pub use crate::operating_point::{EnvelopePoint, EnvelopeRegion};
 
 /// MTPA point on a current circle of radius `i` (A):
 /// `id = (−ψm + √(ψm² + 8ΔL²i²))/(4ΔL)`, written as `2ΔL·i²/(ψm + √(ψm² + 8ΔL²i²))`

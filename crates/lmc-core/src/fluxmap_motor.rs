@@ -1,6 +1,7 @@
 //! A motor described by a flux map ([`crate::fluxmap::FluxMap`]) plus the constants a map
 //! does not hold: poles, winding resistance, current and voltage limits, speed range and the
-//! iron-loss scaling. It is the second [`MachineModel`].
+//! iron-loss scaling. It is the second [`crate::MachineModel`] (implemented with its solver,
+//! [`crate::fluxmap_solver`]).
 //!
 //! Iron loss at mechanical speed n (rpm), interpolated over (id, iq):
 //! * with loss maps at `loss_ref_rpm`:
@@ -8,12 +9,11 @@
 //! * without: eq. 7 on the map's flux, `c_fe·|ω|^γ·(ψd² + ψq²)`.
 //!
 //! Stray loss `c_str·ω²·|i|²` (eq. 8) and copper loss `1.5·rs·|i|²` as for the paper's motor.
-use crate::conventions::{electrical_rad_s_per_rpm, electrical_speed_rad_s, vmax_from_vdc};
+use crate::conventions::electrical_rad_s_per_rpm;
+use crate::drive::DriveParams;
 use crate::error::FluxMapError;
 use crate::fluxmap::FluxMap;
 use crate::loss::LossBreakdown;
-use crate::model::MachineModel;
-use crate::params::VoltageModel;
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
 use num_traits::Float;
 
@@ -36,25 +36,14 @@ pub enum IronLoss {
     },
 }
 
-/// The constants of a flux-map motor (SI, peak amplitudes; see [`crate::conventions`]).
+/// The constants of a flux-map motor (SI, peak amplitudes; see [`crate::conventions`]): its
+/// iron-loss model and the drive's constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FluxMapParams {
-    /// Number of poles.
-    pub poles: u32,
-    /// Phase resistance (Ω).
-    pub rs: f64,
-    /// Peak current limit (A).
-    pub i_max: f64,
-    /// Largest DC-link voltage (V).
-    pub vdc: f64,
-    /// Maximum mechanical speed (rpm).
-    pub rpm_max: f64,
-    /// Stray-loss coefficient (eq. 8).
-    pub c_str: f64,
     /// Iron-loss model.
     pub iron: IronLoss,
-    /// Voltage model of the voltage limit.
-    pub voltage_model: VoltageModel,
+    /// The drive's constants (poles, rs, i_max, vdc, rpm_max, c_str, voltage model).
+    pub drive: DriveParams,
 }
 
 /// A validated flux-map motor.
@@ -77,24 +66,24 @@ impl<'a> FluxMapMotor<'a> {
     /// map (loss maps need loss columns), and the control's half circle (id ∈ [−Imax, 0],
     /// iq ∈ [−Imax, Imax]) inside the map.
     pub fn new(map: FluxMap<'a>, p: FluxMapParams) -> Result<Self, FluxMapError> {
-        if p.poles < 2 || !p.poles.is_multiple_of(2) {
+        if p.drive.poles < 2 || !p.drive.poles.is_multiple_of(2) {
             return Err(FluxMapError::BadParameter {
                 name: "poles",
-                value: f64::from(p.poles),
+                value: f64::from(p.drive.poles),
             });
         }
         for (name, v) in [
-            ("rs", p.rs),
-            ("i_max", p.i_max),
-            ("vdc", p.vdc),
-            ("rpm_max", p.rpm_max),
+            ("rs", p.drive.rs),
+            ("i_max", p.drive.i_max),
+            ("vdc", p.drive.vdc),
+            ("rpm_max", p.drive.rpm_max),
         ] {
             positive(name, v)?;
         }
-        if !(p.c_str.is_finite() && p.c_str >= 0.0) {
+        if !(p.drive.c_str.is_finite() && p.drive.c_str >= 0.0) {
             return Err(FluxMapError::BadParameter {
                 name: "c_str",
-                value: p.c_str,
+                value: p.drive.c_str,
             });
         }
         match p.iron {
@@ -124,12 +113,14 @@ impl<'a> FluxMapMotor<'a> {
             }
         }
         let (id, iq) = (map.id_axis(), map.iq_axis());
-        let inside = id[0] <= -p.i_max
+        let inside = id[0] <= -p.drive.i_max
             && id[id.len() - 1] >= 0.0
-            && iq[0] <= -p.i_max
-            && iq[iq.len() - 1] >= p.i_max;
+            && iq[0] <= -p.drive.i_max
+            && iq[iq.len() - 1] >= p.drive.i_max;
         if !inside {
-            return Err(FluxMapError::CircleOutsideMap { i_max: p.i_max });
+            return Err(FluxMapError::CircleOutsideMap {
+                i_max: p.drive.i_max,
+            });
         }
         Ok(FluxMapMotor { map, p })
     }
@@ -146,17 +137,57 @@ impl<'a> FluxMapMotor<'a> {
 
     /// Electrical speed (rad/s) at `speed_rpm`.
     pub fn omega(&self, speed_rpm: f64) -> f64 {
-        electrical_speed_rad_s(speed_rpm, self.p.poles)
+        self.p.drive.omega(speed_rpm)
     }
 
     /// Largest peak phase voltage `Vdc/√3` (V).
     pub fn vmax(&self, vdc: f64) -> f64 {
-        vmax_from_vdc(vdc)
+        self.p.drive.vmax(vdc)
+    }
+
+    /// Flux linkages `(ψd, ψq)` (Wb) of the map at `(id, iq)` (A).
+    pub fn flux_wb(&self, id_a: f64, iq_a: f64) -> (f64, f64) {
+        let (d, q) = self.map.flux(id_a, iq_a);
+        (d.value, q.value)
+    }
+
+    /// Steady-state dq voltages (V) at electrical speed `omega` ([`DriveParams::voltage_v`]
+    /// on the map's flux).
+    pub fn voltage_v(&self, id_a: f64, iq_a: f64, omega: f64) -> (f64, f64) {
+        self.p
+            .drive
+            .voltage_v(self.flux_wb(id_a, iq_a), id_a, iq_a, omega)
+    }
+
+    /// Loss breakdown (W) at electrical speed `omega` (rad/s): copper and stray as eqs. 6
+    /// and 8, iron from the loss maps or eq. 7 on the map's flux (see the module doc).
+    pub fn loss(&self, id_a: f64, iq_a: f64, omega: f64) -> LossBreakdown {
+        let (copper_w, stray_w) = self.p.drive.copper_and_stray_w(id_a, iq_a, omega);
+        let iron_w = match self.p.iron {
+            IronLoss::Maps { ref_rpm, exponents } => {
+                let n = omega.abs() / electrical_rad_s_per_rpm(self.p.drive.poles);
+                let ratio = n / ref_rpm;
+                let maps = self.map.losses_w(id_a, iq_a);
+                (0..3)
+                    .map(|k| maps[k].max(0.0) * ratio.powf(exponents[k]))
+                    .sum()
+            }
+            IronLoss::Steinmetz { c_fe, gamma } => {
+                let (d, q) = self.flux_wb(id_a, iq_a);
+                c_fe * omega.abs().powf(gamma) * (d * d + q * q)
+            }
+        };
+        LossBreakdown {
+            copper_w,
+            iron_w,
+            stray_w,
+            total_w: copper_w + iron_w + stray_w,
+        }
     }
 
     /// Torque constant `(3/2)·(p/2)` of `T = (3/2)(p/2)(ψd·iq − ψq·id)`.
     pub fn torque_const(&self) -> f64 {
-        crate::conventions::torque_const(self.p.poles)
+        crate::conventions::torque_const(self.p.drive.poles)
     }
 
     /// Torque (N·m) and `∂T/∂iq` at `(id, iq)`.
@@ -173,56 +204,5 @@ impl<'a> FluxMapMotor<'a> {
     pub fn voltage_sq(&self, id_a: f64, iq_a: f64, omega: f64) -> f64 {
         let (vd, vq) = self.voltage_v(id_a, iq_a, omega);
         vd * vd + vq * vq
-    }
-}
-
-impl MachineModel for FluxMapMotor<'_> {
-    fn flux_wb(&self, id_a: f64, iq_a: f64) -> (f64, f64) {
-        let (d, q) = self.map.flux(id_a, iq_a);
-        (d.value, q.value)
-    }
-
-    fn torque_nm(&self, id_a: f64, iq_a: f64) -> f64 {
-        self.torque_and_slope(id_a, iq_a).0
-    }
-
-    fn voltage_v(&self, id_a: f64, iq_a: f64, omega: f64) -> (f64, f64) {
-        let (d, q) = self.flux_wb(id_a, iq_a);
-        let (mut vd, mut vq) = (-omega * q, omega * d);
-        if self.p.voltage_model == VoltageModel::WithOhmicDrop {
-            vd += self.p.rs * id_a;
-            vq += self.p.rs * iq_a;
-        }
-        (vd, vq)
-    }
-
-    fn loss(&self, id_a: f64, iq_a: f64, omega: f64) -> LossBreakdown {
-        let i2 = id_a * id_a + iq_a * iq_a;
-        let copper_w = 1.5 * self.p.rs * i2;
-        let iron_w = match self.p.iron {
-            IronLoss::Maps { ref_rpm, exponents } => {
-                let n = omega.abs() / electrical_rad_s_per_rpm(self.p.poles);
-                let ratio = n / ref_rpm;
-                let maps = self.map.losses_w(id_a, iq_a);
-                (0..3)
-                    .map(|k| maps[k].max(0.0) * ratio.powf(exponents[k]))
-                    .sum()
-            }
-            IronLoss::Steinmetz { c_fe, gamma } => {
-                let (d, q) = self.flux_wb(id_a, iq_a);
-                c_fe * omega.abs().powf(gamma) * (d * d + q * q)
-            }
-        };
-        let stray_w = self.p.c_str * omega * omega * i2;
-        LossBreakdown {
-            copper_w,
-            iron_w,
-            stray_w,
-            total_w: copper_w + iron_w + stray_w,
-        }
-    }
-
-    fn i_max_a(&self) -> f64 {
-        self.p.i_max
     }
 }

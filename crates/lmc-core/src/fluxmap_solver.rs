@@ -13,13 +13,15 @@
 //! second local minimum more than a cell away from the best node is found only if it is
 //! better at a node. Negative torque mirrors iq (ψq odd, ψd and the losses even in iq);
 //! negative speed uses |speed| (exact without ohmic drop).
-use crate::envelope::{EnvelopePoint, EnvelopeRegion};
+use crate::drive::DriveParams;
 use crate::error::SolveError;
 use crate::fluxmap_motor::FluxMapMotor;
 use crate::loss::LossBreakdown;
-use crate::model::MachineModel;
+use crate::model::{FluxAndInductance, MachineModel};
 use crate::numeric::{NewtonStep, bisect_to_edge, golden_section_min, newton_in_bracket};
-use crate::solver::{ACTIVE_TOLERANCE, ActiveConstraint, OperatingPoint, check_operating_inputs};
+use crate::operating_point::{
+    EnvelopePoint, EnvelopeRegion, OperatingPoint, active_limits, check_operating_inputs,
+};
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
 use num_traits::Float;
 
@@ -53,7 +55,7 @@ struct Curve<'m, 'a> {
 impl Curve<'_, '_> {
     /// `iq ≥ 0` on the curve at `id` inside the current circle, if the circle reaches it.
     fn iq(&self, id: f64) -> Option<f64> {
-        let i_max = self.motor.params().i_max;
+        let i_max = self.motor.params().drive.i_max;
         let hi = (i_max * i_max - id * id).max(0.0).sqrt();
         let t = |iq: f64| self.motor.torque_and_slope(id, iq);
         if self.torque_abs <= 0.0 {
@@ -97,7 +99,7 @@ impl Curve<'_, '_> {
     /// `seed` (a known feasible `id`, e.g. the envelope's) when no node is feasible — near the
     /// envelope the feasible part of the curve can be narrower than a scan cell.
     fn best_id(&self, seed: Option<f64>) -> Option<f64> {
-        let i_max = self.motor.params().i_max;
+        let i_max = self.motor.params().drive.i_max;
         let h = i_max / SCAN_POINTS as f64;
         let node = |k: usize| -i_max + h * k as f64;
         let costs: [f64; SCAN_POINTS + 1] = core::array::from_fn(|k| self.cost(node(k)));
@@ -137,7 +139,7 @@ fn check_inputs(
     speed_rpm: f64,
     vdc: f64,
 ) -> Result<(), SolveError> {
-    check_operating_inputs(torque_nm, speed_rpm, vdc, m.params().rpm_max)
+    check_operating_inputs(&m.params().drive, torque_nm, speed_rpm, vdc)
 }
 
 /// The loss-minimizing operating point of `motor` for `torque_nm` (either sign) at
@@ -175,6 +177,8 @@ pub fn optimal_current(
     Ok(finish(motor, &c, env.id, sign * env.iq, torque_nm, true))
 }
 
+/// The operating point at `(id, iq)` on curve `c` ([`crate::operating_point::finish`], the
+/// torque from the map).
 fn finish(
     m: &FluxMapMotor<'_>,
     c: &Curve<'_, '_>,
@@ -183,29 +187,14 @@ fn finish(
     requested: f64,
     derated: bool,
 ) -> OperatingPoint {
-    let v2 = m.voltage_sq(id, iq, c.omega);
-    let i2 = id * id + iq * iq;
-    let i_max = m.params().i_max;
-    let v_on = v2 >= c.vmax * c.vmax * (1.0 - ACTIVE_TOLERANCE);
-    let i_on = i2 >= i_max * i_max * (1.0 - ACTIVE_TOLERANCE);
-    let loss: LossBreakdown = m.loss(id, iq, c.omega);
-    OperatingPoint {
-        id_a: id,
-        iq_a: iq,
-        torque_nm: m.torque_nm(id, iq),
-        requested_torque_nm: requested,
-        voltage_v: v2.sqrt(),
-        current_a: i2.sqrt(),
-        loss,
-        constraint: ActiveConstraint::from_limits(v_on, i_on),
-        derated,
-    }
+    let t = m.torque_nm(id, iq);
+    crate::operating_point::finish(m, id, iq, t, requested, c.omega, c.vmax, derated)
 }
 
 /// The largest `iq ≥ 0` at `id` inside the circle and the voltage limit, if `(id, 0)` meets
 /// the voltage limit.
 fn iq_limit(m: &FluxMapMotor<'_>, id: f64, omega: f64, vmax: f64) -> Option<f64> {
-    let i_max = m.params().i_max;
+    let i_max = m.params().drive.i_max;
     let hi = (i_max * i_max - id * id).max(0.0).sqrt();
     let ok = |iq: f64| m.voltage_sq(id, iq, omega) <= vmax * vmax;
     if !ok(0.0) {
@@ -238,7 +227,7 @@ pub fn max_torque_at(
     omega: f64,
     vmax: f64,
 ) -> Option<EnvelopePoint<f64>> {
-    let i_max = motor.params().i_max;
+    let i_max = motor.params().drive.i_max;
     let neg_torque = |id: f64| match iq_limit(motor, id, omega, vmax) {
         Some(iq) => -motor.torque_nm(id, iq),
         None => f64::INFINITY,
@@ -257,13 +246,8 @@ pub fn max_torque_at(
         node(k)
     };
     let iq = iq_limit(motor, id, omega, vmax).unwrap_or(0.0);
-    let v_on = motor.voltage_sq(id, iq, omega) >= vmax * vmax * (1.0 - ACTIVE_TOLERANCE);
-    let i_on = id * id + iq * iq >= i_max * i_max * (1.0 - ACTIVE_TOLERANCE);
-    let region = match (v_on, i_on) {
-        (true, true) => EnvelopeRegion::CircleEllipse,
-        (true, false) => EnvelopeRegion::Mtpv,
-        _ => EnvelopeRegion::MtpaCircle,
-    };
+    let (v_on, i_on, ..) = active_limits(motor, id, iq, omega, vmax);
+    let region = EnvelopeRegion::from_limits(v_on, i_on);
     Some(EnvelopePoint {
         id,
         iq,
@@ -322,4 +306,51 @@ pub fn mtpa_field_weakening(
     })?;
     let iq = c.iq(id)?;
     Some((id, if torque_nm < 0.0 { -iq } else { iq }))
+}
+
+/// The flux-map kind of the machine seam: the map's physics
+/// ([`crate::fluxmap_motor`]) and this module's solver.
+impl MachineModel for FluxMapMotor<'_> {
+    fn drive(&self) -> &DriveParams {
+        &self.params().drive
+    }
+
+    fn flux_wb(&self, id_a: f64, iq_a: f64) -> (f64, f64) {
+        FluxMapMotor::flux_wb(self, id_a, iq_a)
+    }
+
+    /// The interpolant's derivatives (cross-saturation included).
+    fn flux_and_inductance(&self, id_a: f64, iq_a: f64) -> FluxAndInductance {
+        let (d, q) = self.map().flux(id_a, iq_a);
+        ([d.value, q.value], [[d.d_id, d.d_iq], [q.d_id, q.d_iq]])
+    }
+
+    fn torque_nm(&self, id_a: f64, iq_a: f64) -> f64 {
+        self.torque_and_slope(id_a, iq_a).0
+    }
+
+    fn loss(&self, id_a: f64, iq_a: f64, omega: f64) -> LossBreakdown {
+        FluxMapMotor::loss(self, id_a, iq_a, omega)
+    }
+
+    fn optimal_current(
+        &self,
+        torque_nm: f64,
+        speed_rpm: f64,
+        vdc: f64,
+    ) -> Result<OperatingPoint, SolveError> {
+        optimal_current(self, torque_nm, speed_rpm, vdc)
+    }
+
+    fn max_torque(&self, speed_rpm: f64, vdc: f64) -> Result<EnvelopePoint<f64>, SolveError> {
+        max_torque(self, speed_rpm, vdc)
+    }
+
+    fn mtpa(&self, torque_nm: f64) -> Option<(f64, f64)> {
+        mtpa(self, torque_nm)
+    }
+
+    fn mtpa_field_weakening(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Option<(f64, f64)> {
+        mtpa_field_weakening(self, torque_nm, speed_rpm, vdc)
+    }
 }

@@ -603,15 +603,14 @@ pub fn fill(
     eq_speed_max: f64,
     out: [&mut [f32]; N_ARRAYS],
 ) -> Result<FluxTableHeader, crate::SolveError> {
-    use crate::MachineModel;
     use crate::fluxmap_solver::{max_torque, max_torque_at, optimal_current};
     let p = *motor.params();
     let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi] = out;
     let n_t = layout.n_torque;
     let tau = |j: usize| j as f64 / (n_t - 1) as f64;
     for i in 0..layout.n_speed {
-        let speed = (p.rpm_max * i as f64 / (layout.n_speed - 1) as f64).min(p.rpm_max);
-        let env = max_torque(motor, speed, p.vdc)?;
+        let speed = (p.drive.rpm_max * i as f64 / (layout.n_speed - 1) as f64).min(p.drive.rpm_max);
+        let env = max_torque(motor, speed, p.drive.vdc)?;
         tmax[i] = env.torque_nm as f32;
         for j in 0..n_t {
             // The optimum with the current limit only: an unbounded DC link.
@@ -622,11 +621,11 @@ pub fn fill(
     }
     for k in 0..layout.n_eq {
         let speed = eq_speed_max * k as f64 / (layout.n_eq - 1) as f64;
-        let env = max_torque_at(motor, motor.omega(speed), motor.vmax(p.vdc));
+        let env = max_torque_at(motor, motor.omega(speed), motor.vmax(p.drive.vdc));
         let t_env = env.map_or(0.0, |e| e.torque_nm);
         tenv[k] = t_env as f32;
         let omega = motor.omega(speed);
-        let lambda = motor.vmax(p.vdc) / omega.max(1e-9);
+        let lambda = motor.vmax(p.drive.vdc) / omega.max(1e-9);
         for j in 0..n_t {
             let t = tau(j) * t_env;
             let crossing = flux_limit_crossing(motor, t, lambda);
@@ -641,8 +640,8 @@ pub fn fill(
     let plane = layout.n_fd * layout.n_fq;
     for j in 0..layout.n_fq {
         for i in 0..layout.n_fd {
-            let id = -p.i_max + p.i_max * i as f64 / (layout.n_fd - 1) as f64;
-            let iq = p.i_max * j as f64 / (layout.n_fq - 1) as f64;
+            let id = -p.drive.i_max + p.drive.i_max * i as f64 / (layout.n_fd - 1) as f64;
+            let iq = p.drive.i_max * j as f64 / (layout.n_fq - 1) as f64;
             let (d, q) = motor.flux_wb(id, iq);
             psi[j * layout.n_fd + i] = d as f32;
             psi[plane + j * layout.n_fd + i] = q as f32;
@@ -650,11 +649,11 @@ pub fn fill(
     }
     Ok(FluxTableHeader {
         torque_const: motor.torque_const() as f32,
-        i_max: p.i_max as f32,
-        vdc: p.vdc as f32,
-        rpm_max: p.rpm_max as f32,
+        i_max: p.drive.i_max as f32,
+        vdc: p.drive.vdc as f32,
+        rpm_max: p.drive.rpm_max as f32,
         eq_speed_max: eq_speed_max as f32,
-        rad_s_per_rpm: crate::conventions::electrical_rad_s_per_rpm(p.poles) as f32,
+        rad_s_per_rpm: crate::conventions::electrical_rad_s_per_rpm(p.drive.poles) as f32,
         layout,
     })
 }
@@ -667,9 +666,8 @@ fn flux_limit_crossing(
     t: f64,
     lambda: f64,
 ) -> Option<f64> {
-    use crate::MachineModel;
     use crate::fluxmap_solver::iq_on_torque_curve;
-    let i_max = motor.params().i_max;
+    let i_max = motor.params().drive.i_max;
     let excess = |id: f64| {
         let iq = iq_on_torque_curve(motor, t, id)?;
         let (d, q) = motor.flux_wb(id, iq);

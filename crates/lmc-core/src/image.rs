@@ -54,10 +54,10 @@ impl MotorRecord {
     pub fn of(motor: &crate::Motor) -> Self {
         let p = motor.params();
         MotorRecord {
-            poles: p.poles,
-            rs: p.rs as f32,
+            poles: p.drive.poles,
+            rs: p.drive.rs as f32,
             c_fe: p.c_fe as f32,
-            c_str: p.c_str as f32,
+            c_str: p.drive.c_str as f32,
             gamma: p.gamma as f32,
         }
     }

@@ -10,6 +10,7 @@
 //! | module | content | paper |
 //! |---|---|---|
 //! | [`conventions`] | units, speeds, voltage limit — stated once | §2.2, eq. 10 |
+//! | [`drive`] | the drive constants both machine kinds share | Table 1 |
 //! | [`motor`] | validated motor parameters, the paper's preset | Tables 1–2 |
 //! | [`machine`] | flux linkage, torque, the torque curve (generic f32/f64) | eqs. 1–5 |
 //! | [`loss`] | copper / iron / stray loss and the k1…k4 form | eqs. 6–9 |
@@ -17,6 +18,8 @@
 //! | [`envelope`] | MTPA, MTPV, circle ∩ ellipse, maximum torque | Fig. 3 |
 //! | [`boundary`] | optimum on the limits: exact intersection and the A2 march | A2, Fig. 2 |
 //! | [`ellipse_start`] | tabulated start points of the per-tick ellipse intersection | §3.2 |
+//! | [`model`] | the machine seam [`MachineModel`]: drive constants, physics, solvers, for every kind | — |
+//! | [`operating_point`] | what every solver returns: operating and envelope points, the input check | §3 |
 //! | [`solver`] | [`optimal_current`]: the exact solver (f64) | §3 |
 //! | [`table`] | the flash table, its filling, and the per-tick f32 lookup | §3.1–3.2, Fig. 4 |
 //! | [`image`] | the binary table file: validated, borrowed in place | — |
@@ -30,6 +33,7 @@
 pub mod boundary;
 pub mod conic;
 pub mod conventions;
+pub mod drive;
 pub mod ellipse_start;
 pub mod envelope;
 pub mod error;
@@ -46,12 +50,14 @@ pub mod march;
 pub mod model;
 pub mod motor;
 pub mod numeric;
+pub mod operating_point;
 pub mod params;
 pub mod quartic;
 pub mod solver;
 pub mod table;
 pub mod vocabulary;
 
+pub use drive::DriveParams;
 pub use error::{FluxMapError, ParamError, SolveError, TableError};
 pub use loss::{LossBreakdown, LossCoefficients};
 pub use machine::Machine;

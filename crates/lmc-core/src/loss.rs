@@ -28,9 +28,9 @@ impl LossBreakdown {
     pub fn new(p: &MotorParams, id: f64, iq: f64, omega: f64) -> LossBreakdown {
         let i2 = id * id + iq * iq;
         let (ld_flux, lq_flux) = (p.ld * id + p.psi_m, p.lq * iq);
-        let copper_w = 1.5 * p.rs * i2;
+        let copper_w = 1.5 * p.drive.rs * i2;
         let iron_w = p.c_fe * omega.abs().powf(p.gamma) * (ld_flux * ld_flux + lq_flux * lq_flux);
-        let stray_w = p.c_str * omega * omega * i2;
+        let stray_w = p.drive.c_str * omega * omega * i2;
         LossBreakdown {
             copper_w,
             iron_w,
@@ -62,7 +62,7 @@ impl LossCoefficients<f64> {
     /// Coefficients of eq. 9 for motor `p` at electrical speed `omega` (rad/s).
     pub fn new(p: &MotorParams, omega: f64) -> Self {
         let fe = p.c_fe * omega.abs().powf(p.gamma);
-        let base = 1.5 * p.rs + p.c_str * omega * omega;
+        let base = 1.5 * p.drive.rs + p.drive.c_str * omega * omega;
         LossCoefficients {
             k1: base + fe * p.ld * p.ld,
             k2: base + fe * p.lq * p.lq,

@@ -1,67 +1,90 @@
-//! The machine model as the rest of lmc asks for it: flux linkage, torque, steady-state
-//! voltage and loss at a current. [`crate::Motor`] (constant `Ld`, `Lq`, `ψm`, eqs. 3–9) is
-//! the one model today; a saturated machine described by flux maps plugs in here.
+//! The machine seam: everything the tools ask of a machine, whatever describes it.
 //!
-//! Who asks: the simulator's power accounting (`lmc-sim`), the cross-check certificate's
-//! feasibility test (`lmc-tablegen`). The quartic (eq. 17), the closed-form envelope and
-//! the per-tick ellipse are specific to the constant-parameter model and take
-//! [`crate::Machine`] directly.
+//! Two kinds implement [`MachineModel`]: [`crate::Motor`] (constant `Ld`, `Lq`, `ψm`, the
+//! paper's eqs. 3–9; its solver in [`crate::solver`]) and
+//! [`crate::fluxmap_motor::FluxMapMotor`] (a saturated machine given by flux maps; its solver
+//! in [`crate::fluxmap_solver`]). The table generator, its checks, the simulator and the
+//! Python classes ask only this trait; a third kind implements it and a file reader.
+//!
+//! The constant-parameter kind's own pieces — the quartic of eq. 17, the closed-form envelope
+//! ([`crate::envelope`]), the per-tick ellipse ([`crate::conic`], [`crate::ellipse_start`]) —
+//! stay with it and take [`crate::Machine`] directly.
+use crate::drive::DriveParams;
+use crate::error::SolveError;
 use crate::loss::LossBreakdown;
-use crate::motor::Motor;
+use crate::operating_point::{EnvelopePoint, OperatingPoint};
 
-/// A machine model in the dq frame (SI units, peak amplitudes; see [`crate::conventions`]).
+/// `(ψd, ψq)` (Wb) and the incremental inductances `∂ψ/∂i` (H), row-major
+/// `[[∂ψd/∂id, ∂ψd/∂iq], [∂ψq/∂id, ∂ψq/∂iq]]`.
+pub type FluxAndInductance = ([f64; 2], [[f64; 2]; 2]);
+
+/// A machine in the dq frame (SI units, peak amplitudes, d axis on the magnet; see
+/// [`crate::conventions`]): its drive constants, its physics and its solvers.
 pub trait MachineModel {
-    /// Flux linkages `(λd, λq)` (Wb) at currents `(id, iq)` (A).
+    /// The drive's constants (poles, rs, i_max, vdc, rpm_max, c_str, voltage model).
+    fn drive(&self) -> &DriveParams;
+
+    /// Flux linkages `(ψd, ψq)` (Wb) at currents `(id, iq)` (A).
     fn flux_wb(&self, id_a: f64, iq_a: f64) -> (f64, f64);
-    /// Electromagnetic torque (N·m), `(3p/4)(λd·iq − λq·id)`.
+
+    /// Flux linkages and incremental inductances `∂ψ/∂i` at `(id, iq)`.
+    fn flux_and_inductance(&self, id_a: f64, iq_a: f64) -> FluxAndInductance;
+
+    /// Electromagnetic torque (N·m), `(3/2)(p/2)(ψd·iq − ψq·id)` (eq. 5 in flux form).
     fn torque_nm(&self, id_a: f64, iq_a: f64) -> f64;
-    /// Steady-state dq voltages (V) at electrical speed `omega` (rad/s).
-    fn voltage_v(&self, id_a: f64, iq_a: f64, omega: f64) -> (f64, f64);
-    /// Loss breakdown (W) at electrical speed `omega` (rad/s).
+
+    /// Loss breakdown (W) at electrical speed `omega` (rad/s): copper, iron, stray (eqs. 6–9).
     fn loss(&self, id_a: f64, iq_a: f64, omega: f64) -> LossBreakdown;
-    /// Peak current limit (A).
-    fn i_max_a(&self) -> f64;
-}
 
-impl MachineModel for Motor {
-    fn flux_wb(&self, id_a: f64, iq_a: f64) -> (f64, f64) {
-        let m = self.machine();
-        (m.flux_d(id_a), m.flux_q(iq_a))
-    }
+    /// The loss-minimizing operating point for `torque_nm` (either sign) at `speed_rpm`
+    /// (either sign) and DC-link voltage `vdc` (V), within the current limit and the voltage
+    /// limit; beyond the envelope the torque is reduced to its limit and the point flagged
+    /// `derated`. Errors for non-finite inputs, `vdc ≤ 0`, `|speed| > rpm_max`.
+    fn optimal_current(
+        &self,
+        torque_nm: f64,
+        speed_rpm: f64,
+        vdc: f64,
+    ) -> Result<OperatingPoint, SolveError>;
 
-    fn torque_nm(&self, id_a: f64, iq_a: f64) -> f64 {
-        self.machine().torque(id_a, iq_a)
-    }
+    /// Maximum motoring torque at `speed_rpm` and `vdc`, with its current and region
+    /// (paper Fig. 3). Errors as [`MachineModel::optimal_current`].
+    fn max_torque(&self, speed_rpm: f64, vdc: f64) -> Result<EnvelopePoint<f64>, SolveError>;
 
+    /// MTPA: the least current `(id, iq)` (A) that makes `torque_nm` (either sign), ignoring
+    /// the voltage limit; `None` beyond the current circle.
+    fn mtpa(&self, torque_nm: f64) -> Option<(f64, f64)>;
+
+    /// MTPA with exact field weakening: the least-current point of the torque curve within
+    /// both limits at `speed_rpm` and `vdc` (the baseline LMC is compared with); `None`
+    /// beyond the envelope.
+    fn mtpa_field_weakening(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Option<(f64, f64)>;
+
+    /// Steady-state dq voltages (V) at electrical speed `omega` (rad/s), eqs. 3–4 in flux
+    /// form with the drive's voltage model ([`DriveParams::voltage_v`]).
     fn voltage_v(&self, id_a: f64, iq_a: f64, omega: f64) -> (f64, f64) {
-        self.steady_state_voltage(id_a, iq_a, omega)
+        self.drive()
+            .voltage_v(self.flux_wb(id_a, iq_a), id_a, iq_a, omega)
     }
 
-    fn loss(&self, id_a: f64, iq_a: f64, omega: f64) -> LossBreakdown {
-        Motor::loss(self, id_a, iq_a, omega)
+    /// `vd² + vq²` (V²), the left side of eq. 10.
+    fn voltage_sq(&self, id_a: f64, iq_a: f64, omega: f64) -> f64 {
+        let (vd, vq) = self.voltage_v(id_a, iq_a, omega);
+        vd * vd + vq * vq
     }
 
+    /// Electrical speed ω (rad/s) at `speed_rpm`.
+    fn omega(&self, speed_rpm: f64) -> f64 {
+        self.drive().omega(speed_rpm)
+    }
+
+    /// Largest peak phase voltage (V) at DC-link voltage `vdc`.
+    fn vmax(&self, vdc: f64) -> f64 {
+        self.drive().vmax(vdc)
+    }
+
+    /// Peak current limit (A).
     fn i_max_a(&self) -> f64 {
-        self.params().i_max
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_motor_model_agrees_with_the_paper_equations() {
-        let m = Motor::paper();
-        let (id, iq, w) = (-120.0, 200.0, 1500.0);
-        let (ld, lq) = m.flux_wb(id, iq);
-        assert_eq!((ld, lq), (375e-6 * id + 0.074, 835e-6 * iq));
-        // Torque from the fluxes, eq. 5 in its flux form.
-        let t = 0.75 * 6.0 * (ld * iq - lq * id);
-        assert!((m.torque_nm(id, iq) - t).abs() < 1e-9 * t.abs());
-        let (vd, vq) = m.voltage_v(id, iq, w);
-        assert_eq!((vd, vq), (-w * lq, w * ld));
-        assert_eq!(m.i_max_a(), 400.0);
-        assert_eq!(MachineModel::loss(&m, id, iq, w), m.loss(id, iq, w));
+        self.drive().i_max
     }
 }

@@ -1,6 +1,5 @@
 //! The validated motor (paper Tables 1 and 2) and its steady-state model of eqs. 3–4 and
 //! 10; the parameters themselves are [`crate::params`].
-use crate::conventions::{electrical_speed_rad_s, vmax_from_vdc};
 use crate::error::{ParamError, ParamProblem};
 use crate::loss::{LossBreakdown, LossCoefficients};
 use crate::machine::Machine;
@@ -69,41 +68,38 @@ impl Motor {
 
     /// The same motor with another voltage model.
     pub fn with_voltage_model(mut self, model: VoltageModel) -> Motor {
-        self.p.voltage_model = model;
+        self.p.drive.voltage_model = model;
         self
     }
 
     /// The electrical constants (torque constant 3p/4, ψm, Ld, Lq, Imax) in f64.
     pub fn machine(&self) -> Machine<f64> {
         Machine {
-            torque_const: crate::conventions::torque_const(self.p.poles),
+            torque_const: crate::conventions::torque_const(self.p.drive.poles),
             psi_m: self.p.psi_m,
             ld: self.p.ld,
             lq: self.p.lq,
-            i_max: self.p.i_max,
+            i_max: self.p.drive.i_max,
         }
     }
 
     /// Electrical speed ω (rad/s) at `speed_rpm` (see [`crate::conventions`]).
     pub fn omega(&self, speed_rpm: f64) -> f64 {
-        electrical_speed_rad_s(speed_rpm, self.p.poles)
+        self.p.drive.omega(speed_rpm)
     }
 
     /// Largest peak phase voltage `Vdc/√3` (V).
     pub fn vmax(&self, vdc: f64) -> f64 {
-        vmax_from_vdc(vdc)
+        self.p.drive.vmax(vdc)
     }
 
     /// Steady-state dq voltages (V) at currents `(id, iq)` (A) and electrical speed `omega`
     /// (rad/s): eqs. 3–4, plus `rs·i` with [`VoltageModel::WithOhmicDrop`].
     pub fn steady_state_voltage(&self, id: f64, iq: f64, omega: f64) -> (f64, f64) {
         let m = self.machine();
-        let (mut vd, mut vq) = (-omega * m.flux_q(iq), omega * m.flux_d(id));
-        if self.p.voltage_model == VoltageModel::WithOhmicDrop {
-            vd += self.p.rs * id;
-            vq += self.p.rs * iq;
-        }
-        (vd, vq)
+        self.p
+            .drive
+            .voltage_v((m.flux_d(id), m.flux_q(iq)), id, iq, omega)
     }
 
     /// `vd² + vq²` (V²), the left side of eq. 10.

@@ -1,6 +1,7 @@
 //! The motor's parameters — the one table of their names, units, meanings and rules —
 //! and the raw [`MotorParams`] (validated into a [`crate::Motor`]). TOML files, error
 //! messages, the Python constructor, getters and stubs all read this table.
+use crate::drive::DriveParams;
 use crate::vocabulary;
 
 vocabulary! {
@@ -120,34 +121,23 @@ vocabulary! {
     }
 }
 
-/// Raw motor parameters, SI units (see [`crate::conventions`]). Validate them with
-/// [`crate::Motor::new`].
+/// Raw motor parameters, SI units (see [`crate::conventions`]): the constant-parameter
+/// model's own (`Ld`, `Lq`, `ψm`, eq. 7's `c_fe` and `γ`) and the drive's
+/// ([`DriveParams`]). Validate them with [`crate::Motor::new`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MotorParams {
     /// d-axis inductance Ld (H).
     pub ld: f64,
     /// q-axis inductance Lq (H), `Lq ≥ Ld`.
     pub lq: f64,
-    /// Stator phase resistance rs (Ω).
-    pub rs: f64,
     /// Magnet flux linkage ψm (Wb).
     pub psi_m: f64,
-    /// Number of poles p (even; 6 for the paper's motor).
-    pub poles: u32,
-    /// Peak current limit Imax (A).
-    pub i_max: f64,
-    /// Largest DC-link voltage (V); tables are made for it and corrected on line.
-    pub vdc: f64,
     /// Iron-loss coefficient c_fe (eq. 7).
     pub c_fe: f64,
-    /// Stray-loss coefficient c_str (eq. 8).
-    pub c_str: f64,
     /// Iron-loss speed exponent γ (eq. 7; the paper gives 1.5–1.6).
     pub gamma: f64,
-    /// Maximum mechanical speed (rpm).
-    pub rpm_max: f64,
-    /// Voltage model of the voltage limit.
-    pub voltage_model: VoltageModel,
+    /// The drive's constants (poles, rs, i_max, vdc, rpm_max, c_str, voltage model).
+    pub drive: DriveParams,
 }
 
 impl MotorParams {
@@ -157,16 +147,10 @@ impl MotorParams {
     pub const PAPER: MotorParams = MotorParams {
         ld: 375e-6,
         lq: 835e-6,
-        rs: 9.5e-3,
         psi_m: 0.074,
-        poles: 6,
-        i_max: 400.0,
-        vdc: 240.0,
         c_fe: 2.1e-2,
-        c_str: 3.0e-8,
         gamma: 1.5,
-        rpm_max: 11_000.0,
-        voltage_model: VoltageModel::NoOhmicDrop,
+        drive: DriveParams::PAPER,
     };
 
     /// The paper's motor with the iron loss the paper quotes from its reference \[10\] (c_fe = 1.5,
@@ -183,15 +167,11 @@ impl MotorParams {
         match param {
             Param::Ld => self.ld,
             Param::Lq => self.lq,
-            Param::Rs => self.rs,
             Param::PsiM => self.psi_m,
-            Param::Poles => f64::from(self.poles),
-            Param::IMax => self.i_max,
-            Param::Vdc => self.vdc,
             Param::CFe => self.c_fe,
-            Param::CStr => self.c_str,
             Param::Gamma => self.gamma,
-            Param::RpmMax => self.rpm_max,
+            // The rest are the drive's: `get` is `Some` for each of them.
+            _ => self.drive.get(param).unwrap_or(f64::NAN),
         }
     }
 
@@ -202,21 +182,21 @@ impl MotorParams {
         let slot = match param {
             Param::Ld => &mut self.ld,
             Param::Lq => &mut self.lq,
-            Param::Rs => &mut self.rs,
+            Param::Rs => &mut self.drive.rs,
             Param::PsiM => &mut self.psi_m,
             Param::Poles => {
                 let whole = value >= 0.0 && value <= f64::from(u32::MAX) && value % 1.0 == 0.0;
                 if whole {
-                    self.poles = value as u32;
+                    self.drive.poles = value as u32;
                 }
                 return whole;
             }
-            Param::IMax => &mut self.i_max,
-            Param::Vdc => &mut self.vdc,
+            Param::IMax => &mut self.drive.i_max,
+            Param::Vdc => &mut self.drive.vdc,
             Param::CFe => &mut self.c_fe,
-            Param::CStr => &mut self.c_str,
+            Param::CStr => &mut self.drive.c_str,
             Param::Gamma => &mut self.gamma,
-            Param::RpmMax => &mut self.rpm_max,
+            Param::RpmMax => &mut self.drive.rpm_max,
         };
         *slot = value;
         true

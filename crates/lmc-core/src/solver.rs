@@ -2,95 +2,21 @@
 //! voltage with all limits (paper §3: A1 for the interior, the boundary made exact).
 use crate::boundary::{CurveLimits, max_torque_by_bisection};
 use crate::conventions::flux_limit_wb;
-use crate::envelope::{EnvelopePoint, EnvelopeRegion, max_torque_point};
+use crate::drive::DriveParams;
+use crate::envelope::max_torque_point;
 use crate::error::SolveError;
 use crate::loss::LossBreakdown;
+use crate::model::{FluxAndInductance, MachineModel};
 use crate::motor::Motor;
+pub use crate::operating_point::{
+    ACTIVE_TOLERANCE, ActiveConstraint, EnvelopePoint, EnvelopeRegion, OperatingPoint,
+};
+use crate::operating_point::{check_operating_inputs, finish};
 use crate::params::VoltageModel;
 use crate::quartic::interior_optimum_id;
 
-/// Relative tolerance for reporting a limit as active.
-pub const ACTIVE_TOLERANCE: f64 = 1e-6;
-
-crate::vocabulary! {
-    /// Which inequality constraints are active at an operating point.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-    pub enum ActiveConstraint("active constraint") {
-        /// Interior optimum (A1): neither limit is active.
-        None = "interior",
-        /// On the voltage limit (eq. 13).
-        Voltage = "voltage",
-        /// On the current limit (eq. 14).
-        Current = "current",
-        /// On both limits.
-        VoltageAndCurrent = "voltage+current",
-    }
-}
-
-impl ActiveConstraint {
-    /// The constraint set with the voltage limit active iff `voltage` and the current limit
-    /// iff `current`.
-    pub const fn from_limits(voltage: bool, current: bool) -> ActiveConstraint {
-        match (voltage, current) {
-            (false, false) => ActiveConstraint::None,
-            (true, false) => ActiveConstraint::Voltage,
-            (false, true) => ActiveConstraint::Current,
-            (true, true) => ActiveConstraint::VoltageAndCurrent,
-        }
-    }
-}
-
-/// The loss-minimizing operating point of [`optimal_current`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct OperatingPoint {
-    /// d current (A, peak).
-    pub id_a: f64,
-    /// q current (A, peak).
-    pub iq_a: f64,
-    /// Torque achieved (N·m): the request, or the envelope's limit when derated.
-    pub torque_nm: f64,
-    /// Torque requested (N·m).
-    pub requested_torque_nm: f64,
-    /// Peak phase voltage magnitude `√(vd² + vq²)` (V) in steady state.
-    pub voltage_v: f64,
-    /// Peak current magnitude `√(id² + iq²)` (A).
-    pub current_a: f64,
-    /// Loss breakdown (W).
-    pub loss: LossBreakdown,
-    /// Which limits are active.
-    pub constraint: ActiveConstraint,
-    /// The request was beyond the envelope and the torque was reduced to its limit.
-    pub derated: bool,
-}
-
-/// The operating inputs every solver checks: finite torque, speed and Vdc, `vdc > 0`,
-/// `|speed| ≤ rpm_max`.
-pub(crate) fn check_operating_inputs(
-    torque_nm: f64,
-    speed_rpm: f64,
-    vdc: f64,
-    rpm_max: f64,
-) -> Result<(), SolveError> {
-    for (input, v) in [
-        ("torque_nm", torque_nm),
-        ("speed_rpm", speed_rpm),
-        ("vdc", vdc),
-    ] {
-        if !v.is_finite() {
-            return Err(SolveError::NonFinite { input });
-        }
-    }
-    if vdc <= 0.0 {
-        return Err(SolveError::VdcNotPositive { vdc });
-    }
-    if speed_rpm.abs() > rpm_max {
-        return Err(SolveError::SpeedBeyondMax { speed_rpm, rpm_max });
-    }
-    Ok(())
-}
-
 fn check_inputs(motor: &Motor, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Result<(), SolveError> {
-    check_operating_inputs(torque_nm, speed_rpm, vdc, motor.params().rpm_max)
+    check_operating_inputs(&motor.params().drive, torque_nm, speed_rpm, vdc)
 }
 
 /// The torque limit (signed like `direction`) at electrical speed `omega` and voltage limit
@@ -98,7 +24,7 @@ fn check_inputs(motor: &Motor, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Resu
 fn torque_limit(motor: &Motor, omega: f64, vmax: f64, direction: f64) -> Option<(f64, f64, f64)> {
     let m = motor.machine();
     let sign = if direction < 0.0 { -1.0 } else { 1.0 };
-    match motor.params().voltage_model {
+    match motor.params().drive.voltage_model {
         VoltageModel::NoOhmicDrop => {
             let e = max_torque_point(&m, flux_limit_wb(vmax, omega));
             if e.region == EnvelopeRegion::Unreachable {
@@ -122,17 +48,17 @@ fn torque_limit(motor: &Motor, omega: f64, vmax: f64, direction: f64) -> Option<
 /// top speed [`max_torque`] has no motoring point; a table's `rpm_max` must stay below it.
 pub fn top_speed_rpm(motor: &Motor, vdc: f64) -> Option<f64> {
     let p = motor.params();
-    let residual_flux = p.psi_m - p.ld * p.i_max;
+    let residual_flux = p.psi_m - p.ld * p.drive.i_max;
     if residual_flux <= 0.0 {
         return None;
     }
-    let ohmic = match p.voltage_model {
+    let ohmic = match p.drive.voltage_model {
         VoltageModel::NoOhmicDrop => 0.0,
-        VoltageModel::WithOhmicDrop => p.rs * p.i_max,
+        VoltageModel::WithOhmicDrop => p.drive.rs * p.drive.i_max,
     };
     let vmax = motor.vmax(vdc);
     let emf = num_traits::Float::sqrt((vmax * vmax - ohmic * ohmic).max(0.0));
-    Some(emf / residual_flux / crate::conventions::electrical_rad_s_per_rpm(p.poles))
+    Some(emf / residual_flux / crate::conventions::electrical_rad_s_per_rpm(p.drive.poles))
 }
 
 /// Maximum motoring torque (N·m) at `speed_rpm` and `vdc`, with its current and region
@@ -147,12 +73,8 @@ pub fn max_torque(
     let vmax = motor.vmax(vdc);
     let (t, id, iq) = torque_limit(motor, omega, vmax, 1.0)
         .ok_or(SolveError::NoFeasiblePoint { speed_rpm, vdc })?;
-    let op = finish(motor, id, iq, t, t, omega, vmax, false);
-    let region = match op.constraint {
-        ActiveConstraint::Voltage => EnvelopeRegion::Mtpv,
-        ActiveConstraint::VoltageAndCurrent => EnvelopeRegion::CircleEllipse,
-        _ => EnvelopeRegion::MtpaCircle,
-    };
+    let (v_on, i_on, ..) = crate::operating_point::active_limits(motor, id, iq, omega, vmax);
+    let region = EnvelopeRegion::from_limits(v_on, i_on);
     Ok(EnvelopePoint {
         id,
         iq,
@@ -224,36 +146,6 @@ pub fn optimal_current(
     ))
 }
 
-#[allow(clippy::too_many_arguments)]
-fn finish(
-    motor: &Motor,
-    id: f64,
-    iq: f64,
-    torque_nm: f64,
-    requested: f64,
-    omega: f64,
-    vmax: f64,
-    derated: bool,
-) -> OperatingPoint {
-    let v2 = motor.voltage_sq(id, iq, omega);
-    let i2 = id * id + iq * iq;
-    let i_max = motor.params().i_max;
-    let v_on = v2 >= vmax * vmax * (1.0 - ACTIVE_TOLERANCE);
-    let i_on = i2 >= i_max * i_max * (1.0 - ACTIVE_TOLERANCE);
-    let constraint = ActiveConstraint::from_limits(v_on, i_on);
-    OperatingPoint {
-        id_a: id,
-        iq_a: iq,
-        torque_nm,
-        requested_torque_nm: requested,
-        voltage_v: num_traits::Float::sqrt(v2),
-        current_a: num_traits::Float::sqrt(i2),
-        loss: motor.loss(id, iq, omega),
-        constraint,
-        derated,
-    }
-}
-
 impl Motor {
     /// Method form of [`optimal_current`].
     pub fn optimal_current(
@@ -268,5 +160,69 @@ impl Motor {
     /// Method form of [`max_torque`].
     pub fn max_torque(&self, speed_rpm: f64, vdc: f64) -> Result<EnvelopePoint<f64>, SolveError> {
         max_torque(self, speed_rpm, vdc)
+    }
+}
+
+/// The constant-parameter kind of the machine seam: eqs. 3–9 and this module's solver.
+impl MachineModel for Motor {
+    fn drive(&self) -> &DriveParams {
+        &self.params().drive
+    }
+
+    fn flux_wb(&self, id_a: f64, iq_a: f64) -> (f64, f64) {
+        let m = self.machine();
+        (m.flux_d(id_a), m.flux_q(iq_a))
+    }
+
+    /// Constant `Ld`, `Lq`, no cross-saturation.
+    fn flux_and_inductance(&self, id_a: f64, iq_a: f64) -> FluxAndInductance {
+        let (d, q) = self.flux_wb(id_a, iq_a);
+        let p = self.params();
+        ([d, q], [[p.ld, 0.0], [0.0, p.lq]])
+    }
+
+    fn torque_nm(&self, id_a: f64, iq_a: f64) -> f64 {
+        self.machine().torque(id_a, iq_a)
+    }
+
+    fn loss(&self, id_a: f64, iq_a: f64, omega: f64) -> LossBreakdown {
+        Motor::loss(self, id_a, iq_a, omega)
+    }
+
+    fn optimal_current(
+        &self,
+        torque_nm: f64,
+        speed_rpm: f64,
+        vdc: f64,
+    ) -> Result<OperatingPoint, SolveError> {
+        optimal_current(self, torque_nm, speed_rpm, vdc)
+    }
+
+    fn max_torque(&self, speed_rpm: f64, vdc: f64) -> Result<EnvelopePoint<f64>, SolveError> {
+        max_torque(self, speed_rpm, vdc)
+    }
+
+    /// The MTPA root of the quartic's copper-only form ([`crate::quartic::mtpa_id`]); the
+    /// current limit is not checked (the closed form holds at any current).
+    fn mtpa(&self, torque_nm: f64) -> Option<(f64, f64)> {
+        let m = self.machine();
+        let id = crate::quartic::mtpa_id(&m, torque_nm);
+        Some((id, m.iq_for_torque(torque_nm, id)))
+    }
+
+    /// The loss-minimizing point of the same motor without iron and stray loss.
+    fn mtpa_field_weakening(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Option<(f64, f64)> {
+        let p = self.params();
+        let copper_only = Motor::new(crate::MotorParams {
+            c_fe: 0.0,
+            drive: DriveParams {
+                c_str: 0.0,
+                ..p.drive
+            },
+            ..*p
+        })
+        .ok()?;
+        let op = optimal_current(&copper_only, torque_nm, speed_rpm, vdc).ok()?;
+        (!op.derated).then_some((op.id_a, op.iq_a))
     }
 }

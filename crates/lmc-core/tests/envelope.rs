@@ -20,7 +20,7 @@ fn brute_force_max_torque(motor: &Motor, speed_rpm: f64, vdc: f64) -> (f64, f64,
         if !feasible(motor, id, 0.0, omega, vmax) || m.torque_factor(id) <= 0.0 {
             return None;
         }
-        let (mut ok, mut bad) = (0.0, p.i_max * 1.01);
+        let (mut ok, mut bad) = (0.0, p.drive.i_max * 1.01);
         for _ in 0..60 {
             let mid = 0.5 * (ok + bad);
             if feasible(motor, id, mid, omega, vmax) {
@@ -42,7 +42,7 @@ fn brute_force_max_torque(motor: &Motor, speed_rpm: f64, vdc: f64) -> (f64, f64,
         }
     };
     let mut best = (0.0, 0.0, f64::NEG_INFINITY);
-    scan(-p.i_max, p.i_max, 0.01, &mut best);
+    scan(-p.drive.i_max, p.drive.i_max, 0.01, &mut best);
     let id = best.0;
     scan(id - 0.02, id + 0.02, 0.0001, &mut best);
     best

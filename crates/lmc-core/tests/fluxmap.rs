@@ -1,6 +1,7 @@
 //! Flux-map motors against analytic truth: a smooth saturated IPMSM with self- and
 //! cross-saturation built from a co-energy (so reciprocal), sampled on a grid; the paper's
 //! constant-parameter motor sampled as a map.
+use lmc_core::DriveParams;
 use lmc_core::fluxmap::FluxMap;
 use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams, IronLoss};
 use lmc_core::fluxmap_solver::{max_torque, mtpa, optimal_current};
@@ -52,17 +53,19 @@ const C_STR: f64 = 3e-8;
 
 fn params(i_max: f64) -> FluxMapParams {
     FluxMapParams {
-        poles: POLES,
-        rs: RS,
-        i_max,
-        vdc: 240.0,
-        rpm_max: 11_000.0,
-        c_str: C_STR,
         iron: IronLoss::Steinmetz {
             c_fe: C_FE,
             gamma: GAMMA,
         },
-        voltage_model: VoltageModel::NoOhmicDrop,
+        drive: DriveParams {
+            poles: POLES,
+            rs: RS,
+            i_max,
+            vdc: 240.0,
+            rpm_max: 11_000.0,
+            c_str: C_STR,
+            voltage_model: VoltageModel::NoOhmicDrop,
+        },
     }
 }
 
@@ -246,13 +249,13 @@ fn a_constant_parameter_motor_sampled_as_a_map_gives_todays_optimum() {
     let paper = Motor::new(MotorParams::STRONG_IRON_LOSS).unwrap();
     let p = *paper.params();
     let m = paper.machine();
-    let grid = sample(|d, q| (m.flux_d(d), m.flux_q(q)), 9, 17, p.i_max);
-    let motor = FluxMapMotor::new(grid.map(), params(p.i_max)).unwrap();
+    let grid = sample(|d, q| (m.flux_d(d), m.flux_q(q)), 9, 17, p.drive.i_max);
+    let motor = FluxMapMotor::new(grid.map(), params(p.drive.i_max)).unwrap();
     let mut rng = StdRng::seed_from_u64(13);
     let mut worst = 0.0f64;
     for _ in 0..200 {
-        let speed = rng.random_range(0.0..p.rpm_max);
-        let vdc = p.vdc * rng.random_range(0.6..1.0);
+        let speed = rng.random_range(0.0..p.drive.rpm_max);
+        let vdc = p.drive.vdc * rng.random_range(0.6..1.0);
         let tmax = paper.max_torque(speed, vdc).unwrap().torque_nm;
         let t = rng.random_range(-1.0..1.0) * tmax;
         let a = paper_optimum(&paper, t, speed, vdc).unwrap();
@@ -491,18 +494,22 @@ fn a_family_of_saturated_machines_on_uneven_maps_meets_the_targets() {
         } else {
             f64::INFINITY
         };
+        let base = params(i_max);
         let p = FluxMapParams {
-            rpm_max: (0.9 * top).min(11_000.0),
-            ..params(i_max)
+            drive: DriveParams {
+                rpm_max: (0.9 * top).min(11_000.0),
+                ..base.drive
+            },
+            ..base
         };
         let motor = FluxMapMotor::new(grid.map(), p).unwrap();
-        let (header, arrays) = per_tick_arrays(&motor, p.rpm_max / MIN_VDC_FRACTION);
+        let (header, arrays) = per_tick_arrays(&motor, p.drive.rpm_max / MIN_VDC_FRACTION);
         let table = FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).unwrap();
         let truth = Truth { a, i_max };
         let mut n = 0;
         while n < 30 {
             let Some((speed, vdc, t, _, l_true)) =
-                reachable_request(&mut rng, &motor, &truth, p.rpm_max, 0.02..0.98)
+                reachable_request(&mut rng, &motor, &truth, p.drive.rpm_max, 0.02..0.98)
             else {
                 continue;
             };

@@ -1,4 +1,5 @@
 //! Motor parameter validation and the model's conventions.
+use lmc_core::DriveParams;
 use lmc_core::conventions::{electrical_speed_rad_s, vmax_from_vdc};
 use lmc_core::error::ParamProblem;
 use lmc_core::{Motor, MotorParams, Param};
@@ -23,7 +24,10 @@ fn each_bad_parameter_is_named() {
         ),
         (
             MotorParams {
-                rs: f64::NAN,
+                drive: DriveParams {
+                    rs: f64::NAN,
+                    ..base.drive
+                },
                 ..base
             },
             Param::Rs,
@@ -38,25 +42,46 @@ fn each_bad_parameter_is_named() {
             ParamProblem::NotFinite,
         ),
         (
-            MotorParams { poles: 0, ..base },
-            Param::Poles,
-            ParamProblem::NotEvenPoleCount,
-        ),
-        (
-            MotorParams { poles: 7, ..base },
+            MotorParams {
+                drive: DriveParams {
+                    poles: 0,
+                    ..base.drive
+                },
+                ..base
+            },
             Param::Poles,
             ParamProblem::NotEvenPoleCount,
         ),
         (
             MotorParams {
-                i_max: -400.0,
+                drive: DriveParams {
+                    poles: 7,
+                    ..base.drive
+                },
+                ..base
+            },
+            Param::Poles,
+            ParamProblem::NotEvenPoleCount,
+        ),
+        (
+            MotorParams {
+                drive: DriveParams {
+                    i_max: -400.0,
+                    ..base.drive
+                },
                 ..base
             },
             Param::IMax,
             ParamProblem::NotPositive,
         ),
         (
-            MotorParams { vdc: 0.0, ..base },
+            MotorParams {
+                drive: DriveParams {
+                    vdc: 0.0,
+                    ..base.drive
+                },
+                ..base
+            },
             Param::Vdc,
             ParamProblem::NotPositive,
         ),
@@ -67,7 +92,10 @@ fn each_bad_parameter_is_named() {
         ),
         (
             MotorParams {
-                c_str: f64::NAN,
+                drive: DriveParams {
+                    c_str: f64::NAN,
+                    ..base.drive
+                },
                 ..base
             },
             Param::CStr,
@@ -80,7 +108,10 @@ fn each_bad_parameter_is_named() {
         ),
         (
             MotorParams {
-                rpm_max: 0.0,
+                drive: DriveParams {
+                    rpm_max: 0.0,
+                    ..base.drive
+                },
                 ..base
             },
             Param::RpmMax,
@@ -108,7 +139,10 @@ fn zero_loss_coefficients_and_surface_pm_are_accepted() {
     assert!(
         Motor::new(MotorParams {
             c_fe: 0.0,
-            c_str: 0.0,
+            drive: DriveParams {
+                c_str: 0.0,
+                ..MotorParams::PAPER.drive
+            },
             ..MotorParams::PAPER
         })
         .is_ok()

@@ -44,18 +44,18 @@ fn printed_coefficient_a_matches_the_derivation() {
     let omega = motor.omega(3000.0);
     let k = motor.loss_coefficients(omega);
     let q = Quartic::new(&motor.machine(), &k, 100.0);
-    let poles = f64::from(p.poles);
+    let poles = f64::from(p.drive.poles);
     let printed_a = 27.0 * poles.powi(3) / 64.0
         * (p.ld - p.lq).powi(3)
-        * (3.0 * p.rs
-            + 2.0 * p.c_str * omega * omega
+        * (3.0 * p.drive.rs
+            + 2.0 * p.drive.c_str * omega * omega
             + 2.0 * p.c_fe * omega.powf(p.gamma) * p.ld * p.ld);
     assert!((q.a - printed_a).abs() <= 1e-12 * printed_a.abs());
     // And the torque terms of E: −(9p/4)ΔL rs T² − (3p/2)ΔL c_str ω² T² − (3p/2)ΔL c_fe ω^γ Lq² T².
     let t: f64 = 100.0;
     let dl = p.ld - p.lq;
-    let printed_e_torque = -(9.0 * poles / 4.0) * dl * p.rs * t * t
-        - (3.0 * poles / 2.0) * dl * p.c_str * omega * omega * t * t
+    let printed_e_torque = -(9.0 * poles / 4.0) * dl * p.drive.rs * t * t
+        - (3.0 * poles / 2.0) * dl * p.drive.c_str * omega * omega * t * t
         - (3.0 * poles / 2.0) * dl * p.c_fe * omega.powf(p.gamma) * p.lq * p.lq * t * t;
     let q0 = Quartic::new(&motor.machine(), &k, 0.0);
     assert!(((q.e - q0.e) - printed_e_torque).abs() <= 1e-12 * printed_e_torque.abs());

@@ -3,6 +3,7 @@
 mod common;
 
 use common::{branch_end, feasible, iq_on_curve, loss_w, motors, scan_min};
+use lmc_core::DriveParams;
 use lmc_core::boundary::CurveLimits;
 use lmc_core::conventions::flux_limit_wb;
 use lmc_core::march::a2_march;
@@ -14,10 +15,15 @@ use lmc_core::{ActiveConstraint, Motor, MotorParams, SolveError, VoltageModel, o
 fn scan_feasible(motor: &Motor, torque: f64, speed: f64, vdc: f64) -> Option<(f64, f64)> {
     let omega = motor.omega(speed);
     let vmax = motor.vmax(vdc);
-    scan_min(-motor.params().i_max, branch_end(motor), 40_000, |id| {
-        let iq = iq_on_curve(motor, torque, id);
-        feasible(motor, id, iq, omega, vmax).then(|| loss_w(motor, id, iq, omega))
-    })
+    scan_min(
+        -motor.params().drive.i_max,
+        branch_end(motor),
+        40_000,
+        |id| {
+            let iq = iq_on_curve(motor, torque, id);
+            feasible(motor, id, iq, omega, vmax).then(|| loss_w(motor, id, iq, omega))
+        },
+    )
 }
 
 #[test]
@@ -229,7 +235,10 @@ fn bad_operating_inputs_are_typed_errors() {
     );
     // A motor with psi_m/Ld > Imax has a finite top speed at a given voltage.
     let weak = Motor::new(MotorParams {
-        i_max: 100.0,
+        drive: DriveParams {
+            i_max: 100.0,
+            ..MotorParams::PAPER.drive
+        },
         ..MotorParams::PAPER
     })
     .unwrap();

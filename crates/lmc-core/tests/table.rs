@@ -37,7 +37,8 @@ fn within_limits(motor: &Motor, id: f32, iq: f32, speed_rpm: f64, vdc: f64) -> b
     };
     let vmax = motor.vmax(vdc.max(0.0)) + slack;
     let p = motor.params();
-    motor.voltage_sq(id, iq, omega).sqrt() <= vmax && id * id + iq * iq <= p.i_max * p.i_max
+    motor.voltage_sq(id, iq, omega).sqrt() <= vmax
+        && id * id + iq * iq <= p.drive.i_max * p.drive.i_max
 }
 
 struct Stats {
@@ -58,8 +59,8 @@ fn sweep(motor: &Motor, owned: &Owned, n: usize, seed: u64) -> Stats {
         derated: 0,
     };
     for _ in 0..n {
-        let speed: f64 = rng.random_range(0.0..p.rpm_max);
-        let vdc: f64 = p.vdc * rng.random_range(0.6..1.0);
+        let speed: f64 = rng.random_range(0.0..p.drive.rpm_max);
+        let vdc: f64 = p.drive.vdc * rng.random_range(0.6..1.0);
         let tlim = motor.max_torque(speed, vdc).unwrap().torque_nm;
         let frac: f64 = rng.random_range(-1.1..1.1);
         let torque = frac * tlim;
@@ -259,7 +260,7 @@ fn the_layout_rule_holds_at_and_past_each_limit() {
         let owned = build(&motor, ok);
         let table = owned.table();
         // The last node is used: a command at the top speed reads the last row.
-        let top = table.lookup(1.0, motor.params().rpm_max as f32, 240.0);
+        let top = table.lookup(1.0, motor.params().drive.rpm_max as f32, 240.0);
         assert!(top.id_a.is_finite() && top.torque_nm > 0.9, "{top:?}");
     }
     for bad in [

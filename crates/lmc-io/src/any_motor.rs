@@ -3,10 +3,12 @@
 use std::sync::Arc;
 
 use crate::{Error, MotorSpec, NamedFluxMapMotor};
-use lmc_core::envelope::EnvelopePoint;
-use lmc_core::{LossBreakdown, MachineModel, Motor, OperatingPoint, SolveError, fluxmap_solver};
+use lmc_core::model::FluxAndInductance;
+use lmc_core::operating_point::{EnvelopePoint, OperatingPoint};
+use lmc_core::{DriveParams, LossBreakdown, MachineModel, Motor, SolveError};
 
-/// A motor of either kind (cheap to clone).
+/// A motor of either kind (cheap to clone). It is a [`MachineModel`] itself:
+/// `motor.optimal_current(..)`, `motor.drive().vdc`, … whatever the kind.
 #[derive(Clone, Debug)]
 pub enum AnyMotor {
     /// Constant Ld, Lq, ψm.
@@ -14,10 +16,6 @@ pub enum AnyMotor {
     /// A flux map, shared.
     FluxMap(Arc<NamedFluxMapMotor>),
 }
-
-/// `(ψd, ψq)` (Wb) and the incremental inductances `∂ψ/∂i` (H), row-major
-/// `[[∂ψd/∂id, ∂ψd/∂iq], [∂ψq/∂id, ∂ψq/∂iq]]`.
-pub type FluxAndInductance = ([f64; 2], [[f64; 2]; 2]);
 
 impl From<MotorSpec> for AnyMotor {
     fn from(spec: MotorSpec) -> Self {
@@ -29,41 +27,9 @@ impl From<MotorSpec> for AnyMotor {
 }
 
 impl AnyMotor {
-    /// Number of poles.
-    pub fn poles(&self) -> u32 {
-        match self {
-            AnyMotor::Constant(m) => m.params().poles,
-            AnyMotor::FluxMap(m) => m.params().poles,
-        }
-    }
-
-    /// Phase resistance (Ω).
-    pub fn rs(&self) -> f64 {
-        match self {
-            AnyMotor::Constant(m) => m.params().rs,
-            AnyMotor::FluxMap(m) => m.params().rs,
-        }
-    }
-
-    /// Peak current limit (A).
-    pub fn i_max(&self) -> f64 {
-        match self {
-            AnyMotor::Constant(m) => m.params().i_max,
-            AnyMotor::FluxMap(m) => m.params().i_max,
-        }
-    }
-
-    /// Maximum mechanical speed (rpm).
-    pub fn rpm_max(&self) -> f64 {
-        match self {
-            AnyMotor::Constant(m) => m.params().rpm_max,
-            AnyMotor::FluxMap(m) => m.params().rpm_max,
-        }
-    }
-
     /// The same motor made for the largest DC-link voltage `vdc` (V).
     pub fn with_vdc(&self, vdc: f64) -> Result<AnyMotor, Error> {
-        self.with_params(|c| c.vdc = vdc, |f| f.vdc = vdc)
+        self.with_params(|c| c.drive.vdc = vdc, |f| f.drive.vdc = vdc)
     }
 
     /// The same motor without iron and stray loss: its loss-minimizing table is MTPA with
@@ -72,10 +38,10 @@ impl AnyMotor {
         self.with_params(
             |c| {
                 c.c_fe = 0.0;
-                c.c_str = 0.0;
+                c.drive.c_str = 0.0;
             },
             |f| {
-                f.c_str = 0.0;
+                f.drive.c_str = 0.0;
                 f.iron = lmc_core::fluxmap_motor::IronLoss::Steinmetz {
                     c_fe: 0.0,
                     gamma: 1.0,
@@ -111,23 +77,7 @@ impl AnyMotor {
         })
     }
 
-    /// Flux linkages and incremental inductances at `(id, iq)`; constant `Ld`, `Lq` for the
-    /// paper's model.
-    pub fn flux_and_inductance(&self, id: f64, iq: f64) -> FluxAndInductance {
-        match self {
-            AnyMotor::Constant(m) => {
-                let p = m.params();
-                let (d, q) = m.flux_wb(id, iq);
-                ([d, q], [[p.ld, 0.0], [0.0, p.lq]])
-            }
-            AnyMotor::FluxMap(m) => {
-                let (d, q) = m.motor().map().flux(id, iq);
-                ([d.value, q.value], [[d.d_id, d.d_iq], [q.d_id, q.d_iq]])
-            }
-        }
-    }
-
-    /// The machine model (flux, torque, voltage, loss).
+    /// The machine (its drive constants, physics and solvers) behind the seam.
     pub fn model(&self) -> &dyn MachineModel {
         match self {
             AnyMotor::Constant(m) => m,
@@ -136,90 +86,54 @@ impl AnyMotor {
     }
 
     /// `"constant"` or `"flux-map"`.
-    pub fn name(&self) -> &'static str {
+    pub fn kind_name(&self) -> &'static str {
         match self {
             AnyMotor::Constant(_) => "constant",
             AnyMotor::FluxMap(_) => "flux-map",
         }
     }
+}
 
-    /// The DC-link voltage the motor's tables are made for (V).
-    pub fn vdc(&self) -> f64 {
-        match self {
-            AnyMotor::Constant(m) => m.params().vdc,
-            AnyMotor::FluxMap(m) => m.params().vdc,
-        }
+/// Either kind through the seam: every call goes to the machine behind [`AnyMotor::model`].
+impl MachineModel for AnyMotor {
+    fn drive(&self) -> &DriveParams {
+        self.model().drive()
     }
 
-    /// Electrical speed (rad/s).
-    pub fn omega(&self, speed_rpm: f64) -> f64 {
-        match self {
-            AnyMotor::Constant(m) => m.omega(speed_rpm),
-            AnyMotor::FluxMap(m) => m.motor().omega(speed_rpm),
-        }
+    fn flux_wb(&self, id_a: f64, iq_a: f64) -> (f64, f64) {
+        self.model().flux_wb(id_a, iq_a)
     }
 
-    /// The loss-minimizing operating point.
-    pub fn optimal_current(&self, t: f64, s: f64, v: f64) -> Result<OperatingPoint, SolveError> {
-        match self {
-            AnyMotor::Constant(m) => m.optimal_current(t, s, v),
-            AnyMotor::FluxMap(m) => fluxmap_solver::optimal_current(m.motor(), t, s, v),
-        }
+    fn flux_and_inductance(&self, id_a: f64, iq_a: f64) -> FluxAndInductance {
+        self.model().flux_and_inductance(id_a, iq_a)
     }
 
-    /// The maximum-torque point.
-    pub fn max_torque(&self, s: f64, v: f64) -> Result<EnvelopePoint<f64>, SolveError> {
-        match self {
-            AnyMotor::Constant(m) => m.max_torque(s, v),
-            AnyMotor::FluxMap(m) => fluxmap_solver::max_torque(m.motor(), s, v),
-        }
+    fn torque_nm(&self, id_a: f64, iq_a: f64) -> f64 {
+        self.model().torque_nm(id_a, iq_a)
     }
 
-    /// Loss breakdown at `(id, iq)` and electrical speed `omega`.
-    pub fn loss(&self, id: f64, iq: f64, omega: f64) -> LossBreakdown {
-        match self {
-            AnyMotor::Constant(m) => m.loss(id, iq, omega),
-            AnyMotor::FluxMap(m) => MachineModel::loss(m.motor(), id, iq, omega),
-        }
+    fn loss(&self, id_a: f64, iq_a: f64, omega: f64) -> LossBreakdown {
+        self.model().loss(id_a, iq_a, omega)
     }
 
-    /// Flux linkages (Wb).
-    pub fn flux_wb(&self, id: f64, iq: f64) -> (f64, f64) {
-        match self {
-            AnyMotor::Constant(m) => m.flux_wb(id, iq),
-            AnyMotor::FluxMap(m) => m.motor().flux_wb(id, iq),
-        }
+    fn optimal_current(
+        &self,
+        torque_nm: f64,
+        speed_rpm: f64,
+        vdc: f64,
+    ) -> Result<OperatingPoint, SolveError> {
+        self.model().optimal_current(torque_nm, speed_rpm, vdc)
     }
 
-    /// Torque (N·m).
-    pub fn torque_nm(&self, id: f64, iq: f64) -> f64 {
-        match self {
-            AnyMotor::Constant(m) => m.torque_nm(id, iq),
-            AnyMotor::FluxMap(m) => m.motor().torque_nm(id, iq),
-        }
+    fn max_torque(&self, speed_rpm: f64, vdc: f64) -> Result<EnvelopePoint<f64>, SolveError> {
+        self.model().max_torque(speed_rpm, vdc)
     }
 
-    /// MTPA with exact field weakening: the least-current point of the torque curve within
-    /// both limits, if any.
-    pub fn mtpa_field_weakening(&self, t: f64, s: f64, v: f64) -> Option<(f64, f64)> {
-        match self {
-            AnyMotor::Constant(_) => {
-                let op = self.copper_only().ok()?.optimal_current(t, s, v).ok()?;
-                (!op.derated).then_some((op.id_a, op.iq_a))
-            }
-            AnyMotor::FluxMap(m) => fluxmap_solver::mtpa_field_weakening(m.motor(), t, s, v),
-        }
+    fn mtpa(&self, torque_nm: f64) -> Option<(f64, f64)> {
+        self.model().mtpa(torque_nm)
     }
 
-    /// MTPA `(id, iq)` for `torque_nm`, if within the current limit.
-    pub fn mtpa(&self, torque_nm: f64) -> Option<(f64, f64)> {
-        match self {
-            AnyMotor::Constant(m) => {
-                let mach = m.machine();
-                let id = lmc_core::quartic::mtpa_id(&mach, torque_nm);
-                Some((id, mach.iq_for_torque(torque_nm, id)))
-            }
-            AnyMotor::FluxMap(m) => fluxmap_solver::mtpa(m.motor(), torque_nm),
-        }
+    fn mtpa_field_weakening(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Option<(f64, f64)> {
+        self.model().mtpa_field_weakening(torque_nm, speed_rpm, vdc)
     }
 }

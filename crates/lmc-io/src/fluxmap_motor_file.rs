@@ -20,6 +20,7 @@
 //! ```
 use std::path::{Path, PathBuf};
 
+use lmc_core::DriveParams;
 use lmc_core::VoltageModel;
 use lmc_core::fluxmap::{COLUMNS, NodeData};
 use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams, IronLoss};
@@ -92,7 +93,7 @@ impl NamedFluxMapMotor {
         params: FluxMapParams,
     ) -> Result<Self, Error> {
         let mut warnings = Vec::new();
-        if let Some((id, iq, fea, computed)) = map.torque_mismatch(params.poles) {
+        if let Some((id, iq, fea, computed)) = map.torque_mismatch(params.drive.poles) {
             warnings.push(format!(
                 "{}: at (id {id}, iq {iq}) the FEA torque {fea} N·m differs from 3/2·(poles/2)·(psi_d·iq − psi_q·id) = {computed:.4} N·m by more than 1 % of the map's largest torque",
                 csv_path.display()
@@ -141,7 +142,7 @@ impl NamedFluxMapMotor {
         let mut s = format!("name = {:?}\nflux_map = {:?}\n", self.name, csv_name);
         s += &format!(
             "poles = {}\nrs = {:?}  # ohm\ni_max = {:?}  # A peak\nvdc = {:?}  # V\nrpm_max = {:?}  # rpm\nc_str = {:?}\n",
-            p.poles, p.rs, p.i_max, p.vdc, p.rpm_max, p.c_str
+            p.drive.poles, p.drive.rs, p.drive.i_max, p.drive.vdc, p.drive.rpm_max, p.drive.c_str
         );
         match p.iron {
             IronLoss::Maps { ref_rpm, exponents } => {
@@ -154,8 +155,8 @@ impl NamedFluxMapMotor {
                 s += &format!("c_fe = {c_fe:?}\ngamma = {gamma:?}\n")
             }
         }
-        if p.voltage_model != VoltageModel::default() {
-            s += &format!("voltage_model = {:?}\n", p.voltage_model.name());
+        if p.drive.voltage_model != VoltageModel::default() {
+            s += &format!("voltage_model = {:?}\n", p.drive.voltage_model.name());
         }
         s
     }
@@ -255,14 +256,16 @@ fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, Str
         Some(v) => return Err(format!("`voltage_model` must be a string (got {v})")),
     };
     Ok(FluxMapParams {
-        poles,
-        rs: required(table, "rs")?,
-        i_max: required(table, "i_max")?,
-        vdc: required(table, "vdc")?,
-        rpm_max: required(table, "rpm_max")?,
-        c_str: number(table, "c_str", Some(0.0))?.unwrap_or(0.0),
         iron,
-        voltage_model,
+        drive: DriveParams {
+            poles,
+            rs: required(table, "rs")?,
+            i_max: required(table, "i_max")?,
+            vdc: required(table, "vdc")?,
+            rpm_max: required(table, "rpm_max")?,
+            c_str: number(table, "c_str", Some(0.0))?.unwrap_or(0.0),
+            voltage_model,
+        },
     })
 }
 

@@ -62,10 +62,10 @@ impl NamedMotor {
                 param.doc()
             ));
         }
-        if p.voltage_model != VoltageModel::default() {
+        if p.drive.voltage_model != VoltageModel::default() {
             s.push_str(&format!(
                 "{VOLTAGE_MODEL_KEY} = {:?}\n",
-                p.voltage_model.name()
+                p.drive.voltage_model.name()
             ));
         }
         s
@@ -135,7 +135,7 @@ fn read_table(table: &Table, text: &str) -> Result<(String, MotorParams), String
             ));
         }
     }
-    p.voltage_model = match table.get(VOLTAGE_MODEL_KEY) {
+    p.drive.voltage_model = match table.get(VOLTAGE_MODEL_KEY) {
         None => VoltageModel::default(),
         Some(Value::String(s)) => s
             .parse()

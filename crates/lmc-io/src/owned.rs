@@ -107,12 +107,12 @@ impl OwnedFluxTable {
         let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
         let out = arrays.each_mut().map(|v| v.as_mut_slice());
         let header =
-            lmc_core::fluxmap_table::fill(motor, layout, motor.params().rpm_max / 0.55, out)
+            lmc_core::fluxmap_table::fill(motor, layout, motor.params().drive.rpm_max / 0.55, out)
                 .map_err(|e| crate::Error::Table(lmc_core::TableError::Solve(e)))?;
         Self::new(FluxTableData {
             header,
             arrays,
-            poles: motor.params().poles,
+            poles: motor.params().drive.poles,
         })
         .map_err(crate::Error::FluxTable)
     }

@@ -96,7 +96,7 @@ fn the_io_layer_files_each_failure_under_its_own_variant() {
     );
     let m = pm270l8();
     let mut p = m.params();
-    p.i_max = 500.0;
+    p.drive.i_max = 500.0;
     let e =
         lmc_io::NamedFluxMapMotor::new("x".into(), "m.csv".into(), m.map().clone(), p).unwrap_err();
     assert!(matches!(e, Error::FluxMapMotor { .. }), "{e:?}");

@@ -48,7 +48,7 @@ fn mtpa_and_peak_torque_agree_with_femagtools() {
         worst_i = worst_i.max(di);
         worst_t = worst_t.max(dt);
     }
-    let env = max_torque(motor, 0.0, motor.params().vdc).unwrap();
+    let env = max_torque(motor, 0.0, motor.params().drive.vdc).unwrap();
     let dpeak = (env.torque_nm - last[0]).abs() / last[0];
     println!(
         "peak torque at 200 A: lmc {:.3} N·m at ({:.2}, {:.2}) A, femagtools {:.3} N·m at ({:.2}, {:.2}) A: {:.3} %",

@@ -1,4 +1,5 @@
 //! `lmc.Motor`: motor parameters, the exact solver and the model, from Python.
+use lmc_core::MachineModel;
 use std::path::PathBuf;
 
 use lmc_core::Param;
@@ -185,7 +186,7 @@ fn finite(name: &str, v: f64) -> PyResult<f64> {
 
 impl PyMotor {
     fn vdc_or_default(&self, vdc: Option<f64>) -> f64 {
-        vdc.unwrap_or(self.kind.vdc())
+        vdc.unwrap_or(self.kind.drive().vdc)
     }
 
     fn constant_motor(name: String, motor: Motor) -> Self {
@@ -241,7 +242,7 @@ impl PyMotor {
                 "name" => name = value.extract()?,
                 "voltage_model" => {
                     let text: String = value.extract()?;
-                    p.voltage_model = text
+                    p.drive.voltage_model = text
                         .parse()
                         .map_err(|e| value_error(format!("`voltage_model`: {e} (got {text:?})")))?;
                 }
@@ -362,7 +363,7 @@ impl PyMotor {
     /// `"constant"` (Ld, Lq, psi_m) or `"flux-map"`.
     #[getter]
     fn kind(&self) -> &'static str {
-        self.kind.name()
+        self.kind.kind_name()
     }
 
     /// Flux linkages `(psi_d, psi_q)` (Wb) at `(id, iq)` (A).
@@ -384,24 +385,13 @@ impl PyMotor {
         let missing = || {
             pyo3::exceptions::PyAttributeError::new_err(format!(
                 "'Motor' ({}) object has no attribute '{attr}'",
-                self.kind.name()
+                self.kind.kind_name()
             ))
         };
         let param: Param = attr.parse().map_err(|_| missing())?;
         let v = match &self.kind {
             AnyMotor::Constant(m) => m.params().get(param),
-            AnyMotor::FluxMap(m) => {
-                let p = m.params();
-                match param {
-                    Param::Poles => f64::from(p.poles),
-                    Param::Rs => p.rs,
-                    Param::IMax => p.i_max,
-                    Param::Vdc => p.vdc,
-                    Param::RpmMax => p.rpm_max,
-                    Param::CStr => p.c_str,
-                    _ => return Err(missing()),
-                }
-            }
+            AnyMotor::FluxMap(_) => self.kind.drive().get(param).ok_or_else(missing)?,
         };
         Ok(if param.is_count() {
             (v as u64).into_pyobject(py)?.into_any().unbind()
@@ -412,10 +402,7 @@ impl PyMotor {
 
     #[getter]
     fn voltage_model(&self) -> &'static str {
-        match &self.kind {
-            AnyMotor::Constant(m) => m.params().voltage_model.name(),
-            AnyMotor::FluxMap(m) => m.params().voltage_model.name(),
-        }
+        self.kind.drive().voltage_model.name()
     }
 
     /// Electrical speed (rad/s) at `speed_rpm`.
@@ -665,11 +652,11 @@ impl PyMotor {
                     "Motor(name={:?}, kind='flux-map', flux_map={:?}, poles={}, rs={}, i_max={}, vdc={}, rpm_max={})",
                     self.name,
                     m.csv_path.display().to_string(),
-                    p.poles,
-                    p.rs,
-                    p.i_max,
-                    p.vdc,
-                    p.rpm_max
+                    p.drive.poles,
+                    p.drive.rs,
+                    p.drive.i_max,
+                    p.drive.vdc,
+                    p.drive.rpm_max
                 )
             }
         }

@@ -1,5 +1,6 @@
 //! The controller of the paper's Fig. 4: a torque command turned into current references by
 //! a strategy, and PI current controllers with decoupling and back-EMF compensation.
+use lmc_core::MachineModel;
 use lmc_core::fluxmap_table::FluxTableLayout;
 use lmc_core::{Flags, TableLayout};
 use lmc_io::AnyMotor;
@@ -109,7 +110,7 @@ impl Strategy {
 /// The exact solver's references; on an input it rejects, zero torque at the current that
 /// cancels the magnet's flux as far as the current limit allows, flagged.
 fn exact(m: &AnyMotor, torque_nm: f64, speed_rpm: f64, vdc: f64) -> References {
-    let speed = speed_rpm.clamp(-m.rpm_max(), m.rpm_max());
+    let speed = speed_rpm.clamp(-m.drive().rpm_max, m.drive().rpm_max);
     let t = if torque_nm.is_finite() {
         torque_nm
     } else {
@@ -137,7 +138,7 @@ fn exact(m: &AnyMotor, torque_nm: f64, speed_rpm: f64, vdc: f64) -> References {
 
 /// The d current (A, ≤ 0, at most the current limit) that brings ψd nearest zero at iq = 0.
 fn demagnetising_current(m: &AnyMotor) -> f64 {
-    let i_max = m.i_max();
+    let i_max = m.drive().i_max;
     let psi_d = |id: f64| m.flux_and_inductance(id, 0.0).0[0];
     if psi_d(-i_max) >= 0.0 {
         return -i_max;
@@ -184,7 +185,7 @@ impl CurrentController {
             motor: motor.clone(),
             wc,
             kp: inductance(motor, Vector2::zeros()) * wc,
-            ki: motor.rs() * wc,
+            ki: motor.drive().rs * wc,
             integral: Vector2::zeros(),
             step_s,
         }

@@ -129,7 +129,7 @@ impl FluxPlant {
     /// Advance one step with voltage `v` (V, dq, held) at electrical speed `omega` (rad/s).
     pub fn step(&mut self, v: Vector2<f64>, omega: f64) -> PlantStep {
         let rotation = Matrix2::new(0.0, omega, -omega, 0.0);
-        let rs = self.motor.motor().params().rs;
+        let rs = self.motor.motor().params().drive.rs;
         let a = rotation - self.di_dpsi * rs;
         let f = v - self.current * rs + rotation * self.psi;
         let (_, gamma) = zero_order_hold(&a, self.step_s);

@@ -182,10 +182,10 @@ impl LinearPlant {
     fn discretise(&mut self, omega: f64) {
         let p = self.motor.params();
         let a = Matrix2::new(
-            -p.rs / p.ld,
+            -p.drive.rs / p.ld,
             omega * p.lq / p.ld,
             -omega * p.ld / p.lq,
-            -p.rs / p.lq,
+            -p.drive.rs / p.lq,
         );
         (self.phi, self.gamma) = zero_order_hold(&a, self.step_s);
         self.cached_omega = omega;

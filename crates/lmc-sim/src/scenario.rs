@@ -1,4 +1,5 @@
 //! The named scenarios of `lmc-sim` (paper Figs. 9–11, Fig. 2, and drive cycles).
+use lmc_core::MachineModel;
 use std::path::Path;
 
 use lmc_io::AnyMotor;
@@ -46,7 +47,7 @@ pub fn torque_steps(
     strategy: StrategyKind,
     speed_rpm: f64,
 ) -> Result<Config, Error> {
-    let vdc = motor.vdc();
+    let vdc = motor.drive().vdc;
     let tmax = motor.max_torque(speed_rpm, vdc)?.torque_nm;
     let steps = [0.0, 0.25, 0.5, 0.75, 0.5, 0.25, 0.0];
     let torque = steps
@@ -75,9 +76,9 @@ pub fn envelope(motor: &AnyMotor, strategy: StrategyKind) -> Config {
     dynamo(
         motor,
         strategy,
-        vec![(0.0, 0.0), (0.1, 0.0), (3.1, motor.rpm_max())],
+        vec![(0.0, 0.0), (0.1, 0.0), (3.1, motor.drive().rpm_max)],
         vec![(0.0, 1e4)],
-        DcLink::Constant(motor.vdc()),
+        DcLink::Constant(motor.drive().vdc),
         3.1,
     )
 }
@@ -86,8 +87,8 @@ pub fn envelope(motor: &AnyMotor, strategy: StrategyKind) -> Config {
 /// motor the same drop relative to its `vdc` (by 12.5 %), at 3000 rpm (at most half its
 /// top speed) and 80 N·m (at most 60 % of its maximum torque there).
 pub fn vdc_sag(motor: &AnyMotor, strategy: StrategyKind) -> Result<Config, Error> {
-    let v = motor.vdc();
-    let speed_rpm = VDC_SAG_RPM.min(0.5 * motor.rpm_max());
+    let v = motor.drive().vdc;
+    let speed_rpm = VDC_SAG_RPM.min(0.5 * motor.drive().rpm_max);
     let torque_nm = VDC_SAG_NM.min(0.6 * motor.max_torque(speed_rpm, v)?.torque_nm);
     let profile = vec![
         (0.0, v),

@@ -7,6 +7,7 @@
 //! `T_shaft = T_em − (P_fe + P_str)/ω_r` and the paper's measured loss equals the model's
 //! copper + iron + stray loss plus the change of stored magnetic energy — the energy
 //! balance the tests check.
+use lmc_core::MachineModel;
 use std::time::Instant;
 
 use lmc_core::Flags;
@@ -255,10 +256,10 @@ impl Power {
         let (i_mean, omega, w_mech) = (step.i_mean, tick.omega, tick.w_mech);
         let i2_mean = 0.5 * (step.i0.norm_squared() + step.i1.norm_squared());
         let p_elec = 1.5 * tick.v_apply.dot(&i_mean);
-        let p_cu = 1.5 * cfg.motor.rs() * i2_mean;
+        let p_cu = 1.5 * cfg.motor.drive().rs * i2_mean;
         let loss = cfg.motor.model().loss(i_mean.x, i_mean.y, omega);
         let (p_fe, p_str) = (loss.iron_w, loss.stray_w);
-        let t_em = step.torque_nm(cfg.motor.poles());
+        let t_em = step.torque_nm(cfg.motor.drive().poles);
         let t_shaft = if w_mech.abs() > 1e-3 {
             t_em - (p_fe + p_str) / w_mech
         } else {

@@ -2,6 +2,7 @@
 //! must behave as the exact linear plant; on a strongly saturated machine (flux from a
 //! co-energy, so reciprocal) the inverted map must invert the analytic flux, the energy
 //! must balance and torque steps must settle on their commands.
+use lmc_core::MachineModel;
 use std::sync::Arc;
 
 use lmc_core::fluxmap_motor::{FluxMapParams, IronLoss};
@@ -47,8 +48,8 @@ fn map_motor(flux: impl Fn(f64, f64) -> (f64, f64), n: usize, c_fe: f64) -> AnyM
             .collect()
     };
     let (id_a, iq_a) = (
-        axis(-1.1 * p.i_max, 0.1 * p.i_max),
-        axis(-1.1 * p.i_max, 1.1 * p.i_max),
+        axis(-1.1 * p.drive.i_max, 0.1 * p.drive.i_max),
+        axis(-1.1 * p.drive.i_max, 1.1 * p.drive.i_max),
     );
     let (mut psi_d_wb, mut psi_q_wb) = (Vec::new(), Vec::new());
     for &iq in &iq_a {
@@ -68,17 +69,14 @@ fn map_motor(flux: impl Fn(f64, f64) -> (f64, f64), n: usize, c_fe: f64) -> AnyM
         mirrored: false,
     };
     let params = FluxMapParams {
-        poles: p.poles,
-        rs: p.rs,
-        i_max: p.i_max,
-        vdc: p.vdc,
-        rpm_max: p.rpm_max,
-        c_str: p.c_str,
         iron: IronLoss::Steinmetz {
             c_fe,
             gamma: p.gamma,
         },
-        voltage_model: VoltageModel::NoOhmicDrop,
+        drive: lmc_core::DriveParams {
+            voltage_model: VoltageModel::NoOhmicDrop,
+            ..p.drive
+        },
     };
     let m = NamedFluxMapMotor::new("test".into(), "test.csv".into(), map, params).unwrap();
     AnyMotor::FluxMap(Arc::new(m))
@@ -345,7 +343,10 @@ fn a_flux_map_motor_drives_a_cycle() {
             s.dc_j > 0.0 && s.iron_j > 0.0 && s.rms_tracking_a < 2.0,
             "{name}: {s:?}"
         );
-        assert!(s.max_current_a < 1.05 * motor.i_max(), "{name}: {s:?}");
+        assert!(
+            s.max_current_a < 1.05 * motor.drive().i_max,
+            "{name}: {s:?}"
+        );
     }
     // Same trace, same shaft work to 0.5 %; the lmc table's motor loss is not above MTPA's.
     assert!((lmc.shaft_j - mtpa.shaft_j).abs() < 5e-3 * mtpa.shaft_j.abs());

@@ -1,5 +1,6 @@
 //! The simulator: current tracking, energy balance, the voltage limit under a Vdc sag, the
 //! loss ordering of strategies, and MCAP logs read back.
+use lmc_core::MachineModel;
 use std::path::Path;
 
 mod common;
@@ -21,10 +22,10 @@ fn closed_form_exponential_matches_nalgebra() {
     let p = motor.params();
     for omega in [0.0, 10.0, 500.0, 3456.0, -2000.0] {
         let a = Matrix2::new(
-            -p.rs / p.ld,
+            -p.drive.rs / p.ld,
             omega * p.lq / p.ld,
             -omega * p.ld / p.lq,
-            -p.rs / p.lq,
+            -p.drive.rs / p.lq,
         );
         let (x, y) = (expm2(&a, 125e-6), expm2_reference(&a, 125e-6));
         assert!((x - y).norm() < 1e-12, "ω = {omega}: {x} vs {y}");
@@ -189,7 +190,7 @@ fn drive_cycle_options_stiff_dc_link_and_gear_ratio() {
     };
     let cfg = scenario::drive_cycle(&paper, StrategyKind::Lmc, &stiff).unwrap();
     assert!(matches!(cfg.dc_link, lmc_sim::dclink::DcLink::Constant(v) if v == 200.0));
-    assert_eq!(cfg.motor.vdc(), 200.0);
+    assert_eq!(cfg.motor.drive().vdc, 200.0);
     let veh = |o: &ScenarioOptions<'_>| match scenario::drive_cycle(&paper, StrategyKind::Lmc, o)
         .unwrap()
         .mechanics

@@ -38,7 +38,7 @@ pub const CURRENT_TOL_A: f64 = 0.05;
 /// Rated copper loss `1.5·rs·Imax²` (W), the motor's loss scale.
 pub fn rated_copper_w(motor: &Motor) -> f64 {
     let p = motor.params();
-    1.5 * p.rs * p.i_max * p.i_max
+    1.5 * p.drive.rs * p.drive.i_max * p.drive.i_max
 }
 
 /// The absolute gap floor (W): [`GAP_FLOOR_REL`] of [`rated_copper_w`].

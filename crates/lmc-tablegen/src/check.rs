@@ -26,7 +26,7 @@ fn each_point<T: Send>(
 /// Certify every grid point of `g` at the table's Vdc.
 pub fn certify_table(g: &Generated, progress: &ProgressBar) -> Vec<Certificate> {
     let motor = &g.motor.motor;
-    let vdc = motor.params().vdc;
+    let vdc = motor.params().drive.vdc;
     each_point(g, progress, |p| {
         certify(motor, p.torque_nm, p.speed_rpm, vdc, (p.op.id_a, p.op.iq_a))
     })
@@ -35,7 +35,7 @@ pub fn certify_table(g: &Generated, progress: &ProgressBar) -> Vec<Certificate> 
 /// Scan every grid point of `g` at the table's Vdc.
 pub fn scan_table(g: &Generated, progress: &ProgressBar) -> Vec<ScanRow> {
     let motor = &g.motor.motor;
-    let vdc = motor.params().vdc;
+    let vdc = motor.params().drive.vdc;
     each_point(g, progress, |p| {
         scan_point(motor, p.torque_nm, p.speed_rpm, vdc, (p.op.id_a, p.op.iq_a))
     })

@@ -1,5 +1,6 @@
 //! The efficiency map (paper Fig. 12): loss-minimizing operation on a (speed, torque)
 //! grid at the table's Vdc, motoring, beside MTPA with exact field weakening.
+use lmc_core::DriveParams;
 use lmc_core::{Motor, MotorParams, OperatingPoint, optimal_current};
 use rayon::prelude::*;
 
@@ -60,10 +61,13 @@ pub fn efficiency_map(
     n_torque: usize,
 ) -> Result<Vec<MapPoint>, Error> {
     let p = *motor.params();
-    let t_peak = motor.max_torque(0.0, p.vdc)?.torque_nm;
+    let t_peak = motor.max_torque(0.0, p.drive.vdc)?.torque_nm;
     let copper_only = Motor::new(MotorParams {
         c_fe: 0.0,
-        c_str: 0.0,
+        drive: DriveParams {
+            c_str: 0.0,
+            ..p.drive
+        },
         ..p
     })
     .expect("zero iron and stray loss keep a valid motor valid");
@@ -71,14 +75,15 @@ pub fn efficiency_map(
     (0..ns * nt)
         .into_par_iter()
         .map(|k| {
-            let speed_rpm = (p.rpm_max * (k / nt) as f64 / (ns - 1) as f64).min(p.rpm_max);
+            let speed_rpm =
+                (p.drive.rpm_max * (k / nt) as f64 / (ns - 1) as f64).min(p.drive.rpm_max);
             let torque_nm = t_peak * (k % nt) as f64 / (nt - 1) as f64;
-            let tmax = motor.max_torque(speed_rpm, p.vdc)?.torque_nm;
+            let tmax = motor.max_torque(speed_rpm, p.drive.vdc)?.torque_nm;
             if torque_nm > tmax {
                 return Ok(MapPoint::beyond_envelope(speed_rpm, torque_nm));
             }
-            let op = optimal_current(motor, torque_nm, speed_rpm, p.vdc)?;
-            let mtpa = optimal_current(&copper_only, torque_nm, speed_rpm, p.vdc)?;
+            let op = optimal_current(motor, torque_nm, speed_rpm, p.drive.vdc)?;
+            let mtpa = optimal_current(&copper_only, torque_nm, speed_rpm, p.drive.vdc)?;
             let omega = motor.omega(speed_rpm);
             Ok(MapPoint {
                 speed_rpm,

@@ -21,6 +21,7 @@
 //! 100 000 rpm, is not a traction motor and is drawn again. The voltage model is the
 //! paper's (no ohmic drop). Seeded with ChaCha8, so a seed names the same motors on every
 //! machine and version of this crate.
+use lmc_core::DriveParams;
 use lmc_core::conventions::{electrical_rad_s_per_rpm, vmax_from_vdc};
 use lmc_core::envelope::mtpa_on_circle;
 use lmc_core::{Motor, MotorParams, VoltageModel};
@@ -67,16 +68,18 @@ fn try_draw(rng: &mut impl Rng) -> Option<Motor> {
     let mut p = MotorParams {
         ld,
         lq: ld * ratio,
-        rs: 1.0,
         psi_m,
-        poles,
-        i_max,
-        vdc,
         c_fe: 0.0,
-        c_str: 0.0,
         gamma: rng.random_range(1.2..2.0),
-        rpm_max: 1.0,
-        voltage_model: VoltageModel::NoOhmicDrop,
+        drive: DriveParams {
+            poles,
+            rs: 1.0,
+            i_max,
+            vdc,
+            rpm_max: 1.0,
+            c_str: 0.0,
+            voltage_model: VoltageModel::NoOhmicDrop,
+        },
     };
     let m = Motor::new(p).ok()?.machine();
     let (id, iq) = mtpa_on_circle(&m, i_max);
@@ -90,10 +93,11 @@ fn try_draw(rng: &mut impl Rng) -> Option<Motor> {
         rpm_max = rpm_max.min(rng.random_range(0.7..0.95) * top_rpm);
     }
     let rated_w = m.torque(id, iq) * omega_base / (f64::from(poles) / 2.0);
-    p.rs = rng.random_range(0.003..0.03) * rated_w / (1.5 * i_max * i_max);
+    p.drive.rs = rng.random_range(0.003..0.03) * rated_w / (1.5 * i_max * i_max);
     p.c_fe = rng.random_range(0.002..0.03) * rated_w / (omega_base.powf(p.gamma) * flux_sq);
-    p.c_str = rng.random_range(0.0..0.02) * rated_w / (omega_base * omega_base * i_max * i_max);
-    p.rpm_max = rpm_max;
+    p.drive.c_str =
+        rng.random_range(0.0..0.02) * rated_w / (omega_base * omega_base * i_max * i_max);
+    p.drive.rpm_max = rpm_max;
     let plausible = (100.0..=30_000.0).contains(&base_rpm) && rpm_max <= 100_000.0;
     plausible.then(|| Motor::new(p).ok()).flatten()
 }
@@ -113,18 +117,18 @@ mod tests {
                     (a.min(v), b.max(v))
                 })
         };
-        let (lo, hi) = range(&|p| f64::from(p.poles));
+        let (lo, hi) = range(&|p| f64::from(p.drive.poles));
         assert!(lo == 4.0 && hi == 16.0);
         let (lo, hi) = range(&|p| p.ld);
         assert!(lo < 0.1e-3 && hi > 1.5e-3 && lo >= 0.05e-3 && hi <= 2e-3);
         assert!(p.iter().any(|p| p.lq == p.ld) && p.iter().any(|p| p.lq > 3.5 * p.ld));
-        let (lo, hi) = range(&|p| p.vdc);
+        let (lo, hi) = range(&|p| p.drive.vdc);
         assert!(lo < 60.0 && hi > 600.0);
-        let (lo, hi) = range(&|p| p.psi_m / p.ld / p.i_max);
+        let (lo, hi) = range(&|p| p.psi_m / p.ld / p.drive.i_max);
         assert!(lo < 0.6 && hi > 1.9);
         // Both kinds: finite top speed and none.
-        assert!(p.iter().any(|p| p.psi_m > p.ld * p.i_max));
-        assert!(p.iter().any(|p| p.psi_m < p.ld * p.i_max));
+        assert!(p.iter().any(|p| p.psi_m > p.ld * p.drive.i_max));
+        assert!(p.iter().any(|p| p.psi_m < p.ld * p.drive.i_max));
         // Same seed, same motors.
         assert_eq!(family(1, 3)[2].motor, motors[2].motor);
     }

@@ -107,7 +107,7 @@ fn fit_linear(
     gamma: f64,
 ) -> Result<([f64; 3], f64), Error> {
     let n = data.len();
-    let w_per_rpm = lmc_core::conventions::electrical_rad_s_per_rpm(base.poles);
+    let w_per_rpm = lmc_core::conventions::electrical_rad_s_per_rpm(base.drive.poles);
     let cols: Vec<[f64; 3]> = data
         .iter()
         .map(|d| {
@@ -224,12 +224,16 @@ pub fn fit(
 impl Fit {
     /// `base` with the fitted loss coefficients; an error if they are not physical.
     pub fn apply(&self, base: &Motor) -> Result<Motor, Error> {
+        let b = *base.params();
         let p = MotorParams {
-            rs: self.rs,
             c_fe: self.c_fe,
-            c_str: self.c_str,
             gamma: self.gamma,
-            ..*base.params()
+            drive: lmc_core::DriveParams {
+                rs: self.rs,
+                c_str: self.c_str,
+                ..b.drive
+            },
+            ..b
         };
         Motor::new(p).map_err(|e| Error::Fit(format!("fitted coefficients are not physical: {e}")))
     }

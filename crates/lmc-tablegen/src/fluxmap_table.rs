@@ -51,13 +51,13 @@ pub fn generate(
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|i| -> Result<_, Error> {
-            let speed = layout.speed_rpm(p.rpm_max, i);
-            let env = max_torque(motor, speed, p.vdc)?;
+            let speed = layout.speed_rpm(p.drive.rpm_max, i);
+            let env = max_torque(motor, speed, p.drive.vdc)?;
             let points = (0..layout.n_torque)
                 .map(|j| {
                     let tau = layout.tau(j);
                     let torque = tau * env.torque_nm;
-                    let op = optimal_current(motor, torque, speed, p.vdc)?;
+                    let op = optimal_current(motor, torque, speed, p.drive.vdc)?;
                     Ok(GridPoint {
                         speed_rpm: speed,
                         tau,
@@ -128,7 +128,7 @@ pub fn scan_point(
     let vmax2 = motor.vmax(vdc).powi(2);
     let t = torque_nm.abs();
     let eval = |id: f64| {
-        let hi = (p.i_max * p.i_max - id * id).max(0.0).sqrt();
+        let hi = (p.drive.i_max * p.drive.i_max - id * id).max(0.0).sqrt();
         let iq = iq_for_torque(motor, t, id, hi)?;
         (motor.voltage_sq(id, iq, omega) <= vmax2)
             .then(|| (id, iq, motor.loss(id, iq, omega).total_w))
@@ -138,11 +138,11 @@ pub fn scan_point(
             .filter_map(|k| eval(lo + (hi - lo) * k as f64 / MESH as f64))
             .min_by(|a, b| a.2.total_cmp(&b.2))
     };
-    let step = p.i_max / MESH as f64;
-    let best = level(-p.i_max, 0.0)
-        .and_then(|b| level((b.0 - step).max(-p.i_max), (b.0 + step).min(0.0)).or(Some(b)));
+    let step = p.drive.i_max / MESH as f64;
+    let best = level(-p.drive.i_max, 0.0)
+        .and_then(|b| level((b.0 - step).max(-p.drive.i_max), (b.0 + step).min(0.0)).or(Some(b)));
     let loss_w = motor.loss(id_a, iq_a, omega).total_w;
-    let floor = GAP_REL * 1e-3 * 1.5 * p.rs * p.i_max * p.i_max;
+    let floor = GAP_REL * 1e-3 * 1.5 * p.drive.rs * p.drive.i_max * p.drive.i_max;
     let (id_s, iq_s, loss_s, verdict) = match best {
         None => (f64::NAN, f64::NAN, f64::INFINITY, ScanVerdict::Unscanned),
         Some((i, q, l)) if l < loss_w - GAP_REL * loss_w - floor => (i, q, l, ScanVerdict::Beaten),
@@ -167,7 +167,7 @@ pub fn scan_grid(
     g: &FluxMapGrid,
     progress: &ProgressBar,
 ) -> Vec<ScanRow> {
-    let vdc = motor.params().vdc;
+    let vdc = motor.params().drive.vdc;
     progress.set_length(g.points.len() as u64);
     g.points
         .par_iter()
@@ -184,12 +184,12 @@ pub fn efficiency_map(
     n_torque: usize,
 ) -> Result<Vec<MapPoint>, Error> {
     let p = *motor.params();
-    let t_peak = max_torque(motor, 0.0, p.vdc)?.torque_nm;
+    let t_peak = max_torque(motor, 0.0, p.drive.vdc)?.torque_nm;
     let (ns, nt) = (n_speed.max(2), n_torque.max(2));
-    let speed = |i: usize| (p.rpm_max * i as f64 / (ns - 1) as f64).min(p.rpm_max);
+    let speed = |i: usize| (p.drive.rpm_max * i as f64 / (ns - 1) as f64).min(p.drive.rpm_max);
     let tmax: Vec<f64> = (0..ns)
         .into_par_iter()
-        .map(|i| Ok(max_torque(motor, speed(i), p.vdc)?.torque_nm))
+        .map(|i| Ok(max_torque(motor, speed(i), p.drive.vdc)?.torque_nm))
         .collect::<Result<_, Error>>()?;
     (0..ns * nt)
         .into_par_iter()
@@ -200,9 +200,9 @@ pub fn efficiency_map(
             if torque_nm > tmax {
                 return Ok(MapPoint::beyond_envelope(speed_rpm, torque_nm));
             }
-            let op: OperatingPoint = optimal_current(motor, torque_nm, speed_rpm, p.vdc)?;
+            let op: OperatingPoint = optimal_current(motor, torque_nm, speed_rpm, p.drive.vdc)?;
             let omega = motor.omega(speed_rpm);
-            let mtpa = mtpa_field_weakening(motor, torque_nm, speed_rpm, p.vdc)
+            let mtpa = mtpa_field_weakening(motor, torque_nm, speed_rpm, p.drive.vdc)
                 .map(|(id, iq)| motor.loss(id, iq, omega).total_w);
             Ok(MapPoint {
                 speed_rpm,

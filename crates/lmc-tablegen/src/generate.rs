@@ -80,13 +80,13 @@ pub fn generate(
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|i| -> Result<_, Error> {
-            let speed = layout.speed_rpm(p.rpm_max, i);
+            let speed = layout.speed_rpm(p.drive.rpm_max, i);
             let (env, ids) = fill_speed_row(m, layout, speed)?;
             let mut points = Vec::with_capacity(layout.n_torque);
             for (j, id) in ids.as_slice(layout.n_torque).iter().enumerate() {
                 let tau = layout.tau(j);
                 let torque = tau * env.torque_nm;
-                let op = optimal_current(m, torque, speed, p.vdc)?;
+                let op = optimal_current(m, torque, speed, p.drive.vdc)?;
                 points.push(GridPoint {
                     speed_rpm: speed,
                     tau,

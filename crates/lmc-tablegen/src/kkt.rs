@@ -170,14 +170,14 @@ impl Problem {
         let m = motor.machine();
         let omega = motor.omega(speed_rpm);
         let k = motor.loss_coefficients(omega);
-        let (ia, l0) = (p.i_max, loss_scale_w);
+        let (ia, l0) = (p.drive.i_max, loss_scale_w);
         let vmax = motor.vmax(vdc);
         let s = if torque_nm < 0.0 { -1.0 } else { 1.0 };
         let dl = m.saliency();
         let psi = m.psi_m + dl.abs() * ia;
         let c0 = (torque_nm.abs() * (1.0 - relaxation)).max(0.0) / m.torque_const;
-        let rs = if p.voltage_model == VoltageModel::WithOhmicDrop {
-            p.rs
+        let rs = if p.drive.voltage_model == VoltageModel::WithOhmicDrop {
+            p.drive.rs
         } else {
             0.0
         };

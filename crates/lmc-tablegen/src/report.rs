@@ -147,7 +147,7 @@ fn colour_bar<DB: DrawingBackend>(
 pub fn envelope_svg(g: &Generated) -> Result<String, DrawError> {
     let what = "the envelope";
     let l = g.header.layout;
-    let rpm_max = g.motor.motor.params().rpm_max;
+    let rpm_max = g.motor.motor.params().drive.rpm_max;
     let pts: Vec<(f64, f64, EnvelopeRegion)> = g
         .envelope
         .iter()
@@ -324,7 +324,7 @@ fn parameter_table(g: &Generated) -> String {
     let _ = write!(
         t,
         "<tr><td>voltage_model</td><td>{}</td><td></td><td>voltage limit model</td></tr></table>",
-        p.voltage_model.name()
+        p.drive.voltage_model.name()
     );
     t
 }
@@ -428,8 +428,8 @@ pub fn report_html(
         "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm.</p><h2>Motor</h2>{}<h2>Plots</h2>{body}</body></html>\n",
         g.header.layout.n_speed,
         g.header.layout.n_torque,
-        g.motor.motor.params().vdc,
-        g.motor.motor.params().rpm_max,
+        g.motor.motor.params().drive.vdc,
+        g.motor.motor.params().drive.rpm_max,
         parameter_table(g),
     ))
 }

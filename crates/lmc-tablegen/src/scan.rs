@@ -84,15 +84,17 @@ pub fn scan_point(
     let omega = motor.omega(speed_rpm);
     let vmax = motor.vmax(vdc);
     let hi = m.id_branch_limit();
-    let step = 2.0 * p.i_max / MESH_COLUMNS as f64;
+    let step = 2.0 * p.drive.i_max / MESH_COLUMNS as f64;
     let mut best = (f64::NAN, f64::NAN, f64::INFINITY);
     for k in 0..=MESH_COLUMNS {
-        let id = -p.i_max + k as f64 * step;
+        let id = -p.drive.i_max + k as f64 * step;
         if id >= hi {
             break;
         }
         let iq = m.iq_for_torque(torque_nm, id);
-        if id * id + iq * iq > p.i_max * p.i_max || motor.voltage_sq(id, iq, omega) > vmax * vmax {
+        if id * id + iq * iq > p.drive.i_max * p.drive.i_max
+            || motor.voltage_sq(id, iq, omega) > vmax * vmax
+        {
             continue;
         }
         let loss = motor.loss(id, iq, omega).total_w;

@@ -49,7 +49,7 @@ fn within_limits(motor: &Motor, (id, iq): (f64, f64), speed_rpm: f64, vdc: f64) 
     let omega = motor.omega(speed_rpm);
     let p = motor.params();
     let vmax = motor.vmax(vdc) * (1.0 + 1e-6) + 1e-6;
-    motor.voltage_sq(id, iq, omega).sqrt() <= vmax && id.hypot(iq) <= p.i_max * (1.0 + 1e-6)
+    motor.voltage_sq(id, iq, omega).sqrt() <= vmax && id.hypot(iq) <= p.drive.i_max * (1.0 + 1e-6)
 }
 
 fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
@@ -80,8 +80,8 @@ fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
     };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for _ in 0..EXACT_POINTS {
-        let speed = rng.random_range(0.0..p.rpm_max);
-        let vdc = p.vdc * rng.random_range(0.6..1.0);
+        let speed = rng.random_range(0.0..p.drive.rpm_max);
+        let vdc = p.drive.vdc * rng.random_range(0.6..1.0);
         // Above the top speed of the reduced Vdc nothing is reachable.
         let Ok(env) = motor.max_torque(speed, vdc) else {
             continue;
@@ -97,8 +97,8 @@ fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
     let (pd, pq) = lmc_core::envelope::mtpa_on_circle(&m, m.i_max);
     let t_peak = m.torque(pd, pq);
     for _ in 0..TICK_POINTS {
-        let speed = f64::from(rng.random_range(0.0..p.rpm_max) as f32);
-        let vdc = f64::from((p.vdc * rng.random_range(0.6..1.0)) as f32);
+        let speed = f64::from(rng.random_range(0.0..p.drive.rpm_max) as f32);
+        let vdc = f64::from((p.drive.vdc * rng.random_range(0.6..1.0)) as f32);
         let Ok(env) = motor.max_torque(speed, vdc) else {
             // Above the top speed of the reduced Vdc: flagged, never a plain value.
             let cmd = table.lookup(1.0, speed as f32, vdc as f32);

@@ -36,12 +36,12 @@ fn fit_recovers_known_coefficients_from_noisy_data() {
     let p = truth.params();
     println!(
         "fit: rs {:.4e} (true {:.4e}), c_fe {:.4e} ({:.4e}), c_str {:.4e} ({:.4e}), gamma {:.4} ({}), rms {:.2} W, R2 {:.6}",
-        f.rs, p.rs, f.c_fe, p.c_fe, f.c_str, p.c_str, f.gamma, p.gamma, f.rms_w, f.r2
+        f.rs, p.drive.rs, f.c_fe, p.c_fe, f.c_str, p.drive.c_str, f.gamma, p.gamma, f.rms_w, f.r2
     );
     // Stated tolerance for 1 % noise on 400 points: rs and c_str within 5 %, gamma within
     // 0.03, and the loss predicted within 2 % at every point.
-    assert!((f.rs / p.rs - 1.0).abs() < 0.05);
-    assert!((f.c_str / p.c_str - 1.0).abs() < 0.05);
+    assert!((f.rs / p.drive.rs - 1.0).abs() < 0.05);
+    assert!((f.c_str / p.drive.c_str - 1.0).abs() < 0.05);
     assert!((f.gamma - p.gamma).abs() < 0.03);
     assert!(f.r2 > 0.99);
     let fitted = f.apply(&truth).unwrap();

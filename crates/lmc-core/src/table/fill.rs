@@ -21,7 +21,7 @@ pub fn fill(
     check_servable(motor)?;
     let p = motor.params();
     for i in 0..layout.n_speed {
-        let speed = layout.speed_rpm(p.rpm_max, i);
+        let speed = layout.speed_rpm(p.drive.rpm_max, i);
         let (env, ids) = fill_speed_row(motor, layout, speed)?;
         tmax_out[i] = env.torque_nm as f32;
         id_out[i * layout.n_torque..(i + 1) * layout.n_torque]
@@ -34,11 +34,11 @@ pub fn fill(
 /// must lie below the finite top speed ([`top_speed_rpm`]), if any.
 pub fn check_servable(motor: &Motor) -> Result<(), SolveError> {
     let p = motor.params();
-    match top_speed_rpm(motor, p.vdc) {
-        Some(top) if p.rpm_max >= top => Err(SolveError::BeyondTopSpeed {
-            rpm_max: p.rpm_max,
+    match top_speed_rpm(motor, p.drive.vdc) {
+        Some(top) if p.drive.rpm_max >= top => Err(SolveError::BeyondTopSpeed {
+            rpm_max: p.drive.rpm_max,
             top_speed_rpm: top,
-            vdc: p.vdc,
+            vdc: p.drive.vdc,
         }),
         _ => Ok(()),
     }
@@ -53,14 +53,14 @@ pub fn fill_speed_row(
     speed_rpm: f64,
 ) -> Result<(EnvelopePoint<f64>, RowBuf), TableError> {
     let p = motor.params();
-    let env = max_torque(motor, speed_rpm, p.vdc)?;
+    let env = max_torque(motor, speed_rpm, p.drive.vdc)?;
     let m = motor.machine();
     let k = motor.loss_coefficients(motor.omega(speed_rpm));
     let mut row = RowBuf::new();
     layout.validate()?;
     for j in 0..layout.n_torque {
         let id = interior_optimum_id(&m, &k, layout.tau(j) * env.torque_nm);
-        row.push(id.clamp(-p.i_max, 0.0) as f32);
+        row.push(id.clamp(-p.drive.i_max, 0.0) as f32);
     }
     Ok((env, row))
 }

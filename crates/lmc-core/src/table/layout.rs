@@ -105,9 +105,9 @@ impl TableHeader {
         let p = motor.params();
         TableHeader {
             machine: motor.machine().to_f32(),
-            vdc: p.vdc as f32,
-            rpm_max: p.rpm_max as f32,
-            rad_s_per_rpm: electrical_rad_s_per_rpm(p.poles) as f32,
+            vdc: p.drive.vdc as f32,
+            rpm_max: p.drive.rpm_max as f32,
+            rad_s_per_rpm: electrical_rad_s_per_rpm(p.drive.poles) as f32,
             layout,
         }
     }

@@ -10,31 +10,31 @@ pub fn loss_w(motor: &Motor, id: f64, iq: f64, omega: f64) -> f64 {
     let i2 = id * id + iq * iq;
     let ld = p.ld * id + p.psi_m;
     let lq = p.lq * iq;
-    1.5 * p.rs * i2
+    1.5 * p.drive.rs * i2
         + p.c_fe * omega.abs().powf(p.gamma) * (ld * ld + lq * lq)
-        + p.c_str * omega * omega * i2
+        + p.drive.c_str * omega * omega * i2
 }
 
 /// iq on the torque curve, from eq. 5 written out again.
 pub fn iq_on_curve(motor: &Motor, torque: f64, id: f64) -> f64 {
     let p = motor.params();
-    torque / (0.75 * p.poles as f64 * (p.psi_m + (p.ld - p.lq) * id))
+    torque / (0.75 * p.drive.poles as f64 * (p.psi_m + (p.ld - p.lq) * id))
 }
 
 /// Whether `(id, iq)` meets the paper's limits (eqs. 13–14), without ohmic drop.
 pub fn feasible(motor: &Motor, id: f64, iq: f64, omega: f64, vmax: f64) -> bool {
     let p = motor.params();
     let v2 = omega * omega * ((p.ld * id + p.psi_m).powi(2) + (p.lq * iq).powi(2));
-    v2 <= vmax * vmax && id * id + iq * iq <= p.i_max * p.i_max
+    v2 <= vmax * vmax && id * id + iq * iq <= p.drive.i_max * p.drive.i_max
 }
 
 /// Upper end of the physical branch (u > 0), capped at Imax.
 pub fn branch_end(motor: &Motor) -> f64 {
     let p = motor.params();
     if p.lq > p.ld {
-        (p.psi_m / (p.lq - p.ld)).min(p.i_max) * (1.0 - 1e-9)
+        (p.psi_m / (p.lq - p.ld)).min(p.drive.i_max) * (1.0 - 1e-9)
     } else {
-        p.i_max
+        p.drive.i_max
     }
 }
 

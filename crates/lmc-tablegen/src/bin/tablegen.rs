@@ -302,7 +302,7 @@ fn run_generate_fluxmap(args: &GenerateArgs, m: &NamedFluxMapMotor) -> Result<Ex
         "flux-map motor {}: {} speeds (0..={} rpm) x {} torques = {} exact points; map {} x {} ({}); peak torque {:.2} N·m at {} V",
         m.name,
         layout.n_speed,
-        p.rpm_max,
+        p.drive.rpm_max,
         layout.n_torque,
         layout.id_len(),
         m.map().id_a.len(),
@@ -313,7 +313,7 @@ fn run_generate_fluxmap(args: &GenerateArgs, m: &NamedFluxMapMotor) -> Result<Ex
             "both iq signs given"
         },
         g.envelope.first().map_or(0.0, |e| e.torque_nm),
-        p.vdc
+        p.drive.vdc
     );
     println!(
         "wrote {} (table.csv, table.bin, table.rs, table.h, efficiency_map.csv, flux_map.csv, motor.toml{}); per-tick flux-map table {} bytes of f32 (table.bin format version 2, kind flux map); generation {:.3} s, checks {:.3} s, total {:.3} s",
@@ -408,13 +408,13 @@ fn summary(
         "motor {}: table {} speeds (0..={} rpm) x {} torques = {} points; data {} bytes, table.bin {} bytes",
         g.motor.name,
         l.n_speed,
-        p.rpm_max,
+        p.drive.rpm_max,
         l.n_torque,
         l.id_len(),
         l.data_bytes(),
         image_bytes
     );
-    println!("envelope at {} V:", p.vdc);
+    println!("envelope at {} V:", p.drive.vdc);
     println!(
         "  {:>8} {:>10} {:>10} {:>16}",
         "rpm", "Tmax_Nm", "Pmax_kW", "region"
@@ -422,7 +422,7 @@ fn summary(
     let step = (l.n_speed / 8).max(1);
     for (i, e) in g.envelope.iter().enumerate() {
         if i % step == 0 || i + 1 == l.n_speed {
-            let rpm = l.speed_rpm(p.rpm_max, i);
+            let rpm = l.speed_rpm(p.drive.rpm_max, i);
             let kw = e.torque_nm * rpm * lmc_core::conventions::RPM_TO_RAD_S / 1e3;
             println!(
                 "  {rpm:>8.0} {:>10.2} {kw:>10.2} {:>16}",

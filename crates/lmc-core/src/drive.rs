@@ -1,0 +1,82 @@
+//! The drive constants every machine kind shares: poles, winding resistance, current and
+//! voltage limits, speed range, stray loss and the voltage model — one struct embedded in the
+//! parameters of each kind ([`crate::MotorParams::drive`],
+//! [`crate::fluxmap_motor::FluxMapParams::drive`]), so that a constant of the drive is added,
+//! read and validated once.
+use crate::conventions::{electrical_speed_rad_s, vmax_from_vdc};
+use crate::params::{Param, VoltageModel};
+
+/// The drive's constants (SI, peak amplitudes; see [`crate::conventions`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriveParams {
+    /// Number of poles p (even; 6 for the paper's motor), not pole pairs.
+    pub poles: u32,
+    /// Stator phase resistance rs (Ω).
+    pub rs: f64,
+    /// Peak current limit Imax (A).
+    pub i_max: f64,
+    /// Largest DC-link voltage (V); tables are made for it and corrected on line.
+    pub vdc: f64,
+    /// Maximum mechanical speed (rpm).
+    pub rpm_max: f64,
+    /// Stray-loss coefficient c_str (eq. 8, W/(A²·(rad/s)²)).
+    pub c_str: f64,
+    /// Voltage model of the voltage limit.
+    pub voltage_model: VoltageModel,
+}
+
+impl DriveParams {
+    /// The paper's drive (Table 1: 6 poles, 9.5 mΩ, 400 A, 240 V, 11 000 rpm; Table 2's
+    /// c_str 3.0e-8; ohmic drop neglected).
+    pub const PAPER: DriveParams = DriveParams {
+        poles: 6,
+        rs: 9.5e-3,
+        i_max: 400.0,
+        vdc: 240.0,
+        rpm_max: 11_000.0,
+        c_str: 3.0e-8,
+        voltage_model: VoltageModel::NoOhmicDrop,
+    };
+
+    /// The value of a drive parameter (`poles` as a float); `None` for a parameter of the
+    /// constant-parameter model's own (`ld`, `lq`, `psi_m`, `c_fe`, `gamma`).
+    pub fn get(&self, param: Param) -> Option<f64> {
+        Some(match param {
+            Param::Rs => self.rs,
+            Param::Poles => f64::from(self.poles),
+            Param::IMax => self.i_max,
+            Param::Vdc => self.vdc,
+            Param::CStr => self.c_str,
+            Param::RpmMax => self.rpm_max,
+            Param::Ld | Param::Lq | Param::PsiM | Param::CFe | Param::Gamma => return None,
+        })
+    }
+
+    /// Electrical speed ω (rad/s) at `speed_rpm` (see [`crate::conventions`]).
+    pub fn omega(&self, speed_rpm: f64) -> f64 {
+        electrical_speed_rad_s(speed_rpm, self.poles)
+    }
+
+    /// Largest peak phase voltage (V) at DC-link voltage `vdc`: `Vdc/√3`.
+    pub fn vmax(&self, vdc: f64) -> f64 {
+        vmax_from_vdc(vdc)
+    }
+
+    /// Steady-state dq voltages (V) from the flux linkages `(ψd, ψq)` (Wb) at currents
+    /// `(id, iq)` (A) and electrical speed `omega` (rad/s): `vd = −ω·ψq`, `vq = ω·ψd` (eqs.
+    /// 3–4 in flux form), plus `rs·i` with [`VoltageModel::WithOhmicDrop`].
+    pub fn voltage_v(&self, flux_wb: (f64, f64), id: f64, iq: f64, omega: f64) -> (f64, f64) {
+        let (mut vd, mut vq) = (-omega * flux_wb.1, omega * flux_wb.0);
+        if self.voltage_model == VoltageModel::WithOhmicDrop {
+            vd += self.rs * id;
+            vq += self.rs * iq;
+        }
+        (vd, vq)
+    }
+
+    /// Copper loss `1.5·rs·|i|²` (eq. 6) and stray loss `c_str·ω²·|i|²` (eq. 8) (W).
+    pub fn copper_and_stray_w(&self, id: f64, iq: f64, omega: f64) -> (f64, f64) {
+        let i2 = id * id + iq * iq;
+        (1.5 * self.rs * i2, self.c_str * omega * omega * i2)
+    }
+}

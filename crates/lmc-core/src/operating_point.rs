@@ -1,0 +1,182 @@
+//! What every machine kind's solver returns and how it checks its inputs: the operating
+//! point ([`OperatingPoint`]) with its active limits, the envelope point ([`EnvelopePoint`])
+//! with its region (paper Fig. 3), the API-edge input check and the one `finish` that turns
+//! a current into an operating point — shared by [`crate::solver`] and
+//! [`crate::fluxmap_solver`].
+use crate::drive::DriveParams;
+use crate::error::SolveError;
+use crate::loss::LossBreakdown;
+use crate::model::MachineModel;
+#[allow(unused_imports)] // no_std: the float methods come from num_traits
+use num_traits::Float;
+
+/// Relative tolerance for reporting a limit as active.
+pub const ACTIVE_TOLERANCE: f64 = 1e-6;
+
+crate::vocabulary! {
+    /// Which inequality constraints are active at an operating point.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub enum ActiveConstraint("active constraint") {
+        /// Interior optimum (A1): neither limit is active.
+        None = "interior",
+        /// On the voltage limit (eq. 13).
+        Voltage = "voltage",
+        /// On the current limit (eq. 14).
+        Current = "current",
+        /// On both limits.
+        VoltageAndCurrent = "voltage+current",
+    }
+}
+
+impl ActiveConstraint {
+    /// The constraint set with the voltage limit active iff `voltage` and the current limit
+    /// iff `current`.
+    pub const fn from_limits(voltage: bool, current: bool) -> ActiveConstraint {
+        match (voltage, current) {
+            (false, false) => ActiveConstraint::None,
+            (true, false) => ActiveConstraint::Voltage,
+            (false, true) => ActiveConstraint::Current,
+            (true, true) => ActiveConstraint::VoltageAndCurrent,
+        }
+    }
+}
+
+/// The loss-minimizing operating point of [`optimal_current`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OperatingPoint {
+    /// d current (A, peak).
+    pub id_a: f64,
+    /// q current (A, peak).
+    pub iq_a: f64,
+    /// Torque achieved (N·m): the request, or the envelope's limit when derated.
+    pub torque_nm: f64,
+    /// Torque requested (N·m).
+    pub requested_torque_nm: f64,
+    /// Peak phase voltage magnitude `√(vd² + vq²)` (V) in steady state.
+    pub voltage_v: f64,
+    /// Peak current magnitude `√(id² + iq²)` (A).
+    pub current_a: f64,
+    /// Loss breakdown (W).
+    pub loss: LossBreakdown,
+    /// Which limits are active.
+    pub constraint: ActiveConstraint,
+    /// The request was beyond the envelope and the torque was reduced to its limit.
+    pub derated: bool,
+}
+
+/// The operating inputs every solver checks: finite torque, speed and Vdc, `vdc > 0`,
+/// `|speed| ≤ rpm_max`.
+pub fn check_operating_inputs(
+    drive: &DriveParams,
+    torque_nm: f64,
+    speed_rpm: f64,
+    vdc: f64,
+) -> Result<(), SolveError> {
+    let rpm_max = drive.rpm_max;
+    for (input, v) in [
+        ("torque_nm", torque_nm),
+        ("speed_rpm", speed_rpm),
+        ("vdc", vdc),
+    ] {
+        if !v.is_finite() {
+            return Err(SolveError::NonFinite { input });
+        }
+    }
+    if vdc <= 0.0 {
+        return Err(SolveError::VdcNotPositive { vdc });
+    }
+    if speed_rpm.abs() > rpm_max {
+        return Err(SolveError::SpeedBeyondMax { speed_rpm, rpm_max });
+    }
+    Ok(())
+}
+
+crate::vocabulary! {
+    /// Which limits bound the maximum torque (paper Fig. 3).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub enum EnvelopeRegion("envelope region") {
+        /// Constant-torque region: MTPA on the current circle, inside the voltage ellipse.
+        MtpaCircle = "mtpa-circle",
+        /// Both limits active: the intersection of circle and ellipse.
+        CircleEllipse = "circle-ellipse",
+        /// Maximum torque per volt: tangency of a torque curve with the ellipse, inside the
+        /// circle.
+        Mtpv = "mtpv",
+        /// No current inside the circle meets the voltage limit (possible only if
+        /// `ψm/Ld > Imax`); the point returned is the least-flux current in the circle.
+        Unreachable = "unreachable",
+    }
+}
+
+/// A point of the envelope, motoring side (`iq ≥ 0`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnvelopePoint<F> {
+    /// d current (A).
+    pub id: F,
+    /// q current (A), ≥ 0.
+    pub iq: F,
+    /// Torque (N·m), ≥ 0.
+    pub torque_nm: F,
+    /// Which limits are active.
+    pub region: EnvelopeRegion,
+}
+
+impl EnvelopeRegion {
+    /// The region of a maximum-torque point with the voltage limit active iff `voltage` and
+    /// the current limit iff `current`.
+    pub const fn from_limits(voltage: bool, current: bool) -> EnvelopeRegion {
+        match (voltage, current) {
+            (true, true) => EnvelopeRegion::CircleEllipse,
+            (true, false) => EnvelopeRegion::Mtpv,
+            _ => EnvelopeRegion::MtpaCircle,
+        }
+    }
+}
+
+/// Whether `(id, iq)` is on the voltage limit `vmax` at `omega` and on the current limit,
+/// within [`ACTIVE_TOLERANCE`]: `(voltage, current, |v|², |i|²)`.
+pub fn active_limits<M: MachineModel + ?Sized>(
+    m: &M,
+    id: f64,
+    iq: f64,
+    omega: f64,
+    vmax: f64,
+) -> (bool, bool, f64, f64) {
+    let v2 = m.voltage_sq(id, iq, omega);
+    let i2 = id * id + iq * iq;
+    let i_max = m.drive().i_max;
+    (
+        v2 >= vmax * vmax * (1.0 - ACTIVE_TOLERANCE),
+        i2 >= i_max * i_max * (1.0 - ACTIVE_TOLERANCE),
+        v2,
+        i2,
+    )
+}
+
+/// The operating point of `m` at `(id, iq)` making `torque_nm` for the request `requested`,
+/// at electrical speed `omega` and voltage limit `vmax`: voltage, current, loss, active
+/// limits.
+#[allow(clippy::too_many_arguments)]
+pub fn finish<M: MachineModel + ?Sized>(
+    m: &M,
+    id: f64,
+    iq: f64,
+    torque_nm: f64,
+    requested: f64,
+    omega: f64,
+    vmax: f64,
+    derated: bool,
+) -> OperatingPoint {
+    let (v_on, i_on, v2, i2) = active_limits(m, id, iq, omega, vmax);
+    OperatingPoint {
+        id_a: id,
+        iq_a: iq,
+        torque_nm,
+        requested_torque_nm: requested,
+        voltage_v: v2.sqrt(),
+        current_a: i2.sqrt(),
+        loss: m.loss(id, iq, omega),
+        constraint: ActiveConstraint::from_limits(v_on, i_on),
+        derated,
+    }
+}
