@@ -2,7 +2,7 @@
 //! a parsed image always makes a table whose lookups are finite.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use lmc_core::fluxmap_image::FluxImage;
+use lmc_core::image::FluxImage;
 use lmc_core::fluxmap_table::FluxTable;
 
 fuzz_target!(|data: &[u8]| {

@@ -141,7 +141,7 @@ impl fmt::Display for SolveError {
 
 impl core::error::Error for SolveError {}
 
-/// A table (its layout, its data, or its binary image) was rejected.
+/// A table (its layout or its data) was rejected (its image: [`crate::image::ImageError`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TableError {
     /// Each axis needs at least 2 points, the speed axis at most
@@ -175,30 +175,6 @@ pub enum TableError {
     },
     /// Filling the table failed: the solver rejected a grid point.
     Solve(SolveError),
-    /// The binary image does not start with the table magic.
-    BadMagic,
-    /// The binary image has a format version this build does not read.
-    UnsupportedVersion {
-        /// The version found.
-        found: u16,
-    },
-    /// The binary image's size disagrees with its header.
-    BadSize {
-        /// Bytes the header implies.
-        expected: usize,
-        /// Bytes given.
-        got: usize,
-    },
-    /// The CRC-32 of the binary image does not match.
-    BadCrc {
-        /// CRC stored in the image.
-        stored: u32,
-        /// CRC computed over the image.
-        computed: u32,
-    },
-    /// The data section of the binary image is not 4-byte aligned in memory, so it cannot
-    /// be borrowed as `f32` (copy it into an aligned buffer).
-    Misaligned,
 }
 
 impl fmt::Display for TableError {
@@ -230,26 +206,6 @@ impl fmt::Display for TableError {
                 )
             }
             TableError::Solve(e) => write!(f, "filling the table failed: {e}"),
-            TableError::BadMagic => write!(f, "not an lmc table: bad magic"),
-            TableError::UnsupportedVersion { found } => {
-                write!(f, "unsupported lmc table format version {found}")
-            }
-            TableError::BadSize { expected, got } => {
-                write!(
-                    f,
-                    "lmc table image has {got} bytes, its header implies {expected}"
-                )
-            }
-            TableError::BadCrc { stored, computed } => write!(
-                f,
-                "lmc table image is corrupted: CRC-32 {computed:#010x} != stored {stored:#010x}"
-            ),
-            TableError::Misaligned => {
-                write!(
-                    f,
-                    "lmc table image data is not 4-byte aligned; copy it into an aligned buffer"
-                )
-            }
         }
     }
 }

@@ -22,7 +22,7 @@
 //! | [`operating_point`] | what every solver returns: operating and envelope points, the input check | §3 |
 //! | [`solver`] | [`optimal_current`]: the exact solver (f64) | §3 |
 //! | [`table`] | the flash table, its filling, and the per-tick f32 lookup | §3.1–3.2, Fig. 4 |
-//! | [`image`] | the binary table file: validated, borrowed in place | — |
+//! | [`image`] | the binary table file of either kind: one framing, a payload per kind, one [`image::parse`] | — |
 //!
 //! The per-tick path ([`table::Table::lookup`]) is f32, has a fixed worst-case amount of
 //! work, never panics and never returns NaN: invalid inputs produce a safe, in-limit
@@ -38,7 +38,6 @@ pub mod ellipse_start;
 pub mod envelope;
 pub mod error;
 pub mod fluxmap;
-pub mod fluxmap_image;
 pub mod fluxmap_motor;
 pub mod fluxmap_solver;
 pub mod fluxmap_table;

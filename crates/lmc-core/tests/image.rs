@@ -1,7 +1,25 @@
-//! The binary table image: round trip, and every corruption a typed error.
-use lmc_core::image::{HEADER_BYTES, MotorRecord, TableImage, encode, image_len};
+//! The binary table image: round trip, the version-1 layout still read, one parse entry
+//! for either kind, and every corruption a typed error.
+use lmc_core::image::constant::HEADER_BYTES;
+use lmc_core::image::{
+    AnyImage, ImageError, Kind, MotorRecord, TableImage, encode, image_len, parse as parse_any,
+    version_and_kind,
+};
 use lmc_core::table::fill;
 use lmc_core::{Motor, TableError, TableLayout};
+
+/// The same table in the version-1 layout of before (no kind tag, fields 4 bytes earlier):
+/// how older `table.bin` files look.
+fn as_v1(v2: &[u8]) -> Vec<u8> {
+    let mut b = v2.to_vec();
+    b.copy_within(16..HEADER_BYTES, 12);
+    b[HEADER_BYTES - 4..HEADER_BYTES].fill(0);
+    b[8..10].copy_from_slice(&1u16.to_le_bytes());
+    let n = b.len();
+    let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&b[..n - 4]);
+    b[n - 4..].copy_from_slice(&crc.to_le_bytes());
+    b
+}
 
 fn image(layout: TableLayout) -> (Vec<u8>, Vec<f32>, Vec<f32>) {
     let motor = Motor::paper();
@@ -55,7 +73,7 @@ fn misaligned_data_cannot_be_borrowed_but_can_be_copied() {
     let words = aligned(&shifted);
     let view = &bytemuck::cast_slice::<u32, u8>(&words)[1..1 + bytes.len()];
     let img = TableImage::parse(view).unwrap();
-    assert_eq!(img.table().err(), Some(TableError::Misaligned));
+    assert_eq!(img.table().err(), Some(ImageError::Misaligned));
     let (mut t, mut i) = (vec![0.0; 4], vec![0.0; 12]);
     img.copy_into(&mut t, &mut i).unwrap();
     assert_eq!(t, tmax);
@@ -71,25 +89,36 @@ fn corruptions_are_typed_errors() {
     assert!(parse(&bytes).is_ok());
     let mut b = bytes.clone();
     b[0] = b'X';
-    assert_eq!(parse(&b), Err(TableError::BadMagic));
+    assert_eq!(parse(&b), Err(ImageError::BadMagic));
     let mut b = bytes.clone();
-    b[8] = 2;
-    assert_eq!(parse(&b), Err(TableError::UnsupportedVersion { found: 2 }));
+    b[8] = 3;
+    assert_eq!(
+        parse(&b),
+        Err(ImageError::UnsupportedVersion {
+            version: 3,
+            kind: 0
+        })
+    );
+    let mut b = bytes.clone();
+    b[12] = 1; // says flux map
+    assert!(matches!(
+        parse(&b),
+        Err(ImageError::UnsupportedVersion { .. })
+    ));
     assert!(matches!(
         parse(&bytes[..bytes.len() - 1]),
-        Err(TableError::BadSize { .. })
+        Err(ImageError::BadSize { .. })
     ));
-    assert!(matches!(
-        parse(&bytes[..10]),
-        Err(TableError::BadSize { .. })
-    ));
-    assert!(matches!(parse(&[]), Err(TableError::BadSize { .. })));
+    assert!(matches!(parse(&bytes[..10]), Err(ImageError::BadMagic)));
+    assert!(matches!(parse(&[]), Err(ImageError::BadMagic)));
     let mut b = bytes.clone();
     b.push(0);
-    assert!(matches!(parse(&b), Err(TableError::BadSize { .. })));
+    assert!(matches!(parse(&b), Err(ImageError::BadSize { .. })));
     let mut b = bytes.clone();
     b[HEADER_BYTES + 7] ^= 0x40;
-    assert!(matches!(parse(&b), Err(TableError::BadCrc { .. })));
+    assert!(matches!(parse(&b), Err(ImageError::BadCrc { .. })));
+    let e = parse(&b).unwrap_err().to_string();
+    assert!(e.contains("CRC-32 0x"), "{e}");
     // Every single-bit flip anywhere is caught.
     for k in 0..bytes.len() {
         let mut b = bytes.clone();
@@ -111,9 +140,47 @@ fn a_bad_value_behind_a_valid_crc_is_rejected() {
     bytes[n - 4..].copy_from_slice(&crc.to_le_bytes());
     assert_eq!(
         TableImage::parse(&bytes).err(),
-        Some(TableError::BadValue {
+        Some(ImageError::Table(TableError::BadValue {
             what: "id_a",
             index: 0
-        })
+        }))
     );
+}
+
+/// A `table.bin` of the version-1 layout stays readable and gives the same table; every bit
+/// flip of it is caught too.
+#[test]
+fn a_version_1_image_reads_as_the_same_table() {
+    let (v2, tmax, id) = image(TableLayout {
+        n_speed: 8,
+        n_torque: 5,
+    });
+    let v1 = as_v1(&v2);
+    assert_eq!(version_and_kind(&v1), Ok((1, Kind::Constant)));
+    assert_eq!(version_and_kind(&v2), Ok((2, Kind::Constant)));
+    let (a, b) = (
+        TableImage::parse(&v1).unwrap(),
+        TableImage::parse(&v2).unwrap(),
+    );
+    assert_eq!((a.header, a.record), (b.header, b.record));
+    let (mut t, mut i) = (vec![0.0; tmax.len()], vec![0.0; id.len()]);
+    a.copy_into(&mut t, &mut i).unwrap();
+    assert_eq!((t, i), (tmax, id));
+    for k in 0..v1.len() {
+        let mut b = v1.clone();
+        b[k] ^= 1;
+        assert!(
+            TableImage::parse(&b).is_err(),
+            "bit flip at byte {k} not detected"
+        );
+    }
+}
+
+/// One parse entry returns either kind.
+#[test]
+fn one_parse_entry_returns_either_kind() {
+    let (v2, _, _) = image(TableLayout::DEFAULT);
+    assert!(matches!(parse_any(&v2), Ok(AnyImage::Constant(_))));
+    assert!(matches!(parse_any(&as_v1(&v2)), Ok(AnyImage::Constant(_))));
+    assert!(matches!(parse_any(b"LMCTABLE"), Err(ImageError::BadMagic)));
 }

@@ -3,7 +3,7 @@
 //! table for many lookups. Validation runs once, at construction.
 use lmc_core::fluxmap_motor::FluxMapMotor;
 use lmc_core::fluxmap_table::FluxTable;
-use lmc_core::image::MotorRecord;
+use lmc_core::image::{AnyImage, ImageError, MotorRecord};
 use lmc_core::table::fill;
 use lmc_core::{Motor, Table, TableError, TableHeader, TableLayout};
 use self_cell::self_cell;
@@ -57,6 +57,27 @@ impl OwnedTable {
     /// The table (cheap: no validation).
     pub fn table(&self) -> &Table<'_> {
         self.cell.borrow_dependent()
+    }
+
+    /// The binary image (`table.bin`, format version 2, kind constant).
+    pub fn image(&self) -> Vec<u8> {
+        let t = self.table();
+        let mut out = vec![0u8; lmc_core::image::image_len(t.header().layout)];
+        // The data passed `Table::new` at construction, so encoding cannot fail.
+        let _ = lmc_core::image::encode(t.header(), &self.record, t.tmax_nm(), t.id_a(), &mut out);
+        out
+    }
+
+    /// A copy of a validated image's table.
+    pub fn from_image(img: &lmc_core::image::TableImage<'_>) -> Result<Self, ImageError> {
+        let layout = img.header.layout;
+        let (mut tmax_nm, mut id_a) = (vec![0.0; layout.n_speed], vec![0.0; layout.id_len()]);
+        img.copy_into(&mut tmax_nm, &mut id_a)?;
+        Ok(Self::new(
+            img.header,
+            img.record,
+            TableData { tmax_nm, id_a },
+        )?)
     }
 }
 
@@ -130,10 +151,66 @@ impl OwnedFluxTable {
     /// The binary image (`table.bin`, format version 2, kind flux map).
     pub fn image(&self) -> Vec<u8> {
         let d = self.data();
-        let mut out = vec![0u8; lmc_core::fluxmap_image::flux_image_len(d.header.layout)];
+        let mut out = vec![0u8; lmc_core::image::flux_image_len(d.header.layout)];
         let arrays = d.arrays.each_ref().map(|v| v.as_slice());
         // The data passed `FluxTable::new` at construction, so encoding cannot fail.
-        let _ = lmc_core::fluxmap_image::encode_flux(&d.header, d.poles, arrays, &mut out);
+        let _ = lmc_core::image::encode_flux(&d.header, d.poles, arrays, &mut out);
         out
+    }
+
+    /// A copy of a validated image's table.
+    pub fn from_image(img: &lmc_core::image::FluxImage<'_>) -> Result<Self, ImageError> {
+        let mut arrays = img.header.layout.lengths().map(|n| vec![0.0f32; n]);
+        img.copy_into(arrays.each_mut().map(|v| v.as_mut_slice()))?;
+        Ok(Self::new(FluxTableData {
+            header: img.header,
+            arrays,
+            poles: img.poles,
+        })?)
+    }
+}
+
+/// A per-tick table of either kind owning its data.
+#[derive(Debug)]
+pub enum OwnedAnyTable {
+    /// Constant parameters.
+    Constant(OwnedTable),
+    /// A flux map.
+    FluxMap(OwnedFluxTable),
+}
+
+impl OwnedAnyTable {
+    /// Validate a `table.bin` image of either kind ([`lmc_core::image::parse`]) and copy its
+    /// table.
+    pub fn from_image(bytes: &[u8]) -> Result<Self, ImageError> {
+        Ok(match lmc_core::image::parse(bytes)? {
+            AnyImage::Constant(img) => OwnedAnyTable::Constant(OwnedTable::from_image(&img)?),
+            AnyImage::FluxMap(img) => OwnedAnyTable::FluxMap(OwnedFluxTable::from_image(&img)?),
+        })
+    }
+
+    /// The binary image.
+    pub fn image(&self) -> Vec<u8> {
+        match self {
+            OwnedAnyTable::Constant(t) => t.image(),
+            OwnedAnyTable::FluxMap(t) => t.image(),
+        }
+    }
+
+    /// The per-tick lookup ([`lmc_core::Table::lookup`] or
+    /// [`lmc_core::fluxmap_table::FluxTable::lookup`]).
+    pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> lmc_core::Command {
+        match self {
+            OwnedAnyTable::Constant(t) => t.table().lookup(torque_nm, speed_rpm, vdc),
+            OwnedAnyTable::FluxMap(t) => t.table().lookup(torque_nm, speed_rpm, vdc),
+        }
+    }
+
+    /// `"constant"` or `"flux-map"`.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            OwnedAnyTable::Constant(_) => "constant",
+            OwnedAnyTable::FluxMap(_) => "flux-map",
+        }
     }
 }

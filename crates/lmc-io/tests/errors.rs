@@ -3,8 +3,8 @@
 //! failure now has its own variant, and its message names the values that were wrong.
 use std::path::Path;
 
-use lmc_core::fluxmap_image::{FluxImage, FluxImageError};
 use lmc_core::fluxmap_table::{FluxTableError, FluxTableLayout};
+use lmc_core::image::{FluxImage, ImageError as FluxImageError};
 use lmc_io::owned::OwnedFluxTable;
 use lmc_io::{Error, MotorSpec, OwnedFluxMap, load_motor_spec, parse_motor_spec};
 

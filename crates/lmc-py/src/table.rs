@@ -2,10 +2,8 @@
 use std::path::PathBuf;
 
 use lmc_core::TableLayout;
-use lmc_core::fluxmap_image::{FluxImage, version_and_kind};
 use lmc_core::fluxmap_table::FluxTableLayout;
-use lmc_core::image::{TableImage, encode, image_len};
-use lmc_io::owned::{FluxTableData, OwnedFluxTable, OwnedTable, TableData};
+use lmc_io::owned::{OwnedAnyTable, OwnedFluxTable, OwnedTable};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -44,17 +42,11 @@ pub struct PyTable {
     owned: Owned,
 }
 
-enum Owned {
-    Constant(OwnedTable),
-    FluxMap(OwnedFluxTable),
-}
+use OwnedAnyTable as Owned;
 
 impl PyTable {
     fn lookup_one(&self, t: f32, s: f32, v: f32) -> lmc_core::Command {
-        match &self.owned {
-            Owned::Constant(o) => o.table().lookup(t, s, v),
-            Owned::FluxMap(o) => o.table().lookup(t, s, v),
-        }
+        self.owned.lookup(t, s, v)
     }
 
     /// `(layout n_speed, n_torque, vdc, rpm_max, data bytes, tmax_nm, id_a)` of either kind.
@@ -196,63 +188,27 @@ impl PyTable {
         ))
     }
 
-    /// Write the binary firmware image (`table.bin` format: version 1 for a constant-parameter
-    /// table, version 2 with the flux-map kind tag), atomically.
+    /// Write the binary firmware image (`table.bin`: format version 2 with the kind tag),
+    /// atomically.
     fn save(&self, path: PathBuf) -> PyResult<()> {
-        let bytes = match &self.owned {
-            Owned::Constant(o) => {
-                let t = o.table();
-                let mut bytes = vec![0u8; image_len(t.header().layout)];
-                encode(t.header(), &o.record, t.tmax_nm(), t.id_a(), &mut bytes)
-                    .map_err(value_error)?;
-                bytes
-            }
-            Owned::FluxMap(o) => o.image(),
-        };
-        lmc_io::atomic::write_atomic(&path, &bytes).map_err(io_error)
+        lmc_io::atomic::write_atomic(&path, &self.owned.image()).map_err(io_error)
     }
 
     /// Read and validate a binary image of either kind (magic, version and kind, size,
-    /// CRC-32, values).
+    /// CRC-32, values); a version-1 constant-parameter image reads too.
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
         let bytes = std::fs::read(&path)
             .map_err(|e| PyOSError::new_err(format!("{}: cannot read: {e}", path.display())))?;
-        let bad = |e: String| PyValueError::new_err(format!("{}: {e}", path.display()));
-        if version_and_kind(&bytes).is_some_and(|(v, _)| v >= 2) {
-            let img = FluxImage::parse(&bytes).map_err(|e| bad(e.to_string()))?;
-            let mut arrays = img.header.layout.lengths().map(|n| vec![0.0f32; n]);
-            img.copy_into(arrays.each_mut().map(|v| v.as_mut_slice()))
-                .map_err(|e| bad(e.to_string()))?;
-            let data = FluxTableData {
-                header: img.header,
-                arrays,
-                poles: img.poles,
-            };
-            let owned = OwnedFluxTable::new(data).map_err(|e| bad(e.to_string()))?;
-            return Ok(PyTable {
-                owned: Owned::FluxMap(owned),
-            });
-        }
-        let img = TableImage::parse(&bytes).map_err(|e| bad(e.to_string()))?;
-        let layout = img.header.layout;
-        let (mut tmax_nm, mut id_a) = (vec![0.0; layout.n_speed], vec![0.0; layout.id_len()]);
-        img.copy_into(&mut tmax_nm, &mut id_a)
-            .map_err(value_error)?;
-        let owned = OwnedTable::new(img.header, img.record, TableData { tmax_nm, id_a })
-            .map_err(value_error)?;
-        Ok(PyTable {
-            owned: Owned::Constant(owned),
-        })
+        let owned = OwnedAnyTable::from_image(&bytes)
+            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+        Ok(PyTable { owned })
     }
 
     /// `"constant"` or `"flux-map"`.
     #[getter]
     fn kind(&self) -> &'static str {
-        match &self.owned {
-            Owned::Constant(_) => "constant",
-            Owned::FluxMap(_) => "flux-map",
-        }
+        self.owned.kind_name()
     }
 
     /// Maximum torque (N·m) at each speed node.

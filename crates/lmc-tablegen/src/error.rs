@@ -32,6 +32,9 @@ pub enum Error {
     /// The table layout or data was rejected by the core.
     #[error("table: {0}")]
     Table(#[from] lmc_core::TableError),
+    /// A table image could not be written or read.
+    #[error("{0}")]
+    Image(#[from] lmc_core::image::ImageError),
     /// The exact solver rejected an operating point.
     #[error("solver: {0}")]
     Solve(#[from] lmc_core::SolveError),

@@ -206,10 +206,10 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
     // in-process table, and any flipped bit is refused.
     let bin = std::fs::read(out.join("table.bin")).unwrap();
     assert_eq!(
-        lmc_core::fluxmap_image::version_and_kind(&bin),
-        Some((2, 1))
+        lmc_core::image::version_and_kind(&bin),
+        Ok((2, lmc_core::image::Kind::FluxMap))
     );
-    let img = lmc_core::fluxmap_image::FluxImage::parse(&bin).unwrap();
+    let img = lmc_core::image::FluxImage::parse(&bin).unwrap();
     let mut bufs = img.header.layout.lengths().map(|n| vec![0.0f32; n]);
     img.copy_into(bufs.each_mut().map(|v| v.as_mut_slice()))
         .unwrap();
@@ -233,10 +233,10 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
     assert!(img.header.layout.data_bytes() <= 24 * 1024);
     let mut bad = bin.clone();
     bad[200] ^= 0x10;
-    assert!(lmc_core::fluxmap_image::FluxImage::parse(&bad).is_err());
+    assert!(lmc_core::image::FluxImage::parse(&bad).is_err());
     assert!(
         lmc_core::image::TableImage::parse(&bin).is_err(),
-        "a v1 reader refuses v2"
+        "a constant-table reader refuses a flux-map image"
     );
     // table.h compiles as C.
     let c_src = dir.path().join("flux.c");

@@ -1,0 +1,170 @@
+//! The flux-map kind's image payload ([`crate::fluxmap_table`]), inside the framing of
+//! [`crate::image`] (format version 2, kind 1).
+//!
+//! | offset | size | field |
+//! |---|---|---|
+//! | 0 | 16 | framing: magic, version 2, header bytes = [`FLUX_HEADER_BYTES`], kind 1, reserved |
+//! | 16 | 5×2 | `u16`: n_speed, n_torque, n_eq, n_fd, n_fq |
+//! | 26 | 2 | reserved, zero |
+//! | 28 | 6×4 | `f32`: torque constant (3/2)(p/2), Imax (A), Vdc (V), rpm_max, eq_speed_max (rpm), rad/s per rpm |
+//! | 52 | 4 | poles `u32` |
+//! | 56 | 4 | data bytes `u32` |
+//! | 60 | 4 | reserved, zero |
+//! | 64 | data | the arrays of [`crate::fluxmap_table::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]) |
+//! | end−4 | 4 | CRC-32 |
+use super::{
+    ImageError, Kind, begin_frame, check_frame, end_frame, get_f32, get_u16, get_u32, put_u16,
+    put_u32,
+};
+use crate::fluxmap_table::{
+    ARRAY_NAMES, FluxTable, FluxTableError, FluxTableHeader, FluxTableLayout, N_ARRAYS,
+};
+
+/// Bytes before the data.
+pub const FLUX_HEADER_BYTES: usize = 64;
+
+/// Size of the image of a table with `layout`.
+pub fn flux_image_len(layout: FluxTableLayout) -> usize {
+    FLUX_HEADER_BYTES + layout.data_bytes() + 4
+}
+
+/// Write the image of a flux-map table into `out` (at least [`flux_image_len`] bytes).
+pub fn encode_flux(
+    h: &FluxTableHeader,
+    poles: u32,
+    arrays: [&[f32]; N_ARRAYS],
+    out: &mut [u8],
+) -> Result<usize, ImageError> {
+    FluxTable::new(*h, arrays)?;
+    let l = h.layout;
+    let len = flux_image_len(l);
+    let out = begin_frame(out, Kind::FluxMap, FLUX_HEADER_BYTES, len)?;
+    for (k, n) in [l.n_speed, l.n_torque, l.n_eq, l.n_fd, l.n_fq]
+        .iter()
+        .enumerate()
+    {
+        put_u16(out, 16 + 2 * k, *n as u16);
+    }
+    let floats = [
+        h.torque_const,
+        h.i_max,
+        h.vdc,
+        h.rpm_max,
+        h.eq_speed_max,
+        h.rad_s_per_rpm,
+    ];
+    for (k, v) in floats.iter().enumerate() {
+        put_u32(out, 28 + 4 * k, v.to_bits());
+    }
+    put_u32(out, 52, poles);
+    put_u32(out, 56, l.data_bytes() as u32);
+    end_frame(out, FLUX_HEADER_BYTES, arrays.iter().flat_map(|a| a.iter()));
+    Ok(len)
+}
+
+/// A validated flux-map image: its header, pole count and data (copy it out with
+/// [`FluxImage::copy_into`]).
+#[derive(Clone, Copy, Debug)]
+pub struct FluxImage<'a> {
+    /// The lookup constants.
+    pub header: FluxTableHeader,
+    /// Number of poles.
+    pub poles: u32,
+    data: &'a [u8],
+}
+
+impl<'a> FluxImage<'a> {
+    /// Validate `bytes`: the framing (version 2, kind 1), sizes, CRC, and the table's own
+    /// checks.
+    pub fn parse(bytes: &'a [u8]) -> Result<Self, ImageError> {
+        super::version_and_kind(bytes)?;
+        if bytes.len() < FLUX_HEADER_BYTES + 4 {
+            return Err(ImageError::BadSize {
+                expected: FLUX_HEADER_BYTES + 4,
+                got: bytes.len(),
+            });
+        }
+        let n = |k: usize| usize::from(get_u16(bytes, 16 + 2 * k));
+        let layout = FluxTableLayout {
+            n_speed: n(0),
+            n_torque: n(1),
+            n_eq: n(2),
+            n_fd: n(3),
+            n_fq: n(4),
+        };
+        if !layout.is_valid() {
+            return Err(FluxTableError::BadLayout { layout }.into());
+        }
+        let stated = get_u32(bytes, 56) as usize;
+        if stated != layout.data_bytes() {
+            return Err(ImageError::BadSize {
+                expected: layout.data_bytes(),
+                got: stated,
+            });
+        }
+        let (_, data) = check_frame(bytes, Kind::FluxMap, FLUX_HEADER_BYTES, layout.data_bytes())?;
+        let f = |k: usize| get_f32(bytes, 28 + 4 * k);
+        let header = FluxTableHeader {
+            torque_const: f(0),
+            i_max: f(1),
+            vdc: f(2),
+            rpm_max: f(3),
+            eq_speed_max: f(4),
+            rad_s_per_rpm: f(5),
+            layout,
+        };
+        let image = FluxImage {
+            header,
+            poles: get_u32(bytes, 52),
+            data,
+        };
+        // Validate the values now, through the table's own checks, on a copy of each array.
+        image.check()?;
+        Ok(image)
+    }
+
+    fn value(&self, k: usize) -> f32 {
+        get_f32(self.data, 4 * k)
+    }
+
+    fn check(&self) -> Result<(), ImageError> {
+        let mut start = 0;
+        for (array, n) in ARRAY_NAMES.into_iter().zip(self.header.layout.lengths()) {
+            if let Some(index) = (0..n).find(|&i| !self.value(start + i).is_finite()) {
+                let value = self.value(start + index);
+                return Err(FluxTableError::NonFiniteValue {
+                    array,
+                    index,
+                    value,
+                }
+                .into());
+            }
+            start += n;
+        }
+        Ok(())
+    }
+
+    /// Copy the arrays into caller buffers (lengths of [`FluxTableLayout::lengths`]).
+    pub fn copy_into(&self, out: [&mut [f32]; N_ARRAYS]) -> Result<(), ImageError> {
+        let mut k = 0;
+        for ((buf, n), array) in out
+            .into_iter()
+            .zip(self.header.layout.lengths())
+            .zip(ARRAY_NAMES)
+        {
+            if buf.len() != n {
+                return Err(FluxTableError::LengthMismatch {
+                    array,
+                    expected: n,
+                    got: buf.len(),
+                }
+                .into());
+            }
+            for v in buf.iter_mut() {
+                *v = self.value(k);
+                k += 1;
+            }
+        }
+        Ok(())
+    }
+}
