@@ -256,6 +256,21 @@ pub enum FluxMapError {
         /// The value given.
         value: f64,
     },
+    /// A required parameter is not given.
+    MissingParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// Whether the map has loss columns.
+        has_losses: bool,
+    },
+    /// A parameter of the other iron-loss model is given (loss-column exponents for a map
+    /// without loss columns, eq. 7's `c_fe`, `gamma` for one with them).
+    ParameterNotForThisMap {
+        /// The parameter's name.
+        name: &'static str,
+        /// Whether the map has loss columns.
+        has_losses: bool,
+    },
 }
 
 impl fmt::Display for FluxMapError {
@@ -282,9 +297,45 @@ impl fmt::Display for FluxMapError {
             ),
             FluxMapError::BadParameter { name, value } => write!(
                 f,
-                "flux-map motor parameter `{name}` must be finite and > 0 (got {value})"
+                "flux-map motor parameter `{name}` is out of its range (got {value}): {}",
+                rule_text(name)
             ),
+            FluxMapError::MissingParameter { name, has_losses } => {
+                write!(f, "missing key `{name}`")?;
+                match (name, has_losses) {
+                    ("loss_ref_rpm", true) => {
+                        f.write_str(": the map has loss columns, at which speed (rpm)?")
+                    }
+                    (_, false) if name == "c_fe" || name == "gamma" => f.write_str(
+                        " (a map without loss columns takes eq. 7 on its flux: c_fe and gamma)",
+                    ),
+                    _ => Ok(()),
+                }
+            }
+            FluxMapError::ParameterNotForThisMap { name, has_losses } => {
+                if has_losses {
+                    write!(
+                        f,
+                        "`{name}` is for maps without loss columns; this map has loss columns (p_hyst_w, p_eddy_w, p_magnet_w)"
+                    )
+                } else {
+                    write!(
+                        f,
+                        "`{name}` needs loss columns (p_hyst_w, p_eddy_w, p_magnet_w) in the map"
+                    )
+                }
+            }
         }
+    }
+}
+
+/// The rule of a flux-map parameter, in words.
+fn rule_text(name: &str) -> &'static str {
+    use crate::fluxmap_params::FluxMapParam;
+    match name.parse::<FluxMapParam>().map(FluxMapParam::rule) {
+        Ok(crate::params::Rule::EvenCount) => "an even whole number >= 2",
+        Ok(crate::params::Rule::NonNegative) => "finite and >= 0",
+        _ => "finite and > 0",
     }
 }
 

@@ -13,6 +13,7 @@ use crate::conventions::electrical_rad_s_per_rpm;
 use crate::drive::DriveParams;
 use crate::error::FluxMapError;
 use crate::fluxmap::FluxMap;
+use crate::fluxmap_params::FluxMapParam;
 use crate::loss::LossBreakdown;
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
 use num_traits::Float;
@@ -53,64 +54,24 @@ pub struct FluxMapMotor<'a> {
     p: FluxMapParams,
 }
 
-fn positive(name: &'static str, value: f64) -> Result<(), FluxMapError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(FluxMapError::BadParameter { name, value })
-    }
-}
-
 impl<'a> FluxMapMotor<'a> {
-    /// Validate: positive finite constants, an even pole count, a loss model that matches the
-    /// map (loss maps need loss columns), and the control's half circle (id ∈ [−Imax, 0],
-    /// iq ∈ [−Imax, Imax]) inside the map.
+    /// Validate: every parameter of [`FluxMapParam`] against its rule, a loss model that
+    /// matches the map (loss maps need loss columns), and the control's half circle
+    /// (id ∈ [−Imax, 0], iq ∈ [−Imax, Imax]) inside the map.
     pub fn new(map: FluxMap<'a>, p: FluxMapParams) -> Result<Self, FluxMapError> {
-        if p.drive.poles < 2 || !p.drive.poles.is_multiple_of(2) {
-            return Err(FluxMapError::BadParameter {
-                name: "poles",
-                value: f64::from(p.drive.poles),
-            });
-        }
-        for (name, v) in [
-            ("rs", p.drive.rs),
-            ("i_max", p.drive.i_max),
-            ("vdc", p.drive.vdc),
-            ("rpm_max", p.drive.rpm_max),
-        ] {
-            positive(name, v)?;
-        }
-        if !(p.drive.c_str.is_finite() && p.drive.c_str >= 0.0) {
-            return Err(FluxMapError::BadParameter {
-                name: "c_str",
-                value: p.drive.c_str,
-            });
-        }
-        match p.iron {
-            IronLoss::Maps { ref_rpm, exponents } => {
-                positive("loss_ref_rpm", ref_rpm)?;
-                for (name, e) in ["hyst_exponent", "eddy_exponent", "magnet_exponent"]
-                    .into_iter()
-                    .zip(exponents)
-                {
-                    positive(name, e)?;
-                }
-                if !map.has_losses() {
-                    return Err(FluxMapError::BadParameter {
-                        name: "loss_ref_rpm",
-                        value: ref_rpm,
-                    });
-                }
+        for &param in FluxMapParam::ALL {
+            if let Some(value) = p.get(param).filter(|&v| !param.rule().admits(v)) {
+                return Err(FluxMapError::BadParameter {
+                    name: param.name(),
+                    value,
+                });
             }
-            IronLoss::Steinmetz { c_fe, gamma } => {
-                if !(c_fe.is_finite() && c_fe >= 0.0) {
-                    return Err(FluxMapError::BadParameter {
-                        name: "c_fe",
-                        value: c_fe,
-                    });
-                }
-                positive("gamma", gamma)?;
-            }
+        }
+        if matches!(p.iron, IronLoss::Maps { .. }) && !map.has_losses() {
+            return Err(FluxMapError::ParameterNotForThisMap {
+                name: "loss_ref_rpm",
+                has_losses: false,
+            });
         }
         let (id, iq) = (map.id_axis(), map.iq_axis());
         let inside = id[0] <= -p.drive.i_max

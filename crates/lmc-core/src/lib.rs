@@ -39,6 +39,7 @@ pub mod envelope;
 pub mod error;
 pub mod fluxmap;
 pub mod fluxmap_motor;
+pub mod fluxmap_params;
 pub mod fluxmap_solver;
 pub mod fluxmap_table;
 pub mod image;

@@ -51,6 +51,19 @@ pub enum Rule {
     },
 }
 
+impl Rule {
+    /// Whether `value` meets the rule.
+    pub fn admits(self, value: f64) -> bool {
+        value.is_finite()
+            && match self {
+                Rule::Positive => value > 0.0,
+                Rule::NonNegative => value >= 0.0,
+                Rule::EvenCount => value >= 2.0 && value % 2.0 == 0.0,
+                Rule::Range { min, max } => (min..=max).contains(&value),
+            }
+    }
+}
+
 /// Accepted range of the iron-loss exponent γ (Steinmetz-type exponents lie in 1–2).
 pub const GAMMA_RANGE: (f64, f64) = (0.5, 3.0);
 

@@ -20,33 +20,19 @@
 //! ```
 use std::path::{Path, PathBuf};
 
-use lmc_core::DriveParams;
 use lmc_core::VoltageModel;
 use lmc_core::fluxmap::{COLUMNS, NodeData};
-use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams, IronLoss};
+use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams};
+use lmc_core::fluxmap_params::FluxMapParam;
 use self_cell::self_cell;
 use toml::{Table, Value};
 
 use crate::fluxmap_file::{OwnedFluxMap, beside};
 use crate::{Error, NamedMotor, parse_motor};
 
-/// The keys of a flux-map motor file: (key, required, default).
-pub const KEYS: [(&str, Option<f64>); 14] = [
-    ("name", None),
-    ("flux_map", None),
-    ("poles", None),
-    ("rs", None),
-    ("i_max", None),
-    ("vdc", None),
-    ("rpm_max", None),
-    ("c_str", Some(0.0)),
-    ("loss_ref_rpm", None),
-    ("hyst_exponent", Some(1.0)),
-    ("eddy_exponent", Some(2.0)),
-    ("magnet_exponent", Some(2.0)),
-    ("c_fe", None),
-    ("gamma", None),
-];
+/// The keys of a flux-map motor file besides the parameters of
+/// [`lmc_core::fluxmap_params::FluxMapParam`].
+const OTHER_KEYS: [&str; 3] = ["name", "flux_map", "voltage_model"];
 
 struct Owner {
     map: OwnedFluxMap,
@@ -136,23 +122,21 @@ impl NamedFluxMapMotor {
         self.cell.borrow_owner().params
     }
 
-    /// TOML text of this motor, naming `csv_name` as its map.
+    /// TOML text of this motor, naming `csv_name` as its map: every parameter of the
+    /// table that applies to its iron-loss model, with its unit.
     pub fn to_toml(&self, csv_name: &str) -> String {
         let p = self.params();
         let mut s = format!("name = {:?}\nflux_map = {:?}\n", self.name, csv_name);
-        s += &format!(
-            "poles = {}\nrs = {:?}  # ohm\ni_max = {:?}  # A peak\nvdc = {:?}  # V\nrpm_max = {:?}  # rpm\nc_str = {:?}\n",
-            p.drive.poles, p.drive.rs, p.drive.i_max, p.drive.vdc, p.drive.rpm_max, p.drive.c_str
-        );
-        match p.iron {
-            IronLoss::Maps { ref_rpm, exponents } => {
-                s += &format!(
-                    "loss_ref_rpm = {ref_rpm:?}\nhyst_exponent = {:?}\neddy_exponent = {:?}\nmagnet_exponent = {:?}\n",
-                    exponents[0], exponents[1], exponents[2]
-                )
-            }
-            IronLoss::Steinmetz { c_fe, gamma } => {
-                s += &format!("c_fe = {c_fe:?}\ngamma = {gamma:?}\n")
+        for &param in FluxMapParam::ALL {
+            let Some(v) = p.get(param) else { continue };
+            let value = if param.is_count() {
+                format!("{}", v as u64)
+            } else {
+                format!("{v:?}")
+            };
+            match param.unit() {
+                "" => s += &format!("{} = {value}\n", param.name()),
+                unit => s += &format!("{} = {value}  # {unit}\n", param.name()),
             }
         }
         if p.drive.voltage_model != VoltageModel::default() {
@@ -181,73 +165,42 @@ impl MotorSpec {
     }
 }
 
-fn number(table: &Table, key: &str, default: Option<f64>) -> Result<Option<f64>, String> {
-    match table.get(key) {
-        None => Ok(default),
-        Some(Value::Integer(i)) => Ok(Some(*i as f64)),
-        Some(Value::Float(f)) => Ok(Some(*f)),
-        Some(v) => Err(format!(
-            "`{key}` must be a number (got {} {v})",
-            v.type_str()
-        )),
-    }
-}
-
-fn required(table: &Table, key: &str) -> Result<f64, String> {
-    number(table, key, None)?.ok_or_else(|| format!("missing key `{key}`"))
-}
-
+/// The parameters of a flux-map motor file's `table` (TOML types and unknown keys checked
+/// here, the rest by [`FluxMapParams::from_values`]).
 fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, String> {
-    if let Some(k) = table
-        .keys()
-        .find(|k| *k != "voltage_model" && !KEYS.iter().any(|(n, _)| n == k))
-    {
-        let known: Vec<&str> = KEYS.iter().map(|k| k.0).collect();
+    let known = |k: &str| OTHER_KEYS.contains(&k) || k.parse::<FluxMapParam>().is_ok();
+    if let Some(k) = table.keys().find(|k| !known(k)) {
+        let names: Vec<&str> = FluxMapParam::NAMES
+            .iter()
+            .chain(&OTHER_KEYS)
+            .copied()
+            .collect();
         return Err(format!(
-            "unknown key `{k}` for a flux-map motor (known: {}, voltage_model)",
-            known.join(", ")
+            "unknown key `{k}` for a flux-map motor (known: {})",
+            names.join(", ")
         ));
     }
-    let poles = match table.get("poles") {
-        Some(Value::Integer(i)) if *i >= 2 && *i % 2 == 0 && *i <= i64::from(u32::MAX) => *i as u32,
-        Some(v) => {
-            return Err(format!(
-                "`poles` must be an even whole number >= 2 (got {v})"
-            ));
-        }
-        None => return Err("missing key `poles`".into()),
-    };
-    let iron = if has_losses {
-        for k in ["c_fe", "gamma"] {
-            if table.contains_key(k) {
+    let mut values = [None; FluxMapParam::ALL.len()];
+    for (slot, &param) in values.iter_mut().zip(FluxMapParam::ALL) {
+        *slot = match (table.get(param.name()), param.is_count()) {
+            (None, _) => None,
+            (Some(Value::Integer(i)), _) => Some(*i as f64),
+            (Some(Value::Float(f)), false) => Some(*f),
+            (Some(v), true) => {
                 return Err(format!(
-                    "`{k}` is for maps without loss columns; this map has p_hyst_w, p_eddy_w, p_magnet_w"
+                    "`{}` must be an even whole number >= 2 (got {v})",
+                    param.name()
                 ));
             }
-        }
-        let ref_rpm = number(table, "loss_ref_rpm", None)?
-            .ok_or("missing key `loss_ref_rpm`: the map has loss columns, at which speed (rpm)?")?;
-        let e = |k: &str, d: f64| number(table, k, Some(d)).map(|v| v.unwrap_or(d));
-        IronLoss::Maps {
-            ref_rpm,
-            exponents: [
-                e("hyst_exponent", 1.0)?,
-                e("eddy_exponent", 2.0)?,
-                e("magnet_exponent", 2.0)?,
-            ],
-        }
-    } else {
-        if table.contains_key("loss_ref_rpm") {
-            return Err(
-                "`loss_ref_rpm` needs loss columns (p_hyst_w, p_eddy_w, p_magnet_w) in the map"
-                    .into(),
-            );
-        }
-        IronLoss::Steinmetz {
-            c_fe: required(table, "c_fe")?,
-            gamma: required(table, "gamma")?,
-        }
-    };
+            (Some(v), false) => {
+                return Err(format!(
+                    "`{}` must be a number (got {} {v})",
+                    param.name(),
+                    v.type_str()
+                ));
+            }
+        };
+    }
     let voltage_model = match table.get("voltage_model") {
         None => VoltageModel::default(),
         Some(Value::String(s)) => s
@@ -255,18 +208,13 @@ fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, Str
             .map_err(|e| format!("`voltage_model`: {e} (got {s:?})"))?,
         Some(v) => return Err(format!("`voltage_model` must be a string (got {v})")),
     };
-    Ok(FluxMapParams {
-        iron,
-        drive: DriveParams {
-            poles,
-            rs: required(table, "rs")?,
-            i_max: required(table, "i_max")?,
-            vdc: required(table, "vdc")?,
-            rpm_max: required(table, "rpm_max")?,
-            c_str: number(table, "c_str", Some(0.0))?.unwrap_or(0.0),
-            voltage_model,
-        },
-    })
+    let index = |p: FluxMapParam| FluxMapParam::ALL.iter().position(|&q| q == p);
+    FluxMapParams::from_values(
+        |p| index(p).and_then(|k| values[k]),
+        voltage_model,
+        has_losses,
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// Parse a motor file of either kind; `path` names it and anchors the map's relative path.

@@ -91,7 +91,7 @@ pub fn simulate<'py>(
 type Entry = (&'static str, fn(&Summary) -> f64);
 
 /// The real-valued entries of `simulate`'s result, in order (energies J, times s, currents A);
-/// with `messages` (an int) these are [`SUMMARY_KEYS`].
+/// with `messages` (an int) these are `lmc.SIMULATE_KEYS`.
 const SUMMARY: [Entry; 17] = [
     ("simulated_s", |s| s.simulated_s),
     ("wall_s", |s| s.wall_s),
