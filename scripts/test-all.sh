@@ -41,6 +41,9 @@ else
 fi
 (cd target && venv/bin/python -m pytest -q ../crates/lmc-py/tests)
 
+step "the native module's type stub (lmc/_lmc.pyi) against the module: mypy stubtest"
+(cd target && venv/bin/python -m mypy.stubtest lmc._lmc)
+
 step "tablegen --report opened in headless Chromium (installs Debian's chromium itself)"
 ./scripts/report-check.sh target/venv/bin/python
 

@@ -1,12 +1,21 @@
 //! Python bindings of lmc: the native module `lmc._lmc` behind the `lmc` package.
 //!
-//! Errors at this edge: invalid motor parameters and non-finite inputs of the exact solver
-//! raise `ValueError` naming the parameter; unreadable files raise `OSError`; a corrupted
-//! table file raises `ValueError`. The per-tick lookup never raises: it saturates and
-//! flags, as on the firmware path.
+//! | module | content |
+//! |---|---|
+//! | `errors` | the one place errors are made: `ValueError` naming the parameter or element, `OSError` for files |
+//! | `arrays` | numpy broadcasting of the vectorised calls |
+//! | `results` | what the calls return (`OperatingPoint(s)`, `LossBreakdown`, `Lookup(s)`), names with units |
+//! | `motor` | `lmc.Motor`: either kind through the machine seam |
+//! | `table` | `lmc.Table`: the per-tick table of either kind |
+//! | `sim` | `lmc.simulate` |
+//!
+//! The per-tick lookup never raises: it saturates and flags, as on the firmware path.
 use pyo3::prelude::*;
 
+mod arrays;
+mod errors;
 mod motor;
+mod results;
 mod sim;
 mod table;
 
@@ -40,10 +49,12 @@ fn flag_names(flags: u32) -> Vec<&'static str> {
 #[pymodule]
 fn _lmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<motor::PyMotor>()?;
-    m.add_class::<motor::PyOperatingPoint>()?;
-    m.add_class::<motor::PyLossBreakdown>()?;
+    m.add_class::<results::PyOperatingPoint>()?;
+    m.add_class::<results::PyOperatingPoints>()?;
+    m.add_class::<results::PyLossBreakdown>()?;
     m.add_class::<table::PyTable>()?;
-    m.add_class::<table::PyLookup>()?;
+    m.add_class::<results::PyLookup>()?;
+    m.add_class::<results::PyLookups>()?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add("SIMULATE_KEYS", sim::summary_keys())?;
@@ -55,6 +66,12 @@ fn _lmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
         .map(|p| (p.name(), p.unit(), p.doc()))
         .collect();
     m.add("PARAMETERS", params)?;
+    let flux_params: Vec<(&str, &str, &str, Option<f64>)> =
+        lmc_core::fluxmap_params::FluxMapParam::ALL
+            .iter()
+            .map(|p| (p.name(), p.unit(), p.doc(), p.default()))
+            .collect();
+    m.add("FLUX_MAP_PARAMETERS", flux_params)?;
     m.add("REGIONS", lmc_core::ActiveConstraint::NAMES.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

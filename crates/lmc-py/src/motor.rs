@@ -1,39 +1,31 @@
-//! `lmc.Motor`: motor parameters, the exact solver and the model, from Python.
-use lmc_core::MachineModel;
+//! `lmc.Motor`: a motor of either kind — its parameters, the model and the exact solver —
+//! through the machine seam (`lmc_core::MachineModel`); only the constant kind's own pieces
+//! (the quartic of eq. 17) ask for that kind.
 use std::path::PathBuf;
-
-use lmc_core::Param;
-use lmc_core::quartic::{Quartic, loss_slope_on_curve};
-use lmc_core::{ActiveConstraint, Motor, MotorParams, OperatingPoint, SolveError};
 use std::sync::Arc;
 
-use lmc_io::{MotorSpec, NamedMotor, load_motor_spec, parse_motor_spec, parse_motor_spec_texts};
-
-use lmc_io::AnyMotor;
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pyo3::exceptions::{PyOSError, PyValueError};
+use lmc_core::fluxmap_params::FluxMapParam;
+use lmc_core::quartic::{Quartic, loss_slope_on_curve};
+use lmc_core::{MachineModel, Motor, MotorParams, OperatingPoint, Param, SolveError};
+use lmc_io::{
+    AnyMotor, MotorSpec, NamedMotor, OwnedFluxMap, load_motor_spec, parse_motor_spec,
+    parse_motor_spec_texts,
+};
+use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(e.to_string())
-}
-
-/// `OSError` for reading and writing files, `ValueError` for bad content.
-pub(crate) fn io_error(e: lmc_io::Error) -> PyErr {
-    if e.is_os_error() {
-        PyOSError::new_err(e.to_string())
-    } else {
-        value_error(e)
-    }
-}
+use crate::arrays::{broadcast, shaped};
+use crate::errors::{element_error, finite, io_error, value_error};
+use crate::results::{PyLossBreakdown, PyOperatingPoint, PyOperatingPoints};
 
 /// A motor as plain text: its TOML and, for a flux-map motor, the map's CSV.
 type MotorTexts = (String, Option<String>);
 
 /// A validated motor (SI units; currents are peak dq amplitudes; `poles` is the number of
-/// poles, not pole pairs). Construct with keywords, `Motor.paper()` or `Motor.from_toml(path)`.
+/// poles, not pole pairs). Construct with keywords, `Motor.paper()`, `Motor.from_toml(path)`
+/// or `Motor.from_flux_map(fm, ...)`.
 #[pyclass(name = "Motor", module = "lmc._lmc", frozen)]
 #[derive(Clone)]
 pub struct PyMotor {
@@ -41,147 +33,68 @@ pub struct PyMotor {
     pub(crate) kind: AnyMotor,
 }
 
-/// The loss-minimizing operating point of `Motor.optimal_current`.
-#[pyclass(name = "OperatingPoint", module = "lmc._lmc", frozen, get_all)]
-#[derive(Clone)]
-pub struct PyOperatingPoint {
-    /// d current (A, peak).
-    pub id: f64,
-    /// q current (A, peak).
-    pub iq: f64,
-    /// Torque achieved (N·m).
-    pub torque_nm: f64,
-    /// Torque requested (N·m).
-    pub requested_torque_nm: f64,
-    /// Total loss (W).
-    pub loss_w: f64,
-    /// Copper loss (W).
-    pub copper_w: f64,
-    /// Iron loss (W).
-    pub iron_w: f64,
-    /// Stray loss (W).
-    pub stray_w: f64,
-    /// Peak phase voltage (V).
-    pub voltage_v: f64,
-    /// Peak current (A).
-    pub current_a: f64,
-    /// False when the request was beyond the envelope and derated to it.
-    pub feasible: bool,
-    /// Active limits: "interior", "voltage", "current" or "voltage+current".
-    pub region: &'static str,
-}
-
-#[pymethods]
-impl PyOperatingPoint {
-    fn __repr__(&self) -> String {
-        format!(
-            "OperatingPoint(id={:.3}, iq={:.3}, torque_nm={:.3}, loss_w={:.2}, feasible={}, region='{}')",
-            self.id,
-            self.iq,
-            self.torque_nm,
-            self.loss_w,
-            if self.feasible { "True" } else { "False" },
-            self.region
-        )
-    }
-}
-
-impl From<OperatingPoint> for PyOperatingPoint {
-    fn from(op: OperatingPoint) -> Self {
-        PyOperatingPoint {
-            id: op.id_a,
-            iq: op.iq_a,
-            torque_nm: op.torque_nm,
-            requested_torque_nm: op.requested_torque_nm,
-            loss_w: op.loss.total_w,
-            copper_w: op.loss.copper_w,
-            iron_w: op.loss.iron_w,
-            stray_w: op.loss.stray_w,
-            voltage_v: op.voltage_v,
-            current_a: op.current_a,
-            feasible: !op.derated,
-            region: op.constraint.name(),
-        }
-    }
-}
-
-/// Loss breakdown (W) of `Motor.loss`.
-#[pyclass(name = "LossBreakdown", module = "lmc._lmc", frozen, get_all)]
-#[derive(Clone)]
-pub struct PyLossBreakdown {
-    /// Copper loss (W), eq. 6.
-    pub copper: f64,
-    /// Iron loss (W), eq. 7.
-    pub iron: f64,
-    /// Stray loss (W), eq. 8.
-    pub stray: f64,
-    /// Total (W), eq. 9.
-    pub total: f64,
-}
-
-#[pymethods]
-impl PyLossBreakdown {
-    fn __repr__(&self) -> String {
-        format!(
-            "LossBreakdown(copper={:.3}, iron={:.3}, stray={:.3}, total={:.3})",
-            self.copper, self.iron, self.stray, self.total
-        )
-    }
-}
-
-/// The index of `c` in `ActiveConstraint::ALL` (= `lmc.REGIONS`).
-fn constraint_code(c: ActiveConstraint) -> u8 {
-    ActiveConstraint::ALL
-        .iter()
-        .position(|&a| a == c)
-        .unwrap_or(0) as u8
-}
-
-/// `ValueError` unless all lengths are equal (the Python wrappers broadcast first).
-pub(crate) fn same_len(lens: &[usize]) -> PyResult<()> {
-    if lens.windows(2).all(|w| w[0] == w[1]) {
-        Ok(())
-    } else {
-        Err(PyValueError::new_err(format!(
-            "arrays must have the same length (got {lens:?})"
-        )))
-    }
-}
-
-/// Set `param` from a Python value: an `int` for counts (`poles`), a real number otherwise.
-fn set_param(p: &mut MotorParams, param: Param, value: &Bound<'_, PyAny>) -> PyResult<()> {
-    let name = param.name();
-    let v = if param.is_count() {
+/// A number from a Python value: an `int` for counts (`poles`), a real number otherwise.
+fn number(name: &str, is_count: bool, value: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if is_count {
         let n: i64 = value.extract().map_err(|_| {
             value_error(format!(
                 "motor parameter `{name}` must be an int (got {value})"
             ))
         })?;
-        n as f64
+        Ok(n as f64)
     } else {
         value.extract::<f64>().map_err(|_| {
             value_error(format!(
                 "motor parameter `{name}` must be a number (got {value})"
             ))
-        })?
-    };
+        })
+    }
+}
+
+/// Set `param` from a Python value.
+fn set_param(p: &mut MotorParams, param: Param, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    let v = number(param.name(), param.is_count(), value)?;
     if p.set(param, v) {
         Ok(())
     } else {
         Err(value_error(format!(
-            "motor parameter `{name}` must be an even number >= 2 (got {v})"
+            "motor parameter `{}` must be an even number >= 2 (got {v})",
+            param.name()
         )))
     }
 }
 
-fn finite(name: &str, v: f64) -> PyResult<f64> {
-    if v.is_finite() {
-        Ok(v)
+/// A Python number for `v` (an `int` for counts).
+fn py_number(py: Python<'_>, v: f64, is_count: bool) -> PyResult<Py<PyAny>> {
+    Ok(if is_count {
+        (v as u64).into_pyobject(py)?.into_any().unbind()
     } else {
-        Err(PyValueError::new_err(format!(
-            "`{name}` must be finite (got {v})"
-        )))
+        v.into_pyobject(py)?.into_any().unbind()
+    })
+}
+
+/// The flux-map parameters given as keywords, by [`FluxMapParam`] (an unknown keyword is a
+/// `ValueError` naming it).
+fn flux_map_values(
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Vec<(FluxMapParam, Option<f64>)>> {
+    let mut values: Vec<(FluxMapParam, Option<f64>)> =
+        FluxMapParam::ALL.iter().map(|&p| (p, None)).collect();
+    for (key, value) in kwargs.into_iter().flatten() {
+        let key: String = key.extract()?;
+        let param: FluxMapParam = key.parse().map_err(|e| {
+            value_error(format!(
+                "`{key}` is not a keyword of Motor.from_flux_map: {e}"
+            ))
+        })?;
+        if !value.is_none() {
+            let v = number(param.name(), param.is_count(), &value)?;
+            if let Some(slot) = values.iter_mut().find(|s| s.0 == param) {
+                slot.1 = Some(v);
+            }
+        }
     }
+    Ok(values)
 }
 
 impl PyMotor {
@@ -197,12 +110,9 @@ impl PyMotor {
     }
 
     fn of_spec(spec: MotorSpec) -> Self {
-        match spec {
-            MotorSpec::Constant(m) => PyMotor::constant_motor(m.name, m.motor),
-            MotorSpec::FluxMap(m) => PyMotor {
-                name: m.name.clone(),
-                kind: AnyMotor::FluxMap(Arc::new(m)),
-            },
+        PyMotor {
+            name: spec.name().to_string(),
+            kind: spec.into(),
         }
     }
 
@@ -219,9 +129,23 @@ impl PyMotor {
         match &self.kind {
             AnyMotor::Constant(m) => Ok(*m),
             AnyMotor::FluxMap(_) => Err(value_error(format!(
-                "{what} is not available for flux-map motors yet (motor `{}`)",
+                "{what} is the constant-parameter model's own (the quartic of eq. 17); motor `{}` is a flux-map motor",
                 self.name
             ))),
+        }
+    }
+
+    /// The parameter `attr` of either kind's table, if it has one.
+    fn parameter(&self, attr: &str) -> Option<(f64, bool)> {
+        match &self.kind {
+            AnyMotor::Constant(m) => {
+                let p: Param = attr.parse().ok()?;
+                Some((m.params().get(p), p.is_count()))
+            }
+            AnyMotor::FluxMap(m) => {
+                let p: FluxMapParam = attr.parse().ok()?;
+                Some((m.params().get(p)?, p.is_count()))
+            }
         }
     }
 }
@@ -315,6 +239,46 @@ impl PyMotor {
         Ok(PyMotor::of_spec(spec.map_err(io_error)?))
     }
 
+    /// A flux-map motor of `fm` (an `lmc.FluxMap`) and the constants a map does not hold,
+    /// as keywords of `lmc.FLUX_MAP_PARAMETERS` (`poles`, `rs`, `i_max`, `vdc`, `rpm_max`
+    /// required; `loss_ref_rpm` defaults to the map's own), validated exactly as a motor
+    /// file: every error is a `ValueError` naming the keyword.
+    #[staticmethod]
+    #[pyo3(signature = (fm, *, name = "fluxmap", voltage_model = None, **kwargs))]
+    fn from_flux_map(
+        fm: &Bound<'_, PyAny>,
+        name: &str,
+        voltage_model: Option<&str>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let csv: String = fm.call_method0("to_csv")?.extract()?;
+        let path = PathBuf::from(format!("<FluxMap of {name}>"));
+        let map = OwnedFluxMap::parse(&csv, &path).map_err(io_error)?;
+        let mut values = flux_map_values(kwargs)?;
+        let map_ref = fm.getattr("loss_ref_rpm")?.extract::<Option<f64>>()?;
+        for slot in &mut values {
+            if slot.0 == FluxMapParam::LossRefRpm && slot.1.is_none() && map.has_losses() {
+                slot.1 = map_ref;
+            }
+        }
+        let vm = match voltage_model {
+            None => Default::default(),
+            Some(t) => t
+                .parse()
+                .map_err(|e| value_error(format!("`voltage_model`: {e} (got {t:?})")))?,
+        };
+        let value = |p: FluxMapParam| values.iter().find(|s| s.0 == p).and_then(|s| s.1);
+        let params =
+            lmc_core::fluxmap_motor::FluxMapParams::from_values(value, vm, map.has_losses())
+                .map_err(value_error)?;
+        let motor = lmc_io::NamedFluxMapMotor::new(name.to_string(), path, map, params)
+            .map_err(io_error)?;
+        Ok(PyMotor {
+            name: name.to_string(),
+            kind: AnyMotor::FluxMap(Arc::new(motor)),
+        })
+    }
+
     /// `(toml, csv)`: the motor as plain text, `csv` the flux map's CSV text (`None` for a
     /// constant-parameter motor). `Motor.from_texts(*m.to_texts())` rebuilds an equal motor.
     fn to_texts(&self) -> MotorTexts {
@@ -354,6 +318,7 @@ impl PyMotor {
                 let csv = m
                     .csv_path
                     .file_name()
+                    .filter(|f| !f.to_string_lossy().starts_with('<'))
                     .map_or("flux_map.csv".into(), |f| f.to_string_lossy().into_owned());
                 m.to_toml(&csv)
             }
@@ -366,40 +331,24 @@ impl PyMotor {
         self.kind.kind_name()
     }
 
-    /// Flux linkages `(psi_d, psi_q)` (Wb) at `(id, iq)` (A).
-    fn flux(&self, id: f64, iq: f64) -> PyResult<(f64, f64)> {
-        Ok(self.kind.flux_wb(finite("id", id)?, finite("iq", iq)?))
-    }
-
-    /// Electromagnetic torque (N·m) at `(id, iq)` (A).
-    fn torque(&self, id: f64, iq: f64) -> PyResult<f64> {
-        Ok(self.kind.torque_nm(finite("id", id)?, finite("iq", iq)?))
-    }
-
     #[getter]
     fn name(&self) -> &str {
         &self.name
     }
-    /// The motor parameters of `lmc.PARAMETERS` as attributes (`poles` an int).
+
+    /// The parameters of `lmc.PARAMETERS` (constant kind) or `lmc.FLUX_MAP_PARAMETERS`
+    /// (flux-map kind) as attributes (`poles` an int).
     fn __getattr__(&self, py: Python<'_>, attr: &str) -> PyResult<Py<PyAny>> {
-        let missing = || {
+        let (v, is_count) = self.parameter(attr).ok_or_else(|| {
             pyo3::exceptions::PyAttributeError::new_err(format!(
                 "'Motor' ({}) object has no attribute '{attr}'",
                 self.kind.kind_name()
             ))
-        };
-        let param: Param = attr.parse().map_err(|_| missing())?;
-        let v = match &self.kind {
-            AnyMotor::Constant(m) => m.params().get(param),
-            AnyMotor::FluxMap(_) => self.kind.drive().get(param).ok_or_else(missing)?,
-        };
-        Ok(if param.is_count() {
-            (v as u64).into_pyobject(py)?.into_any().unbind()
-        } else {
-            v.into_pyobject(py)?.into_any().unbind()
-        })
+        })?;
+        py_number(py, v, is_count)
     }
 
+    /// "no-ohmic-drop" or "with-ohmic-drop".
     #[getter]
     fn voltage_model(&self) -> &'static str {
         self.kind.drive().voltage_model.name()
@@ -408,6 +357,20 @@ impl PyMotor {
     /// Electrical speed (rad/s) at `speed_rpm`.
     fn omega(&self, speed_rpm: f64) -> f64 {
         self.kind.omega(speed_rpm)
+    }
+
+    /// Flux linkages `(psi_d, psi_q)` (Wb) at `(id_a, iq_a)` (A).
+    fn flux(&self, id_a: f64, iq_a: f64) -> PyResult<(f64, f64)> {
+        Ok(self
+            .kind
+            .flux_wb(finite("id_a", id_a)?, finite("iq_a", iq_a)?))
+    }
+
+    /// Electromagnetic torque (N·m) at `(id_a, iq_a)` (A).
+    fn torque(&self, id_a: f64, iq_a: f64) -> PyResult<f64> {
+        Ok(self
+            .kind
+            .torque_nm(finite("id_a", id_a)?, finite("iq_a", iq_a)?))
     }
 
     /// Loss-minimizing currents for `torque_nm` at `speed_rpm` and `vdc` (default: the
@@ -426,55 +389,28 @@ impl PyMotor {
         Ok(op.into())
     }
 
-    /// Vectorised `optimal_current` over 1-D float64 arrays of equal length (the Python
-    /// wrapper broadcasts). Releases the GIL and uses all cores.
-    fn _optimal_currents<'py>(
+    /// Vectorised `optimal_current`: arrays (or scalars) broadcast like numpy. Runs in
+    /// parallel without the GIL. Raises ValueError naming the first bad element.
+    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None))]
+    fn optimal_currents(
         &self,
-        py: Python<'py>,
-        torque_nm: PyReadonlyArray1<'py, f64>,
-        speed_rpm: PyReadonlyArray1<'py, f64>,
-        vdc: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let (t, s, v) = (
-            torque_nm.as_slice()?,
-            speed_rpm.as_slice()?,
-            vdc.as_slice()?,
-        );
-        same_len(&[t.len(), s.len(), v.len()])?;
-        let motor = self.kind.clone();
+        py: Python<'_>,
+        torque_nm: &Bound<'_, PyAny>,
+        speed_rpm: &Bound<'_, PyAny>,
+        vdc: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyOperatingPoints> {
+        let own = self.kind.drive().vdc.into_pyobject(py)?.into_any();
+        let b = broadcast::<f64>(py, "float64", &[torque_nm, speed_rpm, vdc.unwrap_or(&own)])?;
+        let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
+        let motor = &self.kind;
         let results: Result<Vec<OperatingPoint>, (usize, SolveError)> = py.detach(|| {
             (0..t.len())
                 .into_par_iter()
                 .map(|k| motor.optimal_current(t[k], s[k], v[k]).map_err(|e| (k, e)))
                 .collect()
         });
-        let ops = results.map_err(|(k, e)| PyValueError::new_err(format!("element {k}: {e}")))?;
-        let d = PyDict::new(py);
-        let col = |f: &dyn Fn(&OperatingPoint) -> f64| ops.iter().map(f).collect::<Vec<f64>>();
-        d.set_item("id", col(&|o| o.id_a).into_pyarray(py))?;
-        d.set_item("iq", col(&|o| o.iq_a).into_pyarray(py))?;
-        d.set_item("torque_nm", col(&|o| o.torque_nm).into_pyarray(py))?;
-        d.set_item("loss_w", col(&|o| o.loss.total_w).into_pyarray(py))?;
-        d.set_item("copper_w", col(&|o| o.loss.copper_w).into_pyarray(py))?;
-        d.set_item("iron_w", col(&|o| o.loss.iron_w).into_pyarray(py))?;
-        d.set_item("stray_w", col(&|o| o.loss.stray_w).into_pyarray(py))?;
-        d.set_item("voltage_v", col(&|o| o.voltage_v).into_pyarray(py))?;
-        d.set_item("current_a", col(&|o| o.current_a).into_pyarray(py))?;
-        d.set_item(
-            "feasible",
-            ops.iter()
-                .map(|o| !o.derated)
-                .collect::<Vec<bool>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "region_code",
-            ops.iter()
-                .map(|o| constraint_code(o.constraint))
-                .collect::<Vec<u8>>()
-                .into_pyarray(py),
-        )?;
-        Ok(d)
+        let ops = results.map_err(|(k, e)| element_error(k, e))?;
+        PyOperatingPoints::new(py, &ops, &b.shape)
     }
 
     /// Maximum motoring torque (N·m) at `speed_rpm` and `vdc` (default: the motor's).
@@ -487,7 +423,7 @@ impl PyMotor {
             .torque_nm)
     }
 
-    /// The maximum-torque point `(id, iq, torque_nm, region)` at `speed_rpm` and `vdc`;
+    /// The maximum-torque point `(id_a, iq_a, torque_nm, region)` at `speed_rpm` and `vdc`;
     /// region is "mtpa-circle", "circle-ellipse" or "mtpv" (paper Fig. 3).
     #[pyo3(signature = (speed_rpm, vdc = None))]
     fn max_torque_point(
@@ -502,16 +438,18 @@ impl PyMotor {
         Ok((e.id, e.iq, e.torque_nm, e.region.name()))
     }
 
-    /// Vectorised `max_torque` over equal-length float64 arrays.
-    fn _max_torques<'py>(
+    /// Vectorised `max_torque` (N·m), broadcasting like numpy; parallel, without the GIL.
+    #[pyo3(signature = (speed_rpm, vdc = None))]
+    fn max_torques<'py>(
         &self,
         py: Python<'py>,
-        speed_rpm: PyReadonlyArray1<'py, f64>,
-        vdc: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (s, v) = (speed_rpm.as_slice()?, vdc.as_slice()?);
-        same_len(&[s.len(), v.len()])?;
-        let motor = self.kind.clone();
+        speed_rpm: &Bound<'py, PyAny>,
+        vdc: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let own = self.kind.drive().vdc.into_pyobject(py)?.into_any();
+        let b = broadcast::<f64>(py, "float64", &[speed_rpm, vdc.unwrap_or(&own)])?;
+        let (s, v) = (&b.columns[0], &b.columns[1]);
+        let motor = &self.kind;
         let r: Result<Vec<f64>, (usize, SolveError)> = py.detach(|| {
             (0..s.len())
                 .into_par_iter()
@@ -523,13 +461,10 @@ impl PyMotor {
                 })
                 .collect()
         });
-        Ok(
-            r.map_err(|(k, e)| PyValueError::new_err(format!("element {k}: {e}")))?
-                .into_pyarray(py),
-        )
+        shaped(py, r.map_err(|(k, e)| element_error(k, e))?, &b.shape)
     }
 
-    /// MTPA currents `(id, iq)` (A) for `torque_nm` (ignores the voltage limit).
+    /// MTPA currents `(id_a, iq_a)` (A) for `torque_nm` (ignores the voltage limit).
     fn mtpa(&self, torque_nm: f64) -> PyResult<(f64, f64)> {
         let t = finite("torque_nm", torque_nm)?;
         self.kind
@@ -537,9 +472,9 @@ impl PyMotor {
             .ok_or_else(|| value_error(format!("{t} N·m is beyond the current limit")))
     }
 
-    /// MTPA with exact field weakening `(id, iq)` (A) for `torque_nm` at `speed_rpm` and `vdc`
-    /// (default: the motor's): the least-current point within both limits — the baseline LMC
-    /// is compared with. ValueError beyond the envelope.
+    /// MTPA with exact field weakening `(id_a, iq_a)` (A) for `torque_nm` at `speed_rpm` and
+    /// `vdc` (default: the motor's): the least-current point within both limits — the
+    /// baseline LMC is compared with. ValueError beyond the envelope.
     #[pyo3(signature = (torque_nm, speed_rpm, vdc = None))]
     fn mtpa_field_weakening(
         &self,
@@ -559,45 +494,44 @@ impl PyMotor {
         })
     }
 
-    /// Loss breakdown (W) at `(id, iq)` (A) and `speed_rpm` (eqs. 6–8).
-    fn loss(&self, id: f64, iq: f64, speed_rpm: f64) -> PyResult<PyLossBreakdown> {
+    /// Loss breakdown (W) at `(id_a, iq_a)` (A) and `speed_rpm` (eqs. 6–8).
+    fn loss(&self, id_a: f64, iq_a: f64, speed_rpm: f64) -> PyResult<PyLossBreakdown> {
         let (id, iq, s) = (
-            finite("id", id)?,
-            finite("iq", iq)?,
+            finite("id_a", id_a)?,
+            finite("iq_a", iq_a)?,
             finite("speed_rpm", speed_rpm)?,
         );
         let b = self.kind.loss(id, iq, self.kind.omega(s));
         Ok(PyLossBreakdown {
-            copper: b.copper_w,
-            iron: b.iron_w,
-            stray: b.stray_w,
-            total: b.total_w,
+            copper_w: b.copper_w,
+            iron_w: b.iron_w,
+            stray_w: b.stray_w,
+            total_w: b.total_w,
         })
     }
 
-    /// Vectorised total loss (W) over equal-length float64 arrays `(id, iq, speed_rpm)`.
-    fn _losses<'py>(
+    /// Vectorised total loss (W) at currents `(id_a, iq_a)` (A) and `speed_rpm`,
+    /// broadcasting like numpy; without the GIL.
+    fn losses<'py>(
         &self,
         py: Python<'py>,
-        id: PyReadonlyArray1<'py, f64>,
-        iq: PyReadonlyArray1<'py, f64>,
-        speed_rpm: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (a, b, s) = (id.as_slice()?, iq.as_slice()?, speed_rpm.as_slice()?);
-        same_len(&[a.len(), b.len(), s.len()])?;
-        let m = self.kind.clone();
+        id_a: &Bound<'py, PyAny>,
+        iq_a: &Bound<'py, PyAny>,
+        speed_rpm: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let b = broadcast::<f64>(py, "float64", &[id_a, iq_a, speed_rpm])?;
+        let (a, q, s) = (&b.columns[0], &b.columns[1], &b.columns[2]);
+        let m = &self.kind;
         let out: Vec<f64> = py.detach(|| {
-            a.iter()
-                .zip(b)
-                .zip(s)
-                .map(|((&i, &q), &w)| m.loss(i, q, m.omega(w)).total_w)
+            (0..a.len())
+                .map(|k| m.loss(a[k], q[k], m.omega(s[k])).total_w)
                 .collect()
         });
-        Ok(out.into_pyarray(py))
+        shaped(py, out, &b.shape)
     }
 
     /// Coefficients `(A, B, C, D, E)` of the quartic f(id) of eq. 17 (as normalised in the
-    /// paper) for `torque_nm` at `speed_rpm`.
+    /// paper) for `torque_nm` at `speed_rpm` (constant-parameter motors).
     fn quartic_coefficients(
         &self,
         torque_nm: f64,
@@ -616,49 +550,45 @@ impl PyMotor {
         Ok((q.a, q.b, q.c, q.d, q.e))
     }
 
-    /// dP/did along the torque curve (W/A) at each `id` (the quantity whose zero is the
-    /// interior optimum; f(id) of eq. 17 divided by (3p/4)³·u³).
-    fn _loss_slope<'py>(
+    /// dP/did along the torque curve (W/A) at d currents `id_a` (A, any shape): the quantity
+    /// whose zero is the interior optimum (f(id) of eq. 17 divided by (3p/4)³·u³;
+    /// constant-parameter motors).
+    fn loss_slope<'py>(
         &self,
         py: Python<'py>,
         torque_nm: f64,
         speed_rpm: f64,
-        id: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        id_a: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let motor = self.constant("loss_slope")?;
-        let m = motor.machine();
-        let k = motor.loss_coefficients(motor.omega(speed_rpm));
-        Ok(id
-            .as_slice()?
+        let (m, k) = (
+            motor.machine(),
+            motor.loss_coefficients(motor.omega(speed_rpm)),
+        );
+        let b = broadcast::<f64>(py, "float64", &[id_a])?;
+        let out = b.columns[0]
             .iter()
             .map(|&x| loss_slope_on_curve(&m, &k, torque_nm, x).0)
-            .collect::<Vec<f64>>()
-            .into_pyarray(py))
+            .collect();
+        shaped(py, out, &b.shape)
     }
 
     fn __repr__(&self) -> String {
-        match &self.kind {
-            AnyMotor::Constant(m) => {
-                let p = m.params();
-                let params: Vec<String> = Param::ALL
-                    .iter()
-                    .map(|&q| format!("{}={}", q.name(), p.get(q)))
-                    .collect();
-                format!("Motor(name={:?}, {})", self.name, params.join(", "))
-            }
-            AnyMotor::FluxMap(m) => {
-                let p = m.params();
-                format!(
-                    "Motor(name={:?}, kind='flux-map', flux_map={:?}, poles={}, rs={}, i_max={}, vdc={}, rpm_max={})",
-                    self.name,
-                    m.csv_path.display().to_string(),
-                    p.drive.poles,
-                    p.drive.rs,
-                    p.drive.i_max,
-                    p.drive.vdc,
-                    p.drive.rpm_max
-                )
-            }
-        }
+        let params: Vec<String> = match &self.kind {
+            AnyMotor::Constant(m) => Param::ALL
+                .iter()
+                .map(|&q| format!("{}={}", q.name(), m.params().get(q)))
+                .collect(),
+            AnyMotor::FluxMap(m) => FluxMapParam::ALL
+                .iter()
+                .filter_map(|&q| Some(format!("{}={}", q.name(), m.params().get(q)?)))
+                .collect(),
+        };
+        format!(
+            "Motor(name={:?}, kind='{}', {})",
+            self.name,
+            self.kind.kind_name(),
+            params.join(", ")
+        )
     }
 }

@@ -9,7 +9,8 @@ use lmc_sim::sim::{Summary, run};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::motor::{PyMotor, value_error};
+use crate::errors::value_error;
+use crate::motor::PyMotor;
 
 /// Run a scenario ("torque-steps", "envelope", "vdc-sag", "drive-cycle") with a strategy
 /// ("lmc", "mtpa", "exact") on `motor` (either kind: a flux-map motor runs on the flux-linkage

@@ -4,36 +4,14 @@ use std::path::PathBuf;
 use lmc_core::TableLayout;
 use lmc_core::fluxmap_table::FluxTableLayout;
 use lmc_io::owned::{OwnedAnyTable, OwnedFluxTable, OwnedTable};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
-use pyo3::exceptions::{PyOSError, PyValueError};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-use crate::motor::{PyMotor, io_error, same_len, value_error};
-
-/// One per-tick output of `Table.lookup`.
-#[pyclass(name = "Lookup", module = "lmc._lmc", frozen, get_all)]
-#[derive(Clone)]
-pub struct PyLookup {
-    /// d current reference (A).
-    pub id: f32,
-    /// q current reference (A).
-    pub iq: f32,
-    /// Torque the references make (N·m).
-    pub torque_nm: f32,
-    /// Flag bits (see `lmc.flag_names`).
-    pub flags: u16,
-}
-
-#[pymethods]
-impl PyLookup {
-    fn __repr__(&self) -> String {
-        format!(
-            "Lookup(id={:.4}, iq={:.4}, torque_nm={:.4}, flags={:#x})",
-            self.id, self.iq, self.torque_nm, self.flags
-        )
-    }
-}
+use crate::arrays::broadcast;
+use crate::errors::{io_error, os_error, value_error};
+use crate::motor::PyMotor;
+use crate::results::{PyLookup, PyLookups};
 
 /// The flash table of a motor and its per-tick lookup (f32, run-time Vdc correction): the
 /// constant-parameter table, or a flux-map motor's ([`lmc_core::fluxmap_table`]).
@@ -129,63 +107,28 @@ impl PyTable {
     /// Current references for `torque_nm` at `speed_rpm` and DC-link voltage `vdc` — the
     /// firmware's per-tick path. Never raises: invalid inputs are saturated and flagged.
     fn lookup(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> PyLookup {
-        let c = self.lookup_one(torque_nm as f32, speed_rpm as f32, vdc as f32);
-        PyLookup {
-            id: c.id_a,
-            iq: c.iq_a,
-            torque_nm: c.torque_nm,
-            flags: c.flags.bits(),
-        }
+        self.lookup_one(torque_nm as f32, speed_rpm as f32, vdc as f32)
+            .into()
     }
 
-    /// Vectorised lookup over equal-length float32 arrays; returns (id, iq, torque_nm,
-    /// flags). Releases the GIL.
-    #[allow(clippy::type_complexity)]
-    fn _lookup_many<'py>(
+    /// Vectorised `lookup` (float32, broadcasting like numpy, parallel without the GIL).
+    /// Never raises for bad values: they are saturated and flagged as on the firmware path.
+    fn lookup_many(
         &self,
-        py: Python<'py>,
-        torque_nm: PyReadonlyArray1<'py, f32>,
-        speed_rpm: PyReadonlyArray1<'py, f32>,
-        vdc: PyReadonlyArray1<'py, f32>,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f32>>,
-        Bound<'py, PyArray1<f32>>,
-        Bound<'py, PyArray1<f32>>,
-        Bound<'py, PyArray1<u16>>,
-    )> {
-        let (t, s, v) = (
-            torque_nm.as_slice()?,
-            speed_rpm.as_slice()?,
-            vdc.as_slice()?,
-        );
-        same_len(&[t.len(), s.len(), v.len()])?;
-        let n = t.len();
-        let (mut id, mut iq, mut torque, mut flags) =
-            (vec![0f32; n], vec![0f32; n], vec![0f32; n], vec![0u16; n]);
-        py.detach(|| {
-            const CHUNK: usize = 4096;
-            id.par_chunks_mut(CHUNK)
-                .zip(iq.par_chunks_mut(CHUNK))
-                .zip(torque.par_chunks_mut(CHUNK))
-                .zip(flags.par_chunks_mut(CHUNK))
-                .enumerate()
-                .for_each(|(c, (((id, iq), torque), flags))| {
-                    for k in 0..id.len() {
-                        let g = c * CHUNK + k;
-                        let r = self.lookup_one(t[g], s[g], v[g]);
-                        id[k] = r.id_a;
-                        iq[k] = r.iq_a;
-                        torque[k] = r.torque_nm;
-                        flags[k] = r.flags.bits();
-                    }
-                });
+        py: Python<'_>,
+        torque_nm: &Bound<'_, PyAny>,
+        speed_rpm: &Bound<'_, PyAny>,
+        vdc: &Bound<'_, PyAny>,
+    ) -> PyResult<PyLookups> {
+        let b = broadcast::<f32>(py, "float32", &[torque_nm, speed_rpm, vdc])?;
+        let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
+        let commands: Vec<lmc_core::Command> = py.detach(|| {
+            (0..t.len())
+                .into_par_iter()
+                .map(|k| self.lookup_one(t[k], s[k], v[k]))
+                .collect()
         });
-        Ok((
-            id.into_pyarray(py),
-            iq.into_pyarray(py),
-            torque.into_pyarray(py),
-            flags.into_pyarray(py),
-        ))
+        PyLookups::new(py, &commands, &b.shape)
     }
 
     /// Write the binary firmware image (`table.bin`: format version 2 with the kind tag),
@@ -198,10 +141,10 @@ impl PyTable {
     /// CRC-32, values); a version-1 constant-parameter image reads too.
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
-        let bytes = std::fs::read(&path)
-            .map_err(|e| PyOSError::new_err(format!("{}: cannot read: {e}", path.display())))?;
+        let bytes =
+            std::fs::read(&path).map_err(|e| os_error(&path, format!("cannot read: {e}")))?;
         let owned = OwnedAnyTable::from_image(&bytes)
-            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+            .map_err(|e| value_error(format!("{}: {e}", path.display())))?;
         Ok(PyTable { owned })
     }
 

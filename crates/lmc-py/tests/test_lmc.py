@@ -82,8 +82,8 @@ def test_optimal_current_matches_brute_force(params, rpm, frac, vdc):
     assert op.feasible
     assert abs(op.torque_nm - t) < 1e-9 * max(t, 1)
     assert op.loss_w <= loss_bf * (1 + 1e-9)
-    assert abs(op.id - id_bf) < 0.02
-    assert abs(op.loss_w - loss_np(params, op.id, op.iq, rpm)) < 1e-9 * op.loss_w
+    assert abs(op.id_a - id_bf) < 0.02
+    assert abs(op.loss_w - loss_np(params, op.id_a, op.iq_a, rpm)) < 1e-9 * op.loss_w
 
 
 def test_max_torque_matches_current_plane_search_and_issue_values():
@@ -122,8 +122,8 @@ def test_mtpa_and_loss():
     k = np.argmin(ids ** 2 + iqs ** 2)
     assert abs(id - ids[k]) < 0.01 and abs(4.5 * iq * (P["psi_m"] + (P["ld"] - P["lq"]) * id) - 100) < 1e-9
     b = m.loss(-100.0, 150.0, 3000.0)
-    assert abs(b.total - loss_np(P, -100.0, 150.0, 3000.0)) < 1e-9
-    assert abs(b.copper + b.iron + b.stray - b.total) < 1e-9
+    assert abs(b.total_w - loss_np(P, -100.0, 150.0, 3000.0)) < 1e-9
+    assert abs(b.copper_w + b.iron_w + b.stray_w - b.total_w) < 1e-9
 
 
 def test_vectorised_forms_broadcast_and_match_scalar():
@@ -131,11 +131,11 @@ def test_vectorised_forms_broadcast_and_match_scalar():
     t = np.array([[10.0], [50.0], [120.0]])
     s = np.array([1000.0, 4000.0])
     r = m.optimal_currents(t, s, 230.0)
-    assert r.id.shape == (3, 2)
+    assert r.id_a.shape == (3, 2)
     for i in range(3):
         for j in range(2):
             op = m.optimal_current(t[i, 0], s[j], 230.0)
-            assert r.id[i, j] == op.id and r.loss_w[i, j] == op.loss_w
+            assert r.id_a[i, j] == op.id_a and r.loss_w[i, j] == op.loss_w
             assert lmc.REGIONS[r.region_code[i, j]] == op.region
     with pytest.raises(ValueError, match="element 1"):
         m.optimal_currents([1.0, float("nan")], 1000.0)
@@ -148,7 +148,7 @@ def test_table_lookup_limits_flags_and_vectorised():
     assert tab.nbytes == 8448 and tab.id_a.shape == (64, 32)
     a = tab.lookup(80.0, 3000.0, 240.0)
     b = tab.lookup(80.0, 3000.0, 210.0)
-    assert a.flags == 0 and b.flags & lmc.FLAG_VOLTAGE_LIMITED and b.id < a.id
+    assert a.flags == 0 and b.flags & lmc.FLAG_VOLTAGE_LIMITED and b.id_a < a.id_a
     assert abs(b.torque_nm - 80.0) < 0.08
     rng = np.random.default_rng(5)
     n = 20000
@@ -156,12 +156,12 @@ def test_table_lookup_limits_flags_and_vectorised():
     S = rng.uniform(-11000, 11000, n)
     V = rng.uniform(140, 240, n)
     r = tab.lookup_many(T, S, V)
-    id, iq = r.id.astype(float), r.iq.astype(float)
+    id, iq = r.id_a.astype(float), r.iq_a.astype(float)
     assert np.all(np.isfinite(id)) and np.all(np.isfinite(iq))
     assert np.all(feasible_np(P, id, iq, S.astype(np.float32).astype(float), V.astype(np.float32).astype(float) * (1 + 1e-9)))
     k = 123
     one = tab.lookup(T[k], S[k], V[k])
-    assert (one.id, one.iq, one.flags) == (r.id[k], r.iq[k], r.flags[k])
+    assert (one.id_a, one.iq_a, one.flags) == (r.id_a[k], r.iq_a[k], r.flags[k])
     bad = tab.lookup(float("nan"), 1000.0, 240.0)
     assert "TORQUE_INVALID" in lmc.flag_names(bad.flags) and bad.torque_nm == 0.0
     bad = tab.lookup(50.0, 1000.0, -5.0)
@@ -198,10 +198,10 @@ def test_quartic_coefficients_root_is_the_optimum():
     m = lmc.Motor.strong_iron()
     A, B, C, D, E = m.quartic_coefficients(100.0, 3000.0)
     op = m.optimal_current(100.0, 3000.0, 1e6)  # no voltage limit: the interior optimum
-    f = np.polyval([A, B, C, D, E], op.id)
+    f = np.polyval([A, B, C, D, E], op.id_a)
     scale = abs(A) * 400 ** 4 + abs(E)
     assert abs(f) < 1e-9 * scale
-    assert abs(m.loss_slope(100.0, 3000.0, [op.id])[0]) < 1e-6
+    assert abs(m.loss_slope(100.0, 3000.0, [op.id_a])[0]) < 1e-6
 
 
 @pytest.mark.parametrize("args", [[], ["--motor", os.path.join(REPO, "motors", "strong-iron.toml")]])
@@ -385,9 +385,9 @@ def test_flux_map_motor_from_toml_has_the_same_methods():
     assert op.voltage_v <= 400.0 / math.sqrt(3) * (1 + 1e-9)
     # LMC never loses more than MTPA with exact field weakening.
     id, iq = m.mtpa_field_weakening(40.0, 6000.0)
-    assert op.loss_w <= m.loss(id, iq, 6000.0).total * (1 + 1e-9)
+    assert op.loss_w <= m.loss(id, iq, 6000.0).total_w * (1 + 1e-9)
     r = m.optimal_currents([50.0, 20.0], [3000.0, 9000.0])
-    assert r.id.shape == (2,) and np.all(r.feasible)
+    assert r.id_a.shape == (2,) and np.all(r.feasible)
     with pytest.raises(ValueError, match="flux-map"):
         m.quartic_coefficients(10.0, 1000.0)
     # The simulator's flux-map plant: the paper's measured loss closes on the model's.
@@ -522,7 +522,7 @@ def test_flux_maps_with_some_loss_columns(tmp_path):
     base = dict(rs=0.02, poles=8, i_max=200.0, vdc=400.0, rpm_max=12000.0, loss_ref_rpm=3000.0)
     a = lmc.Motor.from_flux_map(part, **base)
     b = lmc.Motor.from_flux_map(full, **base)
-    ia, ib = a.loss(-80.0, 120.0, 3000.0).iron, b.loss(-80.0, 120.0, 3000.0).iron
+    ia, ib = a.loss(-80.0, 120.0, 3000.0).iron_w, b.loss(-80.0, 120.0, 3000.0).iron_w
     j, i = list(full.iq_a).index(120.0), list(full.id_a).index(-80.0)
     assert abs(ib - ia - full.losses_w["p_magnet_w"][j, i]) < 1e-9 * ib
     with pytest.raises(ValueError, match="losses_w"):
@@ -556,25 +556,25 @@ def test_flux_map_table_generates_looks_up_saves_and_loads(tmp_path):
         c = tab.lookup(t, s, 400.0)
         op = m.optimal_current(t, s)
         assert abs(c.torque_nm - t) < 5e-3 * abs(t), (c, op)
-        assert math.hypot(c.id, c.iq) <= 200.0 * (1 + 1e-6)
-        assert m.loss(c.id, c.iq, s).total <= op.loss_w * 1.02
+        assert math.hypot(c.id_a, c.iq_a) <= 200.0 * (1 + 1e-6)
+        assert m.loss(c.id_a, c.iq_a, s).total_w <= op.loss_w * 1.02
     # At 60 % Vdc the voltage limit holds (checked on the map's own fluxes).
     c = tab.lookup(40.0, 7000.0, 240.0)
-    pd, pq = m.flux(c.id, c.iq)
+    pd, pq = m.flux(c.id_a, c.iq_a)
     assert m.omega(7000.0) * math.hypot(pd, pq) <= 240.0 / math.sqrt(3) * 1.005
     assert c.flags & lmc.FLAG_VOLTAGE_LIMITED
     # Beyond the envelope: derated to it, flagged, on the map's own torque.
     d = tab.lookup(-1000.0, 3000.0, 400.0)
-    assert d.flags & lmc.FLAG_DERATED and abs(d.torque_nm - m.torque(d.id, d.iq)) < 1e-3 * abs(d.torque_nm)
+    assert d.flags & lmc.FLAG_DERATED and abs(d.torque_nm - m.torque(d.id_a, d.iq_a)) < 1e-3 * abs(d.torque_nm)
     assert abs(abs(d.torque_nm) - m.max_torque(3000.0)) < 0.01 * m.max_torque(3000.0)
     bad = tab.lookup(float("nan"), 1000.0, 400.0)
-    assert bad.flags & lmc.FLAG_TORQUE_INVALID and math.isfinite(bad.id)
+    assert bad.flags & lmc.FLAG_TORQUE_INVALID and math.isfinite(bad.id_a)
     tab.save(tmp_path / "t.bin")
     again = lmc.Table.load(tmp_path / "t.bin")
     assert again.kind == "flux-map"
     r1 = tab.lookup_many([100.0, 40.0], [2000.0, 7000.0], [400.0, 240.0])
     r2 = again.lookup_many([100.0, 40.0], [2000.0, 7000.0], [400.0, 240.0])
-    assert np.array_equal(r1.id, r2.id) and np.array_equal(r1.flags, r2.flags)
+    assert np.array_equal(r1.id_a, r2.id_a) and np.array_equal(r1.flags, r2.flags)
     raw = bytearray(open(tmp_path / "t.bin", "rb").read())
     raw[300] ^= 1
     open(tmp_path / "bad.bin", "wb").write(bytes(raw))

@@ -1,13 +1,24 @@
-"""Type stubs of the native module ``lmc._lmc``. SI units: A (peak), V, N·m, rpm, W."""
+"""Type stubs of the native module ``lmc._lmc``. SI units: A (peak), V, N·m, rpm, W.
+
+Checked against the module by ``python -m mypy.stubtest lmc._lmc`` in the test command."""
 from os import PathLike
-from typing import Optional, Union
+from typing import Any, Optional, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
-PARAMETERS: list[tuple[str, str, str]]  # (name, unit, meaning) of every Motor parameter
+__all__ = [
+    "Motor", "OperatingPoint", "OperatingPoints", "LossBreakdown", "Table", "Lookup", "Lookups",
+    "flag_names", "simulate", "SIMULATE_KEYS", "FLAG_TORQUE_INVALID", "FLAG_SPEED_INVALID",
+    "FLAG_VDC_INVALID", "FLAG_SPEED_BEYOND_TABLE", "FLAG_VOLTAGE_LIMITED", "FLAG_CURRENT_LIMITED",
+    "FLAG_DERATED", "FLAG_UNREACHABLE", "FLAG_FALLBACK", "PARAMETERS", "FLUX_MAP_PARAMETERS",
+    "REGIONS", "__version__",
+]
+PARAMETERS: list[tuple[str, str, str]]  # (name, unit, meaning) of every constant-parameter Motor parameter
+FLUX_MAP_PARAMETERS: list[tuple[str, str, str, Optional[float]]]  # (name, unit, meaning, default) of Motor.from_flux_map
 REGIONS: list[str]  # names of the active-constraint codes
+SIMULATE_KEYS: list[str]  # every key of simulate()'s result, in order
 FLAG_TORQUE_INVALID: int
 FLAG_SPEED_INVALID: int
 FLAG_VDC_INVALID: int
@@ -21,42 +32,103 @@ FLAG_FALLBACK: int
 def flag_names(flags: int) -> list[str]:
     """Names of the flag bits set in ``flags``."""
 
-SIMULATE_KEYS: list[str]  # every key of simulate()'s result, in order
-
-def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Optional["Motor"] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None) -> dict:
+def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Optional[Motor] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None) -> dict[str, Any]:
     """Run an lmc-sim scenario; energies in J. ``vdc`` (V): a stiff DC link at that voltage
     (default: the fuel-cell stack on drive cycles, the motor's vdc elsewhere). Cycle, vehicle
     and stack data are built in unless ``data_dir`` is given. With ``out``, log to MCAP."""
 
+@final
 class OperatingPoint:
     """Loss-minimizing operating point."""
-    id: float  # d current (A)
-    iq: float  # q current (A)
-    torque_nm: float  # torque achieved (N·m)
-    requested_torque_nm: float
-    loss_w: float
-    copper_w: float
-    iron_w: float
-    stray_w: float
-    voltage_v: float  # peak phase voltage (V)
-    current_a: float  # peak current (A)
-    feasible: bool  # False: derated to the envelope
-    region: str  # "interior", "voltage", "current", "voltage+current"
+    @property
+    def id_a(self) -> float: ...  # d current (A)
+    @property
+    def iq_a(self) -> float: ...  # q current (A)
+    @property
+    def torque_nm(self) -> float: ...  # torque achieved (N·m)
+    @property
+    def requested_torque_nm(self) -> float: ...
+    @property
+    def loss_w(self) -> float: ...
+    @property
+    def copper_w(self) -> float: ...
+    @property
+    def iron_w(self) -> float: ...
+    @property
+    def stray_w(self) -> float: ...
+    @property
+    def voltage_v(self) -> float: ...  # peak phase voltage (V)
+    @property
+    def current_a(self) -> float: ...  # peak current (A)
+    @property
+    def feasible(self) -> bool: ...  # False: derated to the envelope
+    @property
+    def region(self) -> str: ...  # "interior", "voltage", "current", "voltage+current"
 
+@final
+class OperatingPoints:
+    """Vectorised result of ``Motor.optimal_currents`` (arrays of the broadcast shape)."""
+    @property
+    def id_a(self) -> np.ndarray: ...
+    @property
+    def iq_a(self) -> np.ndarray: ...
+    @property
+    def torque_nm(self) -> np.ndarray: ...
+    @property
+    def loss_w(self) -> np.ndarray: ...
+    @property
+    def copper_w(self) -> np.ndarray: ...
+    @property
+    def iron_w(self) -> np.ndarray: ...
+    @property
+    def stray_w(self) -> np.ndarray: ...
+    @property
+    def voltage_v(self) -> np.ndarray: ...
+    @property
+    def current_a(self) -> np.ndarray: ...
+    @property
+    def feasible(self) -> np.ndarray: ...
+    @property
+    def region_code(self) -> np.ndarray: ...  # index into lmc.REGIONS
+
+@final
 class LossBreakdown:
-    copper: float
-    iron: float
-    stray: float
-    total: float
+    @property
+    def copper_w(self) -> float: ...
+    @property
+    def iron_w(self) -> float: ...
+    @property
+    def stray_w(self) -> float: ...
+    @property
+    def total_w(self) -> float: ...
 
+@final
 class Lookup:
-    id: float
-    iq: float
-    torque_nm: float
-    flags: int
+    @property
+    def id_a(self) -> float: ...
+    @property
+    def iq_a(self) -> float: ...
+    @property
+    def torque_nm(self) -> float: ...
+    @property
+    def flags(self) -> int: ...
 
+@final
+class Lookups:
+    """Vectorised result of ``Table.lookup_many`` (float32 arrays, flags uint16)."""
+    @property
+    def id_a(self) -> np.ndarray: ...
+    @property
+    def iq_a(self) -> np.ndarray: ...
+    @property
+    def torque_nm(self) -> np.ndarray: ...
+    @property
+    def flags(self) -> np.ndarray: ...
+
+@final
 class Motor:
-    def __init__(self, *, ld: float, lq: float, rs: float, psi_m: float, poles: int, i_max: float, vdc: float, c_fe: float, c_str: float, gamma: float, rpm_max: float, voltage_model: str = "no-ohmic-drop", name: str = "custom") -> None: ...
+    def __new__(cls, **kwargs: Any) -> Motor:
+        """Keywords: every name of ``PARAMETERS`` (required), ``voltage_model``, ``name``."""
     @staticmethod
     def paper() -> Motor: ...
     @staticmethod
@@ -66,21 +138,24 @@ class Motor:
         """A motor from its TOML text and (flux-map kind) its map's CSV text."""
     def to_texts(self) -> tuple[str, Optional[str]]:
         """``(toml, csv)``: the motor as plain text (csv None for constant parameters)."""
-    def __reduce__(self) -> tuple: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __reduce__(self) -> tuple[Any, tuple[str, Optional[str]]]: ...
+    def __eq__(self, other: object, /) -> bool: ...
     def __hash__(self) -> int: ...
     @staticmethod
     def from_toml(path: Union[str, PathLike[str]]) -> Motor: ...
     @staticmethod
     def from_toml_str(text: str, base_dir: Optional[Union[str, PathLike[str]]] = None) -> Motor: ...
     @staticmethod
-    def from_flux_map(fm: "lmc.FluxMap", *, rs: float, poles: int, i_max: float, vdc: float, rpm_max: float, name: str = "fluxmap", c_str: float = 0.0, loss_ref_rpm: Optional[float] = None, hyst_exponent: float = 1.0, eddy_exponent: float = 2.0, magnet_exponent: float = 2.0, c_fe: Optional[float] = None, gamma: Optional[float] = None, voltage_model: Optional[str] = None) -> Motor: ...  # type: ignore[name-defined]
-    kind: str  # "constant" or "flux-map"
-    def flux(self, id: float, iq: float) -> tuple[float, float]: ...
-    def torque(self, id: float, iq: float) -> float: ...
-    def mtpa_field_weakening(self, torque_nm: float, speed_rpm: float, vdc: Optional[float] = None) -> tuple[float, float]: ...
-    def to_toml(self) -> str: ...
-    name: str
+    def from_flux_map(fm: Any, *, name: str = "fluxmap", voltage_model: Optional[str] = None, **kwargs: Any) -> Motor:
+        """Keywords: the names of ``FLUX_MAP_PARAMETERS``."""
+    @property
+    def kind(self) -> str: ...  # "constant" or "flux-map"
+    @property
+    def name(self) -> str: ...
+    @property
+    def voltage_model(self) -> str: ...
+    # The parameters of PARAMETERS (constant kind) or FLUX_MAP_PARAMETERS (flux-map kind),
+    # read through __getattr__; those the motor's kind lacks raise AttributeError.
     ld: float
     lq: float
     rs: float
@@ -92,33 +167,50 @@ class Motor:
     c_str: float
     gamma: float
     rpm_max: float
-    voltage_model: str
+    loss_ref_rpm: float
+    hyst_exponent: float
+    eddy_exponent: float
+    magnet_exponent: float
+    def flux(self, id_a: float, iq_a: float) -> tuple[float, float]: ...
+    def torque(self, id_a: float, iq_a: float) -> float: ...
+    def mtpa_field_weakening(self, torque_nm: float, speed_rpm: float, vdc: Optional[float] = None) -> tuple[float, float]: ...
+    def to_toml(self) -> str: ...
     def omega(self, speed_rpm: float) -> float: ...
     def optimal_current(self, torque_nm: float, speed_rpm: float, vdc: Optional[float] = None) -> OperatingPoint: ...
-    def optimal_currents(self, torque_nm: npt.ArrayLike, speed_rpm: npt.ArrayLike, vdc: Optional[npt.ArrayLike] = None) -> "lmc.OperatingPoints": ...  # type: ignore[name-defined]
+    def optimal_currents(self, torque_nm: npt.ArrayLike, speed_rpm: npt.ArrayLike, vdc: Optional[npt.ArrayLike] = None) -> OperatingPoints: ...
     def max_torque(self, speed_rpm: float, vdc: Optional[float] = None) -> float: ...
     def max_torques(self, speed_rpm: npt.ArrayLike, vdc: Optional[npt.ArrayLike] = None) -> np.ndarray: ...
     def max_torque_point(self, speed_rpm: float, vdc: Optional[float] = None) -> tuple[float, float, float, str]: ...
     def mtpa(self, torque_nm: float) -> tuple[float, float]: ...
-    def loss(self, id: float, iq: float, speed_rpm: float) -> LossBreakdown: ...
-    def losses(self, id: npt.ArrayLike, iq: npt.ArrayLike, speed_rpm: npt.ArrayLike) -> np.ndarray: ...
+    def loss(self, id_a: float, iq_a: float, speed_rpm: float) -> LossBreakdown: ...
+    def losses(self, id_a: npt.ArrayLike, iq_a: npt.ArrayLike, speed_rpm: npt.ArrayLike) -> np.ndarray: ...
     def quartic_coefficients(self, torque_nm: float, speed_rpm: float) -> tuple[float, float, float, float, float]: ...
-    def loss_slope(self, torque_nm: float, speed_rpm: float, id: npt.ArrayLike) -> np.ndarray: ...
+    def loss_slope(self, torque_nm: float, speed_rpm: float, id_a: npt.ArrayLike) -> np.ndarray: ...
 
+@final
 class Table:
     @staticmethod
-    def generate(motor: Motor, *, n_speed: int = 64, n_torque: int = 32) -> Table: ...
+    def generate(motor: Motor, *, n_speed: Optional[int] = None, n_torque: Optional[int] = None) -> Table: ...
     @staticmethod
     def load(path: Union[str, PathLike[str]]) -> Table: ...
     def save(self, path: Union[str, PathLike[str]]) -> None: ...
     def lookup(self, torque_nm: float, speed_rpm: float, vdc: float) -> Lookup: ...
-    def lookup_many(self, torque_nm: npt.ArrayLike, speed_rpm: npt.ArrayLike, vdc: npt.ArrayLike) -> "lmc.Lookups": ...  # type: ignore[name-defined]
-    tmax_nm: np.ndarray
-    id_a: np.ndarray
-    speed_rpm: np.ndarray
-    n_speed: int
-    n_torque: int
-    vdc: float
-    rpm_max: float
-    nbytes: int
-    kind: str  # "constant" or "flux-map"
+    def lookup_many(self, torque_nm: npt.ArrayLike, speed_rpm: npt.ArrayLike, vdc: npt.ArrayLike) -> Lookups: ...
+    @property
+    def tmax_nm(self) -> np.ndarray: ...
+    @property
+    def id_a(self) -> np.ndarray: ...
+    @property
+    def speed_rpm(self) -> np.ndarray: ...
+    @property
+    def n_speed(self) -> int: ...
+    @property
+    def n_torque(self) -> int: ...
+    @property
+    def vdc(self) -> float: ...
+    @property
+    def rpm_max(self) -> float: ...
+    @property
+    def nbytes(self) -> int: ...
+    @property
+    def kind(self) -> str: ...  # "constant" or "flux-map"

@@ -1,5 +1,5 @@
 """Flux maps of saturated machines: read, write and import them, and make an
-:class:`lmc.Motor` of one.
+:class:`lmc.Motor` of one (``lmc.Motor.from_flux_map(fm, **constants)``).
 
 Conventions as everywhere in lmc: peak dq amplitudes, d axis on the magnet, SI units. Grids are
 iq-major: ``psi_d_wb[j, i]`` is the value at ``(id_a[i], iq_a[j])``.
@@ -195,43 +195,4 @@ class FluxMap:
         return (np.gradient(self.psi_d_wb, self.id_a, axis=1), np.gradient(self.psi_q_wb, self.iq_a, axis=0))
 
 
-def motor_from_flux_map(
-    fm: FluxMap,
-    *,
-    rs: float,
-    poles: int,
-    i_max: float,
-    vdc: float,
-    rpm_max: float,
-    name: str = "fluxmap",
-    c_str: float = 0.0,
-    loss_ref_rpm: Optional[float] = None,
-    hyst_exponent: float = 1.0,
-    eddy_exponent: float = 2.0,
-    magnet_exponent: float = 2.0,
-    c_fe: Optional[float] = None,
-    gamma: Optional[float] = None,
-    voltage_model: Optional[str] = None,
-):
-    """An :class:`lmc.Motor` of a flux map and the constants a map does not hold (validated
-    exactly as a ``tablegen`` flux-map motor file: every error is a ``ValueError``)."""
-    from . import Motor
-
-    lines = [f"name = {name!r}", 'flux_map = "map.csv"', f"poles = {int(poles)}"]
-    lines += [f"{k} = {float(v)!r}" for k, v in (("rs", rs), ("i_max", i_max), ("vdc", vdc), ("rpm_max", rpm_max), ("c_str", c_str))]
-    if fm.losses_w:
-        ref = loss_ref_rpm if loss_ref_rpm is not None else fm.loss_ref_rpm
-        if ref is None:
-            raise ValueError("the map has loss columns: give `loss_ref_rpm` (their speed, rpm)")
-        lines += [f"loss_ref_rpm = {float(ref)!r}", f"hyst_exponent = {float(hyst_exponent)!r}", f"eddy_exponent = {float(eddy_exponent)!r}", f"magnet_exponent = {float(magnet_exponent)!r}"]
-    else:
-        if c_fe is None or gamma is None:
-            raise ValueError("a map without loss columns needs `c_fe` and `gamma` (eq. 7 on the map's flux)")
-        lines += [f"c_fe = {float(c_fe)!r}", f"gamma = {float(gamma)!r}"]
-    if voltage_model is not None:
-        lines.append(f"voltage_model = {voltage_model!r}")
-    toml = "\n".join(lines).replace("'", '"') + "\n"
-    return Motor.from_texts(toml, fm.to_csv())
-
-
-__all__ = ["FluxMap", "LOSS_COLUMNS", "motor_from_flux_map"]
+__all__ = ["FluxMap", "LOSS_COLUMNS"]

@@ -39,7 +39,7 @@ def f_zero_crossing(motor: Motor, speed_rpm: float, torques_nm: Sequence[float],
     for t in torques_nm:
         ax.plot(ids, motor.loss_slope(t, speed_rpm, ids), label=f"{t:g} N·m")
         op = motor.optimal_current(t, speed_rpm, 1e6)  # interior optimum: no voltage limit
-        ax.plot([op.id], [0.0], "kx")
+        ax.plot([op.id_a], [0.0], "kx")
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set(xlabel="id (A)", ylabel="dP/did along the torque curve (W/A)", title=f"zero crossing of f(id), {speed_rpm:g} rpm")
     ax.legend(fontsize=8)
@@ -56,7 +56,7 @@ def loss_along_torque_curves(motor: Motor, speed_rpm: float, torques_nm: Sequenc
         ok = np.hypot(ids, iq) <= 1.5 * motor.i_max
         ax.plot(ids[ok], motor.losses(ids[ok], iq[ok], speed_rpm), label=f"{t:g} N·m")
         op = motor.optimal_current(t, speed_rpm, 1e6)
-        ax.plot([op.id], [op.loss_w], "kx")
+        ax.plot([op.id_a], [op.loss_w], "kx")
     ax.set(xlabel="id (A)", ylabel="loss (W)", title=f"loss along constant-torque curves, {speed_rpm:g} rpm")
     ax.legend(fontsize=8)
     return ax
@@ -82,7 +82,7 @@ def current_plane(motor: Motor, speed_rpm: float, torques_nm: Sequence[float], v
         for vdc in vdcs:
             if t <= motor.max_torque(speed_rpm, vdc):
                 op = motor.optimal_current(t, speed_rpm, vdc)
-                ax.plot([op.id], [op.iq], "kx" if op.region == "interior" else "ko", ms=5)
+                ax.plot([op.id_a], [op.iq_a], "kx" if op.region == "interior" else "ko", ms=5)
     ax.set(xlabel="id (A)", ylabel="iq (A)", xlim=(-1.1 * motor.i_max, 0.3 * motor.i_max), ylim=(0, 1.1 * motor.i_max), title=f"current plane, {speed_rpm:g} rpm")
     ax.set_aspect("equal")
     ax.legend(fontsize=7, loc="upper right")
@@ -116,7 +116,7 @@ def optimal_vs_torque(motor: Motor, speeds_rpm: Sequence[float] = (1000, 3000, 6
         tmax = motor.max_torque(s, vdc)
         t = np.linspace(0, tmax, 60)
         r = motor.optimal_currents(t, s, vdc)
-        ax.plot(r.id, r.iq, "-", label=f"LMC {s:g} rpm")
+        ax.plot(r.id_a, r.iq_a, "-", label=f"LMC {s:g} rpm")
     t = np.linspace(0, motor.max_torque(0.0, vdc), 60)
     mtpa = np.array([motor.mtpa(x) for x in t])
     ax.plot(mtpa[:, 0], mtpa[:, 1], "k--", label="MTPA")
@@ -255,7 +255,7 @@ def loss_difference_map(motor: Motor, vdc: Optional[float] = None, n_speed: int 
                     id, iq = motor.mtpa_field_weakening(t, s, vdc)
                 except ValueError:
                     continue
-                diff[j, i] = lmc_loss - motor.loss(id, iq, s).total
+                diff[j, i] = lmc_loss - motor.loss(id, iq, s).total_w
     cs = ax.contourf(speeds, torques, diff, levels=20, cmap="viridis")
     ax.figure.colorbar(cs, ax=ax, label="LMC − MTPA loss (W)")
     ax.plot(speeds, tmax, "k", lw=1)
