@@ -58,14 +58,18 @@ fn shipped_flux_map_vectors_match_the_host_lookup_and_the_table_is_tablegens() {
         env!("CARGO_MANIFEST_DIR"),
         "/data/flux-maps/pm270l8/pm270l8.toml"
     );
-    let lmc_tablegen::lmc_io::MotorSpec::FluxMap(m) =
+    let lmc_tablegen::lmc_io::AnyMotor::FluxMap(m) =
         lmc_tablegen::lmc_io::load_motor_spec(std::path::Path::new(path)).unwrap()
     else {
         panic!("a flux-map motor")
     };
-    let fresh = lmc_tablegen::fluxmap_table::PerTickTable::fill(m.motor()).unwrap();
+    let fresh = lmc_tablegen::lmc_io::owned::OwnedFluxTable::generate(
+        m.motor(),
+        lmc_core::fluxmap_table::FluxTableLayout::DEFAULT,
+    )
+    .unwrap();
     let committed = fluxmap::FLUX_ARRAYS;
-    for (k, (a, b)) in fresh.arrays().iter().zip(committed).enumerate() {
+    for (k, (a, b)) in fresh.data().arrays.iter().zip(committed).enumerate() {
         assert!(
             a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
             "array {k} differs"

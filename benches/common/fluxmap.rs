@@ -5,7 +5,7 @@ use lmc::core::Flags;
 use lmc::core::fluxmap_solver::max_torque;
 use lmc::core::fluxmap_table::FluxTable;
 use lmc_tablegen::lmc_io::owned::OwnedFluxTable;
-use lmc_tablegen::lmc_io::{MotorSpec, NamedFluxMapMotor, load_motor_spec};
+use lmc_tablegen::lmc_io::{AnyMotor, NamedFluxMapMotor, load_motor_spec};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 /// `(torque_nm, speed_rpm, vdc)` inputs.
@@ -18,8 +18,8 @@ pub fn pm270l8() -> &'static NamedFluxMapMotor {
         "/data/flux-maps/pm270l8/pm270l8.toml"
     );
     match load_motor_spec(std::path::Path::new(path)).expect("the committed map loads") {
-        MotorSpec::FluxMap(m) => Box::leak(Box::new(m)),
-        MotorSpec::Constant(_) => panic!("pm270l8.toml is a flux-map motor"),
+        AnyMotor::FluxMap(m) => Box::leak(Box::new(m)),
+        AnyMotor::Constant(_) => panic!("pm270l8.toml is a flux-map motor"),
     }
 }
 

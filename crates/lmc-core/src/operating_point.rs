@@ -41,7 +41,7 @@ impl ActiveConstraint {
     }
 }
 
-/// The loss-minimizing operating point of [`optimal_current`].
+/// The loss-minimizing operating point of [`crate::MachineModel::optimal_current`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OperatingPoint {
     /// d current (A, peak).

@@ -1,8 +1,9 @@
-//! A motor of either kind — constant parameters (the paper's model) or a flux map — behind
-//! one set of solver calls, so `lmc.Motor` and the simulator treat both the same.
+//! A motor of either kind — constant parameters (the paper's model) or a flux map — with its
+//! name, behind the machine seam, so `tablegen`, the simulator and `lmc.Motor` treat both the
+//! same; what a motor file of either kind reads into.
 use std::sync::Arc;
 
-use crate::{Error, MotorSpec, NamedFluxMapMotor};
+use crate::{Error, NamedFluxMapMotor, NamedMotor};
 use lmc_core::model::FluxAndInductance;
 use lmc_core::operating_point::{EnvelopePoint, OperatingPoint};
 use lmc_core::{DriveParams, LossBreakdown, MachineModel, Motor, SolveError};
@@ -11,18 +12,19 @@ use lmc_core::{DriveParams, LossBreakdown, MachineModel, Motor, SolveError};
 /// `motor.optimal_current(..)`, `motor.drive().vdc`, … whatever the kind.
 #[derive(Clone, Debug)]
 pub enum AnyMotor {
-    /// Constant Ld, Lq, ψm.
-    Constant(Motor),
-    /// A flux map, shared.
+    /// Constant Ld, Lq, ψm, with its name.
+    Constant(NamedMotor),
+    /// A flux map with its name, shared.
     FluxMap(Arc<NamedFluxMapMotor>),
 }
 
-impl From<MotorSpec> for AnyMotor {
-    fn from(spec: MotorSpec) -> Self {
-        match spec {
-            MotorSpec::Constant(m) => AnyMotor::Constant(m.motor),
-            MotorSpec::FluxMap(m) => AnyMotor::FluxMap(Arc::new(m)),
-        }
+/// An unnamed constant-parameter motor (named `custom`).
+impl From<Motor> for AnyMotor {
+    fn from(motor: Motor) -> Self {
+        AnyMotor::Constant(NamedMotor {
+            name: "custom".into(),
+            motor,
+        })
     }
 }
 
@@ -57,12 +59,15 @@ impl AnyMotor {
     ) -> Result<AnyMotor, Error> {
         Ok(match self {
             AnyMotor::Constant(m) => {
-                let mut p = *m.params();
+                let mut p = *m.motor.params();
                 constant(&mut p);
-                AnyMotor::Constant(Motor::new(p).map_err(|source| Error::Param {
-                    path: "<motor>".into(),
-                    source,
-                })?)
+                AnyMotor::Constant(NamedMotor {
+                    name: m.name.clone(),
+                    motor: Motor::new(p).map_err(|source| Error::Param {
+                        path: "<motor>".into(),
+                        source,
+                    })?,
+                })
             }
             AnyMotor::FluxMap(m) => {
                 let mut p = m.params();
@@ -80,9 +85,61 @@ impl AnyMotor {
     /// The machine (its drive constants, physics and solvers) behind the seam.
     pub fn model(&self) -> &dyn MachineModel {
         match self {
-            AnyMotor::Constant(m) => m,
+            AnyMotor::Constant(m) => &m.motor,
             AnyMotor::FluxMap(m) => m.motor(),
         }
+    }
+
+    /// The motor's name (from its file, or `custom`).
+    pub fn name(&self) -> &str {
+        match self {
+            AnyMotor::Constant(m) => &m.name,
+            AnyMotor::FluxMap(m) => &m.name,
+        }
+    }
+
+    /// The motor as TOML text; a flux-map motor's names its map `csv_name`.
+    pub fn to_toml(&self, csv_name: &str) -> String {
+        match self {
+            AnyMotor::Constant(m) => m.to_toml(),
+            AnyMotor::FluxMap(m) => m.to_toml(csv_name),
+        }
+    }
+
+    /// `(name, value, unit, meaning)` of every parameter of the motor's kind
+    /// ([`lmc_core::Param`] or [`lmc_core::fluxmap_params::FluxMapParam`], those that apply).
+    pub fn parameters(&self) -> Vec<(&'static str, f64, &'static str, &'static str)> {
+        use lmc_core::fluxmap_params::FluxMapParam;
+        match self {
+            AnyMotor::Constant(m) => lmc_core::Param::ALL
+                .iter()
+                .map(|&p| (p.name(), m.motor.params().get(p), p.unit(), p.doc()))
+                .collect(),
+            AnyMotor::FluxMap(m) => FluxMapParam::ALL
+                .iter()
+                .filter_map(|&p| Some((p.name(), m.params().get(p)?, p.unit(), p.doc())))
+                .collect(),
+        }
+    }
+
+    /// Non-fatal findings of reading the motor (e.g. a flux map's FEA torque disagreeing
+    /// with its fluxes).
+    pub fn warnings(&self) -> &[String] {
+        match self {
+            AnyMotor::Constant(_) => &[],
+            AnyMotor::FluxMap(m) => &m.warnings,
+        }
+    }
+
+    /// The motor as files, `(name, text)`: the motor TOML as `toml_name` and the data files
+    /// it names (a flux map's CSV as `flux_map.csv`).
+    pub fn files(&self, toml_name: &str) -> Vec<(String, String)> {
+        let map_name = "flux_map.csv";
+        let mut files = vec![(toml_name.to_string(), self.to_toml(map_name))];
+        if let AnyMotor::FluxMap(m) = self {
+            files.push((map_name.to_string(), m.map().to_csv()));
+        }
+        files
     }
 
     /// `"constant"` or `"flux-map"`.

@@ -28,7 +28,7 @@ use self_cell::self_cell;
 use toml::{Table, Value};
 
 use crate::fluxmap_file::{OwnedFluxMap, beside};
-use crate::{Error, NamedMotor, parse_motor};
+use crate::{AnyMotor, Error, parse_motor};
 
 /// The keys of a flux-map motor file besides the parameters of
 /// [`lmc_core::fluxmap_params::FluxMapParam`].
@@ -146,25 +146,6 @@ impl NamedFluxMapMotor {
     }
 }
 
-/// Either kind of motor file.
-#[derive(Debug)]
-pub enum MotorSpec {
-    /// Constant parameters (the paper's model).
-    Constant(NamedMotor),
-    /// A flux map.
-    FluxMap(NamedFluxMapMotor),
-}
-
-impl MotorSpec {
-    /// The motor's name.
-    pub fn name(&self) -> &str {
-        match self {
-            MotorSpec::Constant(m) => &m.name,
-            MotorSpec::FluxMap(m) => &m.name,
-        }
-    }
-}
-
 /// The parameters of a flux-map motor file's `table` (TOML types and unknown keys checked
 /// here, the rest by [`FluxMapParams::from_values`]).
 fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, String> {
@@ -218,14 +199,14 @@ fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, Str
 }
 
 /// Parse a motor file of either kind; `path` names it and anchors the map's relative path.
-pub fn parse_motor_spec(text: &str, path: &Path) -> Result<MotorSpec, Error> {
+pub fn parse_motor_spec(text: &str, path: &Path) -> Result<AnyMotor, Error> {
     parse_motor_spec_with(text, path, OwnedFluxMap::read)
 }
 
 /// Parse a motor file of either kind whose flux map (if it names one) comes as CSV text
 /// `csv`, not from a file: how a motor travels as plain text (pickling, remote workers). The
 /// motor then names the map `path`'s sibling as given in the file, as if read from disk.
-pub fn parse_motor_spec_texts(text: &str, csv: &str, path: &Path) -> Result<MotorSpec, Error> {
+pub fn parse_motor_spec_texts(text: &str, csv: &str, path: &Path) -> Result<AnyMotor, Error> {
     parse_motor_spec_with(text, path, |p| OwnedFluxMap::parse(csv, p))
 }
 
@@ -234,17 +215,17 @@ fn parse_motor_spec_with(
     text: &str,
     path: &Path,
     read_map: impl FnOnce(&Path) -> Result<OwnedFluxMap, Error>,
-) -> Result<MotorSpec, Error> {
+) -> Result<AnyMotor, Error> {
     let bad = |message: String| Error::MotorFile {
         path: path.to_path_buf(),
         message,
     };
     let table: Table = match text.parse() {
         Ok(t) => t,
-        Err(_) => return parse_motor(text, path).map(MotorSpec::Constant),
+        Err(_) => return parse_motor(text, path).map(AnyMotor::Constant),
     };
     let Some(map_value) = table.get("flux_map") else {
-        return parse_motor(text, path).map(MotorSpec::Constant);
+        return parse_motor(text, path).map(AnyMotor::Constant);
     };
     let Value::String(csv) = map_value else {
         return Err(bad(format!(
@@ -262,11 +243,12 @@ fn parse_motor_spec_with(
     let csv_path = beside(path, csv);
     let map = read_map(&csv_path)?;
     let params = flux_map_params(&table, map.has_losses()).map_err(bad)?;
-    NamedFluxMapMotor::new(name, csv_path, map, params).map(MotorSpec::FluxMap)
+    NamedFluxMapMotor::new(name, csv_path, map, params)
+        .map(|m| AnyMotor::FluxMap(std::sync::Arc::new(m)))
 }
 
 /// Read a motor file of either kind.
-pub fn load_motor_spec(path: &Path) -> Result<MotorSpec, Error> {
+pub fn load_motor_spec(path: &Path) -> Result<AnyMotor, Error> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,

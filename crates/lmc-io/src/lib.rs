@@ -12,7 +12,7 @@
 //! | [`any_motor`] | [`AnyMotor`]: either kind behind one set of solver calls |
 //! | [`atomic`] | [`atomic::write_atomic`]: temporary file + rename |
 //! | [`fluxmap_file`] | flux-map CSV files: grid, mirroring, validation |
-//! | [`fluxmap_motor_file`] | flux-map motor TOML files; [`MotorSpec`] for either kind |
+//! | [`fluxmap_motor_file`] | flux-map motor TOML files; either kind's file read into an [`AnyMotor`] |
 pub mod any_motor;
 pub mod atomic;
 pub mod error;
@@ -25,6 +25,6 @@ pub use any_motor::AnyMotor;
 pub use error::Error;
 pub use fluxmap_file::OwnedFluxMap;
 pub use fluxmap_motor_file::{
-    MotorSpec, NamedFluxMapMotor, load_motor_spec, parse_motor_spec, parse_motor_spec_texts,
+    NamedFluxMapMotor, load_motor_spec, parse_motor_spec, parse_motor_spec_texts,
 };
 pub use motor_file::{NamedMotor, load_motor, parse_motor, preset};

@@ -8,6 +8,8 @@ use lmc_core::table::fill;
 use lmc_core::{Motor, Table, TableError, TableHeader, TableLayout};
 use self_cell::self_cell;
 
+use crate::AnyMotor;
+
 /// The owned data.
 #[derive(Debug)]
 pub struct TableData {
@@ -180,6 +182,38 @@ pub enum OwnedAnyTable {
 }
 
 impl OwnedAnyTable {
+    /// The per-tick table of `motor` at its `vdc`, either kind: `n_speed` speeds and
+    /// `n_torque` torques, or the kind's default layout (constant parameters 64 × 32,
+    /// [`TableLayout::DEFAULT`]; flux maps 48 × 24 with 48 equivalent speeds,
+    /// [`lmc_core::fluxmap_table::FluxTableLayout::DEFAULT`], `n_speed` setting both speed
+    /// axes). A layout outside the kind's rule is an error naming it.
+    pub fn generate(
+        motor: &AnyMotor,
+        n_speed: Option<usize>,
+        n_torque: Option<usize>,
+    ) -> Result<Self, crate::Error> {
+        Ok(match motor {
+            AnyMotor::Constant(m) => {
+                let d = TableLayout::DEFAULT;
+                let layout = TableLayout {
+                    n_speed: n_speed.unwrap_or(d.n_speed),
+                    n_torque: n_torque.unwrap_or(d.n_torque),
+                };
+                OwnedAnyTable::Constant(OwnedTable::generate(&m.motor, layout)?)
+            }
+            AnyMotor::FluxMap(m) => {
+                let d = lmc_core::fluxmap_table::FluxTableLayout::DEFAULT;
+                let layout = lmc_core::fluxmap_table::FluxTableLayout {
+                    n_speed: n_speed.unwrap_or(d.n_speed),
+                    n_torque: n_torque.unwrap_or(d.n_torque),
+                    n_eq: n_speed.unwrap_or(d.n_eq),
+                    ..d
+                };
+                OwnedAnyTable::FluxMap(OwnedFluxTable::generate(m.motor(), layout)?)
+            }
+        })
+    }
+
     /// Validate a `table.bin` image of either kind ([`lmc_core::image::parse`]) and copy its
     /// table.
     pub fn from_image(bytes: &[u8]) -> Result<Self, ImageError> {
@@ -187,6 +221,14 @@ impl OwnedAnyTable {
             AnyImage::Constant(img) => OwnedAnyTable::Constant(OwnedTable::from_image(&img)?),
             AnyImage::FluxMap(img) => OwnedAnyTable::FluxMap(OwnedFluxTable::from_image(&img)?),
         })
+    }
+
+    /// Bytes of f32 data (the image less its header and CRC).
+    pub fn data_bytes(&self) -> usize {
+        match self {
+            OwnedAnyTable::Constant(t) => t.table().header().layout.data_bytes(),
+            OwnedAnyTable::FluxMap(t) => t.data().header.layout.data_bytes(),
+        }
     }
 
     /// The binary image.
@@ -211,6 +253,19 @@ impl OwnedAnyTable {
         match self {
             OwnedAnyTable::Constant(_) => "constant",
             OwnedAnyTable::FluxMap(_) => "flux-map",
+        }
+    }
+
+    /// The stored interior-optimum d currents (A, row-major by speed) if this is a
+    /// constant-parameter table of `n_speed × n_torque` nodes (the flux-map table's
+    /// interior values sit on its own axes).
+    pub fn interior_id_a(&self, n_speed: usize, n_torque: usize) -> Option<&[f32]> {
+        match self {
+            OwnedAnyTable::Constant(t) => {
+                let l = t.table().header().layout;
+                (l.n_speed == n_speed && l.n_torque == n_torque).then(|| t.table().id_a())
+            }
+            OwnedAnyTable::FluxMap(_) => None,
         }
     }
 }

@@ -6,13 +6,13 @@ use std::path::Path;
 use lmc_core::fluxmap_table::{FluxTableError, FluxTableLayout};
 use lmc_core::image::{FluxImage, ImageError as FluxImageError};
 use lmc_io::owned::OwnedFluxTable;
-use lmc_io::{Error, MotorSpec, OwnedFluxMap, load_motor_spec, parse_motor_spec};
+use lmc_io::{AnyMotor, Error, OwnedFluxMap, load_motor_spec, parse_motor_spec};
 
-fn pm270l8() -> lmc_io::NamedFluxMapMotor {
+fn pm270l8() -> std::sync::Arc<lmc_io::NamedFluxMapMotor> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8");
     match load_motor_spec(&dir.join("pm270l8.toml")).unwrap() {
-        MotorSpec::FluxMap(m) => m,
-        MotorSpec::Constant(_) => panic!("a flux-map motor"),
+        AnyMotor::FluxMap(m) => m,
+        AnyMotor::Constant(_) => panic!("a flux-map motor"),
     }
 }
 

@@ -8,12 +8,12 @@ use std::path::Path;
 
 use lmc_core::MachineModel;
 use lmc_core::fluxmap_solver::{max_torque, mtpa};
-use lmc_io::{MotorSpec, load_motor_spec};
+use lmc_io::{AnyMotor, load_motor_spec};
 
 #[test]
 fn mtpa_and_peak_torque_agree_with_femagtools() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8");
-    let MotorSpec::FluxMap(m) = load_motor_spec(&dir.join("pm270l8.toml")).unwrap() else {
+    let AnyMotor::FluxMap(m) = load_motor_spec(&dir.join("pm270l8.toml")).unwrap() else {
         panic!("a flux-map motor")
     };
     let motor = m.motor();

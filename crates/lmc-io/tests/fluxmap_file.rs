@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use lmc_core::MachineModel;
-use lmc_io::{MotorSpec, OwnedFluxMap, load_motor_spec, parse_motor_spec};
+use lmc_io::{AnyMotor, OwnedFluxMap, load_motor_spec, parse_motor_spec};
 
 fn data() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8")
@@ -42,7 +42,7 @@ fn the_fea_map_reads_mirrored_and_round_trips() {
 
 #[test]
 fn the_pm270l8_motor_file_loads_and_its_torque_matches_the_fea_column() {
-    let MotorSpec::FluxMap(m) = load_motor_spec(&data().join("pm270l8.toml")).unwrap() else {
+    let AnyMotor::FluxMap(m) = load_motor_spec(&data().join("pm270l8.toml")).unwrap() else {
         panic!("a flux-map motor")
     };
     assert!(m.warnings.is_empty(), "{:?}", m.warnings);
@@ -150,7 +150,7 @@ fn every_bad_map_is_an_error_naming_file_row_and_column() {
     let t = steinmetz.replace("pm270l8.csv", "m.csv") + "c_fe = 0.5\ngamma = 1.6\n";
     assert!(matches!(
         parse_motor_spec(&t, &dir.path().join("m.toml")).unwrap(),
-        MotorSpec::FluxMap(_)
+        AnyMotor::FluxMap(_)
     ));
 }
 
@@ -172,7 +172,7 @@ fn a_fea_torque_that_disagrees_with_the_fluxes_is_a_warning() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("pm270l8.csv"), lines.join("\n") + "\n").unwrap();
     let p = dir.path().join("m.toml");
-    let MotorSpec::FluxMap(m) = parse_motor_spec(&pm270l8_toml(), &p).unwrap() else {
+    let AnyMotor::FluxMap(m) = parse_motor_spec(&pm270l8_toml(), &p).unwrap() else {
         panic!()
     };
     assert!(
@@ -204,12 +204,12 @@ fn a_map_with_some_loss_columns_reads_missing_ones_as_zero() {
     // The motor's iron loss is then the sum of the two components there are.
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("pm270l8.csv"), &no_magnet).unwrap();
-    let MotorSpec::FluxMap(motor) =
+    let AnyMotor::FluxMap(motor) =
         parse_motor_spec(&pm270l8_toml(), &dir.path().join("m.toml")).unwrap()
     else {
         panic!("a flux-map motor")
     };
-    let MotorSpec::FluxMap(reference) = load_motor_spec(&data().join("pm270l8.toml")).unwrap()
+    let AnyMotor::FluxMap(reference) = load_motor_spec(&data().join("pm270l8.toml")).unwrap()
     else {
         panic!("a flux-map motor")
     };

@@ -8,8 +8,7 @@ use lmc_core::fluxmap_params::FluxMapParam;
 use lmc_core::quartic::{Quartic, loss_slope_on_curve};
 use lmc_core::{MachineModel, Motor, MotorParams, OperatingPoint, Param, SolveError};
 use lmc_io::{
-    AnyMotor, MotorSpec, NamedMotor, OwnedFluxMap, load_motor_spec, parse_motor_spec,
-    parse_motor_spec_texts,
+    AnyMotor, NamedMotor, OwnedFluxMap, load_motor_spec, parse_motor_spec, parse_motor_spec_texts,
 };
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
@@ -29,7 +28,7 @@ type MotorTexts = (String, Option<String>);
 #[pyclass(name = "Motor", module = "lmc._lmc", frozen)]
 #[derive(Clone)]
 pub struct PyMotor {
-    pub(crate) name: String,
+    /// The motor of either kind, with its name.
     pub(crate) kind: AnyMotor,
 }
 
@@ -103,17 +102,11 @@ impl PyMotor {
     }
 
     fn constant_motor(name: String, motor: Motor) -> Self {
-        PyMotor {
-            name,
-            kind: AnyMotor::Constant(motor),
-        }
+        PyMotor::of_spec(AnyMotor::Constant(NamedMotor { name, motor }))
     }
 
-    fn of_spec(spec: MotorSpec) -> Self {
-        PyMotor {
-            name: spec.name().to_string(),
-            kind: spec.into(),
-        }
+    fn of_spec(kind: AnyMotor) -> Self {
+        PyMotor { kind }
     }
 
     /// The flux-map motor, if this is one.
@@ -127,10 +120,10 @@ impl PyMotor {
     /// The constant-parameter motor, or a `ValueError` naming what needs one.
     pub(crate) fn constant(&self, what: &str) -> PyResult<Motor> {
         match &self.kind {
-            AnyMotor::Constant(m) => Ok(*m),
+            AnyMotor::Constant(m) => Ok(m.motor),
             AnyMotor::FluxMap(_) => Err(value_error(format!(
                 "{what} is the constant-parameter model's own (the quartic of eq. 17); motor `{}` is a flux-map motor",
-                self.name
+                self.kind.name()
             ))),
         }
     }
@@ -140,7 +133,7 @@ impl PyMotor {
         match &self.kind {
             AnyMotor::Constant(m) => {
                 let p: Param = attr.parse().ok()?;
-                Some((m.params().get(p), p.is_count()))
+                Some((m.motor.params().get(p), p.is_count()))
             }
             AnyMotor::FluxMap(m) => {
                 let p: FluxMapParam = attr.parse().ok()?;
@@ -273,10 +266,7 @@ impl PyMotor {
                 .map_err(value_error)?;
         let motor = lmc_io::NamedFluxMapMotor::new(name.to_string(), path, map, params)
             .map_err(io_error)?;
-        Ok(PyMotor {
-            name: name.to_string(),
-            kind: AnyMotor::FluxMap(Arc::new(motor)),
-        })
+        Ok(PyMotor::of_spec(AnyMotor::FluxMap(Arc::new(motor))))
     }
 
     /// `(toml, csv)`: the motor as plain text, `csv` the flux map's CSV text (`None` for a
@@ -308,21 +298,12 @@ impl PyMotor {
 
     /// The motor as TOML text (a flux-map motor's names its CSV by file name).
     fn to_toml(&self) -> String {
-        match &self.kind {
-            AnyMotor::Constant(m) => NamedMotor {
-                name: self.name.clone(),
-                motor: *m,
-            }
-            .to_toml(),
-            AnyMotor::FluxMap(m) => {
-                let csv = m
-                    .csv_path
-                    .file_name()
-                    .filter(|f| !f.to_string_lossy().starts_with('<'))
-                    .map_or("flux_map.csv".into(), |f| f.to_string_lossy().into_owned());
-                m.to_toml(&csv)
-            }
-        }
+        let csv = self
+            .flux_map()
+            .and_then(|m| m.csv_path.file_name())
+            .filter(|f| !f.to_string_lossy().starts_with('<'))
+            .map_or("flux_map.csv".into(), |f| f.to_string_lossy().into_owned());
+        self.kind.to_toml(&csv)
     }
 
     /// `"constant"` (Ld, Lq, psi_m) or `"flux-map"`.
@@ -333,7 +314,7 @@ impl PyMotor {
 
     #[getter]
     fn name(&self) -> &str {
-        &self.name
+        self.kind.name()
     }
 
     /// The parameters of `lmc.PARAMETERS` (constant kind) or `lmc.FLUX_MAP_PARAMETERS`
@@ -577,7 +558,7 @@ impl PyMotor {
         let params: Vec<String> = match &self.kind {
             AnyMotor::Constant(m) => Param::ALL
                 .iter()
-                .map(|&q| format!("{}={}", q.name(), m.params().get(q)))
+                .map(|&q| format!("{}={}", q.name(), m.motor.params().get(q)))
                 .collect(),
             AnyMotor::FluxMap(m) => FluxMapParam::ALL
                 .iter()
@@ -586,7 +567,7 @@ impl PyMotor {
         };
         format!(
             "Motor(name={:?}, kind='{}', {})",
-            self.name,
+            self.kind.name(),
             self.kind.kind_name(),
             params.join(", ")
         )

@@ -50,7 +50,7 @@ pub fn simulate<'py>(
         .map_err(|e| value_error(format!("{e} (got {scenario_name:?})")))?;
     let m = match motor {
         Some(m) => m.kind.clone(),
-        None => lmc_io::AnyMotor::Constant(lmc_core::Motor::paper()),
+        None => lmc_io::AnyMotor::from(lmc_core::Motor::paper()),
     };
     let options = ScenarioOptions {
         speed_rpm,

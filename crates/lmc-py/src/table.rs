@@ -2,8 +2,7 @@
 use std::path::PathBuf;
 
 use lmc_core::TableLayout;
-use lmc_core::fluxmap_table::FluxTableLayout;
-use lmc_io::owned::{OwnedAnyTable, OwnedFluxTable, OwnedTable};
+use lmc_io::owned::OwnedAnyTable;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
@@ -75,33 +74,11 @@ impl PyTable {
         n_speed: Option<usize>,
         n_torque: Option<usize>,
     ) -> PyResult<Self> {
-        if let Some(fm) = motor.flux_map() {
-            let d = FluxTableLayout::DEFAULT;
-            let layout = FluxTableLayout {
-                n_speed: n_speed.unwrap_or(d.n_speed),
-                n_torque: n_torque.unwrap_or(d.n_torque),
-                n_eq: n_speed.unwrap_or(d.n_eq),
-                ..d
-            };
-            let owned = py
-                .detach(|| OwnedFluxTable::generate(fm.motor(), layout))
-                .map_err(io_error)?;
-            return Ok(PyTable {
-                owned: Owned::FluxMap(owned),
-            });
-        }
-        let d = TableLayout::DEFAULT;
-        let layout = TableLayout {
-            n_speed: n_speed.unwrap_or(d.n_speed),
-            n_torque: n_torque.unwrap_or(d.n_torque),
-        };
-        let m = motor.constant("Table.generate")?;
+        let m = &motor.kind;
         let owned = py
-            .detach(|| OwnedTable::generate(&m, layout))
-            .map_err(value_error)?;
-        Ok(PyTable {
-            owned: Owned::Constant(owned),
-        })
+            .detach(|| OwnedAnyTable::generate(m, n_speed, n_torque))
+            .map_err(io_error)?;
+        Ok(PyTable { owned })
     }
 
     /// Current references for `torque_nm` at `speed_rpm` and DC-link voltage `vdc` — the

@@ -1,10 +1,9 @@
 //! The controller of the paper's Fig. 4: a torque command turned into current references by
 //! a strategy, and PI current controllers with decoupling and back-EMF compensation.
+use lmc_core::Flags;
 use lmc_core::MachineModel;
-use lmc_core::fluxmap_table::FluxTableLayout;
-use lmc_core::{Flags, TableLayout};
 use lmc_io::AnyMotor;
-use lmc_io::owned::{OwnedFluxTable, OwnedTable};
+use lmc_io::owned::OwnedAnyTable;
 use nalgebra::{Matrix2, Vector2};
 
 use crate::Error;
@@ -32,10 +31,8 @@ pub const VOLTAGE_HEADROOM: f64 = 0.05;
 /// Where a strategy's references come from.
 #[derive(Debug)]
 enum Source {
-    /// A constant-parameter table.
-    Table(OwnedTable),
-    /// A flux-map table.
-    FluxTable(Box<OwnedFluxTable>),
+    /// The motor's per-tick table (either kind).
+    Table(Box<OwnedAnyTable>),
     /// The exact solver of the motor.
     Exact(AnyMotor),
 }
@@ -65,15 +62,9 @@ impl Strategy {
     /// voltage, and corrected on line).
     pub fn new(kind: StrategyKind, motor: &AnyMotor) -> Result<Self, Error> {
         let table_of = |m: &AnyMotor| -> Result<Source, Error> {
-            Ok(match m {
-                AnyMotor::Constant(c) => {
-                    Source::Table(OwnedTable::generate(c, TableLayout::DEFAULT)?)
-                }
-                AnyMotor::FluxMap(f) => Source::FluxTable(Box::new(OwnedFluxTable::generate(
-                    f.motor(),
-                    FluxTableLayout::DEFAULT,
-                )?)),
-            })
+            Ok(Source::Table(Box::new(OwnedAnyTable::generate(
+                m, None, None,
+            )?)))
         };
         let source = match kind {
             StrategyKind::Lmc => table_of(motor)?,
@@ -94,8 +85,7 @@ impl Strategy {
         let vdc = vdc * (1.0 - VOLTAGE_HEADROOM);
         let (t, n, v) = (torque_nm as f32, speed_rpm as f32, vdc as f32);
         let c = match &self.source {
-            Source::Table(table) => table.table().lookup(t, n, v),
-            Source::FluxTable(table) => table.table().lookup(t, n, v),
+            Source::Table(table) => table.lookup(t, n, v),
             Source::Exact(m) => return exact(m, torque_nm, speed_rpm, vdc),
         };
         References {

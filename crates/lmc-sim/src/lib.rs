@@ -6,9 +6,7 @@
 //!
 //! | module | content |
 //! |---|---|
-//! | [`plant`] | dq electrical dynamics of either kind of motor; eqs. 1–2 discretised exactly (nalgebra) |
-//! | [`flux_plant`] | the flux-map plant: flux linkages as the state, exponential integrator |
-//! | [`inverse_map`] | the inverted flux map `(ψd, ψq) → (id, iq)` the flux-map plant reads |
+//! | [`plant`] | dq electrical dynamics of either kind: eqs. 1–2 discretised exactly ([`plant::linear`]), the flux-map plant with flux linkages as the state ([`plant::flux`]) and its inverted map ([`plant::inverse_map`]) (nalgebra) |
 //! | [`inverter`] | voltage limit Vdc/√3 and the paper's inverter loss model |
 //! | [`control`] | PI current control (gains from the incremental inductances), flux feed-forward; reference strategies |
 //! | [`data`] | the drive cycles, vehicle and fuel-cell stack of `data/`, built in |
@@ -20,8 +18,6 @@
 pub mod control;
 pub mod data;
 pub mod dclink;
-pub mod flux_plant;
-pub mod inverse_map;
 pub mod inverter;
 pub mod log;
 pub mod plant;

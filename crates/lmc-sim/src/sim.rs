@@ -476,7 +476,7 @@ pub fn print_summary(name: &str, s: &Summary) {
 /// The motor of `--motor` (either kind) or the paper's.
 pub fn motor_of(path: Option<&std::path::Path>) -> Result<AnyMotor, Error> {
     Ok(match path {
-        Some(p) => lmc_io::load_motor_spec(p)?.into(),
-        None => AnyMotor::Constant(lmc_core::Motor::paper()),
+        Some(p) => lmc_io::load_motor_spec(p)?,
+        None => AnyMotor::Constant(lmc_io::preset("paper")?),
     })
 }

@@ -10,9 +10,9 @@ use lmc_core::{Motor, VoltageModel};
 use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};
 use lmc_sim::control::StrategyKind;
 use lmc_sim::data::DataSource;
-use lmc_sim::inverse_map::InverseFluxMap;
 use lmc_sim::log::McapLog;
 use lmc_sim::plant::Plant;
+use lmc_sim::plant::inverse_map::InverseFluxMap;
 use lmc_sim::scenario::{self, ScenarioOptions};
 use lmc_sim::sim::run;
 use nalgebra::Vector2;
@@ -97,7 +97,7 @@ fn noise(seed: &mut u64) -> f64 {
 #[test]
 fn a_linear_machine_as_a_map_follows_the_exact_linear_plant() {
     let paper = Motor::paper();
-    let constant = AnyMotor::Constant(paper);
+    let constant = AnyMotor::from(paper);
     let mapped = map_motor(linear, 9, paper.params().c_fe);
     let dt = 125e-6;
     let (mut a, mut b) = (

@@ -39,8 +39,7 @@ fn torque_step_settles_and_energy_balances() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("steps.mcap");
     let motor = Motor::paper();
-    let cfg =
-        scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Lmc, 2000.0).unwrap();
+    let cfg = scenario::torque_steps(&AnyMotor::from(motor), StrategyKind::Lmc, 2000.0).unwrap();
     let mut log = McapLog::create(&path).unwrap();
     let s = run(&cfg, Some(&mut log)).unwrap();
     log.finish().unwrap();
@@ -82,7 +81,7 @@ fn vdc_sag_keeps_references_inside_the_shrunken_ellipse() {
     let path = dir.path().join("sag.mcap");
     let motor = Motor::paper();
     let m = motor.machine();
-    let cfg = scenario::vdc_sag(&AnyMotor::Constant(motor), StrategyKind::Lmc).unwrap();
+    let cfg = scenario::vdc_sag(&AnyMotor::from(motor), StrategyKind::Lmc).unwrap();
     let mut log = McapLog::create(&path).unwrap();
     run(&cfg, Some(&mut log)).unwrap();
     log.finish().unwrap();
@@ -118,17 +117,17 @@ fn vdc_sag_keeps_references_inside_the_shrunken_ellipse() {
 fn lmc_loses_less_than_mtpa_on_the_strong_iron_motor() {
     let motor = Motor::new(MotorParams::STRONG_IRON_LOSS).unwrap();
     let lmc = run(
-        &scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Lmc, 2000.0).unwrap(),
+        &scenario::torque_steps(&AnyMotor::from(motor), StrategyKind::Lmc, 2000.0).unwrap(),
         None,
     )
     .unwrap();
     let mtpa = run(
-        &scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Mtpa, 2000.0).unwrap(),
+        &scenario::torque_steps(&AnyMotor::from(motor), StrategyKind::Mtpa, 2000.0).unwrap(),
         None,
     )
     .unwrap();
     let exact = run(
-        &scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Exact, 2000.0).unwrap(),
+        &scenario::torque_steps(&AnyMotor::from(motor), StrategyKind::Exact, 2000.0).unwrap(),
         None,
     )
     .unwrap();
@@ -145,7 +144,7 @@ fn lmc_loses_less_than_mtpa_on_the_strong_iron_motor() {
 #[test]
 fn drive_cycle_data_loads_and_a_short_run_is_sane() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data");
-    let paper = AnyMotor::Constant(Motor::paper());
+    let paper = AnyMotor::from(Motor::paper());
     let o = |cycle| ScenarioOptions {
         cycle,
         data: DataSource::Dir(&data),
@@ -179,7 +178,7 @@ fn builtin_data_equal_the_data_folder() {
 /// motor speed of the same trace (speed ∝ ratio at equal wheel speed); bad values are errors.
 #[test]
 fn drive_cycle_options_stiff_dc_link_and_gear_ratio() {
-    let paper = AnyMotor::Constant(Motor::paper());
+    let paper = AnyMotor::from(Motor::paper());
     let base = ScenarioOptions {
         cycle: "udds",
         ..Default::default()
@@ -251,7 +250,7 @@ fn faults_keep_the_simulation_bounded_and_flagged() {
     };
     // Vdc collapsing to near zero at 3000 rpm, 80 N·m.
     let collapse = scenario::dynamo(
-        &AnyMotor::Constant(motor),
+        &AnyMotor::from(motor),
         StrategyKind::Lmc,
         vec![(0.0, 3000.0)],
         vec![(0.0, 80.0)],
@@ -263,7 +262,7 @@ fn faults_keep_the_simulation_bounded_and_flagged() {
     assert!(s.voltage_limited_refreshes > 0);
     // A NaN torque command.
     let nan = scenario::dynamo(
-        &AnyMotor::Constant(motor),
+        &AnyMotor::from(motor),
         StrategyKind::Lmc,
         vec![(0.0, 2000.0)],
         vec![(0.0, 50.0), (0.05, f64::NAN), (0.1, 50.0)],
@@ -279,7 +278,7 @@ fn faults_keep_the_simulation_bounded_and_flagged() {
     );
     // A speed above rpm_max.
     let over = scenario::dynamo(
-        &AnyMotor::Constant(motor),
+        &AnyMotor::from(motor),
         StrategyKind::Lmc,
         vec![(0.0, 10_000.0), (0.1, 14_000.0)],
         vec![(0.0, 30.0)],
@@ -291,7 +290,7 @@ fn faults_keep_the_simulation_bounded_and_flagged() {
     assert!(s.invalid_input_refreshes > 0, "over-speed not flagged");
     // A current sensor stuck at zero from 50 ms on.
     let mut stuck =
-        scenario::torque_steps(&AnyMotor::Constant(motor), StrategyKind::Lmc, 2000.0).unwrap();
+        scenario::torque_steps(&AnyMotor::from(motor), StrategyKind::Lmc, 2000.0).unwrap();
     stuck.duration_s = 0.3;
     stuck.faults = Faults {
         sensor_stuck: Some((0.05, 0.0, 0.0)),

@@ -3,6 +3,7 @@
 //! point that is infeasible, or one that a feasible point beats by more than the
 //! certificate's gap ([`crate::certificate`], [`crate::scan`]).
 use indicatif::{ParallelProgressIterator, ProgressBar};
+use lmc_io::AnyMotor;
 use rayon::prelude::*;
 
 use crate::certificate::{Certificate, Verdict, certify};
@@ -23,18 +24,31 @@ fn each_point<T: Send>(
         .collect()
 }
 
-/// Certify every grid point of `g` at the table's Vdc.
-pub fn certify_table(g: &Generated, progress: &ProgressBar) -> Vec<Certificate> {
-    let motor = &g.motor.motor;
-    let vdc = motor.params().drive.vdc;
-    each_point(g, progress, |p| {
-        certify(motor, p.torque_nm, p.speed_rpm, vdc, (p.op.id_a, p.op.iq_a))
-    })
+/// The constant-parameter motor, where the KKT certificate and the paper's scan hold (the
+/// loss is a convex quadratic in the currents there).
+fn convex(g: &Generated) -> Option<&lmc_core::Motor> {
+    match &g.motor {
+        AnyMotor::Constant(m) => Some(&m.motor),
+        AnyMotor::FluxMap(_) => None,
+    }
 }
 
-/// Scan every grid point of `g` at the table's Vdc.
+/// Certify every grid point of `g` at the table's Vdc; `None` where the certificate does
+/// not hold (a non-convex loss: any kind but constant parameters).
+pub fn certify_table(g: &Generated, progress: &ProgressBar) -> Option<Vec<Certificate>> {
+    let motor = convex(g)?;
+    let vdc = motor.params().drive.vdc;
+    Some(each_point(g, progress, |p| {
+        certify(motor, p.torque_nm, p.speed_rpm, vdc, (p.op.id_a, p.op.iq_a))
+    }))
+}
+
+/// Scan every grid point of `g` at the table's Vdc: the paper's scanning method for
+/// constant parameters, the dense two-level scan ([`crate::dense_scan`]) for any other kind.
 pub fn scan_table(g: &Generated, progress: &ProgressBar) -> Vec<ScanRow> {
-    let motor = &g.motor.motor;
+    let Some(motor) = convex(g) else {
+        return crate::dense_scan::scan_grid(g, progress);
+    };
     let vdc = motor.params().drive.vdc;
     each_point(g, progress, |p| {
         scan_point(motor, p.torque_nm, p.speed_rpm, vdc, (p.op.id_a, p.op.iq_a))

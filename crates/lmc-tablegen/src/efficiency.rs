@@ -1,7 +1,7 @@
 //! The efficiency map (paper Fig. 12): loss-minimizing operation on a (speed, torque)
-//! grid at the table's Vdc, motoring, beside MTPA with exact field weakening.
-use lmc_core::DriveParams;
-use lmc_core::{Motor, MotorParams, OperatingPoint, optimal_current};
+//! grid at the table's Vdc, motoring, beside MTPA with exact field weakening — for either
+//! kind of motor, through the machine seam.
+use lmc_core::{MachineModel, OperatingPoint};
 use rayon::prelude::*;
 
 use crate::Error;
@@ -54,42 +54,39 @@ impl MapPoint {
     }
 }
 
-/// The map on `n_speed × n_torque` points spanning `0 ..= rpm_max` and `0 ..= T_peak`.
-pub fn efficiency_map(
-    motor: &Motor,
+/// The map of a motor of either kind on `n_speed × n_torque` points spanning
+/// `0 ..= rpm_max` and `0 ..= T_peak`, with the loss of MTPA with exact field weakening.
+pub fn efficiency_map<M: MachineModel + Sync + ?Sized>(
+    motor: &M,
     n_speed: usize,
     n_torque: usize,
 ) -> Result<Vec<MapPoint>, Error> {
-    let p = *motor.params();
-    let t_peak = motor.max_torque(0.0, p.drive.vdc)?.torque_nm;
-    let copper_only = Motor::new(MotorParams {
-        c_fe: 0.0,
-        drive: DriveParams {
-            c_str: 0.0,
-            ..p.drive
-        },
-        ..p
-    })
-    .expect("zero iron and stray loss keep a valid motor valid");
+    let d = *motor.drive();
+    let t_peak = motor.max_torque(0.0, d.vdc)?.torque_nm;
     let (ns, nt) = (n_speed.max(2), n_torque.max(2));
+    let speed = |i: usize| (d.rpm_max * i as f64 / (ns - 1) as f64).min(d.rpm_max);
+    let tmax: Vec<f64> = (0..ns)
+        .into_par_iter()
+        .map(|i| Ok(motor.max_torque(speed(i), d.vdc)?.torque_nm))
+        .collect::<Result<_, Error>>()?;
     (0..ns * nt)
         .into_par_iter()
         .map(|k| {
-            let speed_rpm =
-                (p.drive.rpm_max * (k / nt) as f64 / (ns - 1) as f64).min(p.drive.rpm_max);
+            let speed_rpm = speed(k / nt);
             let torque_nm = t_peak * (k % nt) as f64 / (nt - 1) as f64;
-            let tmax = motor.max_torque(speed_rpm, p.drive.vdc)?.torque_nm;
-            if torque_nm > tmax {
+            if torque_nm > tmax[k / nt] {
                 return Ok(MapPoint::beyond_envelope(speed_rpm, torque_nm));
             }
-            let op = optimal_current(motor, torque_nm, speed_rpm, p.drive.vdc)?;
-            let mtpa = optimal_current(&copper_only, torque_nm, speed_rpm, p.drive.vdc)?;
+            let op = motor.optimal_current(torque_nm, speed_rpm, d.vdc)?;
             let omega = motor.omega(speed_rpm);
+            let mtpa = motor
+                .mtpa_field_weakening(torque_nm, speed_rpm, d.vdc)
+                .map(|(id, iq)| motor.loss(id, iq, omega).total_w);
             Ok(MapPoint {
                 speed_rpm,
                 torque_nm,
                 op: Some(op),
-                mtpa_loss_w: Some(motor.loss(mtpa.id_a, mtpa.iq_a, omega).total_w),
+                mtpa_loss_w: mtpa,
             })
         })
         .collect()

@@ -1,17 +1,19 @@
-//! The table and the grid of exact operating points behind it.
+//! The table and the grid of exact operating points behind it, for a motor of either kind
+//! through the machine seam ([`lmc_core::MachineModel`]).
 //!
 //! For every speed node (`0 ..= rpm_max`) and normalised torque node `τ` (`0 ..= 1` of the
-//! envelope at the motor's `vdc`): the table value (the interior optimum, see
-//! [`lmc_core::table`]) and the full loss-minimizing operating point at the table's Vdc by
-//! the core's exact method (A1 + exact boundary). Rows are solved in parallel (rayon).
+//! envelope at the motor's `vdc`): the full loss-minimizing operating point at the table's
+//! Vdc by the kind's exact solver. Rows are solved in parallel (rayon). Beside the grid, the
+//! per-tick table `table.bin`, `table.rs` and `table.h` hold ([`OwnedAnyTable`]: the
+//! constant-parameter table on the grid's layout, or the flux-map table on its own).
 use indicatif::{ParallelProgressIterator, ProgressBar};
 use lmc_core::envelope::EnvelopePoint;
-use lmc_core::image::{MotorRecord, encode, image_len};
-use lmc_core::table::{check_servable, fill_speed_row};
-use lmc_core::{OperatingPoint, Table, TableHeader, TableLayout, optimal_current};
+use lmc_core::{MachineModel, OperatingPoint, TableLayout};
+use lmc_io::AnyMotor;
+use lmc_io::owned::OwnedAnyTable;
 use rayon::prelude::*;
 
-use crate::{Error, NamedMotor};
+use crate::Error;
 
 /// One grid point.
 #[derive(Clone, Copy, Debug)]
@@ -24,94 +26,91 @@ pub struct GridPoint {
     pub torque_nm: f64,
     /// The exact loss-minimizing operating point at the table's Vdc.
     pub op: OperatingPoint,
-    /// The stored table value: the interior optimum (A), as f32.
+    /// The per-tick table's stored interior-optimum d current at this node (A, f32) where
+    /// the table has the grid's layout; else the exact point's `id`.
     pub table_id_a: f32,
 }
 
 /// A generated table with its grid.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Generated {
     /// The motor.
-    pub motor: NamedMotor,
-    /// The lookup constants.
-    pub header: TableHeader,
-    /// Maximum torque at each speed node (N·m).
-    pub tmax_nm: Vec<f32>,
-    /// Table values (A), row-major by speed.
-    pub id_a: Vec<f32>,
+    pub motor: AnyMotor,
+    /// The grid's layout.
+    pub layout: TableLayout,
     /// Envelope point at each speed node (at the table's Vdc).
     pub envelope: Vec<EnvelopePoint<f64>>,
     /// Grid points, row-major by speed.
     pub points: Vec<GridPoint>,
+    /// The per-tick table (`table.bin`, `table.rs`, `table.h`).
+    pub table: OwnedAnyTable,
 }
 
 impl Generated {
-    /// The table, borrowing this data.
-    pub fn table(&self) -> Result<Table<'_>, Error> {
-        Ok(Table::new(self.header, &self.tmax_nm, &self.id_a)?)
-    }
-
-    /// The binary image (`table.bin`).
-    pub fn image(&self) -> Result<Vec<u8>, Error> {
-        let mut bytes = vec![0u8; image_len(self.header.layout)];
-        encode(
-            &self.header,
-            &MotorRecord::of(&self.motor.motor),
-            &self.tmax_nm,
-            &self.id_a,
-            &mut bytes,
-        )?;
-        Ok(bytes)
+    /// The constant-parameter table, if the motor is of that kind.
+    pub fn table(&self) -> Option<&lmc_core::Table<'_>> {
+        match &self.table {
+            OwnedAnyTable::Constant(t) => Some(t.table()),
+            OwnedAnyTable::FluxMap(_) => None,
+        }
     }
 }
 
-/// Generate the table of `motor` with `layout`, advancing `progress` by one per speed row.
-pub fn generate(
-    motor: &NamedMotor,
+/// The envelope and the exact points of one speed row.
+fn speed_row<M: MachineModel + ?Sized>(
+    motor: &M,
     layout: TableLayout,
+    speed: f64,
+) -> Result<(EnvelopePoint<f64>, Vec<GridPoint>), Error> {
+    let vdc = motor.drive().vdc;
+    let env = motor.max_torque(speed, vdc)?;
+    let points = (0..layout.n_torque)
+        .map(|j| {
+            let tau = layout.tau(j);
+            let torque = tau * env.torque_nm;
+            let op = motor.optimal_current(torque, speed, vdc)?;
+            Ok(GridPoint {
+                speed_rpm: speed,
+                tau,
+                torque_nm: torque,
+                op,
+                table_id_a: op.id_a as f32,
+            })
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
+    Ok((env, points))
+}
+
+/// Generate the grid of `motor` with `layout` and its per-tick table (`per_tick`: the
+/// table's `n_speed`, `n_torque`, `None` for the kind's default), advancing `progress` by
+/// one per speed row.
+pub fn generate(
+    motor: &AnyMotor,
+    layout: TableLayout,
+    per_tick: (Option<usize>, Option<usize>),
     progress: &ProgressBar,
 ) -> Result<Generated, Error> {
     layout.validate()?;
-    let m = &motor.motor;
-    check_servable(m)?;
-    let p = *m.params();
+    let table = OwnedAnyTable::generate(motor, per_tick.0, per_tick.1)?;
+    let rpm_max = motor.drive().rpm_max;
     progress.set_length(layout.n_speed as u64);
     let rows: Vec<_> = (0..layout.n_speed)
         .into_par_iter()
         .progress_with(progress.clone())
-        .map(|i| -> Result<_, Error> {
-            let speed = layout.speed_rpm(p.drive.rpm_max, i);
-            let (env, ids) = fill_speed_row(m, layout, speed)?;
-            let mut points = Vec::with_capacity(layout.n_torque);
-            for (j, id) in ids.as_slice(layout.n_torque).iter().enumerate() {
-                let tau = layout.tau(j);
-                let torque = tau * env.torque_nm;
-                let op = optimal_current(m, torque, speed, p.drive.vdc)?;
-                points.push(GridPoint {
-                    speed_rpm: speed,
-                    tau,
-                    torque_nm: torque,
-                    op,
-                    table_id_a: *id,
-                });
-            }
-            Ok((env, points))
-        })
+        .map(|i| speed_row(motor, layout, layout.speed_rpm(rpm_max, i)))
         .collect::<Result<_, _>>()?;
-    let mut out = Generated {
-        motor: motor.clone(),
-        header: TableHeader::for_motor(m, layout),
-        tmax_nm: Vec::with_capacity(layout.n_speed),
-        id_a: Vec::with_capacity(layout.id_len()),
-        envelope: Vec::with_capacity(layout.n_speed),
-        points: Vec::with_capacity(layout.id_len()),
-    };
-    for (env, points) in rows {
-        out.tmax_nm.push(env.torque_nm as f32);
-        out.envelope.push(env);
-        out.id_a.extend(points.iter().map(|g| g.table_id_a));
-        out.points.extend(points);
+    let (envelope, points): (Vec<_>, Vec<Vec<_>>) = rows.into_iter().unzip();
+    let mut points: Vec<GridPoint> = points.into_iter().flatten().collect();
+    if let Some(ids) = table.interior_id_a(layout.n_speed, layout.n_torque) {
+        for (p, id) in points.iter_mut().zip(ids) {
+            p.table_id_a = *id;
+        }
     }
-    out.table()?;
-    Ok(out)
+    Ok(Generated {
+        motor: motor.clone(),
+        layout,
+        envelope,
+        points,
+        table,
+    })
 }

@@ -8,25 +8,25 @@
 //!
 //! | module | content |
 //! |---|---|
-//! | [`generate`] | the table and its grid of operating points (rayon) |
-//! | [`kkt`] | one operating point as a scaled SOCP (clarabel) with a dual lower bound |
-//! | [`certificate`] | the KKT check: feasibility + certified loss gap per point |
-//! | [`scan`] | the paper's scanning check |
+//! | [`generate`] | the grid of exact operating points and the per-tick table, either kind (rayon) |
+//! | [`kkt`] | one operating point as a scaled SOCP (clarabel) with a dual lower bound (constant parameters) |
+//! | [`certificate`] | the KKT check: feasibility + certified loss gap per point (constant parameters) |
+//! | [`scan`] | the paper's scanning check (constant parameters) |
+//! | [`dense_scan`] | the dense two-level scan of any kind through the machine seam |
 //! | [`check`] | both checks over a table, and their summaries |
 //! | [`family`] | a documented random family of plausible motors, for tests |
-//! | [`efficiency`] | the efficiency map (Fig. 12) |
-//! | [`fluxmap_table`] | grids, scan check and efficiency map of flux-map motors |
+//! | [`efficiency`] | the efficiency map (Fig. 12), either kind |
 //! | [`export`] | CSV, Rust, C and binary exports |
 //! | [`report`] | `report.html`: plots of the table, the map and the checks (plotters SVG) |
 //! | [`fit`] | loss-coefficient fitting (faer) |
 pub mod certificate;
 pub mod check;
+pub mod dense_scan;
 pub mod efficiency;
 pub mod error;
 pub mod export;
 pub mod family;
 pub mod fit;
-pub mod fluxmap_table;
 pub mod generate;
 pub mod kkt;
 pub mod report;

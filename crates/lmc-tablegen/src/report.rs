@@ -1,11 +1,13 @@
 //! `report.html`: one self-contained page (inline SVG drawn with plotters, no network, no
-//! JavaScript) with the envelope and its regions, the table's id and iq surfaces, the
-//! efficiency map, the LMC − MTPA loss difference, the cross-check residuals and the motor's
-//! parameters. The page is well-formed XML (polyglot HTML), so any XML parser reads it.
+//! JavaScript) for a motor of either kind: the envelope and its regions, the table's id and
+//! iq surfaces, the efficiency map, the LMC − MTPA loss difference, the machine's flux
+//! linkages and incremental inductances over the current plane, the cross-check residuals
+//! (KKT certificate gaps where it holds, scan margins) and the motor's parameters. The page is well-formed XML (polyglot HTML), so any XML parser reads it.
 use std::fmt::Write as _;
 
-use lmc_core::Param;
+use lmc_core::MachineModel;
 use lmc_core::envelope::EnvelopeRegion;
+use lmc_core::model::FluxAndInductance;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
@@ -36,7 +38,12 @@ fn draw_err<E: std::fmt::Debug>(what: &'static str) -> impl Fn(E) -> DrawError {
     }
 }
 
-/// One cell of a map: the four corners in (speed rpm, torque N·m) and its value.
+/// The axes of the operating plane: speed and torque.
+pub const OPERATING_AXES: (&str, &str) = ("speed (rpm)", "torque (N·m)");
+/// The axes of the current plane.
+pub const CURRENT_AXES: (&str, &str) = ("id (A)", "iq (A)");
+
+/// One cell of a map: the four corners in the map's axes and its value.
 pub struct Cell {
     /// Corners, in order around the cell.
     pub corners: [(f64, f64); 4],
@@ -50,12 +57,13 @@ fn colour(v: f64, lo: f64, hi: f64) -> RGBColor {
     ViridisRGB::get_color(f.clamp(0.0, 1.0) as f32)
 }
 
-/// A filled map of `cells` with a colour bar; `unit` labels the bar. The colour range is
-/// that of the values, its lower end raised to `floor` if given (values below take the
-/// lowest colour).
+/// A filled map of `cells` on `axes` (x and y labels) with a colour bar; `unit` labels the
+/// bar. The colour range is that of the values, its lower end raised to `floor` if given
+/// (values below take the lowest colour). Axes span the cells (from 0 where all are ≥ 0).
 pub fn map_svg(
     title: &str,
     unit: &str,
+    axes: (&str, &str),
     cells: &[Cell],
     floor: Option<f64>,
 ) -> Result<String, DrawError> {
@@ -67,7 +75,9 @@ pub fn map_svg(
     let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 1.0) };
     let lo = floor.map_or(lo, |f| f.max(lo).min(hi));
     let corners = cells.iter().flat_map(|c| c.corners);
-    let (xmax, ymax) = corners.fold((1.0f64, 1.0f64), |(x, y), (a, b)| (x.max(a), y.max(b)));
+    let (xmin, xmax, ymin, ymax) = corners.fold((0.0f64, 1e-9f64, 0.0f64, 1e-9f64), |r, (a, b)| {
+        (r.0.min(a), r.1.max(a), r.2.min(b), r.3.max(b))
+    });
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
@@ -78,12 +88,12 @@ pub fn map_svg(
             .margin(8)
             .x_label_area_size(36)
             .y_label_area_size(52)
-            .build_cartesian_2d(0.0..xmax, 0.0..ymax * 1.02)
+            .build_cartesian_2d(xmin..xmax, ymin..ymax * 1.02)
             .map_err(draw_err(what))?;
         chart
             .configure_mesh()
-            .x_desc("speed (rpm)")
-            .y_desc("torque (N·m)")
+            .x_desc(axes.0)
+            .y_desc(axes.1)
             .x_label_formatter(&|x| format!("{x:.0}"))
             .y_label_formatter(&|y| format!("{y:.0}"))
             .label_style(LABELS)
@@ -146,8 +156,8 @@ fn colour_bar<DB: DrawingBackend>(
 /// The envelope: maximum torque against speed, each speed node marked by its region.
 pub fn envelope_svg(g: &Generated) -> Result<String, DrawError> {
     let what = "the envelope";
-    let l = g.header.layout;
-    let rpm_max = g.motor.motor.params().drive.rpm_max;
+    let l = g.layout;
+    let rpm_max = g.motor.drive().rpm_max;
     let pts: Vec<(f64, f64, EnvelopeRegion)> = g
         .envelope
         .iter()
@@ -248,7 +258,7 @@ pub fn log_histogram_svg(title: &str, x_desc: &str, values: &[f64]) -> Result<St
 /// The cells of the table grid (speed × τ) coloured by `value` of each grid point (the
 /// mean of the cell's four corners).
 fn table_cells(g: &Generated, value: impl Fn(usize) -> f64) -> Vec<Cell> {
-    let l = g.header.layout;
+    let l = g.layout;
     let at = |i: usize, j: usize| {
         let p = &g.points[i * l.n_torque + j];
         (p.speed_rpm, p.torque_nm)
@@ -307,26 +317,90 @@ fn escape(s: &str) -> String {
 
 /// The parameters as an HTML table.
 fn parameter_table(g: &Generated) -> String {
-    let p = g.motor.motor.params();
     let mut t = String::from(
         "<table><tr><th>parameter</th><th>value</th><th>unit</th><th>meaning</th></tr>",
     );
-    for &q in Param::ALL {
+    for (name, value, unit, doc) in g.motor.parameters() {
         let _ = write!(
             t,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            q.name(),
-            p.get(q),
-            escape(q.unit()),
-            escape(q.doc())
+            "<tr><td>{name}</td><td>{value}</td><td>{}</td><td>{}</td></tr>",
+            escape(unit),
+            escape(doc)
         );
     }
     let _ = write!(
         t,
         "<tr><td>voltage_model</td><td>{}</td><td></td><td>voltage limit model</td></tr></table>",
-        p.drive.voltage_model.name()
+        g.motor.drive().voltage_model.name()
     );
     t
+}
+
+/// Nodes per axis of the machine's flux and inductance maps.
+const MACHINE_NODES: usize = 25;
+
+/// Cells over the current plane `id ∈ [−Imax, 0]`, `iq ∈ [0, Imax]` coloured by `value` of
+/// the machine's flux and incremental inductances there ([`MachineModel::flux_and_inductance`]).
+fn machine_cells(g: &Generated, value: impl Fn(&FluxAndInductance) -> f64) -> Vec<Cell> {
+    let i_max = g.motor.drive().i_max;
+    let n = MACHINE_NODES;
+    let at = |i: usize, j: usize| {
+        let (id, iq) = (
+            -i_max + i_max * i as f64 / (n - 1) as f64,
+            i_max * j as f64 / (n - 1) as f64,
+        );
+        ((id, iq), value(&g.motor.flux_and_inductance(id, iq)))
+    };
+    let mut cells = Vec::with_capacity((n - 1) * (n - 1));
+    for i in 0..n - 1 {
+        for j in 0..n - 1 {
+            let c = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+            cells.push(Cell {
+                corners: c.map(|p| p.0),
+                value: c.iter().map(|p| p.1).sum::<f64>() / 4.0,
+            });
+        }
+    }
+    cells
+}
+
+/// One machine map: caption, title, unit and the value it shows.
+type MachineMap = (
+    &'static str,
+    &'static str,
+    &'static str,
+    fn(&FluxAndInductance) -> f64,
+);
+
+/// The machine: flux linkages and incremental inductances over the current plane (for a
+/// flux map, its interpolant; for constant parameters, flat `Ld`, `Lq`).
+fn machine_figures(g: &Generated) -> Result<Vec<(String, String)>, DrawError> {
+    let maps: [MachineMap; 4] = [
+        ("Machine: d-axis flux linkage", "psi_d (Wb)", "Wb", |f| {
+            f.0[0]
+        }),
+        ("Machine: q-axis flux linkage", "psi_q (Wb)", "Wb", |f| {
+            f.0[1]
+        }),
+        (
+            "Machine: incremental inductance d",
+            "dpsi_d/did (mH)",
+            "mH",
+            |f| 1e3 * f.1[0][0],
+        ),
+        (
+            "Machine: incremental inductance q",
+            "dpsi_q/diq (mH)",
+            "mH",
+            |f| 1e3 * f.1[1][1],
+        ),
+    ];
+    maps.iter()
+        .map(|(caption, title, unit, v)| {
+            let svg = map_svg(title, unit, CURRENT_AXES, &machine_cells(g, v), None)?;
+            Ok((caption.to_string(), svg))
+        })
+        .collect()
 }
 
 /// The whole page.
@@ -343,6 +417,7 @@ pub fn report_html(
             map_svg(
                 "id (A) at the table's Vdc",
                 "id (A)",
+                OPERATING_AXES,
                 &table_cells(g, |k| g.points[k].op.id_a),
                 None,
             )?,
@@ -352,6 +427,7 @@ pub fn report_html(
             map_svg(
                 "iq (A) at the table's Vdc",
                 "iq (A)",
+                OPERATING_AXES,
                 &table_cells(g, |k| g.points[k].op.iq_a),
                 None,
             )?,
@@ -361,6 +437,7 @@ pub fn report_html(
             map_svg(
                 "motor efficiency (below 0.8 darkest)",
                 "efficiency",
+                OPERATING_AXES,
                 &map_cells(map, |p| p.efficiency()),
                 Some(0.8),
             )?,
@@ -370,11 +447,13 @@ pub fn report_html(
             map_svg(
                 "LMC loss − MTPA loss (W)",
                 "W",
+                OPERATING_AXES,
                 &map_cells(map, MapPoint::lmc_minus_mtpa_w),
                 None,
             )?,
         ),
     ];
+    figures.extend(machine_figures(g)?);
     if let Some(certs) = kkt {
         let gaps: Vec<f64> = certs
             .iter()
@@ -423,13 +502,13 @@ pub fn report_html(
             escape(title)
         );
     }
-    let name = escape(&g.motor.name);
+    let name = escape(g.motor.name());
     Ok(format!(
         "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm.</p><h2>Motor</h2>{}<h2>Plots</h2>{body}</body></html>\n",
-        g.header.layout.n_speed,
-        g.header.layout.n_torque,
-        g.motor.motor.params().drive.vdc,
-        g.motor.motor.params().drive.rpm_max,
+        g.layout.n_speed,
+        g.layout.n_torque,
+        g.motor.drive().vdc,
+        g.motor.drive().rpm_max,
         parameter_table(g),
     ))
 }

@@ -126,8 +126,8 @@ fn report_is_one_self_contained_page_holding_every_plot() {
         .collect();
     assert_eq!(
         svgs.len(),
-        7,
-        "envelope, id, iq, efficiency, LMC-MTPA, KKT, scan"
+        11,
+        "envelope, id, iq, efficiency, LMC-MTPA, psi_d, psi_q, L_dd, L_qq, KKT, scan"
     );
     for svg in &svgs {
         // Each plot draws something beyond its axes: dozens of elements at least.
@@ -144,6 +144,10 @@ fn report_is_one_self_contained_page_holding_every_plot() {
         "q current",
         "Efficiency",
         "MTPA",
+        "d-axis flux",
+        "q-axis flux",
+        "incremental inductance d",
+        "incremental inductance q",
         "KKT",
         "Scan",
     ] {
@@ -217,11 +221,7 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
         lmc_core::fluxmap_table::FluxTable::new(img.header, bufs.each_ref().map(|v| v.as_slice()))
             .unwrap();
     let spec = lmc_tablegen::lmc_io::load_motor_spec(&toml).unwrap();
-    let lmc_tablegen::lmc_io::MotorSpec::FluxMap(m) = spec else {
-        panic!()
-    };
-    let fresh = lmc_tablegen::fluxmap_table::PerTickTable::fill(m.motor()).unwrap();
-    let fresh = fresh.table();
+    let fresh = lmc_tablegen::lmc_io::owned::OwnedAnyTable::generate(&spec, None, None).unwrap();
     for (t, n, v) in [
         (100.0f32, 2000.0f32, 400.0f32),
         (60.0, 7000.0, 300.0),
@@ -594,4 +594,62 @@ fn a_failed_write_leaves_no_partial_file() {
     ]);
     assert_eq!(code, 1);
     assert!(err.contains("cannot write"), "{err}");
+}
+
+/// `--report` for a flux-map motor: the same page through the same pipeline, with the map's
+/// flux linkages and incremental inductances and the dense scan's margins (no KKT figure:
+/// the certificate does not hold on a map).
+#[test]
+fn report_of_a_flux_map_motor_holds_the_map_and_the_scan() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    let toml = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/flux-maps/pm270l8/pm270l8.toml");
+    run_ok(&[
+        "--motor",
+        toml.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--n-speed",
+        "16",
+        "--n-torque",
+        "8",
+        "--map-n-speed",
+        "12",
+        "--map-n-torque",
+        "10",
+        "--report",
+        "--quiet",
+    ]);
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let doc = roxmltree::Document::parse(html.trim_start_matches("<!DOCTYPE html>"))
+        .expect("report.html is well-formed");
+    let svgs = doc.descendants().filter(|n| n.has_tag_name("svg")).count();
+    assert_eq!(
+        svgs, 10,
+        "envelope, id, iq, efficiency, LMC-MTPA, 4 machine maps, scan"
+    );
+    let captions: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("figcaption"))
+        .filter_map(|n| n.text().map(str::to_string))
+        .collect();
+    assert!(captions.iter().any(|c| c.contains("Scan")), "{captions:?}");
+    assert!(!captions.iter().any(|c| c.contains("KKT")), "{captions:?}");
+    assert!(
+        captions
+            .iter()
+            .any(|c| c.contains("incremental inductance d"))
+    );
+    assert!(
+        html.contains(">loss_ref_rpm<") && html.contains(">i_max<"),
+        "parameter table"
+    );
+    // The per-tick table honours --n-speed/--n-torque for a flux map too.
+    let bin = std::fs::read(out.join("table.bin")).unwrap();
+    let img = lmc_core::image::FluxImage::parse(&bin).unwrap();
+    assert_eq!(
+        (img.header.layout.n_speed, img.header.layout.n_torque),
+        (16, 8)
+    );
 }

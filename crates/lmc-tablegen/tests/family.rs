@@ -56,9 +56,10 @@ fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
     let motor = &nm.motor;
     let p = *motor.params();
     let hidden = ProgressBar::hidden();
-    let g = generate(nm, TableLayout::DEFAULT, &hidden)
+    let any = lmc_tablegen::lmc_io::AnyMotor::Constant(nm.clone());
+    let g = generate(&any, TableLayout::DEFAULT, (None, None), &hidden)
         .unwrap_or_else(|e| panic!("{}: {e}\n{p:?}", nm.name));
-    let certs = certify_table(&g, &hidden);
+    let certs = certify_table(&g, &hidden).expect("constant parameters: the loss is convex");
     for c in certs.iter().filter(|c| c.verdict != Verdict::Certified) {
         println!(
             "{}: {} at {} N·m, {} rpm: gap {:.2e} of the loss (allowed {:.2e} W), {} attempts, clarabel {}",

@@ -6,19 +6,19 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use lmc_core::TableLayout;
+use lmc_core::{MachineModel, TableLayout};
 use lmc_tablegen::certificate::{self, Certificate};
 use lmc_tablegen::check::{self, KktSummary, ScanSummary};
 use lmc_tablegen::efficiency::efficiency_map;
 use lmc_tablegen::generate::{Generated, generate};
 use lmc_tablegen::lmc_io::atomic::write_atomic;
-use lmc_tablegen::lmc_io::{MotorSpec, NamedFluxMapMotor, load_motor, load_motor_spec, preset};
+use lmc_tablegen::lmc_io::{AnyMotor, load_motor, load_motor_spec, preset};
 use lmc_tablegen::scan::ScanRow;
-use lmc_tablegen::{Error, NamedMotor, export, fit, fluxmap_table, report};
+use lmc_tablegen::{Error, NamedMotor, export, fit, report};
 
 /// Loss-minimizing current tables for IPM motors (Lee, Nam et al., 2009).
 #[derive(Parser, Debug)]
@@ -48,10 +48,10 @@ struct MotorArgs {
 
 impl MotorArgs {
     /// Either kind of motor: a flux-map file or constant parameters.
-    fn load_spec(&self) -> Result<MotorSpec, Error> {
+    fn load_spec(&self) -> Result<AnyMotor, Error> {
         match &self.motor {
             Some(path) => Ok(load_motor_spec(path)?),
-            None => Ok(MotorSpec::Constant(preset(&self.preset)?)),
+            None => Ok(AnyMotor::Constant(preset(&self.preset)?)),
         }
     }
 
@@ -80,12 +80,14 @@ struct GenerateArgs {
     /// Output folder [default: out/NAME, NAME from the motor].
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Speed-axis points of the table (0..=rpm_max).
-    #[arg(long, default_value_t = TableLayout::DEFAULT.n_speed)]
-    n_speed: usize,
-    /// Torque-axis points of the table (0..=1 of the envelope).
-    #[arg(long, default_value_t = TableLayout::DEFAULT.n_torque)]
-    n_torque: usize,
+    /// Speed-axis points of the table (0..=rpm_max) [default: 64; a flux-map motor's
+    /// per-tick table: 48].
+    #[arg(long)]
+    n_speed: Option<usize>,
+    /// Torque-axis points of the table (0..=1 of the envelope) [default: 32; a flux-map
+    /// motor's per-tick table: 24].
+    #[arg(long)]
+    n_torque: Option<usize>,
     /// Cross-checks to run (repeatable).
     #[arg(long, value_enum, default_values_t = [Check::Kkt])]
     check: Vec<Check>,
@@ -157,6 +159,9 @@ struct Checks {
     scan: Option<Vec<ScanRow>>,
 }
 
+/// The checks asked for that hold for the motor: the KKT certificate where the loss is
+/// convex (constant parameters), else the dense scan in its place (said so); `--check none`
+/// runs none.
 fn run_checks(g: &Generated, which: &[Check], quiet: bool) -> Checks {
     fn with_bar<T>(quiet: bool, what: &str, f: impl FnOnce(&ProgressBar) -> T) -> T {
         let pb = progress(quiet, what);
@@ -164,13 +169,21 @@ fn run_checks(g: &Generated, which: &[Check], quiet: bool) -> Checks {
         pb.finish_and_clear();
         out
     }
+    let kkt = which
+        .contains(&Check::Kkt)
+        .then(|| with_bar(quiet, "kkt", |pb| check::certify_table(g, pb)));
+    let kkt_refused = matches!(kkt, Some(None));
+    if kkt_refused {
+        println!(
+            "kkt check: not for {} motors (the loss on a map is not convex); the dense scan runs instead",
+            g.motor.kind_name()
+        );
+    }
+    let scan = (which.contains(&Check::Scan) || kkt_refused)
+        .then(|| with_bar(quiet, "scan", |pb| check::scan_table(g, pb)));
     Checks {
-        kkt: which
-            .contains(&Check::Kkt)
-            .then(|| with_bar(quiet, "kkt", |pb| check::certify_table(g, pb))),
-        scan: which
-            .contains(&Check::Scan)
-            .then(|| with_bar(quiet, "scan", |pb| check::scan_table(g, pb))),
+        kkt: kkt.flatten(),
+        scan,
     }
 }
 
@@ -222,13 +235,6 @@ fn report_scan(rows: &[ScanRow]) -> bool {
     s.passed()
 }
 
-fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
-    match args.motor.load_spec()? {
-        MotorSpec::Constant(m) => run_generate_constant(args, m),
-        MotorSpec::FluxMap(m) => run_generate_fluxmap(args, &m),
-    }
-}
-
 /// The output folder: `--out`, else `out/NAME`.
 fn out_dir(args: &GenerateArgs, name: &str) -> PathBuf {
     args.out
@@ -236,115 +242,25 @@ fn out_dir(args: &GenerateArgs, name: &str) -> PathBuf {
         .unwrap_or_else(|| Path::new("out").join(name))
 }
 
-fn run_generate_fluxmap(args: &GenerateArgs, m: &NamedFluxMapMotor) -> Result<ExitCode, Error> {
+/// Make, check and export the table of a motor of either kind.
+fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     let start = Instant::now();
-    for w in &m.warnings {
+    let motor = args.motor.load_spec()?;
+    for w in motor.warnings() {
         eprintln!("tablegen: warning: {w}");
     }
-    let motor = m.motor();
+    let d = TableLayout::DEFAULT;
     let layout = TableLayout {
-        n_speed: args.n_speed,
-        n_torque: args.n_torque,
+        n_speed: args.n_speed.unwrap_or(d.n_speed),
+        n_torque: args.n_torque.unwrap_or(d.n_torque),
     };
-    let out = out_dir(args, &m.name);
+    let out = out_dir(args, motor.name());
     let pb = progress(args.quiet, "table");
-    let g = fluxmap_table::generate(motor, layout, &pb)?;
-    pb.finish_and_clear();
-    let t_gen = start.elapsed();
-    if args.check.contains(&Check::Kkt) {
-        println!(
-            "kkt check: not for flux-map motors (the loss on a map is not convex); the dense scan runs instead"
-        );
-    }
-    if args.report {
-        eprintln!(
-            "tablegen: note: report.html is made for constant-parameter motors only so far; not written"
-        );
-    }
-    let scan =
-        (!args.check.contains(&Check::None) || args.check.contains(&Check::Scan)).then(|| {
-            let pb = progress(args.quiet, "scan");
-            let rows = fluxmap_table::scan_grid(motor, &g, &pb);
-            pb.finish_and_clear();
-            rows
-        });
-    let t_check = start.elapsed() - t_gen;
-    let passed = scan.as_deref().is_none_or(report_scan);
-    let map = fluxmap_table::efficiency_map(motor, args.map_n_speed, args.map_n_torque)?;
-    if let Some(rows) = &scan {
-        write_atomic(
-            &out.join("crosscheck.csv"),
-            &export::crosscheck_csv(&g.points, None, Some(rows)),
-        )?;
-    }
-    if !passed {
-        eprintln!(
-            "tablegen: cross-check failed (scan); table not written; see {}",
-            out.join("crosscheck.csv").display()
-        );
-        return Ok(ExitCode::from(2));
-    }
-    let per_tick = fluxmap_table::PerTickTable::fill(motor)?;
-    let files: [(&str, Vec<u8>); 7] = [
-        ("table.csv", export::table_csv(&g.points)),
-        ("table.bin", per_tick.image()),
-        ("table.rs", per_tick.rust_source(&m.name).into_bytes()),
-        ("table.h", per_tick.c_header(&m.name).into_bytes()),
-        ("efficiency_map.csv", export::efficiency_csv(&map)),
-        ("flux_map.csv", m.map().to_csv().into_bytes()),
-        ("motor.toml", m.to_toml("flux_map.csv").into_bytes()),
-    ];
-    for (name, bytes) in &files {
-        write_atomic(&out.join(name), bytes)?;
-    }
-    let p = motor.params();
-    println!(
-        "flux-map motor {}: {} speeds (0..={} rpm) x {} torques = {} exact points; map {} x {} ({}); peak torque {:.2} N·m at {} V",
-        m.name,
-        layout.n_speed,
-        p.drive.rpm_max,
-        layout.n_torque,
-        layout.id_len(),
-        m.map().id_a.len(),
-        m.map().iq_a.len(),
-        if m.map().mirrored {
-            "mirrored from iq >= 0"
-        } else {
-            "both iq signs given"
-        },
-        g.envelope.first().map_or(0.0, |e| e.torque_nm),
-        p.drive.vdc
-    );
-    println!(
-        "wrote {} (table.csv, table.bin, table.rs, table.h, efficiency_map.csv, flux_map.csv, motor.toml{}); per-tick flux-map table {} bytes of f32 (table.bin format version 2, kind flux map); generation {:.3} s, checks {:.3} s, total {:.3} s",
-        out.display(),
-        if scan.is_some() {
-            ", crosscheck.csv"
-        } else {
-            ""
-        },
-        per_tick.header().layout.data_bytes(),
-        t_gen.as_secs_f64(),
-        t_check.as_secs_f64(),
-        start.elapsed().as_secs_f64()
-    );
-    Ok(ExitCode::SUCCESS)
-}
-
-fn run_generate_constant(args: &GenerateArgs, motor: NamedMotor) -> Result<ExitCode, Error> {
-    let start = Instant::now();
-    let layout = TableLayout {
-        n_speed: args.n_speed,
-        n_torque: args.n_torque,
-    };
-    let out = out_dir(args, &motor.name);
-    let pb = progress(args.quiet, "table");
-    let g = generate(&motor, layout, &pb)?;
+    let g = generate(&motor, layout, (args.n_speed, args.n_torque), &pb)?;
     pb.finish_and_clear();
     let t_gen = start.elapsed();
     let checks = run_checks(&g, &args.check, args.quiet);
     let t_check = start.elapsed() - t_gen;
-
     let mut failed = Vec::new();
     if checks.kkt.as_deref().is_some_and(|c| !report_kkt(c)) {
         failed.push("kkt");
@@ -352,8 +268,7 @@ fn run_generate_constant(args: &GenerateArgs, motor: NamedMotor) -> Result<ExitC
     if checks.scan.as_deref().is_some_and(|r| !report_scan(r)) {
         failed.push("scan");
     }
-
-    let map = efficiency_map(&g.motor.motor, args.map_n_speed, args.map_n_torque)?;
+    let map = efficiency_map(&motor, args.map_n_speed, args.map_n_torque)?;
     if checks.kkt.is_some() || checks.scan.is_some() {
         write_atomic(
             &out.join("crosscheck.csv"),
@@ -368,53 +283,59 @@ fn run_generate_constant(args: &GenerateArgs, motor: NamedMotor) -> Result<ExitC
         );
         return Ok(ExitCode::from(2));
     }
-    let report = if args.report {
+    let mut files = vec![
+        ("table.csv".to_string(), export::table_csv(&g.points)),
+        ("table.bin".to_string(), g.table.image()),
+        (
+            "table.rs".to_string(),
+            export::rust_source(motor.name(), &g.table).into_bytes(),
+        ),
+        (
+            "table.h".to_string(),
+            export::c_header(motor.name(), &g.table).into_bytes(),
+        ),
+        (
+            "efficiency_map.csv".to_string(),
+            export::efficiency_csv(&map),
+        ),
+    ];
+    files.extend(
+        motor
+            .files("motor.toml")
+            .into_iter()
+            .map(|(n, t)| (n, t.into_bytes())),
+    );
+    if args.report {
         let html = report::report_html(&g, &map, checks.kkt.as_deref(), checks.scan.as_deref())
             .map_err(|e| Error::Report(e.to_string()))?;
-        Some(html.into_bytes())
-    } else {
-        None
-    };
-    let image = g.image()?;
-    let files: [(&str, Vec<u8>); 6] = [
-        ("table.csv", export::table_csv(&g.points)),
-        ("table.bin", image.clone()),
-        ("table.rs", export::rust_source(&g).into_bytes()),
-        ("table.h", export::c_header(&g).into_bytes()),
-        ("efficiency_map.csv", export::efficiency_csv(&map)),
-        ("motor.toml", g.motor.to_toml().into_bytes()),
-    ];
+        files.push(("report.html".to_string(), html.into_bytes()));
+    }
     for (name, bytes) in &files {
         write_atomic(&out.join(name), bytes)?;
     }
-    if let Some(html) = &report {
-        write_atomic(&out.join("report.html"), html)?;
-    }
-    summary(&g, image.len(), &out, t_gen, t_check, start.elapsed());
+    let names: Vec<&str> = files.iter().map(|f| f.0.as_str()).collect();
+    summary(&g, &out, &names, [t_gen, t_check, start.elapsed()]);
     Ok(ExitCode::SUCCESS)
 }
 
-fn summary(
-    g: &Generated,
-    image_bytes: usize,
-    out: &Path,
-    t_gen: std::time::Duration,
-    t_check: std::time::Duration,
-    total: std::time::Duration,
-) {
-    let l = g.header.layout;
-    let p = g.motor.motor.params();
+/// What was made: the motor, its tables, the envelope, the files, the times.
+fn summary(g: &Generated, out: &Path, files: &[&str], [t_gen, t_check, total]: [Duration; 3]) {
+    let l = g.layout;
+    let d = g.motor.drive();
+    let image = g.table.image();
     println!(
-        "motor {}: table {} speeds (0..={} rpm) x {} torques = {} points; data {} bytes, table.bin {} bytes",
-        g.motor.name,
+        "{} motor {}: {} speeds (0..={} rpm) x {} torques = {} exact points; per-tick {} table: data {} bytes, table.bin {} bytes",
+        g.motor.kind_name(),
+        g.motor.name(),
         l.n_speed,
-        p.drive.rpm_max,
+        d.rpm_max,
         l.n_torque,
         l.id_len(),
-        l.data_bytes(),
-        image_bytes
+        g.table.kind_name(),
+        g.table.data_bytes(),
+        image.len()
     );
-    println!("envelope at {} V:", p.drive.vdc);
+    println!("envelope at {} V:", d.vdc);
     println!(
         "  {:>8} {:>10} {:>10} {:>16}",
         "rpm", "Tmax_Nm", "Pmax_kW", "region"
@@ -422,7 +343,7 @@ fn summary(
     let step = (l.n_speed / 8).max(1);
     for (i, e) in g.envelope.iter().enumerate() {
         if i % step == 0 || i + 1 == l.n_speed {
-            let rpm = l.speed_rpm(p.drive.rpm_max, i);
+            let rpm = l.speed_rpm(d.rpm_max, i);
             let kw = e.torque_nm * rpm * lmc_core::conventions::RPM_TO_RAD_S / 1e3;
             println!(
                 "  {rpm:>8.0} {:>10.2} {kw:>10.2} {:>16}",
@@ -431,14 +352,15 @@ fn summary(
             );
         }
     }
+    let checked = if out.join("crosscheck.csv").exists() {
+        ", crosscheck.csv"
+    } else {
+        ""
+    };
     println!(
-        "wrote {} (table.csv, table.bin, table.rs, table.h, efficiency_map.csv, motor.toml{}); generation {:.3} s, checks {:.3} s, total {:.3} s",
+        "wrote {} ({}{checked}); generation {:.3} s, checks {:.3} s, total {:.3} s",
         out.display(),
-        if out.join("crosscheck.csv").exists() {
-            ", crosscheck.csv"
-        } else {
-            ""
-        },
+        files.join(", "),
         t_gen.as_secs_f64(),
         t_check.as_secs_f64(),
         total.as_secs_f64()

@@ -5,7 +5,7 @@
 //! dψq/dt = vq − rs·iq(ψ) − ω·ψd
 //! ```
 //!
-//! with the currents from the inverted map ([`crate::inverse_map`]) as the starting value,
+//! with the currents from the inverted map ([`super::inverse_map`]) as the starting value,
 //! polished by Newton steps on the forward map (at most [`POLISH_STEPS`]), so the plant's
 //! current is the exact inverse of the same interpolant the controller and the tables use —
 //! the table alone is a few amperes off where the map saturates hard (measured in
@@ -23,9 +23,9 @@ use std::sync::Arc;
 use lmc_io::NamedFluxMapMotor;
 use nalgebra::{Matrix2, Vector2};
 
+use super::inverse_map::InverseFluxMap;
+use super::step::{PlantStep, zero_order_hold};
 use crate::Error;
-use crate::inverse_map::InverseFluxMap;
-use crate::plant::{PlantStep, zero_order_hold};
 
 /// Largest number of Newton steps polishing the inverted map's current.
 pub const POLISH_STEPS: usize = 4;
