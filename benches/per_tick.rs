@@ -6,8 +6,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use lmc::core::constant::march::a2_march;
 use lmc::core::conventions::{flux_limit_wb, vmax_from_vdc};
-use lmc::core::march::a2_march;
 use lmc::core::{Motor, optimal_current};
 
 #[path = "common/inputs.rs"]

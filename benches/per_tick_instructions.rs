@@ -7,8 +7,8 @@ use std::hint::black_box;
 use std::sync::OnceLock;
 
 use gungraun::{library_benchmark, library_benchmark_group, main};
+use lmc::core::constant::march::{A2Result, a2_march};
 use lmc::core::conventions::{flux_limit_wb, vmax_from_vdc};
-use lmc::core::march::{A2Result, a2_march};
 use lmc::core::{Command, Machine, Motor, OperatingPoint, SolveError, Table, optimal_current};
 
 #[path = "common/inputs.rs"]

@@ -2,7 +2,7 @@
 //! beside MTPA, and its torque envelope.
 //!
 //! `cargo run --release --example paper_motor`
-use lmc::core::quartic::mtpa_id;
+use lmc::core::constant::quartic::mtpa_id;
 use lmc::core::{Motor, MotorParams};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -40,7 +40,7 @@ mod fluxmap_vectors;
 
 #[test]
 fn shipped_flux_map_vectors_match_the_host_lookup_and_the_table_is_tablegens() {
-    use lmc::core::fluxmap_table::FluxTable;
+    use lmc::core::table::fluxmap::FluxTable;
     let table = FluxTable::new(fluxmap::FLUX_TABLE_HEADER, fluxmap::FLUX_ARRAYS).unwrap();
     let stale = fluxmap_vectors::FLUX_VECTORS
         .iter()
@@ -65,7 +65,7 @@ fn shipped_flux_map_vectors_match_the_host_lookup_and_the_table_is_tablegens() {
     };
     let fresh = lmc_tablegen::lmc_io::owned::OwnedFluxTable::generate(
         m.motor(),
-        lmc_core::fluxmap_table::FluxTableLayout::DEFAULT,
+        lmc_core::table::fluxmap::FluxTableLayout::DEFAULT,
     )
     .unwrap();
     let committed = fluxmap::FLUX_ARRAYS;

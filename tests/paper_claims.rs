@@ -1,6 +1,6 @@
 //! The paper's qualitative claims about its motor, checked through the umbrella crate.
-use lmc::core::envelope::EnvelopeRegion;
-use lmc::core::quartic::mtpa_id;
+use lmc::core::constant::envelope::EnvelopeRegion;
+use lmc::core::constant::quartic::mtpa_id;
 use lmc::core::{ActiveConstraint, Motor, MotorParams};
 
 /// Fig. 3: with rising speed the maximum-torque point goes MTPA-on-circle → circle ∩

@@ -2,8 +2,8 @@
 #![allow(dead_code)]
 
 use lmc::core::Flags;
-use lmc::core::fluxmap_solver::max_torque;
-use lmc::core::fluxmap_table::FluxTable;
+use lmc::core::fluxmap::solver::max_torque;
+use lmc::core::table::fluxmap::FluxTable;
 use lmc_tablegen::lmc_io::owned::OwnedFluxTable;
 use lmc_tablegen::lmc_io::{AnyMotor, NamedFluxMapMotor, load_motor_spec};
 use rand::{Rng, SeedableRng, rngs::StdRng};
@@ -27,7 +27,7 @@ pub fn pm270l8() -> &'static NamedFluxMapMotor {
 pub fn table() -> FluxTable<'static> {
     let owned = OwnedFluxTable::generate(
         pm270l8().motor(),
-        lmc_core::fluxmap_table::FluxTableLayout::DEFAULT,
+        lmc_core::table::fluxmap::FluxTableLayout::DEFAULT,
     )
     .expect("fills");
     *Box::leak(Box::new(owned)).table()

@@ -12,7 +12,7 @@
 use cortex_m::peripheral::{SYST, syst::SystClkSource};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
-use lmc_core::fluxmap_table::FluxTable;
+use lmc_core::table::fluxmap::FluxTable;
 use lmc_core::{Command, Flags, Table};
 use panic_semihosting as _;
 

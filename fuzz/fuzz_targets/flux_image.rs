@@ -3,7 +3,7 @@
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use lmc_core::image::FluxImage;
-use lmc_core::fluxmap_table::FluxTable;
+use lmc_core::table::fluxmap::FluxTable;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(img) = FluxImage::parse(data) {

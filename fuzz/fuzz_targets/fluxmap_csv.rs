@@ -4,7 +4,7 @@
 use libfuzzer_sys::fuzz_target;
 use lmc_core::MachineModel;
 use lmc_core::VoltageModel;
-use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams, IronLoss};
+use lmc_core::fluxmap::motor::{FluxMapMotor, FluxMapParams, IronLoss};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
@@ -32,6 +32,6 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(m) = FluxMapMotor::new(map, params) {
         let (d, q) = m.flux_wb(-0.5, 0.5);
         assert!(d.is_finite() && q.is_finite());
-        let _ = lmc_core::fluxmap_solver::optimal_current(&m, 0.1, 500.0, 400.0);
+        let _ = lmc_core::fluxmap::solver::optimal_current(&m, 0.1, 500.0, 400.0);
     }
 });

@@ -1,7 +1,7 @@
 //! The drive constants every machine kind shares: poles, winding resistance, current and
 //! voltage limits, speed range, stray loss and the voltage model — one struct embedded in the
 //! parameters of each kind ([`crate::MotorParams::drive`],
-//! [`crate::fluxmap_motor::FluxMapParams::drive`]), so that a constant of the drive is added,
+//! [`crate::fluxmap::motor::FluxMapParams::drive`]), so that a constant of the drive is added,
 //! read and validated once.
 use crate::conventions::{electrical_speed_rad_s, vmax_from_vdc};
 use crate::params::{Param, VoltageModel};

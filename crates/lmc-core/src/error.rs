@@ -103,7 +103,7 @@ pub enum SolveError {
         vdc: f64,
     },
     /// A table up to `rpm_max` was asked for, but the motor's finite top speed at `vdc`
-    /// ([`crate::solver::top_speed_rpm`]) is lower.
+    /// ([`crate::constant::solver::top_speed_rpm`]) is lower.
     BeyondTopSpeed {
         /// The motor's `rpm_max` (rpm).
         rpm_max: f64,
@@ -218,8 +218,8 @@ impl From<SolveError> for TableError {
     }
 }
 
-/// A flux map was rejected by [`crate::fluxmap::FluxMap::new`] or
-/// [`crate::fluxmap_motor::FluxMapMotor::new`].
+/// A flux map was rejected by [`crate::fluxmap::map::FluxMap::new`] or
+/// [`crate::fluxmap::motor::FluxMapMotor::new`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FluxMapError {
     /// An axis has fewer than 2 points, is not strictly ascending or not finite.
@@ -331,7 +331,7 @@ impl fmt::Display for FluxMapError {
 
 /// The rule of a flux-map parameter, in words.
 fn rule_text(name: &str) -> &'static str {
-    use crate::fluxmap_params::FluxMapParam;
+    use crate::fluxmap::params::FluxMapParam;
     match name.parse::<FluxMapParam>().map(FluxMapParam::rule) {
         Ok(crate::params::Rule::EvenCount) => "an even whole number >= 2",
         Ok(crate::params::Rule::NonNegative) => "finite and >= 0",

@@ -1,5 +1,5 @@
 //! Grid-interpolation helpers shared by the per-tick tables ([`crate::table`],
-//! [`crate::ellipse_start`]): branch-free clamps, the cell of an axis position, and linear
+//! [`crate::table::ellipse_start`]): branch-free clamps, the cell of an axis position, and linear
 //! interpolation. All are total: NaN positions land in the first cell.
 
 /// `max(v, 0)` as one compare-and-select (NaN → 0), cheaper than `f32::max`'s NaN rule.

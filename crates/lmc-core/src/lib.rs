@@ -5,64 +5,67 @@
 //! J.-G. Lee, K.-H. Nam et al., *"A Lookup Table Based Loss Minimizing Control for
 //! FCEV Permanent Magnet Synchronous Motors"*, JEET 4(2), 2009 (called "the paper").
 //!
-//! Layers, from physics to firmware:
+//! Two machine kinds share one seam. Folders by concept, layers pointing one way (each
+//! row uses only rows above it):
 //!
 //! | module | content | paper |
 //! |---|---|---|
+//! | **shared vocabulary** | | |
 //! | [`conventions`] | units, speeds, voltage limit — stated once | §2.2, eq. 10 |
-//! | [`drive`] | the drive constants both machine kinds share | Table 1 |
-//! | [`motor`] | validated motor parameters, the paper's preset | Tables 1–2 |
-//! | [`machine`] | flux linkage, torque, the torque curve (generic f32/f64) | eqs. 1–5 |
-//! | [`loss`] | copper / iron / stray loss and the k1…k4 form | eqs. 6–9 |
-//! | [`quartic`] | the interior optimum: quartic f(id) and its root | eqs. 15–17, A1 |
-//! | [`envelope`] | MTPA, MTPV, circle ∩ ellipse, maximum torque | Fig. 3 |
-//! | [`boundary`] | optimum on the limits: exact intersection and the A2 march | A2, Fig. 2 |
-//! | [`ellipse_start`] | tabulated start points of the per-tick ellipse intersection | §3.2 |
-//! | [`model`] | the machine seam [`MachineModel`]: drive constants, physics, solvers, for every kind | — |
-//! | [`operating_point`] | what every solver returns: operating and envelope points, the input check | §3 |
-//! | [`solver`] | [`optimal_current`]: the exact solver (f64) | §3 |
-//! | [`table`] | the flash table, its filling, and the per-tick f32 lookup | §3.1–3.2, Fig. 4 |
-//! | [`image`] | the binary table file of either kind: one framing, a payload per kind, one [`image::parse`] | — |
+//! | [`vocabulary`](mod@vocabulary) | one definition per name list (TOML keys, CSV columns, CLI values) | — |
+//! | [`params`] | the constant-parameter motor's parameter table ([`Param`]) and [`VoltageModel`] | Tables 1–2 |
+//! | [`drive`] | the drive constants both kinds share ([`DriveParams`]) | Table 1 |
+//! | [`error`] | the typed errors of parameters, solvers, tables, maps | — |
+//! | [`numeric`] | bracketed Newton, golden section, bisection to an edge | — |
+//! | **the seam** | | |
+//! | [`model`] | [`MachineModel`]: drive constants, physics and solvers, for every kind | — |
+//! | [`operating_point`] | what every solver returns: operating and envelope points, the input check, `finish` | §3 |
+//! | **constant parameters** ([`constant`]) | | |
+//! | [`constant::machine`] | flux linkage, torque, the torque curve (generic f32/f64) | eqs. 1–5 |
+//! | [`constant::loss`] | copper / iron / stray loss and the k1…k4 form | eqs. 6–9 |
+//! | [`constant::motor`] | the validated motor, the paper's preset | Tables 1–2 |
+//! | [`constant::quartic`] | the interior optimum: quartic f(id) and its root | eqs. 15–17, A1 |
+//! | [`constant::envelope`] | MTPA, MTPV, circle ∩ ellipse, maximum torque (closed form) | Fig. 3 |
+//! | [`constant::boundary`], [`constant::march`] | the optimum on the limits: exact intersection, the A2 march | A2, Fig. 2 |
+//! | [`constant::solver`] | the exact solver (f64) and the kind's [`MachineModel`] | §3 |
+//! | **flux maps** ([`fluxmap`]) | | |
+//! | [`fluxmap::map`] | the C¹ interpolant of ψd, ψq and the loss maps | — |
+//! | [`fluxmap::params`] | the flux-map motor's parameter table | — |
+//! | [`fluxmap::motor`] | the validated flux-map motor: flux, torque, loss | — |
+//! | [`fluxmap::solver`] | its exact solver (global bracket, local refinement) and [`MachineModel`] | §3 |
+//! | **per-tick tables** ([`table`], f32, bounded work) | | |
+//! | [`table`] | the constant-parameter table: layout, filling, lookup with run-time Vdc correction | §3.1–3.2, Fig. 4 |
+//! | [`table::conic`], [`table::ellipse_start`] | its exact ellipse intersection and tabulated start points | §3.2 |
+//! | [`table::fluxmap`] | the flux-map table: interior and flux-limit tables, Newton steps on the map | — |
+//! | [`image`] | the binary table file of either kind: one framing, a payload per kind ([`image::constant`], [`image::fluxmap`]), one [`image::parse`] | — |
 //!
-//! The per-tick path ([`table::Table::lookup`]) is f32, has a fixed worst-case amount of
-//! work, never panics and never returns NaN: invalid inputs produce a safe, in-limit
-//! output with [`table::Flags`] set.
+//! The per-tick paths ([`table::Table::lookup`], [`table::fluxmap::FluxTable::lookup`]) are
+//! f32, have a fixed worst-case amount of work, never panic and never return NaN: invalid
+//! inputs produce a safe, in-limit output with [`table::Flags`] set.
 #![no_std]
 #![forbid(unsafe_code)]
 
-pub mod boundary;
-pub mod conic;
+pub mod constant;
 pub mod conventions;
 pub mod drive;
-pub mod ellipse_start;
-pub mod envelope;
 pub mod error;
 pub mod fluxmap;
-pub mod fluxmap_motor;
-pub mod fluxmap_params;
-pub mod fluxmap_solver;
-pub mod fluxmap_table;
 pub mod image;
 mod interp;
-pub mod loss;
-pub mod machine;
-pub mod march;
 pub mod model;
-pub mod motor;
 pub mod numeric;
 pub mod operating_point;
 pub mod params;
-pub mod quartic;
-pub mod solver;
 pub mod table;
 pub mod vocabulary;
 
+pub use constant::loss::{LossBreakdown, LossCoefficients};
+pub use constant::machine::Machine;
+pub use constant::motor::Motor;
+pub use constant::solver::{max_torque, optimal_current};
 pub use drive::DriveParams;
 pub use error::{FluxMapError, ParamError, SolveError, TableError};
-pub use loss::{LossBreakdown, LossCoefficients};
-pub use machine::Machine;
 pub use model::MachineModel;
-pub use motor::Motor;
+pub use operating_point::{ActiveConstraint, OperatingPoint};
 pub use params::{MotorParams, Param, VoltageModel};
-pub use solver::{ActiveConstraint, OperatingPoint, max_torque, optimal_current};
 pub use table::{Command, Flags, Table, TableHeader, TableLayout};

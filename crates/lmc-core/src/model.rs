@@ -1,17 +1,17 @@
 //! The machine seam: everything the tools ask of a machine, whatever describes it.
 //!
 //! Two kinds implement [`MachineModel`]: [`crate::Motor`] (constant `Ld`, `Lq`, `ψm`, the
-//! paper's eqs. 3–9; its solver in [`crate::solver`]) and
-//! [`crate::fluxmap_motor::FluxMapMotor`] (a saturated machine given by flux maps; its solver
-//! in [`crate::fluxmap_solver`]). The table generator, its checks, the simulator and the
+//! paper's eqs. 3–9; its solver in [`crate::constant::solver`]) and
+//! [`crate::fluxmap::motor::FluxMapMotor`] (a saturated machine given by flux maps; its solver
+//! in [`crate::fluxmap::solver`]). The table generator, its checks, the simulator and the
 //! Python classes ask only this trait; a third kind implements it and a file reader.
 //!
 //! The constant-parameter kind's own pieces — the quartic of eq. 17, the closed-form envelope
-//! ([`crate::envelope`]), the per-tick ellipse ([`crate::conic`], [`crate::ellipse_start`]) —
+//! ([`crate::constant::envelope`]), the per-tick ellipse ([`crate::table::conic`], [`crate::table::ellipse_start`]) —
 //! stay with it and take [`crate::Machine`] directly.
+use crate::constant::loss::LossBreakdown;
 use crate::drive::DriveParams;
 use crate::error::SolveError;
-use crate::loss::LossBreakdown;
 use crate::operating_point::{EnvelopePoint, OperatingPoint};
 
 /// `(ψd, ψq)` (Wb) and the incremental inductances `∂ψ/∂i` (H), row-major

@@ -1,11 +1,11 @@
 //! What every machine kind's solver returns and how it checks its inputs: the operating
 //! point ([`OperatingPoint`]) with its active limits, the envelope point ([`EnvelopePoint`])
 //! with its region (paper Fig. 3), the API-edge input check and the one `finish` that turns
-//! a current into an operating point — shared by [`crate::solver`] and
-//! [`crate::fluxmap_solver`].
+//! a current into an operating point — shared by [`crate::constant::solver`] and
+//! [`crate::fluxmap::solver`].
+use crate::constant::loss::LossBreakdown;
 use crate::drive::DriveParams;
 use crate::error::SolveError;
-use crate::loss::LossBreakdown;
 use crate::model::MachineModel;
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
 use num_traits::Float;

@@ -1,11 +1,11 @@
-//! The per-tick ellipse intersection in normalised form (`lmc_core::ellipse_start`) against
+//! The per-tick ellipse intersection in normalised form (`lmc_core::table::ellipse_start`) against
 //! brute force: the MTPV closed form against a scan, the grid start plus Halley steps
 //! against a scan-and-bisect root of the quartic written out again here.
 mod common;
 
 use common::motors;
 use lmc_core::Machine;
-use lmc_core::ellipse_start::{EllipseStartGrid, mtpv_cosine, mtpv_torque};
+use lmc_core::table::ellipse_start::{EllipseStartGrid, mtpv_cosine, mtpv_torque};
 use lmc_core::table::{FAST_HALLEY_STEPS, FAST_TOLERANCE};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng, rngs::StdRng};

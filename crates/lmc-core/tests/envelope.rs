@@ -2,9 +2,9 @@
 mod common;
 
 use common::{feasible, motors};
-use lmc_core::boundary::max_torque_by_bisection;
+use lmc_core::constant::boundary::max_torque_by_bisection;
+use lmc_core::constant::envelope::{EnvelopeRegion, max_torque_point};
 use lmc_core::conventions::flux_limit_wb;
-use lmc_core::envelope::{EnvelopeRegion, max_torque_point};
 use lmc_core::{Motor, VoltageModel};
 
 /// Largest torque over the feasible current plane by brute force: for each `id` of a

@@ -2,9 +2,9 @@
 //! cross-saturation built from a co-energy (so reciprocal), sampled on a grid; the paper's
 //! constant-parameter motor sampled as a map.
 use lmc_core::DriveParams;
-use lmc_core::fluxmap::FluxMap;
-use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams, IronLoss};
-use lmc_core::fluxmap_solver::{max_torque, mtpa, optimal_current};
+use lmc_core::fluxmap::map::FluxMap;
+use lmc_core::fluxmap::motor::{FluxMapMotor, FluxMapParams, IronLoss};
+use lmc_core::fluxmap::solver::{max_torque, mtpa, optimal_current};
 use lmc_core::{MachineModel, Motor, MotorParams, VoltageModel, optimal_current as paper_optimum};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
@@ -195,12 +195,12 @@ fn per_tick_arrays(
     motor: &FluxMapMotor<'_>,
     eq_speed_max: f64,
 ) -> (
-    lmc_core::fluxmap_table::FluxTableHeader,
-    [Vec<f32>; lmc_core::fluxmap_table::N_ARRAYS],
+    lmc_core::table::fluxmap::FluxTableHeader,
+    [Vec<f32>; lmc_core::table::fluxmap::N_ARRAYS],
 ) {
-    let layout = lmc_core::fluxmap_table::FluxTableLayout::DEFAULT;
+    let layout = lmc_core::table::fluxmap::FluxTableLayout::DEFAULT;
     let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
-    let header = lmc_core::fluxmap_table::fill(
+    let header = lmc_core::table::fluxmap::fill(
         motor,
         layout,
         eq_speed_max,
@@ -274,7 +274,7 @@ fn a_constant_parameter_motor_sampled_as_a_map_gives_todays_optimum() {
         );
     }
     let (id, iq) = mtpa(&motor, 150.0).unwrap();
-    let id_ref = lmc_core::quartic::mtpa_id(&m, 150.0);
+    let id_ref = lmc_core::constant::quartic::mtpa_id(&m, 150.0);
     assert!((id - id_ref).abs() < 1e-4 && (m.torque(id, iq) - 150.0).abs() < 1e-6);
     println!(
         "paper motor as a 9x17 map: 200 random points, worst |loss - today's| {worst:.2e} relative"
@@ -342,7 +342,7 @@ fn beyond_the_envelope_a_map_motor_derates_with_the_same_sign() {
 
 #[test]
 fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
-    use lmc_core::fluxmap_table::{FluxTable, FluxTableLayout};
+    use lmc_core::table::fluxmap::{FluxTable, FluxTableLayout};
     let i_max = 400.0;
     let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
     let motor = FluxMapMotor::new(grid.map(), params(i_max)).unwrap();
@@ -445,7 +445,7 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
 /// judged on each machine's analytic truth.
 #[test]
 fn a_family_of_saturated_machines_on_uneven_maps_meets_the_targets() {
-    use lmc_core::fluxmap_table::{FluxTable, MIN_VDC_FRACTION};
+    use lmc_core::table::fluxmap::{FluxTable, MIN_VDC_FRACTION};
     let i_max = 400.0;
     let mut rng = StdRng::seed_from_u64(99);
     let (mut solver_excess, mut tick_excess) = (Vec::new(), Vec::new());

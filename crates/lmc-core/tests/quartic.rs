@@ -3,8 +3,8 @@
 mod common;
 
 use common::{branch_end, iq_on_curve, loss_w, motors, scan_min};
-use lmc_core::loss::LossCoefficients;
-use lmc_core::quartic::{Quartic, interior_optimum_id, loss_slope_on_curve, mtpa_id};
+use lmc_core::constant::loss::LossCoefficients;
+use lmc_core::constant::quartic::{Quartic, interior_optimum_id, loss_slope_on_curve, mtpa_id};
 use lmc_core::{Motor, MotorParams};
 
 #[test]

@@ -4,10 +4,10 @@ mod common;
 
 use common::{branch_end, feasible, iq_on_curve, loss_w, motors, scan_min};
 use lmc_core::DriveParams;
-use lmc_core::boundary::CurveLimits;
+use lmc_core::constant::boundary::CurveLimits;
+use lmc_core::constant::march::a2_march;
+use lmc_core::constant::quartic::interior_optimum_id;
 use lmc_core::conventions::flux_limit_wb;
-use lmc_core::march::a2_march;
-use lmc_core::quartic::interior_optimum_id;
 use lmc_core::{ActiveConstraint, Motor, MotorParams, SolveError, VoltageModel, optimal_current};
 
 /// Brute-force constrained optimum: the least loss over feasible points of a fine scan of

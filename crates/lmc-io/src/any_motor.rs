@@ -44,7 +44,7 @@ impl AnyMotor {
             },
             |f| {
                 f.drive.c_str = 0.0;
-                f.iron = lmc_core::fluxmap_motor::IronLoss::Steinmetz {
+                f.iron = lmc_core::fluxmap::motor::IronLoss::Steinmetz {
                     c_fe: 0.0,
                     gamma: 1.0,
                 };
@@ -55,7 +55,7 @@ impl AnyMotor {
     fn with_params(
         &self,
         constant: impl FnOnce(&mut lmc_core::MotorParams),
-        flux_map: impl FnOnce(&mut lmc_core::fluxmap_motor::FluxMapParams),
+        flux_map: impl FnOnce(&mut lmc_core::fluxmap::motor::FluxMapParams),
     ) -> Result<AnyMotor, Error> {
         Ok(match self {
             AnyMotor::Constant(m) => {
@@ -107,9 +107,9 @@ impl AnyMotor {
     }
 
     /// `(name, value, unit, meaning)` of every parameter of the motor's kind
-    /// ([`lmc_core::Param`] or [`lmc_core::fluxmap_params::FluxMapParam`], those that apply).
+    /// ([`lmc_core::Param`] or [`lmc_core::fluxmap::params::FluxMapParam`], those that apply).
     pub fn parameters(&self) -> Vec<(&'static str, f64, &'static str, &'static str)> {
-        use lmc_core::fluxmap_params::FluxMapParam;
+        use lmc_core::fluxmap::params::FluxMapParam;
         match self {
             AnyMotor::Constant(m) => lmc_core::Param::ALL
                 .iter()

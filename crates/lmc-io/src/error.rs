@@ -54,7 +54,7 @@ pub enum Error {
     },
     /// A flux-map table's data were rejected.
     #[error("flux-map table: {0}")]
-    FluxTable(#[from] lmc_core::fluxmap_table::FluxTableError),
+    FluxTable(#[from] lmc_core::table::fluxmap::FluxTableError),
     /// No such preset.
     #[error("unknown preset `{0}` (known: paper, strong-iron)")]
     UnknownPreset(String),

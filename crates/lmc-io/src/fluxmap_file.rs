@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use lmc_core::fluxmap::FluxMap;
+use lmc_core::fluxmap::map::FluxMap;
 
 use crate::Error;
 
@@ -27,7 +27,7 @@ pub const COLUMNS: [(&str, bool); 8] = [
 /// is there, a missing one is zero loss of that component.
 pub const LOSS_COLUMNS: [&str; 3] = ["p_hyst_w", "p_eddy_w", "p_magnet_w"];
 
-/// A flux map owning its grid (iq-major, see [`lmc_core::fluxmap`]).
+/// A flux map owning its grid (iq-major, see [`lmc_core::fluxmap::map`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct OwnedFluxMap {
     /// d-current axis (A), ascending.

@@ -21,9 +21,9 @@
 use std::path::{Path, PathBuf};
 
 use lmc_core::VoltageModel;
-use lmc_core::fluxmap::{COLUMNS, NodeData};
-use lmc_core::fluxmap_motor::{FluxMapMotor, FluxMapParams};
-use lmc_core::fluxmap_params::FluxMapParam;
+use lmc_core::fluxmap::map::{COLUMNS, NodeData};
+use lmc_core::fluxmap::motor::{FluxMapMotor, FluxMapParams};
+use lmc_core::fluxmap::params::FluxMapParam;
 use self_cell::self_cell;
 use toml::{Table, Value};
 
@@ -31,13 +31,13 @@ use crate::fluxmap_file::{OwnedFluxMap, beside};
 use crate::{AnyMotor, Error, parse_motor};
 
 /// The keys of a flux-map motor file besides the parameters of
-/// [`lmc_core::fluxmap_params::FluxMapParam`].
+/// [`lmc_core::fluxmap::params::FluxMapParam`].
 const OTHER_KEYS: [&str; 3] = ["name", "flux_map", "voltage_model"];
 
 struct Owner {
     map: OwnedFluxMap,
     params: FluxMapParams,
-    /// The interpolant's corner data per column ([`lmc_core::fluxmap::FluxMap::node_data`]).
+    /// The interpolant's corner data per column ([`lmc_core::fluxmap::map::FluxMap::node_data`]).
     nodes: Vec<Vec<NodeData>>,
 }
 

@@ -1,10 +1,10 @@
 //! [`OwnedTable`]: table data owned on the heap together with the validated
 //! [`lmc_core::Table`] that borrows it, for std programs (simulator, Python) that keep a
 //! table for many lookups. Validation runs once, at construction.
-use lmc_core::fluxmap_motor::FluxMapMotor;
-use lmc_core::fluxmap_table::FluxTable;
+use lmc_core::fluxmap::motor::FluxMapMotor;
 use lmc_core::image::{AnyImage, ImageError, MotorRecord};
 use lmc_core::table::fill;
+use lmc_core::table::fluxmap::FluxTable;
 use lmc_core::{Motor, Table, TableError, TableHeader, TableLayout};
 use self_cell::self_cell;
 
@@ -87,9 +87,9 @@ impl OwnedTable {
 #[derive(Clone, Debug)]
 pub struct FluxTableData {
     /// The lookup constants.
-    pub header: lmc_core::fluxmap_table::FluxTableHeader,
-    /// The arrays of [`lmc_core::fluxmap_table::ARRAY_NAMES`], in order.
-    pub arrays: [Vec<f32>; lmc_core::fluxmap_table::N_ARRAYS],
+    pub header: lmc_core::table::fluxmap::FluxTableHeader,
+    /// The arrays of [`lmc_core::table::fluxmap::ARRAY_NAMES`], in order.
+    pub arrays: [Vec<f32>; lmc_core::table::fluxmap::N_ARRAYS],
     /// Number of poles (for the image).
     pub poles: u32,
 }
@@ -111,7 +111,7 @@ pub struct OwnedFluxTable {
 
 impl OwnedFluxTable {
     /// Validate `data` (as [`FluxTable::new`]).
-    pub fn new(data: FluxTableData) -> Result<Self, lmc_core::fluxmap_table::FluxTableError> {
+    pub fn new(data: FluxTableData) -> Result<Self, lmc_core::table::fluxmap::FluxTableError> {
         let cell = FluxCell::try_new(data, |d| {
             FluxTable::new(d.header, d.arrays.each_ref().map(|v| v.as_slice()))
         })?;
@@ -122,15 +122,15 @@ impl OwnedFluxTable {
     /// the flux table's rule (every axis 2 ..= 256) is an error naming it.
     pub fn generate(
         motor: &FluxMapMotor<'_>,
-        layout: lmc_core::fluxmap_table::FluxTableLayout,
+        layout: lmc_core::table::fluxmap::FluxTableLayout,
     ) -> Result<Self, crate::Error> {
         if !layout.is_valid() {
-            return Err(lmc_core::fluxmap_table::FluxTableError::BadLayout { layout }.into());
+            return Err(lmc_core::table::fluxmap::FluxTableError::BadLayout { layout }.into());
         }
         let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
         let out = arrays.each_mut().map(|v| v.as_mut_slice());
         let header =
-            lmc_core::fluxmap_table::fill(motor, layout, motor.params().drive.rpm_max / 0.55, out)
+            lmc_core::table::fluxmap::fill(motor, layout, motor.params().drive.rpm_max / 0.55, out)
                 .map_err(|e| crate::Error::Table(lmc_core::TableError::Solve(e)))?;
         Self::new(FluxTableData {
             header,
@@ -185,7 +185,7 @@ impl OwnedAnyTable {
     /// The per-tick table of `motor` at its `vdc`, either kind: `n_speed` speeds and
     /// `n_torque` torques, or the kind's default layout (constant parameters 64 × 32,
     /// [`TableLayout::DEFAULT`]; flux maps 48 × 24 with 48 equivalent speeds,
-    /// [`lmc_core::fluxmap_table::FluxTableLayout::DEFAULT`], `n_speed` setting both speed
+    /// [`lmc_core::table::fluxmap::FluxTableLayout::DEFAULT`], `n_speed` setting both speed
     /// axes). A layout outside the kind's rule is an error naming it.
     pub fn generate(
         motor: &AnyMotor,
@@ -202,8 +202,8 @@ impl OwnedAnyTable {
                 OwnedAnyTable::Constant(OwnedTable::generate(&m.motor, layout)?)
             }
             AnyMotor::FluxMap(m) => {
-                let d = lmc_core::fluxmap_table::FluxTableLayout::DEFAULT;
-                let layout = lmc_core::fluxmap_table::FluxTableLayout {
+                let d = lmc_core::table::fluxmap::FluxTableLayout::DEFAULT;
+                let layout = lmc_core::table::fluxmap::FluxTableLayout {
                     n_speed: n_speed.unwrap_or(d.n_speed),
                     n_torque: n_torque.unwrap_or(d.n_torque),
                     n_eq: n_speed.unwrap_or(d.n_eq),
@@ -240,7 +240,7 @@ impl OwnedAnyTable {
     }
 
     /// The per-tick lookup ([`lmc_core::Table::lookup`] or
-    /// [`lmc_core::fluxmap_table::FluxTable::lookup`]).
+    /// [`lmc_core::table::fluxmap::FluxTable::lookup`]).
     pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> lmc_core::Command {
         match self {
             OwnedAnyTable::Constant(t) => t.table().lookup(torque_nm, speed_rpm, vdc),

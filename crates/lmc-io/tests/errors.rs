@@ -3,8 +3,8 @@
 //! failure now has its own variant, and its message names the values that were wrong.
 use std::path::Path;
 
-use lmc_core::fluxmap_table::{FluxTableError, FluxTableLayout};
 use lmc_core::image::{FluxImage, ImageError as FluxImageError};
+use lmc_core::table::fluxmap::{FluxTableError, FluxTableLayout};
 use lmc_io::owned::OwnedFluxTable;
 use lmc_io::{AnyMotor, Error, OwnedFluxMap, load_motor_spec, parse_motor_spec};
 

@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use lmc_core::MachineModel;
-use lmc_core::fluxmap_solver::{max_torque, mtpa};
+use lmc_core::fluxmap::solver::{max_torque, mtpa};
 use lmc_io::{AnyMotor, load_motor_spec};
 
 #[test]

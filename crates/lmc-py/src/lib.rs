@@ -67,7 +67,7 @@ fn _lmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
         .collect();
     m.add("PARAMETERS", params)?;
     let flux_params: Vec<(&str, &str, &str, Option<f64>)> =
-        lmc_core::fluxmap_params::FluxMapParam::ALL
+        lmc_core::fluxmap::params::FluxMapParam::ALL
             .iter()
             .map(|p| (p.name(), p.unit(), p.doc(), p.default()))
             .collect();

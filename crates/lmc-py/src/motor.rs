@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use lmc_core::fluxmap_params::FluxMapParam;
-use lmc_core::quartic::{Quartic, loss_slope_on_curve};
+use lmc_core::constant::quartic::{Quartic, loss_slope_on_curve};
+use lmc_core::fluxmap::params::FluxMapParam;
 use lmc_core::{MachineModel, Motor, MotorParams, OperatingPoint, Param, SolveError};
 use lmc_io::{
     AnyMotor, NamedMotor, OwnedFluxMap, load_motor_spec, parse_motor_spec, parse_motor_spec_texts,
@@ -262,7 +262,7 @@ impl PyMotor {
         };
         let value = |p: FluxMapParam| values.iter().find(|s| s.0 == p).and_then(|s| s.1);
         let params =
-            lmc_core::fluxmap_motor::FluxMapParams::from_values(value, vm, map.has_losses())
+            lmc_core::fluxmap::motor::FluxMapParams::from_values(value, vm, map.has_losses())
                 .map_err(value_error)?;
         let motor = lmc_io::NamedFluxMapMotor::new(name.to_string(), path, map, params)
             .map_err(io_error)?;

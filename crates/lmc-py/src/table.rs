@@ -13,7 +13,7 @@ use crate::motor::PyMotor;
 use crate::results::{PyLookup, PyLookups};
 
 /// The flash table of a motor and its per-tick lookup (f32, run-time Vdc correction): the
-/// constant-parameter table, or a flux-map motor's ([`lmc_core::fluxmap_table`]).
+/// constant-parameter table, or a flux-map motor's ([`lmc_core::table::fluxmap`]).
 #[pyclass(name = "Table", module = "lmc._lmc", frozen)]
 pub struct PyTable {
     owned: Owned,

@@ -79,7 +79,7 @@ impl Feasibility {
     ) -> Feasibility {
         let m = motor.machine();
         let omega = motor.omega(speed_rpm);
-        let (mtpa_d, mtpa_q) = lmc_core::envelope::mtpa_on_circle(&m, m.i_max);
+        let (mtpa_d, mtpa_q) = lmc_core::constant::envelope::mtpa_on_circle(&m, m.i_max);
         let t_peak = m.torque(mtpa_d, mtpa_q);
         let t_scale = torque_nm.abs().max(1e-3 * t_peak);
         let (vd, vq) = motor.voltage_v(id_a, iq_a, omega);

@@ -22,8 +22,8 @@
 //! paper's (no ohmic drop). Seeded with ChaCha8, so a seed names the same motors on every
 //! machine and version of this crate.
 use lmc_core::DriveParams;
+use lmc_core::constant::envelope::mtpa_on_circle;
 use lmc_core::conventions::{electrical_rad_s_per_rpm, vmax_from_vdc};
-use lmc_core::envelope::mtpa_on_circle;
 use lmc_core::{Motor, MotorParams, VoltageModel};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

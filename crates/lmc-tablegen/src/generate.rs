@@ -7,7 +7,7 @@
 //! per-tick table `table.bin`, `table.rs` and `table.h` hold ([`OwnedAnyTable`]: the
 //! constant-parameter table on the grid's layout, or the flux-map table on its own).
 use indicatif::{ParallelProgressIterator, ProgressBar};
-use lmc_core::envelope::EnvelopePoint;
+use lmc_core::constant::envelope::EnvelopePoint;
 use lmc_core::{MachineModel, OperatingPoint, TableLayout};
 use lmc_io::AnyMotor;
 use lmc_io::owned::OwnedAnyTable;

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 
 use lmc_core::MachineModel;
-use lmc_core::envelope::EnvelopeRegion;
+use lmc_core::constant::envelope::EnvelopeRegion;
 use lmc_core::model::FluxAndInductance;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;

@@ -218,7 +218,7 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
     img.copy_into(bufs.each_mut().map(|v| v.as_mut_slice()))
         .unwrap();
     let from_file =
-        lmc_core::fluxmap_table::FluxTable::new(img.header, bufs.each_ref().map(|v| v.as_slice()))
+        lmc_core::table::fluxmap::FluxTable::new(img.header, bufs.each_ref().map(|v| v.as_slice()))
             .unwrap();
     let spec = lmc_tablegen::lmc_io::load_motor_spec(&toml).unwrap();
     let fresh = lmc_tablegen::lmc_io::owned::OwnedAnyTable::generate(&spec, None, None).unwrap();

@@ -7,7 +7,7 @@
 //! `FAMILY_MOTORS=1000 cargo test --release -p lmc-tablegen --test family -- --ignored
 //! --nocapture` (or `scripts/family.sh`) runs the long version.
 use indicatif::ProgressBar;
-use lmc_core::solver::top_speed_rpm;
+use lmc_core::constant::solver::top_speed_rpm;
 use lmc_core::table::Flags;
 use lmc_core::{Motor, TableLayout, optimal_current};
 use lmc_tablegen::NamedMotor;
@@ -95,7 +95,7 @@ fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
     }
     let table = g.table().unwrap();
     let m = motor.machine();
-    let (pd, pq) = lmc_core::envelope::mtpa_on_circle(&m, m.i_max);
+    let (pd, pq) = lmc_core::constant::envelope::mtpa_on_circle(&m, m.i_max);
     let t_peak = m.torque(pd, pq);
     for _ in 0..TICK_POINTS {
         let speed = f64::from(rng.random_range(0.0..p.drive.rpm_max) as f32);

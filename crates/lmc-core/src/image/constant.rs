@@ -18,7 +18,7 @@ use super::{
     ImageError, Kind, LEGACY_VERSION, begin_frame, check_frame, end_frame, get_f32, get_u16,
     get_u32, put_f32, put_u16, put_u32,
 };
-use crate::machine::Machine;
+use crate::constant::machine::Machine;
 use crate::table::{Stored, Table, TableHeader, TableLayout};
 
 /// Bytes before the data (both versions).

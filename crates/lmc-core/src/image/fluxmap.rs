@@ -1,4 +1,4 @@
-//! The flux-map kind's image payload ([`crate::fluxmap_table`]), inside the framing of
+//! The flux-map kind's image payload ([`crate::table::fluxmap`]), inside the framing of
 //! [`crate::image`] (format version 2, kind 1).
 //!
 //! | offset | size | field |
@@ -10,13 +10,13 @@
 //! | 52 | 4 | poles `u32` |
 //! | 56 | 4 | data bytes `u32` |
 //! | 60 | 4 | reserved, zero |
-//! | 64 | data | the arrays of [`crate::fluxmap_table::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]) |
+//! | 64 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]) |
 //! | end−4 | 4 | CRC-32 |
 use super::{
     ImageError, Kind, begin_frame, check_frame, end_frame, get_f32, get_u16, get_u32, put_u16,
     put_u32,
 };
-use crate::fluxmap_table::{
+use crate::table::fluxmap::{
     ARRAY_NAMES, FluxTable, FluxTableError, FluxTableHeader, FluxTableLayout, N_ARRAYS,
 };
 

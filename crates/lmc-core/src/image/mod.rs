@@ -21,7 +21,7 @@ use core::fmt;
 use crc::{CRC_32_ISO_HDLC, Crc};
 
 use crate::error::TableError;
-use crate::fluxmap_table::FluxTableError;
+use crate::table::fluxmap::FluxTableError;
 
 pub mod constant;
 pub mod fluxmap;
@@ -43,7 +43,7 @@ const CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
 pub enum Kind {
     /// Constant-parameter table ([`crate::table`]).
     Constant = 0,
-    /// Flux-map table ([`crate::fluxmap_table`]).
+    /// Flux-map table ([`crate::table::fluxmap`]).
     FluxMap = 1,
 }
 

@@ -1,11 +1,11 @@
 //! Filling a table: the envelope and the interior optimum at every node (paper A1), into
 //! caller buffers (no allocator).
 use super::layout::{MAX_TORQUE_NODES, TableHeader, TableLayout};
-use crate::envelope::EnvelopePoint;
+use crate::constant::envelope::EnvelopePoint;
+use crate::constant::motor::Motor;
+use crate::constant::quartic::interior_optimum_id;
+use crate::constant::solver::{max_torque, top_speed_rpm};
 use crate::error::{SolveError, TableError};
-use crate::motor::Motor;
-use crate::quartic::interior_optimum_id;
-use crate::solver::{max_torque, top_speed_rpm};
 
 /// Fill a table for `motor` at its `vdc` into caller buffers and return its header.
 /// `tmax_out` needs `layout.n_speed` values, `id_out` `layout.id_len()`; see

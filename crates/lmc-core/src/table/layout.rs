@@ -1,9 +1,9 @@
 //! The table's grid ([`TableLayout`], with its limits) and the constants its lookup needs
 //! ([`TableHeader`]).
+use crate::constant::machine::Machine;
+use crate::constant::motor::Motor;
 use crate::conventions::electrical_rad_s_per_rpm;
 use crate::error::TableError;
-use crate::machine::Machine;
-use crate::motor::Motor;
 
 /// Most speed nodes a table may have (the per-tick path keeps one f32 per node in RAM).
 pub const MAX_SPEED_NODES: usize = 128;

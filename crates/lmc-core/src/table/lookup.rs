@@ -4,13 +4,15 @@ use bitflags::bitflags;
 use num_traits::Float;
 
 use super::layout::{MAX_SPEED_NODES, Stored, TableHeader};
-use crate::conic::TorqueConic;
+use crate::constant::envelope::{
+    EnvelopeRegion, max_torque_point_from, mtpa_on_circle, mtpv_flux_d,
+};
+use crate::constant::machine::Machine;
 use crate::conventions::INV_SQRT_3;
-use crate::ellipse_start::EllipseStartGrid;
-use crate::envelope::{EnvelopeRegion, max_torque_point_from, mtpa_on_circle, mtpv_flux_d};
 use crate::error::TableError;
 use crate::interp::{at_least_zero, at_most, cell, lerp};
-use crate::machine::Machine;
+use crate::table::conic::TorqueConic;
+use crate::table::ellipse_start::EllipseStartGrid;
 
 /// Relative inward margin on both limits for per-tick outputs (absorbs f32 rounding).
 pub const LIMIT_MARGIN: f32 = 1e-5;
@@ -21,7 +23,7 @@ pub const CONIC_ITERATIONS: usize = 8;
 pub const CONIC_TOLERANCE: f32 = 3e-4;
 /// Halley steps of the per-tick fast ellipse intersection (at most; from the tabulated
 /// start one usually suffices: `tests/ellipse_start.rs` counts how often,
-/// see [`crate::ellipse_start`]).
+/// see [`crate::table::ellipse_start`]).
 pub const FAST_HALLEY_STEPS: usize = 4;
 /// Predicted error (in units of ρ) at which the fast ellipse intersection stops.
 pub const FAST_TOLERANCE: f32 = 1e-6;
@@ -490,7 +492,7 @@ mod tests {
     extern crate std;
 
     use super::*;
-    use crate::motor::Motor;
+    use crate::constant::motor::Motor;
     use crate::table::{TableLayout, fill};
 
     /// The fast ellipse path (private) must carry the run-time Vdc correction almost

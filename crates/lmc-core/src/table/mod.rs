@@ -1,3 +1,7 @@
+//! The per-tick tables, both kinds: the constant-parameter table (this page; modules
+//! `layout`, `fill`, `lookup`, and its ellipse pieces [`conic`], [`ellipse_start`]) and the
+//! flux-map table ([`fluxmap`]).
+//!
 //! The loss-minimizing current table for flash, and the per-tick lookup with the run-time
 //! DC-link voltage correction (paper §3.1–3.2, Figs. 2 and 4).
 //!
@@ -31,21 +35,24 @@
 //! 2. Bilinear lookup of `id*` over (speed, τ), `iq` from the torque equation.
 //! 3. Check the point against the current circle and the voltage ellipse at the *actual*
 //!    speed and DC-link voltage. The loss along the torque curve is convex and the
-//!    feasible part of the curve is one interval ([`crate::boundary`]), so if the point
+//!    feasible part of the curve is one interval ([`crate::constant::boundary`]), so if the point
 //!    is outside, the optimum is the nearest feasible point of the same torque curve:
 //!    * torque beyond the actual envelope → the envelope point, flagged `DERATED`;
 //!    * outside the ellipse → the exact intersection of the torque curve with the ellipse
 //!      (the paper's A2, made exact). Fast path: a start point tabulated over the
 //!      normalised problem, from the inputs alone, and usually one Halley step
-//!      ([`crate::ellipse_start`]); if that does not converge (near MTPV) or lands outside
-//!      the circle, the bracketed [`crate::conic::TorqueConic::solve`] below;
+//!      ([`crate::table::ellipse_start`]); if that does not converge (near MTPV) or lands outside
+//!      the circle, the bracketed [`crate::table::conic::TorqueConic::solve`] below;
 //!    * outside the circle → the same on the circle.
 //!
 //! Every output is inside the circle and the ellipse shrunk by [`LIMIT_MARGIN`]
 //! (except when no such point exists: `UNREACHABLE`). Work is bounded: the fast path's
 //! at most [`FAST_HALLEY_STEPS`] steps, then at most three conic solves of at most
 //! [`CONIC_ITERATIONS`] Newton steps each, and a few square roots.
+pub mod conic;
+pub mod ellipse_start;
 mod fill;
+pub mod fluxmap;
 mod layout;
 mod lookup;
 

@@ -10,14 +10,14 @@
 //! box): a plant driven there has left the map's data, and its summary's largest current
 //! shows it. Between the nodes the
 //! inverse is interpolated by the same C¹ Hermite scheme as the forward map
-//! ([`lmc_core::fluxmap`]), so the plant also gets `∂i/∂ψ`, the inverse of the incremental
+//! ([`lmc_core::fluxmap::map`]), so the plant also gets `∂i/∂ψ`, the inverse of the incremental
 //! inductance matrix, for its exponential integrator.
 //!
 //! The inverse is unique where the incremental inductance matrix `∂ψ/∂i` is non-singular
 //! (any physical map: it is positive definite); a map whose slopes are not finite is an
 //! error that names the flux.
-use lmc_core::fluxmap::{COLUMNS, FluxMap, NodeData, Sample};
-use lmc_core::fluxmap_motor::FluxMapMotor;
+use lmc_core::fluxmap::map::{COLUMNS, FluxMap, NodeData, Sample};
+use lmc_core::fluxmap::motor::FluxMapMotor;
 use self_cell::self_cell;
 
 use crate::Error;

@@ -1,0 +1,222 @@
+//! The flux-map motor's parameters — the one table of their names, units, defaults, rules and
+//! meanings, as [`crate::params`] is for the constant-parameter motor — and how a set of
+//! values becomes [`FluxMapParams`]. Motor files (read and written), the Python constructor
+//! `Motor.from_flux_map(fm, **kw)` and the Python getters all read this table.
+use crate::drive::DriveParams;
+use crate::error::FluxMapError;
+use crate::fluxmap::motor::{FluxMapParams, IronLoss};
+use crate::params::{Rule, VoltageModel};
+use crate::vocabulary;
+
+vocabulary! {
+    /// A flux-map motor parameter, named as in the TOML files and the Python keywords.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub enum FluxMapParam("flux-map motor parameter") {
+        /// Number of poles `poles` (not pole pairs).
+        Poles = "poles",
+        /// Stator phase resistance `rs` (Ω).
+        Rs = "rs",
+        /// Current limit `i_max` (A, peak).
+        IMax = "i_max",
+        /// Largest DC-link voltage `vdc` (V) the tables are made for.
+        Vdc = "vdc",
+        /// Maximum mechanical speed `rpm_max` (rpm).
+        RpmMax = "rpm_max",
+        /// Stray-loss coefficient `c_str` of eq. 8.
+        CStr = "c_str",
+        /// Speed of the map's loss columns `loss_ref_rpm` (rpm).
+        LossRefRpm = "loss_ref_rpm",
+        /// Speed exponent of the hysteresis loss column.
+        HystExponent = "hyst_exponent",
+        /// Speed exponent of the eddy-current loss column.
+        EddyExponent = "eddy_exponent",
+        /// Speed exponent of the magnet loss column.
+        MagnetExponent = "magnet_exponent",
+        /// Iron-loss coefficient `c_fe` of eq. 7 on the map's flux (maps without loss columns).
+        CFe = "c_fe",
+        /// Iron-loss speed exponent `gamma` of eq. 7 (maps without loss columns).
+        Gamma = "gamma",
+    }
+}
+
+/// Which maps a parameter belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Applies {
+    /// Every flux-map motor.
+    Always,
+    /// Maps with loss columns.
+    WithLossColumns,
+    /// Maps without loss columns.
+    WithoutLossColumns,
+}
+
+impl FluxMapParam {
+    /// The SI unit (empty for pure numbers).
+    pub const fn unit(self) -> &'static str {
+        match self {
+            FluxMapParam::Rs => "ohm",
+            FluxMapParam::IMax => "A",
+            FluxMapParam::Vdc => "V",
+            FluxMapParam::RpmMax | FluxMapParam::LossRefRpm => "rpm",
+            FluxMapParam::CStr => "W/(A^2 (rad/s)^2)",
+            FluxMapParam::CFe => "W/(Wb^2 (rad/s)^gamma)",
+            _ => "",
+        }
+    }
+
+    /// One line on what it is (ASCII, for file comments and Python docs).
+    pub const fn doc(self) -> &'static str {
+        match self {
+            FluxMapParam::Poles => "number of poles (not pole pairs)",
+            FluxMapParam::Rs => "stator phase resistance",
+            FluxMapParam::IMax => "peak current limit",
+            FluxMapParam::Vdc => "largest DC-link voltage the table is made for",
+            FluxMapParam::RpmMax => "maximum mechanical speed",
+            FluxMapParam::CStr => "stray-loss coefficient, P_str = c_str w^2 i^2 (eq. 8)",
+            FluxMapParam::LossRefRpm => "speed of the map's loss columns",
+            FluxMapParam::HystExponent => "p_hyst scales as (n/loss_ref_rpm)^hyst_exponent",
+            FluxMapParam::EddyExponent => "p_eddy scales as (n/loss_ref_rpm)^eddy_exponent",
+            FluxMapParam::MagnetExponent => "p_magnet scales as (n/loss_ref_rpm)^magnet_exponent",
+            FluxMapParam::CFe => "iron-loss coefficient, P_fe = c_fe |w|^gamma |psi|^2 (eq. 7)",
+            FluxMapParam::Gamma => "iron-loss speed exponent (eq. 7)",
+        }
+    }
+
+    /// The value taken when the parameter is not given (`None`: required).
+    pub const fn default(self) -> Option<f64> {
+        match self {
+            FluxMapParam::CStr => Some(0.0),
+            FluxMapParam::HystExponent => Some(1.0),
+            FluxMapParam::EddyExponent | FluxMapParam::MagnetExponent => Some(2.0),
+            _ => None,
+        }
+    }
+
+    /// What values it accepts.
+    pub const fn rule(self) -> Rule {
+        match self {
+            FluxMapParam::Poles => Rule::EvenCount,
+            FluxMapParam::CStr | FluxMapParam::CFe => Rule::NonNegative,
+            _ => Rule::Positive,
+        }
+    }
+
+    /// Which maps it belongs to.
+    pub const fn applies(self) -> Applies {
+        match self {
+            FluxMapParam::LossRefRpm
+            | FluxMapParam::HystExponent
+            | FluxMapParam::EddyExponent
+            | FluxMapParam::MagnetExponent => Applies::WithLossColumns,
+            FluxMapParam::CFe | FluxMapParam::Gamma => Applies::WithoutLossColumns,
+            _ => Applies::Always,
+        }
+    }
+
+    /// Whether it belongs to a map with (`true`) or without loss columns.
+    pub fn applies_to(self, has_losses: bool) -> bool {
+        match self.applies() {
+            Applies::Always => true,
+            Applies::WithLossColumns => has_losses,
+            Applies::WithoutLossColumns => !has_losses,
+        }
+    }
+
+    /// Whether the value is a whole number (TOML integer, Python `int`).
+    pub const fn is_count(self) -> bool {
+        matches!(self.rule(), Rule::EvenCount)
+    }
+}
+
+impl FluxMapParams {
+    /// The value of `param`, `None` where it does not apply to this motor's iron-loss model.
+    pub fn get(&self, param: FluxMapParam) -> Option<f64> {
+        let d = &self.drive;
+        let maps = match self.iron {
+            IronLoss::Maps { ref_rpm, exponents } => Some((ref_rpm, exponents)),
+            IronLoss::Steinmetz { .. } => None,
+        };
+        let steinmetz = match self.iron {
+            IronLoss::Steinmetz { c_fe, gamma } => Some((c_fe, gamma)),
+            IronLoss::Maps { .. } => None,
+        };
+        match param {
+            FluxMapParam::Poles => Some(f64::from(d.poles)),
+            FluxMapParam::Rs => Some(d.rs),
+            FluxMapParam::IMax => Some(d.i_max),
+            FluxMapParam::Vdc => Some(d.vdc),
+            FluxMapParam::RpmMax => Some(d.rpm_max),
+            FluxMapParam::CStr => Some(d.c_str),
+            FluxMapParam::LossRefRpm => maps.map(|m| m.0),
+            FluxMapParam::HystExponent => maps.map(|m| m.1[0]),
+            FluxMapParam::EddyExponent => maps.map(|m| m.1[1]),
+            FluxMapParam::MagnetExponent => maps.map(|m| m.1[2]),
+            FluxMapParam::CFe => steinmetz.map(|s| s.0),
+            FluxMapParam::Gamma => steinmetz.map(|s| s.1),
+        }
+    }
+
+    /// The parameters from the values `value(param)` gives (`None`: not given) for a map with
+    /// or without loss columns: defaults filled in, a missing required one, or a required one
+    /// of the other iron-loss model (`loss_ref_rpm` without loss columns, `c_fe`, `gamma`
+    /// with them), an error naming it. Rules are checked by
+    /// [`crate::fluxmap::motor::FluxMapMotor::new`].
+    pub fn from_values(
+        value: impl Fn(FluxMapParam) -> Option<f64>,
+        voltage_model: VoltageModel,
+        has_losses: bool,
+    ) -> Result<FluxMapParams, FluxMapError> {
+        // A parameter of the other iron-loss model is an error, unless it has a default (the
+        // loss-column exponents): then it is ignored, as before.
+        for &p in FluxMapParam::ALL {
+            if value(p).is_some() && !p.applies_to(has_losses) && p.default().is_none() {
+                return Err(FluxMapError::ParameterNotForThisMap {
+                    name: p.name(),
+                    has_losses,
+                });
+            }
+        }
+        let get = |p: FluxMapParam| -> Result<f64, FluxMapError> {
+            value(p)
+                .or(p.default())
+                .ok_or(FluxMapError::MissingParameter {
+                    name: p.name(),
+                    has_losses,
+                })
+        };
+        let poles = get(FluxMapParam::Poles)?;
+        if !(poles >= 2.0 && poles <= f64::from(u32::MAX) && poles % 2.0 == 0.0) {
+            return Err(FluxMapError::BadParameter {
+                name: "poles",
+                value: poles,
+            });
+        }
+        let iron = if has_losses {
+            IronLoss::Maps {
+                ref_rpm: get(FluxMapParam::LossRefRpm)?,
+                exponents: [
+                    get(FluxMapParam::HystExponent)?,
+                    get(FluxMapParam::EddyExponent)?,
+                    get(FluxMapParam::MagnetExponent)?,
+                ],
+            }
+        } else {
+            IronLoss::Steinmetz {
+                c_fe: get(FluxMapParam::CFe)?,
+                gamma: get(FluxMapParam::Gamma)?,
+            }
+        };
+        Ok(FluxMapParams {
+            iron,
+            drive: DriveParams {
+                poles: poles as u32,
+                rs: get(FluxMapParam::Rs)?,
+                i_max: get(FluxMapParam::IMax)?,
+                vdc: get(FluxMapParam::Vdc)?,
+                rpm_max: get(FluxMapParam::RpmMax)?,
+                c_str: get(FluxMapParam::CStr)?,
+                voltage_model,
+            },
+        })
+    }
+}

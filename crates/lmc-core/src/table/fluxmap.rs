@@ -1,0 +1,694 @@
+//! The per-tick table of a flux-map motor (f32, bounded work, never panics, never NaN),
+//! with the run-time DC-link correction of the paper's Fig. 4 carried over to a saturated
+//! machine.
+//!
+//! Without ohmic drop the voltage limit is the flux limit `|ψ(id, iq)| ≤ λ = Vmax/|ω|`, so
+//! the voltage-limited point of a torque curve depends on (torque, λ) alone. λ is indexed by
+//! the **equivalent speed** `n_eq = |n|·Vdc_table/Vdc`: the speed at which the table's DC-link
+//! voltage gives the same λ. Seven arrays, all f32:
+//!
+//! * `tmax_nm[n_speed]`, `id_a`, `iq_a[n_speed × n_torque]`: the envelope at the table's Vdc
+//!   and the loss-minimizing point with the current limit only (no voltage limit) at
+//!   `τ = |T|/T_max`;
+//! * `tenv_nm[n_eq]`, `id_fw_a`, `iq_fw_a[n_eq × n_torque]`: the envelope at equivalent speed
+//!   and the loss-minimizing point on the flux limit (where the torque curve crosses
+//!   `|ψ| = λ` on the side of less field weakening), at `τ = |T|/T_env`;
+//! * `psi_a[2 × n_fd × n_fq]`: ψd and ψq on a uniform grid of `id ∈ [−Imax, 0]`,
+//!   `iq ∈ [0, Imax]` (ψd even and ψq odd in iq give the other half), bilinear.
+//!
+//! Both tables store `iq` beside `id`. Per tick: first `T_env` at the equivalent speed — a
+//! request beyond it takes the envelope point of the second table (one column), moved onto
+//! the flux limit by one gradient step where the envelope is voltage-limited (between nodes
+//! the interpolated envelope lies up to ~1 % beyond it), scaled onto the current circle where
+//! it is current-limited; otherwise the interior point and one Newton step on the torque
+//! through the flux grid (the fluxes updated to first order); if the flux limit is exceeded,
+//! the second table's point and [`FLUX_NEWTON_STEPS`] Newton steps on torque and flux limit
+//! together; last, a point outside the current circle is scaled onto it. Every output is
+//! flagged as in [`crate::table::Flags`].
+use crate::conventions::{INV_SQRT_3, flux_limit_wb};
+use crate::interp::{self, lerp};
+use crate::table::{Command, Flags};
+
+/// Newton steps (torque and flux limit together) from the flux-limit table's point.
+pub const FLUX_NEWTON_STEPS: usize = 2;
+/// Longest Newton step onto the flux limit, as a fraction of `Imax`.
+pub const MAX_STEP: f32 = 0.05;
+/// Relative inward margin on both limits.
+pub const MARGIN: f32 = 1e-4;
+
+/// Arrays of a flux-map table.
+pub const N_ARRAYS: usize = 7;
+/// Their names (as in exports and images), in order.
+pub const ARRAY_NAMES: [&str; N_ARRAYS] = [
+    "tmax_nm", "id_a", "iq_a", "tenv_nm", "id_fw_a", "iq_fw_a", "psi",
+];
+
+/// Grid sizes of a flux-map table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FluxTableLayout {
+    /// Speed nodes of the interior table (`0 ..= rpm_max`).
+    pub n_speed: usize,
+    /// Torque nodes of both tables (`τ = 0 ..= 1`).
+    pub n_torque: usize,
+    /// Equivalent-speed nodes of the flux-limit table (`0 ..= eq_speed_max`).
+    pub n_eq: usize,
+    /// d-current nodes of the flux grid.
+    pub n_fd: usize,
+    /// q-current nodes of the flux grid (`iq ≥ 0`).
+    pub n_fq: usize,
+}
+
+impl FluxTableLayout {
+    /// 48 speeds, 24 torques, 48 equivalent speeds, a 21 × 21 flux grid: 5.5 K values (22 KiB).
+    pub const DEFAULT: FluxTableLayout = FluxTableLayout {
+        n_speed: 48,
+        n_torque: 24,
+        n_eq: 48,
+        n_fd: 21,
+        n_fq: 21,
+    };
+
+    /// Values of each array, in the order of [`ARRAY_NAMES`].
+    pub fn lengths(&self) -> [usize; N_ARRAYS] {
+        let (int, fw) = (self.n_speed * self.n_torque, self.n_eq * self.n_torque);
+        [
+            self.n_speed,
+            int,
+            int,
+            self.n_eq,
+            fw,
+            fw,
+            2 * self.n_fd * self.n_fq,
+        ]
+    }
+
+    /// Bytes of f32 data.
+    pub fn data_bytes(&self) -> usize {
+        4 * self.lengths().iter().sum::<usize>()
+    }
+
+    /// Every axis 2 ..= 256 nodes.
+    pub fn is_valid(&self) -> bool {
+        [self.n_speed, self.n_torque, self.n_eq, self.n_fd, self.n_fq]
+            .iter()
+            .all(|n| (2..=256).contains(n))
+    }
+}
+
+/// The constants a flux-map table's lookup needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FluxTableHeader {
+    /// Torque constant `(3/2)(p/2)`.
+    pub torque_const: f32,
+    /// Peak current limit (A).
+    pub i_max: f32,
+    /// DC-link voltage the tables are made for (V).
+    pub vdc: f32,
+    /// Top of the speed axis (rpm).
+    pub rpm_max: f32,
+    /// Top of the equivalent-speed axis (rpm).
+    pub eq_speed_max: f32,
+    /// Electrical rad/s per rpm.
+    pub rad_s_per_rpm: f32,
+    /// Grid sizes.
+    pub layout: FluxTableLayout,
+}
+
+/// A validated flux-map table borrowing its data.
+#[derive(Clone, Copy, Debug)]
+pub struct FluxTable<'a> {
+    h: FluxTableHeader,
+    /// `1/Δid`, `1/Δiq` of the flux grid (1/A).
+    inv_hd: f32,
+    inv_hq: f32,
+    /// Nodes per rpm of the interior rows and of the flux-limit rows; torque cells per τ.
+    speed_scale: f32,
+    eq_scale: f32,
+    tau_scale: f32,
+    /// The current-limited maximum torque `T_max(0)`, less the limit margin (N·m): an
+    /// envelope below it is on the flux limit.
+    current_limited_nm: f32,
+    tmax_nm: &'a [f32],
+    id_a: &'a [f32],
+    iq_a: &'a [f32],
+    tenv_nm: &'a [f32],
+    id_fw_a: &'a [f32],
+    iq_fw_a: &'a [f32],
+    psi: &'a [f32],
+}
+
+/// `(cell, fraction)` of axis position `pos` (in node spacings, any sign or NaN) on an axis of
+/// `n` nodes: the shared [`crate::interp::cell`], clamped at both ends.
+#[inline]
+fn cell(pos: f32, n: usize) -> (usize, f32) {
+    interp::cell(interp::at_least_zero(pos), (n - 2) as i32)
+}
+
+/// `[t[k], t[k + 1]]`, zeros where out of range (never for a validated table: one bounds
+/// check per pair of neighbours).
+#[inline]
+fn pair(t: &[f32], k: usize) -> [f32; 2] {
+    match t.get(k..k + 2) {
+        Some(&[a, b]) => [a, b],
+        _ => [0.0; 2],
+    }
+}
+
+/// How a command's torque is known: from the fluxes at its currents, or as the table's
+/// envelope torque.
+#[derive(Clone, Copy)]
+enum Made {
+    Flux(f32, f32),
+    Torque(f32),
+}
+
+/// Why a table's data was rejected (each variant with the values that were wrong).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FluxTableError {
+    /// A grid size out of 2 ..= 256.
+    BadLayout {
+        /// The layout given.
+        layout: FluxTableLayout,
+    },
+    /// An array has the wrong length.
+    LengthMismatch {
+        /// Its name (of [`ARRAY_NAMES`]).
+        array: &'static str,
+        /// The length the layout needs.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// A value of an array is NaN or ±∞.
+    NonFiniteValue {
+        /// The array's name (of [`ARRAY_NAMES`]).
+        array: &'static str,
+        /// Index of the first such value.
+        index: usize,
+        /// The value.
+        value: f32,
+    },
+    /// A header constant is not finite and positive.
+    BadConstant {
+        /// Its name (a [`FluxTableHeader`] field).
+        name: &'static str,
+        /// The value.
+        value: f32,
+    },
+}
+
+impl core::fmt::Display for FluxTableError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            FluxTableError::BadLayout { layout: l } => write!(
+                f,
+                "flux-map table layout n_speed {}, n_torque {}, n_eq {}, n_fd {}, n_fq {}: every axis needs 2 ..= 256 nodes",
+                l.n_speed, l.n_torque, l.n_eq, l.n_fd, l.n_fq
+            ),
+            FluxTableError::LengthMismatch {
+                array,
+                expected,
+                got,
+            } => write!(
+                f,
+                "flux-map table array `{array}` has {got} values, its layout needs {expected}"
+            ),
+            FluxTableError::NonFiniteValue {
+                array,
+                index,
+                value,
+            } => write!(
+                f,
+                "flux-map table array `{array}` has the non-finite value {value} at index {index}"
+            ),
+            FluxTableError::BadConstant { name, value } => write!(
+                f,
+                "flux-map table constant `{name}` must be finite and > 0 (got {value})"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for FluxTableError {}
+
+impl<'a> FluxTable<'a> {
+    /// Validate and wrap table data (`arrays` in the order of [`ARRAY_NAMES`]).
+    pub fn new(h: FluxTableHeader, arrays: [&'a [f32]; N_ARRAYS]) -> Result<Self, FluxTableError> {
+        if !h.layout.is_valid() {
+            return Err(FluxTableError::BadLayout { layout: h.layout });
+        }
+        for ((a, n), array) in arrays.iter().zip(h.layout.lengths()).zip(ARRAY_NAMES) {
+            if a.len() != n {
+                return Err(FluxTableError::LengthMismatch {
+                    array,
+                    expected: n,
+                    got: a.len(),
+                });
+            }
+            if let Some(index) = a.iter().position(|v| !v.is_finite()) {
+                return Err(FluxTableError::NonFiniteValue {
+                    array,
+                    index,
+                    value: a[index],
+                });
+            }
+        }
+        let constants = [
+            ("torque_const", h.torque_const),
+            ("i_max", h.i_max),
+            ("vdc", h.vdc),
+            ("rpm_max", h.rpm_max),
+            ("eq_speed_max", h.eq_speed_max),
+            ("rad_s_per_rpm", h.rad_s_per_rpm),
+        ];
+        if let Some(&(name, value)) = constants.iter().find(|c| !(c.1.is_finite() && c.1 > 0.0)) {
+            return Err(FluxTableError::BadConstant { name, value });
+        }
+        let l = h.layout;
+        let [tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi] = arrays;
+        Ok(FluxTable {
+            h,
+            inv_hd: (l.n_fd - 1) as f32 / h.i_max,
+            inv_hq: (l.n_fq - 1) as f32 / h.i_max,
+            speed_scale: (l.n_speed - 1) as f32 / h.rpm_max,
+            eq_scale: (l.n_eq - 1) as f32 / h.eq_speed_max,
+            tau_scale: (l.n_torque - 1) as f32,
+            current_limited_nm: (1.0 - MARGIN) * tmax_nm.first().copied().unwrap_or(0.0),
+            tmax_nm,
+            id_a,
+            iq_a,
+            tenv_nm,
+            id_fw_a,
+            iq_fw_a,
+            psi,
+        })
+    }
+
+    /// The header.
+    pub fn header(&self) -> &FluxTableHeader {
+        &self.h
+    }
+
+    /// `(ψd, ψq, ∂ψd/∂id, ∂ψd/∂iq, ∂ψq/∂id, ∂ψq/∂iq)` at `(id, iq)` from the flux grid.
+    #[inline(always)]
+    fn flux(&self, id: f32, iq: f32) -> [f32; 6] {
+        let l = self.h.layout;
+        let (sign, q) = if iq < 0.0 { (-1.0, -iq) } else { (1.0, iq) };
+        let (i, fx) = cell((id + self.h.i_max) * self.inv_hd, l.n_fd);
+        let (j, fy) = cell(q * self.inv_hq, l.n_fq);
+        let plane = l.n_fd * l.n_fq;
+        let mut out = [0.0f32; 6];
+        for p in 0..2 {
+            let base = p * plane + j * l.n_fd + i;
+            let ([a, b], [c, d]) = (pair(self.psi, base), pair(self.psi, base + l.n_fd));
+            let (lo, hi) = (lerp(a, b, fx), lerp(c, d, fx));
+            out[p] = lerp(lo, hi, fy);
+            out[2 + 2 * p] = lerp(b - a, d - c, fy) * self.inv_hd;
+            out[3 + 2 * p] = (hi - lo) * self.inv_hq;
+        }
+        // ψd even, ψq odd in iq.
+        out[1] *= sign;
+        out[3] *= sign;
+        out[4] *= sign;
+        out
+    }
+
+    /// `(id, iq, T_scale)`: the two tables `a`, `b` (rows of `n_torque`, normalised by `scale`)
+    /// bilinearly at row position `row_pos` and torque `torque ≥ 0` (τ clamped to 1).
+    #[inline]
+    fn interpolate(
+        &self,
+        (a, b, scale): (&[f32], &[f32], &[f32]),
+        n_rows: usize,
+        row_pos: f32,
+        torque: f32,
+    ) -> (f32, f32, f32) {
+        self.interpolate_in_cell((a, b, scale), cell(row_pos, n_rows), torque)
+    }
+
+    /// [`FluxTable::interpolate`] in row cell `r` at fraction `fr`.
+    #[inline(always)]
+    fn interpolate_in_cell(
+        &self,
+        (a, b, scale): (&[f32], &[f32], &[f32]),
+        (r, fr): (usize, f32),
+        torque: f32,
+    ) -> (f32, f32, f32) {
+        let n_t = self.h.layout.n_torque;
+        let [s0, s1] = pair(scale, r);
+        let tmax = lerp(s0, s1, fr);
+        let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
+        let tau = if tau < 1.0 { tau } else { 1.0 };
+        let (c, fc) = cell(tau * self.tau_scale, n_t);
+        let two = |t: &[f32]| {
+            let ([a, b], [c0, d]) = (pair(t, r * n_t + c), pair(t, (r + 1) * n_t + c));
+            lerp(lerp(a, b, fc), lerp(c0, d, fc), fr)
+        };
+        (two(a), two(b), tmax)
+    }
+
+    /// The per-tick path: current references for `torque_nm` (either sign) at `speed_rpm`
+    /// (either sign) and the actual DC-link voltage `vdc`. Never panics, never NaN.
+    ///
+    /// The envelope `T_env` at the equivalent speed first: beyond it the request derates to
+    /// the flux-limit table's envelope point (no flux-grid evaluation). Otherwise the interior
+    /// point with a Newton step on the torque (one flux-grid evaluation, the fluxes updated
+    /// to first order) and the voltage check; where that fails, [`FLUX_NEWTON_STEPS`] Newton
+    /// steps on torque and flux limit together (2 × 2) from the flux-limit table's point.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN slopes must take the stopping branch
+    pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
+        let h = &self.h;
+        let l = h.layout;
+        let (torque, speed, vdc, mut flags) = sanitise(torque_nm, speed_rpm, vdc, h.rpm_max);
+        let sign = if torque < 0.0 { -1.0 } else { 1.0 };
+        let t = torque.abs();
+        let omega = speed * h.rad_s_per_rpm;
+        let vmax = vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32;
+        let eq = if vdc > 0.0 {
+            speed * h.vdc / vdc
+        } else {
+            f32::INFINITY
+        };
+        let eq_pos = (if eq < h.eq_speed_max {
+            eq
+        } else {
+            h.eq_speed_max
+        }) * self.eq_scale;
+        let fw = (self.id_fw_a, self.iq_fw_a, self.tenv_nm);
+        let (r, fr) = cell(eq_pos, l.n_eq);
+        let [e0, e1] = pair(self.tenv_nm, r);
+        let tenv = lerp(e0, e1, fr);
+        let beyond_table = eq > h.eq_speed_max;
+        if t > tenv || beyond_table {
+            flags |= Flags::DERATED;
+            let (id, iq) = self.envelope_point(r, fr);
+            // The envelope is on the flux limit where it is below the current-limited maximum.
+            if tenv < self.current_limited_nm || beyond_table {
+                flags |= Flags::VOLTAGE_LIMITED;
+                let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, flux_limit_wb(vmax, omega));
+                return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
+            }
+            // On the current circle: the interpolated envelope point (a chord) scaled onto it
+            // makes the envelope torque (stationary along the circle at its maximum).
+            let i_lim = h.i_max * (1.0 - MARGIN);
+            let r = num_traits::Float::sqrt(id * id + iq * iq);
+            let s = if r > 0.0 { i_lim / r } else { 1.0 };
+            return self.finish(id * s, iq * s, Made::Torque(tenv), sign, flags);
+        }
+        let (id0, iq0) = self.interior(t, speed);
+        let (id, iq, pd, pq) = self.torque_step(id0, iq0, t);
+        let (id, iq, pd, pq) = if omega * omega * (pd * pd + pq * pq) > vmax * vmax {
+            flags |= Flags::VOLTAGE_LIMITED;
+            let (mut id, mut iq, _) = self.interpolate(fw, l.n_eq, eq_pos, t);
+            let (pd, pq) = self.onto_flux_limit(&mut id, &mut iq, t, flux_limit_wb(vmax, omega));
+            (id, iq, pd, pq)
+        } else {
+            (id, iq, pd, pq)
+        };
+        self.finish(id, iq, Made::Flux(pd, pq), sign, flags)
+    }
+
+    /// The interior (current-limit only) point `(id, iq)` for torque `t ≥ 0` at `speed` (rpm,
+    /// ≥ 0), interpolated.
+    #[inline]
+    fn interior(&self, t: f32, speed: f32) -> (f32, f32) {
+        let h = &self.h;
+        let row = (if speed < h.rpm_max { speed } else { h.rpm_max }) * self.speed_scale;
+        let (id, iq, _) = self.interpolate(
+            (self.id_a, self.iq_a, self.tmax_nm),
+            h.layout.n_speed,
+            row,
+            t,
+        );
+        (id, iq)
+    }
+
+    /// A Newton step on the torque `t` in iq from `(id, iq)` through the flux grid:
+    /// `(id, iq, ψd, ψq)`, the fluxes updated to first order.
+    #[inline]
+    fn torque_step(&self, id: f32, iq: f32, t: f32) -> (f32, f32, f32, f32) {
+        let k = self.h.torque_const;
+        let f = self.flux(id, iq);
+        let (mut iq, mut pd, mut pq) = (iq, f[0], f[1]);
+        let dg = k * (f[3] * iq + f[0] - f[5] * id);
+        if dg > 1e-9 {
+            let diq = -(k * (f[0] * iq - f[1] * id) - t) / dg;
+            iq += diq;
+            pd += f[3] * diq;
+            pq += f[5] * diq;
+        }
+        (id, iq, pd, pq)
+    }
+
+    /// The command: `(id, iq)` scaled onto the current circle if outside it (flagged), the
+    /// torque these currents make, the sign of the request restored.
+    #[inline]
+    fn finish(&self, id: f32, iq: f32, made: Made, sign: f32, mut flags: Flags) -> Command {
+        let h = &self.h;
+        let (mut id, mut iq) = (id, iq);
+        let i_lim = h.i_max * (1.0 - MARGIN);
+        let i2 = id * id + iq * iq;
+        if i2 > i_lim * i_lim {
+            flags |= Flags::CURRENT_LIMITED;
+            let s = i_lim / num_traits::Float::sqrt(i2);
+            id *= s;
+            iq *= s;
+        }
+        let (id, iq) = if id.is_finite() && iq.is_finite() {
+            (id, iq)
+        } else {
+            (0.0, 0.0)
+        };
+        let torque = match made {
+            Made::Flux(pd, pq) => h.torque_const * (pd * iq - pq * id),
+            Made::Torque(t) => t,
+        };
+        Command {
+            id_a: id,
+            iq_a: sign * iq,
+            torque_nm: sign * if torque.is_finite() { torque } else { 0.0 },
+            flags,
+        }
+    }
+
+    /// The envelope point (τ = 1) of the flux-limit table between rows `r` and `r + 1` at
+    /// fraction `fr`: one column, interpolated linearly.
+    #[inline]
+    fn envelope_point(&self, r: usize, fr: f32) -> (f32, f32) {
+        let n_t = self.h.layout.n_torque;
+        let at = |t: &[f32], row: usize| t.get(row * n_t + n_t - 1).copied().unwrap_or(0.0);
+        (
+            lerp(at(self.id_fw_a, r), at(self.id_fw_a, r + 1), fr),
+            lerp(at(self.iq_fw_a, r), at(self.iq_fw_a, r + 1), fr),
+        )
+    }
+
+    /// The envelope point `(id, iq)` moved onto the flux limit `|ψ| = λ` if beyond it: one
+    /// Newton step along the gradient of `|ψ|²` (at most [`MAX_STEP`] of `Imax`; at the
+    /// maximum torque per flux the torque is stationary along the limit, so this costs little
+    /// torque). Between the table's equivalent speeds the interpolated envelope point lies up
+    /// to ~1 % beyond the limit; this brings it back. Returns `(id, iq, ψd, ψq)`, the fluxes
+    /// to first order.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must take the no-move branch
+    fn onto_flux_circle(&self, id: f32, iq: f32, lambda: f32) -> (f32, f32, f32, f32) {
+        let f = self.flux(id, iq);
+        let excess = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
+        let gd = 2.0 * (f[0] * f[2] + f[1] * f[4]);
+        let gq = 2.0 * (f[0] * f[3] + f[1] * f[5]);
+        let g2 = gd * gd + gq * gq;
+        if !(excess > 0.0 && g2 > 1e-12) {
+            return (id, iq, f[0], f[1]);
+        }
+        // The step −(excess/|g|²)·g, shortened to MAX_STEP·Imax if longer.
+        let max_step = MAX_STEP * self.h.i_max;
+        let scale = excess / g2;
+        let scale = if scale * scale * g2 > max_step * max_step {
+            max_step / num_traits::Float::sqrt(g2)
+        } else {
+            scale
+        };
+        let (dd, dq) = (-scale * gd, -scale * gq);
+        (
+            id + dd,
+            iq + dq,
+            f[0] + f[2] * dd + f[3] * dq,
+            f[1] + f[4] * dd + f[5] * dq,
+        )
+    }
+
+    /// Newton steps on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)`, each at most
+    /// [`MAX_STEP`] of `Imax` long (the table's point is close; a long step means a near-singular
+    /// Jacobian, near the envelope). Returns `(ψd, ψq)` at the final point: the last flux-grid
+    /// evaluation moved to first order by the last step.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN determinant must take the stopping branch
+    fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) -> (f32, f32) {
+        let k = self.h.torque_const;
+        let max_step = MAX_STEP * self.h.i_max;
+        let mut psi = (0.0, 0.0);
+        for _ in 0..FLUX_NEWTON_STEPS {
+            let f = self.flux(*id, *iq);
+            psi = (f[0], f[1]);
+            let r1 = k * (f[0] * *iq - f[1] * *id) - t;
+            let r2 = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
+            let t_d = k * (f[2] * *iq - f[4] * *id - f[1]);
+            let t_q = k * (f[3] * *iq + f[0] - f[5] * *id);
+            let p_d = 2.0 * (f[0] * f[2] + f[1] * f[4]);
+            let p_q = 2.0 * (f[0] * f[3] + f[1] * f[5]);
+            let det = t_d * p_q - t_q * p_d;
+            if !(det.abs() > 1e-12) {
+                break;
+            }
+            let did = -(r1 * p_q - r2 * t_q) / det;
+            let diq = -(t_d * r2 - p_d * r1) / det;
+            if !(did.abs() <= max_step && diq.abs() <= max_step) {
+                break;
+            }
+            let id_next = *id + did;
+            let id_next = if id_next >= 0.0 {
+                0.0
+            } else if id_next > -self.h.i_max {
+                id_next
+            } else {
+                -self.h.i_max
+            };
+            let iq_next = if *iq + diq > 0.0 { *iq + diq } else { 0.0 };
+            let (dd, dq) = (id_next - *id, iq_next - *iq);
+            psi = (f[0] + f[2] * dd + f[3] * dq, f[1] + f[4] * dd + f[5] * dq);
+            (*id, *iq) = (id_next, iq_next);
+        }
+        psi
+    }
+}
+
+/// Sanitised inputs `(torque, |speed|, vdc, flags)`: NaN/∞ torque → 0; NaN/∞ speed →
+/// `rpm_max` with zero torque; Vdc NaN/∞/≤ 0 → 0 V; each flagged, and speeds beyond the
+/// table flagged.
+fn sanitise(torque_nm: f32, speed_rpm: f32, vdc: f32, rpm_max: f32) -> (f32, f32, f32, Flags) {
+    let mut flags = Flags::empty();
+    let mut torque = if torque_nm.is_finite() {
+        torque_nm
+    } else {
+        flags |= Flags::TORQUE_INVALID;
+        0.0
+    };
+    let speed = if speed_rpm.is_finite() {
+        speed_rpm.abs()
+    } else {
+        flags |= Flags::SPEED_INVALID | Flags::TORQUE_INVALID;
+        torque = 0.0;
+        rpm_max
+    };
+    let vdc = if vdc.is_finite() && vdc > 0.0 {
+        vdc
+    } else {
+        flags |= Flags::VDC_INVALID;
+        0.0
+    };
+    if speed > rpm_max {
+        flags |= Flags::SPEED_BEYOND_TABLE;
+    }
+    (torque, speed, vdc, flags)
+}
+
+/// The smallest DC-link voltage, as a fraction of the table's, that a default flux-map table
+/// serves: its flux-limit table reaches the equivalent speed `rpm_max / MIN_VDC_FRACTION`.
+pub const MIN_VDC_FRACTION: f64 = 0.55;
+
+/// Fill a flux-map table for `motor` at its Vdc into caller buffers `out` (lengths
+/// [`FluxTableLayout::lengths`]), the flux-limit table up to the equivalent speed
+/// `eq_speed_max` (rpm; `rpm_max/0.5` serves DC-link voltages down to half the table's).
+pub fn fill(
+    motor: &crate::fluxmap::motor::FluxMapMotor<'_>,
+    layout: FluxTableLayout,
+    eq_speed_max: f64,
+    out: [&mut [f32]; N_ARRAYS],
+) -> Result<FluxTableHeader, crate::SolveError> {
+    use crate::fluxmap::solver::{max_torque, max_torque_at, optimal_current};
+    let p = *motor.params();
+    let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi] = out;
+    let n_t = layout.n_torque;
+    let tau = |j: usize| j as f64 / (n_t - 1) as f64;
+    for i in 0..layout.n_speed {
+        let speed = (p.drive.rpm_max * i as f64 / (layout.n_speed - 1) as f64).min(p.drive.rpm_max);
+        let env = max_torque(motor, speed, p.drive.vdc)?;
+        tmax[i] = env.torque_nm as f32;
+        for j in 0..n_t {
+            // The optimum with the current limit only: an unbounded DC link.
+            let op = optimal_current(motor, tau(j) * env.torque_nm, speed, 1e12)?;
+            ids[i * n_t + j] = op.id_a as f32;
+            iqs[i * n_t + j] = op.iq_a as f32;
+        }
+    }
+    for k in 0..layout.n_eq {
+        let speed = eq_speed_max * k as f64 / (layout.n_eq - 1) as f64;
+        let env = max_torque_at(motor, motor.omega(speed), motor.vmax(p.drive.vdc));
+        let t_env = env.map_or(0.0, |e| e.torque_nm);
+        tenv[k] = t_env as f32;
+        let omega = motor.omega(speed);
+        let lambda = motor.vmax(p.drive.vdc) / omega.max(1e-9);
+        for j in 0..n_t {
+            let t = tau(j) * t_env;
+            let crossing = flux_limit_crossing(motor, t, lambda);
+            let id = crossing.or_else(|| env.map(|e| e.id)).unwrap_or(0.0);
+            let iq = crate::fluxmap::solver::iq_on_torque_curve(motor, t, id)
+                .or_else(|| env.map(|e| e.iq))
+                .unwrap_or(0.0);
+            id_fw[k * n_t + j] = id as f32;
+            iq_fw[k * n_t + j] = iq as f32;
+        }
+    }
+    let plane = layout.n_fd * layout.n_fq;
+    for j in 0..layout.n_fq {
+        for i in 0..layout.n_fd {
+            let id = -p.drive.i_max + p.drive.i_max * i as f64 / (layout.n_fd - 1) as f64;
+            let iq = p.drive.i_max * j as f64 / (layout.n_fq - 1) as f64;
+            let (d, q) = motor.flux_wb(id, iq);
+            psi[j * layout.n_fd + i] = d as f32;
+            psi[plane + j * layout.n_fd + i] = q as f32;
+        }
+    }
+    Ok(FluxTableHeader {
+        torque_const: motor.torque_const() as f32,
+        i_max: p.drive.i_max as f32,
+        vdc: p.drive.vdc as f32,
+        rpm_max: p.drive.rpm_max as f32,
+        eq_speed_max: eq_speed_max as f32,
+        rad_s_per_rpm: crate::conventions::electrical_rad_s_per_rpm(p.drive.poles) as f32,
+        layout,
+    })
+}
+
+/// The largest `id ≤ 0` where the torque curve of `t` crosses the flux limit `|ψ| = λ`
+/// inside the current circle (the flux-limited point of least field weakening), 0 where the
+/// limit does not bind at `id = 0`, `None` where no point of the curve meets both limits.
+fn flux_limit_crossing(
+    motor: &crate::fluxmap::motor::FluxMapMotor<'_>,
+    t: f64,
+    lambda: f64,
+) -> Option<f64> {
+    use crate::fluxmap::solver::iq_on_torque_curve;
+    let i_max = motor.params().drive.i_max;
+    let excess = |id: f64| {
+        let iq = iq_on_torque_curve(motor, t, id)?;
+        let (d, q) = motor.flux_wb(id, iq);
+        Some(d * d + q * q - lambda * lambda)
+    };
+    if excess(0.0).is_some_and(|g| g <= 0.0) {
+        // The flux limit does not bind even at id = 0: the crossing has moved to the edge.
+        return Some(0.0);
+    }
+    let n = 96;
+    let mut prev = 0.0;
+    for k in 1..=n {
+        let id = -i_max * k as f64 / n as f64;
+        match excess(id) {
+            Some(g) if g <= 0.0 => {
+                let ok = |x: f64| excess(x).is_some_and(|g| g <= 0.0);
+                return Some(crate::numeric::bisect_to_edge(ok, (id, prev), 60));
+            }
+            // Outside the circle (small |id| at high torque) or above the flux limit.
+            _ => prev = id,
+        }
+    }
+    None
+}
