@@ -2,6 +2,7 @@
 //! beside MTPA, and its torque envelope.
 //!
 //! `cargo run --release --example paper_motor`
+use lmc::core::MachineModel;
 use lmc::core::constant::quartic::mtpa_id;
 use lmc::core::{Motor, MotorParams};
 

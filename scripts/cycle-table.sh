@@ -2,9 +2,14 @@
 # LMC against MTPA (same map, exact field weakening) on the four drive cycles for the PM270L8
 # flux map and a strongly saturated synthetic machine (scripts/synthetic_fluxmap.py --strong):
 # DC-link energy, motor + inverter loss and the saving, as a Markdown table.
-#   scripts/cycle-table.sh            (about 3 minutes on 2 cores)
+#   scripts/cycle-table.sh [--write]  (about 3 minutes on 2 cores; --write puts the table
+#                                      into docs/results.md, section cycle-table)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = "--write" ]; then
+  "$0" | tee /dev/stderr | python3 scripts/results_section.py cycle-table
+  exit
+fi
 cargo build --release --quiet --bin lmc-sim
 work=target/cycle-table
 mkdir -p "$work"

@@ -4,7 +4,9 @@ serially, on 2 local threads (the default engine), on 2 local processes, and on 
 LocalCluster of 2 worker processes. Prints wall times and the ratios to the serial run, all
 in one sitting (this machine's wall clock drifts ±30 % between sittings).
 
-    python scripts/sweep_bench.py [--cycle us06] [--designs 8]
+    python scripts/sweep_bench.py [--cycle us06] [--designs 8] [--write]
+
+``--write`` puts the table into docs/results.md (section sweep-speedup).
 """
 import argparse
 import time
@@ -24,6 +26,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--cycle", default="us06")
     ap.add_argument("--designs", type=int, default=8)
+    ap.add_argument("--write", action="store_true", help="write the table into docs/results.md")
     a = ap.parse_args()
     designs = lmc.design_family(lmc.Motor.paper(), random={"psi_m": (0.09, 0.11), "rs": (0.008, 0.014)}, n=a.designs, seed=1)
     kw = dict(cycles=[a.cycle], strategies=["lmc", "mtpa"], progress=False)
@@ -46,11 +49,24 @@ def main() -> None:
         dask = lmc.sweep(designs, client=client, **kw)
         times["Dask LocalCluster, 2 worker processes"] = time.perf_counter() - t
     assert (serial.status == "ok").all() and (threads.dc_j == serial.dc_j).all() and (dask.dc_j == serial.dc_j).all()
-    print(f"{len(serial)} tasks of {a.cycle}; sum of the serial runs' own wall times {serial.task_wall_s.sum():.2f} s")
     base = times["serial (1 thread)"]
-    for name, s in times.items():
-        print(f"{name:<48} {s:7.2f} s   speed-up {base / s:4.2f}x")
-    print(f"(the LocalCluster took {t_up:.2f} s to start, not counted above)")
+    lines = [
+        f"{len(serial)} tasks ({a.designs} designs × {a.cycle} × lmc/mtpa), one sitting, `python scripts/sweep_bench.py`:",
+        "",
+        "| engine | wall (s) | speed-up |",
+        "|---|---:|---:|",
+    ]
+    lines += [f"| {name} | {s:.2f} | {base / s:.2f}× |" for name, s in times.items()]
+    lines += ["", f"Sum of the serial runs' own wall times {serial.task_wall_s.sum():.2f} s; the LocalCluster took {t_up:.2f} s to start (not counted)."]
+    table = "\n".join(lines)
+    print(table)
+    if a.write:
+        import subprocess
+        import sys
+        from pathlib import Path
+
+        script = Path(__file__).with_name("results_section.py")
+        subprocess.run([sys.executable, str(script), "sweep-speedup"], input=table, text=True, check=True)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
 //! The paper's qualitative claims about its motor, checked through the umbrella crate.
+use lmc::core::MachineModel;
 use lmc::core::constant::envelope::EnvelopeRegion;
 use lmc::core::constant::quartic::mtpa_id;
 use lmc::core::{ActiveConstraint, Motor, MotorParams};

@@ -2,6 +2,7 @@
 //! and the instruction-count benchmarks.
 #![allow(dead_code)]
 
+use lmc::core::MachineModel;
 use lmc::core::{Flags, Motor, Table};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 

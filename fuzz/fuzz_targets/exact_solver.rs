@@ -3,7 +3,7 @@
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use lmc_core::DriveParams;
-use lmc_core::{Motor, MotorParams};
+use lmc_core::{MachineModel, Motor, MotorParams};
 
 fuzz_target!(|data: [u8; 40]| {
     let f = |k: usize| {

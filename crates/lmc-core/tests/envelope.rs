@@ -2,6 +2,7 @@
 mod common;
 
 use common::{feasible, motors};
+use lmc_core::MachineModel;
 use lmc_core::constant::boundary::max_torque_by_bisection;
 use lmc_core::constant::envelope::{EnvelopeRegion, max_torque_point};
 use lmc_core::conventions::flux_limit_wb;

@@ -4,6 +4,7 @@ mod common;
 
 use common::{branch_end, feasible, iq_on_curve, loss_w, motors, scan_min};
 use lmc_core::DriveParams;
+use lmc_core::MachineModel;
 use lmc_core::constant::boundary::CurveLimits;
 use lmc_core::constant::march::a2_march;
 use lmc_core::constant::quartic::interior_optimum_id;

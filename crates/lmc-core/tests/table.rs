@@ -1,5 +1,6 @@
 //! The per-tick table: accuracy against the exact solver over random off-grid points at
 //! reduced DC-link voltages, limits never violated, and any input giving a safe output.
+use lmc_core::MachineModel;
 use lmc_core::table::{Flags, LIMIT_MARGIN, fill};
 use lmc_core::{Motor, MotorParams, Table, TableLayout, optimal_current};
 use proptest::prelude::*;

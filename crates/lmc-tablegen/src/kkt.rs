@@ -364,6 +364,7 @@ pub fn solve(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use lmc_core::MachineModel;
 
     #[test]
     fn projection_lands_in_the_cone_and_keeps_cone_points() {

@@ -7,6 +7,7 @@
 //! `FAMILY_MOTORS=1000 cargo test --release -p lmc-tablegen --test family -- --ignored
 //! --nocapture` (or `scripts/family.sh`) runs the long version.
 use indicatif::ProgressBar;
+use lmc_core::MachineModel;
 use lmc_core::constant::solver::top_speed_rpm;
 use lmc_core::table::Flags;
 use lmc_core::{Motor, TableLayout, optimal_current};

@@ -146,23 +146,6 @@ pub fn optimal_current(
     ))
 }
 
-impl Motor {
-    /// Method form of [`optimal_current`].
-    pub fn optimal_current(
-        &self,
-        torque_nm: f64,
-        speed_rpm: f64,
-        vdc: f64,
-    ) -> Result<OperatingPoint, SolveError> {
-        optimal_current(self, torque_nm, speed_rpm, vdc)
-    }
-
-    /// Method form of [`max_torque`].
-    pub fn max_torque(&self, speed_rpm: f64, vdc: f64) -> Result<EnvelopePoint<f64>, SolveError> {
-        max_torque(self, speed_rpm, vdc)
-    }
-}
-
 /// The constant-parameter kind of the machine seam: eqs. 3–9 and this module's solver.
 impl MachineModel for Motor {
     fn drive(&self) -> &DriveParams {

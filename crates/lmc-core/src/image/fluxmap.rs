@@ -45,15 +45,7 @@ pub fn encode_flux(
     {
         put_u16(out, 16 + 2 * k, *n as u16);
     }
-    let floats = [
-        h.torque_const,
-        h.i_max,
-        h.vdc,
-        h.rpm_max,
-        h.eq_speed_max,
-        h.rad_s_per_rpm,
-    ];
-    for (k, v) in floats.iter().enumerate() {
+    for (k, (_, v)) in h.constants().iter().enumerate() {
         put_u32(out, 28 + 4 * k, v.to_bits());
     }
     put_u32(out, 52, poles);

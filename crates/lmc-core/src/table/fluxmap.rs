@@ -114,6 +114,20 @@ pub struct FluxTableHeader {
     pub layout: FluxTableLayout,
 }
 
+impl FluxTableHeader {
+    /// The header's constants by name, in the order of the image and the exports.
+    pub fn constants(&self) -> [(&'static str, f32); 6] {
+        [
+            ("torque_const", self.torque_const),
+            ("i_max", self.i_max),
+            ("vdc", self.vdc),
+            ("rpm_max", self.rpm_max),
+            ("eq_speed_max", self.eq_speed_max),
+            ("rad_s_per_rpm", self.rad_s_per_rpm),
+        ]
+    }
+}
+
 /// A validated flux-map table borrowing its data.
 #[derive(Clone, Copy, Debug)]
 pub struct FluxTable<'a> {
@@ -253,14 +267,7 @@ impl<'a> FluxTable<'a> {
                 });
             }
         }
-        let constants = [
-            ("torque_const", h.torque_const),
-            ("i_max", h.i_max),
-            ("vdc", h.vdc),
-            ("rpm_max", h.rpm_max),
-            ("eq_speed_max", h.eq_speed_max),
-            ("rad_s_per_rpm", h.rad_s_per_rpm),
-        ];
+        let constants = h.constants();
         if let Some(&(name, value)) = constants.iter().find(|c| !(c.1.is_finite() && c.1 > 0.0)) {
             return Err(FluxTableError::BadConstant { name, value });
         }

@@ -493,6 +493,7 @@ mod tests {
 
     use super::*;
     use crate::constant::motor::Motor;
+    use crate::model::MachineModel;
     use crate::table::{TableLayout, fill};
 
     /// The fast ellipse path (private) must carry the run-time Vdc correction almost
