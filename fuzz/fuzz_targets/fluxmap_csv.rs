@@ -4,7 +4,8 @@
 use libfuzzer_sys::fuzz_target;
 use lmc_core::MachineModel;
 use lmc_core::VoltageModel;
-use lmc_core::fluxmap::motor::{FluxMapMotor, FluxMapParams, IronLoss};
+use lmc_core::fluxmap::motor::FluxMapMotor;
+use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {

@@ -1,10 +1,25 @@
 //! The drive constants every machine kind shares: poles, winding resistance, current and
 //! voltage limits, speed range, stray loss and the voltage model — one struct embedded in the
 //! parameters of each kind ([`crate::MotorParams::drive`],
-//! [`crate::fluxmap::motor::FluxMapParams::drive`]), so that a constant of the drive is added,
+//! [`crate::fluxmap::params::FluxMapParams::drive`]), so that a constant of the drive is added,
 //! read and validated once.
 use crate::conventions::{electrical_speed_rad_s, vmax_from_vdc};
-use crate::params::{Param, VoltageModel};
+use crate::vocabulary;
+
+vocabulary! {
+    /// Which steady-state voltage the voltage limit (eq. 10) uses.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+    pub enum VoltageModel("voltage model") {
+        /// The paper's eqs. 3–4: `vd = −ω·Lq·iq`, `vq = ω·(Ld·id + ψm)`; the ohmic drop is
+        /// neglected, so the limit is an ellipse in the current plane (eq. 11).
+        #[default]
+        NoOhmicDrop = "no-ohmic-drop",
+        /// `vd = rs·id − ω·Lq·iq`, `vq = rs·iq + ω·(Ld·id + ψm)`, as femagtools and
+        /// MathWorks' tools use. Costs 1–2 % of torque in field weakening. Only the exact
+        /// solver honours it; the per-tick run-time correction always uses the ellipse.
+        WithOhmicDrop = "with-ohmic-drop",
+    }
+}
 
 /// The drive's constants (SI, peak amplitudes; see [`crate::conventions`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,20 +52,6 @@ impl DriveParams {
         c_str: 3.0e-8,
         voltage_model: VoltageModel::NoOhmicDrop,
     };
-
-    /// The value of a drive parameter (`poles` as a float); `None` for a parameter of the
-    /// constant-parameter model's own (`ld`, `lq`, `psi_m`, `c_fe`, `gamma`).
-    pub fn get(&self, param: Param) -> Option<f64> {
-        Some(match param {
-            Param::Rs => self.rs,
-            Param::Poles => f64::from(self.poles),
-            Param::IMax => self.i_max,
-            Param::Vdc => self.vdc,
-            Param::CStr => self.c_str,
-            Param::RpmMax => self.rpm_max,
-            Param::Ld | Param::Lq | Param::PsiM | Param::CFe | Param::Gamma => return None,
-        })
-    }
 
     /// Electrical speed ω (rad/s) at `speed_rpm` (see [`crate::conventions`]).
     pub fn omega(&self, speed_rpm: f64) -> f64 {

@@ -255,6 +255,8 @@ pub enum FluxMapError {
         name: &'static str,
         /// The value given.
         value: f64,
+        /// What it accepts.
+        rule: crate::params::Rule,
     },
     /// A required parameter is not given.
     MissingParameter {
@@ -295,10 +297,10 @@ impl fmt::Display for FluxMapError {
                 f,
                 "the current circle of i_max = {i_max} A (id <= 0, both signs of iq) reaches outside the flux map"
             ),
-            FluxMapError::BadParameter { name, value } => write!(
+            FluxMapError::BadParameter { name, value, rule } => write!(
                 f,
                 "flux-map motor parameter `{name}` is out of its range (got {value}): {}",
-                rule_text(name)
+                rule_text(rule)
             ),
             FluxMapError::MissingParameter { name, has_losses } => {
                 write!(f, "missing key `{name}`")?;
@@ -329,13 +331,13 @@ impl fmt::Display for FluxMapError {
     }
 }
 
-/// The rule of a flux-map parameter, in words.
-fn rule_text(name: &str) -> &'static str {
-    use crate::fluxmap::params::FluxMapParam;
-    match name.parse::<FluxMapParam>().map(FluxMapParam::rule) {
-        Ok(crate::params::Rule::EvenCount) => "an even whole number >= 2",
-        Ok(crate::params::Rule::NonNegative) => "finite and >= 0",
-        _ => "finite and > 0",
+/// A parameter rule in words.
+fn rule_text(rule: crate::params::Rule) -> &'static str {
+    match rule {
+        crate::params::Rule::EvenCount => "an even whole number >= 2",
+        crate::params::Rule::NonNegative => "finite and >= 0",
+        crate::params::Rule::Range { .. } => "finite and within its range",
+        crate::params::Rule::Positive => "finite and > 0",
     }
 }
 

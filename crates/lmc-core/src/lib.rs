@@ -59,13 +59,13 @@ pub mod params;
 pub mod table;
 pub mod vocabulary;
 
-pub use constant::loss::{LossBreakdown, LossCoefficients};
+pub use constant::loss::LossCoefficients;
 pub use constant::machine::Machine;
 pub use constant::motor::Motor;
 pub use constant::solver::{max_torque, optimal_current};
-pub use drive::DriveParams;
+pub use drive::{DriveParams, VoltageModel};
 pub use error::{FluxMapError, ParamError, SolveError, TableError};
 pub use model::MachineModel;
-pub use operating_point::{ActiveConstraint, OperatingPoint};
-pub use params::{MotorParams, Param, VoltageModel};
+pub use operating_point::{ActiveConstraint, LossBreakdown, OperatingPoint};
+pub use params::{MotorParams, Param};
 pub use table::{Command, Flags, Table, TableHeader, TableLayout};

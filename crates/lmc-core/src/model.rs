@@ -9,10 +9,12 @@
 //! The constant-parameter kind's own pieces — the quartic of eq. 17, the closed-form envelope
 //! ([`crate::constant::envelope`]), the per-tick ellipse ([`crate::table::conic`], [`crate::table::ellipse_start`]) —
 //! stay with it and take [`crate::Machine`] directly.
-use crate::constant::loss::LossBreakdown;
 use crate::drive::DriveParams;
 use crate::error::SolveError;
-use crate::operating_point::{EnvelopePoint, OperatingPoint};
+use crate::operating_point::LossBreakdown;
+use crate::operating_point::{ACTIVE_TOLERANCE, ActiveConstraint, EnvelopePoint, OperatingPoint};
+#[allow(unused_imports)] // no_std: the float methods come from num_traits
+use num_traits::Float;
 
 /// `(ψd, ψq)` (Wb) and the incremental inductances `∂ψ/∂i` (H), row-major
 /// `[[∂ψd/∂id, ∂ψd/∂iq], [∂ψq/∂id, ∂ψq/∂iq]]`.
@@ -86,5 +88,53 @@ pub trait MachineModel {
     /// Peak current limit (A).
     fn i_max_a(&self) -> f64 {
         self.drive().i_max
+    }
+}
+
+/// Whether `(id, iq)` is on the voltage limit `vmax` at `omega` and on the current limit,
+/// within [`ACTIVE_TOLERANCE`]: `(voltage, current, |v|², |i|²)`.
+pub fn active_limits<M: MachineModel + ?Sized>(
+    m: &M,
+    id: f64,
+    iq: f64,
+    omega: f64,
+    vmax: f64,
+) -> (bool, bool, f64, f64) {
+    let v2 = m.voltage_sq(id, iq, omega);
+    let i2 = id * id + iq * iq;
+    let i_max = m.drive().i_max;
+    (
+        v2 >= vmax * vmax * (1.0 - ACTIVE_TOLERANCE),
+        i2 >= i_max * i_max * (1.0 - ACTIVE_TOLERANCE),
+        v2,
+        i2,
+    )
+}
+
+/// The operating point of `m` at `(id, iq)` making `torque_nm` for the request `requested`,
+/// at electrical speed `omega` and voltage limit `vmax`: voltage, current, loss, active
+/// limits.
+#[allow(clippy::too_many_arguments)]
+pub fn finish<M: MachineModel + ?Sized>(
+    m: &M,
+    id: f64,
+    iq: f64,
+    torque_nm: f64,
+    requested: f64,
+    omega: f64,
+    vmax: f64,
+    derated: bool,
+) -> OperatingPoint {
+    let (v_on, i_on, v2, i2) = active_limits(m, id, iq, omega, vmax);
+    OperatingPoint {
+        id_a: id,
+        iq_a: iq,
+        torque_nm,
+        requested_torque_nm: requested,
+        voltage_v: v2.sqrt(),
+        current_a: i2.sqrt(),
+        loss: m.loss(id, iq, omega),
+        constraint: ActiveConstraint::from_limits(v_on, i_on),
+        derated,
     }
 }

@@ -3,12 +3,21 @@
 //! with its region (paper Fig. 3), the API-edge input check and the one `finish` that turns
 //! a current into an operating point — shared by [`crate::constant::solver`] and
 //! [`crate::fluxmap::solver`].
-use crate::constant::loss::LossBreakdown;
 use crate::drive::DriveParams;
 use crate::error::SolveError;
-use crate::model::MachineModel;
-#[allow(unused_imports)] // no_std: the float methods come from num_traits
-use num_traits::Float;
+
+/// Loss breakdown (W) at one operating point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LossBreakdown {
+    /// Copper loss (W), eq. 6.
+    pub copper_w: f64,
+    /// Iron loss (W), eq. 7.
+    pub iron_w: f64,
+    /// Stray loss (W), eq. 8.
+    pub stray_w: f64,
+    /// Total `copper + iron + stray` (W), eq. 9.
+    pub total_w: f64,
+}
 
 /// Relative tolerance for reporting a limit as active.
 pub const ACTIVE_TOLERANCE: f64 = 1e-6;
@@ -130,53 +139,5 @@ impl EnvelopeRegion {
             (true, false) => EnvelopeRegion::Mtpv,
             _ => EnvelopeRegion::MtpaCircle,
         }
-    }
-}
-
-/// Whether `(id, iq)` is on the voltage limit `vmax` at `omega` and on the current limit,
-/// within [`ACTIVE_TOLERANCE`]: `(voltage, current, |v|², |i|²)`.
-pub fn active_limits<M: MachineModel + ?Sized>(
-    m: &M,
-    id: f64,
-    iq: f64,
-    omega: f64,
-    vmax: f64,
-) -> (bool, bool, f64, f64) {
-    let v2 = m.voltage_sq(id, iq, omega);
-    let i2 = id * id + iq * iq;
-    let i_max = m.drive().i_max;
-    (
-        v2 >= vmax * vmax * (1.0 - ACTIVE_TOLERANCE),
-        i2 >= i_max * i_max * (1.0 - ACTIVE_TOLERANCE),
-        v2,
-        i2,
-    )
-}
-
-/// The operating point of `m` at `(id, iq)` making `torque_nm` for the request `requested`,
-/// at electrical speed `omega` and voltage limit `vmax`: voltage, current, loss, active
-/// limits.
-#[allow(clippy::too_many_arguments)]
-pub fn finish<M: MachineModel + ?Sized>(
-    m: &M,
-    id: f64,
-    iq: f64,
-    torque_nm: f64,
-    requested: f64,
-    omega: f64,
-    vmax: f64,
-    derated: bool,
-) -> OperatingPoint {
-    let (v_on, i_on, v2, i2) = active_limits(m, id, iq, omega, vmax);
-    OperatingPoint {
-        id_a: id,
-        iq_a: iq,
-        torque_nm,
-        requested_torque_nm: requested,
-        voltage_v: v2.sqrt(),
-        current_a: i2.sqrt(),
-        loss: m.loss(id, iq, omega),
-        constraint: ActiveConstraint::from_limits(v_on, i_on),
-        derated,
     }
 }

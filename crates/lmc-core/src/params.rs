@@ -119,21 +119,6 @@ impl Param {
     }
 }
 
-vocabulary! {
-    /// Which steady-state voltage the voltage limit (eq. 10) uses.
-    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-    pub enum VoltageModel("voltage model") {
-        /// The paper's eqs. 3–4: `vd = −ω·Lq·iq`, `vq = ω·(Ld·id + ψm)`; the ohmic drop is
-        /// neglected, so the limit is an ellipse in the current plane (eq. 11).
-        #[default]
-        NoOhmicDrop = "no-ohmic-drop",
-        /// `vd = rs·id − ω·Lq·iq`, `vq = rs·iq + ω·(Ld·id + ψm)`, as femagtools and
-        /// MathWorks' tools use. Costs 1–2 % of torque in field weakening. Only the exact
-        /// solver honours it; the per-tick run-time correction always uses the ellipse.
-        WithOhmicDrop = "with-ohmic-drop",
-    }
-}
-
 /// Raw motor parameters, SI units (see [`crate::conventions`]): the constant-parameter
 /// model's own (`Ld`, `Lq`, `ψm`, eq. 7's `c_fe` and `γ`) and the drive's
 /// ([`DriveParams`]). Validate them with [`crate::Motor::new`].
@@ -183,8 +168,12 @@ impl MotorParams {
             Param::PsiM => self.psi_m,
             Param::CFe => self.c_fe,
             Param::Gamma => self.gamma,
-            // The rest are the drive's: `get` is `Some` for each of them.
-            _ => self.drive.get(param).unwrap_or(f64::NAN),
+            Param::Rs => self.drive.rs,
+            Param::Poles => f64::from(self.drive.poles),
+            Param::IMax => self.drive.i_max,
+            Param::Vdc => self.drive.vdc,
+            Param::CStr => self.drive.c_str,
+            Param::RpmMax => self.drive.rpm_max,
         }
     }
 

@@ -3,7 +3,8 @@
 //! constant-parameter motor sampled as a map.
 use lmc_core::DriveParams;
 use lmc_core::fluxmap::map::FluxMap;
-use lmc_core::fluxmap::motor::{FluxMapMotor, FluxMapParams, IronLoss};
+use lmc_core::fluxmap::motor::FluxMapMotor;
+use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
 use lmc_core::fluxmap::solver::{max_torque, mtpa, optimal_current};
 use lmc_core::{MachineModel, Motor, MotorParams, VoltageModel, optimal_current as paper_optimum};
 use rand::{Rng, SeedableRng, rngs::StdRng};

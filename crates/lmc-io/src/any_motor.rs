@@ -44,7 +44,7 @@ impl AnyMotor {
             },
             |f| {
                 f.drive.c_str = 0.0;
-                f.iron = lmc_core::fluxmap::motor::IronLoss::Steinmetz {
+                f.iron = lmc_core::fluxmap::params::IronLoss::Steinmetz {
                     c_fe: 0.0,
                     gamma: 1.0,
                 };
@@ -55,7 +55,7 @@ impl AnyMotor {
     fn with_params(
         &self,
         constant: impl FnOnce(&mut lmc_core::MotorParams),
-        flux_map: impl FnOnce(&mut lmc_core::fluxmap::motor::FluxMapParams),
+        flux_map: impl FnOnce(&mut lmc_core::fluxmap::params::FluxMapParams),
     ) -> Result<AnyMotor, Error> {
         Ok(match self {
             AnyMotor::Constant(m) => {

@@ -22,8 +22,9 @@ use std::path::{Path, PathBuf};
 
 use lmc_core::VoltageModel;
 use lmc_core::fluxmap::map::{COLUMNS, NodeData};
-use lmc_core::fluxmap::motor::{FluxMapMotor, FluxMapParams};
+use lmc_core::fluxmap::motor::FluxMapMotor;
 use lmc_core::fluxmap::params::FluxMapParam;
+use lmc_core::fluxmap::params::FluxMapParams;
 use self_cell::self_cell;
 use toml::{Table, Value};
 

@@ -262,7 +262,7 @@ impl PyMotor {
         };
         let value = |p: FluxMapParam| values.iter().find(|s| s.0 == p).and_then(|s| s.1);
         let params =
-            lmc_core::fluxmap::motor::FluxMapParams::from_values(value, vm, map.has_losses())
+            lmc_core::fluxmap::params::FluxMapParams::from_values(value, vm, map.has_losses())
                 .map_err(value_error)?;
         let motor = lmc_io::NamedFluxMapMotor::new(name.to_string(), path, map, params)
             .map_err(io_error)?;

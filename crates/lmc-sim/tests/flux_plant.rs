@@ -5,7 +5,7 @@
 use lmc_core::MachineModel;
 use std::sync::Arc;
 
-use lmc_core::fluxmap::motor::{FluxMapParams, IronLoss};
+use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
 use lmc_core::{Motor, VoltageModel};
 use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};
 use lmc_sim::control::StrategyKind;

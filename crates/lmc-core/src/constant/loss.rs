@@ -6,23 +6,12 @@
 //!
 //! with ω the electrical speed in rad/s. Their sum is the quadratic of eq. 9,
 //! `P_t = k1·id² + k2·iq² + k3·id + k4`.
+use crate::operating_point::LossBreakdown;
 use num_traits::Float;
 
 use crate::params::MotorParams;
 
-/// Loss breakdown (W) at one operating point.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct LossBreakdown {
-    /// Copper loss (W), eq. 6.
-    pub copper_w: f64,
-    /// Iron loss (W), eq. 7.
-    pub iron_w: f64,
-    /// Stray loss (W), eq. 8.
-    pub stray_w: f64,
-    /// Total `copper + iron + stray` (W), eq. 9.
-    pub total_w: f64,
-}
-
+/// The constant-parameter model's loss breakdown.
 impl LossBreakdown {
     /// Evaluate eqs. 6–8 for currents `(id, iq)` (A) at electrical speed `omega` (rad/s).
     pub fn new(p: &MotorParams, id: f64, iq: f64, omega: f64) -> LossBreakdown {

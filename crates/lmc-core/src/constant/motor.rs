@@ -1,9 +1,11 @@
 //! The validated motor (paper Tables 1 and 2) and its steady-state model of eqs. 3–4 and
 //! 10; the parameters themselves are [`crate::params`].
-use crate::constant::loss::{LossBreakdown, LossCoefficients};
+use crate::constant::loss::LossCoefficients;
 use crate::constant::machine::Machine;
+use crate::drive::VoltageModel;
 use crate::error::{ParamError, ParamProblem};
-use crate::params::{MotorParams, Param, Rule, VoltageModel};
+use crate::operating_point::LossBreakdown;
+use crate::params::{MotorParams, Param, Rule};
 #[allow(unused_imports)]
 use num_traits::Float;
 

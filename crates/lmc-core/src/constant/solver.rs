@@ -2,18 +2,19 @@
 //! voltage with all limits (paper §3: A1 for the interior, the boundary made exact).
 use crate::constant::boundary::{CurveLimits, max_torque_by_bisection};
 use crate::constant::envelope::max_torque_point;
-use crate::constant::loss::LossBreakdown;
 use crate::constant::motor::Motor;
 use crate::constant::quartic::interior_optimum_id;
 use crate::conventions::flux_limit_wb;
 use crate::drive::DriveParams;
+use crate::drive::VoltageModel;
 use crate::error::SolveError;
+use crate::model::finish;
 use crate::model::{FluxAndInductance, MachineModel};
+use crate::operating_point::LossBreakdown;
+use crate::operating_point::check_operating_inputs;
 pub use crate::operating_point::{
     ACTIVE_TOLERANCE, ActiveConstraint, EnvelopePoint, EnvelopeRegion, OperatingPoint,
 };
-use crate::operating_point::{check_operating_inputs, finish};
-use crate::params::VoltageModel;
 
 fn check_inputs(motor: &Motor, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Result<(), SolveError> {
     check_operating_inputs(&motor.params().drive, torque_nm, speed_rpm, vdc)
@@ -73,7 +74,7 @@ pub fn max_torque(
     let vmax = motor.vmax(vdc);
     let (t, id, iq) = torque_limit(motor, omega, vmax, 1.0)
         .ok_or(SolveError::NoFeasiblePoint { speed_rpm, vdc })?;
-    let (v_on, i_on, ..) = crate::operating_point::active_limits(motor, id, iq, omega, vmax);
+    let (v_on, i_on, ..) = crate::model::active_limits(motor, id, iq, omega, vmax);
     let region = EnvelopeRegion::from_limits(v_on, i_on);
     Ok(EnvelopePoint {
         id,

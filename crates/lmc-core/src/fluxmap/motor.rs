@@ -9,43 +9,13 @@
 //! * without: eq. 7 on the map's flux, `c_fe·|ω|^γ·(ψd² + ψq²)`.
 //!
 //! Stray loss `c_str·ω²·|i|²` (eq. 8) and copper loss `1.5·rs·|i|²` as for the paper's motor.
-use crate::constant::loss::LossBreakdown;
 use crate::conventions::electrical_rad_s_per_rpm;
-use crate::drive::DriveParams;
 use crate::error::FluxMapError;
 use crate::fluxmap::map::FluxMap;
-use crate::fluxmap::params::FluxMapParam;
+use crate::fluxmap::params::{FluxMapParam, FluxMapParams, IronLoss};
+use crate::operating_point::LossBreakdown;
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
 use num_traits::Float;
-
-/// How the iron loss scales with speed.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum IronLoss {
-    /// The map's loss columns, measured at `ref_rpm`, each scaled by `(n/ref_rpm)^exponent`.
-    Maps {
-        /// Speed of the loss columns (rpm).
-        ref_rpm: f64,
-        /// Exponents of hysteresis, eddy-current and magnet loss.
-        exponents: [f64; 3],
-    },
-    /// Eq. 7 on the map's flux: `c_fe·|ω|^γ·|ψ|²`.
-    Steinmetz {
-        /// Coefficient (W/(Wb²·(rad/s)^γ)).
-        c_fe: f64,
-        /// Speed exponent γ.
-        gamma: f64,
-    },
-}
-
-/// The constants of a flux-map motor (SI, peak amplitudes; see [`crate::conventions`]): its
-/// iron-loss model and the drive's constants.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FluxMapParams {
-    /// Iron-loss model.
-    pub iron: IronLoss,
-    /// The drive's constants (poles, rs, i_max, vdc, rpm_max, c_str, voltage model).
-    pub drive: DriveParams,
-}
 
 /// A validated flux-map motor.
 #[derive(Clone, Copy, Debug)]
@@ -64,6 +34,7 @@ impl<'a> FluxMapMotor<'a> {
                 return Err(FluxMapError::BadParameter {
                     name: param.name(),
                     value,
+                    rule: param.rule(),
                 });
             }
         }
@@ -112,7 +83,7 @@ impl<'a> FluxMapMotor<'a> {
         (d.value, q.value)
     }
 
-    /// Steady-state dq voltages (V) at electrical speed `omega` ([`DriveParams::voltage_v`]
+    /// Steady-state dq voltages (V) at electrical speed `omega` ([`crate::DriveParams::voltage_v`]
     /// on the map's flux).
     pub fn voltage_v(&self, id_a: f64, iq_a: f64, omega: f64) -> (f64, f64) {
         self.p

@@ -3,10 +3,39 @@
 //! values becomes [`FluxMapParams`]. Motor files (read and written), the Python constructor
 //! `Motor.from_flux_map(fm, **kw)` and the Python getters all read this table.
 use crate::drive::DriveParams;
+use crate::drive::VoltageModel;
 use crate::error::FluxMapError;
-use crate::fluxmap::motor::{FluxMapParams, IronLoss};
-use crate::params::{Rule, VoltageModel};
+use crate::params::Rule;
 use crate::vocabulary;
+
+/// How the iron loss scales with speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum IronLoss {
+    /// The map's loss columns, measured at `ref_rpm`, each scaled by `(n/ref_rpm)^exponent`.
+    Maps {
+        /// Speed of the loss columns (rpm).
+        ref_rpm: f64,
+        /// Exponents of hysteresis, eddy-current and magnet loss.
+        exponents: [f64; 3],
+    },
+    /// Eq. 7 on the map's flux: `c_fe·|ω|^γ·|ψ|²`.
+    Steinmetz {
+        /// Coefficient (W/(Wb²·(rad/s)^γ)).
+        c_fe: f64,
+        /// Speed exponent γ.
+        gamma: f64,
+    },
+}
+
+/// The constants of a flux-map motor (SI, peak amplitudes; see [`crate::conventions`]): its
+/// iron-loss model and the drive's constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FluxMapParams {
+    /// Iron-loss model.
+    pub iron: IronLoss,
+    /// The drive's constants (poles, rs, i_max, vdc, rpm_max, c_str, voltage model).
+    pub drive: DriveParams,
+}
 
 vocabulary! {
     /// A flux-map motor parameter, named as in the TOML files and the Python keywords.
@@ -189,6 +218,7 @@ impl FluxMapParams {
             return Err(FluxMapError::BadParameter {
                 name: "poles",
                 value: poles,
+                rule: Rule::EvenCount,
             });
         }
         let iron = if has_losses {

@@ -13,14 +13,14 @@
 //! second local minimum more than a cell away from the best node is found only if it is
 //! better at a node. Negative torque mirrors iq (ψq odd, ψd and the losses even in iq);
 //! negative speed uses |speed| (exact without ohmic drop).
-use crate::constant::loss::LossBreakdown;
 use crate::drive::DriveParams;
 use crate::error::SolveError;
 use crate::fluxmap::motor::FluxMapMotor;
-use crate::model::{FluxAndInductance, MachineModel};
+use crate::model::{FluxAndInductance, MachineModel, active_limits};
 use crate::numeric::{NewtonStep, bisect_to_edge, golden_section_min, newton_in_bracket};
+use crate::operating_point::LossBreakdown;
 use crate::operating_point::{
-    EnvelopePoint, EnvelopeRegion, OperatingPoint, active_limits, check_operating_inputs,
+    EnvelopePoint, EnvelopeRegion, OperatingPoint, check_operating_inputs,
 };
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
 use num_traits::Float;
@@ -177,7 +177,7 @@ pub fn optimal_current(
     Ok(finish(motor, &c, env.id, sign * env.iq, torque_nm, true))
 }
 
-/// The operating point at `(id, iq)` on curve `c` ([`crate::operating_point::finish`], the
+/// The operating point at `(id, iq)` on curve `c` ([`crate::model::finish`], the
 /// torque from the map).
 fn finish(
     m: &FluxMapMotor<'_>,
@@ -188,7 +188,7 @@ fn finish(
     derated: bool,
 ) -> OperatingPoint {
     let t = m.torque_nm(id, iq);
-    crate::operating_point::finish(m, id, iq, t, requested, c.omega, c.vmax, derated)
+    crate::model::finish(m, id, iq, t, requested, c.omega, c.vmax, derated)
 }
 
 /// The largest `iq ≥ 0` at `id` inside the circle and the voltage limit, if `(id, 0)` meets
