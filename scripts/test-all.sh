@@ -33,7 +33,12 @@ python3 -m venv target/venv
 target/venv/bin/python -m pip install --quiet --upgrade pip
 target/venv/bin/python -m pip install --quiet "./crates/lmc-py[test]"
 # motulator (Python >= 3.12) for the SyR-e import cross-check, where a Python 3.12 is at hand.
-py312="$(command -v python3.12 || ls -d "$HOME"/.pyenv/versions/3.12*/bin/python 2>/dev/null | tail -1 || true)"
+py312=""
+for cand in "$HOME"/.pyenv/versions/3.12*/bin/python3.12 /usr/bin/python3.12 "$(command -v python3.12 || true)"; do
+    if [ -x "$cand" ] && "$cand" -c 'import sys; assert sys.version_info >= (3, 12)' 2>/dev/null; then
+        py312="$cand"; break
+    fi
+done
 if [ -n "$py312" ] && "$py312" -m venv target/venv312 && target/venv312/bin/python -m pip install --quiet motulator; then
     export LMC_MOTULATOR_PYTHON="$PWD/target/venv312/bin/python"
 else

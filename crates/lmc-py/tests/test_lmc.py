@@ -263,12 +263,14 @@ def test_simulate_and_read_mcap(tmp_path):
 
 def test_parameter_vocabulary_is_the_stubs_and_the_constructor():
     stub = open(os.path.join(os.path.dirname(lmc.__file__), "_lmc.pyi")).read()
-    init = next(l for l in stub.splitlines() if "def __init__(self, *, ld" in l)
     names = [n for n, _, _ in lmc.PARAMETERS]
     assert names == list(P)
     m = lmc.Motor(**P)
+    # Every parameter of either kind is declared on the stub's Motor (mypy.stubtest checks
+    # the rest of the stub against the module in the test command).
+    for name in names + [n for n, *_ in lmc.FLUX_MAP_PARAMETERS]:
+        assert f"\n    {name}: " in stub, name
     for name, unit, doc in lmc.PARAMETERS:
-        assert f"{name}: " in init and f"\n    {name}: " in stub, name
         assert getattr(m, name) == P[name] and doc
         with pytest.raises(ValueError, match=f"missing motor parameter `{name}`"):
             lmc.Motor(**{k: v for k, v in P.items() if k != name})
