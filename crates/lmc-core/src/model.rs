@@ -138,3 +138,43 @@ pub fn finish<M: MachineModel + ?Sized>(
         derated,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Motor;
+
+    #[test]
+    fn the_motor_model_agrees_with_the_paper_equations() {
+        let m = Motor::paper();
+        let (id, iq, w) = (-120.0, 200.0, 1500.0);
+        let (ld, lq) = m.flux_wb(id, iq);
+        assert_eq!((ld, lq), (375e-6 * id + 0.074, 835e-6 * iq));
+        // Torque from the fluxes, eq. 5 in its flux form.
+        let t = 0.75 * 6.0 * (ld * iq - lq * id);
+        assert!((m.torque_nm(id, iq) - t).abs() < 1e-9 * t.abs());
+        let (vd, vq) = m.voltage_v(id, iq, w);
+        assert_eq!((vd, vq), (-w * lq, w * ld));
+        assert_eq!(m.i_max_a(), 400.0);
+        assert_eq!(MachineModel::loss(&m, id, iq, w), m.loss(id, iq, w));
+        let (flux, l) = m.flux_and_inductance(id, iq);
+        assert_eq!(flux, [ld, lq]);
+        assert_eq!(l, [[375e-6, 0.0], [0.0, 835e-6]]);
+    }
+
+    /// `finish` reports the limits a point sits on, within the tolerance.
+    #[test]
+    fn finish_reports_the_active_limits() {
+        let m = Motor::paper();
+        let omega = m.omega(3000.0);
+        let vmax = m.vmax(240.0);
+        let on_circle = finish(&m, -240.0, 320.0, 0.0, 0.0, 0.0, 1e9, false);
+        assert_eq!(on_circle.constraint, ActiveConstraint::Current);
+        let v = m.voltage_sq(-100.0, 100.0, omega).sqrt();
+        let on_ellipse = finish(&m, -100.0, 100.0, 0.0, 0.0, omega, v, false);
+        assert_eq!(on_ellipse.constraint, ActiveConstraint::Voltage);
+        let inside = finish(&m, -10.0, 10.0, 0.0, 0.0, omega, vmax, true);
+        assert_eq!(inside.constraint, ActiveConstraint::None);
+        assert!(inside.derated && (inside.current_a - 200f64.sqrt()).abs() < 1e-12);
+    }
+}
