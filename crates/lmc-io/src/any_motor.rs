@@ -142,6 +142,21 @@ impl AnyMotor {
         files
     }
 
+    /// The parameter `name` of the motor's kind, `(value, is_count)`, if it has one.
+    pub fn parameter(&self, name: &str) -> Option<(f64, bool)> {
+        use lmc_core::fluxmap::params::FluxMapParam;
+        match self {
+            AnyMotor::Constant(m) => {
+                let p: lmc_core::Param = name.parse().ok()?;
+                Some((m.motor.params().get(p), p.is_count()))
+            }
+            AnyMotor::FluxMap(m) => {
+                let p: FluxMapParam = name.parse().ok()?;
+                Some((m.params().get(p)?, p.is_count()))
+            }
+        }
+    }
+
     /// `"constant"` or `"flux-map"`.
     pub fn kind_name(&self) -> &'static str {
         match self {

@@ -109,14 +109,6 @@ impl PyMotor {
         PyMotor { kind }
     }
 
-    /// The flux-map motor, if this is one.
-    pub(crate) fn flux_map(&self) -> Option<&lmc_io::NamedFluxMapMotor> {
-        match &self.kind {
-            AnyMotor::FluxMap(m) => Some(m),
-            AnyMotor::Constant(_) => None,
-        }
-    }
-
     /// The constant-parameter motor, or a `ValueError` naming what needs one.
     pub(crate) fn constant(&self, what: &str) -> PyResult<Motor> {
         match &self.kind {
@@ -125,20 +117,6 @@ impl PyMotor {
                 "{what} is the constant-parameter model's own (the quartic of eq. 17); motor `{}` is a flux-map motor",
                 self.kind.name()
             ))),
-        }
-    }
-
-    /// The parameter `attr` of either kind's table, if it has one.
-    fn parameter(&self, attr: &str) -> Option<(f64, bool)> {
-        match &self.kind {
-            AnyMotor::Constant(m) => {
-                let p: Param = attr.parse().ok()?;
-                Some((m.motor.params().get(p), p.is_count()))
-            }
-            AnyMotor::FluxMap(m) => {
-                let p: FluxMapParam = attr.parse().ok()?;
-                Some((m.params().get(p)?, p.is_count()))
-            }
         }
     }
 }
@@ -272,8 +250,8 @@ impl PyMotor {
     /// `(toml, csv)`: the motor as plain text, `csv` the flux map's CSV text (`None` for a
     /// constant-parameter motor). `Motor.from_texts(*m.to_texts())` rebuilds an equal motor.
     fn to_texts(&self) -> MotorTexts {
-        let csv = self.flux_map().map(|m| m.map().to_csv());
-        (self.to_toml(), csv)
+        let mut files = self.kind.files("motor.toml").into_iter().map(|f| f.1);
+        (files.next().unwrap_or_default(), files.next())
     }
 
     /// Pickling: the motor travels as its plain text (`to_texts`).
@@ -296,14 +274,10 @@ impl PyMotor {
         h.finish()
     }
 
-    /// The motor as TOML text (a flux-map motor's names its CSV by file name).
+    /// The motor as TOML text (a flux-map motor's names its map `flux_map.csv`, as
+    /// `to_texts` and `tablegen` write it).
     fn to_toml(&self) -> String {
-        let csv = self
-            .flux_map()
-            .and_then(|m| m.csv_path.file_name())
-            .filter(|f| !f.to_string_lossy().starts_with('<'))
-            .map_or("flux_map.csv".into(), |f| f.to_string_lossy().into_owned());
-        self.kind.to_toml(&csv)
+        self.to_texts().0
     }
 
     /// `"constant"` (Ld, Lq, psi_m) or `"flux-map"`.
@@ -320,7 +294,7 @@ impl PyMotor {
     /// The parameters of `lmc.PARAMETERS` (constant kind) or `lmc.FLUX_MAP_PARAMETERS`
     /// (flux-map kind) as attributes (`poles` an int).
     fn __getattr__(&self, py: Python<'_>, attr: &str) -> PyResult<Py<PyAny>> {
-        let (v, is_count) = self.parameter(attr).ok_or_else(|| {
+        let (v, is_count) = self.kind.parameter(attr).ok_or_else(|| {
             pyo3::exceptions::PyAttributeError::new_err(format!(
                 "'Motor' ({}) object has no attribute '{attr}'",
                 self.kind.kind_name()
