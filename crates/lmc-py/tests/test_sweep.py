@@ -110,6 +110,12 @@ def test_a_worker_killed_mid_task_loses_and_duplicates_nothing(serial, cluster):
             time.sleep(0.05)
     t.join(120.0)
     assert killed is not None, "no worker was seen executing"
+    # The scheduler saw tasks of this sweep lost with the worker (processing -> released by
+    # its clean-up) and ran them again elsewhere.
+    lost = [e for e in cluster.cluster.scheduler.transition_log
+            if str(e[0]).startswith("lmc-sweep-") and e[1] == "processing" and e[2] == "released"
+            and "worker" in str(e[4])]
+    assert lost, "no task was lost with the killed worker"
     frame = result["frame"]
     assert len(frame) == 8 and frame["key"].is_unique
     assert (frame["status"] == "ok").all(), frame[["design", "cycle", "strategy", "error"]]
