@@ -2,7 +2,6 @@
 //! panic; a map that reads gives finite interpolated fluxes and a valid motor or a typed error.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use lmc_core::MachineModel;
 use lmc_core::VoltageModel;
 use lmc_core::fluxmap::motor::FluxMapMotor;
 use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
@@ -28,6 +27,8 @@ fuzz_target!(|data: &[u8]| {
             rpm_max: 1000.0,
             c_str: 0.0,
             voltage_model: VoltageModel::NoOhmicDrop,
+            modulation_limit: 1.0,
+            voltage_reserve: 0.0,
         },
     };
     if let Ok(m) = FluxMapMotor::new(map, params) {

@@ -38,7 +38,16 @@ pub struct DriveParams {
     pub c_str: f64,
     /// Voltage model of the voltage limit.
     pub voltage_model: VoltageModel,
+    /// Modulation limit m: the inverter makes at most `m·Vdc/√3` (1 linear SVPWM, up to
+    /// [`SIX_STEP_MODULATION`] with overmodulation to six-step).
+    pub modulation_limit: f64,
+    /// Fraction r of that voltage left to the current controller (`0 ≤ r < 0.5`): the
+    /// optimum may use `(1 − r)·m·Vdc/√3`.
+    pub voltage_reserve: f64,
 }
+
+/// Six-step operation's modulation limit `2√3/π`: a peak phase voltage of `(2/π)·Vdc`.
+pub const SIX_STEP_MODULATION: f64 = 1.102_657_790_843_584_2;
 
 impl DriveParams {
     /// The paper's drive (Table 1: 6 poles, 9.5 mΩ, 400 A, 240 V, 11 000 rpm; Table 2's
@@ -51,6 +60,8 @@ impl DriveParams {
         rpm_max: 11_000.0,
         c_str: 3.0e-8,
         voltage_model: VoltageModel::NoOhmicDrop,
+        modulation_limit: 1.0,
+        voltage_reserve: 0.0,
     };
 
     /// Electrical speed ω (rad/s) at `speed_rpm` (see [`crate::conventions`]).
@@ -58,9 +69,22 @@ impl DriveParams {
         electrical_speed_rad_s(speed_rpm, self.poles)
     }
 
-    /// Largest peak phase voltage (V) at DC-link voltage `vdc`: `Vdc/√3`.
+    /// The voltage the loss-minimizing optimum may use (V, peak phase) at DC-link voltage
+    /// `vdc`: `(1 − r)·m·Vdc/√3` ([`Self::voltage_factor`] of [`vmax_from_vdc`]); every
+    /// solver, envelope, check and table reads the voltage limit here.
     pub fn vmax(&self, vdc: f64) -> f64 {
-        vmax_from_vdc(vdc)
+        vmax_from_vdc(vdc) * self.voltage_factor()
+    }
+
+    /// `(1 − voltage_reserve)·modulation_limit`: the share of `Vdc/√3` the optimum may use.
+    pub fn voltage_factor(&self) -> f64 {
+        (1.0 - self.voltage_reserve) * self.modulation_limit
+    }
+
+    /// The inverter's voltage limit (V, peak phase) at `vdc`: `m·Vdc/√3` (the plant's side;
+    /// the reserve is the controller's).
+    pub fn inverter_vmax(&self, vdc: f64) -> f64 {
+        vmax_from_vdc(vdc) * self.modulation_limit
     }
 
     /// Steady-state dq voltages (V) from the flux linkages `(ψd, ψq)` (Wb) at currents

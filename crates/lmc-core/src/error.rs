@@ -22,6 +22,13 @@ pub enum ParamProblem {
         /// Largest accepted value.
         max: f64,
     },
+    /// Outside the accepted range `[min, max)`.
+    OutOfHalfOpenRange {
+        /// Smallest accepted value.
+        min: f64,
+        /// The bound it must stay below.
+        max: f64,
+    },
     /// `Ld > Lq` (reverse saliency) is not supported: the physical-branch analysis of the
     /// quartic assumes `Ld ≤ Lq` (IPMSM, or surface PM with `Ld = Lq`).
     LdGreaterThanLq {
@@ -63,6 +70,10 @@ impl fmt::Display for ParamError {
             ParamProblem::OutOfRange { min, max } => write!(
                 f,
                 "motor parameter `{name}` must lie in [{min}, {max}] {unit} (got {v})"
+            ),
+            ParamProblem::OutOfHalfOpenRange { min, max } => write!(
+                f,
+                "motor parameter `{name}` must lie in [{min}, {max}) {unit} (got {v})"
             ),
             ParamProblem::LdGreaterThanLq { lq } => write!(
                 f,
@@ -336,7 +347,9 @@ fn rule_text(rule: crate::params::Rule) -> &'static str {
     match rule {
         crate::params::Rule::EvenCount => "an even whole number >= 2",
         crate::params::Rule::NonNegative => "finite and >= 0",
-        crate::params::Rule::Range { .. } => "finite and within its range",
+        crate::params::Rule::Range { .. } | crate::params::Rule::HalfOpen { .. } => {
+            "finite and within its range"
+        }
         crate::params::Rule::Positive => "finite and > 0",
     }
 }

@@ -30,6 +30,10 @@ vocabulary! {
         Gamma = "gamma",
         /// Maximum mechanical speed `rpm_max` (rpm).
         RpmMax = "rpm_max",
+        /// Modulation limit `modulation_limit`: Vmax = m·Vdc/√3 (optional, default 1).
+        ModulationLimit = "modulation_limit",
+        /// Voltage reserve `voltage_reserve` of the current controller (optional, default 0).
+        VoltageReserve = "voltage_reserve",
     }
 }
 
@@ -49,6 +53,13 @@ pub enum Rule {
         /// Largest accepted value.
         max: f64,
     },
+    /// Finite, within `[min, max)`.
+    HalfOpen {
+        /// Smallest accepted value.
+        min: f64,
+        /// The bound it must stay below.
+        max: f64,
+    },
 }
 
 impl Rule {
@@ -60,9 +71,19 @@ impl Rule {
                 Rule::NonNegative => value >= 0.0,
                 Rule::EvenCount => value >= 2.0 && value % 2.0 == 0.0,
                 Rule::Range { min, max } => (min..=max).contains(&value),
+                Rule::HalfOpen { min, max } => (min..max).contains(&value),
             }
     }
 }
+
+/// What `modulation_limit` accepts: `0.1 ..= 2√3/π` (six-step).
+pub const MODULATION_RULE: Rule = Rule::Range {
+    min: 0.1,
+    max: crate::drive::SIX_STEP_MODULATION,
+};
+
+/// What `voltage_reserve` accepts: `0 ≤ r < 0.5`.
+pub const RESERVE_RULE: Rule = Rule::HalfOpen { min: 0.0, max: 0.5 };
 
 /// Accepted range of the iron-loss exponent γ (Steinmetz-type exponents lie in 1–2).
 pub const GAMMA_RANGE: (f64, f64) = (0.5, 3.0);
@@ -74,7 +95,7 @@ impl Param {
             Param::Ld | Param::Lq => "H",
             Param::Rs => "ohm",
             Param::PsiM => "Wb",
-            Param::Poles | Param::Gamma => "",
+            Param::Poles | Param::Gamma | Param::ModulationLimit | Param::VoltageReserve => "",
             Param::IMax => "A",
             Param::Vdc => "V",
             Param::CFe => "W/(Wb^2 (rad/s)^gamma)",
@@ -97,6 +118,12 @@ impl Param {
             Param::CStr => "stray-loss coefficient, P_str = c_str w^2 i^2 (eq. 8)",
             Param::Gamma => "iron-loss speed exponent (eq. 7)",
             Param::RpmMax => "maximum mechanical speed",
+            Param::ModulationLimit => {
+                "modulation limit, Vmax = modulation_limit Vdc/sqrt(3) (1 SVPWM, at most 2 sqrt(3)/pi)"
+            }
+            Param::VoltageReserve => {
+                "fraction of Vmax left to the current controller, 0 <= r < 0.5"
+            }
         }
     }
 
@@ -109,7 +136,19 @@ impl Param {
                 min: GAMMA_RANGE.0,
                 max: GAMMA_RANGE.1,
             },
+            Param::ModulationLimit => MODULATION_RULE,
+            Param::VoltageReserve => RESERVE_RULE,
             _ => Rule::Positive,
+        }
+    }
+
+    /// The value taken when a file or a constructor leaves the parameter out (`None`:
+    /// required).
+    pub const fn default(self) -> Option<f64> {
+        match self {
+            Param::ModulationLimit => Some(1.0),
+            Param::VoltageReserve => Some(0.0),
+            _ => None,
         }
     }
 
@@ -174,6 +213,8 @@ impl MotorParams {
             Param::Vdc => self.drive.vdc,
             Param::CStr => self.drive.c_str,
             Param::RpmMax => self.drive.rpm_max,
+            Param::ModulationLimit => self.drive.modulation_limit,
+            Param::VoltageReserve => self.drive.voltage_reserve,
         }
     }
 
@@ -199,6 +240,8 @@ impl MotorParams {
             Param::CStr => &mut self.drive.c_str,
             Param::Gamma => &mut self.gamma,
             Param::RpmMax => &mut self.drive.rpm_max,
+            Param::ModulationLimit => &mut self.drive.modulation_limit,
+            Param::VoltageReserve => &mut self.drive.voltage_reserve,
         };
         *slot = value;
         true

@@ -66,6 +66,8 @@ fn params(i_max: f64) -> FluxMapParams {
             rpm_max: 11_000.0,
             c_str: C_STR,
             voltage_model: VoltageModel::NoOhmicDrop,
+            modulation_limit: 1.0,
+            voltage_reserve: 0.0,
         },
     }
 }

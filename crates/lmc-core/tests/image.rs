@@ -1,6 +1,6 @@
 //! The binary table image: round trip, the version-1 layout still read, one parse entry
 //! for either kind, and every corruption a typed error.
-use lmc_core::image::constant::HEADER_BYTES;
+use lmc_core::image::constant::{HEADER_BYTES, SHORT_HEADER_BYTES};
 use lmc_core::image::{
     AnyImage, ImageError, Kind, MotorRecord, TableImage, encode, image_len, parse as parse_any,
     version_and_kind,
@@ -11,10 +11,13 @@ use lmc_core::{Motor, TableError, TableLayout};
 /// The same table in the version-1 layout of before (no kind tag, fields 4 bytes earlier):
 /// how older `table.bin` files look.
 fn as_v1(v2: &[u8]) -> Vec<u8> {
-    let mut b = v2.to_vec();
-    b.copy_within(16..HEADER_BYTES, 12);
-    b[HEADER_BYTES - 4..HEADER_BYTES].fill(0);
+    // Version 1: 80-byte header, the fields 4 bytes earlier (no kind tag), no voltage factors.
+    let mut b = vec![0u8; SHORT_HEADER_BYTES];
+    b[..8].copy_from_slice(&v2[..8]);
     b[8..10].copy_from_slice(&1u16.to_le_bytes());
+    b[10..12].copy_from_slice(&(SHORT_HEADER_BYTES as u16).to_le_bytes());
+    b[12..72].copy_from_slice(&v2[16..76]);
+    b.extend_from_slice(&v2[HEADER_BYTES..]);
     let n = b.len();
     let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&b[..n - 4]);
     b[n - 4..].copy_from_slice(&crc.to_le_bytes());
@@ -45,7 +48,7 @@ fn aligned(bytes: &[u8]) -> Vec<u32> {
 fn round_trip_borrowed_and_copied() {
     let layout = TableLayout::DEFAULT;
     let (bytes, tmax, id) = image(layout);
-    assert_eq!(bytes.len(), 80 + 8448 + 4);
+    assert_eq!(bytes.len(), HEADER_BYTES + 8448 + 4);
     let words = aligned(&bytes);
     let view: &[u8] = &bytemuck::cast_slice::<u32, u8>(&words)[..bytes.len()];
     let img = TableImage::parse(view).unwrap();

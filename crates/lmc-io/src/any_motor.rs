@@ -34,6 +34,15 @@ impl AnyMotor {
         self.with_params(|c| c.drive.vdc = vdc, |f| f.drive.vdc = vdc)
     }
 
+    /// The same motor with the current controller's voltage reserve `r` (`0 ≤ r < 0.5`; an
+    /// error outside).
+    pub fn with_voltage_reserve(&self, r: f64) -> Result<AnyMotor, Error> {
+        self.with_params(
+            |c| c.drive.voltage_reserve = r,
+            |f| f.drive.voltage_reserve = r,
+        )
+    }
+
     /// The same motor without iron and stray loss: its loss-minimizing table is MTPA with
     /// exact field weakening (least current within both limits).
     pub fn copper_only(&self) -> Result<AnyMotor, Error> {

@@ -47,6 +47,9 @@ impl NamedMotor {
         let mut s = format!("{NAME_KEY} = {:?}\n", self.name);
         for &param in Param::ALL {
             let v = p.get(param);
+            if param.default() == Some(v) {
+                continue; // an optional parameter at its default stays out of the file
+            }
             let value = if param.is_count() {
                 format!("{}", v as u64)
             } else {
@@ -90,7 +93,9 @@ fn read_param(table: &Table, text: &str, param: Param) -> Result<f64, String> {
     let key = param.name();
     let what = || format!("{key} ({}{})", param.unit(), param.doc());
     match table.get(key) {
-        None => Err(format!("missing key `{key}`: {}", what())),
+        None => param
+            .default()
+            .ok_or_else(|| format!("missing key `{key}`: {}", what())),
         Some(Value::Integer(i)) => Ok(*i as f64),
         Some(Value::Float(f)) if !param.is_count() => Ok(*f),
         Some(other) => Err(format!(
@@ -216,7 +221,7 @@ mod tests {
                 motor,
             };
             let text = named.to_toml();
-            for &p in Param::ALL {
+            for &p in Param::ALL.iter().filter(|p| p.default().is_none()) {
                 assert!(text.contains(&format!("\n{} = ", p.name())), "{text}");
             }
             assert_eq!(parse_motor(&text, Path::new("t")).unwrap(), named);

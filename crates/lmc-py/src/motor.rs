@@ -123,8 +123,9 @@ impl PyMotor {
 
 #[pymethods]
 impl PyMotor {
-    /// Keywords: every name of `lmc.PARAMETERS` (required), `voltage_model`
-    /// ("no-ohmic-drop" or "with-ohmic-drop") and `name` (optional).
+    /// Keywords: every name of `lmc.PARAMETERS` (required but `modulation_limit`, default 1,
+    /// and `voltage_reserve`, default 0), `voltage_model` ("no-ohmic-drop" or
+    /// "with-ohmic-drop") and `name` (optional).
     #[new]
     #[pyo3(signature = (**kwargs))]
     fn new(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
@@ -150,7 +151,10 @@ impl PyMotor {
                 }
             }
         }
-        if let Some(missing) = Param::ALL.iter().find(|q| !given.contains(q)) {
+        if let Some(missing) = Param::ALL
+            .iter()
+            .find(|q| q.default().is_none() && !given.contains(q))
+        {
             return Err(value_error(format!(
                 "missing motor parameter `{}` ({}, {})",
                 missing.name(),

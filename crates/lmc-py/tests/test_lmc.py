@@ -9,7 +9,8 @@ import pytest
 
 import lmc
 
-P = dict(ld=375e-6, lq=835e-6, rs=9.5e-3, psi_m=0.074, poles=6, i_max=400.0, vdc=240.0, c_fe=2.1e-2, c_str=3.0e-8, gamma=1.5, rpm_max=11000.0)
+P = dict(ld=375e-6, lq=835e-6, rs=9.5e-3, psi_m=0.074, poles=6, i_max=400.0, vdc=240.0, c_fe=2.1e-2, c_str=3.0e-8, gamma=1.5, rpm_max=11000.0, modulation_limit=1.0, voltage_reserve=0.0)
+OPTIONAL = {"modulation_limit", "voltage_reserve"}  # parameters with a default
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 
 
@@ -272,6 +273,9 @@ def test_parameter_vocabulary_is_the_stubs_and_the_constructor():
         assert f"\n    {name}: " in stub, name
     for name, unit, doc in lmc.PARAMETERS:
         assert getattr(m, name) == P[name] and doc
+        if name in OPTIONAL:
+            assert getattr(lmc.Motor(**{k: v for k, v in P.items() if k != name}), name) == P[name]
+            continue
         with pytest.raises(ValueError, match=f"missing motor parameter `{name}`"):
             lmc.Motor(**{k: v for k, v in P.items() if k != name})
     with pytest.raises(ValueError, match="not a keyword"):
@@ -603,3 +607,27 @@ def test_table_generate_honours_the_layout_for_both_kinds(tmp_path):
     lmc.Table.generate(fmm, n_speed=64, n_torque=32).save(tmp_path / "b.bin")
     assert (tmp_path / "s.bin").stat().st_size < (tmp_path / "b.bin").stat().st_size
     assert lmc.Table.load(tmp_path / "s.bin").n_speed == 16
+
+
+def test_voltage_headroom_keywords_on_both_kinds():
+    """modulation_limit and voltage_reserve: keywords, attributes, the effective voltage in
+    the solver and the per-tick table, and ValueError naming the key out of range."""
+    vmax = 240.0 / math.sqrt(3)
+    m = lmc.Motor(**{**P, "modulation_limit": 1.05, "voltage_reserve": 0.1})
+    assert (m.modulation_limit, m.voltage_reserve) == (1.05, 0.1)
+    op = m.optimal_current(40.0, 6000.0)
+    assert op.voltage_v <= 0.9 * 1.05 * vmax * (1 + 1e-9)
+    tab = lmc.Table.generate(m)
+    r = tab.lookup_many(np.linspace(0.0, 60.0, 30), 6000.0, 200.0)
+    v = np.hypot(*[np.asarray(x) for x in zip(*[m.flux(a, b) for a, b in zip(r.id_a, r.iq_a)])]) * m.omega(6000.0)
+    assert np.all(v <= 0.9 * 1.05 * 200.0 / math.sqrt(3) * (1 + 1e-5))
+    fm = lmc.FluxMap.from_csv(os.path.join(REPO, "data", "flux-maps", "pm270l8", "pm270l8.csv"))
+    base = dict(rs=0.02, poles=8, i_max=200.0, vdc=400.0, rpm_max=12000.0, loss_ref_rpm=3000.0)
+    f = lmc.Motor.from_flux_map(fm, **base, voltage_reserve=0.05)
+    assert f.voltage_reserve == 0.05 and f.modulation_limit == 1.0
+    assert f.optimal_current(100.0, 5000.0).voltage_v <= 0.95 * 400.0 / math.sqrt(3) * (1 + 1e-9)
+    for key, bad in (("modulation_limit", 1.2), ("voltage_reserve", 0.5), ("voltage_reserve", -0.1)):
+        with pytest.raises(ValueError, match=key):
+            lmc.Motor(**{**P, key: bad})
+        with pytest.raises(ValueError, match=key):
+            lmc.Motor.from_flux_map(fm, **base, **{key: bad})

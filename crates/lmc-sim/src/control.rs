@@ -23,9 +23,11 @@ lmc_core::vocabulary! {
     }
 }
 
-/// Fraction of the DC-link voltage kept free for current-control dynamics: references are
-/// computed for `(1 − VOLTAGE_HEADROOM)·Vdc` (an optimum exactly on the voltage limit leaves
-/// the PI controllers no voltage to act with, and they saturate).
+/// The simulated controller's own voltage margin in the named scenarios
+/// ([`crate::sim::Config::voltage_margin`]): references are computed for
+/// `(1 − VOLTAGE_HEADROOM)·Vdc` on top of the table's own reserve (an optimum exactly on the
+/// voltage limit leaves the PI controllers no voltage to act with, and they saturate). The
+/// `headroom` scenario sets it to 0 to show what the motor's `voltage_reserve` does alone.
 pub const VOLTAGE_HEADROOM: f64 = 0.05;
 
 /// Where a strategy's references come from.
@@ -79,10 +81,9 @@ impl Strategy {
         self.kind
     }
 
-    /// References for `torque_nm` at `speed_rpm` and the measured `vdc`, leaving
-    /// [`VOLTAGE_HEADROOM`] of the voltage for the current controllers' dynamics.
+    /// References for `torque_nm` at `speed_rpm` for a DC-link voltage `vdc` (the measured
+    /// one less the controller's margin; the table keeps the motor's own reserve).
     pub fn references(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> References {
-        let vdc = vdc * (1.0 - VOLTAGE_HEADROOM);
         let (t, n, v) = (torque_nm as f32, speed_rpm as f32, vdc as f32);
         let c = match &self.source {
             Source::Table(table) => table.lookup(t, n, v),

@@ -5,7 +5,7 @@ use std::path::Path;
 use lmc_io::AnyMotor;
 
 use crate::Error;
-use crate::control::StrategyKind;
+use crate::control::{StrategyKind, VOLTAGE_HEADROOM};
 use crate::data::DataSource;
 use crate::dclink::DcLink;
 use crate::inverter::Inverter;
@@ -28,7 +28,7 @@ pub fn dynamo(
         motor: motor.clone(),
         strategy,
         dc_link,
-        inverter: Inverter::default(),
+        inverter: Inverter::with_modulation_limit(motor.drive().modulation_limit),
         mechanics: Mechanics::Dynamo {
             speed_rpm,
             torque_nm,
@@ -37,6 +37,7 @@ pub fn dynamo(
         bandwidth_hz: BANDWIDTH_HZ,
         log_every: 1,
         faults: Default::default(),
+        voltage_margin: VOLTAGE_HEADROOM,
     }
 }
 
@@ -106,6 +107,17 @@ pub fn vdc_sag(motor: &AnyMotor, strategy: StrategyKind) -> Result<Config, Error
     ))
 }
 
+/// Why the current controller needs a voltage reserve: the torque steps of [`torque_steps`]
+/// at `speed_rpm` (in field weakening) with the references straight from the table — no
+/// margin of the simulated controller's own — so only the motor's `voltage_reserve` keeps
+/// voltage free. Compare the summary's saturated ticks and RMS tracking error for reserves 0
+/// and 0.05 (`lmc-sim headroom --voltage-reserve 0.05`).
+pub fn headroom(motor: &AnyMotor, strategy: StrategyKind, speed_rpm: f64) -> Result<Config, Error> {
+    let mut cfg = torque_steps(motor, strategy, speed_rpm)?;
+    cfg.voltage_margin = 0.0;
+    Ok(cfg)
+}
+
 /// Speed (rpm) and torque (N·m) of the paper's Fig. 2.
 const VDC_SAG_RPM: f64 = 3000.0;
 const VDC_SAG_NM: f64 = 80.0;
@@ -139,17 +151,19 @@ pub fn drive_cycle(
             )
         }
     };
+    let inverter = Inverter::with_modulation_limit(motor.drive().modulation_limit);
     let duration_s = cycle.duration_s();
     Ok(Config {
         motor,
         strategy,
         dc_link,
-        inverter: Inverter::default(),
+        inverter,
         mechanics: Mechanics::Vehicle(Box::new(VehicleSim::new(vehicle, cycle))),
         duration_s,
         bandwidth_hz: BANDWIDTH_HZ,
         log_every: 80,
         faults: Default::default(),
+        voltage_margin: VOLTAGE_HEADROOM,
     })
 }
 
@@ -165,6 +179,9 @@ lmc_core::vocabulary! {
         VdcSag = "vdc-sag",
         /// The FCEV on a drive cycle with the fuel-cell DC link.
         DriveCycle = "drive-cycle",
+        /// Torque steps in field weakening with no controller margin: what the motor's
+        /// voltage reserve does.
+        Headroom = "headroom",
     }
 }
 
@@ -215,6 +232,7 @@ pub fn config(
         ScenarioKind::TorqueSteps => torque_steps(m, strategy, o.speed_rpm)?,
         ScenarioKind::Envelope => envelope(m, strategy),
         ScenarioKind::VdcSag => vdc_sag(m, strategy)?,
+        ScenarioKind::Headroom => headroom(m, strategy, o.speed_rpm)?,
         ScenarioKind::DriveCycle => drive_cycle(motor, strategy, o)?,
     })
 }

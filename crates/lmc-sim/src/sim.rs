@@ -11,7 +11,7 @@ use lmc_core::MachineModel;
 use std::time::Instant;
 
 use lmc_core::Flags;
-use lmc_core::conventions::{INV_SQRT_3, RPM_TO_RAD_S};
+use lmc_core::conventions::RPM_TO_RAD_S;
 use lmc_io::AnyMotor;
 use nalgebra::Vector2;
 
@@ -64,6 +64,10 @@ pub struct Config {
     pub log_every: u64,
     /// Injected faults.
     pub faults: Faults,
+    /// The controller's own voltage margin: references are made for `(1 − margin)·Vdc`
+    /// ([`crate::control::VOLTAGE_HEADROOM`] in the named scenarios, 0 in `headroom`), on
+    /// top of the motor's `voltage_reserve` that its table keeps.
+    pub voltage_margin: f64,
 }
 
 /// Faults injected into a run (for robustness tests).
@@ -181,7 +185,7 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         let t = k as f64 * dt;
         let speed_rpm = st.speed_rpm(t);
         if k % REFRESH_TICKS == 0 {
-            st.refresh_references(&strategy, &mut s, t, dt, speed_rpm);
+            st.refresh_references(&strategy, &mut s, t, dt, speed_rpm, cfg.voltage_margin);
         }
         let tick = st.control_and_plant(cfg, &mut s, t, speed_rpm);
         let power = Power::account(cfg, &tick);
@@ -312,12 +316,13 @@ impl State {
         t: f64,
         dt: f64,
         speed_rpm: f64,
+        voltage_margin: f64,
     ) {
         self.t_cmd = match &mut self.mech {
             Mechanics::Dynamo { torque_nm, .. } => step_value(torque_nm, t),
             Mechanics::Vehicle(v) => v.torque_command(t, dt * REFRESH_TICKS as f64),
         };
-        self.refs = strategy.references(self.t_cmd, speed_rpm, self.vdc);
+        self.refs = strategy.references(self.t_cmd, speed_rpm, self.vdc * (1.0 - voltage_margin));
         self.ctrl
             .set_operating_point(Vector2::new(self.refs.id_a, self.refs.iq_a));
         let flags = self.refs.flags;
@@ -346,7 +351,7 @@ impl State {
         let i_ref = Vector2::new(self.refs.id_a, self.refs.iq_a);
         self.err2 += (i_ref - i_meas).norm_squared();
         let vdc = self.vdc;
-        let vmax_of = |vdc: f64| vdc * INV_SQRT_3;
+        let vmax_of = |vdc: f64| cfg.inverter.vmax(vdc);
         let v_apply = self.duty_pending * vdc;
         let v_req = self.ctrl.update(i_ref, i_meas, omega, self.saturated);
         s.max_voltage_ratio = s

@@ -323,3 +323,36 @@ fn a_log_that_cannot_be_written_leaves_nothing() {
         .collect();
     assert_eq!(names, vec![std::ffi::OsString::from("file")], "{names:?}");
 }
+
+/// The motor's voltage reserve is what keeps the current controller out of saturation in
+/// field weakening: torque steps at 6000 rpm with no controller margin of the simulator's
+/// own, reserve 0 against 5 %; the inverter never applies more than m·Vdc/√3.
+#[test]
+fn a_voltage_reserve_keeps_the_current_controller_out_of_saturation() {
+    let paper = AnyMotor::from(Motor::paper());
+    let run_with = |r: f64| {
+        let motor = paper.with_voltage_reserve(r).unwrap();
+        let cfg = scenario::headroom(&motor, StrategyKind::Lmc, 6000.0).unwrap();
+        assert_eq!(cfg.voltage_margin, 0.0);
+        run(&cfg, None).unwrap()
+    };
+    let (none, five) = (run_with(0.0), run_with(0.05));
+    let ticks = 1.3 * lmc_sim::sim::CONTROL_HZ;
+    for (r, s) in [(0.0, &none), (0.05, &five)] {
+        println!(
+            "reserve {r}: saturated {:.1} % of the ticks, RMS tracking error {:.2} A, max |v_req|/Vmax {:.3}",
+            100.0 * s.saturated_ticks as f64 / ticks,
+            s.rms_tracking_a,
+            s.max_voltage_ratio
+        );
+        assert!(s.max_applied_ratio <= 1.0 + 1e-9);
+    }
+    assert!(
+        five.saturated_ticks < none.saturated_ticks,
+        "{} vs {}",
+        five.saturated_ticks,
+        none.saturated_ticks
+    );
+    assert!(five.rms_tracking_a < none.rms_tracking_a);
+    assert!(paper.with_voltage_reserve(0.5).is_err() && paper.with_voltage_reserve(-0.1).is_err());
+}

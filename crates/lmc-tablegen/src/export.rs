@@ -32,9 +32,10 @@ fn num(v: f64) -> String {
     }
 }
 
-/// `table.csv`: one row per grid point, the exact operating point at the table's Vdc
-/// and the stored table value.
-pub fn table_csv(points: &[GridPoint]) -> Vec<u8> {
+/// `table.csv`: one row per grid point, the exact operating point at the table's Vdc,
+/// the stored table value and `vmax_v`, the effective voltage limit
+/// `(1 − voltage_reserve)·modulation_limit·Vdc/√3` the point is held to.
+pub fn table_csv(points: &[GridPoint], vmax_v: f64) -> Vec<u8> {
     let header = [
         "speed_rpm",
         "tau",
@@ -51,6 +52,7 @@ pub fn table_csv(points: &[GridPoint]) -> Vec<u8> {
         "constraint",
         "derated",
         "table_id_a",
+        "vmax_v",
     ];
     let rows = points.iter().map(|p| {
         let op = p.op;
@@ -76,6 +78,7 @@ pub fn table_csv(points: &[GridPoint]) -> Vec<u8> {
             op.constraint.name().to_string(),
             u8::from(op.derated).to_string(),
             num(f64::from(p.table_id_a)),
+            num(vmax_v),
         ]
     });
     csv_bytes(&header, rows)
@@ -250,7 +253,7 @@ fn constant_rust_source(name: &str, t: &Table<'_>) -> String {
     s.push_str("/// Lookup constants of the table.\n");
     let _ = writeln!(
         s,
-        "pub const TABLE_HEADER: lmc_core::TableHeader = lmc_core::TableHeader {{\n    machine: lmc_core::Machine {{ torque_const: {:?}, psi_m: {:?}, ld: {:?}, lq: {:?}, i_max: {:?} }},\n    vdc: {:?},\n    rpm_max: {:?},\n    rad_s_per_rpm: {:?},\n    layout: lmc_core::TableLayout {{ n_speed: {}, n_torque: {} }},\n}};",
+        "pub const TABLE_HEADER: lmc_core::TableHeader = lmc_core::TableHeader {{\n    machine: lmc_core::Machine {{ torque_const: {:?}, psi_m: {:?}, ld: {:?}, lq: {:?}, i_max: {:?} }},\n    vdc: {:?},\n    rpm_max: {:?},\n    rad_s_per_rpm: {:?},\n    modulation_limit: {:?},\n    voltage_reserve: {:?},\n    layout: lmc_core::TableLayout {{ n_speed: {}, n_torque: {} }},\n}};",
         m.torque_const,
         m.psi_m,
         m.ld,
@@ -259,6 +262,8 @@ fn constant_rust_source(name: &str, t: &Table<'_>) -> String {
         h.vdc,
         h.rpm_max,
         h.rad_s_per_rpm,
+        h.modulation_limit,
+        h.voltage_reserve,
         l.n_speed,
         l.n_torque
     );
@@ -303,7 +308,7 @@ fn constant_c_header(name: &str, t: &Table<'_>) -> String {
     let _ = writeln!(s, " * {}", describe(name, h));
     s.push_str(" * Layout and lookup: see lmc_core::table (the Rust crate is the reference implementation). */\n");
     s.push_str("#ifndef LMC_TABLE_H\n#define LMC_TABLE_H\n\n");
-    let defs: [(&str, f32, &str); 8] = [
+    let defs: [(&str, f32, &str); 10] = [
         ("LMC_TORQUE_CONST", m.torque_const, "3p/4"),
         ("LMC_PSI_M_WB", m.psi_m, "magnet flux linkage"),
         ("LMC_LD_H", m.ld, "d-axis inductance"),
@@ -315,6 +320,16 @@ fn constant_c_header(name: &str, t: &Table<'_>) -> String {
             "LMC_RAD_S_PER_RPM",
             h.rad_s_per_rpm,
             "electrical rad/s per mechanical rpm",
+        ),
+        (
+            "LMC_MODULATION_LIMIT",
+            h.modulation_limit,
+            "Vmax = m Vdc/sqrt(3)",
+        ),
+        (
+            "LMC_VOLTAGE_RESERVE",
+            h.voltage_reserve,
+            "share of Vmax left to the current controller",
         ),
     ];
     for (k, v, what) in defs {
@@ -345,13 +360,15 @@ fn flux_rust_source(name: &str, d: &FluxTableData) -> String {
         l.data_bytes()
     );
     s += &format!(
-        "pub const FLUX_TABLE_HEADER: lmc_core::table::fluxmap::FluxTableHeader = lmc_core::table::fluxmap::FluxTableHeader {{\n    torque_const: {:?},\n    i_max: {:?},\n    vdc: {:?},\n    rpm_max: {:?},\n    eq_speed_max: {:?},\n    rad_s_per_rpm: {:?},\n    layout: lmc_core::table::fluxmap::FluxTableLayout {{ n_speed: {}, n_torque: {}, n_eq: {}, n_fd: {}, n_fq: {} }},\n}};\n",
+        "pub const FLUX_TABLE_HEADER: lmc_core::table::fluxmap::FluxTableHeader = lmc_core::table::fluxmap::FluxTableHeader {{\n    torque_const: {:?},\n    i_max: {:?},\n    vdc: {:?},\n    rpm_max: {:?},\n    eq_speed_max: {:?},\n    rad_s_per_rpm: {:?},\n    modulation_limit: {:?},\n    voltage_reserve: {:?},\n    layout: lmc_core::table::fluxmap::FluxTableLayout {{ n_speed: {}, n_torque: {}, n_eq: {}, n_fd: {}, n_fq: {} }},\n}};\n",
         h.torque_const,
         h.i_max,
         h.vdc,
         h.rpm_max,
         h.eq_speed_max,
         h.rad_s_per_rpm,
+        h.modulation_limit,
+        h.voltage_reserve,
         l.n_speed,
         l.n_torque,
         l.n_eq,
@@ -405,6 +422,8 @@ fn flux_c_header(name: &str, d: &FluxTableData) -> String {
         ("RPM_MAX", h.rpm_max),
         ("EQ_SPEED_MAX_RPM", h.eq_speed_max),
         ("RAD_S_PER_RPM", h.rad_s_per_rpm),
+        ("MODULATION_LIMIT", h.modulation_limit),
+        ("VOLTAGE_RESERVE", h.voltage_reserve),
     ] {
         s += &format!("#define LMC_FLUX_{k} {v:e}f\n");
     }

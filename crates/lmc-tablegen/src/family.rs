@@ -79,6 +79,8 @@ fn try_draw(rng: &mut impl Rng) -> Option<Motor> {
             rpm_max: 1.0,
             c_str: 0.0,
             voltage_model: VoltageModel::NoOhmicDrop,
+            modulation_limit: 1.0,
+            voltage_reserve: 0.0,
         },
     };
     let m = Motor::new(p).ok()?.machine();

@@ -504,11 +504,14 @@ pub fn report_html(
     }
     let name = escape(g.motor.name());
     Ok(format!(
-        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm.</p><h2>Motor</h2>{}<h2>Plots</h2>{body}</body></html>\n",
+        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm; voltage limit {:.2} V = (1 − voltage_reserve {}) × modulation_limit {} × Vdc/√3.</p><h2>Motor</h2>{}<h2>Plots</h2>{body}</body></html>\n",
         g.layout.n_speed,
         g.layout.n_torque,
         g.motor.drive().vdc,
         g.motor.drive().rpm_max,
+        g.motor.vmax(g.motor.drive().vdc),
+        g.motor.drive().voltage_reserve,
+        g.motor.drive().modulation_limit,
         parameter_table(g),
     ))
 }

@@ -27,6 +27,9 @@ fn check(param: Param, value: f64) -> Result<(), ParamError> {
         Rule::Range { min, max } if !(min..=max).contains(&value) => {
             Some(ParamProblem::OutOfRange { min, max })
         }
+        Rule::HalfOpen { min, max } if !(min..max).contains(&value) => {
+            Some(ParamProblem::OutOfHalfOpenRange { min, max })
+        }
         _ => None,
     };
     match problem {

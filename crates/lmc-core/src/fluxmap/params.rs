@@ -65,6 +65,10 @@ vocabulary! {
         CFe = "c_fe",
         /// Iron-loss speed exponent `gamma` of eq. 7 (maps without loss columns).
         Gamma = "gamma",
+        /// Modulation limit `modulation_limit`: Vmax = m·Vdc/√3 (default 1).
+        ModulationLimit = "modulation_limit",
+        /// Voltage reserve `voltage_reserve` of the current controller (default 0).
+        VoltageReserve = "voltage_reserve",
     }
 }
 
@@ -108,6 +112,12 @@ impl FluxMapParam {
             FluxMapParam::MagnetExponent => "p_magnet scales as (n/loss_ref_rpm)^magnet_exponent",
             FluxMapParam::CFe => "iron-loss coefficient, P_fe = c_fe |w|^gamma |psi|^2 (eq. 7)",
             FluxMapParam::Gamma => "iron-loss speed exponent (eq. 7)",
+            FluxMapParam::ModulationLimit => {
+                "modulation limit, Vmax = modulation_limit Vdc/sqrt(3) (1 SVPWM, at most 2 sqrt(3)/pi)"
+            }
+            FluxMapParam::VoltageReserve => {
+                "fraction of Vmax left to the current controller, 0 <= r < 0.5"
+            }
         }
     }
 
@@ -117,6 +127,8 @@ impl FluxMapParam {
             FluxMapParam::CStr => Some(0.0),
             FluxMapParam::HystExponent => Some(1.0),
             FluxMapParam::EddyExponent | FluxMapParam::MagnetExponent => Some(2.0),
+            FluxMapParam::ModulationLimit => Some(1.0),
+            FluxMapParam::VoltageReserve => Some(0.0),
             _ => None,
         }
     }
@@ -126,6 +138,8 @@ impl FluxMapParam {
         match self {
             FluxMapParam::Poles => Rule::EvenCount,
             FluxMapParam::CStr | FluxMapParam::CFe => Rule::NonNegative,
+            FluxMapParam::ModulationLimit => crate::params::MODULATION_RULE,
+            FluxMapParam::VoltageReserve => crate::params::RESERVE_RULE,
             _ => Rule::Positive,
         }
     }
@@ -182,6 +196,8 @@ impl FluxMapParams {
             FluxMapParam::MagnetExponent => maps.map(|m| m.1[2]),
             FluxMapParam::CFe => steinmetz.map(|s| s.0),
             FluxMapParam::Gamma => steinmetz.map(|s| s.1),
+            FluxMapParam::ModulationLimit => Some(d.modulation_limit),
+            FluxMapParam::VoltageReserve => Some(d.voltage_reserve),
         }
     }
 
@@ -246,6 +262,8 @@ impl FluxMapParams {
                 rpm_max: get(FluxMapParam::RpmMax)?,
                 c_str: get(FluxMapParam::CStr)?,
                 voltage_model,
+                modulation_limit: get(FluxMapParam::ModulationLimit)?,
+                voltage_reserve: get(FluxMapParam::VoltageReserve)?,
             },
         })
     }

@@ -4,15 +4,17 @@
 //!
 //! | offset (v2) | size | field |
 //! |---|---|---|
-//! | 0 | 16 | framing: magic, version 2, header bytes = [`HEADER_BYTES`], kind 0, reserved |
+//! | 0 | 16 | framing: magic, version 2, header bytes = [`HEADER_BYTES`] (88; an 80-byte header, as version 1, reads as m = 1, r = 0), kind 0, reserved |
 //! | 16 | 2 | `n_speed` `u16` |
 //! | 18 | 2 | `n_torque` `u16` |
 //! | 20 | 4×8 | `f32`: torque constant 3p/4, ψm (Wb), Ld (H), Lq (H), Imax (A), Vdc (V), rpm_max, rad/s per rpm |
 //! | 52 | 4×4 | `f32`: rs (Ω), c_fe, c_str, γ (loss model, for the record) |
 //! | 68 | 4 | poles `u32` |
 //! | 72 | 4 | data bytes `u32` = 4·(n_speed + n_speed·n_torque) |
-//! | 76 | 4 | reserved, zero |
-//! | 80 | data | `tmax_nm[n_speed]` then `id_a[n_speed·n_torque]`, `f32` |
+//! | 76 | 4 | `f32` modulation limit m |
+//! | 80 | 4 | `f32` voltage reserve r |
+//! | 84 | 4 | reserved, zero |
+//! | 88 | data | `tmax_nm[n_speed]` then `id_a[n_speed·n_torque]`, `f32` |
 //! | end−4 | 4 | CRC-32 |
 use super::{
     ImageError, Kind, LEGACY_VERSION, begin_frame, check_frame, end_frame, get_f32, get_u16,
@@ -21,8 +23,12 @@ use super::{
 use crate::constant::machine::Machine;
 use crate::table::{Stored, Table, TableHeader, TableLayout};
 
-/// Bytes before the data (both versions).
-pub const HEADER_BYTES: usize = 80;
+/// Bytes before the data in version 2: the fields of version 1 and, at 76 and 80, the
+/// drive's modulation limit and voltage reserve (`f32`), then 4 reserved bytes.
+pub const HEADER_BYTES: usize = 88;
+/// Bytes before the data in version 1, and in a version-2 image written before the voltage
+/// factors: read with the default factors (modulation limit 1, no reserve).
+pub const SHORT_HEADER_BYTES: usize = 80;
 
 /// Where the kind's fields start: after the framing (16) in version 2, at 12 in version 1.
 fn base(version: u16) -> usize {
@@ -100,6 +106,8 @@ pub fn encode(
     }
     put_u32(out, b + 52, record.poles);
     put_u32(out, b + 56, layout.data_bytes() as u32);
+    put_f32(out, b + 60, header.modulation_limit);
+    put_f32(out, b + 64, header.voltage_reserve);
     end_frame(out, HEADER_BYTES, tmax_nm.iter().chain(id_a.iter()));
     Ok(len)
 }
@@ -119,9 +127,15 @@ impl<'a> TableImage<'a> {
     pub fn parse(bytes: &'a [u8]) -> Result<Self, ImageError> {
         let (version, _) = super::version_and_kind(bytes)?;
         let b = base(version);
-        if bytes.len() < HEADER_BYTES + 4 {
+        let stated_header = usize::from(get_u16(bytes, 10));
+        let header_bytes = if version == LEGACY_VERSION || stated_header == SHORT_HEADER_BYTES {
+            SHORT_HEADER_BYTES
+        } else {
+            HEADER_BYTES
+        };
+        if bytes.len() < header_bytes + 4 {
             return Err(ImageError::BadSize {
-                expected: HEADER_BYTES + 4,
+                expected: header_bytes + 4,
                 got: bytes.len(),
             });
         }
@@ -137,8 +151,13 @@ impl<'a> TableImage<'a> {
                 got: stated,
             });
         }
-        let (_, data) = check_frame(bytes, Kind::Constant, HEADER_BYTES, layout.data_bytes())?;
-        let (header, record) = parse_constants(bytes, b, layout);
+        let (_, data) = check_frame(bytes, Kind::Constant, header_bytes, layout.data_bytes())?;
+        let (mut header, record) = parse_constants(bytes, b, layout);
+        if header_bytes == HEADER_BYTES {
+            header.modulation_limit = get_f32(bytes, b + 60);
+            header.voltage_reserve = get_f32(bytes, b + 64);
+        }
+        crate::table::check_voltage_factors(header.modulation_limit, header.voltage_reserve)?;
         let image = TableImage {
             header,
             record,
@@ -201,6 +220,8 @@ fn parse_constants(bytes: &[u8], b: usize, layout: TableLayout) -> (TableHeader,
         vdc: f(5),
         rpm_max: f(6),
         rad_s_per_rpm: f(7),
+        modulation_limit: 1.0,
+        voltage_reserve: 0.0,
         layout,
     };
     let record = MotorRecord {

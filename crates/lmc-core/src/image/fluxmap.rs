@@ -9,8 +9,10 @@
 //! | 28 | 6×4 | `f32`: torque constant (3/2)(p/2), Imax (A), Vdc (V), rpm_max, eq_speed_max (rpm), rad/s per rpm |
 //! | 52 | 4 | poles `u32` |
 //! | 56 | 4 | data bytes `u32` |
-//! | 60 | 4 | reserved, zero |
-//! | 64 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]) |
+//! | 60 | 4 | `f32` modulation limit m |
+//! | 64 | 4 | `f32` voltage reserve r |
+//! | 68 | 4 | reserved, zero |
+//! | 72 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]) |
 //! | end−4 | 4 | CRC-32 |
 use super::{
     ImageError, Kind, begin_frame, check_frame, end_frame, get_f32, get_u16, get_u32, put_u16,
@@ -21,7 +23,10 @@ use crate::table::fluxmap::{
 };
 
 /// Bytes before the data.
-pub const FLUX_HEADER_BYTES: usize = 64;
+pub const FLUX_HEADER_BYTES: usize = 72;
+/// Bytes before the data of an image written before the voltage factors: read with the
+/// default factors (modulation limit 1, no reserve).
+pub const FLUX_SHORT_HEADER_BYTES: usize = 64;
 
 /// Size of the image of a table with `layout`.
 pub fn flux_image_len(layout: FluxTableLayout) -> usize {
@@ -50,6 +55,8 @@ pub fn encode_flux(
     }
     put_u32(out, 52, poles);
     put_u32(out, 56, l.data_bytes() as u32);
+    put_u32(out, 60, h.modulation_limit.to_bits());
+    put_u32(out, 64, h.voltage_reserve.to_bits());
     end_frame(out, FLUX_HEADER_BYTES, arrays.iter().flat_map(|a| a.iter()));
     Ok(len)
 }
@@ -70,9 +77,14 @@ impl<'a> FluxImage<'a> {
     /// checks.
     pub fn parse(bytes: &'a [u8]) -> Result<Self, ImageError> {
         super::version_and_kind(bytes)?;
-        if bytes.len() < FLUX_HEADER_BYTES + 4 {
+        let header_bytes = if usize::from(get_u16(bytes, 10)) == FLUX_SHORT_HEADER_BYTES {
+            FLUX_SHORT_HEADER_BYTES
+        } else {
+            FLUX_HEADER_BYTES
+        };
+        if bytes.len() < header_bytes + 4 {
             return Err(ImageError::BadSize {
-                expected: FLUX_HEADER_BYTES + 4,
+                expected: header_bytes + 4,
                 got: bytes.len(),
             });
         }
@@ -94,7 +106,14 @@ impl<'a> FluxImage<'a> {
                 got: stated,
             });
         }
-        let (_, data) = check_frame(bytes, Kind::FluxMap, FLUX_HEADER_BYTES, layout.data_bytes())?;
+        let (_, data) = check_frame(bytes, Kind::FluxMap, header_bytes, layout.data_bytes())?;
+        let factor = |at: usize, default: f32| {
+            if header_bytes == FLUX_HEADER_BYTES {
+                get_f32(bytes, at)
+            } else {
+                default
+            }
+        };
         let f = |k: usize| get_f32(bytes, 28 + 4 * k);
         let header = FluxTableHeader {
             torque_const: f(0),
@@ -103,6 +122,8 @@ impl<'a> FluxImage<'a> {
             rpm_max: f(3),
             eq_speed_max: f(4),
             rad_s_per_rpm: f(5),
+            modulation_limit: factor(60, 1.0),
+            voltage_reserve: factor(64, 0.0),
             layout,
         };
         let image = FluxImage {

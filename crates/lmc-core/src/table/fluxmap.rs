@@ -110,6 +110,11 @@ pub struct FluxTableHeader {
     pub eq_speed_max: f32,
     /// Electrical rad/s per rpm.
     pub rad_s_per_rpm: f32,
+    /// Modulation limit m of the drive ([`crate::DriveParams::modulation_limit`]).
+    pub modulation_limit: f32,
+    /// Voltage reserve r of the current controller: the lookup keeps every point within
+    /// `(1 − r)·m·Vdc/√3` of the measured Vdc.
+    pub voltage_reserve: f32,
     /// Grid sizes.
     pub layout: FluxTableLayout,
 }
@@ -142,6 +147,8 @@ pub struct FluxTable<'a> {
     /// The current-limited maximum torque `T_max(0)`, less the limit margin (N·m): an
     /// envelope below it is on the flux limit.
     current_limited_nm: f32,
+    /// `(1 − r)·m`: the share of `Vdc/√3` the lookup may use.
+    voltage_factor: f32,
     tmax_nm: &'a [f32],
     id_a: &'a [f32],
     iq_a: &'a [f32],
@@ -237,7 +244,7 @@ impl core::fmt::Display for FluxTableError {
             ),
             FluxTableError::BadConstant { name, value } => write!(
                 f,
-                "flux-map table constant `{name}` must be finite and > 0 (got {value})"
+                "flux-map table constant `{name}` is out of its range (got {value})"
             ),
         }
     }
@@ -271,6 +278,22 @@ impl<'a> FluxTable<'a> {
         if let Some(&(name, value)) = constants.iter().find(|c| !(c.1.is_finite() && c.1 > 0.0)) {
             return Err(FluxTableError::BadConstant { name, value });
         }
+        for (name, value, rule) in [
+            (
+                "modulation_limit",
+                h.modulation_limit,
+                crate::params::MODULATION_RULE,
+            ),
+            (
+                "voltage_reserve",
+                h.voltage_reserve,
+                crate::params::RESERVE_RULE,
+            ),
+        ] {
+            if !rule.admits(f64::from(value)) {
+                return Err(FluxTableError::BadConstant { name, value });
+            }
+        }
         let l = h.layout;
         let [tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi] = arrays;
         Ok(FluxTable {
@@ -281,6 +304,7 @@ impl<'a> FluxTable<'a> {
             eq_scale: (l.n_eq - 1) as f32 / h.eq_speed_max,
             tau_scale: (l.n_torque - 1) as f32,
             current_limited_nm: (1.0 - MARGIN) * tmax_nm.first().copied().unwrap_or(0.0),
+            voltage_factor: (1.0 - h.voltage_reserve) * h.modulation_limit,
             tmax_nm,
             id_a,
             iq_a,
@@ -370,7 +394,7 @@ impl<'a> FluxTable<'a> {
         let sign = if torque < 0.0 { -1.0 } else { 1.0 };
         let t = torque.abs();
         let omega = speed * h.rad_s_per_rpm;
-        let vmax = vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32;
+        let vmax = vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32 * self.voltage_factor;
         let eq = if vdc > 0.0 {
             speed * h.vdc / vdc
         } else {
@@ -661,6 +685,8 @@ pub fn fill(
         rpm_max: p.drive.rpm_max as f32,
         eq_speed_max: eq_speed_max as f32,
         rad_s_per_rpm: crate::conventions::electrical_rad_s_per_rpm(p.drive.poles) as f32,
+        modulation_limit: p.drive.modulation_limit as f32,
+        voltage_reserve: p.drive.voltage_reserve as f32,
         layout,
     })
 }

@@ -95,6 +95,11 @@ pub struct TableHeader {
     pub rpm_max: f32,
     /// Electrical rad/s per mechanical rpm (`2π/60 · poles/2`).
     pub rad_s_per_rpm: f32,
+    /// Modulation limit m of the drive ([`crate::DriveParams::modulation_limit`]).
+    pub modulation_limit: f32,
+    /// Voltage reserve r of the current controller ([`crate::DriveParams::voltage_reserve`]):
+    /// the lookup keeps every point within `(1 − r)·m·Vdc/√3` of the measured Vdc.
+    pub voltage_reserve: f32,
     /// Grid size.
     pub layout: TableLayout,
 }
@@ -108,8 +113,15 @@ impl TableHeader {
             vdc: p.drive.vdc as f32,
             rpm_max: p.drive.rpm_max as f32,
             rad_s_per_rpm: electrical_rad_s_per_rpm(p.drive.poles) as f32,
+            modulation_limit: p.drive.modulation_limit as f32,
+            voltage_reserve: p.drive.voltage_reserve as f32,
             layout,
         }
+    }
+
+    /// `(1 − r)·m` in f32: the share of `Vdc/√3` the lookup may use.
+    pub fn voltage_factor(&self) -> f32 {
+        (1.0 - self.voltage_reserve) * self.modulation_limit
     }
 }
 

@@ -157,6 +157,7 @@ impl<'a> Table<'a> {
                 index: 0,
             });
         }
+        check_voltage_factors(header.modulation_limit, header.voltage_reserve)?;
         Stored::TmaxNm.check(tmax_nm.iter().copied(), m.i_max)?;
         Stored::IdA.check(id_a.iter().copied(), m.i_max)?;
         let limits = Machine {
@@ -180,7 +181,7 @@ impl<'a> Table<'a> {
             inv_ld: 1.0 / m.ld,
             inv_lq: 1.0 / m.lq,
             ellipse_torque_scale: m.ld * m.lq / m.torque_const,
-            vmax_per_vdc: INV_SQRT_3 as f32 * (1.0 - LIMIT_MARGIN),
+            vmax_per_vdc: INV_SQRT_3 as f32 * header.voltage_factor() * (1.0 - LIMIT_MARGIN),
             limits,
             mtpa_circle: mtpa_on_circle(&limits, limits.i_max),
             ellipse_start: EllipseStartGrid::new(&m),
@@ -485,6 +486,27 @@ impl<'a> Table<'a> {
             flags,
         }
     }
+}
+
+/// A table's modulation limit and voltage reserve within their rules
+/// ([`crate::params::MODULATION_RULE`], [`crate::params::RESERVE_RULE`]).
+pub(crate) fn check_voltage_factors(
+    modulation_limit: f32,
+    voltage_reserve: f32,
+) -> Result<(), TableError> {
+    if !crate::params::MODULATION_RULE.admits(f64::from(modulation_limit)) {
+        return Err(TableError::BadValue {
+            what: "modulation_limit",
+            index: 0,
+        });
+    }
+    if !crate::params::RESERVE_RULE.admits(f64::from(voltage_reserve)) {
+        return Err(TableError::BadValue {
+            what: "voltage_reserve",
+            index: 0,
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]

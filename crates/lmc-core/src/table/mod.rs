@@ -58,6 +58,7 @@ mod lookup;
 
 pub use fill::{RowBuf, check_servable, fill, fill_speed_row};
 pub use layout::{MAX_SPEED_NODES, MAX_TORQUE_NODES, Stored, TableHeader, TableLayout};
+pub(crate) use lookup::check_voltage_factors;
 pub use lookup::{
     CONIC_ITERATIONS, CONIC_TOLERANCE, Command, FAST_HALLEY_STEPS, FAST_TOLERANCE, Flags,
     LIMIT_MARGIN, Table,

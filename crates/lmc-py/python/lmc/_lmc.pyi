@@ -167,6 +167,8 @@ class Motor:
     c_str: float
     gamma: float
     rpm_max: float
+    modulation_limit: float
+    voltage_reserve: float
     loss_ref_rpm: float
     hyst_exponent: float
     eddy_exponent: float

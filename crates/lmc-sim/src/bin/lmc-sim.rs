@@ -1,6 +1,6 @@
 //! `lmc-sim`: run a scenario, print its summary, log it to MCAP.
 //!
-//! `lmc-sim SCENARIO [--motor FILE] [--strategy lmc|mtpa|exact] [--compare [--no-exact]] --out run.mcap`
+//! `lmc-sim SCENARIO [--motor FILE] [--strategy lmc|mtpa|exact] [--compare [--no-exact]] [--voltage-reserve R] --out run.mcap`
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -58,6 +58,10 @@ struct Cli {
     /// Reducer ratio of drive-cycle [default: the vehicle file's].
     #[arg(long)]
     gear_ratio: Option<f64>,
+    /// The motor's voltage reserve for the current controller (0 <= r < 0.5) instead of its
+    /// file's [default: the file's, 0].
+    #[arg(long, value_name = "R")]
+    voltage_reserve: Option<f64>,
 }
 
 /// A clap parser of a vocabulary's names (help lists them; parsing is the enum's `FromStr`).
@@ -72,7 +76,10 @@ where
 }
 
 fn config(cli: &Cli, strategy: StrategyKind) -> Result<Config, Error> {
-    let motor = motor_of(cli.motor.as_deref())?;
+    let mut motor = motor_of(cli.motor.as_deref())?;
+    if let Some(r) = cli.voltage_reserve {
+        motor = motor.with_voltage_reserve(r)?;
+    }
     let vehicle = cli
         .vehicle
         .as_deref()

@@ -284,7 +284,10 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
         return Ok(ExitCode::from(2));
     }
     let mut files = vec![
-        ("table.csv".to_string(), export::table_csv(&g.points)),
+        (
+            "table.csv".to_string(),
+            export::table_csv(&g.points, motor.vmax(motor.drive().vdc)),
+        ),
         ("table.bin".to_string(), g.table.image()),
         (
             "table.rs".to_string(),
@@ -335,7 +338,13 @@ fn summary(g: &Generated, out: &Path, files: &[&str], [t_gen, t_check, total]: [
         g.table.data_bytes(),
         image.len()
     );
-    println!("envelope at {} V:", d.vdc);
+    println!(
+        "envelope at {} V (voltage limit {:.2} V = (1 - reserve {}) x modulation {} x Vdc/sqrt(3)):",
+        d.vdc,
+        g.motor.vmax(d.vdc),
+        d.voltage_reserve,
+        d.modulation_limit
+    );
     println!(
         "  {:>8} {:>10} {:>10} {:>16}",
         "rpm", "Tmax_Nm", "Pmax_kW", "region"

@@ -1,0 +1,169 @@
+//! Voltage headroom: a modulation limit m and a voltage reserve r. The voltage the optimum
+//! may use is `(1 − r)·m·Vdc/√3`. A seeded family of constant-parameter motors and the
+//! PM270L8 flux map, each with random factors: the per-tick lookup of either kind at 60–100 %
+//! of the table's Vdc stays inside the current circle and the *effective* voltage limit
+//! (computed here from the factors, independently of the code), with the request's torque
+//! where it is not derated; the exact solver is never beaten by a brute-force scan on the
+//! model with the effective voltage; bad values of each key are rejected with its name.
+use std::path::Path;
+
+use lmc_core::conventions::vmax_from_vdc;
+use lmc_core::table::Flags;
+use lmc_core::{MachineModel, Motor, MotorParams};
+use lmc_io::AnyMotor;
+use lmc_io::owned::OwnedAnyTable;
+use lmc_tablegen::family::family;
+use lmc_tablegen::scan::{ScanVerdict, scan_point};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Random modulation limit (0.9–1.1) and reserve (0–0.2).
+fn factors(rng: &mut impl Rng) -> (f64, f64) {
+    (rng.random_range(0.9..1.1), rng.random_range(0.0..0.2))
+}
+
+/// The worst relative excess over the circle and over the effective voltage limit, and the
+/// worst relative torque error of non-derated lookups, of `n` random requests.
+fn lookups(motor: &AnyMotor, (m, r): (f64, f64), rng: &mut impl Rng, n: usize) -> [f64; 3] {
+    let table = OwnedAnyTable::generate(motor, None, None).unwrap();
+    let d = *motor.drive();
+    let mut worst = [0.0f64; 3];
+    for _ in 0..n {
+        let speed = f64::from(rng.random_range(0.0..d.rpm_max) as f32);
+        let vdc = f64::from((d.vdc * rng.random_range(0.6..1.0)) as f32);
+        let Ok(env) = motor.max_torque(speed, vdc) else {
+            continue; // beyond the top speed at this voltage: no point to judge
+        };
+        let tmax = env.torque_nm;
+        let torque = f64::from((rng.random_range(-1.1..1.1) * tmax) as f32);
+        let c = table.lookup(torque as f32, speed as f32, vdc as f32);
+        let (id, iq) = (f64::from(c.id_a), f64::from(c.iq_a));
+        let vmax_effective = vmax_from_vdc(vdc) * (1.0 - r) * m;
+        let v = motor.voltage_sq(id, iq, motor.omega(speed)).sqrt();
+        worst[0] = worst[0].max(id.hypot(iq) / d.i_max - 1.0);
+        worst[1] = worst[1].max(v / vmax_effective - 1.0);
+        if !c.flags.contains(Flags::DERATED) {
+            let t = motor.torque_nm(id, iq);
+            worst[2] = worst[2].max((t - torque).abs() / tmax.max(1e-9));
+        }
+    }
+    worst
+}
+
+#[test]
+fn constant_motors_with_random_factors_stay_inside_the_effective_limit() {
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let (mut worst, mut beaten, mut scanned) = ([0.0f64; 3], 0, 0);
+    for nm in family(2026, 24) {
+        let (m, r) = factors(&mut rng);
+        let mut p: MotorParams = *nm.motor.params();
+        p.drive.modulation_limit = m;
+        p.drive.voltage_reserve = r;
+        let Ok(motor) = Motor::new(p) else { continue };
+        let any = AnyMotor::from(motor);
+        if OwnedAnyTable::generate(&any, None, None).is_err() {
+            continue; // rpm_max beyond the top speed at the reduced voltage
+        }
+        let w = lookups(&any, (m, r), &mut rng, 300);
+        for k in 0..3 {
+            worst[k] = worst[k].max(w[k]);
+        }
+        for _ in 0..6 {
+            let speed = rng.random_range(0.0..p.drive.rpm_max);
+            let vdc = p.drive.vdc * rng.random_range(0.6..1.0);
+            let Ok(env) = motor.max_torque(speed, vdc) else {
+                continue;
+            };
+            let torque = rng.random_range(0.02..0.98) * env.torque_nm;
+            let op = motor.optimal_current(torque, speed, vdc).unwrap();
+            assert!(op.voltage_v <= vmax_from_vdc(vdc) * (1.0 - r) * m * (1.0 + 1e-6));
+            let s = scan_point(&motor, torque, speed, vdc, (op.id_a, op.iq_a));
+            scanned += 1;
+            beaten += usize::from(s.verdict == ScanVerdict::Beaten);
+        }
+    }
+    println!(
+        "constant family with random m, r: circle excess {:.2e}, effective-voltage excess {:.2e}, torque error {:.2e}; exact vs brute force {scanned} scanned, {beaten} beaten",
+        worst[0], worst[1], worst[2]
+    );
+    assert!(scanned > 60 && beaten == 0);
+    assert!(worst[0] <= 1e-5 && worst[1] <= 1e-5, "{worst:?}");
+    assert!(worst[2] <= 1e-5, "{worst:?}");
+}
+
+#[test]
+fn a_flux_map_motor_with_random_factors_stays_inside_the_effective_limit() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8");
+    let base = lmc_io::load_motor_spec(&dir.join("pm270l8.toml")).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(230);
+    let mut worst = [0.0f64; 3];
+    let mut baseline = [0.0f64; 3];
+    for k in 0..4 {
+        // The first at the defaults: the table's own accuracy on this coarse 6 × 11 FEA map.
+        let (m, r) = if k == 0 {
+            (1.0, 0.0)
+        } else {
+            factors(&mut rng)
+        };
+        let text: String = base
+            .to_toml("pm270l8.csv")
+            .lines()
+            .filter(|l| !l.starts_with("modulation_limit") && !l.starts_with("voltage_reserve"))
+            .map(|l| format!("{l}\n"))
+            .collect::<String>()
+            + &format!("modulation_limit = {m:?}\nvoltage_reserve = {r:?}\n");
+        let motor = lmc_io::parse_motor_spec(&text, &dir.join("x.toml")).unwrap();
+        assert_eq!(motor.drive().voltage_factor(), (1.0 - r) * m);
+        let w = lookups(&motor, (m, r), &mut rng, 200);
+        println!(
+            "  m {m:.3}, r {r:.3}: circle {:.2e}, voltage {:.2e}, torque {:.2e}",
+            w[0], w[1], w[2]
+        );
+        if k == 0 {
+            baseline = w;
+            continue;
+        }
+        for k in 0..3 {
+            worst[k] = worst[k].max(w[k]);
+        }
+        let op = motor.optimal_current(100.0, 4000.0, 350.0).unwrap();
+        assert!(op.voltage_v <= vmax_from_vdc(350.0) * (1.0 - r) * m * (1.0 + 1e-9));
+    }
+    println!(
+        "PM270L8 with random m, r: circle excess {:.2e}, effective-voltage excess {:.2e}, torque error {:.2e}",
+        worst[0], worst[1], worst[2]
+    );
+    // On this coarse 6 × 11 FEA map the flux-map table's own worst case at the defaults
+    // (m = 1, r = 0, the code of before) is far from its accuracy on fine maps; the factors
+    // must not make it worse: inside the circle, and the effective voltage limit and torque
+    // kept at least as well as the defaults keep theirs.
+    assert!(worst[0] <= 1e-5, "{worst:?}");
+    assert!(
+        worst[1] <= baseline[1].max(1e-3) && worst[2] <= baseline[2].max(2e-3),
+        "{worst:?} vs {baseline:?}"
+    );
+}
+
+#[test]
+fn bad_factors_are_rejected_with_the_key_name() {
+    let paper = lmc_io::preset("paper").unwrap().to_toml();
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8");
+    let flux = std::fs::read_to_string(dir.join("pm270l8.toml")).unwrap();
+    for (key, value) in [
+        ("modulation_limit", "1.2"),
+        ("modulation_limit", "0.0"),
+        ("voltage_reserve", "0.5"),
+        ("voltage_reserve", "-0.01"),
+    ] {
+        for (text, at) in [(&paper, dir.join("p.toml")), (&flux, dir.join("f.toml"))] {
+            let e = lmc_io::parse_motor_spec(&format!("{text}\n{key} = {value}\n"), &at)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(key), "{e}");
+        }
+    }
+    // At the defaults nothing changes: the factor is exactly 1.
+    let m = lmc_io::parse_motor_spec(&paper, &dir.join("p.toml")).unwrap();
+    assert_eq!(m.drive().voltage_factor(), 1.0);
+    assert_eq!(m.vmax(240.0), vmax_from_vdc(240.0));
+}
