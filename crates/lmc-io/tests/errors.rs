@@ -102,3 +102,33 @@ fn the_io_layer_files_each_failure_under_its_own_variant() {
     assert!(matches!(e, Error::FluxMapMotor { .. }), "{e:?}");
     assert!(e.to_string().contains("500"), "{e}");
 }
+
+/// A flux-map image of before the voltage factors (64-byte header) reads as the defaults;
+/// today's carries the factors under its CRC.
+#[test]
+fn a_flux_image_with_the_short_header_reads_as_the_default_factors() {
+    let m = pm270l8();
+    let table = OwnedFluxTable::generate(m.motor(), FluxTableLayout::DEFAULT).unwrap();
+    let image = table.image();
+    assert_eq!(u16::from_le_bytes([image[10], image[11]]), 72);
+    let mut old = image[..64].to_vec();
+    old[10..12].copy_from_slice(&64u16.to_le_bytes());
+    old.extend_from_slice(&image[72..image.len() - 4]);
+    let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&old);
+    old.extend_from_slice(&crc.to_le_bytes());
+    let (new, short) = (
+        FluxImage::parse(&image).unwrap(),
+        FluxImage::parse(&old).unwrap(),
+    );
+    assert_eq!(new.header, short.header);
+    assert_eq!(
+        (short.header.modulation_limit, short.header.voltage_reserve),
+        (1.0, 0.0)
+    );
+    let mut bad = image.clone();
+    bad[62] ^= 0x01; // inside the modulation limit
+    assert!(matches!(
+        FluxImage::parse(&bad),
+        Err(FluxImageError::BadCrc { .. })
+    ));
+}
