@@ -126,22 +126,76 @@ fn a_flux_map_motor_with_random_factors_stays_inside_the_effective_limit() {
         for k in 0..3 {
             worst[k] = worst[k].max(w[k]);
         }
-        let op = motor.optimal_current(100.0, 4000.0, 350.0).unwrap();
-        assert!(op.voltage_v <= vmax_from_vdc(350.0) * (1.0 - r) * m * (1.0 + 1e-9));
+        // The exact solver against the dense brute-force scan of the map with the effective
+        // voltage, at random reachable points.
+        for _ in 0..8 {
+            let speed = rng.random_range(500.0..12_000.0);
+            let vdc = 400.0 * rng.random_range(0.6..1.0);
+            let Ok(env) = motor.max_torque(speed, vdc) else {
+                continue;
+            };
+            let torque = rng.random_range(0.05..0.95) * env.torque_nm;
+            let op = motor.optimal_current(torque, speed, vdc).unwrap();
+            assert!(op.voltage_v <= vmax_from_vdc(vdc) * (1.0 - r) * m * (1.0 + 1e-9));
+            let s = lmc_tablegen::dense_scan::scan_point(
+                &motor,
+                torque,
+                speed,
+                vdc,
+                (op.id_a, op.iq_a),
+            );
+            assert_ne!(s.verdict, ScanVerdict::Beaten, "{s:?}");
+        }
     }
     println!(
         "PM270L8 with random m, r: circle excess {:.2e}, effective-voltage excess {:.2e}, torque error {:.2e}",
         worst[0], worst[1], worst[2]
     );
-    // On this coarse 6 × 11 FEA map the flux-map table's own worst case at the defaults
-    // (m = 1, r = 0, the code of before) is far from its accuracy on fine maps; the factors
-    // must not make it worse: inside the circle, and the effective voltage limit and torque
-    // kept at least as well as the defaults keep theirs.
+    // On this coarse 6 × 11 FEA map the flux-map table's own worst case at the defaults is
+    // far from its accuracy on fine maps (a weakness of the flux-limit lookup, not of the
+    // factors). That the factors add no error of their own: without ohmic drop everything
+    // depends on the voltage alone, so the table with factor f = (1 − r)·m looked up at Vdc
+    // must equal the table without factors made at f·Vdc_table looked up at f·Vdc.
     assert!(worst[0] <= 1e-5, "{worst:?}");
-    assert!(
-        worst[1] <= baseline[1].max(1e-3) && worst[2] <= baseline[2].max(2e-3),
-        "{worst:?} vs {baseline:?}"
+    println!(
+        "  (the defaults' own worst case: voltage {:.2e}, torque {:.2e})",
+        baseline[1], baseline[2]
     );
+    let (m, r) = (1.08, 0.12);
+    let f = (1.0 - r) * m;
+    let base_text: String = base
+        .to_toml("pm270l8.csv")
+        .lines()
+        .filter(|l| {
+            !l.starts_with("modulation_limit")
+                && !l.starts_with("voltage_reserve")
+                && !l.starts_with("vdc")
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let parse = |extra: String, name: &str| {
+        lmc_io::parse_motor_spec(&(base_text.clone() + &extra), &dir.join(name)).unwrap()
+    };
+    let with_factors = parse(
+        format!("vdc = 400.0\nmodulation_limit = {m:?}\nvoltage_reserve = {r:?}\n"),
+        "a.toml",
+    );
+    let scaled = parse(format!("vdc = {:?}\n", 400.0 * f), "b.toml");
+    let (ta, tb) = (
+        OwnedAnyTable::generate(&with_factors, None, None).unwrap(),
+        OwnedAnyTable::generate(&scaled, None, None).unwrap(),
+    );
+    let mut worst_diff = 0.0f32;
+    for _ in 0..300 {
+        let speed = rng.random_range(0.0..12_000.0f32);
+        let vdc = 400.0 * rng.random_range(0.6..1.0f32);
+        let torque = rng.random_range(-350.0..350.0f32);
+        let a = ta.lookup(torque, speed, vdc);
+        let b = tb.lookup(torque, speed, vdc * f as f32);
+        worst_diff = worst_diff.max((a.id_a - b.id_a).abs().max((a.iq_a - b.iq_a).abs()));
+    }
+    println!("  factors vs scaled DC link: worst current difference {worst_diff:.2e} A");
+    assert!(worst_diff <= 5e-3, "{worst_diff} A");
 }
 
 #[test]
