@@ -246,6 +246,17 @@ fn parse_motor_spec_with(
     let params = flux_map_params(&table, map.has_losses()).map_err(bad)?;
     NamedFluxMapMotor::new(name, csv_path, map, params)
         .map(|m| AnyMotor::FluxMap(std::sync::Arc::new(m)))
+        .map_err(|e| match e {
+            // A parameter out of its rule is the motor file's key, not the map's.
+            Error::FluxMapMotor {
+                source: source @ lmc_core::FluxMapError::BadParameter { .. },
+                ..
+            } => Error::FluxMapMotor {
+                path: path.to_path_buf(),
+                source,
+            },
+            e => e,
+        })
 }
 
 /// Read a motor file of either kind.

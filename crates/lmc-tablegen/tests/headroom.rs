@@ -213,7 +213,8 @@ fn bad_factors_are_rejected_with_the_key_name() {
             let e = lmc_io::parse_motor_spec(&format!("{text}\n{key} = {value}\n"), &at)
                 .unwrap_err()
                 .to_string();
-            assert!(e.contains(key), "{e}");
+            let file = at.file_name().unwrap().to_str().unwrap();
+            assert!(e.contains(key) && e.contains(file), "{e}");
         }
     }
     // At the defaults nothing changes: the factor is exactly 1.
