@@ -120,6 +120,12 @@ pub struct FluxTableHeader {
 }
 
 impl FluxTableHeader {
+    /// `(1 − r)·m` in f32: the share of `Vdc/√3` the lookup may use (as
+    /// [`crate::TableHeader::voltage_factor`]).
+    pub fn voltage_factor(&self) -> f32 {
+        (1.0 - self.voltage_reserve) * self.modulation_limit
+    }
+
     /// The header's constants by name, in the order of the image and the exports.
     pub fn constants(&self) -> [(&'static str, f32); 6] {
         [
@@ -304,7 +310,7 @@ impl<'a> FluxTable<'a> {
             eq_scale: (l.n_eq - 1) as f32 / h.eq_speed_max,
             tau_scale: (l.n_torque - 1) as f32,
             current_limited_nm: (1.0 - MARGIN) * tmax_nm.first().copied().unwrap_or(0.0),
-            voltage_factor: (1.0 - h.voltage_reserve) * h.modulation_limit,
+            voltage_factor: h.voltage_factor(),
             tmax_nm,
             id_a,
             iq_a,
