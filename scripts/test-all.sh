@@ -28,6 +28,9 @@ cargo run --release --quiet --bin tablegen -- --out target/ci-tablegen --check k
 step "firmware example under QEMU (Cortex-M4F)"
 ./scripts/firmware.sh
 
+step "C library: host tests (ASan, UBSan), vendor shims, C firmware under QEMU"
+./scripts/c-library.sh
+
 step "Python package: pip install ./crates/lmc-py into a venv, then pytest"
 python3 -m venv target/venv
 target/venv/bin/python -m pip install --quiet --upgrade pip

@@ -76,3 +76,59 @@ fn shipped_flux_map_vectors_match_the_host_lookup_and_the_table_is_tablegens() {
         );
     }
 }
+
+/// The bytes of a `const uint8_t NAME[] = { 0x.., ... };` C array (tablegen's `table.c`).
+fn c_array_bytes(source: &str) -> Vec<u8> {
+    let body = &source[source.find('{').unwrap() + 1..source.rfind('}').unwrap()];
+    body.split(',')
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+        .map(|t| u8::from_str_radix(t.trim_start_matches("0x"), 16).unwrap())
+        .collect()
+}
+
+#[test]
+fn the_c_firmwares_images_hold_the_rust_firmwares_tables() {
+    use lmc::core::image::{AnyImage, parse};
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/firmware-c/fixtures/");
+    let paper = c_array_bytes(&std::fs::read_to_string(format!("{dir}paper_table.c")).unwrap());
+    let Ok(AnyImage::Constant(img)) = parse(&paper) else {
+        panic!("paper_table.c holds a constant-parameter image")
+    };
+    let (mut tmax, mut id) = (
+        vec![0.0; img.header.layout.n_speed],
+        vec![0.0; img.header.layout.id_len()],
+    );
+    img.copy_into(&mut tmax, &mut id).unwrap();
+    assert_eq!(img.header, generated::TABLE_HEADER);
+    assert!(
+        tmax.iter()
+            .zip(generated::TABLE_TMAX_NM.iter())
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    assert!(
+        id.iter()
+            .zip(generated::TABLE_ID_A.iter())
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    let flux = c_array_bytes(&std::fs::read_to_string(format!("{dir}pm270l8_table.c")).unwrap());
+    let Ok(AnyImage::FluxMap(img)) = parse(&flux) else {
+        panic!("pm270l8_table.c holds a flux-map image")
+    };
+    assert_eq!(img.header, fluxmap::FLUX_TABLE_HEADER);
+    let mut arrays: Vec<Vec<f32>> = fluxmap::FLUX_ARRAYS
+        .iter()
+        .map(|a| vec![0.0; a.len()])
+        .collect();
+    let [a0, a1, a2, a3, a4, a5, a6] = &mut arrays[..] else {
+        unreachable!()
+    };
+    img.copy_into([a0, a1, a2, a3, a4, a5, a6]).unwrap();
+    for (a, b) in arrays.iter().zip(fluxmap::FLUX_ARRAYS) {
+        assert!(
+            a.iter()
+                .zip(b.iter())
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        );
+    }
+}

@@ -157,6 +157,25 @@ impl<'a> FluxImage<'a> {
         Ok(())
     }
 
+    /// Borrow the data in place as a [`FluxTable`]. Needs the data 4-byte aligned in memory
+    /// and a little-endian target (as [`super::TableImage::table`]); otherwise use
+    /// [`Self::copy_into`].
+    pub fn table(&self) -> Result<FluxTable<'a>, ImageError> {
+        if cfg!(target_endian = "big") {
+            return Err(ImageError::Misaligned);
+        }
+        let all: &'a [f32] =
+            bytemuck::try_cast_slice(self.data).map_err(|_| ImageError::Misaligned)?;
+        let mut arrays: [&'a [f32]; N_ARRAYS] = [&[]; N_ARRAYS];
+        let mut rest = all;
+        for (a, n) in arrays.iter_mut().zip(self.header.layout.lengths()) {
+            let (head, tail) = rest.split_at(n.min(rest.len()));
+            *a = head;
+            rest = tail;
+        }
+        Ok(FluxTable::new(self.header, arrays)?)
+    }
+
     /// Copy the arrays into caller buffers (lengths of [`FluxTableLayout::lengths`]).
     pub fn copy_into(&self, out: [&mut [f32]; N_ARRAYS]) -> Result<(), ImageError> {
         let mut k = 0;

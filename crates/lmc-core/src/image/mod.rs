@@ -21,6 +21,7 @@ use core::fmt;
 use crc::{CRC_32_ISO_HDLC, Crc};
 
 use crate::error::TableError;
+use crate::table::AnyTable;
 use crate::table::fluxmap::FluxTableError;
 
 pub mod constant;
@@ -147,6 +148,17 @@ pub enum AnyImage<'a> {
     Constant(TableImage<'a>),
     /// A flux-map table.
     FluxMap(FluxImage<'a>),
+}
+
+impl<'a> AnyImage<'a> {
+    /// Borrow the data in place as a table of the image's kind (4-byte aligned data on a
+    /// little-endian target, else [`ImageError::Misaligned`]).
+    pub fn table(&self) -> Result<AnyTable<'a>, ImageError> {
+        match self {
+            AnyImage::Constant(i) => i.table().map(AnyTable::Constant),
+            AnyImage::FluxMap(i) => i.table().map(AnyTable::FluxMap),
+        }
+    }
 }
 
 /// Validate `bytes` as a table image of either kind: framing, CRC, the kind's header and

@@ -326,6 +326,11 @@ impl<'a> FluxTable<'a> {
         &self.h
     }
 
+    /// Maximum torque (N·m) at each speed node of the interior table.
+    pub fn tmax_nm(&self) -> &'a [f32] {
+        self.tmax_nm
+    }
+
     /// `(ψd, ψq, ∂ψd/∂id, ∂ψd/∂iq, ∂ψq/∂id, ∂ψq/∂iq)` at `(id, iq)` from the flux grid.
     #[inline(always)]
     fn flux(&self, id: f32, iq: f32) -> [f32; 6] {

@@ -49,6 +49,7 @@
 //! (except when no such point exists: `UNREACHABLE`). Work is bounded: the fast path's
 //! at most [`FAST_HALLEY_STEPS`] steps, then at most three conic solves of at most
 //! [`CONIC_ITERATIONS`] Newton steps each, and a few square roots.
+mod any;
 pub mod conic;
 pub mod ellipse_start;
 mod fill;
@@ -56,6 +57,7 @@ pub mod fluxmap;
 mod layout;
 mod lookup;
 
+pub use any::AnyTable;
 pub use fill::{RowBuf, check_servable, fill, fill_speed_row};
 pub use layout::{MAX_SPEED_NODES, MAX_TORQUE_NODES, Stored, TableHeader, TableLayout};
 pub(crate) use lookup::check_voltage_factors;

@@ -298,6 +298,10 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
             export::c_header(motor.name(), &g.table).into_bytes(),
         ),
         (
+            "table.c".to_string(),
+            export::c_source(motor.name(), &g.table).into_bytes(),
+        ),
+        (
             "efficiency_map.csv".to_string(),
             export::efficiency_csv(&map),
         ),

@@ -1,0 +1,319 @@
+/* Host test of the C library under AddressSanitizer and UndefinedBehaviorSanitizer: every
+ * function with good input (bit-equal to the Rust host's vectors) and with bad input (NULL
+ * pointers, short or misaligned buffers, corrupted images, version 1 <-> 2, NaN and +-inf,
+ * zero-length storage), each getting its documented status code or a safe flagged output.
+ * Built and run by scripts/c-library.sh. Exit status 0 iff every check passed. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "arrays.h"
+#include "lmc.h"
+#include "fixtures/vectors.h"
+#include "fixtures/paper_table.c"
+#include "fixtures/pm270l8_table.c"
+
+static int failures, checks;
+
+#define CHECK(cond, ...)                                      \
+    do {                                                      \
+        checks++;                                             \
+        if (!(cond)) {                                        \
+            failures++;                                       \
+            printf("FAIL %s:%d: ", __FILE__, __LINE__);       \
+            printf(__VA_ARGS__);                              \
+            printf("\n");                                     \
+        }                                                     \
+    } while (0)
+
+#define EXPECT(call, status)                                                              \
+    do {                                                                                  \
+        lmc_status got_ = (call);                                                         \
+        CHECK(got_ == (status), "%s: got %s, expected %s", #call, lmc_status_name(got_), \
+              lmc_status_name(status));                                                   \
+    } while (0)
+
+static _Alignas(LMC_TABLE_STORAGE_ALIGN) uint8_t storage[4][LMC_TABLE_STORAGE_BYTES + 8];
+
+static uint32_t bits(float f) {
+    uint32_t u;
+    memcpy(&u, &f, 4);
+    return u;
+}
+
+static float from_bits(uint32_t u) {
+    float f;
+    memcpy(&f, &u, 4);
+    return f;
+}
+
+/* CRC-32 (ISO-HDLC, as zlib), to re-seal images after a deliberate change. */
+static uint32_t crc32(const uint8_t *p, size_t n) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (size_t i = 0; i < n; i++) {
+        c ^= p[i];
+        for (int k = 0; k < 8; k++) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return ~c;
+}
+
+static void reseal(uint8_t *img, size_t n) {
+    uint32_t c = crc32(img, n - 4);
+    memcpy(img + n - 4, &c, 4);
+}
+
+/* A 4-byte aligned heap copy of an image (plus `extra` bytes), shifted by `offset`. */
+static uint8_t *copy_image(const uint8_t *img, size_t n, size_t offset, uint8_t **base) {
+    *base = aligned_alloc(8, (n + offset + 8 + 7) / 8 * 8);
+    memcpy(*base + offset, img, n);
+    return *base + offset;
+}
+
+static int same(lmc_command a, lmc_command b) {
+    return bits(a.id_a) == bits(b.id_a) && bits(a.iq_a) == bits(b.iq_a) &&
+           bits(a.torque_nm) == bits(b.torque_nm) && a.flags == b.flags;
+}
+
+/* Every vector: the table's output equals the Rust host's bit for bit. */
+static void vectors_match(const char *name, const lmc_table *t, const lmc_vector *v, size_t n) {
+    size_t bad = 0;
+    for (size_t k = 0; k < n; k++) {
+        lmc_command c = lmc_lookup(t, from_bits(v[k].torque_nm), from_bits(v[k].speed_rpm),
+                                   from_bits(v[k].vdc_v));
+        lmc_command e = {from_bits(v[k].id_a), from_bits(v[k].iq_a),
+                         from_bits(v[k].out_torque_nm), v[k].flags};
+        bad += !same(c, e);
+    }
+    CHECK(bad == 0, "%s: %zu of %zu vectors differ from the Rust host", name, bad, n);
+}
+
+static const lmc_table *from_image(int slot, const uint8_t *img, size_t n) {
+    const lmc_table *t = (const lmc_table *)1;
+    EXPECT(lmc_table_from_image(storage[slot], LMC_TABLE_STORAGE_BYTES, img, n, &t), LMC_OK);
+    return t;
+}
+
+static void status_names(void) {
+    const char *names[14];
+    for (int s = 0; s <= LMC_ERR_NOT_A_TABLE; s++) {
+        names[s] = lmc_status_name((lmc_status)s);
+        CHECK(names[s] && strncmp(names[s], "LMC_", 4) == 0, "status %d has name %s", s, names[s]);
+        for (int k = 0; k < s; k++) CHECK(strcmp(names[k], names[s]) != 0, "names %d, %d equal", k, s);
+    }
+    CHECK(strcmp(lmc_status_name(LMC_ERR_BAD_CRC), "LMC_ERR_BAD_CRC") == 0, "BAD_CRC's name");
+    CHECK(strcmp(lmc_status_name((lmc_status)999), "LMC_UNKNOWN_STATUS") == 0, "999");
+    CHECK(strcmp(lmc_status_name((lmc_status)-1), "LMC_UNKNOWN_STATUS") == 0, "-1");
+}
+
+static void storage_checks(const uint8_t *img, size_t n) {
+    const lmc_table *t = (const lmc_table *)1;
+    size_t need = lmc_table_storage_bytes();
+    CHECK(need > 0 && need <= LMC_TABLE_STORAGE_BYTES, "storage bytes %zu", need);
+    EXPECT(lmc_table_from_image(storage[0], need, img, n, NULL), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_image(NULL, need, img, n, &t), LMC_ERR_NULL_POINTER);
+    CHECK(t == NULL, "table_out is NULL after a refusal");
+    EXPECT(lmc_table_from_image(storage[0], 0, img, n, &t), LMC_ERR_STORAGE_TOO_SMALL);
+    EXPECT(lmc_table_from_image(storage[0], need - 1, img, n, &t), LMC_ERR_STORAGE_TOO_SMALL);
+    EXPECT(lmc_table_from_image(storage[0] + 1, need, img, n, &t), LMC_ERR_STORAGE_MISALIGNED);
+    EXPECT(lmc_table_from_image(storage[0] + 4, need, img, n, &t), LMC_ERR_STORAGE_MISALIGNED);
+    EXPECT(lmc_table_from_image(storage[0], need, img, n, &t), LMC_OK);
+    CHECK(t != NULL, "a table on LMC_OK");
+}
+
+/* Corruptions of one image, each re-sealed (or not) to reach the check it aims at. */
+static void image_checks(const uint8_t *img, size_t n, int constant) {
+    const lmc_table *t;
+    uint8_t *base, *c;
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, NULL, n, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, img, 0, &t), LMC_ERR_BAD_MAGIC);
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, img, 15, &t), LMC_ERR_BAD_MAGIC);
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, img, n - 1, &t), LMC_ERR_BAD_SIZE);
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, img, 40, &t), LMC_ERR_BAD_SIZE);
+
+    c = copy_image(img, n, 1, &base); /* misaligned: checked, then refused */
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, c, n, &t), LMC_ERR_IMAGE_MISALIGNED);
+    free(base);
+
+    c = copy_image(img, n, 0, &base);
+    c[n - 1] ^= 0x01; /* the stored CRC */
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, c, n, &t), LMC_ERR_BAD_CRC);
+    c[n - 1] ^= 0x01;
+    c[n / 2] ^= 0x10; /* a data byte */
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, c, n, &t), LMC_ERR_BAD_CRC);
+    c[n / 2] ^= 0x10;
+    c[0] = 'X';
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, c, n, &t), LMC_ERR_BAD_MAGIC);
+    c[0] = 'L';
+    c[8] = 3; /* version 3, re-sealed */
+    reseal(c, n);
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, c, n, &t), LMC_ERR_UNSUPPORTED_VERSION);
+    c[8] = 2;
+    c[12] = 7; /* kind 7 */
+    reseal(c, n);
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, c, n, &t), LMC_ERR_UNSUPPORTED_VERSION);
+    c[12] = (uint8_t)(constant ? 0 : 1);
+    c[10] += 4; /* header size */
+    reseal(c, n);
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, c, n, &t), LMC_ERR_BAD_HEADER_SIZE);
+    c[10] -= 4;
+    /* A version-2 image relabelled version 1 ("back"): version 1 is the constant layout of
+     * before (no kind tag), so the fields are read 4 bytes off and the checks refuse it. */
+    c[8] = 1;
+    reseal(c, n);
+    lmc_status s = lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, c, n, &t);
+    CHECK(s != LMC_OK, "a v2 image relabelled v1 is refused (got %s)", lmc_status_name(s));
+    c[8] = 2;
+    float nan = NAN; /* a NaN in the data, behind a valid CRC */
+    size_t at = (n - 4 - 64) & ~(size_t)3;
+    memcpy(c + at, &nan, 4);
+    reseal(c, n);
+    EXPECT(lmc_table_from_image(storage[1], LMC_TABLE_STORAGE_BYTES, c, n, &t), LMC_ERR_BAD_VALUE);
+    free(base);
+}
+
+/* The constant table in the version-1 layout of before (80-byte header, fields 4 bytes
+ * earlier, no voltage factors) reads as the same table. */
+static void version_1_reads(const uint8_t *v2, size_t n, const lmc_table *reference) {
+    size_t n1 = n - 88 + 80;
+    uint8_t *v1 = aligned_alloc(8, (n1 + 7) / 8 * 8);
+    memset(v1, 0, n1);
+    memcpy(v1, v2, 8);
+    v1[8] = 1;
+    v1[10] = 80;
+    memcpy(v1 + 12, v2 + 16, 60);
+    memcpy(v1 + 80, v2 + 88, n - 88);
+    reseal(v1, n1);
+    const lmc_table *t = NULL;
+    EXPECT(lmc_table_from_image(storage[2], LMC_TABLE_STORAGE_BYTES, v1, n1, &t), LMC_OK);
+    vectors_match("paper v1 image", t, PAPER_VECTORS, sizeof PAPER_VECTORS / sizeof PAPER_VECTORS[0]);
+    (void)reference;
+    free(v1);
+}
+
+static void lookup_checks(const lmc_table *t) {
+    static _Alignas(8) uint8_t zeros[LMC_TABLE_STORAGE_BYTES];
+    lmc_command c = lmc_lookup(NULL, 100.0f, 1000.0f, 240.0f);
+    CHECK(c.id_a == 0 && c.iq_a == 0 && c.torque_nm == 0 && c.flags == LMC_FLAG_NO_TABLE, "NULL table");
+    c = lmc_lookup((const lmc_table *)zeros, 100.0f, 1000.0f, 240.0f);
+    CHECK(c.flags == LMC_FLAG_NO_TABLE && c.iq_a == 0, "storage that holds no table");
+    c = lmc_lookup((const lmc_table *)((const uint8_t *)t + 1), 100.0f, 1000.0f, 240.0f);
+    CHECK(c.flags == LMC_FLAG_NO_TABLE, "a misaligned table pointer");
+    const float bad[] = {NAN, INFINITY, -INFINITY};
+    for (int k = 0; k < 3; k++) {
+        lmc_command a = lmc_lookup(t, bad[k], 1000.0f, 240.0f);
+        lmc_command b = lmc_lookup(t, 100.0f, bad[k], 240.0f);
+        lmc_command d = lmc_lookup(t, 100.0f, 1000.0f, bad[k]);
+        CHECK(isfinite(a.id_a) && isfinite(a.iq_a) && (a.flags & LMC_FLAG_TORQUE_INVALID), "torque %f", bad[k]);
+        CHECK(isfinite(b.id_a) && isfinite(b.iq_a) && (b.flags & LMC_FLAG_SPEED_INVALID), "speed %f", bad[k]);
+        CHECK(isfinite(d.id_a) && isfinite(d.iq_a) && (d.flags & LMC_FLAG_VDC_INVALID), "vdc %f", bad[k]);
+    }
+    lmc_table_info info;
+    EXPECT(lmc_table_get_info(t, NULL), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_get_info(NULL, &info), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_get_info((const lmc_table *)zeros, &info), LMC_ERR_NOT_A_TABLE);
+    EXPECT(lmc_table_get_info(t, &info), LMC_OK);
+}
+
+static void constant_arrays(const lmc_table *from_img) {
+    const lmc_table *t = NULL;
+    const float *tmax, *id;
+    size_t nt, ni;
+    lmc_constant_header h;
+    EXPECT(make_constant_from_arrays(storage[2], LMC_TABLE_STORAGE_BYTES, &t, &tmax, &nt, &id, &ni, &h), LMC_OK);
+    size_t n = sizeof PAPER_VECTORS / sizeof PAPER_VECTORS[0], bad = 0;
+    for (size_t k = 0; k < n; k++) {
+        float a = from_bits(PAPER_VECTORS[k].torque_nm), b = from_bits(PAPER_VECTORS[k].speed_rpm),
+              v = from_bits(PAPER_VECTORS[k].vdc_v);
+        bad += !same(lmc_lookup(t, a, b, v), lmc_lookup(from_img, a, b, v));
+    }
+    CHECK(bad == 0, "constant arrays vs image: %zu differ", bad);
+    uint8_t *S = storage[3];
+    size_t L = LMC_TABLE_STORAGE_BYTES;
+    EXPECT(lmc_table_from_constant_arrays(S, L, NULL, tmax, nt, id, ni, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_constant_arrays(S, L, &h, NULL, nt, id, ni, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_constant_arrays(S, L, &h, tmax, nt, NULL, ni, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_constant_arrays(S, L, &h, tmax, nt - 1, id, ni, &t), LMC_ERR_LENGTH_MISMATCH);
+    EXPECT(lmc_table_from_constant_arrays(S, L, &h, tmax, nt, id, 0, &t), LMC_ERR_LENGTH_MISMATCH);
+    EXPECT(lmc_table_from_constant_arrays(S, 0, &h, tmax, nt, id, ni, &t), LMC_ERR_STORAGE_TOO_SMALL);
+    EXPECT(lmc_table_from_constant_arrays(S, L, &h, (const float *)((const uint8_t *)tmax + 2), nt, id, ni, &t),
+           LMC_ERR_IMAGE_MISALIGNED);
+    lmc_constant_header b = h;
+    b.n_speed = 1;
+    EXPECT(lmc_table_from_constant_arrays(S, L, &b, tmax, 1, id, b.n_torque, &t), LMC_ERR_BAD_LAYOUT);
+    b = h;
+    b.psi_m_wb = NAN;
+    EXPECT(lmc_table_from_constant_arrays(S, L, &b, tmax, nt, id, ni, &t), LMC_ERR_BAD_VALUE);
+    b = h;
+    b.vdc_v = -INFINITY;
+    EXPECT(lmc_table_from_constant_arrays(S, L, &b, tmax, nt, id, ni, &t), LMC_ERR_BAD_VALUE);
+    float *copy = malloc(ni * sizeof *copy);
+    memcpy(copy, id, ni * sizeof *copy);
+    copy[ni / 3] = INFINITY;
+    EXPECT(lmc_table_from_constant_arrays(S, L, &h, tmax, nt, copy, ni, &t), LMC_ERR_BAD_VALUE);
+    free(copy);
+}
+
+static void flux_arrays(const lmc_table *from_img) {
+    const lmc_table *t = NULL;
+    const float *const *a;
+    const size_t *n;
+    lmc_flux_header h;
+    EXPECT(make_flux_from_arrays(storage[2], LMC_TABLE_STORAGE_BYTES, &t, &a, &n, &h), LMC_OK);
+    size_t m = sizeof FLUX_VECTORS / sizeof FLUX_VECTORS[0], bad = 0;
+    for (size_t k = 0; k < m; k++) {
+        float x = from_bits(FLUX_VECTORS[k].torque_nm), y = from_bits(FLUX_VECTORS[k].speed_rpm),
+              v = from_bits(FLUX_VECTORS[k].vdc_v);
+        bad += !same(lmc_lookup(t, x, y, v), lmc_lookup(from_img, x, y, v));
+    }
+    CHECK(bad == 0, "flux arrays vs image: %zu differ", bad);
+    uint8_t *S = storage[3];
+    size_t L = LMC_TABLE_STORAGE_BYTES;
+    EXPECT(lmc_table_from_flux_arrays(S, L, NULL, a, n, 7, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, NULL, n, 7, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, NULL, 7, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 6, &t), LMC_ERR_LENGTH_MISMATCH);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 0, &t), LMC_ERR_LENGTH_MISMATCH);
+    const float *holes[7];
+    size_t lens[7];
+    memcpy(holes, a, sizeof holes);
+    memcpy(lens, n, sizeof lens);
+    holes[4] = NULL;
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, holes, n, 7, &t), LMC_ERR_NULL_POINTER);
+    lens[6] -= 1;
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, lens, 7, &t), LMC_ERR_LENGTH_MISMATCH);
+    lmc_flux_header b = h;
+    b.n_fd = 300;
+    EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, 7, &t), LMC_ERR_BAD_LAYOUT);
+    b = h;
+    b.i_max_a = 0.0f;
+    EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, 7, &t), LMC_ERR_BAD_VALUE);
+    b = h;
+    b.voltage_reserve = NAN;
+    EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, 7, &t), LMC_ERR_BAD_VALUE);
+}
+
+int main(void) {
+    size_t np = sizeof paper_table_image, nf = sizeof pm270l8_table_image;
+    status_names();
+    storage_checks(paper_table_image, np);
+    const lmc_table *paper = from_image(0, paper_table_image, np);
+    const lmc_table *flux = from_image(1, pm270l8_table_image, nf);
+    vectors_match("paper image", paper, PAPER_VECTORS, sizeof PAPER_VECTORS / sizeof PAPER_VECTORS[0]);
+    vectors_match("pm270l8 image", flux, FLUX_VECTORS, sizeof FLUX_VECTORS / sizeof FLUX_VECTORS[0]);
+    lmc_table_info info;
+    EXPECT(lmc_table_get_info(paper, &info), LMC_OK);
+    CHECK(info.kind == LMC_TABLE_CONSTANT && info.vdc_v == 240.0f, "paper info");
+    EXPECT(lmc_table_get_info(flux, &info), LMC_OK);
+    CHECK(info.kind == LMC_TABLE_FLUX_MAP && info.vdc_v == 400.0f, "flux info");
+    lookup_checks(paper);
+    lookup_checks(flux);
+    constant_arrays(paper);
+    flux_arrays(flux);
+    version_1_reads(paper_table_image, np, paper);
+    /* image_checks uses storage[1]: last, after the tables made there are no longer used. */
+    image_checks(paper_table_image, np, 1);
+    image_checks(pm270l8_table_image, nf, 0);
+    printf("lmc C host test (ASan + UBSan): %d checks, %d failed\n", checks, failures);
+    return failures == 0 ? 0 : 1;
+}

@@ -1,0 +1,162 @@
+/* C firmware example for QEMU (mps2-an386, Cortex-M4F): lmc's C library (liblmc_c.a, lmc.h)
+ * looks up the paper motor's table and the PM270L8 flux-map table, both made from their
+ * table.bin images (tablegen's table.c), over the host's vectors (fixtures/vectors.h); every
+ * output must equal the Rust host's bit for bit. Exits 0 on success, 1 on any mismatch.
+ *
+ * Instructions per lookup: under `qemu -icount shift=0` one instruction takes 1 ns of virtual
+ * time and SysTick (25 MHz core clock) counts it, as in the Rust firmware (firmware/). */
+#include <stdint.h>
+
+#include "lmc.h"
+#include "semihost.h"
+#include "fixtures/vectors.h"
+#include "fixtures/paper_table.c"
+#include "fixtures/pm270l8_table.c"
+
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define NS_PER_TICK 40u /* 25 MHz */
+#define REPEAT 64u
+
+static uint8_t storage[2][LMC_TABLE_STORAGE_BYTES] __attribute__((aligned(LMC_TABLE_STORAGE_ALIGN)));
+
+static void put(const char *s) { semihost_write(s); }
+
+static void put_u32(uint32_t v) {
+    char buf[12];
+    int k = 11;
+    buf[k] = 0;
+    do {
+        buf[--k] = (char)('0' + v % 10u);
+        v /= 10u;
+    } while (v);
+    put(&buf[k]);
+}
+
+static float from_bits(uint32_t b) {
+    union { uint32_t u; float f; } x = {b};
+    return x.f;
+}
+
+static uint32_t to_bits(float f) {
+    union { float f; uint32_t u; } x = {f};
+    return x.u;
+}
+
+static uint32_t elapsed(uint32_t start, uint32_t end) { return (start - end) & 0x00FFFFFFu; }
+
+/* The path a vector takes, by its host flags: 0 interior, 1 voltage-limited, 2 derated. */
+static int path_of(uint32_t flags) {
+    if (flags & LMC_FLAG_DERATED) return 2;
+    if (flags & LMC_FLAG_VOLTAGE_LIMITED) return 1;
+    return 0;
+}
+
+static void sort(uint32_t *a, uint32_t n) {
+    for (uint32_t i = 1; i < n; i++)
+        for (uint32_t j = i; j > 0 && a[j - 1] > a[j]; j--) {
+            uint32_t t = a[j];
+            a[j] = a[j - 1];
+            a[j - 1] = t;
+        }
+}
+
+static uint32_t median_of(const lmc_vector *v, const uint32_t *per_call, uint32_t n, int path,
+                          uint32_t *count) {
+    static uint32_t scratch[256];
+    uint32_t m = 0;
+    for (uint32_t k = 0; k < n; k++)
+        if (path < 0 || path_of(v[k].flags) == path) scratch[m++] = per_call[k];
+    sort(scratch, m);
+    *count = m;
+    return m ? scratch[m / 2] : 0;
+}
+
+static uint32_t overhead(void) {
+    volatile float a = 1.0f, b = 2.0f, sink;
+    uint32_t start = SYST_CVR;
+    for (uint32_t r = 0; r < REPEAT; r++) sink = a + b;
+    (void)sink;
+    return elapsed(start, SYST_CVR) * NS_PER_TICK / REPEAT;
+}
+
+/* Compare and time one vector set; returns its mismatches. */
+static uint32_t run(const char *name, const lmc_table *table, const lmc_vector *v, uint32_t n,
+                    uint32_t loop_overhead) {
+    static uint32_t per_call[256];
+    uint32_t bad = 0;
+    for (uint32_t k = 0; k < n; k++) {
+        float t = from_bits(v[k].torque_nm), s = from_bits(v[k].speed_rpm), u = from_bits(v[k].vdc_v);
+        lmc_command c = lmc_lookup(table, t, s, u);
+        if (to_bits(c.id_a) != v[k].id_a || to_bits(c.iq_a) != v[k].iq_a ||
+            to_bits(c.torque_nm) != v[k].out_torque_nm || c.flags != v[k].flags) {
+            bad++;
+            put("mismatch at vector ");
+            put_u32(k);
+            put("\n");
+        }
+        volatile float vt = t, vs = s, vu = u;
+        uint32_t start = SYST_CVR;
+        /* An external call cannot be optimised away: its result needs no sink. */
+        for (uint32_t r = 0; r < REPEAT; r++) (void)lmc_lookup(table, vt, vs, vu);
+        uint32_t ns = elapsed(start, SYST_CVR) * NS_PER_TICK / REPEAT;
+        per_call[k] = ns > loop_overhead ? ns - loop_overhead : 0;
+    }
+    uint32_t count;
+    uint32_t median = median_of(v, per_call, n, -1, &count);
+    put("lmc C firmware: ");
+    put(name);
+    put(": ");
+    put_u32(n);
+    put(" vectors, ");
+    put_u32(bad);
+    put(" mismatches; instructions per lookup median ");
+    put_u32(median);
+    put("\n");
+    static const char *const paths[3] = {"interior", "voltage-limited", "derated"};
+    for (int p = 0; p < 3; p++) {
+        uint32_t m = median_of(v, per_call, n, p, &count);
+        put("lmc C firmware:   ");
+        put(paths[p]);
+        put(": ");
+        put_u32(count);
+        put(" vectors, median ");
+        put_u32(m);
+        put("\n");
+    }
+    return bad;
+}
+
+static const lmc_table *make(int slot, const uint8_t *image, uint32_t len) {
+    const lmc_table *t = 0;
+    lmc_status s = lmc_table_from_image(storage[slot], sizeof storage[slot], image, len, &t);
+    if (s != LMC_OK) {
+        put("lmc C firmware: table rejected: ");
+        put(lmc_status_name(s));
+        put("\n");
+        semihost_exit(1);
+    }
+    return t;
+}
+
+int main(void) {
+    SYST_RVR = 0x00FFFFFFu;
+    SYST_CVR = 0;
+    SYST_CSR = 5u; /* enable, core clock */
+    uint32_t start = SYST_CVR;
+    const lmc_table *paper = make(0, paper_table_image, sizeof paper_table_image);
+    uint32_t init_ns = elapsed(start, SYST_CVR) * NS_PER_TICK;
+    const lmc_table *flux = make(1, pm270l8_table_image, sizeof pm270l8_table_image);
+    uint32_t o = overhead();
+    uint32_t bad = run("paper table", paper, PAPER_VECTORS,
+                       sizeof PAPER_VECTORS / sizeof PAPER_VECTORS[0], o);
+    bad += run("flux-map table (PM270L8)", flux, FLUX_VECTORS,
+               sizeof FLUX_VECTORS / sizeof FLUX_VECTORS[0], o);
+    put("lmc C firmware: lmc_table_from_image (paper, CRC + checks + start grid) ");
+    put_u32(init_ns);
+    put(" instructions; storage ");
+    put_u32((uint32_t)lmc_table_storage_bytes());
+    put(" bytes\n");
+    return bad == 0 ? 0 : 1;
+}
