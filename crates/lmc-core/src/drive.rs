@@ -44,7 +44,17 @@ pub struct DriveParams {
     /// Fraction r of that voltage left to the current controller (`0 ≤ r < 0.5`): the
     /// optimum may use `(1 − r)·m·Vdc/√3`.
     pub voltage_reserve: f64,
+    /// Temperature (°C) the resistance `rs` (and a constant motor's ψm) is given at.
+    pub temp_ref_c: f64,
+    /// Relative change of `rs` per kelvin of winding temperature (1/K; copper 0.00393):
+    /// `rs(θw) = rs·(1 + rs_temp_coeff·(θw − temp_ref_c))` ([`crate::temperature`]).
+    pub rs_temp_coeff: f64,
 }
+
+/// Default reference temperature (°C) of `rs` and ψm ([`crate::temperature`]).
+pub const DEFAULT_TEMP_REF_C: f64 = 20.0;
+/// Copper's temperature coefficient of resistance near 20 °C (1/K).
+pub const COPPER_RS_TEMP_COEFF: f64 = 0.00393;
 
 /// Six-step operation's modulation limit `2√3/π`: a peak phase voltage of `(2/π)·Vdc`.
 pub const SIX_STEP_MODULATION: f64 = 1.102_657_790_843_584_2;
@@ -62,6 +72,8 @@ impl DriveParams {
         voltage_model: VoltageModel::NoOhmicDrop,
         modulation_limit: 1.0,
         voltage_reserve: 0.0,
+        temp_ref_c: DEFAULT_TEMP_REF_C,
+        rs_temp_coeff: COPPER_RS_TEMP_COEFF,
     };
 
     /// Electrical speed ω (rad/s) at `speed_rpm` (see [`crate::conventions`]).

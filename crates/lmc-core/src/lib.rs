@@ -15,6 +15,7 @@
 //! | [`vocabulary`](mod@vocabulary) | one definition per name list (TOML keys, CSV columns, CLI values) | — |
 //! | [`params`] | the constant-parameter motor's parameter table ([`Param`]) and [`VoltageModel`] | Tables 1–2 |
 //! | [`drive`] | the drive constants both kinds share ([`DriveParams`]) | Table 1 |
+//! | [`temperature`] | ψm and rs against magnet and winding temperature; the [`AtTemperature`] seam | — |
 //! | [`error`] | the typed errors of parameters, solvers, tables, maps | — |
 //! | [`numeric`] | bracketed Newton, golden section, bisection to an edge | — |
 //! | **the seam** | | |
@@ -57,6 +58,7 @@ pub mod numeric;
 pub mod operating_point;
 pub mod params;
 pub mod table;
+pub mod temperature;
 pub mod vocabulary;
 
 pub use constant::loss::LossCoefficients;
@@ -69,3 +71,4 @@ pub use model::MachineModel;
 pub use operating_point::{ActiveConstraint, LossBreakdown, OperatingPoint};
 pub use params::{MotorParams, Param};
 pub use table::{Command, Flags, Table, TableHeader, TableLayout};
+pub use temperature::{AtTemperature, TemperatureError, Temperatures};

@@ -34,6 +34,12 @@ vocabulary! {
         ModulationLimit = "modulation_limit",
         /// Voltage reserve `voltage_reserve` of the current controller (optional, default 0).
         VoltageReserve = "voltage_reserve",
+        /// Temperature `temp_ref_c` (°C) that `psi_m` and `rs` are given at (optional, default 20).
+        TempRefC = "temp_ref_c",
+        /// Relative change of `psi_m` per kelvin of magnet temperature (1/K, optional, default 0).
+        PsiMTempCoeff = "psi_m_temp_coeff",
+        /// Relative change of `rs` per kelvin of winding temperature (1/K, optional, default copper's 0.00393).
+        RsTempCoeff = "rs_temp_coeff",
     }
 }
 
@@ -85,6 +91,22 @@ pub const MODULATION_RULE: Rule = Rule::Range {
 /// What `voltage_reserve` accepts: `0 ≤ r < 0.5`.
 pub const RESERVE_RULE: Rule = Rule::HalfOpen { min: 0.0, max: 0.5 };
 
+/// What `temp_ref_c` accepts (°C).
+pub const TEMP_REF_RULE: Rule = Rule::Range {
+    min: -60.0,
+    max: 250.0,
+};
+/// What `psi_m_temp_coeff` accepts (1/K; NdFeB −0.0009 … −0.0012, ferrite about −0.002).
+pub const PSI_M_COEFF_RULE: Rule = Rule::Range {
+    min: -0.005,
+    max: 0.005,
+};
+/// What `rs_temp_coeff` accepts (1/K; copper 0.00393, aluminium 0.0040).
+pub const RS_COEFF_RULE: Rule = Rule::Range {
+    min: 0.0,
+    max: 0.01,
+};
+
 /// Accepted range of the iron-loss exponent γ (Steinmetz-type exponents lie in 1–2).
 pub const GAMMA_RANGE: (f64, f64) = (0.5, 3.0);
 
@@ -96,6 +118,8 @@ impl Param {
             Param::Rs => "ohm",
             Param::PsiM => "Wb",
             Param::Poles | Param::Gamma | Param::ModulationLimit | Param::VoltageReserve => "",
+            Param::TempRefC => "degC",
+            Param::PsiMTempCoeff | Param::RsTempCoeff => "1/K",
             Param::IMax => "A",
             Param::Vdc => "V",
             Param::CFe => "W/(Wb^2 (rad/s)^gamma)",
@@ -124,6 +148,13 @@ impl Param {
             Param::VoltageReserve => {
                 "fraction of Vmax left to the current controller, 0 <= r < 0.5"
             }
+            Param::TempRefC => "temperature psi_m and rs are given at",
+            Param::PsiMTempCoeff => {
+                "psi_m(T) = psi_m (1 + psi_m_temp_coeff (T_magnet - temp_ref_c)); NdFeB about -0.001"
+            }
+            Param::RsTempCoeff => {
+                "rs(T) = rs (1 + rs_temp_coeff (T_winding - temp_ref_c)); copper 0.00393"
+            }
         }
     }
 
@@ -138,6 +169,9 @@ impl Param {
             },
             Param::ModulationLimit => MODULATION_RULE,
             Param::VoltageReserve => RESERVE_RULE,
+            Param::TempRefC => TEMP_REF_RULE,
+            Param::PsiMTempCoeff => PSI_M_COEFF_RULE,
+            Param::RsTempCoeff => RS_COEFF_RULE,
             _ => Rule::Positive,
         }
     }
@@ -148,6 +182,9 @@ impl Param {
         match self {
             Param::ModulationLimit => Some(1.0),
             Param::VoltageReserve => Some(0.0),
+            Param::TempRefC => Some(crate::drive::DEFAULT_TEMP_REF_C),
+            Param::PsiMTempCoeff => Some(0.0),
+            Param::RsTempCoeff => Some(crate::drive::COPPER_RS_TEMP_COEFF),
             _ => None,
         }
     }
@@ -173,6 +210,9 @@ pub struct MotorParams {
     pub c_fe: f64,
     /// Iron-loss speed exponent γ (eq. 7; the paper gives 1.5–1.6).
     pub gamma: f64,
+    /// Relative change of ψm per kelvin of magnet temperature (1/K; NdFeB about −0.001):
+    /// `ψm(θm) = ψm·(1 + psi_m_temp_coeff·(θm − temp_ref_c))` ([`crate::temperature`]).
+    pub psi_m_temp_coeff: f64,
     /// The drive's constants (poles, rs, i_max, vdc, rpm_max, c_str, voltage model).
     pub drive: DriveParams,
 }
@@ -187,6 +227,7 @@ impl MotorParams {
         psi_m: 0.074,
         c_fe: 2.1e-2,
         gamma: 1.5,
+        psi_m_temp_coeff: 0.0,
         drive: DriveParams::PAPER,
     };
 
@@ -215,6 +256,9 @@ impl MotorParams {
             Param::RpmMax => self.drive.rpm_max,
             Param::ModulationLimit => self.drive.modulation_limit,
             Param::VoltageReserve => self.drive.voltage_reserve,
+            Param::TempRefC => self.drive.temp_ref_c,
+            Param::PsiMTempCoeff => self.psi_m_temp_coeff,
+            Param::RsTempCoeff => self.drive.rs_temp_coeff,
         }
     }
 
@@ -242,6 +286,9 @@ impl MotorParams {
             Param::RpmMax => &mut self.drive.rpm_max,
             Param::ModulationLimit => &mut self.drive.modulation_limit,
             Param::VoltageReserve => &mut self.drive.voltage_reserve,
+            Param::TempRefC => &mut self.drive.temp_ref_c,
+            Param::PsiMTempCoeff => &mut self.psi_m_temp_coeff,
+            Param::RsTempCoeff => &mut self.drive.rs_temp_coeff,
         };
         *slot = value;
         true

@@ -59,6 +59,8 @@ fn params(i_max: f64) -> FluxMapParams {
             gamma: GAMMA,
         },
         drive: DriveParams {
+            temp_ref_c: lmc_core::drive::DEFAULT_TEMP_REF_C,
+            rs_temp_coeff: lmc_core::drive::COPPER_RS_TEMP_COEFF,
             poles: POLES,
             rs: RS,
             i_max,

@@ -81,12 +81,10 @@ impl AnyMotor {
             AnyMotor::FluxMap(m) => {
                 let mut p = m.params();
                 flux_map(&mut p);
-                AnyMotor::FluxMap(Arc::new(NamedFluxMapMotor::new(
-                    m.name.clone(),
-                    m.csv_path.clone(),
-                    m.map().clone(),
-                    p,
-                )?))
+                let mut changed =
+                    NamedFluxMapMotor::new(m.name.clone(), m.csv_path.clone(), m.map().clone(), p)?;
+                changed.temperature_maps = m.temperature_maps.clone();
+                AnyMotor::FluxMap(Arc::new(changed))
             }
         })
     }
@@ -141,14 +139,63 @@ impl AnyMotor {
     }
 
     /// The motor as files, `(name, text)`: the motor TOML as `toml_name` and the data files
-    /// it names (a flux map's CSV as `flux_map.csv`).
+    /// it names (a flux map's CSV as `flux_map.csv`; maps at several magnet temperatures as
+    /// `flux_map_<T>c.csv`).
     pub fn files(&self, toml_name: &str) -> Vec<(String, String)> {
         let map_name = "flux_map.csv";
         let mut files = vec![(toml_name.to_string(), self.to_toml(map_name))];
         if let AnyMotor::FluxMap(m) = self {
-            files.push((map_name.to_string(), m.map().to_csv()));
+            files.extend(m.map_file_names(map_name).into_iter().zip(m.map_csvs()));
         }
         files
+    }
+
+    /// The magnet temperatures (°C) the motor covers: its maps' range (one map: any), or
+    /// where a constant motor's ψm coefficient stays physical.
+    pub fn magnet_range_c(&self) -> (f64, f64) {
+        use lmc_core::AtTemperature;
+        match self {
+            AnyMotor::Constant(m) => m.motor.magnet_range_c(),
+            AnyMotor::FluxMap(m) => m.magnet_range_c(),
+        }
+    }
+
+    /// The same motor at magnet and winding temperatures `t` (°C): ψm (or the maps) at the
+    /// magnet temperature, rs at the winding temperature ([`lmc_core::temperature`]). An
+    /// error names a temperature that is not finite or outside the motor's range.
+    pub fn at_temperature(&self, t: lmc_core::Temperatures) -> Result<AnyMotor, Error> {
+        use lmc_core::AtTemperature;
+        Ok(match self {
+            AnyMotor::Constant(m) => AnyMotor::Constant(NamedMotor {
+                name: m.name.clone(),
+                motor: m.motor.at_temperature(t)?,
+            }),
+            AnyMotor::FluxMap(m) => AnyMotor::FluxMap(Arc::new(m.at_temperature(t)?)),
+        })
+    }
+
+    /// The magnet temperature (°C) of the motor as it is: `temp_ref_c`, for maps at several
+    /// temperatures clamped into their range (the temperature of the motor's own map).
+    pub fn reference_magnet_temp_c(&self) -> f64 {
+        let (lo, hi) = self.magnet_range_c();
+        self.drive().temp_ref_c.clamp(lo, hi)
+    }
+
+    /// The same motor at the given temperatures, `None` meaning the reference temperature
+    /// (`temp_ref_c`); `self` unchanged when both are `None`.
+    pub fn at_temperatures(
+        &self,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
+    ) -> Result<std::borrow::Cow<'_, AnyMotor>, Error> {
+        if magnet_temp_c.is_none() && winding_temp_c.is_none() {
+            return Ok(std::borrow::Cow::Borrowed(self));
+        }
+        let t = lmc_core::Temperatures {
+            magnet_c: magnet_temp_c.unwrap_or(self.reference_magnet_temp_c()),
+            winding_c: winding_temp_c.unwrap_or(self.drive().temp_ref_c),
+        };
+        self.at_temperature(t).map(std::borrow::Cow::Owned)
     }
 
     /// The parameter `name` of the motor's kind, `(value, is_count)`, if it has one.

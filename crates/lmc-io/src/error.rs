@@ -58,9 +58,21 @@ pub enum Error {
     /// No such preset.
     #[error("unknown preset `{0}` (known: paper, strong-iron)")]
     UnknownPreset(String),
+    /// A table image (or table set) was rejected.
+    #[error("{0}")]
+    Image(lmc_core::image::ImageError),
+    /// A temperature the motor does not cover (NaN, or outside its maps' range).
+    #[error("{0}")]
+    Temperature(#[from] lmc_core::TemperatureError),
     /// The table layout or data was rejected by the core.
     #[error("table: {0}")]
     Table(#[from] lmc_core::TableError),
+}
+
+impl From<lmc_core::image::SetError> for Error {
+    fn from(e: lmc_core::image::SetError) -> Self {
+        Error::Image(e.into())
+    }
 }
 
 impl Error {

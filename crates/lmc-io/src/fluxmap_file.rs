@@ -311,6 +311,34 @@ impl OwnedFluxMap {
         )
     }
 
+    /// Whether `other` has the same current grid and the same columns.
+    pub fn same_grid(&self, other: &OwnedFluxMap) -> bool {
+        self.id_a == other.id_a
+            && self.iq_a == other.iq_a
+            && self.has_losses() == other.has_losses()
+            && self.torque_nm.is_some() == other.torque_nm.is_some()
+    }
+
+    /// `(1 − w)·self + w·other`, value by value (fluxes, torque, loss columns): the map
+    /// between two magnet temperatures. Both on the same grid ([`Self::same_grid`]).
+    pub fn blend(&self, other: &OwnedFluxMap, w: f64) -> OwnedFluxMap {
+        let mix = |a: &[f64], b: &[f64]| -> Vec<f64> {
+            a.iter().zip(b).map(|(x, y)| x + w * (y - x)).collect()
+        };
+        OwnedFluxMap {
+            id_a: self.id_a.clone(),
+            iq_a: self.iq_a.clone(),
+            psi_d_wb: mix(&self.psi_d_wb, &other.psi_d_wb),
+            psi_q_wb: mix(&self.psi_q_wb, &other.psi_q_wb),
+            torque_nm: match (&self.torque_nm, &other.torque_nm) {
+                (Some(a), Some(b)) => Some(mix(a, b)),
+                _ => None,
+            },
+            losses_w: std::array::from_fn(|k| mix(&self.losses_w[k], &other.losses_w[k])),
+            mirrored: self.mirrored,
+        }
+    }
+
     /// Whether the map has loss columns.
     pub fn has_losses(&self) -> bool {
         !self.losses_w[0].is_empty()

@@ -28,12 +28,15 @@ use lmc_core::fluxmap::params::FluxMapParams;
 use self_cell::self_cell;
 use toml::{Table, Value};
 
+use std::sync::Arc;
+
 use crate::fluxmap_file::{OwnedFluxMap, beside};
+use crate::temperature_maps::{TemperatureMap, TemperatureMaps};
 use crate::{AnyMotor, Error, parse_motor};
 
 /// The keys of a flux-map motor file besides the parameters of
 /// [`lmc_core::fluxmap::params::FluxMapParam`].
-const OTHER_KEYS: [&str; 3] = ["name", "flux_map", "voltage_model"];
+const OTHER_KEYS: [&str; 4] = ["name", "flux_map", "flux_maps", "voltage_model"];
 
 struct Owner {
     map: OwnedFluxMap,
@@ -58,6 +61,9 @@ pub struct NamedFluxMapMotor {
     pub csv_path: PathBuf,
     /// Non-fatal findings (e.g. the FEA torque disagreeing with the fluxes).
     pub warnings: Vec<String>,
+    /// Maps at several magnet temperatures (`[[flux_maps]]`), if the file gave them; the
+    /// motor's own map is then theirs at `temp_ref_c` (clamped into their range).
+    pub temperature_maps: Option<Arc<TemperatureMaps>>,
     cell: Cell,
 }
 
@@ -104,8 +110,87 @@ impl NamedFluxMapMotor {
             name,
             csv_path,
             warnings,
+            temperature_maps: None,
             cell,
         })
+    }
+
+    /// A motor over maps at several magnet temperatures: its own map is theirs at
+    /// `temp_ref_c` clamped into their range.
+    pub fn with_temperature_maps(
+        name: String,
+        maps: TemperatureMaps,
+        params: FluxMapParams,
+    ) -> Result<Self, Error> {
+        let own = maps.at_clamped(params.drive.temp_ref_c);
+        let path = maps.maps()[0].path.clone();
+        let mut m = NamedFluxMapMotor::new(name, path, own, params)?;
+        m.temperature_maps = Some(Arc::new(maps));
+        Ok(m)
+    }
+
+    /// The magnet temperatures (°C) the maps cover; all finite temperatures for one map
+    /// (its temperature is not known: magnet temperature changes nothing).
+    pub fn magnet_range_c(&self) -> (f64, f64) {
+        match &self.temperature_maps {
+            Some(t) => t.range_c(),
+            None => (f64::NEG_INFINITY, f64::INFINITY),
+        }
+    }
+
+    /// The motor at magnet and winding temperatures `t`: the maps interpolated at the magnet
+    /// temperature (one map: unchanged), `rs` at the winding temperature
+    /// ([`lmc_core::temperature`]).
+    pub fn at_temperature(&self, t: lmc_core::Temperatures) -> Result<Self, Error> {
+        use lmc_core::temperature::{self as temp, Which};
+        let mut p = self.params();
+        let d = p.drive;
+        let winding = temp::check(
+            Which::Winding,
+            t.winding_c,
+            temp::linear_range_c(d.rs_temp_coeff, d.temp_ref_c),
+        )?;
+        let magnet = temp::check(Which::Magnet, t.magnet_c, self.magnet_range_c())?;
+        p.drive.rs *= temp::linear_factor(d.rs_temp_coeff, winding, d.temp_ref_c);
+        let mut hot = match &self.temperature_maps {
+            Some(maps) => NamedFluxMapMotor::new(
+                self.name.clone(),
+                self.csv_path.clone(),
+                maps.at(magnet)?,
+                p,
+            )?,
+            None => NamedFluxMapMotor::new(
+                self.name.clone(),
+                self.csv_path.clone(),
+                self.map().clone(),
+                p,
+            )?,
+        };
+        hot.temperature_maps = self.temperature_maps.clone();
+        Ok(hot)
+    }
+
+    /// The CSV names the motor's files give its maps, from `csv_name` (e.g.
+    /// `flux_map.csv`): that name for one map, `flux_map_<T>c.csv` per temperature.
+    pub fn map_file_names(&self, csv_name: &str) -> Vec<String> {
+        match &self.temperature_maps {
+            None => vec![csv_name.to_string()],
+            Some(t) => {
+                let stem = csv_name.strip_suffix(".csv").unwrap_or(csv_name);
+                t.maps()
+                    .iter()
+                    .map(|m| format!("{stem}_{}c.csv", m.magnet_temp_c))
+                    .collect()
+            }
+        }
+    }
+
+    /// The maps' CSV texts, in the order of [`Self::map_file_names`].
+    pub fn map_csvs(&self) -> Vec<String> {
+        match &self.temperature_maps {
+            None => vec![self.map().to_csv()],
+            Some(t) => t.maps().iter().map(|m| m.map.to_csv()).collect(),
+        }
     }
 
     /// The motor.
@@ -127,7 +212,10 @@ impl NamedFluxMapMotor {
     /// table that applies to its iron-loss model, with its unit.
     pub fn to_toml(&self, csv_name: &str) -> String {
         let p = self.params();
-        let mut s = format!("name = {:?}\nflux_map = {:?}\n", self.name, csv_name);
+        let mut s = format!("name = {:?}\n", self.name);
+        if self.temperature_maps.is_none() {
+            s += &format!("flux_map = {csv_name:?}\n");
+        }
         for &param in FluxMapParam::ALL {
             let Some(v) = p.get(param) else { continue };
             let value = if param.is_count() {
@@ -142,6 +230,14 @@ impl NamedFluxMapMotor {
         }
         if p.drive.voltage_model != VoltageModel::default() {
             s += &format!("voltage_model = {:?}\n", p.drive.voltage_model.name());
+        }
+        if let Some(t) = &self.temperature_maps {
+            for (m, file) in t.maps().iter().zip(self.map_file_names(csv_name)) {
+                s += &format!(
+                    "\n[[flux_maps]]\nmagnet_temp_c = {:?}\nfile = {file:?}\n",
+                    m.magnet_temp_c
+                );
+            }
         }
         s
     }
@@ -204,18 +300,76 @@ pub fn parse_motor_spec(text: &str, path: &Path) -> Result<AnyMotor, Error> {
     parse_motor_spec_with(text, path, OwnedFluxMap::read)
 }
 
-/// Parse a motor file of either kind whose flux map (if it names one) comes as CSV text
-/// `csv`, not from a file: how a motor travels as plain text (pickling, remote workers). The
-/// motor then names the map `path`'s sibling as given in the file, as if read from disk.
-pub fn parse_motor_spec_texts(text: &str, csv: &str, path: &Path) -> Result<AnyMotor, Error> {
-    parse_motor_spec_with(text, path, |p| OwnedFluxMap::parse(csv, p))
+/// Parse a motor file of either kind whose flux maps come as CSV texts, `(file name as the
+/// TOML gives it, text)`, not from files: how a motor travels as plain text (pickling, remote
+/// workers). One map and one text: the text is that map whatever its name. The motor then
+/// names its maps `path`'s siblings, as if read from disk.
+pub fn parse_motor_spec_texts(
+    text: &str,
+    csvs: &[(String, String)],
+    path: &Path,
+) -> Result<AnyMotor, Error> {
+    parse_motor_spec_with(text, path, |p| {
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        let csv = match csvs {
+            [(_, only)] => Some(only),
+            _ => csvs.iter().find(|(n, _)| n == name).map(|(_, t)| t),
+        };
+        match csv {
+            Some(csv) => OwnedFluxMap::parse(csv, p),
+            None => Err(Error::FluxMapFile {
+                path: p.to_path_buf(),
+                message: "no CSV text given for this map".into(),
+            }),
+        }
+    })
 }
 
-/// [`parse_motor_spec`] with the flux map read by `read_map` from its path.
+/// The `[[flux_maps]]` entries of a motor file: `(magnet_temp_c, file)`.
+fn temperature_entries(value: &Value) -> Result<Vec<(f64, String)>, String> {
+    let Value::Array(items) = value else {
+        return Err("`flux_maps` must be an array of tables `[[flux_maps]]` with `magnet_temp_c` and `file`".into());
+    };
+    items
+        .iter()
+        .map(|item| {
+            let Value::Table(t) = item else {
+                return Err(
+                    "each `[[flux_maps]]` entry is a table with `magnet_temp_c` and `file`".into(),
+                );
+            };
+            if let Some(k) = t
+                .keys()
+                .find(|k| !["magnet_temp_c", "file"].contains(&k.as_str()))
+            {
+                return Err(format!(
+                    "unknown key `{k}` in `[[flux_maps]]` (known: magnet_temp_c, file)"
+                ));
+            }
+            let temp = match t.get("magnet_temp_c") {
+                Some(Value::Float(f)) => *f,
+                Some(Value::Integer(i)) => *i as f64,
+                other => {
+                    return Err(format!(
+                        "`[[flux_maps]]` needs `magnet_temp_c`, a number (°C) (got {other:?})"
+                    ));
+                }
+            };
+            match t.get("file") {
+                Some(Value::String(f)) => Ok((temp, f.clone())),
+                other => Err(format!(
+                    "`[[flux_maps]]` needs `file`, a CSV path string (got {other:?})"
+                )),
+            }
+        })
+        .collect()
+}
+
+/// [`parse_motor_spec`] with the flux maps read by `read_map` from their paths.
 fn parse_motor_spec_with(
     text: &str,
     path: &Path,
-    read_map: impl FnOnce(&Path) -> Result<OwnedFluxMap, Error>,
+    mut read_map: impl FnMut(&Path) -> Result<OwnedFluxMap, Error>,
 ) -> Result<AnyMotor, Error> {
     let bad = |message: String| Error::MotorFile {
         path: path.to_path_buf(),
@@ -225,14 +379,13 @@ fn parse_motor_spec_with(
         Ok(t) => t,
         Err(_) => return parse_motor(text, path).map(AnyMotor::Constant),
     };
-    let Some(map_value) = table.get("flux_map") else {
+    let (one, several) = (table.get("flux_map"), table.get("flux_maps"));
+    if one.is_none() && several.is_none() {
         return parse_motor(text, path).map(AnyMotor::Constant);
-    };
-    let Value::String(csv) = map_value else {
-        return Err(bad(format!(
-            "`flux_map` must be a path string (got {map_value})"
-        )));
-    };
+    }
+    if one.is_some() && several.is_some() {
+        return Err(bad("give `flux_map` (one map) or `[[flux_maps]]` (maps at several magnet temperatures), not both".into()));
+    }
     let name = match table.get("name") {
         Some(Value::String(s)) if !s.trim().is_empty() && !s.contains(['/', '\\']) => s.clone(),
         _ => {
@@ -241,10 +394,34 @@ fn parse_motor_spec_with(
             ));
         }
     };
-    let csv_path = beside(path, csv);
-    let map = read_map(&csv_path)?;
-    let params = flux_map_params(&table, map.has_losses()).map_err(bad)?;
-    NamedFluxMapMotor::new(name, csv_path, map, params)
+    let motor = match (one, several) {
+        (Some(Value::String(csv)), _) => {
+            let csv_path = beside(path, csv);
+            let map = read_map(&csv_path)?;
+            let params = flux_map_params(&table, map.has_losses()).map_err(bad)?;
+            NamedFluxMapMotor::new(name, csv_path, map, params)
+        }
+        (Some(v), _) => return Err(bad(format!("`flux_map` must be a path string (got {v})"))),
+        (None, several) => {
+            let Some(v) = several else {
+                return Err(bad("no flux map".into()));
+            };
+            let mut maps = Vec::new();
+            for (magnet_temp_c, file) in temperature_entries(v).map_err(bad)? {
+                let map_path = beside(path, &file);
+                let map = read_map(&map_path)?;
+                maps.push(TemperatureMap {
+                    magnet_temp_c,
+                    path: map_path,
+                    map,
+                });
+            }
+            let maps = TemperatureMaps::new(maps, path)?;
+            let params = flux_map_params(&table, maps.maps()[0].map.has_losses()).map_err(bad)?;
+            NamedFluxMapMotor::with_temperature_maps(name, maps, params)
+        }
+    };
+    motor
         .map(|m| AnyMotor::FluxMap(std::sync::Arc::new(m)))
         .map_err(|e| match e {
             // A parameter out of its rule is the motor file's key, not the map's.

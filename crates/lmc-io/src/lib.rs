@@ -20,6 +20,7 @@ pub mod fluxmap_file;
 pub mod fluxmap_motor_file;
 pub mod motor_file;
 pub mod owned;
+pub mod temperature_maps;
 
 pub use any_motor::AnyMotor;
 pub use error::Error;

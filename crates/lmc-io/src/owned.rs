@@ -220,6 +220,7 @@ impl OwnedAnyTable {
         Ok(match lmc_core::image::parse(bytes)? {
             AnyImage::Constant(img) => OwnedAnyTable::Constant(OwnedTable::from_image(&img)?),
             AnyImage::FluxMap(img) => OwnedAnyTable::FluxMap(OwnedFluxTable::from_image(&img)?),
+            AnyImage::Set(_) => return Err(lmc_core::image::SetError::NeedsTemperature.into()),
         })
     }
 
@@ -268,4 +269,162 @@ impl OwnedAnyTable {
             OwnedAnyTable::FluxMap(_) => None,
         }
     }
+}
+
+/// A table set over magnet temperature ([`lmc_core::image::set`]) owning its image, with its
+/// slices as tables: what `tablegen --magnet-temps`, `lmc.Table.generate(..., magnet_temps_c=)`
+/// and a set `table.bin` make.
+#[derive(Debug)]
+pub struct OwnedTableSet {
+    /// The image (the blend reads it at any alignment).
+    bytes: Vec<u8>,
+    /// The slices, coldest first.
+    pub slices: Vec<OwnedAnyTable>,
+    /// Their magnet temperatures (°C).
+    pub magnet_temps_c: Vec<f32>,
+    /// The reference magnet temperature (°C): what "no temperature given" means.
+    pub reference_temp_c: f32,
+}
+
+impl OwnedTableSet {
+    /// The tables of `motor` at each of `magnet_temps_c` (°C, strictly increasing, 2 ..=
+    /// [`lmc_core::image::set::MAX_SLICES`], within the motor's range; winding at its
+    /// `temp_ref_c`), with the layout of [`OwnedAnyTable::generate`].
+    pub fn generate(
+        motor: &AnyMotor,
+        n_speed: Option<usize>,
+        n_torque: Option<usize>,
+        magnet_temps_c: &[f64],
+    ) -> Result<Self, crate::Error> {
+        check_temperature_list(magnet_temps_c, motor.magnet_range_c())?;
+        let slices = magnet_temps_c
+            .iter()
+            .map(|&t| {
+                let hot = motor.at_temperatures(Some(t), None)?;
+                OwnedAnyTable::generate(&hot, n_speed, n_torque)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let images: Vec<Vec<u8>> = slices.iter().map(OwnedAnyTable::image).collect();
+        let refs: Vec<&[u8]> = images.iter().map(Vec::as_slice).collect();
+        let temps: Vec<f32> = magnet_temps_c.iter().map(|&t| t as f32).collect();
+        let mut bytes = vec![0u8; lmc_core::image::set_image_len(&refs)];
+        let reference = motor.reference_magnet_temp_c() as f32;
+        lmc_core::image::encode_set(reference, &temps, &refs, &mut bytes).map_err(image_error)?;
+        Ok(Self::from_parts(&bytes, slices, temps, reference))
+    }
+
+    fn from_parts(
+        bytes: &[u8],
+        slices: Vec<OwnedAnyTable>,
+        temps: Vec<f32>,
+        reference: f32,
+    ) -> Self {
+        OwnedTableSet {
+            bytes: bytes.to_vec(),
+            slices,
+            magnet_temps_c: temps,
+            reference_temp_c: reference,
+        }
+    }
+
+    /// Validate a set `table.bin` and copy it.
+    pub fn from_image(bytes: &[u8]) -> Result<Self, ImageError> {
+        let set = lmc_core::image::TableSet::parse(bytes)?;
+        let slices = (0..set.magnet_temps_c().len())
+            .map(|k| OwnedAnyTable::from_image(set.slice(k).unwrap_or_default()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let temps = set.magnet_temps_c().to_vec();
+        Ok(Self::from_parts(
+            bytes,
+            slices,
+            temps,
+            set.reference_temp_c(),
+        ))
+    }
+
+    /// The set's image bytes.
+    pub fn image(&self) -> Vec<u8> {
+        self.bytes().to_vec()
+    }
+
+    fn bytes(&self) -> &[u8] {
+        &self.bytes
+    }
+
+    /// The working table at `magnet_temp_c` (°C; `None`: the reference temperature) as an
+    /// owned table, and whether the temperature was clamped into the set's range (the
+    /// firmware's lookups then carry [`lmc_core::Flags::TEMPERATURE_CLAMPED`]).
+    pub fn table_at(
+        &self,
+        magnet_temp_c: Option<f32>,
+    ) -> Result<(OwnedAnyTable, bool), ImageError> {
+        self.with_table_at(magnet_temp_c, |t| match t {
+            lmc_core::table::AnyTable::Constant(t) => {
+                let OwnedAnyTable::Constant(slice) = &self.slices[0] else {
+                    return Err(lmc_core::image::SetError::SliceMismatch { index: 0 }.into());
+                };
+                let record = slice.record;
+                let data = TableData {
+                    tmax_nm: t.tmax_nm().to_vec(),
+                    id_a: t.id_a().to_vec(),
+                };
+                let clamped = t
+                    .carried_flags()
+                    .contains(lmc_core::Flags::TEMPERATURE_CLAMPED);
+                OwnedTable::new(*t.header(), record, data)
+                    .map(|o| (OwnedAnyTable::Constant(o), clamped))
+                    .map_err(ImageError::from)
+            }
+            lmc_core::table::AnyTable::FluxMap(t) => {
+                let OwnedAnyTable::FluxMap(slice) = &self.slices[0] else {
+                    return Err(lmc_core::image::SetError::SliceMismatch { index: 0 }.into());
+                };
+                let poles = slice.data().poles;
+                let clamped = t
+                    .carried_flags()
+                    .contains(lmc_core::Flags::TEMPERATURE_CLAMPED);
+                let arrays = t.arrays().map(<[f32]>::to_vec);
+                OwnedFluxTable::new(FluxTableData {
+                    header: *t.header(),
+                    arrays,
+                    poles,
+                })
+                .map(|o| (OwnedAnyTable::FluxMap(o), clamped))
+                .map_err(ImageError::from)
+            }
+        })?
+    }
+
+    /// `f(table)` with the working table at `magnet_temp_c` (°C; `None`: the reference
+    /// temperature), blended as firmware does ([`lmc_core::image::TableSet::blend`]).
+    pub fn with_table_at<R>(
+        &self,
+        magnet_temp_c: Option<f32>,
+        f: impl FnOnce(&lmc_core::table::AnyTable<'_>) -> R,
+    ) -> Result<R, ImageError> {
+        let set = lmc_core::image::TableSet::parse(self.bytes())?;
+        let mut work = vec![0.0f32; set.working_len()];
+        let table = set.blend(magnet_temp_c.unwrap_or(self.reference_temp_c), &mut work)?;
+        Ok(f(&table))
+    }
+}
+
+/// `temps` strictly increasing, 2 ..= MAX_SLICES of them, finite, within `range`.
+fn check_temperature_list(temps: &[f64], range: (f64, f64)) -> Result<(), crate::Error> {
+    use lmc_core::temperature::{Which, check};
+    let n = temps.len();
+    if !(2..=lmc_core::image::set::MAX_SLICES).contains(&n) {
+        return Err(lmc_core::image::SetError::Count { n }.into());
+    }
+    for (k, &t) in temps.iter().enumerate() {
+        check(Which::Magnet, t, range)?;
+        if k > 0 && t <= temps[k - 1] {
+            return Err(lmc_core::image::SetError::Temperatures { index: k }.into());
+        }
+    }
+    Ok(())
+}
+
+fn image_error(e: ImageError) -> crate::Error {
+    crate::Error::Image(e)
 }

@@ -20,7 +20,7 @@ mod sim;
 mod table;
 
 /// Flag bits of `Table.lookup(...).flags` (see `lmc_core::table::Flags`).
-const FLAGS: [(&str, lmc_core::Flags); 9] = [
+const FLAGS: [(&str, lmc_core::Flags); 10] = [
     ("FLAG_TORQUE_INVALID", lmc_core::Flags::TORQUE_INVALID),
     ("FLAG_SPEED_INVALID", lmc_core::Flags::SPEED_INVALID),
     ("FLAG_VDC_INVALID", lmc_core::Flags::VDC_INVALID),
@@ -33,6 +33,10 @@ const FLAGS: [(&str, lmc_core::Flags); 9] = [
     ("FLAG_DERATED", lmc_core::Flags::DERATED),
     ("FLAG_UNREACHABLE", lmc_core::Flags::UNREACHABLE),
     ("FLAG_FALLBACK", lmc_core::Flags::FALLBACK),
+    (
+        "FLAG_TEMPERATURE_CLAMPED",
+        lmc_core::Flags::TEMPERATURE_CLAMPED,
+    ),
 ];
 
 /// The names of the flag bits set in `flags`.

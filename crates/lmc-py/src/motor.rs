@@ -1,6 +1,7 @@
 //! `lmc.Motor`: a motor of either kind — its parameters, the model and the exact solver —
 //! through the machine seam (`lmc_core::MachineModel`); only the constant kind's own pieces
 //! (the quartic of eq. 17) ask for that kind.
+use std::borrow::Cow;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -20,7 +21,15 @@ use crate::errors::{element_error, finite, io_error, value_error};
 use crate::results::{PyLossBreakdown, PyOperatingPoint, PyOperatingPoints};
 
 /// A motor as plain text: its TOML and, for a flux-map motor, the map's CSV.
-type MotorTexts = (String, Option<String>);
+type MotorTexts = (String, Option<CsvTexts>);
+
+/// A flux-map motor's CSV texts: one map's, or `{file name: text}` of maps at several
+/// magnet temperatures.
+#[derive(Clone, PartialEq, Hash, IntoPyObject)]
+enum CsvTexts {
+    One(String),
+    Several(std::collections::BTreeMap<String, String>),
+}
 
 /// A validated motor (SI units; currents are peak dq amplitudes; `poles` is the number of
 /// poles, not pole pairs). Construct with keywords, `Motor.paper()`, `Motor.from_toml(path)`
@@ -99,6 +108,18 @@ fn flux_map_values(
 impl PyMotor {
     fn vdc_or_default(&self, vdc: Option<f64>) -> f64 {
         vdc.unwrap_or(self.kind.drive().vdc)
+    }
+
+    /// The motor at magnet and winding temperatures (°C; `None`: the reference
+    /// temperature), or a `ValueError` naming a NaN or out-of-range one.
+    fn at(
+        &self,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
+    ) -> PyResult<Cow<'_, AnyMotor>> {
+        self.kind
+            .at_temperatures(magnet_temp_c, winding_temp_c)
+            .map_err(value_error)
     }
 
     fn constant_motor(name: String, motor: Motor) -> Self {
@@ -201,15 +222,25 @@ impl PyMotor {
     }
 
     /// Build a motor from its plain text: motor TOML and, for a flux-map motor, the map's CSV
-    /// text (`None` for constant parameters). The inverse of `to_texts`; how a motor travels
-    /// to another process or machine (pickle, a sweep's workers) without files.
+    /// text (`None` for constant parameters), or a dict `{file name: CSV text}` for maps at
+    /// several magnet temperatures. The inverse of `to_texts`; how a motor travels to another
+    /// process or machine (pickle, a sweep's workers) without files.
     #[staticmethod]
     #[pyo3(signature = (toml, csv = None))]
-    fn from_texts(toml: &str, csv: Option<&str>) -> PyResult<Self> {
+    fn from_texts(toml: &str, csv: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let origin = PathBuf::from("<string>");
         let spec = match csv {
-            Some(csv) => parse_motor_spec_texts(toml, csv, &origin),
             None => parse_motor_spec(toml, &origin),
+            Some(c) => {
+                let csvs: Vec<(String, String)> = match c.extract::<String>() {
+                    Ok(text) => vec![(String::new(), text)],
+                    Err(_) => c
+                        .extract::<std::collections::BTreeMap<String, String>>()?
+                        .into_iter()
+                        .collect(),
+                };
+                parse_motor_spec_texts(toml, &csvs, &origin)
+            }
         };
         Ok(PyMotor::of_spec(spec.map_err(io_error)?))
     }
@@ -254,8 +285,15 @@ impl PyMotor {
     /// `(toml, csv)`: the motor as plain text, `csv` the flux map's CSV text (`None` for a
     /// constant-parameter motor). `Motor.from_texts(*m.to_texts())` rebuilds an equal motor.
     fn to_texts(&self) -> MotorTexts {
-        let mut files = self.kind.files("motor.toml").into_iter().map(|f| f.1);
-        (files.next().unwrap_or_default(), files.next())
+        let mut files = self.kind.files("motor.toml").into_iter();
+        let toml = files.next().map(|f| f.1).unwrap_or_default();
+        let maps: Vec<(String, String)> = files.collect();
+        let csv = match maps.len() {
+            0 => None,
+            1 => maps.into_iter().next().map(|m| CsvTexts::One(m.1)),
+            _ => Some(CsvTexts::Several(maps.into_iter().collect())),
+        };
+        (toml, csv)
     }
 
     /// Pickling: the motor travels as its plain text (`to_texts`).
@@ -334,15 +372,17 @@ impl PyMotor {
 
     /// Loss-minimizing currents for `torque_nm` at `speed_rpm` and `vdc` (default: the
     /// motor's). Raises ValueError for non-finite inputs, vdc <= 0 or |speed| > rpm_max.
-    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None))]
+    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None))]
     fn optimal_current(
         &self,
         torque_nm: f64,
         speed_rpm: f64,
         vdc: Option<f64>,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
     ) -> PyResult<PyOperatingPoint> {
         let op = self
-            .kind
+            .at(magnet_temp_c, winding_temp_c)?
             .optimal_current(torque_nm, speed_rpm, self.vdc_or_default(vdc))
             .map_err(value_error)?;
         Ok(op.into())
@@ -350,18 +390,20 @@ impl PyMotor {
 
     /// Vectorised `optimal_current`: arrays (or scalars) broadcast like numpy. Runs in
     /// parallel without the GIL. Raises ValueError naming the first bad element.
-    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None))]
+    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None))]
     fn optimal_currents(
         &self,
         py: Python<'_>,
         torque_nm: &Bound<'_, PyAny>,
         speed_rpm: &Bound<'_, PyAny>,
         vdc: Option<&Bound<'_, PyAny>>,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
     ) -> PyResult<PyOperatingPoints> {
         let own = self.kind.drive().vdc.into_pyobject(py)?.into_any();
         let b = broadcast::<f64>(py, "float64", &[torque_nm, speed_rpm, vdc.unwrap_or(&own)])?;
         let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
-        let motor = &self.kind;
+        let motor = &*self.at(magnet_temp_c, winding_temp_c)?;
         let results: Result<Vec<OperatingPoint>, (usize, SolveError)> = py.detach(|| {
             (0..t.len())
                 .into_par_iter()
@@ -373,10 +415,16 @@ impl PyMotor {
     }
 
     /// Maximum motoring torque (N·m) at `speed_rpm` and `vdc` (default: the motor's).
-    #[pyo3(signature = (speed_rpm, vdc = None))]
-    fn max_torque(&self, speed_rpm: f64, vdc: Option<f64>) -> PyResult<f64> {
+    #[pyo3(signature = (speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None))]
+    fn max_torque(
+        &self,
+        speed_rpm: f64,
+        vdc: Option<f64>,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
+    ) -> PyResult<f64> {
         Ok(self
-            .kind
+            .at(magnet_temp_c, winding_temp_c)?
             .max_torque(speed_rpm, self.vdc_or_default(vdc))
             .map_err(value_error)?
             .torque_nm)
@@ -384,31 +432,35 @@ impl PyMotor {
 
     /// The maximum-torque point `(id_a, iq_a, torque_nm, region)` at `speed_rpm` and `vdc`;
     /// region is "mtpa-circle", "circle-ellipse" or "mtpv" (paper Fig. 3).
-    #[pyo3(signature = (speed_rpm, vdc = None))]
+    #[pyo3(signature = (speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None))]
     fn max_torque_point(
         &self,
         speed_rpm: f64,
         vdc: Option<f64>,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
     ) -> PyResult<(f64, f64, f64, &'static str)> {
         let e = self
-            .kind
+            .at(magnet_temp_c, winding_temp_c)?
             .max_torque(speed_rpm, self.vdc_or_default(vdc))
             .map_err(value_error)?;
         Ok((e.id, e.iq, e.torque_nm, e.region.name()))
     }
 
     /// Vectorised `max_torque` (N·m), broadcasting like numpy; parallel, without the GIL.
-    #[pyo3(signature = (speed_rpm, vdc = None))]
+    #[pyo3(signature = (speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None))]
     fn max_torques<'py>(
         &self,
         py: Python<'py>,
         speed_rpm: &Bound<'py, PyAny>,
         vdc: Option<&Bound<'py, PyAny>>,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let own = self.kind.drive().vdc.into_pyobject(py)?.into_any();
         let b = broadcast::<f64>(py, "float64", &[speed_rpm, vdc.unwrap_or(&own)])?;
         let (s, v) = (&b.columns[0], &b.columns[1]);
-        let motor = &self.kind;
+        let motor = &*self.at(magnet_temp_c, winding_temp_c)?;
         let r: Result<Vec<f64>, (usize, SolveError)> = py.detach(|| {
             (0..s.len())
                 .into_par_iter()
@@ -423,10 +475,17 @@ impl PyMotor {
         shaped(py, r.map_err(|(k, e)| element_error(k, e))?, &b.shape)
     }
 
-    /// MTPA currents `(id_a, iq_a)` (A) for `torque_nm` (ignores the voltage limit).
-    fn mtpa(&self, torque_nm: f64) -> PyResult<(f64, f64)> {
+    /// MTPA currents `(id_a, iq_a)` (A) for `torque_nm` (ignores the voltage limit), at the
+    /// magnet and winding temperatures (°C; `None`: the reference temperature).
+    #[pyo3(signature = (torque_nm, *, magnet_temp_c = None, winding_temp_c = None))]
+    fn mtpa(
+        &self,
+        torque_nm: f64,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
+    ) -> PyResult<(f64, f64)> {
         let t = finite("torque_nm", torque_nm)?;
-        self.kind
+        self.at(magnet_temp_c, winding_temp_c)?
             .mtpa(t)
             .ok_or_else(|| value_error(format!("{t} N·m is beyond the current limit")))
     }
@@ -434,23 +493,27 @@ impl PyMotor {
     /// MTPA with exact field weakening `(id_a, iq_a)` (A) for `torque_nm` at `speed_rpm` and
     /// `vdc` (default: the motor's): the least-current point within both limits — the
     /// baseline LMC is compared with. ValueError beyond the envelope.
-    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None))]
+    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None))]
     fn mtpa_field_weakening(
         &self,
         torque_nm: f64,
         speed_rpm: f64,
         vdc: Option<f64>,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
     ) -> PyResult<(f64, f64)> {
         let (t, s) = (
             finite("torque_nm", torque_nm)?,
             finite("speed_rpm", speed_rpm)?,
         );
         let v = finite("vdc", self.vdc_or_default(vdc))?;
-        self.kind.mtpa_field_weakening(t, s, v).ok_or_else(|| {
-            value_error(format!(
-                "{t} N·m at {s} rpm and {v} V is beyond the envelope"
-            ))
-        })
+        self.at(magnet_temp_c, winding_temp_c)?
+            .mtpa_field_weakening(t, s, v)
+            .ok_or_else(|| {
+                value_error(format!(
+                    "{t} N·m at {s} rpm and {v} V is beyond the envelope"
+                ))
+            })
     }
 
     /// Loss breakdown (W) at `(id_a, iq_a)` (A) and `speed_rpm` (eqs. 6–8).

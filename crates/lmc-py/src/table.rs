@@ -2,7 +2,7 @@
 use std::path::PathBuf;
 
 use lmc_core::TableLayout;
-use lmc_io::owned::OwnedAnyTable;
+use lmc_io::owned::{OwnedAnyTable, OwnedTableSet};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
@@ -16,14 +16,43 @@ use crate::results::{PyLookup, PyLookups};
 /// constant-parameter table, or a flux-map motor's ([`lmc_core::table::fluxmap`]).
 #[pyclass(name = "Table", module = "lmc._lmc", frozen)]
 pub struct PyTable {
+    /// The table (of a set: its working table at the reference magnet temperature).
     owned: Owned,
+    /// A set over magnet temperature, if the table is one.
+    set: Option<OwnedTableSet>,
 }
 
 use OwnedAnyTable as Owned;
 
+/// A temperature keyword: `None`, or a finite number (°C) — NaN and ±∞ are a `ValueError`.
+fn temperature(name: &str, value: Option<f64>) -> PyResult<Option<f64>> {
+    match value {
+        Some(v) if !v.is_finite() => Err(value_error(format!(
+            "`{name}` must be a finite temperature (°C), got {v}"
+        ))),
+        v => Ok(v),
+    }
+}
+
 impl PyTable {
-    fn lookup_one(&self, t: f32, s: f32, v: f32) -> lmc_core::Command {
-        self.owned.lookup(t, s, v)
+    fn of_set(set: OwnedTableSet) -> PyResult<Self> {
+        let (owned, _) = set.table_at(None).map_err(value_error)?;
+        Ok(PyTable {
+            owned,
+            set: Some(set),
+        })
+    }
+
+    /// `f(table, clamped)` with the table at `magnet_temp_c` (a set's working table; a single
+    /// table is itself at any temperature).
+    fn at<R>(&self, magnet_temp_c: Option<f64>, f: impl FnOnce(&Owned, bool) -> R) -> PyResult<R> {
+        match (&self.set, magnet_temp_c) {
+            (Some(set), Some(t)) => {
+                let (table, clamped) = set.table_at(Some(t as f32)).map_err(value_error)?;
+                Ok(f(&table, clamped))
+            }
+            _ => Ok(f(&self.owned, false)),
+        }
     }
 
     /// `(layout n_speed, n_torque, vdc, rpm_max, data bytes, tmax_nm, id_a)` of either kind.
@@ -66,52 +95,111 @@ impl PyTable {
     /// 64 × 32 for constant parameters; 48 × 24, with 48 equivalent speeds, for a flux map).
     /// For a flux map `n_speed` sets the interior and the flux-limit table's speeds alike;
     /// limits: constant 2..=128 × 2..=512, flux map 2..=256 each.
+    ///
+    /// `magnet_temps_c` (°C, strictly increasing, 2..=16 values within the motor's range)
+    /// makes a table set over magnet temperature: one table per temperature (winding at the
+    /// motor's `temp_ref_c`), blended at the measured magnet temperature as firmware does.
     #[staticmethod]
-    #[pyo3(signature = (motor, *, n_speed = None, n_torque = None))]
+    #[pyo3(signature = (motor, *, n_speed = None, n_torque = None, magnet_temps_c = None))]
     fn generate(
         py: Python<'_>,
         motor: PyRef<'_, PyMotor>,
         n_speed: Option<usize>,
         n_torque: Option<usize>,
+        magnet_temps_c: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let m = &motor.kind;
-        let owned = py
-            .detach(|| OwnedAnyTable::generate(m, n_speed, n_torque))
-            .map_err(io_error)?;
-        Ok(PyTable { owned })
+        match magnet_temps_c {
+            None => {
+                let owned = py
+                    .detach(|| OwnedAnyTable::generate(m, n_speed, n_torque))
+                    .map_err(io_error)?;
+                Ok(PyTable { owned, set: None })
+            }
+            Some(temps) => {
+                let set = py
+                    .detach(|| OwnedTableSet::generate(m, n_speed, n_torque, &temps))
+                    .map_err(io_error)?;
+                PyTable::of_set(set)
+            }
+        }
     }
 
     /// Current references for `torque_nm` at `speed_rpm` and DC-link voltage `vdc` — the
-    /// firmware's per-tick path. Never raises: invalid inputs are saturated and flagged.
-    fn lookup(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> PyLookup {
-        self.lookup_one(torque_nm as f32, speed_rpm as f32, vdc as f32)
-            .into()
+    /// firmware's per-tick path. Never raises for bad torque, speed or Vdc: they are
+    /// saturated and flagged. A table set looks up its blend at `magnet_temp_c` (°C; `None`:
+    /// the reference temperature; outside the set's range clamped and flagged
+    /// `TEMPERATURE_CLAMPED`); a single table is the same at every temperature. The per-tick
+    /// path does not use the winding temperature (`winding_temp_c` is checked, not used: its
+    /// effect on the optimum is measured in docs/results.md). NaN temperatures: ValueError.
+    #[pyo3(signature = (torque_nm, speed_rpm, vdc, magnet_temp_c = None, winding_temp_c = None))]
+    fn lookup(
+        &self,
+        torque_nm: f64,
+        speed_rpm: f64,
+        vdc: f64,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
+    ) -> PyResult<PyLookup> {
+        temperature("winding_temp_c", winding_temp_c)?;
+        let magnet = temperature("magnet_temp_c", magnet_temp_c)?;
+        self.at(magnet, |t, clamped| {
+            let mut c = t.lookup(torque_nm as f32, speed_rpm as f32, vdc as f32);
+            if clamped {
+                c.flags |= lmc_core::Flags::TEMPERATURE_CLAMPED;
+            }
+            c.into()
+        })
     }
 
     /// Vectorised `lookup` (float32, broadcasting like numpy, parallel without the GIL).
-    /// Never raises for bad values: they are saturated and flagged as on the firmware path.
+    /// Never raises for bad torque, speed or Vdc: they are saturated and flagged as on the
+    /// firmware path. `magnet_temp_c`: one temperature (°C) for every element.
+    #[pyo3(signature = (torque_nm, speed_rpm, vdc, magnet_temp_c = None, winding_temp_c = None))]
     fn lookup_many(
         &self,
         py: Python<'_>,
         torque_nm: &Bound<'_, PyAny>,
         speed_rpm: &Bound<'_, PyAny>,
         vdc: &Bound<'_, PyAny>,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
     ) -> PyResult<PyLookups> {
+        temperature("winding_temp_c", winding_temp_c)?;
+        let magnet = temperature("magnet_temp_c", magnet_temp_c)?;
         let b = broadcast::<f32>(py, "float32", &[torque_nm, speed_rpm, vdc])?;
         let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
-        let commands: Vec<lmc_core::Command> = py.detach(|| {
-            (0..t.len())
-                .into_par_iter()
-                .map(|k| self.lookup_one(t[k], s[k], v[k]))
-                .collect()
-        });
+        let commands = self.at(magnet, |table, clamped| {
+            py.detach(|| {
+                (0..t.len())
+                    .into_par_iter()
+                    .map(|k| {
+                        let mut c = table.lookup(t[k], s[k], v[k]);
+                        if clamped {
+                            c.flags |= lmc_core::Flags::TEMPERATURE_CLAMPED;
+                        }
+                        c
+                    })
+                    .collect::<Vec<lmc_core::Command>>()
+            })
+        })?;
         PyLookups::new(py, &commands, &b.shape)
     }
 
-    /// Write the binary firmware image (`table.bin`: format version 2 with the kind tag),
-    /// atomically.
+    /// The set's magnet temperatures (°C), or `None` for a single table.
+    #[getter]
+    fn magnet_temps_c(&self) -> Option<Vec<f32>> {
+        self.set.as_ref().map(|s| s.magnet_temps_c.clone())
+    }
+
+    /// Write the binary firmware image (`table.bin`: format version 2 with the kind tag; a
+    /// set: kind 2 with its slices), atomically.
     fn save(&self, path: PathBuf) -> PyResult<()> {
-        lmc_io::atomic::write_atomic(&path, &self.owned.image()).map_err(io_error)
+        let bytes = match &self.set {
+            Some(set) => set.image(),
+            None => self.owned.image(),
+        };
+        lmc_io::atomic::write_atomic(&path, &bytes).map_err(io_error)
     }
 
     /// Read and validate a binary image of either kind (magic, version and kind, size,
@@ -120,9 +208,16 @@ impl PyTable {
     fn load(path: PathBuf) -> PyResult<Self> {
         let bytes =
             std::fs::read(&path).map_err(|e| os_error(&path, format!("cannot read: {e}")))?;
-        let owned = OwnedAnyTable::from_image(&bytes)
-            .map_err(|e| value_error(format!("{}: {e}", path.display())))?;
-        Ok(PyTable { owned })
+        let bad = |e: lmc_core::image::ImageError| value_error(format!("{}: {e}", path.display()));
+        match lmc_core::image::version_and_kind(&bytes) {
+            Ok((_, lmc_core::image::Kind::Set)) => {
+                PyTable::of_set(OwnedTableSet::from_image(&bytes).map_err(bad)?)
+            }
+            _ => Ok(PyTable {
+                owned: OwnedAnyTable::from_image(&bytes).map_err(bad)?,
+                set: None,
+            }),
+        }
     }
 
     /// `"constant"` or `"flux-map"`.

@@ -29,6 +29,9 @@ pub enum Error {
     /// The report could not be drawn.
     #[error("{0}")]
     Report(String),
+    /// A command-line value is malformed (the message names the option).
+    #[error("{0}")]
+    Usage(String),
     /// The table layout or data was rejected by the core.
     #[error("table: {0}")]
     Table(#[from] lmc_core::TableError),

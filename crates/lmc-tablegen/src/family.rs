@@ -66,12 +66,15 @@ fn try_draw(rng: &mut impl Rng) -> Option<Motor> {
     let psi_m = rng.random_range(0.5..2.0) * i_max * ld;
     let vdc = log_uniform(rng, 48.0, 800.0);
     let mut p = MotorParams {
+        psi_m_temp_coeff: 0.0,
         ld,
         lq: ld * ratio,
         psi_m,
         c_fe: 0.0,
         gamma: rng.random_range(1.2..2.0),
         drive: DriveParams {
+            temp_ref_c: lmc_core::drive::DEFAULT_TEMP_REF_C,
+            rs_temp_coeff: lmc_core::drive::COPPER_RS_TEMP_COEFF,
             poles,
             rs: 1.0,
             i_max,

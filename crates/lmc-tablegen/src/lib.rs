@@ -31,6 +31,8 @@ pub mod generate;
 pub mod kkt;
 pub mod report;
 pub mod scan;
+pub mod temperature_check;
+pub mod tick_check;
 
 pub use error::Error;
 pub use lmc_core;

@@ -15,6 +15,7 @@ use crate::certificate::{Certificate, Verdict};
 use crate::efficiency::MapPoint;
 use crate::generate::Generated;
 use crate::scan::{ScanRow, ScanVerdict};
+use crate::temperature_check::TemperatureRow;
 
 /// Pixel size of each plot.
 const SIZE: (u32, u32) = (640, 420);
@@ -409,6 +410,7 @@ pub fn report_html(
     map: &[MapPoint],
     kkt: Option<&[Certificate]>,
     scan: Option<&[ScanRow]>,
+    temperatures: Option<&[TemperatureRow]>,
 ) -> Result<String, DrawError> {
     let mut figures: Vec<(String, String)> = vec![
         ("Envelope and regions".into(), envelope_svg(g)?),
@@ -504,7 +506,7 @@ pub fn report_html(
     }
     let name = escape(g.motor.name());
     Ok(format!(
-        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm; voltage limit {:.2} V = (1 − voltage_reserve {}) × modulation_limit {} × Vdc/√3.</p><h2>Motor</h2>{}<h2>Plots</h2>{body}</body></html>\n",
+        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm; voltage limit {:.2} V = (1 − voltage_reserve {}) × modulation_limit {} × Vdc/√3.</p><h2>Motor</h2>{}{}<h2>Plots</h2>{body}</body></html>\n",
         g.layout.n_speed,
         g.layout.n_torque,
         g.motor.drive().vdc,
@@ -513,5 +515,31 @@ pub fn report_html(
         g.motor.drive().voltage_reserve,
         g.motor.drive().modulation_limit,
         parameter_table(g),
+        temperatures.map(temperature_table).unwrap_or_default(),
     ))
+}
+
+/// The table set's section: per magnet temperature the envelope (maximum torque at five
+/// speeds) and the per-tick check of the set beside one table made at the reference
+/// temperature.
+fn temperature_table(rows: &[TemperatureRow]) -> String {
+    let mut s = String::from(
+        "<h2>Magnet temperature</h2><p>Per magnet temperature: the envelope at the table's Vdc, and random requests at 60–100 % Vdc through the set's working table (blended at that temperature, as firmware does) and through the one table made at the reference temperature, each judged on the motor at that temperature.</p><table><tr><th>magnet °C</th><th>Tmax (N·m) at 0, ¼, ½, ¾, 1 of rpm_max</th><th>set: torque error max</th><th>set: beyond voltage limit max</th><th>set: excess loss p99</th><th>one table: torque error max</th><th>one table: beyond voltage limit max</th></tr>",
+    );
+    for r in rows {
+        let env: Vec<String> = r.envelope.iter().map(|e| format!("{:.1}", e.1)).collect();
+        let _ = write!(
+            s,
+            "<tr><td>{:.1}{}</td><td>{}</td><td>{:.3} %</td><td>{:.3} %</td><td>{:.3} %</td><td>{:.2} %</td><td>{:.2} %</td></tr>",
+            r.magnet_temp_c,
+            if r.is_slice { "" } else { " (between slices)" },
+            env.join(", "),
+            100.0 * r.set.torque_error_max,
+            100.0 * r.set.voltage_excess_max,
+            100.0 * r.set.excess_quantile(0.99),
+            100.0 * r.single.torque_error_max,
+            100.0 * r.single.voltage_excess_max
+        );
+    }
+    s + "</table>"
 }

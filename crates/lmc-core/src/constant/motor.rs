@@ -6,6 +6,7 @@ use crate::drive::VoltageModel;
 use crate::error::{ParamError, ParamProblem};
 use crate::operating_point::LossBreakdown;
 use crate::params::{MotorParams, Param, Rule};
+use crate::temperature::{self, TemperatureError, Temperatures, Which};
 #[allow(unused_imports)]
 use num_traits::Float;
 
@@ -122,5 +123,29 @@ impl Motor {
     /// eqs. 6–8.
     pub fn loss(&self, id: f64, iq: f64, omega: f64) -> LossBreakdown {
         LossBreakdown::new(&self.p, id, iq, omega)
+    }
+}
+
+impl crate::temperature::AtTemperature for Motor {
+    type Model = Motor;
+
+    fn magnet_range_c(&self) -> (f64, f64) {
+        temperature::linear_range_c(self.p.psi_m_temp_coeff, self.p.drive.temp_ref_c)
+    }
+
+    /// `ψm(θm) = ψm·(1 + psi_m_temp_coeff·(θm − temp_ref_c))`, `rs(θw)` likewise
+    /// ([`crate::temperature`]); everything else unchanged. At `temp_ref_c` the same motor.
+    fn at_temperature(&self, t: Temperatures) -> Result<Motor, TemperatureError> {
+        let (p, d) = (&self.p, &self.p.drive);
+        let magnet = temperature::check(Which::Magnet, t.magnet_c, self.magnet_range_c())?;
+        let winding = temperature::check(
+            Which::Winding,
+            t.winding_c,
+            temperature::linear_range_c(d.rs_temp_coeff, d.temp_ref_c),
+        )?;
+        let mut hot = *p;
+        hot.psi_m *= temperature::linear_factor(p.psi_m_temp_coeff, magnet, d.temp_ref_c);
+        hot.drive.rs *= temperature::linear_factor(d.rs_temp_coeff, winding, d.temp_ref_c);
+        Ok(Motor { p: hot })
     }
 }

@@ -69,6 +69,10 @@ vocabulary! {
         ModulationLimit = "modulation_limit",
         /// Voltage reserve `voltage_reserve` of the current controller (default 0).
         VoltageReserve = "voltage_reserve",
+        /// Winding temperature `temp_ref_c` (°C) that `rs` is given at (default 20).
+        TempRefC = "temp_ref_c",
+        /// Relative change of `rs` per kelvin of winding temperature (1/K, default 0.00393).
+        RsTempCoeff = "rs_temp_coeff",
     }
 }
 
@@ -93,6 +97,8 @@ impl FluxMapParam {
             FluxMapParam::RpmMax | FluxMapParam::LossRefRpm => "rpm",
             FluxMapParam::CStr => "W/(A^2 (rad/s)^2)",
             FluxMapParam::CFe => "W/(Wb^2 (rad/s)^gamma)",
+            FluxMapParam::TempRefC => "degC",
+            FluxMapParam::RsTempCoeff => "1/K",
             _ => "",
         }
     }
@@ -118,6 +124,10 @@ impl FluxMapParam {
             FluxMapParam::VoltageReserve => {
                 "fraction of Vmax left to the current controller, 0 <= r < 0.5"
             }
+            FluxMapParam::TempRefC => "winding temperature rs is given at",
+            FluxMapParam::RsTempCoeff => {
+                "rs(T) = rs (1 + rs_temp_coeff (T_winding - temp_ref_c)); copper 0.00393"
+            }
         }
     }
 
@@ -129,6 +139,8 @@ impl FluxMapParam {
             FluxMapParam::EddyExponent | FluxMapParam::MagnetExponent => Some(2.0),
             FluxMapParam::ModulationLimit => Some(1.0),
             FluxMapParam::VoltageReserve => Some(0.0),
+            FluxMapParam::TempRefC => Some(crate::drive::DEFAULT_TEMP_REF_C),
+            FluxMapParam::RsTempCoeff => Some(crate::drive::COPPER_RS_TEMP_COEFF),
             _ => None,
         }
     }
@@ -140,6 +152,8 @@ impl FluxMapParam {
             FluxMapParam::CStr | FluxMapParam::CFe => Rule::NonNegative,
             FluxMapParam::ModulationLimit => crate::params::MODULATION_RULE,
             FluxMapParam::VoltageReserve => crate::params::RESERVE_RULE,
+            FluxMapParam::TempRefC => crate::params::TEMP_REF_RULE,
+            FluxMapParam::RsTempCoeff => crate::params::RS_COEFF_RULE,
             _ => Rule::Positive,
         }
     }
@@ -198,6 +212,8 @@ impl FluxMapParams {
             FluxMapParam::Gamma => steinmetz.map(|s| s.1),
             FluxMapParam::ModulationLimit => Some(d.modulation_limit),
             FluxMapParam::VoltageReserve => Some(d.voltage_reserve),
+            FluxMapParam::TempRefC => Some(d.temp_ref_c),
+            FluxMapParam::RsTempCoeff => Some(d.rs_temp_coeff),
         }
     }
 
@@ -264,6 +280,8 @@ impl FluxMapParams {
                 voltage_model,
                 modulation_limit: get(FluxMapParam::ModulationLimit)?,
                 voltage_reserve: get(FluxMapParam::VoltageReserve)?,
+                temp_ref_c: get(FluxMapParam::TempRefC)?,
+                rs_temp_coeff: get(FluxMapParam::RsTempCoeff)?,
             },
         })
     }

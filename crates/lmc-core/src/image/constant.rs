@@ -172,6 +172,11 @@ impl<'a> TableImage<'a> {
         Ok(image)
     }
 
+    /// The `k`-th stored value (`tmax_nm` then `id_a`; 0 beyond the end).
+    pub(crate) fn value(&self, k: usize) -> f32 {
+        get_f32(self.data, 4 * k)
+    }
+
     fn split(&self) -> (&'a [u8], &'a [u8]) {
         self.data.split_at(4 * self.header.layout.n_speed)
     }

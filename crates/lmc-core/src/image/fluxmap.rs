@@ -136,7 +136,8 @@ impl<'a> FluxImage<'a> {
         Ok(image)
     }
 
-    fn value(&self, k: usize) -> f32 {
+    /// The `k`-th stored value (the arrays in order; 0 beyond the end).
+    pub(crate) fn value(&self, k: usize) -> f32 {
         get_f32(self.data, 4 * k)
     }
 

@@ -26,9 +26,11 @@ use crate::table::fluxmap::FluxTableError;
 
 pub mod constant;
 pub mod fluxmap;
+pub mod set;
 
 pub use constant::{MotorRecord, TableImage, encode, image_len};
 pub use fluxmap::{FluxImage, encode_flux, flux_image_len};
+pub use set::{SetError, TableSet, encode_set, set_image_len};
 
 /// File magic.
 pub const MAGIC: [u8; 8] = *b"LMCTABLE";
@@ -46,6 +48,8 @@ pub enum Kind {
     Constant = 0,
     /// Flux-map table ([`crate::table::fluxmap`]).
     FluxMap = 1,
+    /// A table set over magnet temperature ([`set`]).
+    Set = 2,
 }
 
 impl Kind {
@@ -53,6 +57,7 @@ impl Kind {
         match tag {
             0 => Some(Kind::Constant),
             1 => Some(Kind::FluxMap),
+            2 => Some(Kind::Set),
             _ => None,
         }
     }
@@ -98,6 +103,8 @@ pub enum ImageError {
     Table(TableError),
     /// A flux-map table rejected the data.
     FluxTable(FluxTableError),
+    /// A table set is malformed, or was used without a temperature.
+    Set(SetError),
 }
 
 impl fmt::Display for ImageError {
@@ -122,6 +129,7 @@ impl fmt::Display for ImageError {
                 "table image data are not 4-byte aligned; copy them into an aligned buffer",
             ),
             ImageError::Table(e) => write!(f, "table image: {e}"),
+            ImageError::Set(e) => write!(f, "table set: {e}"),
             ImageError::FluxTable(e) => write!(f, "table image: {e}"),
         }
     }
@@ -141,13 +149,17 @@ impl From<FluxTableError> for ImageError {
     }
 }
 
-/// A validated image of either kind, borrowing its bytes.
+/// A validated image of either kind, borrowing its bytes (no allocator: a set's slice list
+/// is held inline, so that variant is the largest).
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 pub enum AnyImage<'a> {
     /// A constant-parameter table.
     Constant(TableImage<'a>),
     /// A flux-map table.
     FluxMap(FluxImage<'a>),
+    /// A table set over magnet temperature.
+    Set(TableSet<'a>),
 }
 
 impl<'a> AnyImage<'a> {
@@ -157,6 +169,7 @@ impl<'a> AnyImage<'a> {
         match self {
             AnyImage::Constant(i) => i.table().map(AnyTable::Constant),
             AnyImage::FluxMap(i) => i.table().map(AnyTable::FluxMap),
+            AnyImage::Set(_) => Err(SetError::NeedsTemperature.into()),
         }
     }
 }
@@ -167,6 +180,7 @@ pub fn parse(bytes: &[u8]) -> Result<AnyImage<'_>, ImageError> {
     match version_and_kind(bytes)? {
         (_, Kind::Constant) => TableImage::parse(bytes).map(AnyImage::Constant),
         (_, Kind::FluxMap) => FluxImage::parse(bytes).map(AnyImage::FluxMap),
+        (_, Kind::Set) => TableSet::parse(bytes).map(AnyImage::Set),
     }
 }
 
@@ -258,6 +272,13 @@ pub(crate) fn end_frame<'v>(
     for (k, v) in values.enumerate() {
         put_f32(out, header_bytes + 4 * k, *v);
     }
+    let len = out.len();
+    let crc = CRC32.checksum(&out[..len - 4]);
+    put_u32(out, len - 4, crc);
+}
+
+/// Write the CRC trailer of the image `out` (every byte before the last four).
+pub(crate) fn end_frame_bytes(out: &mut [u8]) {
     let len = out.len();
     let crc = CRC32.checksum(&out[..len - 4]);
     put_u32(out, len - 4, crc);

@@ -162,6 +162,8 @@ pub struct FluxTable<'a> {
     id_fw_a: &'a [f32],
     iq_fw_a: &'a [f32],
     psi: &'a [f32],
+    /// Flags every lookup carries ([`FluxTable::with_flags`]).
+    extra_flags: Flags,
 }
 
 /// `(cell, fraction)` of axis position `pos` (in node spacings, any sign or NaN) on an axis of
@@ -318,7 +320,20 @@ impl<'a> FluxTable<'a> {
             id_fw_a,
             iq_fw_a,
             psi,
+            extra_flags: Flags::empty(),
         })
+    }
+
+    /// The same table, every lookup of which also carries `flags` (a set's blend outside its
+    /// temperature range: [`Flags::TEMPERATURE_CLAMPED`]).
+    pub fn with_flags(mut self, flags: Flags) -> Self {
+        self.extra_flags = flags;
+        self
+    }
+
+    /// The flags every lookup carries ([`Self::with_flags`]; empty for a plain table).
+    pub fn carried_flags(&self) -> Flags {
+        self.extra_flags
     }
 
     /// The header.
@@ -329,6 +344,19 @@ impl<'a> FluxTable<'a> {
     /// Maximum torque (N·m) at each speed node of the interior table.
     pub fn tmax_nm(&self) -> &'a [f32] {
         self.tmax_nm
+    }
+
+    /// The arrays, in the order of [`ARRAY_NAMES`].
+    pub fn arrays(&self) -> [&'a [f32]; N_ARRAYS] {
+        [
+            self.tmax_nm,
+            self.id_a,
+            self.iq_a,
+            self.tenv_nm,
+            self.id_fw_a,
+            self.iq_fw_a,
+            self.psi,
+        ]
     }
 
     /// `(ψd, ψq, ∂ψd/∂id, ∂ψd/∂iq, ∂ψq/∂id, ∂ψq/∂iq)` at `(id, iq)` from the flux grid.
@@ -402,6 +430,7 @@ impl<'a> FluxTable<'a> {
         let h = &self.h;
         let l = h.layout;
         let (torque, speed, vdc, mut flags) = sanitise(torque_nm, speed_rpm, vdc, h.rpm_max);
+        flags |= self.extra_flags;
         let sign = if torque < 0.0 { -1.0 } else { 1.0 };
         let t = torque.abs();
         let omega = speed * h.rad_s_per_rpm;
@@ -582,9 +611,18 @@ impl<'a> FluxTable<'a> {
             }
             let did = -(r1 * p_q - r2 * t_q) / det;
             let diq = -(t_d * r2 - p_d * r1) / det;
-            if !(did.abs() <= max_step && diq.abs() <= max_step) {
-                break;
+            // A long step (near the corner of the limits the table's point may be 10 % of
+            // Imax off) is shortened to MAX_STEP·Imax along its direction: damped Newton.
+            let long = did.abs().max(diq.abs());
+            if !(long <= max_step) && !(long > max_step) {
+                break; // NaN
             }
+            let shrink = if long > max_step {
+                max_step / long
+            } else {
+                1.0
+            };
+            let (did, diq) = (did * shrink, diq * shrink);
             let id_next = *id + did;
             let id_next = if id_next >= 0.0 {
                 0.0

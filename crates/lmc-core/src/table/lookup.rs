@@ -52,6 +52,9 @@ bitflags! {
         const UNREACHABLE = 1 << 7;
         /// The corrections did not land inside both limits; the envelope point was used.
         const FALLBACK = 1 << 8;
+        /// The table is a set's blend at a magnet temperature outside the set's range (or
+        /// NaN): the nearest slice was used ([`crate::image::set`]).
+        const TEMPERATURE_CLAMPED = 1 << 9;
     }
 }
 
@@ -121,6 +124,8 @@ pub struct Table<'a> {
     mtpa_circle: (f32, f32),
     /// Start points of the per-tick ellipse intersection.
     ellipse_start: EllipseStartGrid,
+    /// Flags every lookup carries ([`Table::with_flags`]).
+    extra_flags: Flags,
 }
 
 impl<'a> Table<'a> {
@@ -185,7 +190,20 @@ impl<'a> Table<'a> {
             limits,
             mtpa_circle: mtpa_on_circle(&limits, limits.i_max),
             ellipse_start: EllipseStartGrid::new(&m),
+            extra_flags: Flags::empty(),
         })
+    }
+
+    /// The same table, every lookup of which also carries `flags` (a set's blend outside its
+    /// temperature range: [`Flags::TEMPERATURE_CLAMPED`]).
+    pub fn with_flags(mut self, flags: Flags) -> Self {
+        self.extra_flags = flags;
+        self
+    }
+
+    /// The flags every lookup carries ([`Self::with_flags`]; empty for a plain table).
+    pub fn carried_flags(&self) -> Flags {
+        self.extra_flags
     }
 
     /// The header.
@@ -235,7 +253,7 @@ impl<'a> Table<'a> {
     pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
         let h = &self.header;
         let m = &h.machine;
-        let mut flags = Flags::empty();
+        let mut flags = self.extra_flags;
         let mut torque = torque_nm;
         if !torque.is_finite() {
             flags |= Flags::TORQUE_INVALID;

@@ -125,20 +125,30 @@ def optimal_vs_torque(motor: Motor, speeds_rpm: Sequence[float] = (1000, 3000, 6
     return ax
 
 
-def efficiency_map(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, ax=None):
-    """Fig. 12: motor efficiency P_shaft/(P_shaft + loss) under loss-minimizing control over
-    the envelope."""
-    ax = _axes(ax)
+def efficiency_map_data(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None):
+    """The efficiency map's numbers: ``(speeds_rpm, torques_nm, efficiency, tmax_nm)`` —
+    efficiency P_shaft/(P_shaft + loss) under loss-minimizing control, NaN beyond the
+    envelope — at the magnet and winding temperatures (°C; None: the reference temperature)."""
+    temps = dict(magnet_temp_c=magnet_temp_c, winding_temp_c=winding_temp_c)
     speeds = np.linspace(motor.rpm_max / n_speed, motor.rpm_max, n_speed)
-    tpeak = motor.max_torque(0.0, vdc)
+    tpeak = motor.max_torque(0.0, vdc, **temps)
     torques = np.linspace(tpeak / n_torque, tpeak, n_torque)
     S, T = np.meshgrid(speeds, torques)
-    tmax = motor.max_torques(speeds, vdc)
+    tmax = motor.max_torques(speeds, vdc, **temps)
     inside = T <= tmax[None, :]
     eff = np.full(S.shape, np.nan)
-    r = motor.optimal_currents(T[inside], S[inside], vdc)
+    r = motor.optimal_currents(T[inside], S[inside], vdc, **temps)
     p = T[inside] * S[inside] * np.pi / 30
     eff[inside] = p / (p + r.loss_w)
+    return speeds, torques, eff, tmax
+
+
+def efficiency_map(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, ax=None, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None):
+    """Fig. 12: motor efficiency P_shaft/(P_shaft + loss) under loss-minimizing control over
+    the envelope, at the magnet and winding temperatures (°C; None: the reference)."""
+    ax = _axes(ax)
+    speeds, torques, eff, tmax = efficiency_map_data(motor, vdc, n_speed, n_torque, magnet_temp_c=magnet_temp_c, winding_temp_c=winding_temp_c)
+    S, T = np.meshgrid(speeds, torques)
     cs = ax.contourf(S, T, 100 * eff, levels=[50, 70, 80, 85, 88, 90, 92, 94, 95, 96, 97, 98, 99], cmap="viridis")
     ax.plot(speeds, tmax, "k", lw=1)
     ax.figure.colorbar(cs, ax=ax, label="efficiency (%)")
@@ -263,7 +273,7 @@ def loss_difference_map(motor: Motor, vdc: Optional[float] = None, n_speed: int 
     return ax
 
 
-__all__ = ["current_plane", "excursion", "flux_map_surfaces", "loss_difference_map", "loss_vs_id", "torque_steps", "efficiency_map", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]
+__all__ = ["current_plane", "excursion", "flux_map_surfaces", "loss_difference_map", "loss_vs_id", "torque_steps", "efficiency_map", "efficiency_map_data", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]
 
 
 def sweep_savings(frame, baseline: str = "mtpa", strategy: str = "lmc", ax=None):

@@ -45,6 +45,7 @@ pub use step::{PlantStep, expm2, expm2_reference, speed_moved, zero_order_hold};
 
 /// The electrical state of a motor of either kind.
 #[derive(Debug)]
+#[allow(clippy::large_enum_variant)] // one plant per simulation: boxing buys nothing
 pub enum Plant {
     /// Constant parameters, exact.
     Linear(LinearPlant),

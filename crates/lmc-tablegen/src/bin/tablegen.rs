@@ -101,9 +101,82 @@ struct GenerateArgs {
     /// loss saved against MTPA and the cross-checks (self-contained, no JavaScript).
     #[arg(long)]
     report: bool,
+    /// Magnet temperatures (°C, comma-separated, strictly increasing) of a table set over
+    /// magnet temperature, e.g. `-40,20,80,150` [default: that for a constant motor with a
+    /// `psi_m_temp_coeff`, the maps' temperatures for maps at several temperatures; else one
+    /// table]. `none`: one table.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    magnet_temps: Option<String>,
+    /// Requests per temperature of the per-tick check (random, at 60–100 % Vdc).
+    #[arg(long, default_value_t = 400)]
+    tick_requests: usize,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+}
+
+/// How far (relative) a per-tick command may lie beyond the current or voltage limit of the
+/// model before `tablegen` refuses the table (exit 2). The constant-parameter lookup lands
+/// inside by construction; the flux-map lookup works on the table's own flux grid, whose
+/// difference from the motor's map is the budget here.
+const TICK_LIMIT_TOLERANCE: f64 = 0.01;
+
+/// The magnet temperatures of the table set to make, if any.
+fn magnet_temps(arg: Option<&str>, motor: &AnyMotor) -> Result<Option<Vec<f64>>, Error> {
+    match arg {
+        Some("none") => Ok(None),
+        Some(list) => list
+            .split(',')
+            .map(|t| {
+                t.trim().parse::<f64>().map_err(|_| {
+                    Error::Usage(format!("--magnet-temps: `{t}` is not a temperature (°C)"))
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Some),
+        None => Ok(match motor {
+            AnyMotor::Constant(m) if m.motor.params().psi_m_temp_coeff != 0.0 => {
+                Some(vec![-40.0, 20.0, 80.0, 150.0])
+            }
+            AnyMotor::FluxMap(m) => m
+                .temperature_maps
+                .as_ref()
+                .map(|t| t.maps().iter().map(|m| m.magnet_temp_c).collect()),
+            AnyMotor::Constant(_) => None,
+        }),
+    }
+}
+
+/// Print the per-tick check of the single table; `true` if it passed.
+fn report_tick(stats: &lmc_tablegen::tick_check::TickStats) -> bool {
+    let ok = stats.within_limits(TICK_LIMIT_TOLERANCE);
+    println!(
+        "per-tick check (the table.bin lookup vs the exact optimum, random requests at 60-100 % Vdc): {}; limit tolerance {} %: {}",
+        stats.summary(),
+        100.0 * TICK_LIMIT_TOLERANCE,
+        if ok { "PASS" } else { "FAIL" }
+    );
+    ok
+}
+
+/// Print the per-temperature check of a set; `true` if every row passed.
+fn report_temperatures(rows: &[lmc_tablegen::temperature_check::TemperatureRow]) -> bool {
+    let mut ok = true;
+    for r in rows {
+        let pass = r.set.within_limits(TICK_LIMIT_TOLERANCE);
+        ok &= pass;
+        println!(
+            "magnet {:>6.1} °C{}: Tmax(0 rpm) {:.1} N·m; set: {}: {}; one table at the reference temperature: torque error max {:.2} %, beyond the voltage limit max {:.2} %",
+            r.magnet_temp_c,
+            if r.is_slice { " (slice)" } else { " (blend)" },
+            r.envelope[0].1,
+            r.set.summary(),
+            if pass { "PASS" } else { "FAIL" },
+            100.0 * r.single.torque_error_max,
+            100.0 * r.single.voltage_excess_max
+        );
+    }
+    ok
 }
 
 #[derive(Args, Debug)]
@@ -268,6 +341,37 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     if checks.scan.as_deref().is_some_and(|r| !report_scan(r)) {
         failed.push("scan");
     }
+    let temps = magnet_temps(args.magnet_temps.as_deref(), &motor)?;
+    let requests = lmc_tablegen::tick_check::random_requests(&motor, args.tick_requests, 2009);
+    let tick =
+        lmc_tablegen::tick_check::judge(&motor, &requests, |a, b, c| g.table.lookup(a, b, c));
+    if !report_tick(&tick) {
+        failed.push("per-tick");
+    }
+    let set = match &temps {
+        Some(t) => Some(lmc_tablegen::lmc_io::owned::OwnedTableSet::generate(
+            &motor,
+            args.n_speed,
+            args.n_torque,
+            t,
+        )?),
+        None => None,
+    };
+    let temperature_rows = match &set {
+        Some(set) => {
+            let rows = lmc_tablegen::temperature_check::temperature_rows(
+                &motor,
+                set,
+                &g.table,
+                args.tick_requests,
+            )?;
+            if !report_temperatures(&rows) {
+                failed.push("per-tick at temperature");
+            }
+            Some(rows)
+        }
+        None => None,
+    };
     let map = efficiency_map(&motor, args.map_n_speed, args.map_n_torque)?;
     if checks.kkt.is_some() || checks.scan.is_some() {
         write_atomic(
@@ -283,29 +387,46 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
         );
         return Ok(ExitCode::from(2));
     }
-    let mut files = vec![
-        (
-            "table.csv".to_string(),
-            export::table_csv(&g.points, motor.vmax(motor.drive().vdc)),
-        ),
-        ("table.bin".to_string(), g.table.image()),
-        (
-            "table.rs".to_string(),
-            export::rust_source(motor.name(), &g.table).into_bytes(),
-        ),
-        (
-            "table.h".to_string(),
-            export::c_header(motor.name(), &g.table).into_bytes(),
-        ),
-        (
-            "table.c".to_string(),
-            export::c_source(motor.name(), &g.table).into_bytes(),
-        ),
-        (
-            "efficiency_map.csv".to_string(),
-            export::efficiency_csv(&map),
-        ),
-    ];
+    let mut files = vec![(
+        "table.csv".to_string(),
+        export::table_csv(&g.points, motor.vmax(motor.drive().vdc)),
+    )];
+    files.extend(match &set {
+        None => [
+            ("table.bin".to_string(), g.table.image()),
+            (
+                "table.rs".to_string(),
+                export::rust_source(motor.name(), &g.table).into_bytes(),
+            ),
+            (
+                "table.h".to_string(),
+                export::c_header(motor.name(), &g.table).into_bytes(),
+            ),
+            (
+                "table.c".to_string(),
+                export::c_source(motor.name(), &g.table).into_bytes(),
+            ),
+        ],
+        Some(set) => [
+            ("table.bin".to_string(), set.image()),
+            (
+                "table.rs".to_string(),
+                export::set_rust_source(motor.name(), set).into_bytes(),
+            ),
+            (
+                "table.h".to_string(),
+                export::set_c_header(motor.name(), set).into_bytes(),
+            ),
+            (
+                "table.c".to_string(),
+                export::set_c_source(motor.name(), set).into_bytes(),
+            ),
+        ],
+    });
+    files.extend([(
+        "efficiency_map.csv".to_string(),
+        export::efficiency_csv(&map),
+    )]);
     files.extend(
         motor
             .files("motor.toml")
@@ -313,8 +434,14 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
             .map(|(n, t)| (n, t.into_bytes())),
     );
     if args.report {
-        let html = report::report_html(&g, &map, checks.kkt.as_deref(), checks.scan.as_deref())
-            .map_err(|e| Error::Report(e.to_string()))?;
+        let html = report::report_html(
+            &g,
+            &map,
+            checks.kkt.as_deref(),
+            checks.scan.as_deref(),
+            temperature_rows.as_deref(),
+        )
+        .map_err(|e| Error::Report(e.to_string()))?;
         files.push(("report.html".to_string(), html.into_bytes()));
     }
     for (name, bytes) in &files {
@@ -322,6 +449,15 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     }
     let names: Vec<&str> = files.iter().map(|f| f.0.as_str()).collect();
     summary(&g, &out, &names, [t_gen, t_check, start.elapsed()]);
+    if let Some(set) = &set {
+        println!(
+            "table set over magnet temperature: {} slices at {:?} °C (reference {} °C); table.bin {} bytes (the single table above is the reference temperature's)",
+            set.magnet_temps_c.len(),
+            set.magnet_temps_c,
+            set.reference_temp_c,
+            set.image().len()
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 

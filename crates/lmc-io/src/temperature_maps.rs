@@ -1,0 +1,100 @@
+//! Flux maps at two or more magnet temperatures on one current grid (a flux-map motor file's
+//! `[[flux_maps]]`), interpolated linearly in temperature between the two that bracket it
+//! ([`lmc_core::temperature`]).
+use std::path::PathBuf;
+
+use lmc_core::temperature::{self, TemperatureError, Which};
+
+use crate::{Error, OwnedFluxMap};
+
+/// One map and the magnet temperature it holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TemperatureMap {
+    /// Magnet temperature (°C).
+    pub magnet_temp_c: f64,
+    /// The CSV it was read from.
+    pub path: PathBuf,
+    /// The map.
+    pub map: OwnedFluxMap,
+}
+
+/// Maps at strictly increasing magnet temperatures, all on one grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TemperatureMaps {
+    maps: Vec<TemperatureMap>,
+}
+
+impl TemperatureMaps {
+    /// Check and wrap `maps` (in the file's order): at least two, temperatures finite and
+    /// strictly increasing, every map on the first one's grid with its columns. `file` names
+    /// the motor file in errors; a map on another grid is an error naming that map's file.
+    pub fn new(maps: Vec<TemperatureMap>, file: &std::path::Path) -> Result<Self, Error> {
+        let bad = |message: String| Error::MotorFile {
+            path: file.to_path_buf(),
+            message,
+        };
+        if maps.len() < 2 {
+            return Err(bad(format!(
+                "`[[flux_maps]]` needs maps at two or more magnet temperatures (got {}); one map: `flux_map = \"file.csv\"`",
+                maps.len()
+            )));
+        }
+        for pair in maps.windows(2) {
+            let (a, b) = (pair[0].magnet_temp_c, pair[1].magnet_temp_c);
+            if !(a.is_finite() && b.is_finite() && a < b) {
+                return Err(bad(format!(
+                    "`[[flux_maps]]` magnet temperatures must be finite and strictly increasing (got {a} then {b} °C)"
+                )));
+            }
+        }
+        let first = &maps[0];
+        if let Some(other) = maps[1..].iter().find(|m| !m.map.same_grid(&first.map)) {
+            return Err(Error::FluxMapFile {
+                path: other.path.clone(),
+                message: format!(
+                    "this map's current grid or columns differ from {}'s: maps at several magnet temperatures need one grid",
+                    first.path.display()
+                ),
+            });
+        }
+        Ok(TemperatureMaps { maps })
+    }
+
+    /// The maps, coldest first.
+    pub fn maps(&self) -> &[TemperatureMap] {
+        &self.maps
+    }
+
+    /// The magnet temperatures the maps cover (°C).
+    pub fn range_c(&self) -> (f64, f64) {
+        let n = self.maps.len();
+        (self.maps[0].magnet_temp_c, self.maps[n - 1].magnet_temp_c)
+    }
+
+    /// The map at `magnet_temp_c`: linear in temperature between the two maps that bracket
+    /// it; an error outside the maps' range.
+    pub fn at(&self, magnet_temp_c: f64) -> Result<OwnedFluxMap, TemperatureError> {
+        let t = temperature::check(Which::Magnet, magnet_temp_c, self.range_c())?;
+        let k = self.maps[1..]
+            .iter()
+            .position(|m| t <= m.magnet_temp_c)
+            .unwrap_or(self.maps.len() - 2);
+        let (a, b) = (&self.maps[k], &self.maps[k + 1]);
+        let w = (t - a.magnet_temp_c) / (b.magnet_temp_c - a.magnet_temp_c);
+        Ok(a.map.blend(&b.map, w))
+    }
+
+    /// The map at `magnet_temp_c` clamped into the maps' range.
+    pub fn at_clamped(&self, magnet_temp_c: f64) -> OwnedFluxMap {
+        let (lo, hi) = self.range_c();
+        let t = if magnet_temp_c.is_finite() {
+            magnet_temp_c.clamp(lo, hi)
+        } else {
+            lo
+        };
+        match self.at(t) {
+            Ok(m) => m,
+            Err(_) => self.maps[0].map.clone(),
+        }
+    }
+}

@@ -1,0 +1,313 @@
+//! Tables over magnet temperature, judged on the model at the actual temperatures: random
+//! requests at Vdc 60–100 %, magnet −40…150 °C (constant kind) or anywhere in the maps' range
+//! (flux-map kind, between maps included), winding −40…180 °C, through the set's blended
+//! working table (what firmware runs) against the exact optimum at those temperatures — and,
+//! beside it, through one table made at the reference temperature.
+//!
+//! `cargo test --release -p lmc-tablegen --test temperature -- --nocapture` prints the numbers
+//! (docs/results.md, "Temperature").
+use std::path::Path;
+use std::sync::Arc;
+
+use lmc_core::drive::{COPPER_RS_TEMP_COEFF, DEFAULT_TEMP_REF_C};
+use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
+use lmc_core::{DriveParams, MachineModel, Motor, Temperatures, VoltageModel};
+use lmc_io::owned::{OwnedAnyTable, OwnedTableSet};
+use lmc_io::temperature_maps::{TemperatureMap, TemperatureMaps};
+use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};
+use lmc_tablegen::tick_check::{TickStats, judge, random_requests};
+use rand::{Rng, SeedableRng, rngs::StdRng};
+
+const SET_TEMPS_C: [f64; 4] = [-40.0, 20.0, 80.0, 150.0];
+
+/// A family motor with NdFeB-like ψm and copper rs coefficients, its top speed (finite-speed
+/// machines) above `rpm_max` even with the cold magnets of −40 °C.
+fn temperature_motor(rng: &mut StdRng) -> Motor {
+    loop {
+        let mut p = *lmc_tablegen::family::draw(rng).params();
+        p.psi_m_temp_coeff = rng.random_range(-0.0012..-0.0009);
+        p.drive.rs_temp_coeff = COPPER_RS_TEMP_COEFF;
+        let cold = p.psi_m * (1.0 + p.psi_m_temp_coeff * (-40.0 - DEFAULT_TEMP_REF_C));
+        let excess = cold - p.ld * p.drive.i_max;
+        if excess > 0.0 {
+            let per_rpm = lmc_core::conventions::electrical_rad_s_per_rpm(p.drive.poles);
+            let top = p.drive.vmax(p.drive.vdc) / excess / per_rpm;
+            p.drive.rpm_max = p.drive.rpm_max.min(0.9 * top);
+        }
+        if let Ok(m) = Motor::new(p) {
+            return m;
+        }
+    }
+}
+
+/// Requests on the machine at `t`, and the stats of the set's blend and of `single` there.
+fn judge_at(
+    motor: &AnyMotor,
+    t: Temperatures,
+    set: &OwnedTableSet,
+    single: &OwnedAnyTable,
+    seed: u64,
+    n: usize,
+) -> (TickStats, TickStats) {
+    let hot = motor.at_temperature(t).unwrap();
+    let requests = random_requests(&hot, n, seed);
+    let (blend, _) = set.table_at(Some(t.magnet_c as f32)).unwrap();
+    (
+        judge(&hot, &requests, |a, b, c| blend.lookup(a, b, c)),
+        judge(&hot, &requests, |a, b, c| single.lookup(a, b, c)),
+    )
+}
+
+fn report(what: &str, set: &TickStats, single: &TickStats) {
+    println!("{what}, the set's blend: {}", set.summary());
+    println!(
+        "{what}, one table at the reference temperature: {}",
+        single.summary()
+    );
+}
+
+#[test]
+fn a_constant_family_over_temperature_meets_the_targets_where_one_table_does_not() {
+    let mut rng = StdRng::seed_from_u64(2026);
+    let (mut set_stats, mut single_stats) = (TickStats::default(), TickStats::default());
+    let (mut finite, mut infinite) = (0, 0);
+    for k in 0..16 {
+        let motor = temperature_motor(&mut rng);
+        let p = motor.params();
+        if p.psi_m > p.ld * p.drive.i_max {
+            finite += 1
+        } else {
+            infinite += 1
+        }
+        let any = AnyMotor::from(motor);
+        let set = OwnedTableSet::generate(&any, None, None, &SET_TEMPS_C).unwrap();
+        let single = OwnedAnyTable::generate(&any, None, None).unwrap();
+        for j in 0..8 {
+            let t = Temperatures {
+                magnet_c: rng.random_range(-40.0..=150.0),
+                winding_c: rng.random_range(-40.0..=180.0),
+            };
+            let (a, b) = judge_at(&any, t, &set, &single, 100 * k + j, 25);
+            set_stats.add(a);
+            single_stats.add(b);
+        }
+    }
+    println!(
+        "16 constant motors ({finite} finite-speed, {infinite} infinite-speed), tables at {SET_TEMPS_C:?} °C"
+    );
+    report("constant family", &set_stats, &single_stats);
+    assert!(set_stats.n > 2000);
+    assert!(
+        set_stats.torque_error_max <= 0.005,
+        "{}",
+        set_stats.summary()
+    );
+    assert!(set_stats.within_limits(1e-5), "{}", set_stats.summary());
+    assert!(
+        set_stats.excess_quantile(0.5) <= 0.002,
+        "{}",
+        set_stats.summary()
+    );
+    assert!(
+        set_stats.excess_quantile(0.99) <= 0.02,
+        "{}",
+        set_stats.summary()
+    );
+    // What the set is for: one table misses the torque by percent somewhere in the range.
+    assert!(
+        single_stats.torque_error_max > 0.02,
+        "{}",
+        single_stats.summary()
+    );
+}
+
+/// A saturated IPMSM from a co-energy (as lmc-core's flux-map tests) whose magnet flux
+/// follows the temperature linearly: `ψd = ψm(θ) + Ld·id − α·Ld·id²/I0 − ½κ(Ld/I0)·iq²`,
+/// `ψq = Lq·iq − β·Lq·iq³/I0² − κ(Ld/I0)·id·iq`.
+struct Saturated {
+    psi_m: f64,
+    psi_coeff: f64,
+    ld: f64,
+    lq: f64,
+    i0: f64,
+}
+
+impl Saturated {
+    fn flux(&self, id: f64, iq: f64, magnet_c: f64) -> (f64, f64) {
+        let (a, b, k) = (0.15, 0.2, 0.3);
+        let psi_m = self.psi_m * (1.0 + self.psi_coeff * (magnet_c - DEFAULT_TEMP_REF_C));
+        let psi_d = psi_m + self.ld * id
+            - a * self.ld * id * id / self.i0
+            - 0.5 * k * self.ld / self.i0 * iq * iq;
+        let psi_q = self.lq * iq
+            - b * self.lq * iq.powi(3) / (self.i0 * self.i0)
+            - k * self.ld / self.i0 * id * iq;
+        (psi_d, psi_q)
+    }
+
+    /// The map at `magnet_c` on an `n × n` grid covering the current circle.
+    fn map(&self, magnet_c: f64, n: usize, i_max: f64) -> OwnedFluxMap {
+        let id_a: Vec<f64> = (0..n)
+            .map(|k| -i_max + i_max * k as f64 / (n - 1) as f64)
+            .collect();
+        let iq_a: Vec<f64> = (0..n)
+            .map(|k| -i_max + 2.0 * i_max * k as f64 / (n - 1) as f64)
+            .collect();
+        let (mut psi_d_wb, mut psi_q_wb) = (Vec::new(), Vec::new());
+        for &q in &iq_a {
+            for &d in &id_a {
+                let (a, b) = self.flux(d, q, magnet_c);
+                psi_d_wb.push(a);
+                psi_q_wb.push(b);
+            }
+        }
+        OwnedFluxMap {
+            id_a,
+            iq_a,
+            psi_d_wb,
+            psi_q_wb,
+            torque_nm: None,
+            losses_w: Default::default(),
+            mirrored: false,
+        }
+    }
+}
+
+fn flux_params(i_max: f64, rpm_max: f64) -> FluxMapParams {
+    FluxMapParams {
+        iron: IronLoss::Steinmetz {
+            c_fe: 1.5,
+            gamma: 1.6,
+        },
+        drive: DriveParams {
+            poles: 8,
+            rs: 9.5e-3,
+            i_max,
+            vdc: 240.0,
+            rpm_max,
+            c_str: 3e-8,
+            voltage_model: VoltageModel::NoOhmicDrop,
+            modulation_limit: 1.0,
+            voltage_reserve: 0.0,
+            temp_ref_c: DEFAULT_TEMP_REF_C,
+            rs_temp_coeff: COPPER_RS_TEMP_COEFF,
+        },
+    }
+}
+
+#[test]
+fn saturated_machines_with_maps_at_three_temperatures_are_judged_on_their_truth() {
+    let path = Path::new("<test>");
+    let maps_c = [-20.0, 60.0, 140.0];
+    // ψm/Ld = 197 A: inside the 400 A circle (infinite speed, deep field weakening), outside
+    // the 150 A one (finite speed).
+    let machines = [(400.0, 9000.0), (150.0, 3000.0)];
+    let mut rng = StdRng::seed_from_u64(7);
+    let (mut set_stats, mut single_stats) = (TickStats::default(), TickStats::default());
+    for (i_max, rpm_max) in machines {
+        let m = Saturated {
+            psi_m: 0.074,
+            psi_coeff: -0.0011,
+            ld: 375e-6,
+            lq: 835e-6,
+            i0: 400.0,
+        };
+        let params = flux_params(i_max, rpm_max);
+        let maps = maps_c
+            .iter()
+            .map(|&t| TemperatureMap {
+                magnet_temp_c: t,
+                path: path.join(format!("{t}.csv")),
+                map: m.map(t, 25, i_max),
+            })
+            .collect();
+        let motor = NamedFluxMapMotor::with_temperature_maps(
+            "sat".into(),
+            TemperatureMaps::new(maps, path).unwrap(),
+            params,
+        )
+        .unwrap();
+        let motor = AnyMotor::FluxMap(Arc::new(motor));
+        let set = OwnedTableSet::generate(&motor, None, None, &[-20.0, 20.0, 60.0, 100.0, 140.0])
+            .unwrap();
+        let single = OwnedAnyTable::generate(&motor, None, None).unwrap();
+        for j in 0..6 {
+            let t = Temperatures {
+                magnet_c: rng.random_range(-20.0..=140.0),
+                winding_c: rng.random_range(-40.0..=180.0),
+            };
+            // The truth: the analytic machine at θm on a fine grid, rs at θw.
+            let fine = NamedFluxMapMotor::new(
+                "truth".into(),
+                path.into(),
+                m.map(t.magnet_c, 61, i_max),
+                params,
+            )
+            .unwrap();
+            let truth = AnyMotor::FluxMap(Arc::new(fine))
+                .at_temperature(Temperatures { magnet_c: 0.0, ..t })
+                .unwrap();
+            let requests = random_requests(&truth, 25, 50 + j);
+            let (blend, _) = set.table_at(Some(t.magnet_c as f32)).unwrap();
+            set_stats.add(judge(&truth, &requests, |a, b, c| blend.lookup(a, b, c)));
+            single_stats.add(judge(&truth, &requests, |a, b, c| single.lookup(a, b, c)));
+        }
+    }
+    report("saturated flux-map machines", &set_stats, &single_stats);
+    assert!(set_stats.n >= 250);
+    assert!(set_stats.within_limits(0.01), "{}", set_stats.summary());
+    assert!(
+        set_stats.torque_error_max <= 0.02,
+        "{}",
+        set_stats.summary()
+    );
+    assert!(
+        set_stats.excess_quantile(0.5) <= 0.002,
+        "{}",
+        set_stats.summary()
+    );
+    assert!(
+        set_stats.excess_quantile(0.99) <= 0.02,
+        "{}",
+        set_stats.summary()
+    );
+    assert!(
+        single_stats.torque_error_max > set_stats.torque_error_max,
+        "{}",
+        single_stats.summary()
+    );
+}
+
+#[test]
+fn bad_temperatures_and_lists_are_errors_naming_them() {
+    let mut p = *Motor::paper().params();
+    p.psi_m_temp_coeff = -0.0011;
+    let m = AnyMotor::from(Motor::new(p).unwrap());
+    for bad in [f64::NAN, f64::INFINITY, -100.0, 400.0] {
+        let e = m.at_temperatures(Some(bad), None).unwrap_err().to_string();
+        assert!(e.contains("magnet_temp_c"), "{e}");
+        let e = m.at_temperatures(None, Some(bad)).unwrap_err().to_string();
+        assert!(e.contains("winding_temp_c"), "{e}");
+    }
+    for list in [
+        &[20.0, -40.0][..],
+        &[20.0, 20.0],
+        &[20.0],
+        &[f64::NAN, 20.0],
+    ] {
+        let e = OwnedTableSet::generate(&m, None, None, list)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("temperature") || e.contains("slices"),
+            "{list:?}: {e}"
+        );
+    }
+    // At the reference temperature the motor is unchanged.
+    let same = m.at_temperatures(Some(20.0), Some(20.0)).unwrap();
+    assert_eq!(same.drive(), m.drive());
+    let AnyMotor::Constant(c) = &*same else {
+        panic!()
+    };
+    assert_eq!(c.motor.params().psi_m, 0.074);
+}
