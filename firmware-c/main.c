@@ -12,6 +12,7 @@
 #include "fixtures/vectors.h"
 #include "fixtures/paper_table.c"
 #include "fixtures/pm270l8_table.c"
+#include "fixtures/paper_set.c"
 
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
@@ -19,7 +20,9 @@
 #define NS_PER_TICK 40u /* 25 MHz */
 #define REPEAT 64u
 
-static uint8_t storage[2][LMC_TABLE_STORAGE_BYTES] __attribute__((aligned(LMC_TABLE_STORAGE_ALIGN)));
+static uint8_t storage[3][LMC_TABLE_STORAGE_BYTES] __attribute__((aligned(LMC_TABLE_STORAGE_ALIGN)));
+static uint8_t set_storage[LMC_TABLE_STORAGE_BYTES] __attribute__((aligned(LMC_TABLE_STORAGE_ALIGN)));
+static float work[64 + 64 * 32];
 
 static void put(const char *s) { semihost_write(s); }
 
@@ -148,11 +151,34 @@ int main(void) {
     const lmc_table *paper = make(0, paper_table_image, sizeof paper_table_image);
     uint32_t init_ns = elapsed(start, SYST_CVR) * NS_PER_TICK;
     const lmc_table *flux = make(1, pm270l8_table_image, sizeof pm270l8_table_image);
+    /* The table set: parsed once; blended at the magnet temperature off the tick. */
+    const lmc_set *set = 0;
+    start = SYST_CVR;
+    lmc_status st = lmc_set_from_image(set_storage, sizeof set_storage, paper_set_image, sizeof paper_set_image, &set);
+    uint32_t set_parse_ns = elapsed(start, SYST_CVR) * NS_PER_TICK;
+    const lmc_table *blended = 0;
+    start = SYST_CVR;
+    if (st == LMC_OK)
+        st = lmc_table_from_set(storage[2], sizeof storage[2], work, sizeof work / sizeof work[0], set, SET_TEMP_C, &blended);
+    uint32_t blend_ns = elapsed(start, SYST_CVR) * NS_PER_TICK;
+    if (st != LMC_OK) {
+        put("lmc C firmware: table set rejected: ");
+        put(lmc_status_name(st));
+        put("\n");
+        semihost_exit(1);
+    }
     uint32_t o = overhead();
     uint32_t bad = run("paper table", paper, PAPER_VECTORS,
                        sizeof PAPER_VECTORS / sizeof PAPER_VECTORS[0], o);
     bad += run("flux-map table (PM270L8)", flux, FLUX_VECTORS,
                sizeof FLUX_VECTORS / sizeof FLUX_VECTORS[0], o);
+    bad += run("table set blended at 65 degC", blended, SET_VECTORS,
+               sizeof SET_VECTORS / sizeof SET_VECTORS[0], o);
+    put("lmc C firmware: lmc_set_from_image ");
+    put_u32(set_parse_ns);
+    put(" instructions; lmc_table_from_set at 65 degC ");
+    put_u32(blend_ns);
+    put(" instructions\n");
     put("lmc C firmware: lmc_table_from_image (paper, CRC + checks + start grid) ");
     put_u32(init_ns);
     put(" instructions; storage ");

@@ -82,7 +82,7 @@ def medians(path):
     return [(p, int(m)) for p, m in rows]
 c, r = medians(sys.argv[1]), medians(sys.argv[2])
 for k, ((p, a), (_, b)) in enumerate(zip(c, r)):
-    kind = "constant" if k < 3 else "flux-map"
+    kind = ["constant", "flux-map", "set"][k // 3]
     print(f"  {kind:8} {p:16} C {a:5}  Rust {b:5}  ratio {a / b:.3f}")
 PY
 fi

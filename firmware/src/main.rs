@@ -26,6 +26,19 @@ mod fluxmap {
 }
 #[path = "../fixtures/fluxmap_vectors.rs"]
 mod fluxmap_vectors;
+#[path = "../fixtures/set_vectors.rs"]
+mod set_vectors;
+
+/// 4-byte alignment for an included image, so the blend reads its floats in place.
+#[repr(C, align(4))]
+struct Aligned<T: ?Sized>(T);
+
+/// The paper motor's table set over magnet temperature (−40, 20, 80, 150 °C).
+static SET_IMAGE: &Aligned<[u8]> = &Aligned(*include_bytes!("../fixtures/paper_set.bin"));
+/// The magnet temperature `set_vectors.rs` was computed at (°C).
+const SET_TEMP_C: f32 = 65.0;
+/// Values of the working table the blend fills (the paper layout: 64 + 64 × 32).
+const WORK_LEN: usize = 2112;
 
 /// A host vector: `(torque_nm, speed_rpm, vdc, id bits, iq bits, flags)`.
 type Vector = (f32, f32, f32, u32, u32, u16);
@@ -171,20 +184,50 @@ fn main() -> ! {
         core::hint::black_box(core::hint::black_box(1.0f32) + core::hint::black_box(2.0f32));
     }
     let overhead = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / REPEAT;
+    // The table set: parse (CRC of every slice) once, then the slow call that blends the two
+    // slices around the magnet temperature into the working table.
+    let start = SYST::get_current();
+    let set = lmc_core::image::TableSet::parse(&SET_IMAGE.0);
+    let set_parse_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
+    // The working table in RAM, taken once (cortex-m's singleton: no `unsafe`).
+    let Some(work) = cortex_m::singleton!(: [f32; WORK_LEN] = [0.0; WORK_LEN]) else {
+        debug::exit(debug::EXIT_FAILURE);
+        loop {
+            cortex_m::asm::wfi();
+        }
+    };
+    let start = SYST::get_current();
+    let blended = set.and_then(|s| s.blend(SET_TEMP_C, work));
+    let blend_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
+    let blended = match blended {
+        Ok(t) => t,
+        Err(_) => {
+            hprintln!("lmc firmware: table set rejected");
+            debug::exit(debug::EXIT_FAILURE);
+            loop {
+                cortex_m::asm::wfi();
+            }
+        }
+    };
     let mut per_call = [0u32; 256];
     let mut mismatches = 0;
-    let runs: [(&str, &[Vector]); 2] = [
+    let runs: [(&str, &[Vector]); 3] = [
         ("paper table", &vectors::VECTORS),
         ("flux-map table (PM270L8)", &fluxmap_vectors::FLUX_VECTORS),
+        ("table set blended at 65 degC", &set_vectors::SET_VECTORS),
     ];
     for (k, (name, set)) in runs.iter().enumerate() {
         let (bad, min, median, max, paths) = if k == 0 {
             run_vectors(syst, set, &mut per_call, overhead, |t, s, v| {
                 table.lookup(t, s, v)
             })
-        } else {
+        } else if k == 1 {
             run_vectors(syst, set, &mut per_call, overhead, |t, s, v| {
                 flux.lookup(t, s, v)
+            })
+        } else {
+            run_vectors(syst, set, &mut per_call, overhead, |t, s, v| {
+                blended.lookup(t, s, v)
             })
         };
         mismatches += bad;
@@ -211,6 +254,13 @@ fn main() -> ! {
     hprintln!(
         "lmc firmware: Table::new {} instructions (+-{})",
         table_new_instructions,
+        ns_per_tick
+    );
+    hprintln!(
+        "lmc firmware: table set: TableSet::parse {} instructions, blend at {} degC (two slices checked and blended, Table::new) {} instructions (+-{})",
+        set_parse_instructions,
+        SET_TEMP_C,
+        blend_instructions,
         ns_per_tick
     );
     debug::exit(if mismatches == 0 {

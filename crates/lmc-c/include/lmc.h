@@ -61,6 +61,12 @@
 #define LMC_FLAG_FALLBACK (1 << 8)
 
 /**
+ * The table is a set's blend at a magnet temperature outside the set's range (or NaN):
+ * the nearest (for NaN the coldest) slice was used.
+ */
+#define LMC_FLAG_TEMPERATURE_CLAMPED (1 << 9)
+
+/**
  * C only: the table pointer was NULL or not a table; the command is zero.
  */
 #define LMC_FLAG_NO_TABLE (1 << 16)
@@ -137,6 +143,20 @@ typedef enum {
    * The table pointer does not point at a table made by `lmc_table_from_*`.
    */
   LMC_ERR_NOT_A_TABLE = 13,
+  /**
+   * A table set over magnet temperature is malformed (slice count, temperatures, slices
+   * of another kind or layout), or the set pointer is not a set.
+   */
+  LMC_ERR_BAD_SET = 14,
+  /**
+   * The working buffer is shorter than `lmc_set_work_floats()`.
+   */
+  LMC_ERR_WORK_TOO_SMALL = 15,
+  /**
+   * The image is a table set over magnet temperature: use `lmc_set_from_image` and
+   * `lmc_table_from_set`.
+   */
+  LMC_ERR_NEEDS_TEMPERATURE = 16,
 } lmc_status;
 
 /**
@@ -152,6 +172,11 @@ typedef enum {
    */
   LMC_TABLE_FLUX_MAP = 1,
 } lmc_table_kind;
+
+/**
+ * A parsed table set, opaque to C: made in caller storage by [`lmc_set_from_image`].
+ */
+typedef struct lmc_set lmc_set;
 
 /**
  * A table, opaque to C: made in caller storage by an `lmc_table_from_*` call.
@@ -400,6 +425,51 @@ lmc_status lmc_table_from_flux_arrays(void *storage,
  * `table` is NULL or a live handle; `info` is NULL or writable.
  */
 lmc_status lmc_table_get_info(const lmc_table *table, lmc_table_info *info);
+
+/**
+ * Parse a table-set image (`table.bin` of `tablegen --magnet-temps`: framing, CRC, the
+ * temperatures, every slice checked) into `storage` (`lmc_table_storage_bytes()` bytes at
+ * least, `LMC_TABLE_STORAGE_ALIGN`-aligned). The image is borrowed: 4-byte aligned, kept
+ * in place and unchanged while the set and its tables are used. `*set_out` is NULL on
+ * failure.
+ *
+ * # Safety
+ * Each pointer is NULL or valid for its length.
+ */
+lmc_status lmc_set_from_image(void *storage,
+                              size_t storage_len,
+                              const uint8_t *image,
+                              size_t image_len,
+                              const lmc_set **set_out);
+
+/**
+ * Values (`float`s) of the working buffer a table of `set` needs; 0 for a NULL or invalid
+ * set.
+ *
+ * # Safety
+ * `set` is NULL or a live handle from [`lmc_set_from_image`].
+ */
+size_t lmc_set_work_floats(const lmc_set *set);
+
+/**
+ * The working table of `set` at `magnet_temp_c` (°C): the two slices around it blended
+ * into `work` (`work_floats` ≥ `lmc_set_work_floats(set)` floats, RAM the table then
+ * borrows), the table in `storage` as [`crate::lmc_table_from_image`] makes it. Outside the
+ * set's range (or NaN) the nearest (NaN: the coldest) slice, and every lookup carries
+ * `LMC_FLAG_TEMPERATURE_CLAMPED`. The slow call (about 0.7 M instructions for a 64 × 32
+ * constant table on a Cortex-M4F): run it off the current-control tick, into a second
+ * storage and work buffer while the first table is in use, then swap the pointers.
+ *
+ * # Safety
+ * Each pointer is NULL or valid for its length; `set` a live handle.
+ */
+lmc_status lmc_table_from_set(void *storage,
+                              size_t storage_len,
+                              float *work,
+                              size_t work_floats,
+                              const lmc_set *set,
+                              float magnet_temp_c,
+                              const lmc_table **table_out);
 
 /**
  * The status code's name, e.g. `"LMC_ERR_BAD_CRC"`: a static NUL-terminated string, never

@@ -36,6 +36,9 @@ pub const LMC_FLAG_DERATED: u32 = 1 << 6;
 pub const LMC_FLAG_UNREACHABLE: u32 = 1 << 7;
 /// The corrections did not land inside both limits; the envelope point was used.
 pub const LMC_FLAG_FALLBACK: u32 = 1 << 8;
+/// The table is a set's blend at a magnet temperature outside the set's range (or NaN):
+/// the nearest (for NaN the coldest) slice was used.
+pub const LMC_FLAG_TEMPERATURE_CLAMPED: u32 = 1 << 9;
 /// C only: the table pointer was NULL or not a table; the command is zero.
 pub const LMC_FLAG_NO_TABLE: u32 = 1 << 16;
 
@@ -50,6 +53,7 @@ const _: () = {
     assert!(LMC_FLAG_DERATED == Flags::DERATED.bits() as u32);
     assert!(LMC_FLAG_UNREACHABLE == Flags::UNREACHABLE.bits() as u32);
     assert!(LMC_FLAG_FALLBACK == Flags::FALLBACK.bits() as u32);
+    assert!(LMC_FLAG_TEMPERATURE_CLAMPED == Flags::TEMPERATURE_CLAMPED.bits() as u32);
     assert!(Flags::all().bits() as u32 & LMC_FLAG_NO_TABLE == 0);
 };
 

@@ -12,6 +12,7 @@
 //! | [`command`] | [`lmc_command`], the `LMC_FLAG_*` bits, [`lmc_lookup`] |
 //! | [`storage`] | the table in caller storage: placement and checked access |
 //! | [`init`] | [`lmc_table_from_image`], [`lmc_table_from_constant_arrays`], [`lmc_table_from_flux_arrays`], [`lmc_table_get_info`] |
+//! | [`set`] | table sets over magnet temperature: [`lmc_set_from_image`], [`lmc_table_from_set`] |
 //!
 //! Every pointer and length is checked; nothing panics across the boundary (the core's
 //! constructors return `Result`s and its lookups are panic-free); the `panic-handler`
@@ -21,6 +22,7 @@
 
 pub mod command;
 pub mod init;
+pub mod set;
 pub mod status;
 pub mod storage;
 
@@ -30,6 +32,7 @@ pub use init::{
     lmc_table_from_flux_arrays, lmc_table_from_image, lmc_table_get_info, lmc_table_info,
     lmc_table_kind,
 };
+pub use set::{lmc_set, lmc_set_from_image, lmc_set_work_floats, lmc_table_from_set};
 pub use status::{lmc_status, lmc_status_name};
 pub use storage::{
     LMC_TABLE_STORAGE_ALIGN, LMC_TABLE_STORAGE_BYTES, lmc_table, lmc_table_storage_bytes,

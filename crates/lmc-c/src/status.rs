@@ -2,7 +2,7 @@
 use core::ffi::c_char;
 
 use lmc_core::error::TableError;
-use lmc_core::image::ImageError;
+use lmc_core::image::{ImageError, SetError};
 use lmc_core::table::fluxmap::FluxTableError;
 
 /// What a call did: `LMC_OK`, or why it refused (nothing was written then, except
@@ -38,10 +38,18 @@ pub enum lmc_status {
     LMC_ERR_BAD_VALUE = 12,
     /// The table pointer does not point at a table made by `lmc_table_from_*`.
     LMC_ERR_NOT_A_TABLE = 13,
+    /// A table set over magnet temperature is malformed (slice count, temperatures, slices
+    /// of another kind or layout), or the set pointer is not a set.
+    LMC_ERR_BAD_SET = 14,
+    /// The working buffer is shorter than `lmc_set_work_floats()`.
+    LMC_ERR_WORK_TOO_SMALL = 15,
+    /// The image is a table set over magnet temperature: use `lmc_set_from_image` and
+    /// `lmc_table_from_set`.
+    LMC_ERR_NEEDS_TEMPERATURE = 16,
 }
 
 /// The names, indexed by status code (NUL-terminated).
-const NAMES: [&[u8]; 14] = [
+const NAMES: [&[u8]; 17] = [
     b"LMC_OK\0",
     b"LMC_ERR_NULL_POINTER\0",
     b"LMC_ERR_STORAGE_TOO_SMALL\0",
@@ -56,6 +64,9 @@ const NAMES: [&[u8]; 14] = [
     b"LMC_ERR_LENGTH_MISMATCH\0",
     b"LMC_ERR_BAD_VALUE\0",
     b"LMC_ERR_NOT_A_TABLE\0",
+    b"LMC_ERR_BAD_SET\0",
+    b"LMC_ERR_WORK_TOO_SMALL\0",
+    b"LMC_ERR_NEEDS_TEMPERATURE\0",
 ];
 
 const UNKNOWN: &[u8] = b"LMC_UNKNOWN_STATUS\0";
@@ -110,6 +121,9 @@ impl From<ImageError> for lmc_status {
             ImageError::Misaligned => lmc_status::LMC_ERR_IMAGE_MISALIGNED,
             ImageError::Table(t) => t.into(),
             ImageError::FluxTable(t) => t.into(),
+            ImageError::Set(SetError::WorkTooShort { .. }) => lmc_status::LMC_ERR_WORK_TOO_SMALL,
+            ImageError::Set(SetError::NeedsTemperature) => lmc_status::LMC_ERR_NEEDS_TEMPERATURE,
+            ImageError::Set(_) => lmc_status::LMC_ERR_BAD_SET,
         }
     }
 }

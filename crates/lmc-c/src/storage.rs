@@ -39,13 +39,18 @@ pub extern "C" fn lmc_table_storage_bytes() -> usize {
 
 /// Check `storage` of `len` bytes for a table: not NULL, long and aligned enough.
 pub(crate) fn check_storage(storage: *mut u8, len: usize) -> Result<*mut Handle, lmc_status> {
+    check_storage_for::<Handle>(storage, len)
+}
+
+/// Check `storage` of `len` bytes for a `T`: not NULL, long and aligned enough.
+pub(crate) fn check_storage_for<T>(storage: *mut u8, len: usize) -> Result<*mut T, lmc_status> {
     if storage.is_null() {
         return Err(lmc_status::LMC_ERR_NULL_POINTER);
     }
-    if len < size_of::<Handle>() {
+    if len < size_of::<T>() {
         return Err(lmc_status::LMC_ERR_STORAGE_TOO_SMALL);
     }
-    if !(storage as usize).is_multiple_of(align_of::<Handle>()) {
+    if !(storage as usize).is_multiple_of(align_of::<T>()) {
         return Err(lmc_status::LMC_ERR_STORAGE_MISALIGNED);
     }
     Ok(storage.cast())

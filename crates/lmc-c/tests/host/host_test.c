@@ -13,6 +13,7 @@
 #include "fixtures/vectors.h"
 #include "fixtures/paper_table.c"
 #include "fixtures/pm270l8_table.c"
+#include "fixtures/paper_set.c"
 
 static int failures, checks;
 
@@ -95,8 +96,8 @@ static const lmc_table *from_image(int slot, const uint8_t *img, size_t n) {
 }
 
 static void status_names(void) {
-    const char *names[14];
-    for (int s = 0; s <= LMC_ERR_NOT_A_TABLE; s++) {
+    const char *names[17];
+    for (int s = 0; s <= LMC_ERR_NEEDS_TEMPERATURE; s++) {
         names[s] = lmc_status_name((lmc_status)s);
         CHECK(names[s] && strncmp(names[s], "LMC_", 4) == 0, "status %d has name %s", s, names[s]);
         for (int k = 0; k < s; k++) CHECK(strcmp(names[k], names[s]) != 0, "names %d, %d equal", k, s);
@@ -293,6 +294,54 @@ static void flux_arrays(const lmc_table *from_img) {
     EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, 7, &t), LMC_ERR_BAD_VALUE);
 }
 
+/* Table sets over magnet temperature: parse once, blend at a temperature, look up. */
+static void set_checks(void) {
+    static _Alignas(8) uint8_t set_storage[LMC_TABLE_STORAGE_BYTES], zeros[LMC_TABLE_STORAGE_BYTES];
+    static float work[4096];
+    const lmc_set *set = (const lmc_set *)1;
+    const lmc_table *t = (const lmc_table *)1;
+    size_t n = sizeof paper_set_image;
+    EXPECT(lmc_table_from_image(storage[3], LMC_TABLE_STORAGE_BYTES, paper_set_image, n, &t), LMC_ERR_NEEDS_TEMPERATURE);
+    EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, paper_set_image, n, NULL), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_set_from_image(NULL, sizeof set_storage, paper_set_image, n, &set), LMC_ERR_NULL_POINTER);
+    CHECK(set == NULL, "set_out NULL after a refusal");
+    EXPECT(lmc_set_from_image(set_storage, 0, paper_set_image, n, &set), LMC_ERR_STORAGE_TOO_SMALL);
+    EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, NULL, n, &set), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, paper_table_image, sizeof paper_table_image, &set), LMC_ERR_UNSUPPORTED_VERSION);
+    uint8_t *base, *c = copy_image(paper_set_image, n, 0, &base);
+    c[n / 3] ^= 4;
+    EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, c, n, &set), LMC_ERR_BAD_CRC);
+    c[n / 3] ^= 4;
+    c[18] = 1; /* one slice, re-sealed */
+    reseal(c, n);
+    EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, c, n, &set), LMC_ERR_BAD_SET);
+    c[18] = 4;
+    float hot = -100.0f; /* temperatures out of order, re-sealed */
+    memcpy(c + 28, &hot, 4);
+    reseal(c, n);
+    EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, c, n, &set), LMC_ERR_BAD_SET);
+    free(base);
+    EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, paper_set_image, n, &set), LMC_OK);
+    size_t need = lmc_set_work_floats(set);
+    CHECK(need == 64 + 64 * 32, "work floats %zu", need);
+    CHECK(lmc_set_work_floats(NULL) == 0 && lmc_set_work_floats((const lmc_set *)zeros) == 0, "work floats of no set");
+    EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need - 1, set, 65.0f, &t), LMC_ERR_WORK_TOO_SMALL);
+    EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, NULL, need, set, 65.0f, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, NULL, 65.0f, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, (const lmc_set *)zeros, 65.0f, &t), LMC_ERR_BAD_SET);
+    EXPECT(lmc_table_from_set(storage[3], 16, work, need, set, 65.0f, &t), LMC_ERR_STORAGE_TOO_SMALL);
+    EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, set, 65.0f, NULL), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, set, SET_TEMP_C, &t), LMC_OK);
+    vectors_match("paper set blended", t, SET_VECTORS, sizeof SET_VECTORS / sizeof SET_VECTORS[0]);
+    CHECK(!(lmc_lookup(t, 100.0f, 2000.0f, 240.0f).flags & LMC_FLAG_TEMPERATURE_CLAMPED), "inside the range: not clamped");
+    const float outside[] = {200.0f, -60.0f, NAN, INFINITY};
+    for (int k = 0; k < 4; k++) {
+        EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, set, outside[k], &t), LMC_OK);
+        lmc_command cmd = lmc_lookup(t, 100.0f, 2000.0f, 240.0f);
+        CHECK((cmd.flags & LMC_FLAG_TEMPERATURE_CLAMPED) && isfinite(cmd.iq_a), "temperature %f clamped and flagged", outside[k]);
+    }
+}
+
 int main(void) {
     size_t np = sizeof paper_table_image, nf = sizeof pm270l8_table_image;
     status_names();
@@ -311,6 +360,7 @@ int main(void) {
     constant_arrays(paper);
     flux_arrays(flux);
     version_1_reads(paper_table_image, np, paper);
+    set_checks();
     /* image_checks uses storage[1]: last, after the tables made there are no longer used. */
     image_checks(paper_table_image, np, 1);
     image_checks(pm270l8_table_image, nf, 0);
