@@ -273,7 +273,8 @@ impl<'a> TableSet<'a> {
         } else {
             Flags::empty()
         };
-        let mix = |a: f32, b: f32| a + w * (b - a);
+        // At a slice's own temperature the blend is that slice, bit for bit.
+        let mix = |a: f32, b: f32| if w >= 1.0 { b } else { a + w * (b - a) };
         let work = &mut work[..needed];
         match (parse(self.slices[k])?, parse(self.slices[k + 1])?) {
             (AnyImage::Constant(a), AnyImage::Constant(b)) => {

@@ -170,6 +170,9 @@ class Motor:
     rpm_max: float
     modulation_limit: float
     voltage_reserve: float
+    temp_ref_c: float
+    psi_m_temp_coeff: float
+    rs_temp_coeff: float
     loss_ref_rpm: float
     hyst_exponent: float
     eddy_exponent: float
