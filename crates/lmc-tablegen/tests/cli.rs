@@ -60,7 +60,9 @@ fn default_run_writes_every_output_and_both_checks_pass() {
         stdout.contains("kkt check") && stdout.contains("scan check"),
         "{stdout}"
     );
-    assert_eq!(stdout.matches(": PASS").count(), 2, "{stdout}");
+    // kkt, scan and the per-tick check of the table written.
+    assert_eq!(stdout.matches(": PASS").count(), 3, "{stdout}");
+    assert!(stdout.contains("per-tick check"), "{stdout}");
     assert!(stdout.contains("8448 bytes"), "{stdout}");
     for f in [
         "table.csv",
@@ -68,6 +70,7 @@ fn default_run_writes_every_output_and_both_checks_pass() {
         "table.bin",
         "table.rs",
         "table.h",
+        "table.c",
         "efficiency_map.csv",
         "motor.toml",
     ] {

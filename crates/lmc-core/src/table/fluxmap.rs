@@ -33,6 +33,9 @@ use crate::table::{Command, Flags};
 pub const FLUX_NEWTON_STEPS: usize = 2;
 /// Longest Newton step onto the flux limit, as a fraction of `Imax`.
 pub const MAX_STEP: f32 = 0.05;
+/// A last Newton step longer than this (fraction of `Imax`) leaves the point unsettled: its
+/// fluxes are evaluated again and it is moved onto the flux limit if beyond it.
+pub const SETTLED_STEP: f32 = 0.02;
 /// Relative inward margin on both limits.
 pub const MARGIN: f32 = 1e-4;
 
@@ -346,6 +349,13 @@ impl<'a> FluxTable<'a> {
         self.tmax_nm
     }
 
+    /// `(ψd, ψq)` (Wb) at `(id, iq)` (A) from the table's flux grid: the model the per-tick
+    /// path works on (for checks against the motor's own map).
+    pub fn flux_wb(&self, id_a: f32, iq_a: f32) -> (f32, f32) {
+        let f = self.flux(id_a, iq_a.abs());
+        (f[0], if iq_a < 0.0 { -f[1] } else { f[1] })
+    }
+
     /// The arrays, in the order of [`ARRAY_NAMES`].
     pub fn arrays(&self) -> [&'a [f32]; N_ARRAYS] {
         [
@@ -471,8 +481,14 @@ impl<'a> FluxTable<'a> {
         let (id, iq, pd, pq) = if omega * omega * (pd * pd + pq * pq) > vmax * vmax {
             flags |= Flags::VOLTAGE_LIMITED;
             let (mut id, mut iq, _) = self.interpolate(fw, l.n_eq, eq_pos, t);
-            let (pd, pq) = self.onto_flux_limit(&mut id, &mut iq, t, flux_limit_wb(vmax, omega));
-            (id, iq, pd, pq)
+            let lambda = flux_limit_wb(vmax, omega);
+            match self.onto_flux_limit(&mut id, &mut iq, t, lambda) {
+                (pd, pq, false) => (id, iq, pd, pq),
+                // The last step was long (a coarse table's start far off): the fluxes at the
+                // final point evaluated again and, if beyond the limit, the point moved onto it
+                // along the flux gradient (the torque then what the point makes).
+                (_, _, true) => self.onto_flux_circle(id, iq, lambda),
+            }
         } else {
             (id, iq, pd, pq)
         };
@@ -560,30 +576,49 @@ impl<'a> FluxTable<'a> {
     /// torque). Between the table's equivalent speeds the interpolated envelope point lies up
     /// to ~1 % beyond the limit; this brings it back. Returns `(id, iq, ψd, ψq)`, the fluxes
     /// to first order.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must take the no-move branch
     fn onto_flux_circle(&self, id: f32, iq: f32, lambda: f32) -> (f32, f32, f32, f32) {
+        let (mut id, mut iq) = (id, iq);
+        // A step cut to MAX_STEP did not reach the limit (a coarse table's envelope point far
+        // off): step again from there, at most FLUX_NEWTON_STEPS more times.
+        for _ in 0..FLUX_NEWTON_STEPS {
+            match self.flux_circle_step(id, iq, lambda) {
+                (next, true) => (id, iq) = (next.0, next.1),
+                (done, false) => return done,
+            }
+        }
+        self.flux_circle_step(id, iq, lambda).0
+    }
+
+    /// One step of [`Self::onto_flux_circle`]: `((id, iq, ψd, ψq), whether it was cut to
+    /// MAX_STEP)`.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must take the no-move branch
+    fn flux_circle_step(&self, id: f32, iq: f32, lambda: f32) -> ((f32, f32, f32, f32), bool) {
         let f = self.flux(id, iq);
         let excess = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
         let gd = 2.0 * (f[0] * f[2] + f[1] * f[4]);
         let gq = 2.0 * (f[0] * f[3] + f[1] * f[5]);
         let g2 = gd * gd + gq * gq;
         if !(excess > 0.0 && g2 > 1e-12) {
-            return (id, iq, f[0], f[1]);
+            return ((id, iq, f[0], f[1]), false);
         }
         // The step −(excess/|g|²)·g, shortened to MAX_STEP·Imax if longer.
         let max_step = MAX_STEP * self.h.i_max;
         let scale = excess / g2;
-        let scale = if scale * scale * g2 > max_step * max_step {
+        let cut = scale * scale * g2 > max_step * max_step;
+        let scale = if cut {
             max_step / num_traits::Float::sqrt(g2)
         } else {
             scale
         };
         let (dd, dq) = (-scale * gd, -scale * gq);
         (
-            id + dd,
-            iq + dq,
-            f[0] + f[2] * dd + f[3] * dq,
-            f[1] + f[4] * dd + f[5] * dq,
+            (
+                id + dd,
+                iq + dq,
+                f[0] + f[2] * dd + f[3] * dq,
+                f[1] + f[4] * dd + f[5] * dq,
+            ),
+            cut,
         )
     }
 
@@ -592,10 +627,12 @@ impl<'a> FluxTable<'a> {
     /// Jacobian, near the envelope). Returns `(ψd, ψq)` at the final point: the last flux-grid
     /// evaluation moved to first order by the last step.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN determinant must take the stopping branch
-    fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) -> (f32, f32) {
+    fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) -> (f32, f32, bool) {
         let k = self.h.torque_const;
         let max_step = MAX_STEP * self.h.i_max;
         let mut psi = (0.0, 0.0);
+        // Unsettled until a short step was taken (a break before any step leaves the start).
+        let mut cut = true;
         for _ in 0..FLUX_NEWTON_STEPS {
             let f = self.flux(*id, *iq);
             psi = (f[0], f[1]);
@@ -617,6 +654,8 @@ impl<'a> FluxTable<'a> {
             if !(long <= max_step) && !(long > max_step) {
                 break; // NaN
             }
+            // Settled: a last step this short leaves the first-order fluxes exact enough.
+            cut = long > SETTLED_STEP * self.h.i_max;
             let shrink = if long > max_step {
                 max_step / long
             } else {
@@ -636,7 +675,7 @@ impl<'a> FluxTable<'a> {
             psi = (f[0] + f[2] * dd + f[3] * dq, f[1] + f[4] * dd + f[5] * dq);
             (*id, *iq) = (id_next, iq_next);
         }
-        psi
+        (psi.0, psi.1, cut)
     }
 }
 
