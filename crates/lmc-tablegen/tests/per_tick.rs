@@ -1,3 +1,5 @@
+//! The per-tick flux-map table judged on its own model (`lmc_tablegen::tick_check`) for
+//! machines a new user brings: deep field weakening, finite speed, a coarse FEA map.
 use lmc_core::drive::{COPPER_RS_TEMP_COEFF, DEFAULT_TEMP_REF_C};
 use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
 use lmc_core::{DriveParams, VoltageModel};
