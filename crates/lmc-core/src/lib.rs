@@ -38,6 +38,7 @@
 //! | [`table`] | the constant-parameter table: layout, filling, lookup with run-time Vdc correction | §3.1–3.2, Fig. 4 |
 //! | [`table::conic`], [`table::ellipse_start`] | its exact ellipse intersection and tabulated start points | §3.2 |
 //! | [`table::fluxmap`] | the flux-map table: interior and flux-limit tables, Newton steps on the map | — |
+//! | [`thermal`] | the lumped thermal network (winding, magnet, housing) heated by the loss: the magnet-temperature estimate | — |
 //! | [`image`] | the binary table file of either kind: one framing, a payload per kind ([`image::constant`], [`image::fluxmap`]), one [`image::parse`] | — |
 //!
 //! The per-tick paths ([`table::Table::lookup`], [`table::fluxmap::FluxTable::lookup`]) are
@@ -59,6 +60,7 @@ pub mod operating_point;
 pub mod params;
 pub mod table;
 pub mod temperature;
+pub mod thermal;
 pub mod vocabulary;
 
 pub use constant::loss::LossCoefficients;

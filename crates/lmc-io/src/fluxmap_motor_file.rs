@@ -36,7 +36,7 @@ use crate::{AnyMotor, Error, parse_motor};
 
 /// The keys of a flux-map motor file besides the parameters of
 /// [`lmc_core::fluxmap::params::FluxMapParam`].
-const OTHER_KEYS: [&str; 4] = ["name", "flux_map", "flux_maps", "voltage_model"];
+const OTHER_KEYS: [&str; 5] = ["name", "flux_map", "flux_maps", "voltage_model", "thermal"];
 
 struct Owner {
     map: OwnedFluxMap,

@@ -21,6 +21,7 @@ pub mod fluxmap_motor_file;
 pub mod motor_file;
 pub mod owned;
 pub mod temperature_maps;
+pub mod thermal_file;
 
 pub use any_motor::AnyMotor;
 pub use error::Error;

@@ -113,7 +113,12 @@ fn read_param(table: &Table, text: &str, param: Param) -> Result<f64, String> {
 
 /// The parameters (and name) of a parsed TOML table, unvalidated.
 fn read_table(table: &Table, text: &str) -> Result<(String, MotorParams), String> {
-    let known = |k: &str| k == NAME_KEY || k == VOLTAGE_MODEL_KEY || k.parse::<Param>().is_ok();
+    let known = |k: &str| {
+        k == NAME_KEY
+            || k == VOLTAGE_MODEL_KEY
+            || k == crate::thermal_file::THERMAL_TABLE
+            || k.parse::<Param>().is_ok()
+    };
     if let Some(k) = table.keys().find(|k| !known(k)) {
         return Err(format!(
             "{}unknown key `{k}`, expected one of `{NAME_KEY}`, {}, `{VOLTAGE_MODEL_KEY}`",

@@ -363,10 +363,18 @@ impl PyMotor {
             .flux_wb(finite("id_a", id_a)?, finite("iq_a", iq_a)?))
     }
 
-    /// Electromagnetic torque (N·m) at `(id_a, iq_a)` (A).
-    fn torque(&self, id_a: f64, iq_a: f64) -> PyResult<f64> {
+    /// Electromagnetic torque (N·m) at `(id_a, iq_a)` (A), at the magnet temperature (°C;
+    /// `None`: the reference temperature).
+    #[pyo3(signature = (id_a, iq_a, *, magnet_temp_c = None, winding_temp_c = None))]
+    fn torque(
+        &self,
+        id_a: f64,
+        iq_a: f64,
+        magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
+    ) -> PyResult<f64> {
         Ok(self
-            .kind
+            .at(magnet_temp_c, winding_temp_c)?
             .torque_nm(finite("id_a", id_a)?, finite("iq_a", iq_a)?))
     }
 

@@ -21,7 +21,7 @@ use crate::motor::PyMotor;
 /// repository's `data/`. With `out`, the run is logged to that MCAP file (read it with
 /// `lmc.read_mcap`). Releases the GIL.
 #[pyfunction]
-#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None))]
+#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -36,6 +36,13 @@ pub fn simulate<'py>(
     data_dir: Option<PathBuf>,
     out: Option<PathBuf>,
     log_every: Option<i64>,
+    magnet_temp_c: Option<f64>,
+    winding_temp_c: Option<f64>,
+    thermal: Option<&Bound<'py, PyAny>>,
+    initial_temp_c: Option<f64>,
+    temp_bias_c: f64,
+    magnet_temps_c: Option<Vec<f64>>,
+    repeat: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     if let Some(v) = vdc.filter(|v| !(v.is_finite() && *v > 0.0)) {
         return Err(value_error(format!(
@@ -61,6 +68,15 @@ pub fn simulate<'py>(
         vdc,
         vehicle_toml,
         gear_ratio,
+        repeat,
+        temperature: temperature_setup(
+            &m,
+            (magnet_temp_c, winding_temp_c),
+            thermal,
+            initial_temp_c,
+            temp_bias_c,
+            magnet_temps_c,
+        )?,
     };
     let mut cfg = scenario::config(scenario_kind, &m, kind, &options).map_err(value_error)?;
     if let Some(n) = log_every {
@@ -93,7 +109,7 @@ type Entry = (&'static str, fn(&Summary) -> f64);
 
 /// The real-valued entries of `simulate`'s result, in order (energies J, times s, currents A);
 /// with `messages` (an int) these are `lmc.SIMULATE_KEYS`.
-const SUMMARY: [Entry; 17] = [
+const SUMMARY: [Entry; 21] = [
     ("simulated_s", |s| s.simulated_s),
     ("wall_s", |s| s.wall_s),
     ("dc_j", |s| s.dc_j),
@@ -111,7 +127,85 @@ const SUMMARY: [Entry; 17] = [
     ("clipped_s", |s| s.clipped_s),
     ("voltage_limited_share", Summary::voltage_limited_share),
     ("max_current_a", |s| s.max_current_a),
+    ("max_magnet_c", |s| s.max_magnet_c),
+    ("max_winding_c", |s| s.max_winding_c),
+    ("end_magnet_c", |s| s.end_magnet_c),
+    ("mean_torque_error_nm", |s| s.mean_torque_error_nm),
 ];
+
+/// The temperature keywords of `simulate`: fixed plant temperatures, or `thermal` (`True`:
+/// the traction default network, or a dict of `lmc_core::thermal::THERMAL_KEYS` and
+/// `coolant_temp_c`), the controller's estimate bias and its table set.
+fn temperature_setup(
+    motor: &lmc_io::AnyMotor,
+    (magnet, winding): (Option<f64>, Option<f64>),
+    thermal: Option<&Bound<'_, PyAny>>,
+    initial_temp_c: Option<f64>,
+    bias_c: f64,
+    scheduled_c: Option<Vec<f64>>,
+) -> PyResult<lmc_sim::sim::TemperatureSetup> {
+    use lmc_io::thermal_file::ThermalSpec;
+    use lmc_sim::sim::{PlantTemperature, TemperatureSetup};
+    for (name, v) in [
+        ("magnet_temp_c", magnet),
+        ("winding_temp_c", winding),
+        ("initial_temp_c", initial_temp_c),
+        ("temp_bias_c", Some(bias_c)),
+    ] {
+        if let Some(v) = v.filter(|v| !v.is_finite()) {
+            return Err(value_error(format!(
+                "`{name}` must be a finite temperature (°C), got {v}"
+            )));
+        }
+    }
+    let spec = match thermal {
+        None => None,
+        Some(t) if t.extract::<bool>().is_ok() => t.extract::<bool>()?.then(ThermalSpec::default),
+        Some(t) => {
+            let d: std::collections::HashMap<String, f64> = t.extract()?;
+            let mut v = lmc_core::thermal::ThermalParams::TRACTION_DEFAULT.values();
+            for (k, slot) in lmc_core::thermal::THERMAL_KEYS.iter().zip(v.iter_mut()) {
+                if let Some(x) = d.get(*k) {
+                    *slot = *x;
+                }
+            }
+            if let Some(k) = d.keys().find(|k| {
+                !lmc_core::thermal::THERMAL_KEYS.contains(&k.as_str()) && *k != "coolant_temp_c"
+            }) {
+                return Err(value_error(format!("unknown thermal key `{k}`")));
+            }
+            let params = lmc_core::thermal::ThermalParams::from_values(v).map_err(value_error)?;
+            Some(ThermalSpec {
+                params,
+                coolant_temp_c: d
+                    .get("coolant_temp_c")
+                    .copied()
+                    .unwrap_or(lmc_io::thermal_file::DEFAULT_COOLANT_TEMP_C),
+            })
+        }
+    };
+    let plant = match (spec, magnet.or(winding)) {
+        (Some(_), Some(_)) => {
+            return Err(value_error(
+                "give fixed temperatures or `thermal`, not both",
+            ));
+        }
+        (Some(spec), None) => PlantTemperature::Thermal {
+            initial_c: initial_temp_c.unwrap_or(spec.coolant_temp_c),
+            spec,
+        },
+        (None, Some(_)) => PlantTemperature::Fixed(lmc_core::Temperatures {
+            magnet_c: magnet.unwrap_or(motor.reference_magnet_temp_c()),
+            winding_c: winding.unwrap_or(lmc_core::MachineModel::drive(motor).temp_ref_c),
+        }),
+        (None, None) => PlantTemperature::Reference,
+    };
+    Ok(TemperatureSetup {
+        plant,
+        scheduled_c,
+        estimate_bias_c: bias_c,
+    })
+}
 
 /// Every key of `simulate`'s result, in order (`lmc.SIMULATE_KEYS`).
 pub fn summary_keys() -> Vec<&'static str> {

@@ -167,3 +167,34 @@ def test_one_flux_map_changes_rs_only_with_temperature(tmp_path):
     assert (a.id_a, a.iq_a) == (b.id_a, b.iq_a)
     hot = m.optimal_current(150, 3000, winding_temp_c=120.0)
     assert hot.copper_w > a.copper_w
+
+
+def test_the_torque_error_figure_shows_the_set_beside_one_table(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from lmc import plot
+
+    m = hot_paper()
+    s = lmc.Table.generate(m, magnet_temps_c=[-40, 20, 80, 150])
+    one = lmc.Table.generate(m)
+    ax = plot.temperature_torque_error(m, s, one, [-40, 20, 80, 150], n=60)
+    e = ax.lmc_errors
+    assert max(e["set"]) < 0.5 and max(e["one"]) > 2.0
+    ax.figure.savefig(tmp_path / "temperature.png")
+    assert (tmp_path / "temperature.png").stat().st_size > 5000
+
+
+def test_simulate_takes_temperatures_and_logs_them(tmp_path):
+    m = hot_paper()
+    one = lmc.simulate("torque-steps", motor=m, magnet_temp_c=150.0, winding_temp_c=150.0)
+    sched = lmc.simulate("torque-steps", motor=m, magnet_temp_c=150.0, winding_temp_c=150.0, magnet_temps_c=[-40, 20, 80, 150])
+    assert sched["mean_torque_error_nm"] < 0.2 * one["mean_torque_error_nm"]
+    out = tmp_path / "run.mcap"
+    r = lmc.simulate("drive-cycle", motor=m, cycle="us06", thermal=True, initial_temp_c=25.0, out=out, log_every=800)
+    assert r["max_winding_c"] > 30.0 and r["end_magnet_c"] > 25.0
+    log = lmc.read_mcap(out)
+    assert "/temperature" in log and np.all(np.diff(log["/temperature"]["winding_c"]) > -5)
+    for bad in [dict(magnet_temp_c=float("nan")), dict(thermal=True, magnet_temp_c=20.0), dict(thermal={"c_magnet_j_per_k": -1.0}), dict(magnet_temps_c=[20, -40])]:
+        with pytest.raises(ValueError):
+            lmc.simulate("torque-steps", motor=m, **bad)

@@ -3,7 +3,7 @@
 use lmc_core::Flags;
 use lmc_core::MachineModel;
 use lmc_io::AnyMotor;
-use lmc_io::owned::OwnedAnyTable;
+use lmc_io::owned::{OwnedAnyTable, OwnedTableSet};
 use nalgebra::{Matrix2, Vector2};
 
 use crate::Error;
@@ -35,9 +35,18 @@ pub const VOLTAGE_HEADROOM: f64 = 0.05;
 enum Source {
     /// The motor's per-tick table (either kind).
     Table(Box<OwnedAnyTable>),
-    /// The exact solver of the motor.
-    Exact(AnyMotor),
+    /// A table set over magnet temperature and its working table, blended at `at_c`.
+    Set {
+        set: Box<OwnedTableSet>,
+        table: Box<OwnedAnyTable>,
+        at_c: f64,
+    },
+    /// The exact solver of the motor (its base, and at the estimated temperature).
+    Exact(Box<(AnyMotor, AnyMotor)>),
 }
+
+/// The estimated magnet temperature moves the working table when it has moved this much (°C).
+pub const REBLEND_C: f64 = 0.25;
 
 /// A reference strategy, ready to run.
 #[derive(Debug)]
@@ -62,18 +71,60 @@ pub struct References {
 impl Strategy {
     /// Build `kind` for `motor` (tables are made at the motor's `vdc`, the largest DC-link
     /// voltage, and corrected on line).
-    pub fn new(kind: StrategyKind, motor: &AnyMotor) -> Result<Self, Error> {
+    ///
+    /// `scheduled_c`: magnet temperatures (°C) of a table set the lookups blend at the
+    /// controller's magnet-temperature estimate ([`Strategy::set_magnet_temp`]); `None`: one
+    /// table at the motor's reference temperature (the exact strategy solves at the estimate).
+    pub fn new(
+        kind: StrategyKind,
+        motor: &AnyMotor,
+        scheduled_c: Option<&[f64]>,
+    ) -> Result<Self, Error> {
         let table_of = |m: &AnyMotor| -> Result<Source, Error> {
-            Ok(Source::Table(Box::new(OwnedAnyTable::generate(
-                m, None, None,
-            )?)))
+            Ok(match scheduled_c {
+                None => Source::Table(Box::new(OwnedAnyTable::generate(m, None, None)?)),
+                Some(temps) => {
+                    let set = OwnedTableSet::generate(m, None, None, temps)?;
+                    let at_c = m.reference_magnet_temp_c();
+                    let (table, _) = set
+                        .table_at(Some(at_c as f32))
+                        .map_err(lmc_io::Error::Image)?;
+                    Source::Set {
+                        set: Box::new(set),
+                        table: Box::new(table),
+                        at_c,
+                    }
+                }
+            })
         };
         let source = match kind {
             StrategyKind::Lmc => table_of(motor)?,
             StrategyKind::Mtpa => table_of(&motor.copper_only()?)?,
-            StrategyKind::Exact => Source::Exact(motor.clone()),
+            StrategyKind::Exact => Source::Exact(Box::new((motor.clone(), motor.clone()))),
         };
         Ok(Strategy { kind, source })
+    }
+
+    /// The controller's magnet-temperature estimate (°C): a table set's working table is
+    /// blended again when it moved by [`REBLEND_C`]; the exact strategy's motor follows it.
+    pub fn set_magnet_temp(&mut self, magnet_c: f64) -> Result<(), Error> {
+        match &mut self.source {
+            Source::Set { set, table, at_c } if (magnet_c - *at_c).abs() >= REBLEND_C => {
+                let (t, _) = set
+                    .table_at(Some(magnet_c as f32))
+                    .map_err(lmc_io::Error::Image)?;
+                (**table, *at_c) = (t, magnet_c);
+            }
+            Source::Exact(motors) => {
+                let (lo, hi) = motors.0.magnet_range_c();
+                motors.1 = motors
+                    .0
+                    .at_temperatures(Some(magnet_c.clamp(lo, hi)), None)?
+                    .into_owned();
+            }
+            _ => {}
+        }
+        Ok(())
     }
 
     /// Which strategy.
@@ -86,8 +137,8 @@ impl Strategy {
     pub fn references(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> References {
         let (t, n, v) = (torque_nm as f32, speed_rpm as f32, vdc as f32);
         let c = match &self.source {
-            Source::Table(table) => table.lookup(t, n, v),
-            Source::Exact(m) => return exact(m, torque_nm, speed_rpm, vdc),
+            Source::Table(table) | Source::Set { table, .. } => table.lookup(t, n, v),
+            Source::Exact(motors) => return exact(&motors.1, torque_nm, speed_rpm, vdc),
         };
         References {
             id_a: f64::from(c.id_a),

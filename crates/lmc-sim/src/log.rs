@@ -22,7 +22,7 @@ use tempfile::NamedTempFile;
 use crate::Error;
 
 /// The channels, in the order of [`Sample`]'s groups: (topic, fields).
-pub const CHANNELS: [(&str, &[&str]); 7] = [
+pub const CHANNELS: [(&str, &[&str]); 8] = [
     ("/plant/current", &["id_a", "iq_a"]),
     ("/control/current_ref", &["id_a", "iq_a", "flags"]),
     ("/control/voltage", &["vd_v", "vq_v", "saturated"]),
@@ -48,10 +48,14 @@ pub const CHANNELS: [(&str, &[&str]); 7] = [
             "measured_w",
         ],
     ),
+    (
+        "/temperature",
+        &["magnet_c", "winding_c", "housing_c", "magnet_estimate_c"],
+    ),
 ];
 
 /// One logged instant: the values of every channel, in [`CHANNELS`] order.
-pub type Sample = [Vec<f64>; 7];
+pub type Sample = [Vec<f64>; 8];
 
 /// An MCAP log being written.
 pub struct McapLog {

@@ -38,6 +38,7 @@ pub fn dynamo(
         log_every: 1,
         faults: Default::default(),
         voltage_margin: VOLTAGE_HEADROOM,
+        temperature: Default::default(),
     }
 }
 
@@ -133,7 +134,7 @@ pub fn drive_cycle(
     o: &ScenarioOptions<'_>,
 ) -> Result<Config, Error> {
     let data = o.data;
-    let cycle = data.cycle(o.cycle)?;
+    let cycle = data.cycle(o.cycle)?.repeated(o.repeat);
     let mut vehicle = match o.vehicle_toml {
         Some(text) => Vehicle::parse(text, Path::new("<vehicle_toml>"))?,
         None => data.vehicle()?,
@@ -164,6 +165,7 @@ pub fn drive_cycle(
         log_every: 80,
         faults: Default::default(),
         voltage_margin: VOLTAGE_HEADROOM,
+        temperature: Default::default(),
     })
 }
 
@@ -182,6 +184,10 @@ lmc_core::vocabulary! {
         /// Torque steps in field weakening with no controller margin: what the motor's
         /// voltage reserve does.
         Headroom = "headroom",
+        /// The torque steps at magnet temperatures −20, 20, 80, 150 °C with one table and
+        /// with the table set (the CLI runs all eight; one run is torque-steps with the
+        /// temperatures given).
+        Temperature = "temperature",
     }
 }
 
@@ -201,6 +207,11 @@ pub struct ScenarioOptions<'a> {
     pub vehicle_toml: Option<&'a str>,
     /// Reducer ratio instead of the vehicle file's (`drive-cycle`).
     pub gear_ratio: Option<f64>,
+    /// The cycle driven this many times back to back (`drive-cycle`; long enough to heat the
+    /// motor, e.g. US06 × 5).
+    pub repeat: usize,
+    /// The plant's temperatures and the controller's table over temperature.
+    pub temperature: crate::sim::TemperatureSetup,
 }
 
 impl Default for ScenarioOptions<'_> {
@@ -212,6 +223,8 @@ impl Default for ScenarioOptions<'_> {
             vdc: None,
             vehicle_toml: None,
             gear_ratio: None,
+            repeat: 1,
+            temperature: Default::default(),
         }
     }
 }
@@ -228,11 +241,65 @@ pub fn config(
         (_, Some(v)) => Some(motor.with_vdc(v)?),
     };
     let m = stiff.as_ref().unwrap_or(motor);
-    Ok(match kind {
-        ScenarioKind::TorqueSteps => torque_steps(m, strategy, o.speed_rpm)?,
+    let mut cfg = match kind {
+        ScenarioKind::TorqueSteps | ScenarioKind::Temperature => {
+            torque_steps(m, strategy, o.speed_rpm)?
+        }
         ScenarioKind::Envelope => envelope(m, strategy),
         ScenarioKind::VdcSag => vdc_sag(m, strategy)?,
         ScenarioKind::Headroom => headroom(m, strategy, o.speed_rpm)?,
         ScenarioKind::DriveCycle => drive_cycle(motor, strategy, o)?,
-    })
+    };
+    cfg.temperature = o.temperature.clone();
+    Ok(cfg)
+}
+
+/// The magnet temperatures of the temperature scenario (°C).
+pub const SCENARIO_TEMPS_C: [f64; 4] = [-20.0, 20.0, 80.0, 150.0];
+/// The table set's temperatures of the temperature scenario (°C).
+pub const SCHEDULE_TEMPS_C: [f64; 4] = [-40.0, 20.0, 80.0, 150.0];
+/// The ψm temperature coefficient the temperature scenario gives a motor without one (1/K).
+pub const NDFEB_PSI_M_TEMP_COEFF: f64 = -0.0011;
+
+/// The temperature scenario: the torque steps of `torque-steps` at `speed_rpm` with the plant
+/// at each of [`SCENARIO_TEMPS_C`] (magnet and winding), once with one table at the reference
+/// temperature and once with the table set over [`SCHEDULE_TEMPS_C`] blended at the (exact)
+/// magnet temperature. A constant motor without a ψm coefficient gets
+/// [`NDFEB_PSI_M_TEMP_COEFF`]. Returns `(temperature, scheduled, config)` per run.
+pub fn temperature_runs(
+    motor: &AnyMotor,
+    strategy: StrategyKind,
+    speed_rpm: f64,
+) -> Result<Vec<(f64, bool, Config)>, Error> {
+    let motor = match motor {
+        AnyMotor::Constant(m) if m.motor.params().psi_m_temp_coeff == 0.0 => {
+            let mut p = *m.motor.params();
+            p.psi_m_temp_coeff = NDFEB_PSI_M_TEMP_COEFF;
+            AnyMotor::Constant(lmc_io::NamedMotor {
+                name: m.name.clone(),
+                motor: lmc_core::Motor::new(p).map_err(|source| lmc_io::Error::Param {
+                    path: "<motor>".into(),
+                    source,
+                })?,
+            })
+        }
+        m => m.clone(),
+    };
+    let (lo, hi) = motor.magnet_range_c();
+    let schedule: Vec<f64> = SCHEDULE_TEMPS_C.iter().map(|t| t.clamp(lo, hi)).collect();
+    let mut runs = Vec::new();
+    for &t in &SCENARIO_TEMPS_C {
+        for scheduled in [false, true] {
+            let mut cfg = torque_steps(&motor, strategy, speed_rpm)?;
+            cfg.temperature = crate::sim::TemperatureSetup {
+                plant: crate::sim::PlantTemperature::Fixed(lmc_core::Temperatures::both(
+                    t.clamp(lo, hi),
+                )),
+                scheduled_c: scheduled.then(|| schedule.clone()),
+                estimate_bias_c: 0.0,
+            };
+            runs.push((t, scheduled, cfg));
+        }
+    }
+    Ok(runs)
 }

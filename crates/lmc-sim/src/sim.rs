@@ -68,7 +68,44 @@ pub struct Config {
     /// ([`crate::control::VOLTAGE_HEADROOM`] in the named scenarios, 0 in `headroom`), on
     /// top of the motor's `voltage_reserve` that its table keeps.
     pub voltage_margin: f64,
+    /// The plant's temperatures and the controller's view of them.
+    pub temperature: TemperatureSetup,
 }
+
+/// Where the plant's magnet and winding temperatures come from.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum PlantTemperature {
+    /// The motor's reference temperature throughout (the motor as given).
+    #[default]
+    Reference,
+    /// Fixed temperatures.
+    Fixed(lmc_core::Temperatures),
+    /// The lumped thermal network ([`lmc_core::thermal`]) heated by the plant's loss, every
+    /// node starting at `initial_c`.
+    Thermal {
+        /// The network and coolant.
+        spec: lmc_io::thermal_file::ThermalSpec,
+        /// Initial temperature of every node (°C).
+        initial_c: f64,
+    },
+}
+
+/// Temperature in a run: the plant's, and what the controller's table knows of it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TemperatureSetup {
+    /// The plant's temperatures.
+    pub plant: PlantTemperature,
+    /// Magnet temperatures (°C) of the controller's table set, blended at its estimate;
+    /// `None`: one table at the motor's reference temperature.
+    pub scheduled_c: Option<Vec<f64>>,
+    /// The controller's magnet-temperature estimate minus the plant's (°C).
+    pub estimate_bias_c: f64,
+}
+
+/// Control ticks per thermal-network step (0.1 s).
+pub const THERMAL_TICKS: u64 = 800;
+/// Control ticks between updates of the plant's and the controller's temperatures (1 s).
+pub const RETEMPER_TICKS: u64 = 8000;
 
 /// Faults injected into a run (for robustness tests).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -127,6 +164,15 @@ pub struct Summary {
     pub max_applied_ratio: f64,
     /// Refreshes with any invalid-input flag set.
     pub invalid_input_refreshes: u64,
+    /// Highest magnet temperature of the plant (°C).
+    pub max_magnet_c: f64,
+    /// Highest winding temperature of the plant (°C).
+    pub max_winding_c: f64,
+    /// Magnet temperature at the end (°C).
+    pub end_magnet_c: f64,
+    /// Mean |torque − command| over the ticks where the command was within the envelope and
+    /// had settled for 20 ms (N·m).
+    pub mean_torque_error_nm: f64,
 }
 
 impl Summary {
@@ -165,9 +211,14 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
     let wall = Instant::now();
     let motor = &cfg.motor;
     let dt = 1.0 / CONTROL_HZ;
-    let strategy = Strategy::new(cfg.strategy, motor)?;
+    let temp = &cfg.temperature;
+    let mut strategy = Strategy::new(cfg.strategy, motor, temp.scheduled_c.as_deref())?;
+    let mut thermal = Thermal::new(cfg)?;
+    let plant_motor = thermal.plant_motor(motor)?.into_owned();
+    strategy.set_magnet_temp(thermal.temps.magnet_c + temp.estimate_bias_c)?;
     let mut st = State {
-        plant: Plant::new(motor, dt)?,
+        plant: Plant::new(&plant_motor, dt)?,
+        plant_motor,
         ctrl: CurrentController::new(motor, dt, cfg.bandwidth_hz),
         mech: cfg.mechanics.clone(),
         vdc: cfg.dc_link.largest_voltage(),
@@ -178,9 +229,17 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         saturated: false,
         err2: 0.0,
         p_dc_window: 0.0,
+        torque_err_sum: 0.0,
+        torque_err_ticks: 0,
+        cmd_changed_at: 0,
+        last_cmd: 0.0,
     };
     let ticks = (cfg.duration_s * CONTROL_HZ).round() as u64;
-    let mut s = Summary::default();
+    let mut s = Summary {
+        max_magnet_c: thermal.temps.magnet_c,
+        max_winding_c: thermal.temps.winding_c,
+        ..Summary::default()
+    };
     for k in 0..ticks {
         let t = k as f64 * dt;
         let speed_rpm = st.speed_rpm(t);
@@ -188,18 +247,35 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
             st.refresh_references(&strategy, &mut s, t, dt, speed_rpm, cfg.voltage_margin);
         }
         let tick = st.control_and_plant(cfg, &mut s, t, speed_rpm);
-        let power = Power::account(cfg, &tick);
+        let power = Power::account(cfg, &st.plant_motor, &tick);
         s.add(&power, dt);
+        thermal.heat(&power, dt);
+        if (k + 1).is_multiple_of(THERMAL_TICKS) {
+            thermal.step();
+        }
+        if (k + 1).is_multiple_of(RETEMPER_TICKS) && thermal.moved() {
+            st.plant_motor = thermal.plant_motor(motor)?.into_owned();
+            st.plant.retemper(&st.plant_motor, dt)?;
+            strategy.set_magnet_temp(thermal.temps.magnet_c + temp.estimate_bias_c)?;
+        }
+        s.track_temperatures(&thermal);
+        st.track_torque_error(&power, k);
         st.account_clipping(&mut s, &power, tick.w_mech, dt);
         if let Some(log) = log.as_deref_mut() {
             if cfg.log_every > 0 && k % cfg.log_every == 0 {
-                log.write((t * 1e9).round() as u64, &st.sample(&tick, &power))?;
+                let estimate = thermal.temps.magnet_c + temp.estimate_bias_c;
+                log.write(
+                    (t * 1e9).round() as u64,
+                    &st.sample(&tick, &power, &thermal, estimate),
+                )?;
             }
         }
         st.update_dc_link(cfg, k, t + dt, power.p_dc);
     }
     s.simulated_s = ticks as f64 * dt;
     s.rms_tracking_a = (st.err2 / ticks.max(1) as f64).sqrt();
+    s.mean_torque_error_nm = st.torque_err_sum / st.torque_err_ticks.max(1) as f64;
+    s.end_magnet_c = thermal.temps.magnet_c;
     s.messages = log.map_or(0, |l| l.messages);
     s.wall_s = wall.elapsed().as_secs_f64();
     Ok(s)
@@ -208,6 +284,14 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
 /// Everything that evolves from tick to tick.
 struct State {
     plant: Plant,
+    /// The motor at the plant's temperatures (loss accounting, plant model).
+    plant_motor: AnyMotor,
+    /// Torque error accounting: |T − T_cmd| summed over settled, reachable ticks.
+    torque_err_sum: f64,
+    torque_err_ticks: u64,
+    /// The tick the torque command last changed.
+    cmd_changed_at: u64,
+    last_cmd: f64,
     ctrl: CurrentController,
     mech: Mechanics,
     vdc: f64,
@@ -255,15 +339,15 @@ struct Power {
 impl Power {
     /// The period's powers: copper loss from the trapezoid of `|i|²`, iron and stray loss
     /// from the motor's loss model at the mean current, torque from the mean flux and current.
-    fn account(cfg: &Config, tick: &Tick) -> Power {
+    fn account(cfg: &Config, motor: &AnyMotor, tick: &Tick) -> Power {
         let step = &tick.step;
         let (i_mean, omega, w_mech) = (step.i_mean, tick.omega, tick.w_mech);
         let i2_mean = 0.5 * (step.i0.norm_squared() + step.i1.norm_squared());
         let p_elec = 1.5 * tick.v_apply.dot(&i_mean);
-        let p_cu = 1.5 * cfg.motor.drive().rs * i2_mean;
-        let loss = cfg.motor.model().loss(i_mean.x, i_mean.y, omega);
+        let p_cu = 1.5 * motor.drive().rs * i2_mean;
+        let loss = motor.model().loss(i_mean.x, i_mean.y, omega);
         let (p_fe, p_str) = (loss.iron_w, loss.stray_w);
-        let t_em = step.torque_nm(cfg.motor.drive().poles);
+        let t_em = step.torque_nm(motor.drive().poles);
         let t_shaft = if w_mech.abs() > 1e-3 {
             t_em - (p_fe + p_str) / w_mech
         } else {
@@ -396,7 +480,7 @@ impl State {
     }
 
     /// The logged instant, in the order of [`crate::log::CHANNELS`].
-    fn sample(&self, tick: &Tick, pw: &Power) -> Sample {
+    fn sample(&self, tick: &Tick, pw: &Power, thermal: &Thermal, estimate_c: f64) -> Sample {
         let refs = &self.refs;
         let idc = pw.p_dc / self.vdc.max(1e-9);
         [
@@ -418,7 +502,27 @@ impl State {
                 pw.p_cu + pw.p_fe + pw.p_str,
                 pw.p_meas,
             ],
+            vec![
+                thermal.temps.magnet_c,
+                thermal.temps.winding_c,
+                thermal.temps.housing_c,
+                estimate_c,
+            ],
         ]
+    }
+
+    /// Torque error over ticks whose command is reachable (not clipped) and settled (20 ms
+    /// after its last change).
+    fn track_torque_error(&mut self, pw: &Power, k: u64) {
+        if self.t_cmd != self.last_cmd {
+            (self.last_cmd, self.cmd_changed_at) = (self.t_cmd, k);
+        }
+        let settled = k >= self.cmd_changed_at + 160;
+        let reachable = !self.refs.flags.contains(Flags::DERATED);
+        if settled && reachable {
+            self.torque_err_sum += (pw.t_em - self.t_cmd).abs();
+            self.torque_err_ticks += 1;
+        }
     }
 
     /// The DC link answers the mean power of each 1.25 ms refresh window (a fuel cell's
@@ -432,6 +536,110 @@ impl State {
         } else if let DcLink::Profile(_) = cfg.dc_link {
             self.vdc = cfg.dc_link.voltage(t_next, self.p_dc_prev, self.vdc);
         }
+    }
+}
+
+/// The plant's temperatures over a run: fixed, or the thermal network heated by the loss.
+struct Thermal {
+    network: Option<(lmc_core::thermal::ThermalNetwork<f64>, f64)>,
+    /// The temperatures now (°C).
+    temps: lmc_core::thermal::NodeTemps<f64>,
+    /// The temperatures the plant model was last made at.
+    plant_at: (f64, f64),
+    /// Heat over the current thermal step (J per node).
+    heat_j: lmc_core::thermal::Heat<f64>,
+    elapsed_s: f64,
+}
+
+impl Thermal {
+    fn new(cfg: &Config) -> Result<Thermal, Error> {
+        use lmc_core::thermal::{Heat, NodeTemps, ThermalNetwork};
+        let reference = cfg.motor.reference_magnet_temp_c();
+        let (network, temps) = match &cfg.temperature.plant {
+            PlantTemperature::Reference => (None, (reference, cfg.motor.drive().temp_ref_c)),
+            PlantTemperature::Fixed(t) => (None, (t.magnet_c, t.winding_c)),
+            PlantTemperature::Thermal { spec, initial_c } => (
+                Some((
+                    ThermalNetwork::new(spec.params, *initial_c),
+                    spec.coolant_temp_c,
+                )),
+                (*initial_c, *initial_c),
+            ),
+        };
+        let temps = NodeTemps {
+            magnet_c: temps.0,
+            winding_c: temps.1,
+            housing_c: temps.1,
+        };
+        Ok(Thermal {
+            network,
+            temps,
+            plant_at: (f64::NAN, f64::NAN),
+            heat_j: Heat {
+                winding_w: 0.0,
+                magnet_w: 0.0,
+                housing_w: 0.0,
+            },
+            elapsed_s: 0.0,
+        })
+    }
+
+    /// The motor at the plant's temperatures now.
+    fn plant_motor<'m>(
+        &mut self,
+        motor: &'m AnyMotor,
+    ) -> Result<std::borrow::Cow<'m, AnyMotor>, Error> {
+        self.plant_at = (self.temps.magnet_c, self.temps.winding_c);
+        let (lo, hi) = motor.magnet_range_c();
+        Ok(motor.at_temperatures(
+            Some(self.temps.magnet_c.clamp(lo, hi)),
+            Some(self.temps.winding_c),
+        )?)
+    }
+
+    fn heat(&mut self, pw: &Power, dt: f64) {
+        let q = lmc_core::thermal::Heat::of(&lmc_core::LossBreakdown {
+            copper_w: pw.p_cu,
+            iron_w: pw.p_fe,
+            stray_w: pw.p_str,
+            total_w: pw.p_cu + pw.p_fe + pw.p_str,
+        });
+        self.heat_j.winding_w += q.winding_w * dt;
+        self.heat_j.magnet_w += q.magnet_w * dt;
+        self.heat_j.housing_w += q.housing_w * dt;
+        self.elapsed_s += dt;
+    }
+
+    /// One step of the network with the mean heat since the last.
+    fn step(&mut self) {
+        let dt = self.elapsed_s;
+        if let Some((net, coolant)) = &mut self.network {
+            let mean = lmc_core::thermal::Heat {
+                winding_w: self.heat_j.winding_w / dt,
+                magnet_w: self.heat_j.magnet_w / dt,
+                housing_w: self.heat_j.housing_w / dt,
+            };
+            self.temps = net.step(mean, *coolant, dt);
+        }
+        self.heat_j = lmc_core::thermal::Heat {
+            winding_w: 0.0,
+            magnet_w: 0.0,
+            housing_w: 0.0,
+        };
+        self.elapsed_s = 0.0;
+    }
+
+    /// Whether the temperatures moved enough since the plant was made to make it again.
+    fn moved(&self) -> bool {
+        (self.temps.magnet_c - self.plant_at.0).abs() >= crate::control::REBLEND_C
+            || (self.temps.winding_c - self.plant_at.1).abs() >= crate::control::REBLEND_C
+    }
+}
+
+impl Summary {
+    fn track_temperatures(&mut self, t: &Thermal) {
+        self.max_magnet_c = self.max_magnet_c.max(t.temps.magnet_c);
+        self.max_winding_c = self.max_winding_c.max(t.temps.winding_c);
     }
 }
 
@@ -475,6 +683,10 @@ pub fn print_summary(name: &str, s: &Summary) {
     println!(
         "  references on the voltage limit in {:.1} % of the torque refreshes",
         100.0 * s.voltage_limited_share()
+    );
+    println!(
+        "  plant temperatures: magnet max {:.1} °C (end {:.1} °C), winding max {:.1} °C; mean |torque − command| where settled and reachable {:.3} N·m",
+        s.max_magnet_c, s.end_magnet_c, s.max_winding_c, s.mean_torque_error_nm
     );
 }
 

@@ -23,6 +23,29 @@ struct CycleRow {
 }
 
 impl Cycle {
+    /// The cycle driven `n` times back to back (`n ≥ 1`; the name gets `×n`): long enough to
+    /// heat the motor.
+    pub fn repeated(&self, n: usize) -> Cycle {
+        let n = n.max(1);
+        let period = self.points.last().map_or(0.0, |p| p.0);
+        let mut points = Vec::with_capacity(self.points.len() * n);
+        for k in 0..n {
+            let shift = period * k as f64;
+            let start = usize::from(k > 0); // the shared end/start point once
+            points.extend(
+                self.points[start.min(self.points.len())..]
+                    .iter()
+                    .map(|&(t, v)| (t + shift, v)),
+            );
+        }
+        let name = if n > 1 {
+            format!("{}x{n}", self.name)
+        } else {
+            self.name.clone()
+        };
+        Cycle { name, points }
+    }
+
     /// Read a `time_s,speed_kmh` CSV.
     pub fn load(name: &str, path: &Path) -> Result<Self, Error> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::Read {

@@ -33,10 +33,14 @@ FLAG_TEMPERATURE_CLAMPED: int
 def flag_names(flags: int) -> list[str]:
     """Names of the flag bits set in ``flags``."""
 
-def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Optional[Motor] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None) -> dict[str, Any]:
+def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Optional[Motor] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, thermal: Union[bool, dict[str, float], None] = None, initial_temp_c: Optional[float] = None, temp_bias_c: float = 0.0, magnet_temps_c: Optional[Sequence[float]] = None, repeat: int = 1) -> dict[str, Any]:
     """Run an lmc-sim scenario; energies in J. ``vdc`` (V): a stiff DC link at that voltage
     (default: the fuel-cell stack on drive cycles, the motor's vdc elsewhere). Cycle, vehicle
-    and stack data are built in unless ``data_dir`` is given. With ``out``, log to MCAP."""
+    and stack data are built in unless ``data_dir`` is given. With ``out``, log to MCAP.
+    Temperatures (°C): the plant fixed at ``magnet_temp_c``/``winding_temp_c``, or heated by
+    the thermal network (``thermal=True`` or a dict of its keys); the controller's table set
+    over ``magnet_temps_c`` blended at its estimate (plant + ``temp_bias_c``); ``repeat``
+    drives the cycle that many times."""
 
 @final
 class OperatingPoint:
@@ -178,7 +182,7 @@ class Motor:
     eddy_exponent: float
     magnet_exponent: float
     def flux(self, id_a: float, iq_a: float) -> tuple[float, float]: ...
-    def torque(self, id_a: float, iq_a: float) -> float: ...
+    def torque(self, id_a: float, iq_a: float, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None) -> float: ...
     def mtpa_field_weakening(self, torque_nm: float, speed_rpm: float, vdc: Optional[float] = None, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None) -> tuple[float, float]: ...
     def to_toml(self) -> str: ...
     def omega(self, speed_rpm: float) -> float: ...

@@ -156,6 +156,32 @@ def efficiency_map(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60,
     return ax
 
 
+def temperature_torque_error(motor: Motor, set_table, one_table, temps_c: Sequence[float], n: int = 300, seed: int = 0, ax=None):
+    """Torque error against magnet temperature: random requests (60–100 % Vdc, torque within
+    the envelope at that temperature) through a table set (``Table.generate(...,
+    magnet_temps_c=)``) and through one table made at the reference temperature, each
+    command's torque on the motor at that temperature. Returns the axes; the numbers are
+    ``ax.lmc_errors`` = ``{"temps_c", "set", "one"}`` (largest relative error, %)."""
+    ax = _axes(ax)
+    rng = np.random.default_rng(seed)
+    errs = {"temps_c": list(temps_c), "set": [], "one": []}
+    for t in temps_c:
+        speeds = rng.uniform(0.0, motor.rpm_max, n)
+        vdcs = rng.uniform(0.6, 1.0, n) * motor.vdc
+        tmax = motor.max_torques(speeds, vdcs, magnet_temp_c=t)
+        torques = rng.uniform(0.05, 1.0, n) * tmax
+        for name, table in [("set", set_table), ("one", one_table)]:
+            c = table.lookup_many(torques, speeds, vdcs, magnet_temp_c=t)
+            made = np.array([motor.torque(float(a), float(b), magnet_temp_c=t) for a, b in zip(c.id_a, c.iq_a)])
+            errs[name].append(100.0 * float(np.max(np.abs(made - torques) / torques)))
+    ax.plot(errs["temps_c"], errs["one"], "o-", label="one table (reference temperature)")
+    ax.plot(errs["temps_c"], errs["set"], "s-", label="table set over magnet temperature")
+    ax.set(xlabel="magnet temperature (°C)", ylabel="largest torque error (%)", yscale="log", title="torque error against magnet temperature")
+    ax.legend(fontsize=8)
+    ax.lmc_errors = errs
+    return ax
+
+
 def loss_vs_id(motor: Motor, speed_rpm: float, torques_nm: Sequence[float] = (50, 100, 150), iqs_a: Sequence[float] = (100, 200, 300), axs=None):
     """Fig. 7: the model's loss against id (a) along constant-torque curves and (b) at constant
     iq, at one speed — the paper's axes (id in A, loss in W). The paper sets measured points
@@ -273,7 +299,7 @@ def loss_difference_map(motor: Motor, vdc: Optional[float] = None, n_speed: int 
     return ax
 
 
-__all__ = ["current_plane", "excursion", "flux_map_surfaces", "loss_difference_map", "loss_vs_id", "torque_steps", "efficiency_map", "efficiency_map_data", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]
+__all__ = ["current_plane", "excursion", "flux_map_surfaces", "loss_difference_map", "loss_vs_id", "torque_steps", "efficiency_map", "efficiency_map_data", "temperature_torque_error", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]
 
 
 def sweep_savings(frame, baseline: str = "mtpa", strategy: str = "lmc", ax=None):

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use clap::builder::TypedValueParser as _;
+use lmc_core::MachineModel as _;
 use lmc_sim::control::StrategyKind;
 use lmc_sim::data::DataSource;
 use lmc_sim::log::McapLog;
@@ -62,6 +63,113 @@ struct Cli {
     /// file's [default: the file's, 0].
     #[arg(long, value_name = "R")]
     voltage_reserve: Option<f64>,
+    /// The plant's magnet temperature (°C) [default: the motor's reference temperature].
+    #[arg(
+        long,
+        value_name = "C",
+        allow_hyphen_values = true,
+        conflicts_with = "thermal"
+    )]
+    magnet_temp_c: Option<f64>,
+    /// The plant's winding temperature (°C) [default: the motor's reference temperature].
+    #[arg(
+        long,
+        value_name = "C",
+        allow_hyphen_values = true,
+        conflicts_with = "thermal"
+    )]
+    winding_temp_c: Option<f64>,
+    /// The plant's temperatures from the lumped thermal network (the motor file's
+    /// `[thermal]` table, else a traction default), heated by the loss.
+    #[arg(long)]
+    thermal: bool,
+    /// Initial temperature of every thermal node (°C) [default: the coolant's].
+    #[arg(
+        long,
+        value_name = "C",
+        allow_hyphen_values = true,
+        requires = "thermal"
+    )]
+    initial_temp_c: Option<f64>,
+    /// The controller's magnet-temperature estimate minus the plant's (°C).
+    #[arg(
+        long,
+        value_name = "C",
+        allow_hyphen_values = true,
+        default_value_t = 0.0
+    )]
+    temp_bias_c: f64,
+    /// Magnet temperatures (°C, comma-separated) of the controller's table set, blended at
+    /// its estimate [default: one table at the reference temperature].
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    magnet_temps: Option<String>,
+    /// Drive the cycle this many times back to back (drive-cycle).
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
+}
+
+/// The temperature setup of the command line.
+fn temperature(
+    cli: &Cli,
+    motor: &lmc_io::AnyMotor,
+) -> Result<lmc_sim::sim::TemperatureSetup, Error> {
+    use lmc_sim::sim::{PlantTemperature, TemperatureSetup};
+    let reference = (motor.reference_magnet_temp_c(), motor.drive().temp_ref_c);
+    let plant = if cli.thermal {
+        let spec = match &cli.motor {
+            Some(path) => lmc_io::thermal_file::load_thermal(path)?.unwrap_or_default(),
+            None => lmc_io::thermal_file::ThermalSpec::default(),
+        };
+        let initial_c = cli.initial_temp_c.unwrap_or(spec.coolant_temp_c);
+        PlantTemperature::Thermal { spec, initial_c }
+    } else if cli.magnet_temp_c.is_some() || cli.winding_temp_c.is_some() {
+        PlantTemperature::Fixed(lmc_core::Temperatures {
+            magnet_c: cli.magnet_temp_c.unwrap_or(reference.0),
+            winding_c: cli.winding_temp_c.unwrap_or(reference.1),
+        })
+    } else {
+        PlantTemperature::Reference
+    };
+    let scheduled_c = cli
+        .magnet_temps
+        .as_deref()
+        .map(|list| {
+            list.split(',')
+                .map(|t| {
+                    t.trim().parse::<f64>().map_err(|_| Error::Input {
+                        message: format!("--magnet-temps: `{t}` is not a temperature (°C)"),
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .transpose()?;
+    Ok(TemperatureSetup {
+        plant,
+        scheduled_c,
+        estimate_bias_c: cli.temp_bias_c,
+    })
+}
+
+/// The temperature scenario: eight runs, then the table of torque error and energy.
+fn temperature_scenario(cli: &Cli) -> Result<(), Error> {
+    let motor = motor_of(cli.motor.as_deref())?;
+    println!(
+        "{:>8} {:<10} {:>16} {:>10} {:>16} {:>16}",
+        "magnet_C", "table", "torque_error_Nm", "dc_Wh", "max_voltage_ratio", "voltage_limited"
+    );
+    for (t, scheduled, cfg) in scenario::temperature_runs(&motor, cli.strategy, cli.speed_rpm)? {
+        let s = run(&cfg, None)?;
+        println!(
+            "{:>8.0} {:<10} {:>16.3} {:>10.4} {:>16.4} {:>16.3}",
+            t,
+            if scheduled { "scheduled" } else { "one-temp" },
+            s.mean_torque_error_nm,
+            s.dc_j / 3600.0,
+            s.max_voltage_ratio,
+            s.voltage_limited_share()
+        );
+    }
+    Ok(())
 }
 
 /// A clap parser of a vocabulary's names (help lists them; parsing is the enum's `FromStr`).
@@ -100,6 +208,8 @@ fn config(cli: &Cli, strategy: StrategyKind) -> Result<Config, Error> {
         vdc: cli.vdc,
         vehicle_toml: vehicle.as_deref(),
         gear_ratio: cli.gear_ratio,
+        repeat: cli.repeat,
+        temperature: temperature(cli, &motor)?,
     };
     let mut cfg = scenario::config(cli.scenario, &motor, strategy, &options)?;
     if let Some(n) = cli.log_every {
@@ -120,6 +230,9 @@ fn main() -> ExitCode {
 }
 
 fn real_main(cli: &Cli) -> Result<(), Error> {
+    if cli.scenario == ScenarioKind::Temperature {
+        return temperature_scenario(cli);
+    }
     let strategies = if cli.compare && cli.no_exact {
         vec![StrategyKind::Lmc, StrategyKind::Mtpa]
     } else if cli.compare {

@@ -65,6 +65,19 @@ impl FluxPlant {
         Ok(p)
     }
 
+    /// A plant carrying `current` (A): its flux on this motor's map.
+    pub fn with_current(
+        motor: Arc<NamedFluxMapMotor>,
+        step_s: f64,
+        current: Vector2<f64>,
+    ) -> Result<Self, Error> {
+        let mut p = FluxPlant::new(motor, step_s)?;
+        let (d, q) = p.motor.motor().map().flux(current.x, current.y);
+        p.psi = Vector2::new(d.value, q.value);
+        p.evaluate(Some(current));
+        Ok(p)
+    }
+
     /// The current at the state's flux and `∂i/∂ψ` there: Newton steps on the forward map
     /// from `guess` (or, if they do not converge from there, from the inverted map's value);
     /// `∂i/∂ψ` is the inverse of the forward map's incremental inductances at the result.

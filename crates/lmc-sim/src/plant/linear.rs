@@ -32,6 +32,13 @@ impl LinearPlant {
         p
     }
 
+    /// A plant carrying `current` (A).
+    pub fn with_current(motor: Motor, step_s: f64, current: Vector2<f64>) -> Self {
+        let mut p = LinearPlant::new(motor, step_s);
+        p.current = current;
+        p
+    }
+
     fn discretise(&mut self, omega: f64) {
         let p = self.motor.params();
         let a = Matrix2::new(

@@ -62,6 +62,23 @@ impl Plant {
         })
     }
 
+    /// The same electrical state (the currents) on `motor` — the motor at new temperatures
+    /// (temperature moves over seconds: the currents are continuous, the fluxes follow).
+    pub fn retemper(&mut self, motor: &AnyMotor, step_s: f64) -> Result<(), Error> {
+        let current = self.current();
+        *self = match motor {
+            AnyMotor::Constant(m) => {
+                Plant::Linear(LinearPlant::with_current(m.motor, step_s, current))
+            }
+            AnyMotor::FluxMap(m) => Plant::FluxMap(Box::new(FluxPlant::with_current(
+                m.clone(),
+                step_s,
+                current,
+            )?)),
+        };
+        Ok(())
+    }
+
     /// Currents (id, iq) (A).
     pub fn current(&self) -> Vector2<f64> {
         match self {

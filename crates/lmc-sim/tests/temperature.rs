@@ -1,0 +1,108 @@
+//! Temperature in the simulator: the plant at fixed temperatures with one table and with the
+//! scheduled table set; the thermal network as the plant's temperature, which changes nothing
+//! for a motor without temperature coefficients (the plant is remade carrying its state).
+use lmc_core::{Motor, Temperatures};
+use lmc_io::AnyMotor;
+use lmc_io::thermal_file::ThermalSpec;
+use lmc_sim::control::StrategyKind;
+use lmc_sim::scenario::{self, ScenarioKind, ScenarioOptions};
+use lmc_sim::sim::{PlantTemperature, TemperatureSetup, run};
+
+fn motor(psi_coeff: f64, rs_coeff: f64) -> AnyMotor {
+    let mut p = *Motor::paper().params();
+    p.psi_m_temp_coeff = psi_coeff;
+    p.drive.rs_temp_coeff = rs_coeff;
+    AnyMotor::from(Motor::new(p).unwrap())
+}
+
+#[test]
+fn hot_magnets_miss_the_torque_with_one_table_not_with_the_scheduled_set() {
+    let runs =
+        scenario::temperature_runs(&motor(-0.0011, 0.00393), StrategyKind::Lmc, 2000.0).unwrap();
+    assert_eq!(runs.len(), 8);
+    let mut at_150 = (0.0, 0.0);
+    for (t, scheduled, cfg) in runs {
+        let s = run(&cfg, None).unwrap();
+        if scheduled {
+            assert!(
+                s.mean_torque_error_nm < 0.5,
+                "{t} °C scheduled: {}",
+                s.mean_torque_error_nm
+            );
+        }
+        if t == 150.0 {
+            if scheduled {
+                at_150.1 = s.mean_torque_error_nm
+            } else {
+                at_150.0 = s.mean_torque_error_nm
+            }
+        }
+    }
+    // ψm 14 % low at 150 °C: the one table's torque falls short by several N·m.
+    assert!(at_150.0 > 10.0 * at_150.1 && at_150.0 > 3.0, "{at_150:?}");
+}
+
+#[test]
+fn the_thermal_plant_changes_nothing_without_temperature_coefficients_and_heats_otherwise() {
+    let options = |thermal: bool| ScenarioOptions {
+        speed_rpm: 6000.0,
+        temperature: TemperatureSetup {
+            plant: if thermal {
+                PlantTemperature::Thermal {
+                    spec: ThermalSpec::default(),
+                    initial_c: 20.0,
+                }
+            } else {
+                PlantTemperature::Reference
+            },
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let m = motor(0.0, 0.0);
+    let mut cfg = scenario::config(
+        ScenarioKind::TorqueSteps,
+        &m,
+        StrategyKind::Lmc,
+        &options(true),
+    )
+    .unwrap();
+    cfg.duration_s = 2.5; // past two plant remakes (every 1 s)
+    let mut reference = scenario::config(
+        ScenarioKind::TorqueSteps,
+        &m,
+        StrategyKind::Lmc,
+        &options(false),
+    )
+    .unwrap();
+    reference.duration_s = 2.5;
+    let (a, b) = (run(&cfg, None).unwrap(), run(&reference, None).unwrap());
+    assert!(a.max_winding_c > 20.0 && a.end_magnet_c > 20.0, "{a:?}");
+    assert!(
+        (a.dc_j - b.dc_j).abs() <= 1e-9 * b.dc_j.abs(),
+        "{} vs {}",
+        a.dc_j,
+        b.dc_j
+    );
+    // With copper's coefficient the heated winding costs copper loss.
+    let hot = motor(0.0, 0.00393);
+    let mut cfg = scenario::config(
+        ScenarioKind::TorqueSteps,
+        &hot,
+        StrategyKind::Lmc,
+        &options(true),
+    )
+    .unwrap();
+    cfg.duration_s = 2.5;
+    cfg.temperature.plant = PlantTemperature::Fixed(Temperatures {
+        magnet_c: 20.0,
+        winding_c: 120.0,
+    });
+    let c = run(&cfg, None).unwrap();
+    assert!(
+        c.copper_j > b.copper_j * 1.3,
+        "{} vs {}",
+        c.copper_j,
+        b.copper_j
+    );
+}
