@@ -250,7 +250,7 @@ def test_simulate_and_read_mcap(tmp_path):
     log = lmc.read_mcap(out)
     assert set(log) >= {"/plant/current", "/control/current_ref", "/torque", "/dc_link", "/loss", "/speed", "/control/voltage"}
     cur = log["/plant/current"]
-    assert len(cur["t_s"]) == s["messages"] // 7 and np.all(np.diff(cur["t_s"]) > 0)
+    assert len(cur["t_s"]) == s["messages"] // 8 and np.all(np.diff(cur["t_s"]) > 0)  # 8 channels
     # The logged loss integrates to the summary's model loss.
     loss = log["/loss"]
     assert abs(np.sum(loss["model_w"]) * 125e-6 - s["motor_loss_j"]) < 1e-3 * s["motor_loss_j"]
