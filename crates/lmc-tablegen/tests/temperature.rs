@@ -311,3 +311,33 @@ fn bad_temperatures_and_lists_are_errors_naming_them() {
     };
     assert_eq!(c.motor.params().psi_m, 0.074);
 }
+
+/// What the winding temperature does to the optimum the per-tick path ignores: the set's
+/// blend at magnet 80 °C judged on the motor with its winding at 20 °C and at 180 °C.
+#[test]
+fn the_winding_temperature_moves_the_optimum_little() {
+    let mut rng = StdRng::seed_from_u64(99);
+    let (mut cool, mut hot) = (TickStats::default(), TickStats::default());
+    for k in 0..8 {
+        let any = AnyMotor::from(temperature_motor(&mut rng));
+        let set = OwnedTableSet::generate(&any, None, None, &SET_TEMPS_C).unwrap();
+        let (blend, _) = set.table_at(Some(80.0)).unwrap();
+        for (winding_c, stats) in [(20.0, &mut cool), (180.0, &mut hot)] {
+            let m = any
+                .at_temperature(Temperatures {
+                    magnet_c: 80.0,
+                    winding_c,
+                })
+                .unwrap();
+            let requests = random_requests(&m, 200, k);
+            stats.add(judge(&m, &requests, |a, b, c| blend.lookup(a, b, c)));
+        }
+    }
+    println!("winding 20 °C: {}", cool.summary());
+    println!("winding 180 °C: {}", hot.summary());
+    assert!(
+        hot.excess_quantile(0.5) < 0.002 && hot.excess_quantile(0.99) < 0.02,
+        "{}",
+        hot.summary()
+    );
+}
