@@ -1,5 +1,5 @@
 /* Minimal Cortex-M4F start-up for QEMU mps2-an386: vector table, .data/.bss set-up, FPU on,
- * then main(); semihosting output and exit. Freestanding: no C library needed. */
+ * then main() and exit with its status (semihost.c). Freestanding: no C library needed. */
 #include <stdint.h>
 
 #include "semihost.h"
@@ -26,19 +26,3 @@ __attribute__((section(".vectors"), used)) static const void *const vectors[16] 
     &__stack_top, (void *)reset_handler, (void *)fault_handler, (void *)fault_handler,
     (void *)fault_handler, (void *)fault_handler, (void *)fault_handler,
 };
-
-static int semihost_call(int op, const void *arg) {
-    register int r0 __asm("r0") = op;
-    register const void *r1 __asm("r1") = arg;
-    __asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
-    return r0;
-}
-
-void semihost_write(const char *s) { semihost_call(0x04 /* SYS_WRITE0 */, s); }
-
-void semihost_exit(int status) {
-    /* SYS_EXIT with ADP_Stopped_ApplicationExit (QEMU exits 0) or RunTimeErrorUnknown (1). */
-    semihost_call(0x18, (const void *)(uintptr_t)(status == 0 ? 0x20026u : 0x20023u));
-    for (;;) {
-    }
-}

@@ -59,7 +59,7 @@ arm-none-eabi-gcc "${ACF[@]}" -c $S/st-mcsdk/lmc_mcsdk.c -o $out/lmc_mcsdk.o
 arm-none-eabi-gcc "${ACF[@]}" -c $S/ti/lmc_ti.c -o $out/lmc_ti.o
 elf=$out/lmc-c-firmware.elf
 arm-none-eabi-gcc "${ACF[@]}" -nostdlib -T firmware-c/link.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
-  -Wl,-z,noexecstack -Wl,-Map=$out/lmc-c-firmware.map firmware-c/main.c firmware-c/startup.c $arm_a -lgcc -o $elf
+  -Wl,-z,noexecstack -Wl,-Map=$out/lmc-c-firmware.map firmware-c/main.c firmware-c/startup.c firmware-c/semihost.c $arm_a -lgcc -o $elf
 qemu=(qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -nographic -semihosting-config enable=on,target=native -icount shift=0 -kernel)
 timeout 300 "${qemu[@]}" $elf 2>&1 | tee $out/qemu-c.txt
 
@@ -68,7 +68,7 @@ rustup target add thumbv7em-none-eabi >/dev/null
 (cd $lib && RUSTFLAGS="-C target-cpu=cortex-m4" cargo build --quiet --release --target thumbv7em-none-eabi)
 SCF=("${ACF[@]/-mfloat-abi=hard/-mfloat-abi=softfp}")
 arm-none-eabi-gcc "${SCF[@]}" -nostdlib -T firmware-c/link.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
-  -Wl,-z,noexecstack firmware-c/main.c firmware-c/startup.c $lib/target/thumbv7em-none-eabi/release/liblmc_c.a -lgcc -o $out/lmc-c-firmware-softfp.elf
+  -Wl,-z,noexecstack firmware-c/main.c firmware-c/startup.c firmware-c/semihost.c $lib/target/thumbv7em-none-eabi/release/liblmc_c.a -lgcc -o $out/lmc-c-firmware-softfp.elf
 timeout 300 "${qemu[@]}" $out/lmc-c-firmware-softfp.elf 2>&1 | grep -E "mismatches" | sed 's/^/  softfp: /'
 
 rust_elf=target/thumbv7em-none-eabihf/release/lmc-firmware-example
