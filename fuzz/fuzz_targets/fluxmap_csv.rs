@@ -29,6 +29,8 @@ fuzz_target!(|data: &[u8]| {
             voltage_model: VoltageModel::NoOhmicDrop,
             modulation_limit: 1.0,
             voltage_reserve: 0.0,
+            temp_ref_c: lmc_core::drive::DEFAULT_TEMP_REF_C,
+            rs_temp_coeff: lmc_core::drive::COPPER_RS_TEMP_COEFF,
         },
     };
     if let Ok(m) = FluxMapMotor::new(map, params) {
