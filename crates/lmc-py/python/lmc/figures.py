@@ -18,7 +18,7 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from . import Motor, read_mcap, simulate  # noqa: E402
+from . import PARAMETERS, Motor, Table, read_mcap, simulate  # noqa: E402
 from . import plot  # noqa: E402
 
 #: The paper's printed numbers for its motor (Fig. 3 and Table 1).
@@ -131,7 +131,23 @@ def model_figures(m: Motor, is_paper: bool) -> dict:
     plot.efficiency_map(m, ax=ax)
     fig.tight_layout()
     figs["fig12_efficiency_map.png"] = fig
+    if m.kind == "constant":
+        figs["temperature_torque_error.png"] = temperature_figure(m)
     return figs
+
+
+def temperature_figure(m: Motor):
+    """Torque error against magnet temperature, a table set beside one table; a constant
+    motor without a ψm coefficient gets NdFeB's −0.11 %/K for the figure."""
+    if m.psi_m_temp_coeff == 0.0:
+        params = {n: getattr(m, n) for n, *_ in PARAMETERS}
+        m = Motor(**{**params, "psi_m_temp_coeff": -0.0011})
+    temps = [-40.0, 20.0, 80.0, 150.0]
+    s, one = Table.generate(m, magnet_temps_c=temps), Table.generate(m)
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    plot.temperature_torque_error(m, s, one, [-40.0, -10.0, 20.0, 50.0, 80.0, 115.0, 150.0], n=150, ax=ax)
+    fig.tight_layout()
+    return fig
 
 
 def simulated_figures(m: Motor, folder: str) -> dict:
