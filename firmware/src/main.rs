@@ -209,6 +209,26 @@ fn main() -> ! {
             }
         }
     };
+    // The magnet-temperature estimate: the lumped thermal network stepped at a slow rate
+    // (here 100 steps of 10 ms with a constant loss), f32.
+    let mut thermal = lmc_core::thermal::ThermalNetwork::new(
+        lmc_core::thermal::ThermalParams::TRACTION_DEFAULT.to_f32(),
+        25.0f32,
+    );
+    let heat = lmc_core::thermal::Heat {
+        winding_w: core::hint::black_box(1500.0f32),
+        magnet_w: 150.0,
+        housing_w: 800.0,
+    };
+    let start = SYST::get_current();
+    for _ in 0..100 {
+        core::hint::black_box(&mut thermal).step(
+            core::hint::black_box(heat),
+            core::hint::black_box(65.0),
+            core::hint::black_box(0.01),
+        );
+    }
+    let thermal_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / 100;
     let mut per_call = [0u32; 256];
     let mut mismatches = 0;
     let runs: [(&str, &[Vector]); 3] = [
@@ -255,6 +275,12 @@ fn main() -> ! {
         "lmc firmware: Table::new {} instructions (+-{})",
         table_new_instructions,
         ns_per_tick
+    );
+    hprintln!(
+        "lmc firmware: thermal network step {} instructions (+-{}); magnet estimate after 1 s {} degC",
+        thermal_instructions,
+        ns_per_tick / 100 + 1,
+        thermal.temps.magnet_c
     );
     hprintln!(
         "lmc firmware: table set: TableSet::parse {} instructions, blend at {} degC (two slices checked and blended, Table::new) {} instructions (+-{})",
