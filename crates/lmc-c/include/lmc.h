@@ -297,6 +297,10 @@ typedef struct {
    */
   float voltage_reserve;
   /**
+   * The flux grid's margin against the motor's map (relative, `0 ..= 0.2`).
+   */
+  float flux_margin;
+  /**
    * Speed nodes of the interior table.
    */
   uint32_t n_speed;

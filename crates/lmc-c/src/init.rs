@@ -59,6 +59,8 @@ pub struct lmc_flux_header {
     pub modulation_limit: f32,
     /// Voltage reserve r: the lookup keeps within `(1 − r)·Vmax`.
     pub voltage_reserve: f32,
+    /// The flux grid's margin against the motor's map (relative, `0 ..= 0.2`).
+    pub flux_margin: f32,
     /// Speed nodes of the interior table.
     pub n_speed: u32,
     /// Torque nodes of both tables.
@@ -270,6 +272,7 @@ fn flux_header(h: &lmc_flux_header) -> FluxTableHeader {
         rad_s_per_rpm: h.rad_s_per_rpm,
         modulation_limit: h.modulation_limit,
         voltage_reserve: h.voltage_reserve,
+        flux_margin: h.flux_margin,
         layout: FluxTableLayout {
             n_speed: h.n_speed as usize,
             n_torque: h.n_torque as usize,

@@ -104,7 +104,7 @@ fn the_io_layer_files_each_failure_under_its_own_variant() {
 }
 
 /// A flux-map image of before the voltage factors (64-byte header) reads as the defaults;
-/// today's carries the factors under its CRC.
+/// today's carries the factors and the flux margin under its CRC.
 #[test]
 fn a_flux_image_with_the_short_header_reads_as_the_default_factors() {
     let m = pm270l8();
@@ -120,7 +120,15 @@ fn a_flux_image_with_the_short_header_reads_as_the_default_factors() {
         FluxImage::parse(&image).unwrap(),
         FluxImage::parse(&old).unwrap(),
     );
-    assert_eq!(new.header, short.header);
+    // The short header has no flux margin either (images of before read as margin 0).
+    assert_eq!(
+        lmc_core::table::fluxmap::FluxTableHeader {
+            flux_margin: 0.0,
+            ..new.header
+        },
+        short.header
+    );
+    assert!(new.header.flux_margin > 0.0 && short.header.flux_margin == 0.0);
     assert_eq!(
         (short.header.modulation_limit, short.header.voltage_reserve),
         (1.0, 0.0)

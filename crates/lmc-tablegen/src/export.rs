@@ -466,7 +466,7 @@ fn flux_rust_source(name: &str, d: &FluxTableData) -> String {
         l.data_bytes()
     );
     s += &format!(
-        "pub const FLUX_TABLE_HEADER: lmc_core::table::fluxmap::FluxTableHeader = lmc_core::table::fluxmap::FluxTableHeader {{\n    torque_const: {:?},\n    i_max: {:?},\n    vdc: {:?},\n    rpm_max: {:?},\n    eq_speed_max: {:?},\n    rad_s_per_rpm: {:?},\n    modulation_limit: {:?},\n    voltage_reserve: {:?},\n    layout: lmc_core::table::fluxmap::FluxTableLayout {{ n_speed: {}, n_torque: {}, n_eq: {}, n_fd: {}, n_fq: {} }},\n}};\n",
+        "pub const FLUX_TABLE_HEADER: lmc_core::table::fluxmap::FluxTableHeader = lmc_core::table::fluxmap::FluxTableHeader {{\n    torque_const: {:?},\n    i_max: {:?},\n    vdc: {:?},\n    rpm_max: {:?},\n    eq_speed_max: {:?},\n    rad_s_per_rpm: {:?},\n    modulation_limit: {:?},\n    voltage_reserve: {:?},\n    flux_margin: {:?},\n    layout: lmc_core::table::fluxmap::FluxTableLayout {{ n_speed: {}, n_torque: {}, n_eq: {}, n_fd: {}, n_fq: {} }},\n}};\n",
         h.torque_const,
         h.i_max,
         h.vdc,
@@ -475,6 +475,7 @@ fn flux_rust_source(name: &str, d: &FluxTableData) -> String {
         h.rad_s_per_rpm,
         h.modulation_limit,
         h.voltage_reserve,
+        h.flux_margin,
         l.n_speed,
         l.n_torque,
         l.n_eq,
@@ -530,11 +531,12 @@ fn flux_c_header(name: &str, d: &FluxTableData) -> String {
         ("RAD_S_PER_RPM", h.rad_s_per_rpm),
         ("MODULATION_LIMIT", h.modulation_limit),
         ("VOLTAGE_RESERVE", h.voltage_reserve),
+        ("FLUX_MARGIN", h.flux_margin),
     ] {
         s += &format!("#define LMC_FLUX_{k} {v:e}f\n");
     }
     s += "/* lmc_flux_header h = LMC_FLUX_HEADER_INIT; const float *a[7] = LMC_FLUX_ARRAYS_INIT;\n * size_t n[7] = LMC_FLUX_LENGTHS_INIT; for lmc_table_from_flux_arrays (lmc.h). */\n";
-    s += "#define LMC_FLUX_HEADER_INIT { LMC_FLUX_TORQUE_CONST, LMC_FLUX_I_MAX_A, LMC_FLUX_VDC_V, LMC_FLUX_RPM_MAX, LMC_FLUX_EQ_SPEED_MAX_RPM, LMC_FLUX_RAD_S_PER_RPM, LMC_FLUX_MODULATION_LIMIT, LMC_FLUX_VOLTAGE_RESERVE, LMC_FLUX_N_SPEED, LMC_FLUX_N_TORQUE, LMC_FLUX_N_EQ, LMC_FLUX_N_FD, LMC_FLUX_N_FQ }\n";
+    s += "#define LMC_FLUX_HEADER_INIT { LMC_FLUX_TORQUE_CONST, LMC_FLUX_I_MAX_A, LMC_FLUX_VDC_V, LMC_FLUX_RPM_MAX, LMC_FLUX_EQ_SPEED_MAX_RPM, LMC_FLUX_RAD_S_PER_RPM, LMC_FLUX_MODULATION_LIMIT, LMC_FLUX_VOLTAGE_RESERVE, LMC_FLUX_FLUX_MARGIN, LMC_FLUX_N_SPEED, LMC_FLUX_N_TORQUE, LMC_FLUX_N_EQ, LMC_FLUX_N_FD, LMC_FLUX_N_FQ }\n";
     let names = lmc_core::table::fluxmap::ARRAY_NAMES;
     s += &format!(
         "#define LMC_FLUX_ARRAYS_INIT {{ {} }}\n#define LMC_FLUX_LENGTHS_INIT {{ {} }}\n",

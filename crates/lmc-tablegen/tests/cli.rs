@@ -233,7 +233,7 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
     ] {
         assert_eq!(from_file.lookup(t, n, v), fresh.lookup(t, n, v));
     }
-    assert!(img.header.layout.data_bytes() <= 24 * 1024);
+    assert!(img.header.layout.data_bytes() <= 32 * 1024);
     let mut bad = bin.clone();
     bad[200] ^= 0x10;
     assert!(lmc_core::image::FluxImage::parse(&bad).is_err());

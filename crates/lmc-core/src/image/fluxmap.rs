@@ -11,7 +11,7 @@
 //! | 56 | 4 | data bytes `u32` |
 //! | 60 | 4 | `f32` modulation limit m |
 //! | 64 | 4 | `f32` voltage reserve r |
-//! | 68 | 4 | reserved, zero |
+//! | 68 | 4 | `f32` flux margin ([`crate::table::fluxmap::FluxTableHeader::flux_margin`]; zero in images written before it) |
 //! | 72 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]) |
 //! | end−4 | 4 | CRC-32 |
 use super::{
@@ -25,7 +25,7 @@ use crate::table::fluxmap::{
 /// Bytes before the data.
 pub const FLUX_HEADER_BYTES: usize = 72;
 /// Bytes before the data of an image written before the voltage factors: read with the
-/// default factors (modulation limit 1, no reserve).
+/// default factors (modulation limit 1, no reserve) and flux margin 0.
 pub const FLUX_SHORT_HEADER_BYTES: usize = 64;
 
 /// Size of the image of a table with `layout`.
@@ -57,6 +57,7 @@ pub fn encode_flux(
     put_u32(out, 56, l.data_bytes() as u32);
     put_u32(out, 60, h.modulation_limit.to_bits());
     put_u32(out, 64, h.voltage_reserve.to_bits());
+    put_u32(out, 68, h.flux_margin.to_bits());
     end_frame(out, FLUX_HEADER_BYTES, arrays.iter().flat_map(|a| a.iter()));
     Ok(len)
 }
@@ -124,6 +125,7 @@ impl<'a> FluxImage<'a> {
             rad_s_per_rpm: f(5),
             modulation_limit: factor(60, 1.0),
             voltage_reserve: factor(64, 0.0),
+            flux_margin: factor(68, 0.0),
             layout,
         };
         let image = FluxImage {

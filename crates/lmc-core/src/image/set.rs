@@ -192,7 +192,14 @@ impl<'a> TableSet<'a> {
                 if same { Ok(()) } else { Err(mismatch) }
             }
             (AnyImage::FluxMap(a), AnyImage::FluxMap(b)) if self.kind == Kind::FluxMap => {
-                if a.header == b.header {
+                // Each slice measured its own flux-grid margin; the rest is one table's.
+                let plain = |h: crate::table::fluxmap::FluxTableHeader| {
+                    crate::table::fluxmap::FluxTableHeader {
+                        flux_margin: 0.0,
+                        ..h
+                    }
+                };
+                if plain(a.header) == plain(b.header) {
                     Ok(())
                 } else {
                     Err(mismatch)

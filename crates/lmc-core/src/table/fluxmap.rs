@@ -38,6 +38,8 @@ pub const MAX_STEP: f32 = 0.05;
 pub const SETTLED_STEP: f32 = 0.02;
 /// Relative inward margin on both limits.
 pub const MARGIN: f32 = 1e-4;
+/// Largest [`FluxTableHeader::flux_margin`] a table may carry.
+pub const MAX_FLUX_MARGIN: f32 = 0.2;
 
 /// Arrays of a flux-map table.
 pub const N_ARRAYS: usize = 7;
@@ -62,13 +64,14 @@ pub struct FluxTableLayout {
 }
 
 impl FluxTableLayout {
-    /// 48 speeds, 24 torques, 48 equivalent speeds, a 21 × 21 flux grid: 5.5 K values (22 KiB).
+    /// 48 speeds, 24 torques, 48 equivalent speeds, a 41 × 41 flux grid: 8.1 K values (32 KiB;
+    /// the grid fine enough that a coarse FEA map costs little voltage margin, see `fill`).
     pub const DEFAULT: FluxTableLayout = FluxTableLayout {
         n_speed: 48,
         n_torque: 24,
         n_eq: 48,
-        n_fd: 21,
-        n_fq: 21,
+        n_fd: 41,
+        n_fq: 41,
     };
 
     /// Values of each array, in the order of [`ARRAY_NAMES`].
@@ -118,6 +121,10 @@ pub struct FluxTableHeader {
     /// Voltage reserve r of the current controller: the lookup keeps every point within
     /// `(1 − r)·m·Vdc/√3` of the measured Vdc.
     pub voltage_reserve: f32,
+    /// How far (relative) the motor's flux may exceed the table's flux grid over the current
+    /// disc, measured by [`fill`] on a grid four times finer: the lookup shrinks the voltage
+    /// limit by it, so a point on the table's flux limit is within the motor's (0 ..= 0.2).
+    pub flux_margin: f32,
     /// Grid sizes.
     pub layout: FluxTableLayout,
 }
@@ -156,7 +163,7 @@ pub struct FluxTable<'a> {
     /// The current-limited maximum torque `T_max(0)`, less the limit margin (N·m): an
     /// envelope below it is on the flux limit.
     current_limited_nm: f32,
-    /// `(1 − r)·m`: the share of `Vdc/√3` the lookup may use.
+    /// `(1 − r)·m·(1 − flux_margin)`: the share of `Vdc/√3` the lookup may use.
     voltage_factor: f32,
     tmax_nm: &'a [f32],
     id_a: &'a [f32],
@@ -305,6 +312,12 @@ impl<'a> FluxTable<'a> {
                 return Err(FluxTableError::BadConstant { name, value });
             }
         }
+        if !(0.0..=MAX_FLUX_MARGIN).contains(&h.flux_margin) {
+            return Err(FluxTableError::BadConstant {
+                name: "flux_margin",
+                value: h.flux_margin,
+            });
+        }
         let l = h.layout;
         let [tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi] = arrays;
         Ok(FluxTable {
@@ -315,7 +328,7 @@ impl<'a> FluxTable<'a> {
             eq_scale: (l.n_eq - 1) as f32 / h.eq_speed_max,
             tau_scale: (l.n_torque - 1) as f32,
             current_limited_nm: (1.0 - MARGIN) * tmax_nm.first().copied().unwrap_or(0.0),
-            voltage_factor: h.voltage_factor(),
+            voltage_factor: h.voltage_factor() * (1.0 - h.flux_margin),
             tmax_nm,
             id_a,
             iq_a,
@@ -725,11 +738,33 @@ pub fn fill(
     use crate::fluxmap::solver::{max_torque, max_torque_at, optimal_current};
     let p = *motor.params();
     let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi] = out;
+    // The flux grid first: its margin against the motor's map sets the voltage the rest of
+    // the table is made for, `(1 − flux_margin)` of the motor's.
+    fill_flux_grid(motor, layout, psi);
+    let mut header = FluxTableHeader {
+        torque_const: motor.torque_const() as f32,
+        i_max: p.drive.i_max as f32,
+        vdc: p.drive.vdc as f32,
+        rpm_max: p.drive.rpm_max as f32,
+        eq_speed_max: eq_speed_max as f32,
+        rad_s_per_rpm: crate::conventions::electrical_rad_s_per_rpm(p.drive.poles) as f32,
+        modulation_limit: p.drive.modulation_limit as f32,
+        voltage_reserve: p.drive.voltage_reserve as f32,
+        flux_margin: 0.0,
+        layout,
+    };
+    let grid_only: [&[f32]; N_ARRAYS] = [&*tmax, &*ids, &*iqs, &*tenv, &*id_fw, &*iq_fw, &*psi];
+    header.flux_margin = match FluxTable::new(header, grid_only) {
+        Ok(table) => flux_grid_margin(motor, &table),
+        Err(_) => 0.0,
+    };
+    let shrink = 1.0 - f64::from(header.flux_margin);
+    let vdc = p.drive.vdc * shrink;
     let n_t = layout.n_torque;
     let tau = |j: usize| j as f64 / (n_t - 1) as f64;
     for i in 0..layout.n_speed {
         let speed = (p.drive.rpm_max * i as f64 / (layout.n_speed - 1) as f64).min(p.drive.rpm_max);
-        let env = max_torque(motor, speed, p.drive.vdc)?;
+        let env = max_torque(motor, speed, vdc)?;
         tmax[i] = env.torque_nm as f32;
         for j in 0..n_t {
             // The optimum with the current limit only: an unbounded DC link.
@@ -740,11 +775,11 @@ pub fn fill(
     }
     for k in 0..layout.n_eq {
         let speed = eq_speed_max * k as f64 / (layout.n_eq - 1) as f64;
-        let env = max_torque_at(motor, motor.omega(speed), motor.vmax(p.drive.vdc));
+        let vmax = motor.vmax(vdc);
+        let env = max_torque_at(motor, motor.omega(speed), vmax);
         let t_env = env.map_or(0.0, |e| e.torque_nm);
         tenv[k] = t_env as f32;
-        let omega = motor.omega(speed);
-        let lambda = motor.vmax(p.drive.vdc) / omega.max(1e-9);
+        let lambda = vmax / motor.omega(speed).max(1e-9);
         for j in 0..n_t {
             let t = tau(j) * t_env;
             let crossing = flux_limit_crossing(motor, t, lambda);
@@ -756,27 +791,60 @@ pub fn fill(
             iq_fw[k * n_t + j] = iq as f32;
         }
     }
+    Ok(header)
+}
+
+/// The flux grid `psi` (ψd plane, then ψq) of the motor on the table's nodes.
+fn fill_flux_grid(
+    motor: &crate::fluxmap::motor::FluxMapMotor<'_>,
+    layout: FluxTableLayout,
+    psi: &mut [f32],
+) {
+    let i_max = motor.params().drive.i_max;
     let plane = layout.n_fd * layout.n_fq;
     for j in 0..layout.n_fq {
         for i in 0..layout.n_fd {
-            let id = -p.drive.i_max + p.drive.i_max * i as f64 / (layout.n_fd - 1) as f64;
-            let iq = p.drive.i_max * j as f64 / (layout.n_fq - 1) as f64;
+            let id = -i_max + i_max * i as f64 / (layout.n_fd - 1) as f64;
+            let iq = i_max * j as f64 / (layout.n_fq - 1) as f64;
             let (d, q) = motor.flux_wb(id, iq);
             psi[j * layout.n_fd + i] = d as f32;
             psi[plane + j * layout.n_fd + i] = q as f32;
         }
     }
-    Ok(FluxTableHeader {
-        torque_const: motor.torque_const() as f32,
-        i_max: p.drive.i_max as f32,
-        vdc: p.drive.vdc as f32,
-        rpm_max: p.drive.rpm_max as f32,
-        eq_speed_max: eq_speed_max as f32,
-        rad_s_per_rpm: crate::conventions::electrical_rad_s_per_rpm(p.drive.poles) as f32,
-        modulation_limit: p.drive.modulation_limit as f32,
-        voltage_reserve: p.drive.voltage_reserve as f32,
-        layout,
-    })
+}
+
+/// `max(|ψ_motor|/|ψ_table| − 1, 0)` over the current disc (`iq ≥ 0`) on a grid four times
+/// finer than the table's flux grid, where the flux can be on the limit (at least the flux
+/// limit at the table's top equivalent speed), with a tenth added for the points between
+/// samples: [`FluxTableHeader::flux_margin`].
+fn flux_grid_margin(motor: &crate::fluxmap::motor::FluxMapMotor<'_>, table: &FluxTable<'_>) -> f32 {
+    let l = table.h.layout;
+    let i_max = f64::from(table.h.i_max);
+    let omega_top = f64::from(table.h.eq_speed_max) * f64::from(table.h.rad_s_per_rpm);
+    let lambda_min = motor.vmax(f64::from(table.h.vdc)) / omega_top.max(1e-9);
+    let (nd, nq) = (4 * (l.n_fd - 1), 4 * (l.n_fq - 1));
+    let mut worst = 0.0f64;
+    for j in 0..=nq {
+        for i in 0..=nd {
+            let (id, iq) = (
+                -i_max + i_max * i as f64 / nd as f64,
+                i_max * j as f64 / nq as f64,
+            );
+            if id * id + iq * iq > i_max * i_max {
+                continue;
+            }
+            let (md, mq) = motor.flux_wb(id, iq);
+            let (td, tq) = table.flux_wb(id as f32, iq as f32);
+            let (m, t) = (
+                num_traits::Float::hypot(md, mq),
+                num_traits::Float::hypot(f64::from(td), f64::from(tq)),
+            );
+            if t >= lambda_min && t > 1e-9 {
+                worst = worst.max(m / t - 1.0);
+            }
+        }
+    }
+    ((1.1 * worst) as f32).clamp(0.0, MAX_FLUX_MARGIN)
 }
 
 /// The largest `id ≤ 0` where the torque curve of `t` crosses the flux limit `|ψ| = λ`
