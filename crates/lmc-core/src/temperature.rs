@@ -143,14 +143,19 @@ pub fn linear_range_c(coeff: f64, temp_ref_c: f64) -> (f64, f64) {
 
 /// A machine whose model depends on temperature: at given magnet and winding temperatures
 /// it is another [`crate::MachineModel`] (of the same kind).
+///
+/// Implemented by the constant-parameter [`crate::Motor`] here and by `lmc_io::AnyMotor` (either
+/// kind; a flux map's interpolated maps need the heap) in the std layer.
 pub trait AtTemperature {
     /// The machine at fixed temperatures.
     type Model: crate::MachineModel;
+    /// Why a temperature was refused (at least a [`TemperatureError`]).
+    type Error: From<TemperatureError>;
 
-    /// The magnet temperatures (°C) the model covers: its maps' range, or
-    /// [`PHYSICAL_RANGE_C`] for constant parameters.
+    /// The magnet temperatures (°C) the model covers: its maps' range, or where a linear
+    /// coefficient stays physical ([`linear_range_c`]).
     fn magnet_range_c(&self) -> (f64, f64);
 
     /// The machine at `t`; an error for a temperature it does not cover.
-    fn at_temperature(&self, t: Temperatures) -> Result<Self::Model, TemperatureError>;
+    fn at_temperature(&self, t: Temperatures) -> Result<Self::Model, Self::Error>;
 }

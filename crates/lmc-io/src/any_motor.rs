@@ -6,7 +6,7 @@ use std::sync::Arc;
 use crate::{Error, NamedFluxMapMotor, NamedMotor};
 use lmc_core::model::FluxAndInductance;
 use lmc_core::operating_point::{EnvelopePoint, OperatingPoint};
-use lmc_core::{DriveParams, LossBreakdown, MachineModel, Motor, SolveError};
+use lmc_core::{AtTemperature, DriveParams, LossBreakdown, MachineModel, Motor, SolveError};
 
 /// A motor of either kind (cheap to clone). It is a [`MachineModel`] itself:
 /// `motor.optimal_current(..)`, `motor.drive().vdc`, … whatever the kind.
@@ -150,30 +150,6 @@ impl AnyMotor {
         files
     }
 
-    /// The magnet temperatures (°C) the motor covers: its maps' range (one map: any), or
-    /// where a constant motor's ψm coefficient stays physical.
-    pub fn magnet_range_c(&self) -> (f64, f64) {
-        use lmc_core::AtTemperature;
-        match self {
-            AnyMotor::Constant(m) => m.motor.magnet_range_c(),
-            AnyMotor::FluxMap(m) => m.magnet_range_c(),
-        }
-    }
-
-    /// The same motor at magnet and winding temperatures `t` (°C): ψm (or the maps) at the
-    /// magnet temperature, rs at the winding temperature ([`lmc_core::temperature`]). An
-    /// error names a temperature that is not finite or outside the motor's range.
-    pub fn at_temperature(&self, t: lmc_core::Temperatures) -> Result<AnyMotor, Error> {
-        use lmc_core::AtTemperature;
-        Ok(match self {
-            AnyMotor::Constant(m) => AnyMotor::Constant(NamedMotor {
-                name: m.name.clone(),
-                motor: m.motor.at_temperature(t)?,
-            }),
-            AnyMotor::FluxMap(m) => AnyMotor::FluxMap(Arc::new(m.at_temperature(t)?)),
-        })
-    }
-
     /// The magnet temperature (°C) of the motor as it is: `temp_ref_c`, for maps at several
     /// temperatures clamped into their range (the temperature of the motor's own map).
     pub fn reference_magnet_temp_c(&self) -> f64 {
@@ -263,5 +239,32 @@ impl MachineModel for AnyMotor {
 
     fn mtpa_field_weakening(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> Option<(f64, f64)> {
         self.model().mtpa_field_weakening(torque_nm, speed_rpm, vdc)
+    }
+}
+
+/// Either kind at temperature: ψm (or the maps) at the magnet temperature, rs at the winding
+/// temperature ([`lmc_core::temperature`]).
+impl AtTemperature for AnyMotor {
+    type Model = AnyMotor;
+    type Error = Error;
+
+    /// Its maps' range (one map: any), or where a constant motor's ψm coefficient stays
+    /// physical.
+    fn magnet_range_c(&self) -> (f64, f64) {
+        match self {
+            AnyMotor::Constant(m) => m.motor.magnet_range_c(),
+            AnyMotor::FluxMap(m) => m.magnet_range_c(),
+        }
+    }
+
+    /// An error names a temperature that is not finite or outside the motor's range.
+    fn at_temperature(&self, t: lmc_core::Temperatures) -> Result<AnyMotor, Error> {
+        Ok(match self {
+            AnyMotor::Constant(m) => AnyMotor::Constant(NamedMotor {
+                name: m.name.clone(),
+                motor: m.motor.at_temperature(t)?,
+            }),
+            AnyMotor::FluxMap(m) => AnyMotor::FluxMap(Arc::new(m.at_temperature(t)?)),
+        })
     }
 }

@@ -1,6 +1,7 @@
 //! [`OwnedTable`]: table data owned on the heap together with the validated
 //! [`lmc_core::Table`] that borrows it, for std programs (simulator, Python) that keep a
 //! table for many lookups. Validation runs once, at construction.
+use lmc_core::AtTemperature as _;
 use lmc_core::fluxmap::motor::FluxMapMotor;
 use lmc_core::image::{AnyImage, ImageError, MotorRecord};
 use lmc_core::table::fill;

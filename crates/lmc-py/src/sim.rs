@@ -42,8 +42,16 @@ pub fn simulate<'py>(
     initial_temp_c: Option<f64>,
     temp_bias_c: f64,
     magnet_temps_c: Option<Vec<f64>>,
-    repeat: usize,
+    repeat: i64,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let repeat = usize::try_from(repeat)
+        .ok()
+        .filter(|&n| n >= 1)
+        .ok_or_else(|| {
+            value_error(format!(
+                "`repeat` must be a whole number >= 1 (got {repeat})"
+            ))
+        })?;
     if let Some(v) = vdc.filter(|v| !(v.is_finite() && *v > 0.0)) {
         return Err(value_error(format!(
             "`vdc` must be finite and > 0 (got {v})"

@@ -195,6 +195,6 @@ def test_simulate_takes_temperatures_and_logs_them(tmp_path):
     assert r["max_winding_c"] > 30.0 and r["end_magnet_c"] > 25.0
     log = lmc.read_mcap(out)
     assert "/temperature" in log and np.all(np.diff(log["/temperature"]["winding_c"]) > -5)
-    for bad in [dict(magnet_temp_c=float("nan")), dict(thermal=True, magnet_temp_c=20.0), dict(thermal={"c_magnet_j_per_k": -1.0}), dict(magnet_temps_c=[20, -40])]:
+    for bad in [dict(magnet_temp_c=float("nan")), dict(thermal=True, magnet_temp_c=20.0), dict(thermal={"c_magnet_j_per_k": -1.0}), dict(magnet_temps_c=[20, -40]), dict(repeat=0), dict(repeat=-3)]:
         with pytest.raises(ValueError):
             lmc.simulate("torque-steps", motor=m, **bad)

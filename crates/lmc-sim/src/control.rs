@@ -1,5 +1,6 @@
 //! The controller of the paper's Fig. 4: a torque command turned into current references by
 //! a strategy, and PI current controllers with decoupling and back-EMF compensation.
+use lmc_core::AtTemperature as _;
 use lmc_core::Flags;
 use lmc_core::MachineModel;
 use lmc_io::AnyMotor;

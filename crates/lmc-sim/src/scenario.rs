@@ -1,4 +1,5 @@
 //! The named scenarios of `lmc-sim` (paper Figs. 9–11, Fig. 2, and drive cycles).
+use lmc_core::AtTemperature as _;
 use lmc_core::MachineModel;
 use std::path::Path;
 

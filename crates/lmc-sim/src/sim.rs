@@ -7,6 +7,7 @@
 //! `T_shaft = T_em − (P_fe + P_str)/ω_r` and the paper's measured loss equals the model's
 //! copper + iron + stray loss plus the change of stored magnetic energy — the energy
 //! balance the tests check.
+use lmc_core::AtTemperature as _;
 use lmc_core::MachineModel;
 use std::time::Instant;
 

@@ -6,6 +6,7 @@
 //!
 //! `cargo test --release -p lmc-tablegen --test temperature -- --nocapture` prints the numbers
 //! (docs/results.md, "Temperature").
+use lmc_core::AtTemperature as _;
 use std::path::Path;
 use std::sync::Arc;
 

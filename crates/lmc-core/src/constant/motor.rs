@@ -128,6 +128,7 @@ impl Motor {
 
 impl crate::temperature::AtTemperature for Motor {
     type Model = Motor;
+    type Error = TemperatureError;
 
     fn magnet_range_c(&self) -> (f64, f64) {
         temperature::linear_range_c(self.p.psi_m_temp_coeff, self.p.drive.temp_ref_c)
