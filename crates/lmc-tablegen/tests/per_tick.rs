@@ -67,7 +67,7 @@ fn deep_field_weakening_machines_land_on_the_limits_per_tick() {
         let r = random_requests(&m, 1000, 3);
         let s = judge(&m, &r, |a, b, c| t.lookup(a, b, c));
         println!("psi/Ld = {ratio} Imax, {poles} poles: {}", s.summary());
-        assert!(s.within_limits(0.002), "{}", s.summary());
+        assert!(s.within_limits(1e-4), "{}", s.summary());
         assert!(s.torque_error_max < 0.002, "{}", s.summary());
         assert!(s.excess_quantile(0.99) < 0.02, "{}", s.summary());
     }

@@ -256,9 +256,9 @@ fn saturated_machines_with_maps_at_three_temperatures_are_judged_on_their_truth(
     }
     report("saturated flux-map machines", &set_stats, &single_stats);
     assert!(set_stats.n >= 250);
-    assert!(set_stats.within_limits(0.01), "{}", set_stats.summary());
+    assert!(set_stats.within_limits(1e-4), "{}", set_stats.summary());
     assert!(
-        set_stats.torque_error_max <= 0.02,
+        set_stats.torque_error_max <= 0.005,
         "{}",
         set_stats.summary()
     );
