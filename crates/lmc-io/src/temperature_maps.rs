@@ -98,3 +98,15 @@ impl TemperatureMaps {
         }
     }
 }
+
+/// A command line's list of temperatures (°C), comma-separated (`-40,20,80,150`); an error
+/// names the entry that is not a number. Order and range are checked where the list is used.
+pub fn parse_temperature_list(list: &str) -> Result<Vec<f64>, String> {
+    list.split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{}` is not a temperature (°C)", t.trim()))
+        })
+        .collect()
+}

@@ -134,13 +134,9 @@ fn temperature(
         .magnet_temps
         .as_deref()
         .map(|list| {
-            list.split(',')
-                .map(|t| {
-                    t.trim().parse::<f64>().map_err(|_| Error::Input {
-                        message: format!("--magnet-temps: `{t}` is not a temperature (°C)"),
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()
+            lmc_io::temperature_maps::parse_temperature_list(list).map_err(|e| Error::Input {
+                message: format!("--magnet-temps: {e}"),
+            })
         })
         .transpose()?;
     Ok(TemperatureSetup {

@@ -125,15 +125,9 @@ const TICK_LIMIT_TOLERANCE: f64 = 0.01;
 fn magnet_temps(arg: Option<&str>, motor: &AnyMotor) -> Result<Option<Vec<f64>>, Error> {
     match arg {
         Some("none") => Ok(None),
-        Some(list) => list
-            .split(',')
-            .map(|t| {
-                t.trim().parse::<f64>().map_err(|_| {
-                    Error::Usage(format!("--magnet-temps: `{t}` is not a temperature (°C)"))
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .map(Some),
+        Some(list) => lmc_tablegen::lmc_io::temperature_maps::parse_temperature_list(list)
+            .map(Some)
+            .map_err(|e| Error::Usage(format!("--magnet-temps: {e}"))),
         None => Ok(match motor {
             AnyMotor::Constant(m) if m.motor.params().psi_m_temp_coeff != 0.0 => {
                 Some(vec![-40.0, 20.0, 80.0, 150.0])
@@ -319,6 +313,7 @@ fn out_dir(args: &GenerateArgs, name: &str) -> PathBuf {
 fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     let start = Instant::now();
     let motor = args.motor.load_spec()?;
+    let temps = magnet_temps(args.magnet_temps.as_deref(), &motor)?;
     for w in motor.warnings() {
         eprintln!("tablegen: warning: {w}");
     }
@@ -341,7 +336,6 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     if checks.scan.as_deref().is_some_and(|r| !report_scan(r)) {
         failed.push("scan");
     }
-    let temps = magnet_temps(args.magnet_temps.as_deref(), &motor)?;
     let requests = lmc_tablegen::tick_check::random_requests(&motor, args.tick_requests, 2009);
     let tick =
         lmc_tablegen::tick_check::judge(&motor, &requests, |a, b, c| g.table.lookup(a, b, c));
