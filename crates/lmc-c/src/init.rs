@@ -144,6 +144,16 @@ unsafe fn slice<T>(ptr: *const T, len: usize) -> Result<&'static [T], lmc_status
     Ok(unsafe { core::slice::from_raw_parts(ptr, len) })
 }
 
+/// The value at `ptr`, if it is not NULL and aligned.
+///
+/// # Safety
+/// `ptr` is NULL or readable.
+unsafe fn read<T: Copy + 'static>(ptr: *const T) -> Result<T, lmc_status> {
+    // SAFETY: the caller's contract is `slice`'s for one element.
+    let one = unsafe { slice(ptr, 1)? };
+    one.first().copied().ok_or(lmc_status::LMC_ERR_NULL_POINTER)
+}
+
 /// Make a table of either kind from a `table.bin` image: framing, version, kind, sizes,
 /// CRC and every value are checked. The image is **borrowed, not copied**: it must be
 /// 4-byte aligned (`tablegen`'s `table.c` is) and stay in place, unchanged, as long as the
@@ -191,9 +201,7 @@ pub unsafe extern "C" fn lmc_table_from_constant_arrays(
     // SAFETY: the caller's contract is `make`'s and `slice`'s.
     unsafe {
         make(storage.cast(), storage_len, table_out, || {
-            let h = *slice(header, 1)?
-                .first()
-                .ok_or(lmc_status::LMC_ERR_NULL_POINTER)?;
+            let h = read(header)?;
             let (tmax, id) = (slice(tmax_nm, tmax_len)?, slice(id_a, id_len)?);
             Ok(AnyTable::Constant(Table::new(
                 constant_header(&h),
@@ -246,9 +254,7 @@ pub unsafe extern "C" fn lmc_table_from_flux_arrays(
     // SAFETY: the caller's contract is `make`'s and `slice`'s.
     unsafe {
         make(storage.cast(), storage_len, table_out, || {
-            let h = *slice(header, 1)?
-                .first()
-                .ok_or(lmc_status::LMC_ERR_NULL_POINTER)?;
+            let h = read(header)?;
             let (ptrs, lens) = (slice(arrays, n_arrays)?, slice(lengths, n_arrays)?);
             if n_arrays != N_ARRAYS {
                 return Err(lmc_status::LMC_ERR_LENGTH_MISMATCH);

@@ -214,7 +214,7 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
     let dt = 1.0 / CONTROL_HZ;
     let temp = &cfg.temperature;
     let mut strategy = Strategy::new(cfg.strategy, motor, temp.scheduled_c.as_deref())?;
-    let mut thermal = Thermal::new(cfg)?;
+    let mut thermal = Thermal::new(cfg);
     let plant_motor = thermal.plant_motor(motor)?.into_owned();
     strategy.set_magnet_temp(thermal.temps.magnet_c + temp.estimate_bias_c)?;
     let mut st = State {
@@ -553,7 +553,7 @@ struct Thermal {
 }
 
 impl Thermal {
-    fn new(cfg: &Config) -> Result<Thermal, Error> {
+    fn new(cfg: &Config) -> Thermal {
         use lmc_core::thermal::{Heat, NodeTemps, ThermalNetwork};
         let reference = cfg.motor.reference_magnet_temp_c();
         let (network, temps) = match &cfg.temperature.plant {
@@ -572,7 +572,7 @@ impl Thermal {
             winding_c: temps.1,
             housing_c: temps.1,
         };
-        Ok(Thermal {
+        Thermal {
             network,
             temps,
             plant_at: (f64::NAN, f64::NAN),
@@ -582,7 +582,7 @@ impl Thermal {
                 housing_w: 0.0,
             },
             elapsed_s: 0.0,
-        })
+        }
     }
 
     /// The motor at the plant's temperatures now.
