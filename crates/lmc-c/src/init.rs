@@ -2,7 +2,9 @@
 //! arrays of `table.h`; and what a made table is ([`lmc_table_get_info`]).
 use lmc_core::Machine;
 use lmc_core::image;
-use lmc_core::table::fluxmap::{FluxTable, FluxTableHeader, FluxTableLayout, N_ARRAYS};
+use lmc_core::table::fluxmap::{
+    FluxTable, FluxTableHeader, FluxTableLayout, N_ARRAYS, N_ARRAYS_WITHOUT_TBIND,
+};
 use lmc_core::table::{AnyTable, Table, TableHeader, TableLayout};
 
 use crate::status::lmc_status;
@@ -234,9 +236,11 @@ fn constant_header(h: &lmc_constant_header) -> TableHeader {
 }
 
 /// Make a flux-map table from the arrays of `table.h`: `header` (e.g.
-/// `LMC_FLUX_HEADER_INIT`), `arrays` and `lengths`, `n_arrays` (= 7) of each, in the order
-/// `tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi` (`LMC_FLUX_ARRAYS_INIT`,
-/// `LMC_FLUX_LENGTHS_INIT`), borrowed as [`lmc_table_from_image`] borrows its image.
+/// `LMC_FLUX_HEADER_INIT`), `arrays` and `lengths`, `n_arrays` (= `LMC_FLUX_N_ARRAYS`, 8)
+/// of each, in the order `tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi, tbind_nm`
+/// (`LMC_FLUX_ARRAYS_INIT`, `LMC_FLUX_LENGTHS_INIT`), borrowed as [`lmc_table_from_image`]
+/// borrows its image. 7 arrays (a `table.h` written before `tbind_nm`) are taken too: the
+/// lookup then checks the voltage at the interior point.
 ///
 /// # Safety
 /// Each pointer is NULL or valid for its length; `arrays` and `lengths` readable for
@@ -256,7 +260,7 @@ pub unsafe extern "C" fn lmc_table_from_flux_arrays(
         make(storage.cast(), storage_len, table_out, || {
             let h = read(header)?;
             let (ptrs, lens) = (slice(arrays, n_arrays)?, slice(lengths, n_arrays)?);
-            if n_arrays != N_ARRAYS {
+            if n_arrays != N_ARRAYS && n_arrays != N_ARRAYS_WITHOUT_TBIND {
                 return Err(lmc_status::LMC_ERR_LENGTH_MISMATCH);
             }
             let mut data: [&'static [f32]; N_ARRAYS] = [&[]; N_ARRAYS];

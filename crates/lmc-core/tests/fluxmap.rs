@@ -444,6 +444,55 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
     );
 }
 
+/// `tbind_nm` against the analytic truth: at equivalent speeds across the flux-limit table
+/// (the table's Vdc), the torque above which the truth's optimum with the current limit
+/// only is beyond the voltage limit, by bisection; the table's within 1 % of the maximum
+/// torque (its flux margin and interpolated interior rows set it a little off).
+#[test]
+fn bind_torques_are_where_the_true_interior_optimum_meets_the_voltage_limit() {
+    let i_max = 400.0;
+    let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
+    let motor = FluxMapMotor::new(grid.map(), params(i_max)).unwrap();
+    let eq_max = 11_000.0 / 0.55;
+    let (header, arrays) = per_tick_arrays(&motor, eq_max);
+    let truth = Truth { a: SAT, i_max };
+    let [_, _, _, tenv, _, _, _, tbind] = &arrays;
+    let n_eq = header.layout.n_eq;
+    let (t_scale, vmax) = (f64::from(tenv[0]), 240.0 / 3f64.sqrt());
+    let (mut bound, mut worst) = (0, 0.0f64);
+    for k in (1..n_eq).step_by(3) {
+        let eq = eq_max * k as f64 / (n_eq - 1) as f64;
+        let w = Truth::omega(eq);
+        let beyond = |t: f64| {
+            let (id, iq, _) = truth.optimum(t, eq.min(11_000.0), 1e12).unwrap();
+            truth.voltage(id, iq, w) > vmax
+        };
+        let top = f64::from(tenv[k]);
+        let onset = if beyond(0.0) {
+            0.0
+        } else if !beyond(top) {
+            top
+        } else {
+            let (mut lo, mut hi) = (0.0, top);
+            for _ in 0..12 {
+                let mid = 0.5 * (lo + hi);
+                if beyond(mid) { hi = mid } else { lo = mid }
+            }
+            bound += 1;
+            0.5 * (lo + hi)
+        };
+        worst = worst.max((f64::from(tbind[k]) - onset).abs() / t_scale);
+    }
+    println!(
+        "tbind_nm vs the truth's onset of the flux limit: worst {:.3} % of Tmax ({bound} nodes where it binds below the envelope)",
+        100.0 * worst
+    );
+    assert!(
+        bound >= 3 && worst <= 0.01,
+        "{bound} bound, worst {worst:e}"
+    );
+}
+
 /// A seeded family of saturated machines of the co-energy kind above (ψm 0.05–0.09 Wb, Ld
 /// 250–450 µH, Lq/Ld 1.5–3, self-saturation α, β 0–0.25, cross-saturation κ 0–0.4), each
 /// sampled on an *uneven* 21 × 31 grid, through the exact solver and the per-tick table,

@@ -140,3 +140,75 @@ fn a_flux_image_with_the_short_header_reads_as_the_default_factors() {
         Err(FluxImageError::BadCrc { .. })
     ));
 }
+
+/// A flux-map image of before `tbind_nm` (seven arrays; its data bytes say so) reads: the
+/// borrowed table has no `tbind_nm`, a copy has it [`TBIND_ABSENT`], and both look up alike
+/// (the voltage checked at the interior point) and close to today's table, within the
+/// motor's limits. A data-bytes field of neither size is refused.
+#[test]
+fn a_flux_image_without_the_bind_torques_reads_and_looks_up() {
+    use lmc_core::MachineModel;
+    use lmc_core::table::fluxmap::{N_ARRAYS_WITHOUT_TBIND, TBIND_ABSENT};
+    let m = pm270l8();
+    let layout = FluxTableLayout::DEFAULT;
+    let table = OwnedFluxTable::generate(m.motor(), layout).unwrap();
+    let image = table.image();
+    let (header_bytes, n_eq) = (72, layout.n_eq);
+    let mut old = image[..image.len() - 4 - 4 * n_eq].to_vec();
+    let without = layout.data_bytes_without_tbind();
+    assert_eq!(old.len(), header_bytes + without);
+    old[56..60].copy_from_slice(&(without as u32).to_le_bytes());
+    let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&old);
+    old.extend_from_slice(&crc.to_le_bytes());
+    // 4-byte aligned for the borrow in place.
+    let words: Vec<u32> = old
+        .chunks(4)
+        .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    let aligned: &[u8] = bytemuck::cast_slice(&words);
+    let img = FluxImage::parse(aligned).unwrap();
+    assert!(!img.has_tbind() && FluxImage::parse(&image).unwrap().has_tbind());
+    let borrowed = img.table().unwrap();
+    let copied = OwnedFluxTable::from_image(&img).unwrap();
+    let tbind = copied.table().arrays()[N_ARRAYS_WITHOUT_TBIND];
+    assert!(borrowed.arrays()[N_ARRAYS_WITHOUT_TBIND].is_empty());
+    assert!(tbind.len() == n_eq && tbind.iter().all(|&t| t == TBIND_ABSENT));
+    let model = m.motor();
+    let d = *model.drive();
+    let (mut worst_i, mut worst_v, mut differ) = (0.0f64, f64::NEG_INFINITY, 0);
+    for k in 0..600 {
+        let speed = d.rpm_max * ((k % 25) as f64 / 12.0 - 1.0);
+        let vdc = d.vdc * (0.6 + 0.4 * ((k / 25) % 6) as f64 / 5.0);
+        let t = model.max_torque(speed, vdc).unwrap().torque_nm * ((k / 150) as f64 / 3.0);
+        let (t, s, v) = (t as f32, speed as f32, vdc as f32);
+        let (a, b, new) = (
+            borrowed.lookup(t, s, v),
+            copied.table().lookup(t, s, v),
+            table.table().lookup(t, s, v),
+        );
+        assert_eq!(
+            (a.id_a.to_bits(), a.iq_a.to_bits(), a.flags),
+            (b.id_a.to_bits(), b.iq_a.to_bits(), b.flags)
+        );
+        let (id, iq) = (f64::from(a.id_a), f64::from(a.iq_a));
+        worst_i = worst_i.max(id.hypot(iq) / d.i_max - 1.0);
+        let omega = model.omega(speed);
+        worst_v = worst_v.max(model.voltage_sq(id, iq, omega).sqrt() / model.vmax(vdc) - 1.0);
+        let gap = f64::from(a.id_a - new.id_a).hypot(f64::from(a.iq_a - new.iq_a));
+        differ += usize::from(a.flags != new.flags || gap > 0.01 * d.i_max);
+    }
+    assert!(
+        worst_i <= 0.0 && worst_v <= 1e-3,
+        "current {worst_i:e}, voltage {worst_v:e}"
+    );
+    assert!(
+        differ <= 6,
+        "{differ} of 600 lookups differ from today's table"
+    );
+    let mut bad = old.clone();
+    bad[56..60].copy_from_slice(&((without + 4) as u32).to_le_bytes());
+    assert!(matches!(
+        FluxImage::parse(&bad),
+        Err(FluxImageError::BadSize { .. })
+    ));
+}

@@ -535,7 +535,10 @@ fn flux_c_header(name: &str, d: &FluxTableData) -> String {
     ] {
         s += &format!("#define LMC_FLUX_{k} {v:e}f\n");
     }
-    s += "/* lmc_flux_header h = LMC_FLUX_HEADER_INIT; const float *a[7] = LMC_FLUX_ARRAYS_INIT;\n * size_t n[7] = LMC_FLUX_LENGTHS_INIT; for lmc_table_from_flux_arrays (lmc.h). */\n";
+    s += &format!(
+        "/* lmc_flux_header h = LMC_FLUX_HEADER_INIT; const float *a[LMC_FLUX_N_ARRAYS] =\n * LMC_FLUX_ARRAYS_INIT; size_t n[LMC_FLUX_N_ARRAYS] = LMC_FLUX_LENGTHS_INIT; for\n * lmc_table_from_flux_arrays (lmc.h). */\n#define LMC_FLUX_N_ARRAYS {}\n",
+        lmc_core::table::fluxmap::N_ARRAYS
+    );
     s += "#define LMC_FLUX_HEADER_INIT { LMC_FLUX_TORQUE_CONST, LMC_FLUX_I_MAX_A, LMC_FLUX_VDC_V, LMC_FLUX_RPM_MAX, LMC_FLUX_EQ_SPEED_MAX_RPM, LMC_FLUX_RAD_S_PER_RPM, LMC_FLUX_MODULATION_LIMIT, LMC_FLUX_VOLTAGE_RESERVE, LMC_FLUX_FLUX_MARGIN, LMC_FLUX_N_SPEED, LMC_FLUX_N_TORQUE, LMC_FLUX_N_EQ, LMC_FLUX_N_FD, LMC_FLUX_N_FQ }\n";
     let names = lmc_core::table::fluxmap::ARRAY_NAMES;
     s += &format!(

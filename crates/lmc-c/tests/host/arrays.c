@@ -18,15 +18,17 @@ lmc_status make_constant_from_arrays(void *storage, size_t len, const lmc_table 
 }
 #else
 #include "fixtures/pm270l8_table.h"
-static const float *const arrays[7] = LMC_FLUX_ARRAYS_INIT;
-static const size_t lengths[7] = LMC_FLUX_LENGTHS_INIT;
+static const float *const arrays[LMC_FLUX_N_ARRAYS] = LMC_FLUX_ARRAYS_INIT;
+static const size_t lengths[LMC_FLUX_N_ARRAYS] = LMC_FLUX_LENGTHS_INIT;
 lmc_status make_flux_from_arrays(void *storage, size_t len, const lmc_table **out,
-                                 const float *const **a, const size_t **n,
+                                 const float *const **a, const size_t **n, size_t *n_arrays,
                                  lmc_flux_header *header) {
     const lmc_flux_header h = LMC_FLUX_HEADER_INIT;
     *header = h;
     *a = arrays;
     *n = lengths;
-    return lmc_table_from_flux_arrays(storage, len, &h, arrays, lengths, 7, out);
+    *n_arrays = LMC_FLUX_N_ARRAYS;
+    return lmc_table_from_flux_arrays(storage, len, &h, arrays, lengths, LMC_FLUX_N_ARRAYS,
+                                      out);
 }
 #endif

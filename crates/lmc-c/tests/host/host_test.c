@@ -260,7 +260,10 @@ static void flux_arrays(const lmc_table *from_img) {
     const float *const *a;
     const size_t *n;
     lmc_flux_header h;
-    EXPECT(make_flux_from_arrays(storage[2], LMC_TABLE_STORAGE_BYTES, &t, &a, &n, &h), LMC_OK);
+    size_t na = 0;
+    EXPECT(make_flux_from_arrays(storage[2], LMC_TABLE_STORAGE_BYTES, &t, &a, &n, &na, &h),
+           LMC_OK);
+    CHECK(na == 8, "table.h has %zu flux arrays", na);
     size_t m = sizeof FLUX_VECTORS / sizeof FLUX_VECTORS[0], bad = 0;
     for (size_t k = 0; k < m; k++) {
         float x = from_bits(FLUX_VECTORS[k].torque_nm), y = from_bits(FLUX_VECTORS[k].speed_rpm),
@@ -270,28 +273,44 @@ static void flux_arrays(const lmc_table *from_img) {
     CHECK(bad == 0, "flux arrays vs image: %zu differ", bad);
     uint8_t *S = storage[3];
     size_t L = LMC_TABLE_STORAGE_BYTES;
-    EXPECT(lmc_table_from_flux_arrays(S, L, NULL, a, n, 7, &t), LMC_ERR_NULL_POINTER);
-    EXPECT(lmc_table_from_flux_arrays(S, L, &h, NULL, n, 7, &t), LMC_ERR_NULL_POINTER);
-    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, NULL, 7, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_flux_arrays(S, L, NULL, a, n, na, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, NULL, n, na, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, NULL, na, &t), LMC_ERR_NULL_POINTER);
     EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 6, &t), LMC_ERR_LENGTH_MISMATCH);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 9, &t), LMC_ERR_LENGTH_MISMATCH);
+    /* The seven arrays of a table.h written before tbind_nm: taken, the voltage then checked
+     * at the interior point; the same flags and currents within 1 % of Imax but for a few
+     * requests at the onset of the flux limit. */
+    const lmc_table *seven = NULL;
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 7, &seven), LMC_OK);
+    size_t differ = 0;
+    for (size_t k = 0; k < m; k++) {
+        float x = from_bits(FLUX_VECTORS[k].torque_nm), y = from_bits(FLUX_VECTORS[k].speed_rpm),
+              v = from_bits(FLUX_VECTORS[k].vdc_v);
+        lmc_command p = lmc_lookup(seven, x, y, v), q = lmc_lookup(from_img, x, y, v);
+        float gap = fabsf(p.id_a - q.id_a) + fabsf(p.iq_a - q.iq_a);
+        CHECK(isfinite(p.id_a) && isfinite(p.iq_a), "seven arrays: NaN at vector %zu", k);
+        differ += p.flags != q.flags || !(gap <= 0.01f * h.i_max_a);
+    }
+    CHECK(differ <= m / 20, "seven arrays vs eight: %zu of %zu differ", differ, m);
     EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 0, &t), LMC_ERR_LENGTH_MISMATCH);
-    const float *holes[7];
-    size_t lens[7];
+    const float *holes[8];
+    size_t lens[8];
     memcpy(holes, a, sizeof holes);
     memcpy(lens, n, sizeof lens);
     holes[4] = NULL;
-    EXPECT(lmc_table_from_flux_arrays(S, L, &h, holes, n, 7, &t), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, holes, n, na, &t), LMC_ERR_NULL_POINTER);
     lens[6] -= 1;
-    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, lens, 7, &t), LMC_ERR_LENGTH_MISMATCH);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, lens, na, &t), LMC_ERR_LENGTH_MISMATCH);
     lmc_flux_header b = h;
     b.n_fd = 300;
-    EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, 7, &t), LMC_ERR_BAD_LAYOUT);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, na, &t), LMC_ERR_BAD_LAYOUT);
     b = h;
     b.i_max_a = 0.0f;
-    EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, 7, &t), LMC_ERR_BAD_VALUE);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, na, &t), LMC_ERR_BAD_VALUE);
     b = h;
     b.voltage_reserve = NAN;
-    EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, 7, &t), LMC_ERR_BAD_VALUE);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &b, a, n, na, &t), LMC_ERR_BAD_VALUE);
 }
 
 /* Table sets over magnet temperature: parse once, blend at a temperature, look up. */

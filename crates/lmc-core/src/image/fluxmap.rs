@@ -12,7 +12,7 @@
 //! | 60 | 4 | `f32` modulation limit m |
 //! | 64 | 4 | `f32` voltage reserve r |
 //! | 68 | 4 | `f32` flux margin ([`crate::table::fluxmap::FluxTableHeader::flux_margin`]; zero in images written before it) |
-//! | 72 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]) |
+//! | 72 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]; an image written before `tbind_nm` lacks that last array, its data bytes say so, and reads it as [`crate::table::fluxmap::TBIND_ABSENT`]) |
 //! | end−4 | 4 | CRC-32 |
 use super::{
     ImageError, Kind, begin_frame, check_frame, end_frame, get_f32, get_u16, get_u32, put_u16,
@@ -20,6 +20,7 @@ use super::{
 };
 use crate::table::fluxmap::{
     ARRAY_NAMES, FluxTable, FluxTableError, FluxTableHeader, FluxTableLayout, N_ARRAYS,
+    N_ARRAYS_WITHOUT_TBIND, TBIND_ABSENT,
 };
 
 /// Bytes before the data.
@@ -70,6 +71,8 @@ pub struct FluxImage<'a> {
     pub header: FluxTableHeader,
     /// Number of poles.
     pub poles: u32,
+    /// Arrays stored: [`N_ARRAYS`], or [`N_ARRAYS_WITHOUT_TBIND`] (written before it).
+    arrays: usize,
     data: &'a [u8],
 }
 
@@ -101,13 +104,17 @@ impl<'a> FluxImage<'a> {
             return Err(FluxTableError::BadLayout { layout }.into());
         }
         let stated = get_u32(bytes, 56) as usize;
-        if stated != layout.data_bytes() {
+        let arrays = if stated == layout.data_bytes() {
+            N_ARRAYS
+        } else if stated == layout.data_bytes_without_tbind() {
+            N_ARRAYS_WITHOUT_TBIND
+        } else {
             return Err(ImageError::BadSize {
                 expected: layout.data_bytes(),
                 got: stated,
             });
-        }
-        let (_, data) = check_frame(bytes, Kind::FluxMap, header_bytes, layout.data_bytes())?;
+        };
+        let (_, data) = check_frame(bytes, Kind::FluxMap, header_bytes, stated)?;
         let factor = |at: usize, default: f32| {
             if header_bytes == FLUX_HEADER_BYTES {
                 get_f32(bytes, at)
@@ -131,6 +138,7 @@ impl<'a> FluxImage<'a> {
         let image = FluxImage {
             header,
             poles: get_u32(bytes, 52),
+            arrays,
             data,
         };
         // Validate the values now, through the table's own checks, on a copy of each array.
@@ -138,14 +146,33 @@ impl<'a> FluxImage<'a> {
         Ok(image)
     }
 
-    /// The `k`-th stored value (the arrays in order; 0 beyond the end).
+    /// Whether the image holds `tbind_nm` (images written before it do not: the borrowed
+    /// table has it empty, a copy [`TBIND_ABSENT`]).
+    pub fn has_tbind(&self) -> bool {
+        self.arrays == N_ARRAYS
+    }
+
+    /// Lengths of the stored arrays (`tbind_nm` 0 in an image without it).
+    fn stored_lengths(&self) -> [usize; N_ARRAYS] {
+        let mut n = self.header.layout.lengths();
+        n[self.arrays..].fill(0);
+        n
+    }
+
+    /// The `k`-th value of the arrays in order: stored, [`TBIND_ABSENT`] for the `tbind_nm`
+    /// an image without it lacks, 0 beyond the end.
     pub(crate) fn value(&self, k: usize) -> f32 {
-        get_f32(self.data, 4 * k)
+        let stored = self.data.len() / 4;
+        if k >= stored && k < self.header.layout.data_bytes() / 4 {
+            TBIND_ABSENT
+        } else {
+            get_f32(self.data, 4 * k)
+        }
     }
 
     fn check(&self) -> Result<(), ImageError> {
         let mut start = 0;
-        for (array, n) in ARRAY_NAMES.into_iter().zip(self.header.layout.lengths()) {
+        for (array, n) in ARRAY_NAMES.into_iter().zip(self.stored_lengths()) {
             if let Some(index) = (0..n).find(|&i| !self.value(start + i).is_finite()) {
                 let value = self.value(start + index);
                 return Err(FluxTableError::NonFiniteValue {
@@ -171,7 +198,7 @@ impl<'a> FluxImage<'a> {
             bytemuck::try_cast_slice(self.data).map_err(|_| ImageError::Misaligned)?;
         let mut arrays: [&'a [f32]; N_ARRAYS] = [&[]; N_ARRAYS];
         let mut rest = all;
-        for (a, n) in arrays.iter_mut().zip(self.header.layout.lengths()) {
+        for (a, n) in arrays.iter_mut().zip(self.stored_lengths()) {
             let (head, tail) = rest.split_at(n.min(rest.len()));
             *a = head;
             rest = tail;
@@ -179,7 +206,9 @@ impl<'a> FluxImage<'a> {
         Ok(FluxTable::new(self.header, arrays)?)
     }
 
-    /// Copy the arrays into caller buffers (lengths of [`FluxTableLayout::lengths`]).
+    /// Copy the arrays into caller buffers (lengths of [`FluxTableLayout::lengths`]); the
+    /// `tbind_nm` of an image without it is filled with [`TBIND_ABSENT`] (the lookup then
+    /// tests the voltage at the interior point, as for the borrowed table).
     pub fn copy_into(&self, out: [&mut [f32]; N_ARRAYS]) -> Result<(), ImageError> {
         let mut k = 0;
         for ((buf, n), array) in out

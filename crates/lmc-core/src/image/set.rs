@@ -199,7 +199,8 @@ impl<'a> TableSet<'a> {
                         ..h
                     }
                 };
-                if plain(a.header) == plain(b.header) {
+                // Slices with and without `tbind_nm`: all or none.
+                if plain(a.header) == plain(b.header) && a.has_tbind() == b.has_tbind() {
                     Ok(())
                 } else {
                     Err(mismatch)

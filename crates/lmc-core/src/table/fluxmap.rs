@@ -5,7 +5,7 @@
 //! Without ohmic drop the voltage limit is the flux limit `|ψ(id, iq)| ≤ λ = Vmax/|ω|`, so
 //! the voltage-limited point of a torque curve depends on (torque, λ) alone. λ is indexed by
 //! the **equivalent speed** `n_eq = |n|·Vdc_table/Vdc`: the speed at which the table's DC-link
-//! voltage gives the same λ. Seven arrays, all f32:
+//! voltage gives the same λ. Eight arrays, all f32:
 //!
 //! * `tmax_nm[n_speed]`, `id_a`, `iq_a[n_speed × n_torque]`: the envelope at the table's Vdc
 //!   and the loss-minimizing point with the current limit only (no voltage limit) at
@@ -13,24 +13,34 @@
 //! * `tenv_nm[n_eq]`, `id_fw_a`, `iq_fw_a[n_eq × n_torque]`: the envelope at equivalent speed
 //!   and the loss-minimizing point on the flux limit (where the torque curve crosses
 //!   `|ψ| = λ` on the side of less field weakening), at `τ = |T|/T_env`;
-//! * `psi_a[2 × n_fd × n_fq]`: ψd and ψq on a uniform grid of `id ∈ [−Imax, 0]`,
-//!   `iq ∈ [0, Imax]` (ψd even and ψq odd in iq give the other half), bilinear.
+//! * `psi[2 × n_fd × n_fq]`: ψd and ψq on a uniform grid of `id ∈ [−Imax, 0]`,
+//!   `iq ∈ [0, Imax]` (ψd even and ψq odd in iq give the other half), bilinear;
+//! * `tbind_nm[n_eq]`: the torque above which the interior point (at the equivalent speed,
+//!   the table's Vdc) is beyond the flux limit: the flux-limit test without a grid
+//!   evaluation (absent in a table written before it, read as [`TBIND_ABSENT`]: the test
+//!   then never fires and the voltage is checked at the interior point).
 //!
 //! Both tables store `iq` beside `id`. Per tick: first `T_env` at the equivalent speed — a
 //! request beyond it takes the envelope point of the second table (one column), moved onto
 //! the flux limit by one gradient step where the envelope is voltage-limited (between nodes
 //! the interpolated envelope lies up to ~1 % beyond it), scaled onto the current circle where
-//! it is current-limited; otherwise the interior point and one Newton step on the torque
-//! through the flux grid (the fluxes updated to first order); if the flux limit is exceeded,
-//! the second table's point and [`FLUX_NEWTON_STEPS`] Newton steps on torque and flux limit
-//! together; last, a point outside the current circle is scaled onto it. Every output is
-//! flagged as in [`crate::table::Flags`].
+//! it is current-limited. Otherwise a torque above `tbind_nm` tells that the interior point
+//! is beyond the flux limit: if so, the second table's point and Newton steps on torque
+//! and flux limit together (one from a table's point, at most [`FLUX_NEWTON_STEPS`]); if not,
+//! the interior point and one Newton step on the torque through the flux grid (the fluxes
+//! updated to first order), the flux-limit path taken where those fluxes exceed the limit.
+//! Last, a point outside the current circle is scaled onto it. Every output is flagged as in
+//! [`crate::table::Flags`].
 use crate::conventions::{INV_SQRT_3, flux_limit_wb};
 use crate::interp::{self, lerp};
 use crate::table::{Command, Flags};
 
-/// Newton steps (torque and flux limit together) from the flux-limit table's point.
-pub const FLUX_NEWTON_STEPS: usize = 2;
+/// Most Newton steps (torque and flux limit together) from the flux-limit table's point: it
+/// stops after the first step shorter than [`SETTLED_STEP`] (one, from a table's point).
+pub const FLUX_NEWTON_STEPS: usize = 4;
+/// Most further gradient steps onto the flux limit after one cut to [`MAX_STEP`]
+/// ([`FluxTable::onto_flux_circle`]).
+pub const FLUX_CIRCLE_STEPS: usize = 2;
 /// Longest Newton step onto the flux limit, as a fraction of `Imax`.
 pub const MAX_STEP: f32 = 0.05;
 /// A last Newton step longer than this (fraction of `Imax`) leaves the point unsettled: its
@@ -42,11 +52,17 @@ pub const MARGIN: f32 = 1e-4;
 pub const MAX_FLUX_MARGIN: f32 = 0.2;
 
 /// Arrays of a flux-map table.
-pub const N_ARRAYS: usize = 7;
+pub const N_ARRAYS: usize = 8;
 /// Their names (as in exports and images), in order.
 pub const ARRAY_NAMES: [&str; N_ARRAYS] = [
-    "tmax_nm", "id_a", "iq_a", "tenv_nm", "id_fw_a", "iq_fw_a", "psi",
+    "tmax_nm", "id_a", "iq_a", "tenv_nm", "id_fw_a", "iq_fw_a", "psi", "tbind_nm",
 ];
+/// Arrays of a table written before `tbind_nm` (it is last): read, the voltage then tested
+/// at the interior point.
+pub const N_ARRAYS_WITHOUT_TBIND: usize = 7;
+/// `tbind_nm` of a table written without it: above every torque, so the flux-limit test
+/// never fires.
+pub const TBIND_ABSENT: f32 = f32::MAX;
 
 /// Grid sizes of a flux-map table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,12 +101,20 @@ impl FluxTableLayout {
             fw,
             fw,
             2 * self.n_fd * self.n_fq,
+            self.n_eq,
         ]
     }
 
     /// Bytes of f32 data.
     pub fn data_bytes(&self) -> usize {
         4 * self.lengths().iter().sum::<usize>()
+    }
+
+    /// Bytes of f32 data of a table written before `tbind_nm` ([`N_ARRAYS_WITHOUT_TBIND`]).
+    pub fn data_bytes_without_tbind(&self) -> usize {
+        4 * self.lengths()[..N_ARRAYS_WITHOUT_TBIND]
+            .iter()
+            .sum::<usize>()
     }
 
     /// Every axis 2 ..= 256 nodes.
@@ -172,6 +196,9 @@ pub struct FluxTable<'a> {
     id_fw_a: &'a [f32],
     iq_fw_a: &'a [f32],
     psi: &'a [f32],
+    /// The torque above which the flux limit binds, per equivalent speed (empty for a table
+    /// written before it).
+    tbind_nm: &'a [f32],
     /// Flags every lookup carries ([`FluxTable::with_flags`]).
     extra_flags: Flags,
 }
@@ -190,6 +217,25 @@ fn pair(t: &[f32], k: usize) -> [f32; 2] {
     match t.get(k..k + 2) {
         Some(&[a, b]) => [a, b],
         _ => [0.0; 2],
+    }
+}
+
+/// A point between two rows of a table of rows of `n_torque`: flat indices `k0` (row `r`,
+/// torque cell `c`) and `k1` (row `r + 1`), fractions along the rows and the torques.
+#[derive(Clone, Copy)]
+struct TableCell {
+    k0: usize,
+    k1: usize,
+    fr: f32,
+    fc: f32,
+}
+
+impl TableCell {
+    /// Table `t` here, bilinearly (0 where out of range: an absent or empty array).
+    #[inline(always)]
+    fn of(&self, t: &[f32]) -> f32 {
+        let ([a, b], [c, d]) = (pair(t, self.k0), pair(t, self.k1));
+        lerp(lerp(a, b, self.fc), lerp(c, d, self.fc), self.fr)
     }
 }
 
@@ -277,7 +323,9 @@ impl<'a> FluxTable<'a> {
             return Err(FluxTableError::BadLayout { layout: h.layout });
         }
         for ((a, n), array) in arrays.iter().zip(h.layout.lengths()).zip(ARRAY_NAMES) {
-            if a.len() != n {
+            // `tbind_nm` may be absent (a table written before it).
+            let absent = array == ARRAY_NAMES[N_ARRAYS_WITHOUT_TBIND] && a.is_empty();
+            if a.len() != n && !absent {
                 return Err(FluxTableError::LengthMismatch {
                     array,
                     expected: n,
@@ -319,7 +367,16 @@ impl<'a> FluxTable<'a> {
             });
         }
         let l = h.layout;
-        let [tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi] = arrays;
+        let [
+            tmax_nm,
+            id_a,
+            iq_a,
+            tenv_nm,
+            id_fw_a,
+            iq_fw_a,
+            psi,
+            tbind_nm,
+        ] = arrays;
         Ok(FluxTable {
             h,
             inv_hd: (l.n_fd - 1) as f32 / h.i_max,
@@ -336,6 +393,7 @@ impl<'a> FluxTable<'a> {
             id_fw_a,
             iq_fw_a,
             psi,
+            tbind_nm,
             extra_flags: Flags::empty(),
         })
     }
@@ -379,6 +437,7 @@ impl<'a> FluxTable<'a> {
             self.id_fw_a,
             self.iq_fw_a,
             self.psi,
+            self.tbind_nm,
         ]
     }
 
@@ -406,52 +465,42 @@ impl<'a> FluxTable<'a> {
         out
     }
 
-    /// `(id, iq, T_scale)`: the two tables `a`, `b` (rows of `n_torque`, normalised by `scale`)
-    /// bilinearly at row position `row_pos` and torque `torque ≥ 0` (τ clamped to 1).
-    #[inline]
-    fn interpolate(
-        &self,
-        (a, b, scale): (&[f32], &[f32], &[f32]),
-        n_rows: usize,
-        row_pos: f32,
-        torque: f32,
-    ) -> (f32, f32, f32) {
-        self.interpolate_in_cell((a, b, scale), cell(row_pos, n_rows), torque)
-    }
-
-    /// [`FluxTable::interpolate`] in row cell `r` at fraction `fr`.
+    /// The cell of torque `torque ≥ 0` (τ = torque / scale, clamped to 1) in row cell
+    /// `(r, fr)` of a table of rows of `n_torque` normalised by `scale`, and that scale.
     #[inline(always)]
-    fn interpolate_in_cell(
-        &self,
-        (a, b, scale): (&[f32], &[f32], &[f32]),
-        (r, fr): (usize, f32),
-        torque: f32,
-    ) -> (f32, f32, f32) {
+    fn torque_cell(&self, scale: &[f32], (r, fr): (usize, f32), torque: f32) -> (TableCell, f32) {
         let n_t = self.h.layout.n_torque;
         let [s0, s1] = pair(scale, r);
         let tmax = lerp(s0, s1, fr);
         let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
         let tau = if tau < 1.0 { tau } else { 1.0 };
         let (c, fc) = cell(tau * self.tau_scale, n_t);
-        let two = |t: &[f32]| {
-            let ([a, b], [c0, d]) = (pair(t, r * n_t + c), pair(t, (r + 1) * n_t + c));
-            lerp(lerp(a, b, fc), lerp(c0, d, fc), fr)
-        };
-        (two(a), two(b), tmax)
+        let k = r * n_t + c;
+        (
+            TableCell {
+                k0: k,
+                k1: k + n_t,
+                fr,
+                fc,
+            },
+            tmax,
+        )
     }
 
     /// The per-tick path: current references for `torque_nm` (either sign) at `speed_rpm`
     /// (either sign) and the actual DC-link voltage `vdc`. Never panics, never NaN.
     ///
     /// The envelope `T_env` at the equivalent speed first: beyond it the request derates to
-    /// the flux-limit table's envelope point (no flux-grid evaluation). Otherwise the interior
-    /// point with a Newton step on the torque (one flux-grid evaluation, the fluxes updated
-    /// to first order) and the voltage check; where that fails, [`FLUX_NEWTON_STEPS`] Newton
-    /// steps on torque and flux limit together (2 × 2) from the flux-limit table's point.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN slopes must take the stopping branch
+    /// the flux-limit table's envelope point. Otherwise a torque above `tbind_nm` at the
+    /// equivalent speed tells (without a flux-grid evaluation) that the interior point is
+    /// beyond the flux limit: the flux-limit table's point and Newton steps on torque and flux
+    /// limit together ([`Self::flux_limited`]). Below it, the interior point with a Newton
+    /// step on the torque (one flux-grid evaluation, the fluxes updated to first order) and
+    /// the voltage checked on those fluxes, the flux-limit path taken where that fails (a DC
+    /// link below the table's, whose lower speed at the same equivalent speed moves the
+    /// interior point out a little).
     pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
         let h = &self.h;
-        let l = h.layout;
         let (torque, speed, vdc, mut flags) = sanitise(torque_nm, speed_rpm, vdc, h.rpm_max);
         flags |= self.extra_flags;
         let sign = if torque < 0.0 { -1.0 } else { 1.0 };
@@ -468,59 +517,94 @@ impl<'a> FluxTable<'a> {
         } else {
             h.eq_speed_max
         }) * self.eq_scale;
-        let fw = (self.id_fw_a, self.iq_fw_a, self.tenv_nm);
-        let (r, fr) = cell(eq_pos, l.n_eq);
-        let [e0, e1] = pair(self.tenv_nm, r);
-        let tenv = lerp(e0, e1, fr);
-        let beyond_table = eq > h.eq_speed_max;
-        if t > tenv || beyond_table {
+        let eq_cell = cell(eq_pos, h.layout.n_eq);
+        let [e0, e1] = pair(self.tenv_nm, eq_cell.0);
+        let tenv = lerp(e0, e1, eq_cell.1);
+        if t > tenv || eq > h.eq_speed_max {
             flags |= Flags::DERATED;
-            let (id, iq) = self.envelope_point(r, fr);
-            // The envelope is on the flux limit where it is below the current-limited maximum.
-            if tenv < self.current_limited_nm || beyond_table {
-                flags |= Flags::VOLTAGE_LIMITED;
-                let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, flux_limit_wb(vmax, omega));
-                return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
-            }
-            // On the current circle: the interpolated envelope point (a chord) scaled onto it
-            // makes the envelope torque (stationary along the circle at its maximum).
-            let i_lim = h.i_max * (1.0 - MARGIN);
-            let r = num_traits::Float::sqrt(id * id + iq * iq);
-            let s = if r > 0.0 { i_lim / r } else { 1.0 };
-            return self.finish(id * s, iq * s, Made::Torque(tenv), sign, flags);
+            return self.derated(tenv, eq > h.eq_speed_max, eq_cell, vmax, omega, sign, flags);
         }
-        let (id0, iq0) = self.interior(t, speed);
-        let (id, iq, pd, pq) = self.torque_step(id0, iq0, t);
-        let (id, iq, pd, pq) = if omega * omega * (pd * pd + pq * pq) > vmax * vmax {
-            flags |= Flags::VOLTAGE_LIMITED;
-            let (mut id, mut iq, _) = self.interpolate(fw, l.n_eq, eq_pos, t);
-            let lambda = flux_limit_wb(vmax, omega);
-            match self.onto_flux_limit(&mut id, &mut iq, t, lambda) {
-                (pd, pq, false) => (id, iq, pd, pq),
-                // The last step was long (a coarse table's start far off): the fluxes at the
-                // final point evaluated again and, if beyond the limit, the point moved onto it
-                // along the flux gradient (the torque then what the point makes).
-                (_, _, true) => self.onto_flux_circle(id, iq, lambda),
-            }
+        let interior = if t > self.bind_torque(eq_cell) {
+            None
         } else {
-            (id, iq, pd, pq)
+            let (id, iq, pd, pq) = self.interior_point(t, speed);
+            let within = !(omega * omega * (pd * pd + pq * pq) > vmax * vmax);
+            within.then_some((id, iq, pd, pq))
+        };
+        let (id, iq, pd, pq) = match interior {
+            Some(point) => point,
+            None => {
+                flags |= Flags::VOLTAGE_LIMITED;
+                self.flux_limited(t, eq_cell, flux_limit_wb(vmax, omega))
+            }
         };
         self.finish(id, iq, Made::Flux(pd, pq), sign, flags)
     }
 
-    /// The interior (current-limit only) point `(id, iq)` for torque `t ≥ 0` at `speed` (rpm,
-    /// ≥ 0), interpolated.
-    #[inline]
-    fn interior(&self, t: f32, speed: f32) -> (f32, f32) {
+    /// `tbind_nm` at equivalent-speed cell `(r, fr)` ([`TBIND_ABSENT`] for a table without it).
+    #[inline(always)]
+    fn bind_torque(&self, (r, fr): (usize, f32)) -> f32 {
+        if self.tbind_nm.is_empty() {
+            return TBIND_ABSENT;
+        }
+        let [b0, b1] = pair(self.tbind_nm, r);
+        lerp(b0, b1, fr)
+    }
+
+    /// The interior (current-limit only) point for torque `t ≥ 0` at `speed` (rpm, ≥ 0):
+    /// interpolated, then a Newton step on the torque. `(id, iq, ψd, ψq)`, the fluxes to
+    /// first order.
+    #[inline(always)]
+    fn interior_point(&self, t: f32, speed: f32) -> (f32, f32, f32, f32) {
         let h = &self.h;
         let row = (if speed < h.rpm_max { speed } else { h.rpm_max }) * self.speed_scale;
-        let (id, iq, _) = self.interpolate(
-            (self.id_a, self.iq_a, self.tmax_nm),
-            h.layout.n_speed,
-            row,
-            t,
-        );
-        (id, iq)
+        let (at, _) = self.torque_cell(self.tmax_nm, cell(row, h.layout.n_speed), t);
+        self.torque_step(at.of(self.id_a), at.of(self.iq_a), t)
+    }
+
+    /// A request beyond the envelope `tenv` (or `beyond_table`, an equivalent speed past the
+    /// table's): the flux-limit table's envelope point at `eq_cell`, moved onto the flux limit
+    /// where the envelope is voltage-limited, scaled onto the current circle where it is
+    /// current-limited.
+    #[allow(clippy::too_many_arguments)] // the lookup's state, passed on once
+    #[inline]
+    fn derated(
+        &self,
+        tenv: f32,
+        beyond_table: bool,
+        (r, fr): (usize, f32),
+        vmax: f32,
+        omega: f32,
+        sign: f32,
+        mut flags: Flags,
+    ) -> Command {
+        let (id, iq) = self.envelope_point(r, fr);
+        // The envelope is on the flux limit where it is below the current-limited maximum.
+        if tenv < self.current_limited_nm || beyond_table {
+            flags |= Flags::VOLTAGE_LIMITED;
+            let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, flux_limit_wb(vmax, omega));
+            return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
+        }
+        // On the current circle: the interpolated envelope point (a chord) scaled onto it
+        // makes the envelope torque (stationary along the circle at its maximum).
+        let i_lim = self.h.i_max * (1.0 - MARGIN);
+        let r = num_traits::Float::sqrt(id * id + iq * iq);
+        let s = if r > 0.0 { i_lim / r } else { 1.0 };
+        self.finish(id * s, iq * s, Made::Torque(tenv), sign, flags)
+    }
+
+    /// The point on the flux limit `λ` for torque `t`: the flux-limit table's point at
+    /// `eq_cell` and [`Self::onto_flux_limit`]; where its last step was long (a coarse table's
+    /// start far off), the fluxes at the final point evaluated again and, if beyond the
+    /// limit, the point moved onto it along the flux gradient. `(id, iq, ψd, ψq)`.
+    #[inline]
+    fn flux_limited(&self, t: f32, eq_cell: (usize, f32), lambda: f32) -> (f32, f32, f32, f32) {
+        let (at, _) = self.torque_cell(self.tenv_nm, eq_cell, t);
+        let (mut id, mut iq) = (at.of(self.id_fw_a), at.of(self.iq_fw_a));
+        match self.onto_flux_limit(&mut id, &mut iq, t, lambda) {
+            (pd, pq, false) => (id, iq, pd, pq),
+            (_, _, true) => self.onto_flux_circle(id, iq, lambda),
+        }
     }
 
     /// A Newton step on the torque `t` in iq from `(id, iq)` through the flux grid:
@@ -592,8 +676,8 @@ impl<'a> FluxTable<'a> {
     fn onto_flux_circle(&self, id: f32, iq: f32, lambda: f32) -> (f32, f32, f32, f32) {
         let (mut id, mut iq) = (id, iq);
         // A step cut to MAX_STEP did not reach the limit (a coarse table's envelope point far
-        // off): step again from there, at most FLUX_NEWTON_STEPS more times.
-        for _ in 0..FLUX_NEWTON_STEPS {
+        // off): step again from there, at most FLUX_CIRCLE_STEPS more times.
+        for _ in 0..FLUX_CIRCLE_STEPS {
             match self.flux_circle_step(id, iq, lambda) {
                 (next, true) => (id, iq) = (next.0, next.1),
                 (done, false) => return done,
@@ -663,7 +747,9 @@ impl<'a> FluxTable<'a> {
             let diq = -(t_d * r2 - p_d * r1) / det;
             // A long step (near the corner of the limits the table's point may be 10 % of
             // Imax off) is shortened to MAX_STEP·Imax along its direction: damped Newton.
-            let long = did.abs().max(diq.abs());
+            let (ad, aq) = (did.abs(), diq.abs());
+            // max without the fmaxf call (a NaN of one gives the other, as fmaxf).
+            let long = if ad > aq { ad } else { aq };
             if !(long <= max_step) && !(long > max_step) {
                 break; // NaN
             }
@@ -687,6 +773,9 @@ impl<'a> FluxTable<'a> {
             let (dd, dq) = (id_next - *id, iq_next - *iq);
             psi = (f[0] + f[2] * dd + f[3] * dq, f[1] + f[4] * dd + f[5] * dq);
             (*id, *iq) = (id_next, iq_next);
+            if !cut {
+                break;
+            }
         }
         (psi.0, psi.1, cut)
     }
@@ -737,7 +826,7 @@ pub fn fill(
 ) -> Result<FluxTableHeader, crate::SolveError> {
     use crate::fluxmap::solver::{max_torque, max_torque_at, optimal_current};
     let p = *motor.params();
-    let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi] = out;
+    let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi, tbind] = out;
     // The flux grid first: its margin against the motor's map sets the voltage the rest of
     // the table is made for, `(1 − flux_margin)` of the motor's.
     fill_flux_grid(motor, layout, psi);
@@ -753,7 +842,7 @@ pub fn fill(
         flux_margin: 0.0,
         layout,
     };
-    let grid_only: [&[f32]; N_ARRAYS] = [&*tmax, &*ids, &*iqs, &*tenv, &*id_fw, &*iq_fw, &*psi];
+    let grid_only = [&*tmax, &*ids, &*iqs, &*tenv, &*id_fw, &*iq_fw, &*psi, &[]];
     header.flux_margin = match FluxTable::new(header, grid_only) {
         Ok(table) => flux_grid_margin(motor, &table),
         Err(_) => 0.0,
@@ -791,7 +880,55 @@ pub fn fill(
             iq_fw[k * n_t + j] = iq as f32;
         }
     }
+    let filled = [&*tmax, &*ids, &*iqs, &*tenv, &*id_fw, &*iq_fw, &*psi, &[]];
+    if let Ok(table) = FluxTable::new(header, filled) {
+        for (k, out) in tbind.iter_mut().enumerate() {
+            *out = table.bind_torque_at_node(k);
+        }
+    }
     Ok(header)
+}
+
+impl FluxTable<'_> {
+    /// `tbind_nm` at equivalent-speed node `k`: the smallest torque up to `T_env` at which the
+    /// lookup's interior point (at speed `min(n_eq, rpm_max)`, the table's Vdc, through this
+    /// table's own interior rows and flux grid) is beyond the flux limit, from above (the
+    /// first torque found beyond it), so that a request just below the onset takes the
+    /// interior path and its voltage check; `T_env` where no such torque is. Scanned in
+    /// `4·(n_torque − 1)` steps, then bisected.
+    fn bind_torque_at_node(&self, k: usize) -> f32 {
+        let h = &self.h;
+        let eq = h.eq_speed_max * k as f32 / (h.layout.n_eq - 1) as f32;
+        let speed = if eq < h.rpm_max { eq } else { h.rpm_max };
+        let omega = eq * h.rad_s_per_rpm;
+        let vmax = h.vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32 * self.voltage_factor;
+        let beyond = |t: f32| {
+            let (_, _, pd, pq) = self.interior_point(t, speed);
+            omega * omega * (pd * pd + pq * pq) > vmax * vmax
+        };
+        let tenv = self.tenv_nm.get(k).copied().unwrap_or(0.0);
+        if beyond(0.0) {
+            return 0.0;
+        }
+        let n = 4 * (h.layout.n_torque - 1);
+        let mut lo = 0.0;
+        for j in 1..=n {
+            let mut hi = tenv * j as f32 / n as f32;
+            if beyond(hi) {
+                for _ in 0..32 {
+                    let mid = 0.5 * (lo + hi);
+                    if beyond(mid) {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                return hi;
+            }
+            lo = hi;
+        }
+        tenv
+    }
 }
 
 /// The flux grid `psi` (ψd plane, then ψq) of the motor on the table's nodes.
