@@ -528,8 +528,8 @@ impl<'a> FluxTable<'a> {
             None
         } else {
             let (id, iq, pd, pq) = self.interior_point(t, speed);
-            let within = !(omega * omega * (pd * pd + pq * pq) > vmax * vmax);
-            within.then_some((id, iq, pd, pq))
+            let beyond = omega * omega * (pd * pd + pq * pq) > vmax * vmax;
+            (!beyond).then_some((id, iq, pd, pq))
         };
         let (id, iq, pd, pq) = match interior {
             Some(point) => point,
