@@ -76,6 +76,11 @@ fn deep_field_weakening_machines_land_on_the_limits_per_tick() {
 /// The PM270L8 FEA map (6 × 11 nodes): near the corner of the current and voltage limits the
 /// flux-limit table's start lies up to 10 % of Imax from the optimum; the damped Newton steps
 /// reach it (they used to stop there, 5.5 % beyond the voltage limit; 14 % on a 16 × 8 table).
+/// On the coarse table `tbind_nm` between its far-apart nodes must not send a request whose
+/// interior point is within the limit to the flux-limit path (it did, 4.9 % off the torque),
+/// nor a derated point stay beyond the limit after a long projection step (0.22 %). Torque
+/// within 1.5 %: what is left is the 41 × 41 grid's ψq against the map's interpolant at
+/// iq ≈ 1 A in deep field weakening (1.25 % at 3 N·m).
 #[test]
 fn the_coarse_fea_map_stays_within_the_tablegen_tolerance_per_tick() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -88,7 +93,8 @@ fn the_coarse_fea_map_stays_within_the_tablegen_tolerance_per_tick() {
         let t = OwnedAnyTable::generate(&m, n_speed, n_torque).unwrap();
         let s = judge(&m, &requests, |a, b, c| t.lookup(a, b, c));
         println!("PM270L8 {n_speed:?} x {n_torque:?}: {}", s.summary());
-        assert!(s.within_limits(0.01), "{}", s.summary());
+        assert!(s.within_limits(1e-4), "{}", s.summary());
+        assert!(s.torque_error_max < 0.015, "{}", s.summary());
         assert!(s.excess_quantile(0.5) < 0.002, "{}", s.summary());
     }
 }

@@ -676,7 +676,8 @@ impl<'a> FluxTable<'a> {
     fn onto_flux_circle(&self, id: f32, iq: f32, lambda: f32) -> (f32, f32, f32, f32) {
         let (mut id, mut iq) = (id, iq);
         // A step cut to MAX_STEP did not reach the limit (a coarse table's envelope point far
-        // off): step again from there, at most FLUX_CIRCLE_STEPS more times.
+        // off), a long one may miss it to second order: step again from there, at most
+        // FLUX_CIRCLE_STEPS more times.
         for _ in 0..FLUX_CIRCLE_STEPS {
             match self.flux_circle_step(id, iq, lambda) {
                 (next, true) => (id, iq) = (next.0, next.1),
@@ -686,8 +687,8 @@ impl<'a> FluxTable<'a> {
         self.flux_circle_step(id, iq, lambda).0
     }
 
-    /// One step of [`Self::onto_flux_circle`]: `((id, iq, ψd, ψq), whether it was cut to
-    /// MAX_STEP)`.
+    /// One step of [`Self::onto_flux_circle`]: `((id, iq, ψd, ψq), whether it was longer than
+    /// [`SETTLED_STEP`] (or cut to [`MAX_STEP`]))`.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must take the no-move branch
     fn flux_circle_step(&self, id: f32, iq: f32, lambda: f32) -> ((f32, f32, f32, f32), bool) {
         let f = self.flux(id, iq);
@@ -699,9 +700,11 @@ impl<'a> FluxTable<'a> {
             return ((id, iq, f[0], f[1]), false);
         }
         // The step −(excess/|g|²)·g, shortened to MAX_STEP·Imax if longer.
-        let max_step = MAX_STEP * self.h.i_max;
+        let (max_step, settled) = (MAX_STEP * self.h.i_max, SETTLED_STEP * self.h.i_max);
         let scale = excess / g2;
         let cut = scale * scale * g2 > max_step * max_step;
+        // Longer than SETTLED_STEP: its first-order fluxes may miss; evaluate again.
+        let unsettled = scale * scale * g2 > settled * settled;
         let scale = if cut {
             max_step / num_traits::Float::sqrt(g2)
         } else {
@@ -715,7 +718,7 @@ impl<'a> FluxTable<'a> {
                 f[0] + f[2] * dd + f[3] * dq,
                 f[1] + f[4] * dd + f[5] * dq,
             ),
-            cut,
+            unsettled,
         )
     }
 
@@ -882,23 +885,53 @@ pub fn fill(
     }
     let filled = [&*tmax, &*ids, &*iqs, &*tenv, &*id_fw, &*iq_fw, &*psi, &[]];
     if let Ok(table) = FluxTable::new(header, filled) {
-        for (k, out) in tbind.iter_mut().enumerate() {
-            *out = table.bind_torque_at_node(k);
-        }
+        table.fill_bind_torques(tbind);
     }
     Ok(header)
 }
 
+/// Equivalent speeds sampled inside each cell of the flux-limit table when `tbind_nm` is
+/// filled ([`FluxTable::fill_bind_torques`]).
+const BIND_SAMPLES: usize = 8;
+
 impl FluxTable<'_> {
-    /// `tbind_nm` at equivalent-speed node `k`: the smallest torque up to `T_env` at which the
-    /// lookup's interior point (at speed `min(n_eq, rpm_max)`, the table's Vdc, through this
-    /// table's own interior rows and flux grid) is beyond the flux limit, from above (the
-    /// first torque found beyond it), so that a request just below the onset takes the
-    /// interior path and its voltage check; `T_env` where no such torque is. Scanned in
-    /// `4·(n_torque − 1)` steps, then bisected.
-    fn bind_torque_at_node(&self, k: usize) -> f32 {
+    /// Fill `tbind_nm` (`out`, `n_eq` values): at each node the onset of the flux limit
+    /// ([`Self::bind_onset`]), then, cell by cell, both nodes raised by what the linear
+    /// interpolation between them falls short of the onset at [`BIND_SAMPLES`] equivalent
+    /// speeds inside the cell. Raising a node only raises its other cell's interpolation, so
+    /// one pass leaves `tbind_nm` at or above the onset everywhere sampled: a request the
+    /// test sends to the flux-limit path is beyond the limit at the table's Vdc (and, at a
+    /// lower Vdc, whose lower speed moves the interior point out, the more so); one below it
+    /// near the onset takes the interior path and its voltage check.
+    fn fill_bind_torques(&self, out: &mut [f32]) {
+        let n = self.h.layout.n_eq;
+        let node_eq = |k: usize| self.h.eq_speed_max * k as f32 / (n - 1) as f32;
+        let tenv = |k: usize| self.tenv_nm.get(k).copied().unwrap_or(0.0);
+        for (k, b) in out.iter_mut().enumerate() {
+            *b = self.bind_onset(node_eq(k), tenv(k));
+        }
+        for k in 0..n.saturating_sub(1).min(out.len().saturating_sub(1)) {
+            let mut short = 0.0f32;
+            for s in 1..BIND_SAMPLES {
+                let f = s as f32 / BIND_SAMPLES as f32;
+                let onset = self.bind_onset(
+                    lerp(node_eq(k), node_eq(k + 1), f),
+                    lerp(tenv(k), tenv(k + 1), f),
+                );
+                short = short.max(onset - lerp(out[k], out[k + 1], f));
+            }
+            out[k] += short;
+            out[k + 1] += short;
+        }
+    }
+
+    /// The onset of the flux limit at equivalent speed `eq` (rpm) for torques up to `tenv`:
+    /// the smallest torque at which the lookup's interior point (at speed `min(eq,
+    /// rpm_max)`, the table's Vdc, through this table's own interior rows and flux grid) is
+    /// beyond the flux limit, from above (the first torque found beyond it); `tenv` where no
+    /// such torque is. Scanned in `4·(n_torque − 1)` steps, then bisected.
+    fn bind_onset(&self, eq: f32, tenv: f32) -> f32 {
         let h = &self.h;
-        let eq = h.eq_speed_max * k as f32 / (h.layout.n_eq - 1) as f32;
         let speed = if eq < h.rpm_max { eq } else { h.rpm_max };
         let omega = eq * h.rad_s_per_rpm;
         let vmax = h.vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32 * self.voltage_factor;
@@ -906,7 +939,6 @@ impl FluxTable<'_> {
             let (_, _, pd, pq) = self.interior_point(t, speed);
             omega * omega * (pd * pd + pq * pq) > vmax * vmax
         };
-        let tenv = self.tenv_nm.get(k).copied().unwrap_or(0.0);
         if beyond(0.0) {
             return 0.0;
         }
