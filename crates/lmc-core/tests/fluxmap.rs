@@ -446,8 +446,11 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
 
 /// `tbind_nm` against the analytic truth: at equivalent speeds across the flux-limit table
 /// (the table's Vdc), the torque above which the truth's optimum with the current limit
-/// only is beyond the voltage limit, by bisection; the table's within 1 % of the maximum
-/// torque (its flux margin and interpolated interior rows set it a little off).
+/// only is beyond the voltage limit, by bisection. The table's is never below it by more
+/// than 0.2 % of the maximum torque (its flux margin and interpolated interior rows set it a
+/// little off; below the onset a request would take the flux-limit path with its interior
+/// point within the limit) and at most 5 % above it (raised where the interpolation between
+/// nodes fell short: requests there take the interior path and its voltage check).
 #[test]
 fn bind_torques_are_where_the_true_interior_optimum_meets_the_voltage_limit() {
     let i_max = 400.0;
@@ -459,7 +462,7 @@ fn bind_torques_are_where_the_true_interior_optimum_meets_the_voltage_limit() {
     let [_, _, _, tenv, _, _, _, tbind] = &arrays;
     let n_eq = header.layout.n_eq;
     let (t_scale, vmax) = (f64::from(tenv[0]), 240.0 / 3f64.sqrt());
-    let (mut bound, mut worst) = (0, 0.0f64);
+    let (mut bound, mut below, mut above) = (0, 0.0f64, 0.0f64);
     for k in (1..n_eq).step_by(3) {
         let eq = eq_max * k as f64 / (n_eq - 1) as f64;
         let w = Truth::omega(eq);
@@ -481,15 +484,17 @@ fn bind_torques_are_where_the_true_interior_optimum_meets_the_voltage_limit() {
             bound += 1;
             0.5 * (lo + hi)
         };
-        worst = worst.max((f64::from(tbind[k]) - onset).abs() / t_scale);
+        let gap = (f64::from(tbind[k]) - onset) / t_scale;
+        (below, above) = (below.max(-gap), above.max(gap));
     }
     println!(
-        "tbind_nm vs the truth's onset of the flux limit: worst {:.3} % of Tmax ({bound} nodes where it binds below the envelope)",
-        100.0 * worst
+        "tbind_nm vs the truth's onset of the flux limit: at most {:.3} % of Tmax below it, {:.3} % above ({bound} nodes where it binds below the envelope)",
+        100.0 * below,
+        100.0 * above
     );
     assert!(
-        bound >= 3 && worst <= 0.01,
-        "{bound} bound, worst {worst:e}"
+        bound >= 3 && below <= 2e-3 && above <= 0.05,
+        "{bound} bound, below {below:e}, above {above:e}"
     );
 }
 
