@@ -45,7 +45,7 @@ pub const FLUX_CIRCLE_STEPS: usize = 2;
 pub const MAX_STEP: f32 = 0.05;
 /// A last Newton step longer than this (fraction of `Imax`) leaves the point unsettled: its
 /// fluxes are evaluated again and it is moved onto the flux limit if beyond it.
-pub const SETTLED_STEP: f32 = 0.005;
+pub const SETTLED_STEP: f32 = 0.002;
 /// Relative inward margin on both limits.
 pub const MARGIN: f32 = 1e-4;
 /// Largest [`FluxTableHeader::flux_margin`] a table may carry.
