@@ -38,7 +38,7 @@ use crate::table::{Command, Flags};
 /// Most Newton steps (torque and flux limit together) from the flux-limit table's point: it
 /// stops after the first step shorter than [`SETTLED_STEP`] (one, from a table's point).
 pub const FLUX_NEWTON_STEPS: usize = 4;
-/// Most further gradient steps onto the flux limit after one cut to [`MAX_STEP`]
+/// Most further gradient steps onto the flux limit after one longer than [`SETTLED_STEP`]
 /// ([`FluxTable::onto_flux_circle`]).
 pub const FLUX_CIRCLE_STEPS: usize = 2;
 /// Longest Newton step onto the flux limit, as a fraction of `Imax`.
@@ -506,7 +506,7 @@ impl<'a> FluxTable<'a> {
         let sign = if torque < 0.0 { -1.0 } else { 1.0 };
         let t = torque.abs();
         let omega = speed * h.rad_s_per_rpm;
-        let vmax = vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32 * self.voltage_factor;
+        let vmax = self.vmax_v(vdc);
         let eq = if vdc > 0.0 {
             speed * h.vdc / vdc
         } else {
@@ -539,6 +539,13 @@ impl<'a> FluxTable<'a> {
             }
         };
         self.finish(id, iq, Made::Flux(pd, pq), sign, flags)
+    }
+
+    /// The voltage limit the lookup keeps to at DC link `vdc` (V): `Vdc/√3` times the
+    /// drive's factor and the flux margin, less [`MARGIN`].
+    #[inline(always)]
+    fn vmax_v(&self, vdc: f32) -> f32 {
+        vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32 * self.voltage_factor
     }
 
     /// `tbind_nm` at equivalent-speed cell `(r, fr)` ([`TBIND_ABSENT`] for a table without it).
@@ -934,7 +941,7 @@ impl FluxTable<'_> {
         let h = &self.h;
         let speed = if eq < h.rpm_max { eq } else { h.rpm_max };
         let omega = eq * h.rad_s_per_rpm;
-        let vmax = h.vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32 * self.voltage_factor;
+        let vmax = self.vmax_v(h.vdc);
         let beyond = |t: f32| {
             let (_, _, pd, pq) = self.interior_point(t, speed);
             omega * omega * (pd * pd + pq * pq) > vmax * vmax
