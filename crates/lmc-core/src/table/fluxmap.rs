@@ -952,17 +952,10 @@ impl FluxTable<'_> {
         let n = 4 * (h.layout.n_torque - 1);
         let mut lo = 0.0;
         for j in 1..=n {
-            let mut hi = tenv * j as f32 / n as f32;
+            let hi = tenv * j as f32 / n as f32;
             if beyond(hi) {
-                for _ in 0..32 {
-                    let mid = 0.5 * (lo + hi);
-                    if beyond(mid) {
-                        hi = mid;
-                    } else {
-                        lo = mid;
-                    }
-                }
-                return hi;
+                // The end beyond the limit, as near the onset as resolved.
+                return crate::numeric::bisect_to_edge(beyond, (hi, lo), 32);
             }
             lo = hi;
         }
