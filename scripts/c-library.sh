@@ -16,15 +16,9 @@ if [ "${1:-}" = "--bless" ]; then
   exit 0
 fi
 
-need=()
-command -v arm-none-eabi-gcc >/dev/null || need+=(gcc-arm-none-eabi)
-command -v arm-none-eabi-size >/dev/null || need+=(binutils-arm-none-eabi)
-command -v qemu-system-arm >/dev/null || need+=(qemu-system-arm)
-if [ ${#need[@]} -gt 0 ]; then
-  if [ "$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"
-fi
+. scripts/lib-apt.sh
+need_commands arm-none-eabi-gcc:gcc-arm-none-eabi arm-none-eabi-size:binutils-arm-none-eabi \
+  qemu-system-arm:qemu-system-arm
 rustup target add thumbv7em-none-eabihf >/dev/null
 
 lib=crates/lmc-c

@@ -5,14 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-need=()
-command -v qemu-system-arm >/dev/null || need+=(qemu-system-arm)
-command -v arm-none-eabi-size >/dev/null || need+=(binutils-arm-none-eabi)
-if [ ${#need[@]} -gt 0 ]; then
-  if [ "$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"
-fi
+. scripts/lib-apt.sh
+need_commands qemu-system-arm:qemu-system-arm arm-none-eabi-size:binutils-arm-none-eabi
 rustup target add thumbv7em-none-eabihf >/dev/null
 
 elf=target/thumbv7em-none-eabihf/release/lmc-firmware-example

@@ -5,11 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python="${1:-python3}"
-if ! command -v chromium >/dev/null; then
-  if [ "$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends chromium >/dev/null
-fi
+. scripts/lib-apt.sh
+need_commands chromium:chromium
 out=target/report-check
 rm -rf "$out"
 cargo run --release --quiet --bin tablegen -- --out "$out" --check kkt --check scan --report --quiet >/dev/null

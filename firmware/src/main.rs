@@ -159,24 +159,12 @@ fn main() -> ! {
         &generated::TABLE_ID_A,
     ) {
         Ok(t) => t,
-        Err(_) => {
-            hprintln!("lmc firmware: table rejected");
-            debug::exit(debug::EXIT_FAILURE);
-            loop {
-                cortex_m::asm::wfi();
-            }
-        }
+        Err(_) => fail("lmc firmware: table rejected"),
     };
     let table_new_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
     let flux = match FluxTable::new(fluxmap::FLUX_TABLE_HEADER, fluxmap::FLUX_ARRAYS) {
         Ok(t) => t,
-        Err(_) => {
-            hprintln!("lmc firmware: flux-map table rejected");
-            debug::exit(debug::EXIT_FAILURE);
-            loop {
-                cortex_m::asm::wfi();
-            }
-        }
+        Err(_) => fail("lmc firmware: flux-map table rejected"),
     };
     // Loop overhead: the same batch with a trivial body.
     let start = SYST::get_current();
@@ -191,23 +179,14 @@ fn main() -> ! {
     let set_parse_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
     // The working table in RAM, taken once (cortex-m's singleton: no `unsafe`).
     let Some(work) = cortex_m::singleton!(: [f32; WORK_LEN] = [0.0; WORK_LEN]) else {
-        debug::exit(debug::EXIT_FAILURE);
-        loop {
-            cortex_m::asm::wfi();
-        }
+        fail("lmc firmware: working table already taken");
     };
     let start = SYST::get_current();
     let blended = set.and_then(|s| s.blend(SET_TEMP_C, work));
     let blend_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
     let blended = match blended {
         Ok(t) => t,
-        Err(_) => {
-            hprintln!("lmc firmware: table set rejected");
-            debug::exit(debug::EXIT_FAILURE);
-            loop {
-                cortex_m::asm::wfi();
-            }
-        }
+        Err(_) => fail("lmc firmware: table set rejected"),
     };
     // The magnet-temperature estimate: the lumped thermal network stepped at a slow rate
     // (here 100 steps of 10 ms with a constant loss), f32.
@@ -289,11 +268,19 @@ fn main() -> ! {
         blend_instructions,
         ns_per_tick
     );
-    debug::exit(if mismatches == 0 {
-        debug::EXIT_SUCCESS
-    } else {
-        debug::EXIT_FAILURE
-    });
+    if mismatches != 0 {
+        fail("lmc firmware: outputs differ from the host's");
+    }
+    debug::exit(debug::EXIT_SUCCESS);
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
+
+/// Print `why`, exit QEMU with failure, and stop.
+fn fail(why: &str) -> ! {
+    hprintln!("{}", why);
+    debug::exit(debug::EXIT_FAILURE);
     loop {
         cortex_m::asm::wfi();
     }

@@ -1,11 +1,10 @@
 //! Making a table in caller storage: from a `table.bin` image (either kind) or from the
 //! arrays of `table.h`; and what a made table is ([`lmc_table_get_info`]).
-use lmc_core::Machine;
 use lmc_core::image;
 use lmc_core::table::fluxmap::{
     FluxTable, FluxTableHeader, FluxTableLayout, N_ARRAYS, N_ARRAYS_WITHOUT_TBIND,
 };
-use lmc_core::table::{AnyTable, Table, TableHeader, TableLayout};
+use lmc_core::table::{AnyTable, PerTickTable, Table, TableHeader, TableLayout, TickLimits};
 
 use crate::status::lmc_status;
 use crate::storage::{self, lmc_table};
@@ -216,18 +215,18 @@ pub unsafe extern "C" fn lmc_table_from_constant_arrays(
 
 fn constant_header(h: &lmc_constant_header) -> TableHeader {
     TableHeader {
-        machine: Machine {
+        limits: TickLimits {
             torque_const: h.torque_const,
-            psi_m: h.psi_m_wb,
-            ld: h.ld_h,
-            lq: h.lq_h,
             i_max: h.i_max_a,
+            vdc: h.vdc_v,
+            rpm_max: h.rpm_max,
+            rad_s_per_rpm: h.rad_s_per_rpm,
+            modulation_limit: h.modulation_limit,
+            voltage_reserve: h.voltage_reserve,
         },
-        vdc: h.vdc_v,
-        rpm_max: h.rpm_max,
-        rad_s_per_rpm: h.rad_s_per_rpm,
-        modulation_limit: h.modulation_limit,
-        voltage_reserve: h.voltage_reserve,
+        psi_m: h.psi_m_wb,
+        ld: h.ld_h,
+        lq: h.lq_h,
         layout: TableLayout {
             n_speed: h.n_speed as usize,
             n_torque: h.n_torque as usize,
@@ -274,14 +273,16 @@ pub unsafe extern "C" fn lmc_table_from_flux_arrays(
 
 fn flux_header(h: &lmc_flux_header) -> FluxTableHeader {
     FluxTableHeader {
-        torque_const: h.torque_const,
-        i_max: h.i_max_a,
-        vdc: h.vdc_v,
-        rpm_max: h.rpm_max,
+        limits: TickLimits {
+            torque_const: h.torque_const,
+            i_max: h.i_max_a,
+            vdc: h.vdc_v,
+            rpm_max: h.rpm_max,
+            rad_s_per_rpm: h.rad_s_per_rpm,
+            modulation_limit: h.modulation_limit,
+            voltage_reserve: h.voltage_reserve,
+        },
         eq_speed_max: h.eq_speed_max_rpm,
-        rad_s_per_rpm: h.rad_s_per_rpm,
-        modulation_limit: h.modulation_limit,
-        voltage_reserve: h.voltage_reserve,
         flux_margin: h.flux_margin,
         layout: FluxTableLayout {
             n_speed: h.n_speed as usize,
@@ -310,29 +311,17 @@ pub unsafe extern "C" fn lmc_table_get_info(
         Ok(t) => t,
         Err(e) => return e,
     };
-    let out = match t {
-        AnyTable::Constant(t) => {
-            let h = t.header();
-            lmc_table_info {
-                kind: lmc_table_kind::LMC_TABLE_CONSTANT,
-                vdc_v: h.vdc,
-                rpm_max: h.rpm_max,
-                i_max_a: h.machine.i_max,
-                rad_s_per_rpm: h.rad_s_per_rpm,
-                max_torque_nm: t.tmax_nm().first().copied().unwrap_or(0.0),
-            }
-        }
-        AnyTable::FluxMap(t) => {
-            let h = t.header();
-            lmc_table_info {
-                kind: lmc_table_kind::LMC_TABLE_FLUX_MAP,
-                vdc_v: h.vdc,
-                rpm_max: h.rpm_max,
-                i_max_a: h.i_max,
-                rad_s_per_rpm: h.rad_s_per_rpm,
-                max_torque_nm: t.tmax_nm().first().copied().unwrap_or(0.0),
-            }
-        }
+    let l = t.limits();
+    let out = lmc_table_info {
+        kind: match t {
+            AnyTable::Constant(_) => lmc_table_kind::LMC_TABLE_CONSTANT,
+            AnyTable::FluxMap(_) => lmc_table_kind::LMC_TABLE_FLUX_MAP,
+        },
+        vdc_v: l.vdc,
+        rpm_max: l.rpm_max,
+        i_max_a: l.i_max,
+        rad_s_per_rpm: l.rad_s_per_rpm,
+        max_torque_nm: t.tmax_nm().first().copied().unwrap_or(0.0),
     };
     // SAFETY: non-null and writable (caller's contract).
     unsafe { info.write(out) };

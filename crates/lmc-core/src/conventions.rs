@@ -10,9 +10,12 @@
 //!   Motoring torque at positive speed has `iq > 0`.
 //! * **Poles, not pole pairs**: `p` in the paper's torque `T = (3p/4)(ψm·iq + (Ld−Lq)·id·iq)`
 //!   is the number of poles (6 for the paper's motor).
-//! * **Voltage limit**: linear SVPWM gives a peak phase voltage of `Vmax = Vdc/√3`
-//!   ([`vmax_from_vdc`]); the steady state must satisfy `vd² + vq² ≤ Vmax²` (eq. 10). With
-//!   the paper's model (ohmic drop neglected) this is the flux limit `λd² + λq² ≤ (Vmax/ω)²`
+//! * **Voltage limit**: linear SVPWM gives a peak phase voltage of `Vdc/√3`
+//!   ([`vmax_from_vdc`]); the drive may use
+//!   `Vmax = (1 − voltage_reserve)·modulation_limit·Vdc/√3`
+//!   ([`crate::DriveParams::vmax`], [`crate::table::TickLimits::voltage_factor`] per tick),
+//!   and the steady state must satisfy `vd² + vq² ≤ Vmax²` (eq. 10). With the paper's model
+//!   (ohmic drop neglected) this is the flux limit `λd² + λq² ≤ (Vmax/ω)²`
 //!   ([`flux_limit_wb`]).
 use num_traits::Float;
 

@@ -5,8 +5,12 @@
 //! J.-G. Lee, K.-H. Nam et al., *"A Lookup Table Based Loss Minimizing Control for
 //! FCEV Permanent Magnet Synchronous Motors"*, JEET 4(2), 2009 (called "the paper").
 //!
-//! Two machine kinds share one seam. Folders by concept, layers pointing one way (each
-//! row uses only rows above it):
+//! Two machine kinds share one seam ([`MachineModel`]), two per-tick table kinds another
+//! ([`table::PerTickTable`]). Folders by concept; the groups below point one way: the shared
+//! vocabulary is used by all; the machine kinds by the tables' offline fills (each kind's
+//! `fill` beside its machine); the per-tick lookups use only the kinds' f32 primitives
+//! ([`constant::machine`], [`constant::envelope`]) and `interp`; [`image`] reads
+//! and writes the tables; [`thermal`] stands beside them.
 //!
 //! | module | content | paper |
 //! |---|---|---|
@@ -18,6 +22,7 @@
 //! | [`temperature`] | ψm and rs against magnet and winding temperature; the [`AtTemperature`] seam | — |
 //! | [`error`] | the typed errors of parameters, solvers, tables, maps | — |
 //! | [`numeric`] | bracketed Newton, golden section, bisection to an edge | — |
+//! | `interp` | the f32 cell and linear interpolation every table shares | — |
 //! | **the seam** | | |
 //! | [`model`] | [`MachineModel`]: drive constants, physics and solvers, for every kind | — |
 //! | [`operating_point`] | what every solver returns: operating and envelope points, the input check, `finish` | §3 |
@@ -29,19 +34,21 @@
 //! | [`constant::envelope`] | MTPA, MTPV, circle ∩ ellipse, maximum torque (closed form) | Fig. 3 |
 //! | [`constant::boundary`], [`constant::march`] | the optimum on the limits: exact intersection, the A2 march | A2, Fig. 2 |
 //! | [`constant::solver`] | the exact solver (f64) and the kind's [`MachineModel`] | §3 |
+//! | [`constant::fill`] | its per-tick table filled offline (A1 at every node) | §3.1 |
 //! | **flux maps** ([`fluxmap`]) | | |
 //! | [`fluxmap::map`] | the C¹ interpolant of ψd, ψq and the loss maps | — |
 //! | [`fluxmap::params`] | the flux-map motor's parameter table | — |
 //! | [`fluxmap::motor`] | the validated flux-map motor: flux, torque, loss | — |
 //! | [`fluxmap::solver`] | its exact solver (global bracket, local refinement) and [`MachineModel`] | §3 |
+//! | [`fluxmap::fill`] | its per-tick table filled offline (interior, flux-limit and flux-grid tables) | — |
 //! | **per-tick tables** ([`table`], f32, bounded work) | | |
-//! | [`table`] | the constant-parameter table: layout, filling, lookup with run-time Vdc correction | §3.1–3.2, Fig. 4 |
-//! | [`table::conic`], [`table::ellipse_start`] | its exact ellipse intersection and tabulated start points | §3.2 |
+//! | [`table`] | the seam: [`table::TickLimits`] in every header, [`table::PerTickTable`], [`Command`], [`Flags`], [`table::AnyTable`] | — |
+//! | [`table::constant`] | the constant-parameter table: layout, lookup with run-time Vdc correction, its ellipse pieces | §3.1–3.2, Fig. 4 |
 //! | [`table::fluxmap`] | the flux-map table: interior and flux-limit tables, Newton steps on the map | — |
 //! | [`thermal`] | the lumped thermal network (winding, magnet, housing) heated by the loss: the magnet-temperature estimate | — |
 //! | [`image`] | the binary table file of either kind: one framing, a payload per kind ([`image::constant`], [`image::fluxmap`]), one [`image::parse`] | — |
 //!
-//! The per-tick paths ([`table::Table::lookup`], [`table::fluxmap::FluxTable::lookup`]) are
+//! The per-tick paths ([`table::PerTickTable::lookup`] of every kind) are
 //! f32, have a fixed worst-case amount of work, never panic and never return NaN: invalid
 //! inputs produce a safe, in-limit output with [`table::Flags`] set.
 #![no_std]

@@ -242,7 +242,7 @@ fn table_new_rejects_bad_data() {
     bad[5] = 10.0;
     assert!(Table::new(owned.header, &owned.tmax, &bad).is_err());
     let mut h = owned.header;
-    h.vdc = 0.0;
+    h.limits.vdc = 0.0;
     assert!(Table::new(h, &owned.tmax, &owned.id).is_err());
     let mut h = owned.header;
     h.layout.n_torque = 1;

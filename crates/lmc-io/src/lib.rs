@@ -8,11 +8,14 @@
 //! | module | content |
 //! |---|---|
 //! | [`motor_file`] | the motor TOML format, presets, [`NamedMotor`] |
-//! | [`owned`] | [`owned::OwnedTable`]: a validated table owning its data |
+//! | [`owned`] | tables owning their data: [`OwnedAnyTable`] (either kind), [`OwnedTables`] (one table or a set over magnet temperature) |
 //! | [`any_motor`] | [`AnyMotor`]: either kind behind one set of solver calls |
 //! | [`atomic`] | [`atomic::write_atomic`]: temporary file + rename |
 //! | [`fluxmap_file`] | flux-map CSV files: grid, mirroring, validation |
 //! | [`fluxmap_motor_file`] | flux-map motor TOML files; either kind's file read into an [`AnyMotor`] |
+//! | [`temperature_maps`] | flux maps at several magnet temperatures |
+//! | [`thermal_file`] | the `[thermal]` table of a motor file |
+//! | [`error`] | [`Error`]: every failure of this layer |
 pub mod any_motor;
 pub mod atomic;
 pub mod error;
@@ -29,4 +32,6 @@ pub use fluxmap_file::OwnedFluxMap;
 pub use fluxmap_motor_file::{
     NamedFluxMapMotor, load_motor_spec, parse_motor_spec, parse_motor_spec_texts,
 };
+pub use lmc_core::table::PerTickTable;
 pub use motor_file::{NamedMotor, load_motor, parse_motor, preset};
+pub use owned::{OwnedAnyTable, OwnedTables};

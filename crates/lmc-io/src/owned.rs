@@ -4,8 +4,8 @@
 use lmc_core::AtTemperature as _;
 use lmc_core::fluxmap::motor::FluxMapMotor;
 use lmc_core::image::{AnyImage, ImageError, MotorRecord};
-use lmc_core::table::fill;
 use lmc_core::table::fluxmap::FluxTable;
+use lmc_core::table::{AnyTable, PerTickTable, TickLimits, fill};
 use lmc_core::{Motor, Table, TableError, TableHeader, TableLayout};
 use self_cell::self_cell;
 
@@ -173,7 +173,8 @@ impl OwnedFluxTable {
     }
 }
 
-/// A per-tick table of either kind owning its data.
+/// A per-tick table of either kind owning its data; the seam [`PerTickTable`] through its
+/// borrowed table (dispatched by [`lmc_core::each_table!`]).
 #[derive(Debug)]
 pub enum OwnedAnyTable {
     /// Constant parameters.
@@ -225,37 +226,9 @@ impl OwnedAnyTable {
         })
     }
 
-    /// Bytes of f32 data (the image less its header and CRC).
-    pub fn data_bytes(&self) -> usize {
-        match self {
-            OwnedAnyTable::Constant(t) => t.table().header().layout.data_bytes(),
-            OwnedAnyTable::FluxMap(t) => t.data().header.layout.data_bytes(),
-        }
-    }
-
-    /// The binary image.
+    /// The binary image (`table.bin` of its kind).
     pub fn image(&self) -> Vec<u8> {
-        match self {
-            OwnedAnyTable::Constant(t) => t.image(),
-            OwnedAnyTable::FluxMap(t) => t.image(),
-        }
-    }
-
-    /// The per-tick lookup ([`lmc_core::Table::lookup`] or
-    /// [`lmc_core::table::fluxmap::FluxTable::lookup`]).
-    pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> lmc_core::Command {
-        match self {
-            OwnedAnyTable::Constant(t) => t.table().lookup(torque_nm, speed_rpm, vdc),
-            OwnedAnyTable::FluxMap(t) => t.table().lookup(torque_nm, speed_rpm, vdc),
-        }
-    }
-
-    /// `"constant"` or `"flux-map"`.
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            OwnedAnyTable::Constant(_) => "constant",
-            OwnedAnyTable::FluxMap(_) => "flux-map",
-        }
+        lmc_core::each_table!(self, OwnedAnyTable, t => t.image())
     }
 
     /// The stored interior-optimum d currents (A, row-major by speed) if this is a
@@ -272,33 +245,87 @@ impl OwnedAnyTable {
     }
 }
 
-/// A table set over magnet temperature ([`lmc_core::image::set`]) owning its image, with its
-/// slices as tables: what `tablegen --magnet-temps`, `lmc.Table.generate(..., magnet_temps_c=)`
-/// and a set `table.bin` make.
-#[derive(Debug)]
-pub struct OwnedTableSet {
-    /// The image (the blend reads it at any alignment).
-    bytes: Vec<u8>,
-    /// The slices, coldest first.
-    pub slices: Vec<OwnedAnyTable>,
-    /// Their magnet temperatures (°C).
-    pub magnet_temps_c: Vec<f32>,
-    /// The reference magnet temperature (°C): what "no temperature given" means.
-    pub reference_temp_c: f32,
+impl PerTickTable for OwnedAnyTable {
+    fn kind_name(&self) -> &'static str {
+        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().kind_name())
+    }
+    #[inline]
+    fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> lmc_core::Command {
+        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().lookup(torque_nm, speed_rpm, vdc))
+    }
+    fn lookup_block(
+        &self,
+        torque_nm: &[f32],
+        speed_rpm: &[f32],
+        vdc: &[f32],
+        out: &mut [lmc_core::Command],
+    ) {
+        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().lookup_block(torque_nm, speed_rpm, vdc, out))
+    }
+    fn limits(&self) -> &TickLimits {
+        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().limits())
+    }
+    fn tmax_nm(&self) -> &[f32] {
+        lmc_core::each_table!(self, OwnedAnyTable, t => PerTickTable::tmax_nm(t.table()))
+    }
+    fn carried_flags(&self) -> lmc_core::Flags {
+        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().carried_flags())
+    }
+    fn data_bytes(&self) -> usize {
+        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().data_bytes())
+    }
 }
 
-impl OwnedTableSet {
-    /// The tables of `motor` at each of `magnet_temps_c` (°C, strictly increasing, 2 ..=
+/// The per-tick tables of a motor over magnet temperature, owning their data: one table (a
+/// set of one, the same at every temperature) or a table set ([`lmc_core::image::set`]) —
+/// what `tablegen`, `lmc.Table`, the simulator's controller and the exports each hold.
+#[derive(Debug)]
+pub struct OwnedTables {
+    /// The slices, coldest first (one for a single table).
+    slices: Vec<OwnedAnyTable>,
+    /// Their magnet temperatures (°C); empty for a single table.
+    magnet_temps_c: Vec<f32>,
+    /// The reference magnet temperature (°C): what "no temperature given" means.
+    reference_temp_c: f32,
+    /// A set's image (the blend reads it at any alignment); `None` for a single table.
+    set_image: Option<Vec<u8>>,
+    /// A set's working table at the reference temperature, blended once.
+    at_reference: Option<OwnedAnyTable>,
+}
+
+/// The name a release kept: a table set is [`OwnedTables`] with two or more slices.
+#[deprecated(note = "use OwnedTables (a single table is a set of one)")]
+pub type OwnedTableSet = OwnedTables;
+
+impl OwnedTables {
+    /// One table: a set of one at `reference_temp_c` (°C).
+    pub fn single(table: OwnedAnyTable, reference_temp_c: f32) -> Self {
+        OwnedTables {
+            slices: vec![table],
+            magnet_temps_c: Vec::new(),
+            reference_temp_c,
+            set_image: None,
+            at_reference: None,
+        }
+    }
+
+    /// The tables of `motor` with the layout of [`OwnedAnyTable::generate`]: one at its
+    /// reference temperatures, or with `magnet_temps_c` (°C, strictly increasing, 2 ..=
     /// [`lmc_core::image::set::MAX_SLICES`], within the motor's range; winding at its
-    /// `temp_ref_c`), with the layout of [`OwnedAnyTable::generate`].
+    /// `temp_ref_c`) one per magnet temperature, as a set.
     pub fn generate(
         motor: &AnyMotor,
         n_speed: Option<usize>,
         n_torque: Option<usize>,
-        magnet_temps_c: &[f64],
+        magnet_temps_c: Option<&[f64]>,
     ) -> Result<Self, crate::Error> {
-        check_temperature_list(magnet_temps_c, motor.magnet_range_c())?;
-        let slices = magnet_temps_c
+        let reference = motor.reference_magnet_temp_c() as f32;
+        let Some(temps_c) = magnet_temps_c else {
+            let table = OwnedAnyTable::generate(motor, n_speed, n_torque)?;
+            return Ok(Self::single(table, reference));
+        };
+        check_temperature_list(temps_c, motor.magnet_range_c())?;
+        let slices = temps_c
             .iter()
             .map(|&t| {
                 let hot = motor.at_temperatures(Some(t), None)?;
@@ -307,106 +334,132 @@ impl OwnedTableSet {
             .collect::<Result<Vec<_>, _>>()?;
         let images: Vec<Vec<u8>> = slices.iter().map(OwnedAnyTable::image).collect();
         let refs: Vec<&[u8]> = images.iter().map(Vec::as_slice).collect();
-        let temps: Vec<f32> = magnet_temps_c.iter().map(|&t| t as f32).collect();
+        let temps: Vec<f32> = temps_c.iter().map(|&t| t as f32).collect();
         let mut bytes = vec![0u8; lmc_core::image::set_image_len(&refs)];
-        let reference = motor.reference_magnet_temp_c() as f32;
         lmc_core::image::encode_set(reference, &temps, &refs, &mut bytes).map_err(image_error)?;
-        Ok(Self::from_parts(&bytes, slices, temps, reference))
+        Self::set_of(bytes, slices, temps, reference).map_err(image_error)
     }
 
-    fn from_parts(
-        bytes: &[u8],
+    fn set_of(
+        bytes: Vec<u8>,
         slices: Vec<OwnedAnyTable>,
-        temps: Vec<f32>,
-        reference: f32,
-    ) -> Self {
-        OwnedTableSet {
-            bytes: bytes.to_vec(),
+        magnet_temps_c: Vec<f32>,
+        reference_temp_c: f32,
+    ) -> Result<Self, ImageError> {
+        let mut set = OwnedTables {
             slices,
-            magnet_temps_c: temps,
-            reference_temp_c: reference,
-        }
+            magnet_temps_c,
+            reference_temp_c,
+            set_image: Some(bytes),
+            at_reference: None,
+        };
+        set.at_reference = Some(set.blend_at(reference_temp_c)?.0);
+        Ok(set)
     }
 
-    /// Validate a set `table.bin` and copy it.
+    /// Validate a `table.bin` of any kind (a single table of either kind, or a set) and copy
+    /// it; a single table's reference temperature is unknown to its image (NaN).
     pub fn from_image(bytes: &[u8]) -> Result<Self, ImageError> {
+        if !matches!(
+            lmc_core::image::version_and_kind(bytes),
+            Ok((_, lmc_core::image::Kind::Set))
+        ) {
+            return Ok(Self::single(OwnedAnyTable::from_image(bytes)?, f32::NAN));
+        }
         let set = lmc_core::image::TableSet::parse(bytes)?;
         let slices = (0..set.magnet_temps_c().len())
             .map(|k| OwnedAnyTable::from_image(set.slice(k).unwrap_or_default()))
             .collect::<Result<Vec<_>, _>>()?;
         let temps = set.magnet_temps_c().to_vec();
-        Ok(Self::from_parts(
-            bytes,
-            slices,
-            temps,
-            set.reference_temp_c(),
-        ))
+        Self::set_of(bytes.to_vec(), slices, temps, set.reference_temp_c())
     }
 
-    /// The set's image bytes.
+    /// Whether this is a set of two or more slices (else one table).
+    pub fn is_set(&self) -> bool {
+        self.set_image.is_some()
+    }
+
+    /// The slices, coldest first (one for a single table).
+    pub fn slices(&self) -> &[OwnedAnyTable] {
+        &self.slices
+    }
+
+    /// A set's magnet temperatures (°C), or `None` for a single table.
+    pub fn magnet_temps_c(&self) -> Option<&[f32]> {
+        self.is_set().then_some(self.magnet_temps_c.as_slice())
+    }
+
+    /// The reference magnet temperature (°C): what "no temperature given" means.
+    pub fn reference_temp_c(&self) -> f32 {
+        self.reference_temp_c
+    }
+
+    /// The image: a single table's `table.bin` of its kind, or the set's (kind 2).
     pub fn image(&self) -> Vec<u8> {
-        self.bytes().to_vec()
+        match &self.set_image {
+            Some(bytes) => bytes.clone(),
+            None => self.slices[0].image(),
+        }
     }
 
-    fn bytes(&self) -> &[u8] {
-        &self.bytes
+    /// The table at the reference temperature: a single table itself, a set's blend there.
+    pub fn table(&self) -> &OwnedAnyTable {
+        self.at_reference.as_ref().unwrap_or(&self.slices[0])
     }
 
-    /// The working table at `magnet_temp_c` (°C; `None`: the reference temperature) as an
-    /// owned table, and whether the temperature was clamped into the set's range (the
-    /// firmware's lookups then carry [`lmc_core::Flags::TEMPERATURE_CLAMPED`]).
-    pub fn table_at(
+    /// `f(table, clamped)` with the table at `magnet_temp_c` (°C; `None`: the reference
+    /// temperature): a single table is itself at every temperature; a set blends the two
+    /// slices around it as firmware does ([`lmc_core::image::TableSet::blend`]), `clamped`
+    /// where it was outside the set's range (its lookups then carry
+    /// [`lmc_core::Flags::TEMPERATURE_CLAMPED`]).
+    pub fn with_table_at<R>(
         &self,
         magnet_temp_c: Option<f32>,
-    ) -> Result<(OwnedAnyTable, bool), ImageError> {
-        self.with_table_at(magnet_temp_c, |t| match t {
-            lmc_core::table::AnyTable::Constant(t) => {
-                let OwnedAnyTable::Constant(slice) = &self.slices[0] else {
-                    return Err(lmc_core::image::SetError::SliceMismatch { index: 0 }.into());
-                };
-                let record = slice.record;
+        f: impl FnOnce(&OwnedAnyTable, bool) -> R,
+    ) -> Result<R, ImageError> {
+        match magnet_temp_c {
+            Some(t) if self.is_set() => {
+                let (table, clamped) = self.blend_at(t)?;
+                Ok(f(&table, clamped))
+            }
+            _ => Ok(f(self.table(), false)),
+        }
+    }
+
+    /// The working table at `magnet_temp_c` (°C) as an owned copy, and whether it was
+    /// clamped into the set's range (a single table: a copy of itself, never clamped).
+    pub fn blend_at(&self, magnet_temp_c: f32) -> Result<(OwnedAnyTable, bool), ImageError> {
+        let Some(bytes) = &self.set_image else {
+            return Ok((OwnedAnyTable::from_image(&self.image())?, false));
+        };
+        let set = lmc_core::image::TableSet::parse(bytes)?;
+        let mut work = vec![0.0f32; set.working_len()];
+        let table = set.blend(magnet_temp_c, &mut work)?;
+        let clamped = table
+            .carried_flags()
+            .contains(lmc_core::Flags::TEMPERATURE_CLAMPED);
+        Ok((self.copy_of(&table)?, clamped))
+    }
+
+    /// An owned copy of a blended table, with the slices' own record (constant) or poles.
+    fn copy_of(&self, table: &AnyTable<'_>) -> Result<OwnedAnyTable, ImageError> {
+        Ok(match (table, &self.slices[0]) {
+            (AnyTable::Constant(t), OwnedAnyTable::Constant(slice)) => {
                 let data = TableData {
                     tmax_nm: t.tmax_nm().to_vec(),
                     id_a: t.id_a().to_vec(),
                 };
-                let clamped = t
-                    .carried_flags()
-                    .contains(lmc_core::Flags::TEMPERATURE_CLAMPED);
-                OwnedTable::new(*t.header(), record, data)
-                    .map(|o| (OwnedAnyTable::Constant(o), clamped))
-                    .map_err(ImageError::from)
+                OwnedAnyTable::Constant(OwnedTable::new(*t.header(), slice.record, data)?)
             }
-            lmc_core::table::AnyTable::FluxMap(t) => {
-                let OwnedAnyTable::FluxMap(slice) = &self.slices[0] else {
-                    return Err(lmc_core::image::SetError::SliceMismatch { index: 0 }.into());
-                };
-                let poles = slice.data().poles;
-                let clamped = t
-                    .carried_flags()
-                    .contains(lmc_core::Flags::TEMPERATURE_CLAMPED);
-                let arrays = t.arrays().map(<[f32]>::to_vec);
-                OwnedFluxTable::new(FluxTableData {
+            (AnyTable::FluxMap(t), OwnedAnyTable::FluxMap(slice)) => {
+                OwnedAnyTable::FluxMap(OwnedFluxTable::new(FluxTableData {
                     header: *t.header(),
-                    arrays,
-                    poles,
-                })
-                .map(|o| (OwnedAnyTable::FluxMap(o), clamped))
-                .map_err(ImageError::from)
+                    arrays: t.arrays().map(<[f32]>::to_vec),
+                    poles: slice.data().poles,
+                })?)
             }
-        })?
-    }
-
-    /// `f(table)` with the working table at `magnet_temp_c` (°C; `None`: the reference
-    /// temperature), blended as firmware does ([`lmc_core::image::TableSet::blend`]).
-    pub fn with_table_at<R>(
-        &self,
-        magnet_temp_c: Option<f32>,
-        f: impl FnOnce(&lmc_core::table::AnyTable<'_>) -> R,
-    ) -> Result<R, ImageError> {
-        let set = lmc_core::image::TableSet::parse(self.bytes())?;
-        let mut work = vec![0.0f32; set.working_len()];
-        let table = set.blend(magnet_temp_c.unwrap_or(self.reference_temp_c), &mut work)?;
-        Ok(f(&table))
+            _ => return Err(lmc_core::image::SetError::SliceMismatch { index: 0 }.into()),
+        })
     }
 }
 

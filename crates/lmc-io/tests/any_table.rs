@@ -1,5 +1,6 @@
 //! An image of either kind borrowed in place (`AnyImage::table`, what the C library does)
 //! looks up exactly as the owned table it was written from, and a misaligned one is refused.
+use lmc_core::table::PerTickTable as _;
 use std::path::Path;
 
 use lmc_core::MachineModel;

@@ -68,7 +68,7 @@ fn flux_table_errors_name_the_array_and_the_value() {
     let e = OwnedFluxTable::new(data.clone()).unwrap_err();
     assert!(e.to_string().contains("n_eq 300"), "{e}");
     let mut data = table.data().clone();
-    data.header.vdc = -1.0;
+    data.header.limits.vdc = -1.0;
     let e = OwnedFluxTable::new(data).unwrap_err();
     assert!(
         e.to_string().contains("`vdc`") && e.to_string().contains("-1"),
@@ -130,7 +130,10 @@ fn a_flux_image_with_the_short_header_reads_as_the_default_factors() {
     );
     assert!(new.header.flux_margin > 0.0 && short.header.flux_margin == 0.0);
     assert_eq!(
-        (short.header.modulation_limit, short.header.voltage_reserve),
+        (
+            short.header.limits.modulation_limit,
+            short.header.limits.voltage_reserve
+        ),
         (1.0, 0.0)
     );
     let mut bad = image.clone();

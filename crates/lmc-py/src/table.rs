@@ -2,7 +2,8 @@
 use std::path::PathBuf;
 
 use lmc_core::TableLayout;
-use lmc_io::owned::{OwnedAnyTable, OwnedTableSet};
+use lmc_io::PerTickTable as _;
+use lmc_io::owned::{OwnedAnyTable, OwnedTables};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
@@ -16,13 +17,9 @@ use crate::results::{PyLookup, PyLookups};
 /// constant-parameter table, or a flux-map motor's ([`lmc_core::table::fluxmap`]).
 #[pyclass(name = "Table", module = "lmc._lmc", frozen)]
 pub struct PyTable {
-    /// The table (of a set: its working table at the reference magnet temperature).
-    owned: Owned,
-    /// A set over magnet temperature, if the table is one.
-    set: Option<OwnedTableSet>,
+    /// One table, or a set over magnet temperature (a single table is a set of one).
+    tables: OwnedTables,
 }
-
-use OwnedAnyTable as Owned;
 
 /// A temperature keyword: `None`, or a finite number (°C) — NaN and ±∞ are a `ValueError`.
 fn temperature(name: &str, value: Option<f64>) -> PyResult<Option<f64>> {
@@ -35,56 +32,34 @@ fn temperature(name: &str, value: Option<f64>) -> PyResult<Option<f64>> {
 }
 
 impl PyTable {
-    fn of_set(set: OwnedTableSet) -> PyResult<Self> {
-        let (owned, _) = set.table_at(None).map_err(value_error)?;
-        Ok(PyTable {
-            owned,
-            set: Some(set),
-        })
-    }
-
     /// `f(table, clamped)` with the table at `magnet_temp_c` (a set's working table; a single
     /// table is itself at any temperature).
-    fn at<R>(&self, magnet_temp_c: Option<f64>, f: impl FnOnce(&Owned, bool) -> R) -> PyResult<R> {
-        match (&self.set, magnet_temp_c) {
-            (Some(set), Some(t)) => {
-                let (table, clamped) = set.table_at(Some(t as f32)).map_err(value_error)?;
-                Ok(f(&table, clamped))
-            }
-            _ => Ok(f(&self.owned, false)),
+    fn at<R>(
+        &self,
+        magnet_temp_c: Option<f64>,
+        f: impl FnOnce(&OwnedAnyTable, bool) -> R,
+    ) -> PyResult<R> {
+        self.tables
+            .with_table_at(magnet_temp_c.map(|t| t as f32), f)
+            .map_err(value_error)
+    }
+
+    /// The table at the reference temperature.
+    fn table(&self) -> &OwnedAnyTable {
+        self.tables.table()
+    }
+
+    /// The interior table's d currents (A, row-major by speed) of either kind.
+    fn interior_id_a(&self) -> &[f32] {
+        match self.table() {
+            OwnedAnyTable::Constant(o) => o.table().id_a(),
+            OwnedAnyTable::FluxMap(o) => &o.data().arrays[1],
         }
     }
 
-    /// `(layout n_speed, n_torque, vdc, rpm_max, data bytes, tmax_nm, id_a)` of either kind.
-    fn summary(&self) -> (usize, usize, f32, f32, usize, &[f32], &[f32]) {
-        match &self.owned {
-            Owned::Constant(o) => {
-                let t = o.table();
-                let h = t.header();
-                (
-                    h.layout.n_speed,
-                    h.layout.n_torque,
-                    h.vdc,
-                    h.rpm_max,
-                    h.layout.data_bytes(),
-                    t.tmax_nm(),
-                    t.id_a(),
-                )
-            }
-            Owned::FluxMap(o) => {
-                let d = o.data();
-                let h = d.header;
-                (
-                    h.layout.n_speed,
-                    h.layout.n_torque,
-                    h.vdc,
-                    h.rpm_max,
-                    h.layout.data_bytes(),
-                    &d.arrays[0],
-                    &d.arrays[1],
-                )
-            }
-        }
+    /// Torque nodes of the interior table.
+    fn torque_nodes(&self) -> usize {
+        self.interior_id_a().len() / self.table().tmax_nm().len().max(1)
     }
 }
 
@@ -109,20 +84,10 @@ impl PyTable {
         magnet_temps_c: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let m = &motor.kind;
-        match magnet_temps_c {
-            None => {
-                let owned = py
-                    .detach(|| OwnedAnyTable::generate(m, n_speed, n_torque))
-                    .map_err(io_error)?;
-                Ok(PyTable { owned, set: None })
-            }
-            Some(temps) => {
-                let set = py
-                    .detach(|| OwnedTableSet::generate(m, n_speed, n_torque, &temps))
-                    .map_err(io_error)?;
-                PyTable::of_set(set)
-            }
-        }
+        let tables = py
+            .detach(|| OwnedTables::generate(m, n_speed, n_torque, magnet_temps_c.as_deref()))
+            .map_err(io_error)?;
+        Ok(PyTable { tables })
     }
 
     /// Current references for `torque_nm` at `speed_rpm` and DC-link voltage `vdc` — the
@@ -171,16 +136,17 @@ impl PyTable {
         let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
         let commands = self.at(magnet, |table, clamped| {
             py.detach(|| {
-                (0..t.len())
-                    .into_par_iter()
-                    .map(|k| {
-                        let mut c = table.lookup(t[k], s[k], v[k]);
-                        if clamped {
-                            c.flags |= lmc_core::Flags::TEMPERATURE_CLAMPED;
-                        }
-                        c
-                    })
-                    .collect::<Vec<lmc_core::Command>>()
+                let mut out = vec![lmc_core::Command::default(); t.len()];
+                const CHUNK: usize = 4096;
+                out.par_chunks_mut(CHUNK).enumerate().for_each(|(k, o)| {
+                    let r = k * CHUNK..(k * CHUNK + o.len());
+                    table.lookup_block(&t[r.clone()], &s[r.clone()], &v[r], o);
+                });
+                if clamped {
+                    out.iter_mut()
+                        .for_each(|c| c.flags |= lmc_core::Flags::TEMPERATURE_CLAMPED);
+                }
+                out
             })
         })?;
         PyLookups::new(py, &commands, &b.shape)
@@ -189,17 +155,13 @@ impl PyTable {
     /// The set's magnet temperatures (°C), or `None` for a single table.
     #[getter]
     fn magnet_temps_c(&self) -> Option<Vec<f32>> {
-        self.set.as_ref().map(|s| s.magnet_temps_c.clone())
+        self.tables.magnet_temps_c().map(<[f32]>::to_vec)
     }
 
     /// Write the binary firmware image (`table.bin`: format version 2 with the kind tag; a
     /// set: kind 2 with its slices), atomically.
     fn save(&self, path: PathBuf) -> PyResult<()> {
-        let bytes = match &self.set {
-            Some(set) => set.image(),
-            None => self.owned.image(),
-        };
-        lmc_io::atomic::write_atomic(&path, &bytes).map_err(io_error)
+        lmc_io::atomic::write_atomic(&path, &self.tables.image()).map_err(io_error)
     }
 
     /// Read and validate a binary image of either kind (magic, version and kind, size,
@@ -209,75 +171,73 @@ impl PyTable {
         let bytes =
             std::fs::read(&path).map_err(|e| os_error(&path, format!("cannot read: {e}")))?;
         let bad = |e: lmc_core::image::ImageError| value_error(format!("{}: {e}", path.display()));
-        match lmc_core::image::version_and_kind(&bytes) {
-            Ok((_, lmc_core::image::Kind::Set)) => {
-                PyTable::of_set(OwnedTableSet::from_image(&bytes).map_err(bad)?)
-            }
-            _ => Ok(PyTable {
-                owned: OwnedAnyTable::from_image(&bytes).map_err(bad)?,
-                set: None,
-            }),
-        }
+        Ok(PyTable {
+            tables: OwnedTables::from_image(&bytes).map_err(bad)?,
+        })
     }
 
     /// `"constant"` or `"flux-map"`.
     #[getter]
     fn kind(&self) -> &'static str {
-        self.owned.kind_name()
+        self.table().kind_name()
     }
 
     /// Maximum torque (N·m) at each speed node.
     #[getter]
     fn tmax_nm<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        self.summary().5.to_vec().into_pyarray(py)
+        self.table().tmax_nm().to_vec().into_pyarray(py)
     }
 
     /// Table values (A), shape (n_speed, n_torque): the interior optimum id*.
     #[getter]
     fn id_a<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let (_, n_torque, .., id) = self.summary();
-        let rows: Vec<Vec<f32>> = id.chunks(n_torque).map(<[f32]>::to_vec).collect();
+        let rows: Vec<Vec<f32>> = self
+            .interior_id_a()
+            .chunks(self.torque_nodes())
+            .map(<[f32]>::to_vec)
+            .collect();
         PyArray2::from_vec2(py, &rows).map_err(value_error)
     }
 
     /// Speed nodes (rpm).
     #[getter]
     fn speed_rpm<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let (n, _, _, rpm_max, ..) = self.summary();
+        let n = self.n_speed();
         let layout = TableLayout {
             n_speed: n,
             n_torque: 2,
         };
         (0..n)
-            .map(|i| layout.speed_rpm(f64::from(rpm_max), i))
+            .map(|i| layout.speed_rpm(f64::from(self.rpm_max()), i))
             .collect::<Vec<_>>()
             .into_pyarray(py)
     }
 
     #[getter]
     fn n_speed(&self) -> usize {
-        self.summary().0
+        self.table().tmax_nm().len()
     }
     #[getter]
     fn n_torque(&self) -> usize {
-        self.summary().1
+        self.torque_nodes()
     }
     #[getter]
     fn vdc(&self) -> f32 {
-        self.summary().2
+        self.table().limits().vdc
     }
     #[getter]
     fn rpm_max(&self) -> f32 {
-        self.summary().3
+        self.table().limits().rpm_max
     }
     /// Bytes of f32 data.
     #[getter]
     fn nbytes(&self) -> usize {
-        self.summary().4
+        self.table().data_bytes()
     }
 
     fn __repr__(&self) -> String {
-        let (n_speed, n_torque, vdc, rpm_max, ..) = self.summary();
+        let (n_speed, n_torque, vdc, rpm_max) =
+            (self.n_speed(), self.n_torque(), self.vdc(), self.rpm_max());
         format!(
             "Table(kind='{}', n_speed={n_speed}, n_torque={n_torque}, vdc={vdc}, rpm_max={rpm_max})",
             self.kind()

@@ -4,7 +4,8 @@ use lmc_core::AtTemperature as _;
 use lmc_core::Flags;
 use lmc_core::MachineModel;
 use lmc_io::AnyMotor;
-use lmc_io::owned::{OwnedAnyTable, OwnedTableSet};
+use lmc_io::PerTickTable as _;
+use lmc_io::owned::{OwnedAnyTable, OwnedTables};
 use nalgebra::{Matrix2, Vector2};
 
 use crate::Error;
@@ -34,12 +35,11 @@ pub const VOLTAGE_HEADROOM: f64 = 0.05;
 /// Where a strategy's references come from.
 #[derive(Debug)]
 enum Source {
-    /// The motor's per-tick table (either kind).
-    Table(Box<OwnedAnyTable>),
-    /// A table set over magnet temperature and its working table, blended at `at_c`.
-    Set {
-        set: Box<OwnedTableSet>,
-        table: Box<OwnedAnyTable>,
+    /// The motor's per-tick tables (one table, or a set over magnet temperature) and the
+    /// working table looked up, blended at `at_c` (a set's; a single table's is itself).
+    Tables {
+        tables: Box<OwnedTables>,
+        working: Option<Box<OwnedAnyTable>>,
         at_c: f64,
     },
     /// The exact solver of the motor (its base, and at the estimated temperature).
@@ -82,20 +82,11 @@ impl Strategy {
         scheduled_c: Option<&[f64]>,
     ) -> Result<Self, Error> {
         let table_of = |m: &AnyMotor| -> Result<Source, Error> {
-            Ok(match scheduled_c {
-                None => Source::Table(Box::new(OwnedAnyTable::generate(m, None, None)?)),
-                Some(temps) => {
-                    let set = OwnedTableSet::generate(m, None, None, temps)?;
-                    let at_c = m.reference_magnet_temp_c();
-                    let (table, _) = set
-                        .table_at(Some(at_c as f32))
-                        .map_err(lmc_io::Error::Image)?;
-                    Source::Set {
-                        set: Box::new(set),
-                        table: Box::new(table),
-                        at_c,
-                    }
-                }
+            let tables = OwnedTables::generate(m, None, None, scheduled_c)?;
+            Ok(Source::Tables {
+                tables: Box::new(tables),
+                working: None,
+                at_c: m.reference_magnet_temp_c(),
             })
         };
         let source = match kind {
@@ -110,11 +101,15 @@ impl Strategy {
     /// blended again when it moved by [`REBLEND_C`]; the exact strategy's motor follows it.
     pub fn set_magnet_temp(&mut self, magnet_c: f64) -> Result<(), Error> {
         match &mut self.source {
-            Source::Set { set, table, at_c } if (magnet_c - *at_c).abs() >= REBLEND_C => {
-                let (t, _) = set
-                    .table_at(Some(magnet_c as f32))
+            Source::Tables {
+                tables,
+                working,
+                at_c,
+            } if tables.is_set() && (magnet_c - *at_c).abs() >= REBLEND_C => {
+                let (t, _) = tables
+                    .blend_at(magnet_c as f32)
                     .map_err(lmc_io::Error::Image)?;
-                (**table, *at_c) = (t, magnet_c);
+                (*working, *at_c) = (Some(Box::new(t)), magnet_c);
             }
             Source::Exact(motors) => {
                 let (lo, hi) = motors.0.magnet_range_c();
@@ -138,7 +133,9 @@ impl Strategy {
     pub fn references(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> References {
         let (t, n, v) = (torque_nm as f32, speed_rpm as f32, vdc as f32);
         let c = match &self.source {
-            Source::Table(table) | Source::Set { table, .. } => table.lookup(t, n, v),
+            Source::Tables {
+                tables, working, ..
+            } => working.as_deref().unwrap_or(tables.table()).lookup(t, n, v),
             Source::Exact(motors) => return exact(&motors.1, torque_nm, speed_rpm, vdc),
         };
         References {

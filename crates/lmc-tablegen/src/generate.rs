@@ -10,7 +10,7 @@ use indicatif::{ParallelProgressIterator, ProgressBar};
 use lmc_core::constant::envelope::EnvelopePoint;
 use lmc_core::{MachineModel, OperatingPoint, TableLayout};
 use lmc_io::AnyMotor;
-use lmc_io::owned::OwnedAnyTable;
+use lmc_io::owned::{OwnedAnyTable, OwnedTables};
 use rayon::prelude::*;
 
 use crate::Error;
@@ -42,17 +42,23 @@ pub struct Generated {
     pub envelope: Vec<EnvelopePoint<f64>>,
     /// Grid points, row-major by speed.
     pub points: Vec<GridPoint>,
-    /// The per-tick table (`table.bin`, `table.rs`, `table.h`).
-    pub table: OwnedAnyTable,
+    /// The per-tick table at the motor's reference temperatures, a set of one
+    /// (`table.bin`, `table.rs`, `table.h`, `table.c`).
+    pub tables: OwnedTables,
 }
 
 impl Generated {
     /// The constant-parameter table, if the motor is of that kind.
     pub fn table(&self) -> Option<&lmc_core::Table<'_>> {
-        match &self.table {
+        match self.per_tick() {
             OwnedAnyTable::Constant(t) => Some(t.table()),
             OwnedAnyTable::FluxMap(_) => None,
         }
+    }
+
+    /// The per-tick table of either kind.
+    pub fn per_tick(&self) -> &OwnedAnyTable {
+        self.tables.table()
     }
 }
 
@@ -111,6 +117,6 @@ pub fn generate(
         layout,
         envelope,
         points,
-        table,
+        tables: OwnedTables::single(table, motor.reference_magnet_temp_c() as f32),
     })
 }

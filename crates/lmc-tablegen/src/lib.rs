@@ -19,6 +19,9 @@
 //! | [`export`] | CSV, Rust, C and binary exports |
 //! | [`report`] | `report.html`: plots of the table, the map and the checks (plotters SVG) |
 //! | [`fit`] | loss-coefficient fitting (faer) |
+//! | [`tick_check`] | the per-tick table judged on the motor's own model (random requests, limits, torque, excess loss) |
+//! | [`temperature_check`] | a table set judged at and between its slices' temperatures |
+//! | [`error`] | [`Error`]: every failure of the tool |
 pub mod certificate;
 pub mod check;
 pub mod dense_scan;

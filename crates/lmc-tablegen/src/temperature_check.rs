@@ -4,8 +4,9 @@
 //! beside the same requests through the one table made at the reference temperature — the
 //! torque error and limit excess a single-temperature table would make.
 use lmc_core::MachineModel;
+use lmc_core::table::PerTickTable as _;
 use lmc_io::AnyMotor;
-use lmc_io::owned::{OwnedAnyTable, OwnedTableSet};
+use lmc_io::owned::{OwnedAnyTable, OwnedTables};
 
 use crate::Error;
 use crate::tick_check::{TickStats, judge, random_requests};
@@ -40,12 +41,12 @@ fn checked_temperatures(slices: &[f32]) -> Vec<(f64, bool)> {
 /// The rows of `set` for `motor`, `n` random requests per temperature (seeded).
 pub fn temperature_rows(
     motor: &AnyMotor,
-    set: &OwnedTableSet,
+    set: &OwnedTables,
     single: &OwnedAnyTable,
     n: usize,
 ) -> Result<Vec<TemperatureRow>, Error> {
     let d = motor.drive();
-    checked_temperatures(&set.magnet_temps_c)
+    checked_temperatures(set.magnet_temps_c().unwrap_or_default())
         .into_iter()
         .enumerate()
         .map(|(k, (t, is_slice))| {
@@ -57,7 +58,7 @@ pub fn temperature_rows(
                 })
                 .collect::<Result<Vec<_>, lmc_core::SolveError>>()?;
             let requests = random_requests(&*hot, n, 1000 + k as u64);
-            let (blend, _) = set.table_at(Some(t as f32)).map_err(lmc_io::Error::Image)?;
+            let (blend, _) = set.blend_at(t as f32).map_err(lmc_io::Error::Image)?;
             Ok(TemperatureRow {
                 magnet_temp_c: t,
                 is_slice,

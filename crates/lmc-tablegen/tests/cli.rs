@@ -1,5 +1,6 @@
 //! `tablegen` from the command line: outputs, cross-checks, exports round-tripping to the
 //! numbers the core looks up, and every bad-input path.
+use lmc_core::table::PerTickTable as _;
 use std::path::{Path, PathBuf};
 use std::process::Command as StdCommand;
 
@@ -655,4 +656,30 @@ fn report_of_a_flux_map_motor_holds_the_map_and_the_scan() {
         (img.header.layout.n_speed, img.header.layout.n_torque),
         (16, 8)
     );
+}
+
+/// The `--flags` of the README's synopsis of `bin` (the ```text block that starts with it).
+fn readme_synopsis_flags(bin: &str) -> std::collections::BTreeSet<String> {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let block = readme
+        .split("```text\n")
+        .find(|b| b.starts_with(&format!("{bin} [")))
+        .and_then(|b| b.split("```").next())
+        .unwrap_or_else(|| panic!("no synopsis of {bin} in README.md"));
+    long_flags(block)
+}
+
+/// Every `--flag` in `text` but `--help` and `--version`.
+fn long_flags(text: &str) -> std::collections::BTreeSet<String> {
+    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
+        .filter(|w| w.starts_with("--") && w.len() > 2 && !matches!(*w, "--help" | "--version"))
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn the_readme_synopsis_names_every_flag_of_the_help_and_no_other() {
+    let out = tablegen().arg("--help").output().unwrap();
+    let help = long_flags(&String::from_utf8_lossy(&out.stdout));
+    assert_eq!(readme_synopsis_flags("tablegen"), help, "README.md's tablegen synopsis against `tablegen --help`");
 }

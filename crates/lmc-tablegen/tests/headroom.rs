@@ -5,6 +5,7 @@
 //! (computed here from the factors, independently of the code), with the request's torque
 //! where it is not derated; the exact solver is never beaten by a brute-force scan on the
 //! model with the effective voltage; bad values of each key are rejected with its name.
+use lmc_core::table::PerTickTable as _;
 use std::path::Path;
 
 use lmc_core::conventions::vmax_from_vdc;

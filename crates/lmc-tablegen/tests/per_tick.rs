@@ -2,6 +2,7 @@
 //! machines a new user brings: deep field weakening, finite speed, a coarse FEA map.
 use lmc_core::drive::{COPPER_RS_TEMP_COEFF, DEFAULT_TEMP_REF_C};
 use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
+use lmc_core::table::PerTickTable as _;
 use lmc_core::{DriveParams, VoltageModel};
 use lmc_io::owned::OwnedAnyTable;
 use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};

@@ -7,13 +7,14 @@
 //! `cargo test --release -p lmc-tablegen --test temperature -- --nocapture` prints the numbers
 //! (docs/results.md, "Temperature").
 use lmc_core::AtTemperature as _;
+use lmc_core::table::PerTickTable as _;
 use std::path::Path;
 use std::sync::Arc;
 
 use lmc_core::drive::{COPPER_RS_TEMP_COEFF, DEFAULT_TEMP_REF_C};
 use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
 use lmc_core::{DriveParams, MachineModel, Motor, Temperatures, VoltageModel};
-use lmc_io::owned::{OwnedAnyTable, OwnedTableSet};
+use lmc_io::owned::{OwnedAnyTable, OwnedTables};
 use lmc_io::temperature_maps::{TemperatureMap, TemperatureMaps};
 use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};
 use lmc_tablegen::tick_check::{TickStats, judge, random_requests};
@@ -45,14 +46,14 @@ fn temperature_motor(rng: &mut StdRng) -> Motor {
 fn judge_at(
     motor: &AnyMotor,
     t: Temperatures,
-    set: &OwnedTableSet,
+    set: &OwnedTables,
     single: &OwnedAnyTable,
     seed: u64,
     n: usize,
 ) -> (TickStats, TickStats) {
     let hot = motor.at_temperature(t).unwrap();
     let requests = random_requests(&hot, n, seed);
-    let (blend, _) = set.table_at(Some(t.magnet_c as f32)).unwrap();
+    let (blend, _) = set.blend_at(t.magnet_c as f32).unwrap();
     (
         judge(&hot, &requests, |a, b, c| blend.lookup(a, b, c)),
         judge(&hot, &requests, |a, b, c| single.lookup(a, b, c)),
@@ -81,7 +82,7 @@ fn a_constant_family_over_temperature_meets_the_targets_where_one_table_does_not
             infinite += 1
         }
         let any = AnyMotor::from(motor);
-        let set = OwnedTableSet::generate(&any, None, None, &SET_TEMPS_C).unwrap();
+        let set = OwnedTables::generate(&any, None, None, Some(&SET_TEMPS_C)).unwrap();
         let single = OwnedAnyTable::generate(&any, None, None).unwrap();
         for j in 0..8 {
             let t = Temperatures {
@@ -229,8 +230,9 @@ fn saturated_machines_with_maps_at_three_temperatures_are_judged_on_their_truth(
         )
         .unwrap();
         let motor = AnyMotor::FluxMap(Arc::new(motor));
-        let set = OwnedTableSet::generate(&motor, None, None, &[-20.0, 20.0, 60.0, 100.0, 140.0])
-            .unwrap();
+        let set =
+            OwnedTables::generate(&motor, None, None, Some(&[-20.0, 20.0, 60.0, 100.0, 140.0]))
+                .unwrap();
         let single = OwnedAnyTable::generate(&motor, None, None).unwrap();
         for j in 0..6 {
             let t = Temperatures {
@@ -249,7 +251,7 @@ fn saturated_machines_with_maps_at_three_temperatures_are_judged_on_their_truth(
                 .at_temperature(Temperatures { magnet_c: 0.0, ..t })
                 .unwrap();
             let requests = random_requests(&truth, 25, 50 + j);
-            let (blend, _) = set.table_at(Some(t.magnet_c as f32)).unwrap();
+            let (blend, _) = set.blend_at(t.magnet_c as f32).unwrap();
             set_stats.add(judge(&truth, &requests, |a, b, c| blend.lookup(a, b, c)));
             single_stats.add(judge(&truth, &requests, |a, b, c| single.lookup(a, b, c)));
         }
@@ -296,7 +298,7 @@ fn bad_temperatures_and_lists_are_errors_naming_them() {
         &[20.0],
         &[f64::NAN, 20.0],
     ] {
-        let e = OwnedTableSet::generate(&m, None, None, list)
+        let e = OwnedTables::generate(&m, None, None, Some(list))
             .unwrap_err()
             .to_string();
         assert!(
@@ -321,8 +323,8 @@ fn the_winding_temperature_moves_the_optimum_little() {
     let (mut cool, mut hot) = (TickStats::default(), TickStats::default());
     for k in 0..8 {
         let any = AnyMotor::from(temperature_motor(&mut rng));
-        let set = OwnedTableSet::generate(&any, None, None, &SET_TEMPS_C).unwrap();
-        let (blend, _) = set.table_at(Some(80.0)).unwrap();
+        let set = OwnedTables::generate(&any, None, None, Some(&SET_TEMPS_C)).unwrap();
+        let (blend, _) = set.blend_at(80.0).unwrap();
         for (winding_c, stats) in [(20.0, &mut cool), (180.0, &mut hot)] {
             let m = any
                 .at_temperature(Temperatures {

@@ -4,6 +4,7 @@
 //! implemented in [`solver`].
 pub mod boundary;
 pub mod envelope;
+pub mod fill;
 pub mod loss;
 pub mod machine;
 pub mod march;

@@ -20,7 +20,7 @@ use super::{
     ImageError, Kind, LEGACY_VERSION, begin_frame, check_frame, end_frame, get_f32, get_u16,
     get_u32, put_f32, put_u16, put_u32,
 };
-use crate::constant::machine::Machine;
+use crate::table::TickLimits;
 use crate::table::{Stored, Table, TableHeader, TableLayout};
 
 /// Bytes before the data in version 2: the fields of version 1 and, at 76 and 80, the
@@ -31,6 +31,9 @@ pub const HEADER_BYTES: usize = 88;
 pub const SHORT_HEADER_BYTES: usize = 80;
 
 /// Where the kind's fields start: after the framing (16) in version 2, at 12 in version 1.
+/// Offset of the data-bytes field (`u32`) in an image of the current format version.
+pub(super) const DATA_BYTES_AT: usize = 16 + 56;
+
 fn base(version: u16) -> usize {
     if version == LEGACY_VERSION { 12 } else { 16 }
 }
@@ -86,16 +89,16 @@ pub fn encode(
     let b = base(super::FORMAT_VERSION);
     put_u16(out, b, layout.n_speed as u16);
     put_u16(out, b + 2, layout.n_torque as u16);
-    let m = header.machine;
+    let m = header.machine();
     let floats = [
         m.torque_const,
         m.psi_m,
         m.ld,
         m.lq,
         m.i_max,
-        header.vdc,
-        header.rpm_max,
-        header.rad_s_per_rpm,
+        header.limits.vdc,
+        header.limits.rpm_max,
+        header.limits.rad_s_per_rpm,
         record.rs,
         record.c_fe,
         record.c_str,
@@ -106,8 +109,8 @@ pub fn encode(
     }
     put_u32(out, b + 52, record.poles);
     put_u32(out, b + 56, layout.data_bytes() as u32);
-    put_f32(out, b + 60, header.modulation_limit);
-    put_f32(out, b + 64, header.voltage_reserve);
+    put_f32(out, b + 60, header.limits.modulation_limit);
+    put_f32(out, b + 64, header.limits.voltage_reserve);
     end_frame(out, HEADER_BYTES, tmax_nm.iter().chain(id_a.iter()));
     Ok(len)
 }
@@ -154,10 +157,10 @@ impl<'a> TableImage<'a> {
         let (_, data) = check_frame(bytes, Kind::Constant, header_bytes, layout.data_bytes())?;
         let (mut header, record) = parse_constants(bytes, b, layout);
         if header_bytes == HEADER_BYTES {
-            header.modulation_limit = get_f32(bytes, b + 60);
-            header.voltage_reserve = get_f32(bytes, b + 64);
+            header.limits.modulation_limit = get_f32(bytes, b + 60);
+            header.limits.voltage_reserve = get_f32(bytes, b + 64);
         }
-        crate::table::check_voltage_factors(header.modulation_limit, header.voltage_reserve)?;
+        crate::table::check_voltage_factors(&header.limits)?;
         let image = TableImage {
             header,
             record,
@@ -165,7 +168,7 @@ impl<'a> TableImage<'a> {
         };
         // Validate the values now, so that a parsed image always makes a table.
         let (tmax, id) = image.split();
-        let i_max = header.machine.i_max;
+        let i_max = header.limits.i_max;
         let values = |part: &'a [u8], n: usize| (0..n).map(move |k| get_f32(part, 4 * k));
         Stored::TmaxNm.check(values(tmax, layout.n_speed), i_max)?;
         Stored::IdA.check(values(id, layout.id_len()), i_max)?;
@@ -215,18 +218,18 @@ impl<'a> TableImage<'a> {
 fn parse_constants(bytes: &[u8], b: usize, layout: TableLayout) -> (TableHeader, MotorRecord) {
     let f = |k: usize| get_f32(bytes, b + 4 + 4 * k);
     let header = TableHeader {
-        machine: Machine {
+        limits: TickLimits {
             torque_const: f(0),
-            psi_m: f(1),
-            ld: f(2),
-            lq: f(3),
             i_max: f(4),
+            vdc: f(5),
+            rpm_max: f(6),
+            rad_s_per_rpm: f(7),
+            modulation_limit: 1.0,
+            voltage_reserve: 0.0,
         },
-        vdc: f(5),
-        rpm_max: f(6),
-        rad_s_per_rpm: f(7),
-        modulation_limit: 1.0,
-        voltage_reserve: 0.0,
+        psi_m: f(1),
+        ld: f(2),
+        lq: f(3),
         layout,
     };
     let record = MotorRecord {

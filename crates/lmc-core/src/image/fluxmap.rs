@@ -18,10 +18,14 @@ use super::{
     ImageError, Kind, begin_frame, check_frame, end_frame, get_f32, get_u16, get_u32, put_u16,
     put_u32,
 };
+use crate::table::TickLimits;
 use crate::table::fluxmap::{
     ARRAY_NAMES, FluxTable, FluxTableError, FluxTableHeader, FluxTableLayout, N_ARRAYS,
     N_ARRAYS_WITHOUT_TBIND, TBIND_ABSENT,
 };
+
+/// Offset of the data-bytes field (`u32`) of a flux-map image.
+pub(super) const DATA_BYTES_AT: usize = 56;
 
 /// Bytes before the data.
 pub const FLUX_HEADER_BYTES: usize = 72;
@@ -56,8 +60,8 @@ pub fn encode_flux(
     }
     put_u32(out, 52, poles);
     put_u32(out, 56, l.data_bytes() as u32);
-    put_u32(out, 60, h.modulation_limit.to_bits());
-    put_u32(out, 64, h.voltage_reserve.to_bits());
+    put_u32(out, 60, h.limits.modulation_limit.to_bits());
+    put_u32(out, 64, h.limits.voltage_reserve.to_bits());
     put_u32(out, 68, h.flux_margin.to_bits());
     end_frame(out, FLUX_HEADER_BYTES, arrays.iter().flat_map(|a| a.iter()));
     Ok(len)
@@ -103,7 +107,7 @@ impl<'a> FluxImage<'a> {
         if !layout.is_valid() {
             return Err(FluxTableError::BadLayout { layout }.into());
         }
-        let stated = get_u32(bytes, 56) as usize;
+        let stated = get_u32(bytes, DATA_BYTES_AT) as usize;
         let arrays = if stated == layout.data_bytes() {
             N_ARRAYS
         } else if stated == layout.data_bytes_without_tbind() {
@@ -124,14 +128,16 @@ impl<'a> FluxImage<'a> {
         };
         let f = |k: usize| get_f32(bytes, 28 + 4 * k);
         let header = FluxTableHeader {
-            torque_const: f(0),
-            i_max: f(1),
-            vdc: f(2),
-            rpm_max: f(3),
+            limits: TickLimits {
+                torque_const: f(0),
+                i_max: f(1),
+                vdc: f(2),
+                rpm_max: f(3),
+                rad_s_per_rpm: f(5),
+                modulation_limit: factor(60, 1.0),
+                voltage_reserve: factor(64, 0.0),
+            },
             eq_speed_max: f(4),
-            rad_s_per_rpm: f(5),
-            modulation_limit: factor(60, 1.0),
-            voltage_reserve: factor(64, 0.0),
             flux_margin: factor(68, 0.0),
             layout,
         };

@@ -8,9 +8,9 @@
 //! | 0 | 8 | magic `b"LMCTABLE"` |
 //! | 8 | 2 | format version `u16` ([`FORMAT_VERSION`] = 2; version 1 is the constant-parameter layout of before, still read) |
 //! | 10 | 2 | header bytes `u16` (the kind's) |
-//! | 12 | 2 | kind `u16`: [`Kind::Constant`] 0, [`Kind::FluxMap`] 1 |
+//! | 12 | 2 | kind `u16`: [`Kind::Constant`] 0, [`Kind::FluxMap`] 1, [`Kind::Set`] 2 |
 //! | 14 | 2 | reserved, zero |
-//! | 16 | … | the kind's header ([`constant`], [`fluxmap`]) |
+//! | 16 | … | the kind's header ([`constant`], [`fluxmap`], [`set`]) |
 //! | header bytes | data | the kind's `f32` arrays, little-endian |
 //! | end−4 | 4 | CRC-32 (ISO-HDLC, as zlib) of every byte before it |
 //!

@@ -102,8 +102,8 @@ pub const fn set_header_bytes(n: usize) -> usize {
 /// bytes and the CRC (checked against the bytes when the slice is parsed).
 fn slice_len(bytes: &[u8]) -> Result<usize, ImageError> {
     let data_field = match super::version_and_kind(bytes)? {
-        (super::FORMAT_VERSION, Kind::Constant) => 16 + 56,
-        (super::FORMAT_VERSION, Kind::FluxMap) => 56,
+        (super::FORMAT_VERSION, Kind::Constant) => super::constant::DATA_BYTES_AT,
+        (super::FORMAT_VERSION, Kind::FluxMap) => super::fluxmap::DATA_BYTES_AT,
         _ => return Err(SetError::SliceMismatch { index: 0 }.into()),
     };
     let header = usize::from(get_u16(bytes, 10));
@@ -178,17 +178,9 @@ impl<'a> TableSet<'a> {
         let mismatch = ImageError::from(SetError::SliceMismatch { index: k });
         match (parse(self.slices[k])?, parse(self.slices[0])?) {
             (AnyImage::Constant(a), AnyImage::Constant(b)) if self.kind == Kind::Constant => {
-                let same = a.header.layout == b.header.layout
-                    && crate::Machine {
-                        psi_m: 0.0,
-                        ..a.header.machine
-                    } == crate::Machine {
-                        psi_m: 0.0,
-                        ..b.header.machine
-                    }
-                    && (a.header.vdc, a.header.rpm_max, a.header.rad_s_per_rpm)
-                        == (b.header.vdc, b.header.rpm_max, b.header.rad_s_per_rpm)
-                    && a.header.voltage_factor() == b.header.voltage_factor();
+                // One table's constants, each slice with its own ψm.
+                let plain = |h: crate::TableHeader| crate::TableHeader { psi_m: 0.0, ..h };
+                let same = plain(a.header) == plain(b.header);
                 if same { Ok(()) } else { Err(mismatch) }
             }
             (AnyImage::FluxMap(a), AnyImage::FluxMap(b)) if self.kind == Kind::FluxMap => {
@@ -288,7 +280,7 @@ impl<'a> TableSet<'a> {
             (AnyImage::Constant(a), AnyImage::Constant(b)) => {
                 blend_values(work, |i| mix(a.value(i), b.value(i)));
                 let mut h = a.header;
-                h.machine.psi_m = mix(a.header.machine.psi_m, b.header.machine.psi_m);
+                h.psi_m = mix(a.header.psi_m, b.header.psi_m);
                 let (tmax, id) = work.split_at(h.layout.n_speed);
                 Ok(AnyTable::Constant(
                     Table::new(h, tmax, id)?.with_flags(extra),

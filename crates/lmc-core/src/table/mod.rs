@@ -1,67 +1,32 @@
-//! The per-tick tables, both kinds: the constant-parameter table (this page; modules
-//! `layout`, `fill`, `lookup`, and its ellipse pieces [`conic`], [`ellipse_start`]) and the
-//! flux-map table ([`fluxmap`]).
+//! The per-tick tables (f32, bounded work, never panic, never NaN), both kinds behind one
+//! seam:
 //!
-//! The loss-minimizing current table for flash, and the per-tick lookup with the run-time
-//! DC-link voltage correction (paper §3.1–3.2, Figs. 2 and 4).
+//! | module | content |
+//! |---|---|
+//! | [`limits`] | [`TickLimits`]: the drive limits every table's header embeds |
+//! | [`command`](mod@command) | what every lookup returns: [`Command`] and its [`Flags`] |
+//! | [`per_tick`] | [`PerTickTable`]: what every consumer asks of a table (lookup, block lookup, limits, envelope, flags) |
+//! | [`constant`] | the constant-parameter table: layout, lookup with the run-time Vdc correction (paper §3.1–3.2, Fig. 4) |
+//! | [`fluxmap`] | the flux-map table: interior and flux-limit tables, Newton steps on the map |
+//! | [`any`] | [`AnyTable`]: either kind, dispatched once ([`each_table!`](crate::each_table)) |
 //!
-//! # Layout (chosen for accuracy per byte)
-//!
-//! * Speed axis: `n_speed` points spaced evenly over `0 ..= rpm_max` (mechanical rpm);
-//!   negative speeds use `|speed|` (the model is even in ω).
-//! * Torque axis **normalised to the envelope**: `τ = |T|/T_max(speed)`, `n_torque` points
-//!   spaced evenly over `0 ..= 1`, so every node is a reachable operating point.
-//! * Stored: `tmax_nm[n_speed]` (the maximum torque at each speed node at the table's
-//!   `vdc`) and `id_a[n_speed × n_torque]` (row-major by speed): the **interior optimum**
-//!   `id*` of algorithm A1 (the quartic's root), not yet moved to the limits. It is a smooth
-//!   function of torque and speed, so bilinear interpolation of it is accurate, and it does
-//!   not depend on the DC-link voltage. The q current is computed from the torque
-//!   equation, `iq = T/((3p/4)·u(id))`, so the commanded torque is met exactly.
-//!
-//! The paper stores the optimum already moved onto the 240 V ellipse and corrects it on
-//! line when Vdc drops; here the same on-line step (the exact A2) does both jobs, so the
-//! boundary optimum is exact at every Vdc instead of interpolated across the kink where the
-//! voltage limit becomes active. With the paper's choice the 64 × 32 table's worst excess
-//! loss was several percent (near MTPV at 240 V); this one's accuracy is asserted in
-//! `tests/table.rs` (`default_table_meets_the_accuracy_targets`) and in the random-family test of
-//! `lmc-tablegen`.
-//!
-//! The default layout ([`TableLayout::DEFAULT`], 64 × 32) takes 8448 bytes of f32 data.
-//!
-//! # Per tick ([`Table::lookup`])
-//!
-//! 1. Sanitise inputs (NaN/∞ torque → 0; NaN/∞ speed → `rpm_max` with zero torque;
-//!    `vdc` NaN/∞/≤ 0 → 0 V), each flagged.
-//! 2. Bilinear lookup of `id*` over (speed, τ), `iq` from the torque equation.
-//! 3. Check the point against the current circle and the voltage ellipse at the *actual*
-//!    speed and DC-link voltage. The loss along the torque curve is convex and the
-//!    feasible part of the curve is one interval ([`crate::constant::boundary`]), so if the point
-//!    is outside, the optimum is the nearest feasible point of the same torque curve:
-//!    * torque beyond the actual envelope → the envelope point, flagged `DERATED`;
-//!    * outside the ellipse → the exact intersection of the torque curve with the ellipse
-//!      (the paper's A2, made exact). Fast path: a start point tabulated over the
-//!      normalised problem, from the inputs alone, and usually one Halley step
-//!      ([`crate::table::ellipse_start`]); if that does not converge (near MTPV) or lands outside
-//!      the circle, the bracketed [`crate::table::conic::TorqueConic::solve`] below;
-//!    * outside the circle → the same on the circle.
-//!
-//! Every output is inside the circle and the ellipse shrunk by [`LIMIT_MARGIN`]
-//! (except when no such point exists: `UNREACHABLE`). Work is bounded: the fast path's
-//! at most [`FAST_HALLEY_STEPS`] steps, then at most three conic solves of at most
-//! [`CONIC_ITERATIONS`] Newton steps each, and a few square roots.
-mod any;
-pub mod conic;
-pub mod ellipse_start;
-mod fill;
+//! A third kind is a folder here implementing [`PerTickTable`], one variant of [`AnyTable`]
+//! and one line of [`each_table!`](crate::each_table).
+pub mod any;
+pub mod command;
+pub mod constant;
 pub mod fluxmap;
-mod layout;
-mod lookup;
+pub mod limits;
+pub mod per_tick;
 
+pub use crate::constant::fill::{RowBuf, check_servable, fill, fill_speed_row};
 pub use any::AnyTable;
-pub use fill::{RowBuf, check_servable, fill, fill_speed_row};
-pub use layout::{MAX_SPEED_NODES, MAX_TORQUE_NODES, Stored, TableHeader, TableLayout};
-pub(crate) use lookup::check_voltage_factors;
-pub use lookup::{
-    CONIC_ITERATIONS, CONIC_TOLERANCE, Command, FAST_HALLEY_STEPS, FAST_TOLERANCE, Flags,
-    LIMIT_MARGIN, Table,
+pub use command::{Command, Flags};
+pub(crate) use constant::check_voltage_factors;
+pub use constant::{
+    CONIC_ITERATIONS, CONIC_TOLERANCE, FAST_HALLEY_STEPS, FAST_TOLERANCE, LIMIT_MARGIN,
+    MAX_SPEED_NODES, MAX_TORQUE_NODES, Stored, Table, TableHeader, TableLayout, conic,
+    ellipse_start,
 };
+pub use limits::TickLimits;
+pub use per_tick::PerTickTable;

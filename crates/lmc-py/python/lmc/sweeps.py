@@ -410,7 +410,28 @@ def sweep(
     ``vehicle``), ``status`` ("ok" or "error"), ``error``, every key of `lmc.simulate`'s
     result (``lmc.SIMULATE_KEYS``: ``dc_j``, ``motor_loss_j``, ``clipped_j`` — the energy not
     delivered —, ``voltage_limited_share``, …), ``task_wall_s``, ``worker``, ``lmc_version``
-    and ``key``. A design that fails gives error rows; the others finish.
+    and ``key``. A design that fails gives error rows; the others finish. A row equals the
+    direct ``lmc.simulate("drive-cycle", motor=…, cycle=…, strategy=…, vdc=…, gear_ratio=…,
+    vehicle_toml=…)`` call.
+
+    Engines: ``client=None`` runs on threads (``simulate`` releases the GIL for the whole run,
+    so 2 threads are as fast as 2 processes). With a ``dask.distributed.Client`` a task on a
+    worker that dies is rescheduled by the scheduler; designs travel as plain text (TOML and
+    flux-map CSV) and the cycles, vehicle and stack are built into the package, so workers
+    need no shared file system — only ``lmc`` installed, of the same version (it is part of
+    each row's key).
+
+    Nothing lost: with ``out=DIR`` each finished row is written at once as
+    ``DIR/part-<key>.parquet`` (temporary file, fsync, rename); ``pd.read_parquet(DIR)`` reads
+    the dataset. The key is the design's content hash, cycle, strategy, vdc, gear ratio,
+    vehicle and lmc version.
+
+    CLI: ``python -m lmc sweep motors/paper-fcev.toml --cycles udds,hwfet --strategies
+    lmc,mtpa [--vdc 300] --out sweep-out [--scheduler tcp://HOST:8786]``.
+
+    Clusters (recipes, not run here): SLURM/PBS/LSF/HTCondor through ``dask_jobqueue``
+    (``SLURMCluster(cores=1, memory="2GB").scale(64)``, then ``client=Client(cluster)``);
+    Kubernetes through dask-kubernetes' ``KubeCluster(name="lmc", image=...)``.
     """
     import pandas as pd
 

@@ -3,6 +3,7 @@
 //!
 //! Exit codes: 0 success; 1 bad input (motor file, flags, data); 2 a cross-check failed
 //! (the table files are then not written; `crosscheck.csv` is, for diagnosis).
+use lmc_core::table::PerTickTable as _;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -338,16 +339,16 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     }
     let requests = lmc_tablegen::tick_check::random_requests(&motor, args.tick_requests, 2009);
     let tick =
-        lmc_tablegen::tick_check::judge(&motor, &requests, |a, b, c| g.table.lookup(a, b, c));
+        lmc_tablegen::tick_check::judge(&motor, &requests, |a, b, c| g.per_tick().lookup(a, b, c));
     if !report_tick(&tick) {
         failed.push("per-tick");
     }
     let set = match &temps {
-        Some(t) => Some(lmc_tablegen::lmc_io::owned::OwnedTableSet::generate(
+        Some(t) => Some(lmc_tablegen::lmc_io::OwnedTables::generate(
             &motor,
             args.n_speed,
             args.n_torque,
-            t,
+            Some(t),
         )?),
         None => None,
     };
@@ -356,7 +357,7 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
             let rows = lmc_tablegen::temperature_check::temperature_rows(
                 &motor,
                 set,
-                &g.table,
+                g.per_tick(),
                 args.tick_requests,
             )?;
             if !report_temperatures(&rows) {
@@ -385,38 +386,10 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
         "table.csv".to_string(),
         export::table_csv(&g.points, motor.vmax(motor.drive().vdc)),
     )];
-    files.extend(match &set {
-        None => [
-            ("table.bin".to_string(), g.table.image()),
-            (
-                "table.rs".to_string(),
-                export::rust_source(motor.name(), &g.table).into_bytes(),
-            ),
-            (
-                "table.h".to_string(),
-                export::c_header(motor.name(), &g.table).into_bytes(),
-            ),
-            (
-                "table.c".to_string(),
-                export::c_source(motor.name(), &g.table).into_bytes(),
-            ),
-        ],
-        Some(set) => [
-            ("table.bin".to_string(), set.image()),
-            (
-                "table.rs".to_string(),
-                export::set_rust_source(motor.name(), set).into_bytes(),
-            ),
-            (
-                "table.h".to_string(),
-                export::set_c_header(motor.name(), set).into_bytes(),
-            ),
-            (
-                "table.c".to_string(),
-                export::set_c_source(motor.name(), set).into_bytes(),
-            ),
-        ],
-    });
+    files.extend(export::table_files(
+        motor.name(),
+        set.as_ref().unwrap_or(&g.tables),
+    ));
     files.extend([(
         "efficiency_map.csv".to_string(),
         export::efficiency_csv(&map),
@@ -446,9 +419,9 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     if let Some(set) = &set {
         println!(
             "table set over magnet temperature: {} slices at {:?} °C (reference {} °C); table.bin {} bytes (the single table above is the reference temperature's)",
-            set.magnet_temps_c.len(),
-            set.magnet_temps_c,
-            set.reference_temp_c,
+            set.slices().len(),
+            set.magnet_temps_c().unwrap_or_default(),
+            set.reference_temp_c(),
             set.image().len()
         );
     }
@@ -459,7 +432,7 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
 fn summary(g: &Generated, out: &Path, files: &[&str], [t_gen, t_check, total]: [Duration; 3]) {
     let l = g.layout;
     let d = g.motor.drive();
-    let image = g.table.image();
+    let image = g.per_tick().image();
     println!(
         "{} motor {}: {} speeds (0..={} rpm) x {} torques = {} exact points; per-tick {} table: data {} bytes, table.bin {} bytes",
         g.motor.kind_name(),
@@ -468,8 +441,8 @@ fn summary(g: &Generated, out: &Path, files: &[&str], [t_gen, t_check, total]: [
         d.rpm_max,
         l.n_torque,
         l.id_len(),
-        g.table.kind_name(),
-        g.table.data_bytes(),
+        g.per_tick().kind_name(),
+        g.per_tick().data_bytes(),
         image.len()
     );
     println!(

@@ -1,0 +1,672 @@
+//! The validated flux-map table ([`FluxTable`]) and its per-tick lookup (see the
+//! [module docs](super)).
+use super::*;
+use crate::conventions::{INV_SQRT_3, flux_limit_wb};
+use crate::interp::{self, lerp};
+use crate::table::{Command, Flags};
+use crate::table::{PerTickTable, TickLimits};
+
+/// A validated flux-map table borrowing its data.
+#[derive(Clone, Copy, Debug)]
+pub struct FluxTable<'a> {
+    h: FluxTableHeader,
+    /// `1/Δid`, `1/Δiq` of the flux grid (1/A).
+    inv_hd: f32,
+    inv_hq: f32,
+    /// Nodes per rpm of the interior rows and of the flux-limit rows; torque cells per τ.
+    speed_scale: f32,
+    eq_scale: f32,
+    tau_scale: f32,
+    /// The current-limited maximum torque `T_max(0)`, less the limit margin (N·m): an
+    /// envelope below it is on the flux limit.
+    current_limited_nm: f32,
+    /// `(1 − r)·m·(1 − flux_margin)`: the share of `Vdc/√3` the lookup may use.
+    voltage_factor: f32,
+    tmax_nm: &'a [f32],
+    id_a: &'a [f32],
+    iq_a: &'a [f32],
+    tenv_nm: &'a [f32],
+    id_fw_a: &'a [f32],
+    iq_fw_a: &'a [f32],
+    psi: &'a [f32],
+    /// The torque above which the flux limit binds, per equivalent speed (empty for a table
+    /// written before it).
+    tbind_nm: &'a [f32],
+    /// Flags every lookup carries ([`FluxTable::with_flags`]).
+    extra_flags: Flags,
+}
+
+/// `(cell, fraction)` of axis position `pos` (in node spacings, any sign or NaN) on an axis of
+/// `n` nodes: the shared [`crate::interp::cell`], clamped at both ends.
+#[inline]
+fn cell(pos: f32, n: usize) -> (usize, f32) {
+    interp::cell(interp::at_least_zero(pos), (n - 2) as i32)
+}
+
+/// `[t[k], t[k + 1]]`, zeros where out of range (never for a validated table: one bounds
+/// check per pair of neighbours).
+#[inline]
+fn pair(t: &[f32], k: usize) -> [f32; 2] {
+    match t.get(k..k + 2) {
+        Some(&[a, b]) => [a, b],
+        _ => [0.0; 2],
+    }
+}
+
+/// A point between two rows of a table of rows of `n_torque`: flat indices `k0` (row `r`,
+/// torque cell `c`) and `k1` (row `r + 1`), fractions along the rows and the torques.
+#[derive(Clone, Copy)]
+struct TableCell {
+    k0: usize,
+    k1: usize,
+    fr: f32,
+    fc: f32,
+}
+
+impl TableCell {
+    /// Table `t` here, bilinearly (0 where out of range: an absent or empty array).
+    #[inline(always)]
+    fn of(&self, t: &[f32]) -> f32 {
+        let ([a, b], [c, d]) = (pair(t, self.k0), pair(t, self.k1));
+        lerp(lerp(a, b, self.fc), lerp(c, d, self.fc), self.fr)
+    }
+}
+
+/// How a command's torque is known: from the fluxes at its currents, or as the table's
+/// envelope torque.
+#[derive(Clone, Copy)]
+enum Made {
+    Flux(f32, f32),
+    Torque(f32),
+}
+
+impl<'a> FluxTable<'a> {
+    /// Validate and wrap table data (`arrays` in the order of [`ARRAY_NAMES`]).
+    pub fn new(h: FluxTableHeader, arrays: [&'a [f32]; N_ARRAYS]) -> Result<Self, FluxTableError> {
+        if !h.layout.is_valid() {
+            return Err(FluxTableError::BadLayout { layout: h.layout });
+        }
+        for ((a, n), array) in arrays.iter().zip(h.layout.lengths()).zip(ARRAY_NAMES) {
+            // `tbind_nm` may be absent (a table written before it).
+            let absent = array == ARRAY_NAMES[N_ARRAYS_WITHOUT_TBIND] && a.is_empty();
+            if a.len() != n && !absent {
+                return Err(FluxTableError::LengthMismatch {
+                    array,
+                    expected: n,
+                    got: a.len(),
+                });
+            }
+            if let Some(index) = a.iter().position(|v| !v.is_finite()) {
+                return Err(FluxTableError::NonFiniteValue {
+                    array,
+                    index,
+                    value: a[index],
+                });
+            }
+        }
+        let constants = h.constants();
+        if let Some(&(name, value)) = constants.iter().find(|c| !(c.1.is_finite() && c.1 > 0.0)) {
+            return Err(FluxTableError::BadConstant { name, value });
+        }
+        if let Some((name, value)) = h.limits.first_rejected_factor() {
+            return Err(FluxTableError::BadConstant { name, value });
+        }
+        if !(0.0..=MAX_FLUX_MARGIN).contains(&h.flux_margin) {
+            return Err(FluxTableError::BadConstant {
+                name: "flux_margin",
+                value: h.flux_margin,
+            });
+        }
+        let l = h.layout;
+        let [
+            tmax_nm,
+            id_a,
+            iq_a,
+            tenv_nm,
+            id_fw_a,
+            iq_fw_a,
+            psi,
+            tbind_nm,
+        ] = arrays;
+        Ok(FluxTable {
+            h,
+            inv_hd: (l.n_fd - 1) as f32 / h.limits.i_max,
+            inv_hq: (l.n_fq - 1) as f32 / h.limits.i_max,
+            speed_scale: (l.n_speed - 1) as f32 / h.limits.rpm_max,
+            eq_scale: (l.n_eq - 1) as f32 / h.eq_speed_max,
+            tau_scale: (l.n_torque - 1) as f32,
+            current_limited_nm: (1.0 - MARGIN) * tmax_nm.first().copied().unwrap_or(0.0),
+            voltage_factor: h.voltage_factor() * (1.0 - h.flux_margin),
+            tmax_nm,
+            id_a,
+            iq_a,
+            tenv_nm,
+            id_fw_a,
+            iq_fw_a,
+            psi,
+            tbind_nm,
+            extra_flags: Flags::empty(),
+        })
+    }
+
+    /// The same table, every lookup of which also carries `flags` (a set's blend outside its
+    /// temperature range: [`Flags::TEMPERATURE_CLAMPED`]).
+    pub fn with_flags(mut self, flags: Flags) -> Self {
+        self.extra_flags = flags;
+        self
+    }
+
+    /// The flags every lookup carries ([`Self::with_flags`]; empty for a plain table).
+    pub fn carried_flags(&self) -> Flags {
+        self.extra_flags
+    }
+
+    /// The header.
+    pub fn header(&self) -> &FluxTableHeader {
+        &self.h
+    }
+
+    /// Maximum torque (N·m) at each speed node of the interior table.
+    pub fn tmax_nm(&self) -> &'a [f32] {
+        self.tmax_nm
+    }
+
+    /// `(ψd, ψq)` (Wb) at `(id, iq)` (A) from the table's flux grid: the model the per-tick
+    /// path works on (for checks against the motor's own map).
+    pub fn flux_wb(&self, id_a: f32, iq_a: f32) -> (f32, f32) {
+        let f = self.flux(id_a, iq_a.abs());
+        (f[0], if iq_a < 0.0 { -f[1] } else { f[1] })
+    }
+
+    /// The arrays, in the order of [`ARRAY_NAMES`].
+    pub fn arrays(&self) -> [&'a [f32]; N_ARRAYS] {
+        [
+            self.tmax_nm,
+            self.id_a,
+            self.iq_a,
+            self.tenv_nm,
+            self.id_fw_a,
+            self.iq_fw_a,
+            self.psi,
+            self.tbind_nm,
+        ]
+    }
+
+    /// `(ψd, ψq, ∂ψd/∂id, ∂ψd/∂iq, ∂ψq/∂id, ∂ψq/∂iq)` at `(id, iq)` from the flux grid.
+    #[inline(always)]
+    fn flux(&self, id: f32, iq: f32) -> [f32; 6] {
+        let l = self.h.layout;
+        let (sign, q) = if iq < 0.0 { (-1.0, -iq) } else { (1.0, iq) };
+        let (i, fx) = cell((id + self.h.limits.i_max) * self.inv_hd, l.n_fd);
+        let (j, fy) = cell(q * self.inv_hq, l.n_fq);
+        let plane = l.n_fd * l.n_fq;
+        let mut out = [0.0f32; 6];
+        for p in 0..2 {
+            let base = p * plane + j * l.n_fd + i;
+            let ([a, b], [c, d]) = (pair(self.psi, base), pair(self.psi, base + l.n_fd));
+            let (lo, hi) = (lerp(a, b, fx), lerp(c, d, fx));
+            out[p] = lerp(lo, hi, fy);
+            out[2 + 2 * p] = lerp(b - a, d - c, fy) * self.inv_hd;
+            out[3 + 2 * p] = (hi - lo) * self.inv_hq;
+        }
+        // ψd even, ψq odd in iq.
+        out[1] *= sign;
+        out[3] *= sign;
+        out[4] *= sign;
+        out
+    }
+
+    /// The cell of torque `torque ≥ 0` (τ = torque / scale, clamped to 1) in row cell
+    /// `(r, fr)` of a table of rows of `n_torque` normalised by `scale`, and that scale.
+    #[inline(always)]
+    fn torque_cell(&self, scale: &[f32], (r, fr): (usize, f32), torque: f32) -> (TableCell, f32) {
+        let n_t = self.h.layout.n_torque;
+        let [s0, s1] = pair(scale, r);
+        let tmax = lerp(s0, s1, fr);
+        let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
+        let tau = if tau < 1.0 { tau } else { 1.0 };
+        let (c, fc) = cell(tau * self.tau_scale, n_t);
+        let k = r * n_t + c;
+        (
+            TableCell {
+                k0: k,
+                k1: k + n_t,
+                fr,
+                fc,
+            },
+            tmax,
+        )
+    }
+
+    /// The per-tick path: current references for `torque_nm` (either sign) at `speed_rpm`
+    /// (either sign) and the actual DC-link voltage `vdc`. Never panics, never NaN.
+    ///
+    /// The envelope `T_env` at the equivalent speed first: beyond it the request derates to
+    /// the flux-limit table's envelope point. Otherwise a torque above `tbind_nm` at the
+    /// equivalent speed tells (without a flux-grid evaluation) that the interior point is
+    /// beyond the flux limit: the flux-limit table's point and Newton steps on torque and flux
+    /// limit together (`flux_limited`). Below it, the interior point with a Newton
+    /// step on the torque (one flux-grid evaluation, the fluxes updated to first order) and
+    /// the voltage checked on those fluxes, the flux-limit path taken where that fails (a DC
+    /// link below the table's, whose lower speed at the same equivalent speed moves the
+    /// interior point out a little).
+    pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
+        let h = &self.h;
+        let (torque, speed, vdc, mut flags) = sanitise(torque_nm, speed_rpm, vdc, h.limits.rpm_max);
+        flags |= self.extra_flags;
+        let sign = if torque < 0.0 { -1.0 } else { 1.0 };
+        let t = torque.abs();
+        let omega = speed * h.limits.rad_s_per_rpm;
+        let vmax = self.vmax_v(vdc);
+        let eq = if vdc > 0.0 {
+            speed * h.limits.vdc / vdc
+        } else {
+            f32::INFINITY
+        };
+        let eq_pos = (if eq < h.eq_speed_max {
+            eq
+        } else {
+            h.eq_speed_max
+        }) * self.eq_scale;
+        let eq_cell = cell(eq_pos, h.layout.n_eq);
+        let [e0, e1] = pair(self.tenv_nm, eq_cell.0);
+        let tenv = lerp(e0, e1, eq_cell.1);
+        if t > tenv || eq > h.eq_speed_max {
+            flags |= Flags::DERATED;
+            return self.derated(tenv, eq > h.eq_speed_max, eq_cell, vmax, omega, sign, flags);
+        }
+        let interior = if t > self.bind_torque(eq_cell) {
+            None
+        } else {
+            let (id, iq, pd, pq) = self.interior_point(t, speed);
+            let beyond = omega * omega * (pd * pd + pq * pq) > vmax * vmax;
+            (!beyond).then_some((id, iq, pd, pq))
+        };
+        let (id, iq, pd, pq) = match interior {
+            Some(point) => point,
+            None => {
+                flags |= Flags::VOLTAGE_LIMITED;
+                self.flux_limited(t, eq_cell, flux_limit_wb(vmax, omega))
+            }
+        };
+        self.finish(id, iq, Made::Flux(pd, pq), sign, flags)
+    }
+
+    /// The voltage limit the lookup keeps to at DC link `vdc` (V): `Vdc/√3` times the
+    /// drive's factor and the flux margin, less [`MARGIN`].
+    #[inline(always)]
+    fn vmax_v(&self, vdc: f32) -> f32 {
+        vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32 * self.voltage_factor
+    }
+
+    /// `tbind_nm` at equivalent-speed cell `(r, fr)` ([`TBIND_ABSENT`] for a table without it).
+    #[inline(always)]
+    fn bind_torque(&self, (r, fr): (usize, f32)) -> f32 {
+        if self.tbind_nm.is_empty() {
+            return TBIND_ABSENT;
+        }
+        let [b0, b1] = pair(self.tbind_nm, r);
+        lerp(b0, b1, fr)
+    }
+
+    /// The interior (current-limit only) point for torque `t ≥ 0` at `speed` (rpm, ≥ 0):
+    /// interpolated, then a Newton step on the torque. `(id, iq, ψd, ψq)`, the fluxes to
+    /// first order.
+    #[inline(always)]
+    fn interior_point(&self, t: f32, speed: f32) -> (f32, f32, f32, f32) {
+        let h = &self.h;
+        let row = (if speed < h.limits.rpm_max {
+            speed
+        } else {
+            h.limits.rpm_max
+        }) * self.speed_scale;
+        let (at, _) = self.torque_cell(self.tmax_nm, cell(row, h.layout.n_speed), t);
+        self.torque_step(at.of(self.id_a), at.of(self.iq_a), t)
+    }
+
+    /// A request beyond the envelope `tenv` (or `beyond_table`, an equivalent speed past the
+    /// table's): the flux-limit table's envelope point at `eq_cell`, moved onto the flux limit
+    /// where the envelope is voltage-limited, scaled onto the current circle where it is
+    /// current-limited.
+    #[allow(clippy::too_many_arguments)] // the lookup's state, passed on once
+    #[inline]
+    fn derated(
+        &self,
+        tenv: f32,
+        beyond_table: bool,
+        (r, fr): (usize, f32),
+        vmax: f32,
+        omega: f32,
+        sign: f32,
+        mut flags: Flags,
+    ) -> Command {
+        let (id, iq) = self.envelope_point(r, fr);
+        // The envelope is on the flux limit where it is below the current-limited maximum.
+        if tenv < self.current_limited_nm || beyond_table {
+            flags |= Flags::VOLTAGE_LIMITED;
+            let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, flux_limit_wb(vmax, omega));
+            return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
+        }
+        // On the current circle: the interpolated envelope point (a chord) scaled onto it
+        // makes the envelope torque (stationary along the circle at its maximum).
+        let i_lim = self.h.limits.i_max * (1.0 - MARGIN);
+        let r = num_traits::Float::sqrt(id * id + iq * iq);
+        let s = if r > 0.0 { i_lim / r } else { 1.0 };
+        self.finish(id * s, iq * s, Made::Torque(tenv), sign, flags)
+    }
+
+    /// The point on the flux limit `λ` for torque `t`: the flux-limit table's point at
+    /// `eq_cell` and [`Self::onto_flux_limit`]; where its last step was long (a coarse table's
+    /// start far off), the fluxes at the final point evaluated again and, if beyond the
+    /// limit, the point moved onto it along the flux gradient. `(id, iq, ψd, ψq)`.
+    #[inline]
+    fn flux_limited(&self, t: f32, eq_cell: (usize, f32), lambda: f32) -> (f32, f32, f32, f32) {
+        let (at, _) = self.torque_cell(self.tenv_nm, eq_cell, t);
+        let (mut id, mut iq) = (at.of(self.id_fw_a), at.of(self.iq_fw_a));
+        match self.onto_flux_limit(&mut id, &mut iq, t, lambda) {
+            (pd, pq, false) => (id, iq, pd, pq),
+            (_, _, true) => self.onto_flux_circle(id, iq, lambda),
+        }
+    }
+
+    /// A Newton step on the torque `t` in iq from `(id, iq)` through the flux grid:
+    /// `(id, iq, ψd, ψq)`, the fluxes updated to first order.
+    #[inline]
+    fn torque_step(&self, id: f32, iq: f32, t: f32) -> (f32, f32, f32, f32) {
+        let k = self.h.limits.torque_const;
+        let f = self.flux(id, iq);
+        let (mut iq, mut pd, mut pq) = (iq, f[0], f[1]);
+        let dg = k * (f[3] * iq + f[0] - f[5] * id);
+        if dg > 1e-9 {
+            let diq = -(k * (f[0] * iq - f[1] * id) - t) / dg;
+            iq += diq;
+            pd += f[3] * diq;
+            pq += f[5] * diq;
+        }
+        (id, iq, pd, pq)
+    }
+
+    /// The command: `(id, iq)` scaled onto the current circle if outside it (flagged), the
+    /// torque these currents make, the sign of the request restored.
+    #[inline]
+    fn finish(&self, id: f32, iq: f32, made: Made, sign: f32, mut flags: Flags) -> Command {
+        let h = &self.h;
+        let (mut id, mut iq) = (id, iq);
+        let i_lim = h.limits.i_max * (1.0 - MARGIN);
+        let i2 = id * id + iq * iq;
+        if i2 > i_lim * i_lim {
+            flags |= Flags::CURRENT_LIMITED;
+            let s = i_lim / num_traits::Float::sqrt(i2);
+            id *= s;
+            iq *= s;
+        }
+        let (id, iq) = if id.is_finite() && iq.is_finite() {
+            (id, iq)
+        } else {
+            (0.0, 0.0)
+        };
+        let torque = match made {
+            Made::Flux(pd, pq) => h.limits.torque_const * (pd * iq - pq * id),
+            Made::Torque(t) => t,
+        };
+        Command {
+            id_a: id,
+            iq_a: sign * iq,
+            torque_nm: sign * if torque.is_finite() { torque } else { 0.0 },
+            flags,
+        }
+    }
+
+    /// The envelope point (τ = 1) of the flux-limit table between rows `r` and `r + 1` at
+    /// fraction `fr`: one column, interpolated linearly.
+    #[inline]
+    fn envelope_point(&self, r: usize, fr: f32) -> (f32, f32) {
+        let n_t = self.h.layout.n_torque;
+        let at = |t: &[f32], row: usize| t.get(row * n_t + n_t - 1).copied().unwrap_or(0.0);
+        (
+            lerp(at(self.id_fw_a, r), at(self.id_fw_a, r + 1), fr),
+            lerp(at(self.iq_fw_a, r), at(self.iq_fw_a, r + 1), fr),
+        )
+    }
+
+    /// The envelope point `(id, iq)` moved onto the flux limit `|ψ| = λ` if beyond it: one
+    /// Newton step along the gradient of `|ψ|²` (at most [`MAX_STEP`] of `Imax`; at the
+    /// maximum torque per flux the torque is stationary along the limit, so this costs little
+    /// torque). Between the table's equivalent speeds the interpolated envelope point lies up
+    /// to ~1 % beyond the limit; this brings it back. Returns `(id, iq, ψd, ψq)`, the fluxes
+    /// to first order.
+    fn onto_flux_circle(&self, id: f32, iq: f32, lambda: f32) -> (f32, f32, f32, f32) {
+        let (mut id, mut iq) = (id, iq);
+        // A step cut to MAX_STEP did not reach the limit (a coarse table's envelope point far
+        // off), a long one may miss it to second order: step again from there, at most
+        // FLUX_CIRCLE_STEPS more times.
+        for _ in 0..FLUX_CIRCLE_STEPS {
+            match self.flux_circle_step(id, iq, lambda) {
+                (next, true) => (id, iq) = (next.0, next.1),
+                (done, false) => return done,
+            }
+        }
+        self.flux_circle_step(id, iq, lambda).0
+    }
+
+    /// One step of [`Self::onto_flux_circle`]: `((id, iq, ψd, ψq), whether it was longer than
+    /// [`SETTLED_STEP`] (or cut to [`MAX_STEP`]))`.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must take the no-move branch
+    fn flux_circle_step(&self, id: f32, iq: f32, lambda: f32) -> ((f32, f32, f32, f32), bool) {
+        let f = self.flux(id, iq);
+        let excess = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
+        let gd = 2.0 * (f[0] * f[2] + f[1] * f[4]);
+        let gq = 2.0 * (f[0] * f[3] + f[1] * f[5]);
+        let g2 = gd * gd + gq * gq;
+        if !(excess > 0.0 && g2 > 1e-12) {
+            return ((id, iq, f[0], f[1]), false);
+        }
+        // The step −(excess/|g|²)·g, shortened to MAX_STEP·Imax if longer.
+        let (max_step, settled) = (
+            MAX_STEP * self.h.limits.i_max,
+            SETTLED_STEP * self.h.limits.i_max,
+        );
+        let scale = excess / g2;
+        let cut = scale * scale * g2 > max_step * max_step;
+        // Longer than SETTLED_STEP: its first-order fluxes may miss; evaluate again.
+        let unsettled = scale * scale * g2 > settled * settled;
+        let scale = if cut {
+            max_step / num_traits::Float::sqrt(g2)
+        } else {
+            scale
+        };
+        let (dd, dq) = (-scale * gd, -scale * gq);
+        (
+            (
+                id + dd,
+                iq + dq,
+                f[0] + f[2] * dd + f[3] * dq,
+                f[1] + f[4] * dd + f[5] * dq,
+            ),
+            unsettled,
+        )
+    }
+
+    /// Newton steps on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)`, each at most
+    /// [`MAX_STEP`] of `Imax` long (the table's point is close; a long step means a near-singular
+    /// Jacobian, near the envelope). Returns `(ψd, ψq)` at the final point: the last flux-grid
+    /// evaluation moved to first order by the last step.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN determinant must take the stopping branch
+    fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) -> (f32, f32, bool) {
+        let k = self.h.limits.torque_const;
+        let max_step = MAX_STEP * self.h.limits.i_max;
+        let mut psi = (0.0, 0.0);
+        // Unsettled until a short step was taken (a break before any step leaves the start).
+        let mut cut = true;
+        for _ in 0..FLUX_NEWTON_STEPS {
+            let f = self.flux(*id, *iq);
+            psi = (f[0], f[1]);
+            let r1 = k * (f[0] * *iq - f[1] * *id) - t;
+            let r2 = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
+            let t_d = k * (f[2] * *iq - f[4] * *id - f[1]);
+            let t_q = k * (f[3] * *iq + f[0] - f[5] * *id);
+            let p_d = 2.0 * (f[0] * f[2] + f[1] * f[4]);
+            let p_q = 2.0 * (f[0] * f[3] + f[1] * f[5]);
+            let det = t_d * p_q - t_q * p_d;
+            if !(det.abs() > 1e-12) {
+                break;
+            }
+            let did = -(r1 * p_q - r2 * t_q) / det;
+            let diq = -(t_d * r2 - p_d * r1) / det;
+            // A long step (near the corner of the limits the table's point may be 10 % of
+            // Imax off) is shortened to MAX_STEP·Imax along its direction: damped Newton.
+            let (ad, aq) = (did.abs(), diq.abs());
+            // max without the fmaxf call (a NaN of one gives the other, as fmaxf).
+            let long = if ad > aq { ad } else { aq };
+            if !(long <= max_step) && !(long > max_step) {
+                break; // NaN
+            }
+            // Settled: a last step this short leaves the first-order fluxes exact enough.
+            cut = long > SETTLED_STEP * self.h.limits.i_max;
+            let shrink = if long > max_step {
+                max_step / long
+            } else {
+                1.0
+            };
+            let (did, diq) = (did * shrink, diq * shrink);
+            let id_next = *id + did;
+            let id_next = if id_next >= 0.0 {
+                0.0
+            } else if id_next > -self.h.limits.i_max {
+                id_next
+            } else {
+                -self.h.limits.i_max
+            };
+            let iq_next = if *iq + diq > 0.0 { *iq + diq } else { 0.0 };
+            let (dd, dq) = (id_next - *id, iq_next - *iq);
+            psi = (f[0] + f[2] * dd + f[3] * dq, f[1] + f[4] * dd + f[5] * dq);
+            (*id, *iq) = (id_next, iq_next);
+            if !cut {
+                break;
+            }
+        }
+        (psi.0, psi.1, cut)
+    }
+}
+
+/// Sanitised inputs `(torque, |speed|, vdc, flags)`: NaN/∞ torque → 0; NaN/∞ speed →
+/// `rpm_max` with zero torque; Vdc NaN/∞/≤ 0 → 0 V; each flagged, and speeds beyond the
+/// table flagged.
+fn sanitise(torque_nm: f32, speed_rpm: f32, vdc: f32, rpm_max: f32) -> (f32, f32, f32, Flags) {
+    let mut flags = Flags::empty();
+    let mut torque = if torque_nm.is_finite() {
+        torque_nm
+    } else {
+        flags |= Flags::TORQUE_INVALID;
+        0.0
+    };
+    let speed = if speed_rpm.is_finite() {
+        speed_rpm.abs()
+    } else {
+        flags |= Flags::SPEED_INVALID | Flags::TORQUE_INVALID;
+        torque = 0.0;
+        rpm_max
+    };
+    let vdc = if vdc.is_finite() && vdc > 0.0 {
+        vdc
+    } else {
+        flags |= Flags::VDC_INVALID;
+        0.0
+    };
+    if speed > rpm_max {
+        flags |= Flags::SPEED_BEYOND_TABLE;
+    }
+    (torque, speed, vdc, flags)
+}
+
+/// Equivalent speeds sampled inside each cell of the flux-limit table when `tbind_nm` is
+/// filled ([`FluxTable::fill_bind_torques`]).
+const BIND_SAMPLES: usize = 8;
+
+impl FluxTable<'_> {
+    /// Fill `tbind_nm` (`out`, `n_eq` values): at each node the onset of the flux limit
+    /// ([`Self::bind_onset`]), then, cell by cell, both nodes raised by what the linear
+    /// interpolation between them falls short of the onset at [`BIND_SAMPLES`] equivalent
+    /// speeds inside the cell. Raising a node only raises its other cell's interpolation, so
+    /// one pass leaves `tbind_nm` at or above the onset everywhere sampled: a request the
+    /// test sends to the flux-limit path is beyond the limit at the table's Vdc (and, at a
+    /// lower Vdc, whose lower speed moves the interior point out, the more so); one below it
+    /// near the onset takes the interior path and its voltage check.
+    pub(crate) fn fill_bind_torques(&self, out: &mut [f32]) {
+        let n = self.h.layout.n_eq;
+        let node_eq = |k: usize| self.h.eq_speed_max * k as f32 / (n - 1) as f32;
+        let tenv = |k: usize| self.tenv_nm.get(k).copied().unwrap_or(0.0);
+        for (k, b) in out.iter_mut().enumerate() {
+            *b = self.bind_onset(node_eq(k), tenv(k));
+        }
+        for k in 0..n.saturating_sub(1).min(out.len().saturating_sub(1)) {
+            let mut short = 0.0f32;
+            for s in 1..BIND_SAMPLES {
+                let f = s as f32 / BIND_SAMPLES as f32;
+                let onset = self.bind_onset(
+                    lerp(node_eq(k), node_eq(k + 1), f),
+                    lerp(tenv(k), tenv(k + 1), f),
+                );
+                short = short.max(onset - lerp(out[k], out[k + 1], f));
+            }
+            out[k] += short;
+            out[k + 1] += short;
+        }
+    }
+
+    /// The onset of the flux limit at equivalent speed `eq` (rpm) for torques up to `tenv`:
+    /// the smallest torque at which the lookup's interior point (at speed `min(eq,
+    /// rpm_max)`, the table's Vdc, through this table's own interior rows and flux grid) is
+    /// beyond the flux limit, from above (the first torque found beyond it); `tenv` where no
+    /// such torque is. Scanned in `4·(n_torque − 1)` steps, then bisected.
+    fn bind_onset(&self, eq: f32, tenv: f32) -> f32 {
+        let h = &self.h;
+        let speed = if eq < h.limits.rpm_max {
+            eq
+        } else {
+            h.limits.rpm_max
+        };
+        let omega = eq * h.limits.rad_s_per_rpm;
+        let vmax = self.vmax_v(h.limits.vdc);
+        let beyond = |t: f32| {
+            let (_, _, pd, pq) = self.interior_point(t, speed);
+            omega * omega * (pd * pd + pq * pq) > vmax * vmax
+        };
+        if beyond(0.0) {
+            return 0.0;
+        }
+        let n = 4 * (h.layout.n_torque - 1);
+        let mut lo = 0.0;
+        for j in 1..=n {
+            let hi = tenv * j as f32 / n as f32;
+            if beyond(hi) {
+                // The end beyond the limit, as near the onset as resolved.
+                return crate::numeric::bisect_to_edge(beyond, (hi, lo), 32);
+            }
+            lo = hi;
+        }
+        tenv
+    }
+}
+
+impl PerTickTable for FluxTable<'_> {
+    fn kind_name(&self) -> &'static str {
+        "flux-map"
+    }
+    #[inline]
+    fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
+        FluxTable::lookup(self, torque_nm, speed_rpm, vdc)
+    }
+    fn limits(&self) -> &TickLimits {
+        &self.h.limits
+    }
+    fn tmax_nm(&self) -> &[f32] {
+        self.tmax_nm
+    }
+    fn carried_flags(&self) -> Flags {
+        self.extra_flags
+    }
+    fn data_bytes(&self) -> usize {
+        self.h.layout.data_bytes()
+    }
+}
