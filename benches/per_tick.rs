@@ -75,7 +75,7 @@ fn per_tick(c: &mut Criterion) {
         })
     });
     let m32 = motor.machine().to_f32();
-    let rad_s_per_rpm = table.header().rad_s_per_rpm;
+    let rad_s_per_rpm = table.header().limits.rad_s_per_rpm;
     g.bench_function("paper_a2_march", |b| {
         let mut k = 0;
         b.iter(|| {

@@ -39,7 +39,7 @@ fn march(k: usize) -> (Machine<f32>, f32, f32, f32) {
     let table = inputs::table();
     let (t, s, v) = inputs::vdc_corrected(N)[k];
     let id0 = table.interpolate(s.abs(), t.abs());
-    let rho = flux_limit_wb(vmax_from_vdc(v), s * table.header().rad_s_per_rpm);
+    let rho = flux_limit_wb(vmax_from_vdc(v), s * table.header().limits.rad_s_per_rpm);
     (Motor::paper().machine().to_f32(), t.abs(), id0, rho)
 }
 

@@ -85,13 +85,22 @@ fn long_flags(text: &str) -> std::collections::BTreeSet<String> {
 
 #[test]
 fn the_readme_synopsis_names_every_flag_of_the_help_and_no_other() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
     let synopsis = readme
         .split("```text\n")
         .find(|b| b.starts_with("lmc-sim "))
         .and_then(|b| b.split("```").next())
         .expect("a synopsis of lmc-sim in README.md");
-    let out = Command::cargo_bin("lmc-sim").unwrap().arg("--help").output().unwrap();
+    let out = Command::cargo_bin("lmc-sim")
+        .unwrap()
+        .arg("--help")
+        .output()
+        .unwrap();
     let help = long_flags(&String::from_utf8_lossy(&out.stdout));
-    assert_eq!(long_flags(synopsis), help, "README.md's lmc-sim synopsis against `lmc-sim --help`");
+    assert_eq!(
+        long_flags(synopsis),
+        help,
+        "README.md's lmc-sim synopsis against `lmc-sim --help`"
+    );
 }

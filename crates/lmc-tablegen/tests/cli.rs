@@ -660,7 +660,8 @@ fn report_of_a_flux_map_motor_holds_the_map_and_the_scan() {
 
 /// The `--flags` of the README's synopsis of `bin` (the ```text block that starts with it).
 fn readme_synopsis_flags(bin: &str) -> std::collections::BTreeSet<String> {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
     let block = readme
         .split("```text\n")
         .find(|b| b.starts_with(&format!("{bin} [")))
@@ -679,7 +680,15 @@ fn long_flags(text: &str) -> std::collections::BTreeSet<String> {
 
 #[test]
 fn the_readme_synopsis_names_every_flag_of_the_help_and_no_other() {
-    let out = tablegen().arg("--help").output().unwrap();
-    let help = long_flags(&String::from_utf8_lossy(&out.stdout));
-    assert_eq!(readme_synopsis_flags("tablegen"), help, "README.md's tablegen synopsis against `tablegen --help`");
+    let help = |args: &[&str]| {
+        let out = tablegen().args(args).output().unwrap();
+        long_flags(&String::from_utf8_lossy(&out.stdout))
+    };
+    let mut flags = help(&["--help"]);
+    flags.extend(help(&["fit", "--help"]));
+    assert_eq!(
+        readme_synopsis_flags("tablegen"),
+        flags,
+        "README.md's tablegen synopsis against `tablegen --help` and `tablegen fit --help`"
+    );
 }
