@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # LMC against MTPA (same map, exact field weakening) on the four drive cycles for the PM270L8
-# flux map and a strongly saturated synthetic machine (scripts/synthetic_fluxmap.py --strong):
+# flux map and a strongly saturated synthetic machine (tablegen synth --strong):
 # DC-link energy, motor + inverter loss and the saving, as a Markdown table.
 #   scripts/cycle-table.sh [--write]  (about 3 minutes on 2 cores; --write puts the table
 #                                      into docs/results.md, section cycle-table)
@@ -10,10 +10,10 @@ if [ "${1:-}" = "--write" ]; then
   "$0" | tee /dev/stderr | python3 scripts/results_section.py cycle-table
   exit
 fi
-cargo build --release --quiet --bin lmc-sim
+cargo build --release --quiet --bin lmc-sim --bin tablegen
 work=target/cycle-table
 mkdir -p "$work"
-python3 scripts/synthetic_fluxmap.py "$work/strong" --strong > /dev/null
+./target/release/tablegen synth --out "$work/strong" --strong > /dev/null
 motors=("data/flux-maps/pm270l8/pm270l8.toml" "$work/strong/synthetic.toml")
 echo "| motor | cycle | strategy | DC energy (Wh) | motor loss (Wh) | inverter loss (Wh) | motor + inverter (Wh) | not delivered (Wh) | wall (s) |"
 echo "|---|---|---|---:|---:|---:|---:|---:|---:|"

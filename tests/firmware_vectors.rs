@@ -54,15 +54,7 @@ fn shipped_flux_map_vectors_match_the_host_lookup_and_the_table_is_tablegens() {
         "{stale} flux-map firmware vectors are stale (firmware/fixtures/regen.sh)"
     );
     // The committed table is what tablegen fills today from the committed map.
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/data/flux-maps/pm270l8/pm270l8.toml"
-    );
-    let lmc_tablegen::lmc_io::AnyMotor::FluxMap(m) =
-        lmc_tablegen::lmc_io::load_motor_spec(std::path::Path::new(path)).unwrap()
-    else {
-        panic!("a flux-map motor")
-    };
+    let m = lmc_testkit::pm270l8::motor();
     let fresh = lmc_tablegen::lmc_io::owned::OwnedFluxTable::generate(
         m.motor(),
         lmc_core::table::fluxmap::FluxTableLayout::DEFAULT,

@@ -43,4 +43,5 @@ module_table_tests! {
     lmc_sim_lists_every_module => "lmc-sim",
     lmc_py_lists_every_module => "lmc-py",
     lmc_c_lists_every_module => "lmc-c",
+    lmc_testkit_lists_every_module => "lmc-testkit",
 }

@@ -4,23 +4,18 @@
 use lmc::core::Flags;
 use lmc::core::fluxmap::solver::max_torque;
 use lmc::core::table::fluxmap::FluxTable;
+use lmc_tablegen::lmc_io::NamedFluxMapMotor;
 use lmc_tablegen::lmc_io::owned::OwnedFluxTable;
-use lmc_tablegen::lmc_io::{AnyMotor, NamedFluxMapMotor, load_motor_spec};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 /// `(torque_nm, speed_rpm, vdc)` inputs.
 pub type Input = (f32, f32, f32);
 
-/// The PM270L8 motor of `data/flux-maps/pm270l8`.
+/// The PM270L8 motor of `data/flux-maps/pm270l8` ([`lmc_testkit::pm270l8`]), kept for the run.
 pub fn pm270l8() -> &'static NamedFluxMapMotor {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/data/flux-maps/pm270l8/pm270l8.toml"
-    );
-    match load_motor_spec(std::path::Path::new(path)).expect("the committed map loads") {
-        AnyMotor::FluxMap(m) => Box::leak(Box::new(m)),
-        AnyMotor::Constant(_) => panic!("pm270l8.toml is a flux-map motor"),
-    }
+    let motor: &'static std::sync::Arc<NamedFluxMapMotor> =
+        Box::leak(Box::new(lmc_testkit::pm270l8::motor()));
+    motor
 }
 
 /// Its default per-tick table, kept for the whole run.

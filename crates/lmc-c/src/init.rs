@@ -102,31 +102,19 @@ pub struct lmc_table_info {
     pub max_torque_nm: f32,
 }
 
-/// Make `*table_out` from the checked inputs (`make` may still refuse), or set it to NULL.
+/// Make `*table_out` from the checked inputs (`make` may still refuse), or set it to NULL
+/// ([`storage::make_in`] for a table).
 ///
 /// # Safety
 /// `storage` is NULL or writable for `storage_len` bytes; `table_out` is NULL or writable.
-unsafe fn make(
+pub(crate) unsafe fn make(
     storage: *mut u8,
     storage_len: usize,
     table_out: *mut *const lmc_table,
     make: impl FnOnce() -> Result<AnyTable<'static>, lmc_status>,
 ) -> lmc_status {
-    if table_out.is_null() {
-        return lmc_status::LMC_ERR_NULL_POINTER;
-    }
-    // SAFETY: `table_out` is non-null and writable (caller's contract).
-    unsafe { table_out.write(core::ptr::null()) };
-    let made = storage::check_storage(storage, storage_len).and_then(|at| Ok((at, make()?)));
-    match made {
-        Ok((at, table)) => {
-            // SAFETY: `at` passed `check_storage`; the data's lifetime is the caller's
-            // contract; `table_out` is writable.
-            unsafe { table_out.write(storage::place(at, table)) };
-            lmc_status::LMC_OK
-        }
-        Err(e) => e,
-    }
+    // SAFETY: the caller's contract is `make_in`'s; `place` takes checked storage.
+    unsafe { storage::make_in(storage, storage_len, table_out, make, storage::place) }
 }
 
 /// `len` bytes at `ptr` as a slice, if `ptr` is not NULL (any length, 0 included).
@@ -134,7 +122,7 @@ unsafe fn make(
 /// # Safety
 /// `ptr` is NULL or readable for `len` elements and alive for `'static` as far as the
 /// returned table is used.
-unsafe fn slice<T>(ptr: *const T, len: usize) -> Result<&'static [T], lmc_status> {
+pub(crate) unsafe fn slice<T>(ptr: *const T, len: usize) -> Result<&'static [T], lmc_status> {
     if ptr.is_null() {
         return Err(lmc_status::LMC_ERR_NULL_POINTER);
     }
@@ -213,17 +201,25 @@ pub unsafe extern "C" fn lmc_table_from_constant_arrays(
     }
 }
 
+/// The [`TickLimits`] of a C header of either kind (both name the limits alike), written
+/// once.
+macro_rules! tick_limits {
+    ($h:expr) => {
+        TickLimits {
+            torque_const: $h.torque_const,
+            i_max: $h.i_max_a,
+            vdc: $h.vdc_v,
+            rpm_max: $h.rpm_max,
+            rad_s_per_rpm: $h.rad_s_per_rpm,
+            modulation_limit: $h.modulation_limit,
+            voltage_reserve: $h.voltage_reserve,
+        }
+    };
+}
+
 fn constant_header(h: &lmc_constant_header) -> TableHeader {
     TableHeader {
-        limits: TickLimits {
-            torque_const: h.torque_const,
-            i_max: h.i_max_a,
-            vdc: h.vdc_v,
-            rpm_max: h.rpm_max,
-            rad_s_per_rpm: h.rad_s_per_rpm,
-            modulation_limit: h.modulation_limit,
-            voltage_reserve: h.voltage_reserve,
-        },
+        limits: tick_limits!(h),
         psi_m: h.psi_m_wb,
         ld: h.ld_h,
         lq: h.lq_h,
@@ -273,15 +269,7 @@ pub unsafe extern "C" fn lmc_table_from_flux_arrays(
 
 fn flux_header(h: &lmc_flux_header) -> FluxTableHeader {
     FluxTableHeader {
-        limits: TickLimits {
-            torque_const: h.torque_const,
-            i_max: h.i_max_a,
-            vdc: h.vdc_v,
-            rpm_max: h.rpm_max,
-            rad_s_per_rpm: h.rad_s_per_rpm,
-            modulation_limit: h.modulation_limit,
-            voltage_reserve: h.voltage_reserve,
-        },
+        limits: tick_limits!(h),
         eq_speed_max: h.eq_speed_max_rpm,
         flux_margin: h.flux_margin,
         layout: FluxTableLayout {

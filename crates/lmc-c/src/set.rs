@@ -3,7 +3,6 @@
 //! blend the two slices around it into a working table ([`lmc_table_from_set`]) that
 //! [`crate::lmc_lookup`] uses every tick.
 use lmc_core::image::TableSet;
-use lmc_core::table::AnyTable;
 
 use crate::status::lmc_status;
 use crate::storage::{self, lmc_table};
@@ -58,34 +57,33 @@ pub unsafe extern "C" fn lmc_set_from_image(
     image_len: usize,
     set_out: *mut *const lmc_set,
 ) -> lmc_status {
-    if set_out.is_null() {
-        return lmc_status::LMC_ERR_NULL_POINTER;
+    // SAFETY: the caller's contract is `make_in`'s and `slice`'s; `place_set` takes checked
+    // storage.
+    unsafe {
+        storage::make_in(
+            storage.cast(),
+            storage_len,
+            set_out,
+            || Ok(TableSet::parse(crate::init::slice(image, image_len)?)?),
+            place_set,
+        )
     }
-    // SAFETY: `set_out` is non-null and writable (caller's contract).
-    unsafe { set_out.write(core::ptr::null()) };
-    let at = match storage::check_storage_for::<SetHandle>(storage.cast(), storage_len) {
-        Ok(at) => at,
-        Err(e) => return e,
+}
+
+/// Write `set` into checked storage and return it as the C handle.
+///
+/// # Safety
+/// `at` passed [`storage::check_storage_for`] on writable storage; the image `set` borrows
+/// outlives every use of the handle (the C API's contract).
+unsafe fn place_set(at: *mut SetHandle, set: TableSet<'static>) -> *const lmc_set {
+    // SAFETY: non-null, aligned and large enough; SetHandle has no destructor.
+    unsafe {
+        at.write(SetHandle {
+            magic: SET_MAGIC,
+            set,
+        })
     };
-    if image.is_null() {
-        return lmc_status::LMC_ERR_NULL_POINTER;
-    }
-    // SAFETY: non-null, readable for `image_len` bytes, alive as long as the set (contract).
-    let bytes: &'static [u8] = unsafe { core::slice::from_raw_parts(image, image_len) };
-    match TableSet::parse(bytes) {
-        Ok(set) => {
-            // SAFETY: `at` passed the storage checks; SetHandle has no destructor.
-            unsafe {
-                at.write(SetHandle {
-                    magic: SET_MAGIC,
-                    set,
-                });
-                set_out.write(at.cast_const().cast());
-            }
-            lmc_status::LMC_OK
-        }
-        Err(e) => e.into(),
-    }
+    at.cast_const().cast()
 }
 
 /// Values (`float`s) of the working buffer a table of `set` needs; 0 for a NULL or invalid
@@ -119,36 +117,28 @@ pub unsafe extern "C" fn lmc_table_from_set(
     magnet_temp_c: f32,
     table_out: *mut *const lmc_table,
 ) -> lmc_status {
-    if table_out.is_null() {
-        return lmc_status::LMC_ERR_NULL_POINTER;
+    // SAFETY: the caller's contract is `make`'s and `get`'s; `work` is checked below.
+    unsafe {
+        crate::init::make(storage.cast(), storage_len, table_out, || {
+            let set = get(set)?;
+            let work = work_slice(work, work_floats)?;
+            Ok(set.blend(magnet_temp_c, work)?)
+        })
     }
-    // SAFETY: `table_out` is non-null and writable (caller's contract).
-    unsafe { table_out.write(core::ptr::null()) };
-    let at = match storage::check_storage(storage.cast(), storage_len) {
-        Ok(at) => at,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract is `get`'s.
-    let set = match unsafe { get(set) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
+}
+
+/// `floats` values at `work` as the set's writable working buffer.
+///
+/// # Safety
+/// `work` is NULL or writable for `floats` values, alive and not otherwise used as long as
+/// the table that borrows it is.
+unsafe fn work_slice(work: *mut f32, floats: usize) -> Result<&'static mut [f32], lmc_status> {
     if work.is_null() {
-        return lmc_status::LMC_ERR_NULL_POINTER;
+        return Err(lmc_status::LMC_ERR_NULL_POINTER);
     }
     if !(work as usize).is_multiple_of(core::mem::align_of::<f32>()) {
-        return lmc_status::LMC_ERR_IMAGE_MISALIGNED;
+        return Err(lmc_status::LMC_ERR_IMAGE_MISALIGNED);
     }
-    // SAFETY: non-null, aligned, writable for `work_floats` floats, alive and not otherwise
-    // used as long as the table is (the caller's contract).
-    let work: &'static mut [f32] = unsafe { core::slice::from_raw_parts_mut(work, work_floats) };
-    match set.blend(magnet_temp_c, work) {
-        Ok(table) => {
-            let table: AnyTable<'static> = table;
-            // SAFETY: `at` passed `check_storage`; `table_out` is writable.
-            unsafe { table_out.write(storage::place(at, table)) };
-            lmc_status::LMC_OK
-        }
-        Err(e) => e.into(),
-    }
+    // SAFETY: non-null, aligned, writable for `floats` values (the caller's contract).
+    Ok(unsafe { core::slice::from_raw_parts_mut(work, floats) })
 }

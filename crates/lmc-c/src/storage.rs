@@ -37,11 +37,6 @@ pub extern "C" fn lmc_table_storage_bytes() -> usize {
     size_of::<Handle>()
 }
 
-/// Check `storage` of `len` bytes for a table: not NULL, long and aligned enough.
-pub(crate) fn check_storage(storage: *mut u8, len: usize) -> Result<*mut Handle, lmc_status> {
-    check_storage_for::<Handle>(storage, len)
-}
-
 /// Check `storage` of `len` bytes for a `T`: not NULL, long and aligned enough.
 pub(crate) fn check_storage_for<T>(storage: *mut u8, len: usize) -> Result<*mut T, lmc_status> {
     if storage.is_null() {
@@ -56,13 +51,44 @@ pub(crate) fn check_storage_for<T>(storage: *mut u8, len: usize) -> Result<*mut 
     Ok(storage.cast())
 }
 
+/// What every `lmc_*_from_*` call does around its own work, written once: `*out` set to NULL,
+/// the storage checked for an `H`, `make` run, and on success its value written into the
+/// storage by `place` and `*out` pointed at it.
+///
+/// # Safety
+/// `storage` is NULL or writable for `storage_len` bytes; `out` is NULL or writable; `place`
+/// may be called with storage that passed [`check_storage_for`].
+pub(crate) unsafe fn make_in<H, T, O>(
+    storage: *mut u8,
+    storage_len: usize,
+    out: *mut *const O,
+    make: impl FnOnce() -> Result<T, lmc_status>,
+    place: unsafe fn(*mut H, T) -> *const O,
+) -> lmc_status {
+    if out.is_null() {
+        return lmc_status::LMC_ERR_NULL_POINTER;
+    }
+    // SAFETY: `out` is non-null and writable (caller's contract).
+    unsafe { out.write(core::ptr::null()) };
+    let made = check_storage_for::<H>(storage, storage_len).and_then(|at| Ok((at, make()?)));
+    match made {
+        Ok((at, value)) => {
+            // SAFETY: `at` passed the storage checks; the data's lifetime is the caller's
+            // contract; `out` is writable.
+            unsafe { out.write(place(at, value)) };
+            lmc_status::LMC_OK
+        }
+        Err(e) => e,
+    }
+}
+
 /// Write `table` into checked storage and return it as the C handle.
 ///
 /// # Safety
-/// `at` comes from [`check_storage`] on writable storage the caller owns; the data `table`
+/// `at` comes from [`check_storage_for`] on writable storage the caller owns; the data `table`
 /// borrows must outlive every use of the handle (the C API's documented contract).
 pub(crate) unsafe fn place(at: *mut Handle, table: AnyTable<'static>) -> *const lmc_table {
-    // SAFETY: `at` is non-null, aligned and large enough (check_storage); `write` does not
+    // SAFETY: `at` is non-null, aligned and large enough (check_storage_for); `write` does not
     // read or drop the old contents (AnyTable has no destructor).
     unsafe {
         at.write(Handle {

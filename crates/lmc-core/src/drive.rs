@@ -2,9 +2,114 @@
 //! voltage limits, speed range, stray loss and the voltage model — one struct embedded in the
 //! parameters of each kind ([`crate::MotorParams::drive`],
 //! [`crate::fluxmap::params::FluxMapParams::drive`]), so that a constant of the drive is added,
-//! read and validated once.
+//! read and validated once — and [`DriveParam`], the one parameter table (name, unit, doc,
+//! default, rule) of their keys. Each kind's own table ([`crate::Param`],
+//! [`crate::fluxmap::params::FluxMapParam`]) holds only the kind's keys and defers the shared
+//! ones here.
 use crate::conventions::{electrical_speed_rad_s, vmax_from_vdc};
+use crate::rule::{self, Rule};
 use crate::vocabulary;
+
+vocabulary! {
+    /// A drive parameter: a key every machine kind shares, named as in the TOML files and the
+    /// Python keyword arguments.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    pub enum DriveParam("drive parameter") {
+        /// Number of poles `poles` (not pole pairs).
+        Poles = "poles",
+        /// Stator phase resistance `rs` (Ω) at `temp_ref_c`.
+        Rs = "rs",
+        /// Current limit `i_max` (A, peak).
+        IMax = "i_max",
+        /// Largest DC-link voltage `vdc` (V) the tables are made for.
+        Vdc = "vdc",
+        /// Maximum mechanical speed `rpm_max` (rpm).
+        RpmMax = "rpm_max",
+        /// Stray-loss coefficient `c_str` of eq. 8 (W/(A²·(rad/s)²), default 0).
+        CStr = "c_str",
+        /// Modulation limit `modulation_limit`: Vmax = m·Vdc/√3 (default 1).
+        ModulationLimit = "modulation_limit",
+        /// Voltage reserve `voltage_reserve` of the current controller (default 0).
+        VoltageReserve = "voltage_reserve",
+        /// Temperature `temp_ref_c` (°C) that `rs` (and a constant motor's `psi_m`) is given at
+        /// (default 20).
+        TempRefC = "temp_ref_c",
+        /// Relative change of `rs` per kelvin of winding temperature (1/K, default copper's 0.00393).
+        RsTempCoeff = "rs_temp_coeff",
+    }
+}
+
+impl DriveParam {
+    /// The SI unit, for messages and file comments (empty for pure numbers).
+    pub const fn unit(self) -> &'static str {
+        match self {
+            DriveParam::Poles | DriveParam::ModulationLimit | DriveParam::VoltageReserve => "",
+            DriveParam::Rs => "ohm",
+            DriveParam::IMax => "A",
+            DriveParam::Vdc => "V",
+            DriveParam::RpmMax => "rpm",
+            DriveParam::CStr => "W/(A^2 (rad/s)^2)",
+            DriveParam::TempRefC => "degC",
+            DriveParam::RsTempCoeff => "1/K",
+        }
+    }
+
+    /// One line on what the parameter is (ASCII, for file comments and Python docs).
+    pub const fn doc(self) -> &'static str {
+        match self {
+            DriveParam::Poles => "number of poles (not pole pairs)",
+            DriveParam::Rs => "stator phase resistance",
+            DriveParam::IMax => "peak current limit",
+            DriveParam::Vdc => "largest DC-link voltage the table is made for",
+            DriveParam::RpmMax => "maximum mechanical speed",
+            DriveParam::CStr => "stray-loss coefficient, P_str = c_str w^2 i^2 (eq. 8)",
+            DriveParam::ModulationLimit => {
+                "modulation limit, Vmax = modulation_limit Vdc/sqrt(3) (1 SVPWM, at most 2 sqrt(3)/pi)"
+            }
+            DriveParam::VoltageReserve => {
+                "fraction of Vmax left to the current controller, 0 <= r < 0.5"
+            }
+            DriveParam::TempRefC => "temperature rs (and a constant motor's psi_m) is given at",
+            DriveParam::RsTempCoeff => {
+                "rs(T) = rs (1 + rs_temp_coeff (T_winding - temp_ref_c)); copper 0.00393"
+            }
+        }
+    }
+
+    /// What values it accepts.
+    pub const fn rule(self) -> Rule {
+        match self {
+            DriveParam::Poles => Rule::EvenCount,
+            DriveParam::CStr => Rule::NonNegative,
+            DriveParam::ModulationLimit => rule::MODULATION_RULE,
+            DriveParam::VoltageReserve => rule::RESERVE_RULE,
+            DriveParam::TempRefC => rule::TEMP_REF_RULE,
+            DriveParam::RsTempCoeff => rule::RS_COEFF_RULE,
+            DriveParam::Rs | DriveParam::IMax | DriveParam::Vdc | DriveParam::RpmMax => {
+                Rule::Positive
+            }
+        }
+    }
+
+    /// The value taken when a file or a constructor leaves it out (`None`: required).
+    ///
+    /// `c_str` defaults to 0 for both kinds: the stray loss of eq. 8 is a refinement few
+    /// data sheets give, and a missing term is "not modelled", not an error.
+    pub const fn default(self) -> Option<f64> {
+        match self {
+            DriveParam::CStr => Some(0.0),
+            DriveParam::ModulationLimit => Some(1.0),
+            DriveParam::VoltageReserve => Some(0.0),
+            DriveParam::TempRefC => Some(DEFAULT_TEMP_REF_C),
+            DriveParam::RsTempCoeff => Some(COPPER_RS_TEMP_COEFF),
+            DriveParam::Poles
+            | DriveParam::Rs
+            | DriveParam::IMax
+            | DriveParam::Vdc
+            | DriveParam::RpmMax => None,
+        }
+    }
+}
 
 vocabulary! {
     /// Which steady-state voltage the voltage limit (eq. 10) uses.
@@ -75,6 +180,48 @@ impl DriveParams {
         temp_ref_c: DEFAULT_TEMP_REF_C,
         rs_temp_coeff: COPPER_RS_TEMP_COEFF,
     };
+
+    /// The value of `param` (`poles` as a float).
+    pub fn get(&self, param: DriveParam) -> f64 {
+        match param {
+            DriveParam::Poles => f64::from(self.poles),
+            DriveParam::Rs => self.rs,
+            DriveParam::IMax => self.i_max,
+            DriveParam::Vdc => self.vdc,
+            DriveParam::RpmMax => self.rpm_max,
+            DriveParam::CStr => self.c_str,
+            DriveParam::ModulationLimit => self.modulation_limit,
+            DriveParam::VoltageReserve => self.voltage_reserve,
+            DriveParam::TempRefC => self.temp_ref_c,
+            DriveParam::RsTempCoeff => self.rs_temp_coeff,
+        }
+    }
+
+    /// Set `param` to `value`, stored as given (validation is each kind's constructor's);
+    /// `poles` takes whole numbers in `0 ..= u32::MAX`. Returns `false` (and changes nothing)
+    /// for a `poles` value that is not such a whole number.
+    pub fn set(&mut self, param: DriveParam, value: f64) -> bool {
+        let slot = match param {
+            DriveParam::Poles => {
+                let whole = value >= 0.0 && value <= f64::from(u32::MAX) && value % 1.0 == 0.0;
+                if whole {
+                    self.poles = value as u32;
+                }
+                return whole;
+            }
+            DriveParam::Rs => &mut self.rs,
+            DriveParam::IMax => &mut self.i_max,
+            DriveParam::Vdc => &mut self.vdc,
+            DriveParam::RpmMax => &mut self.rpm_max,
+            DriveParam::CStr => &mut self.c_str,
+            DriveParam::ModulationLimit => &mut self.modulation_limit,
+            DriveParam::VoltageReserve => &mut self.voltage_reserve,
+            DriveParam::TempRefC => &mut self.temp_ref_c,
+            DriveParam::RsTempCoeff => &mut self.rs_temp_coeff,
+        };
+        *slot = value;
+        true
+    }
 
     /// Electrical speed ω (rad/s) at `speed_rpm` (see [`crate::conventions`]).
     pub fn omega(&self, speed_rpm: f64) -> f64 {

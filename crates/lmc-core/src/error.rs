@@ -267,7 +267,7 @@ pub enum FluxMapError {
         /// The value given.
         value: f64,
         /// What it accepts.
-        rule: crate::params::Rule,
+        rule: crate::rule::Rule,
     },
     /// A required parameter is not given.
     MissingParameter {
@@ -343,14 +343,14 @@ impl fmt::Display for FluxMapError {
 }
 
 /// A parameter rule in words.
-fn rule_text(rule: crate::params::Rule) -> &'static str {
+fn rule_text(rule: crate::rule::Rule) -> &'static str {
     match rule {
-        crate::params::Rule::EvenCount => "an even whole number >= 2",
-        crate::params::Rule::NonNegative => "finite and >= 0",
-        crate::params::Rule::Range { .. } | crate::params::Rule::HalfOpen { .. } => {
+        crate::rule::Rule::EvenCount => "an even whole number >= 2",
+        crate::rule::Rule::NonNegative => "finite and >= 0",
+        crate::rule::Rule::Range { .. } | crate::rule::Rule::HalfOpen { .. } => {
             "finite and within its range"
         }
-        crate::params::Rule::Positive => "finite and > 0",
+        crate::rule::Rule::Positive => "finite and > 0",
     }
 }
 

@@ -17,14 +17,15 @@
 //! | **shared vocabulary** | | |
 //! | [`conventions`] | units, speeds, voltage limit — stated once | §2.2, eq. 10 |
 //! | [`vocabulary`](mod@vocabulary) | one definition per name list (TOML keys, CSV columns, CLI values) | — |
-//! | [`params`] | the constant-parameter motor's parameter table ([`Param`]) and [`VoltageModel`] | Tables 1–2 |
-//! | [`drive`] | the drive constants both kinds share ([`DriveParams`]) | Table 1 |
-//! | [`temperature`] | ψm and rs against magnet and winding temperature; the [`AtTemperature`] seam | — |
+//! | [`rule`] | what values a parameter accepts ([`rule::Rule`]), the rules keys share | — |
+//! | [`drive`] | the drive constants both kinds share ([`DriveParams`]), their parameter table ([`DriveParam`]), [`VoltageModel`] | Table 1 |
+//! | [`params`] | the constant-parameter motor's own parameter table ([`Param`]) | Tables 1–2 |
+//! | [`temperature`] | ψm(θm) and the one rs(θw) rule against magnet and winding temperature | — |
 //! | [`error`] | the typed errors of parameters, solvers, tables, maps | — |
 //! | [`numeric`] | bracketed Newton, golden section, bisection to an edge | — |
 //! | `interp` | the f32 cell and linear interpolation every table shares | — |
 //! | **the seam** | | |
-//! | [`model`] | [`MachineModel`]: drive constants, physics and solvers, for every kind | — |
+//! | [`model`] | [`MachineModel`]: drive constants, physics and solvers, for every kind; [`AtTemperature`] beside it | — |
 //! | [`operating_point`] | what every solver returns: operating and envelope points, the input check, `finish` | §3 |
 //! | **constant parameters** ([`constant`]) | | |
 //! | [`constant::machine`] | flux linkage, torque, the torque curve (generic f32/f64) | eqs. 1–5 |
@@ -65,6 +66,7 @@ pub mod model;
 pub mod numeric;
 pub mod operating_point;
 pub mod params;
+pub mod rule;
 pub mod table;
 pub mod temperature;
 pub mod thermal;
@@ -74,10 +76,10 @@ pub use constant::loss::LossCoefficients;
 pub use constant::machine::Machine;
 pub use constant::motor::Motor;
 pub use constant::solver::{max_torque, optimal_current};
-pub use drive::{DriveParams, VoltageModel};
+pub use drive::{DriveParam, DriveParams, VoltageModel};
 pub use error::{FluxMapError, ParamError, SolveError, TableError};
-pub use model::MachineModel;
+pub use model::{AtTemperature, MachineModel};
 pub use operating_point::{ActiveConstraint, LossBreakdown, OperatingPoint};
 pub use params::{MotorParams, Param};
 pub use table::{Command, Flags, Table, TableHeader, TableLayout};
-pub use temperature::{AtTemperature, TemperatureError, Temperatures};
+pub use temperature::{TemperatureError, Temperatures};

@@ -13,6 +13,7 @@ use crate::drive::DriveParams;
 use crate::error::SolveError;
 use crate::operating_point::LossBreakdown;
 use crate::operating_point::{ACTIVE_TOLERANCE, ActiveConstraint, EnvelopePoint, OperatingPoint};
+use crate::temperature::{TemperatureError, Temperatures};
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
 use num_traits::Float;
 
@@ -137,6 +138,26 @@ pub fn finish<M: MachineModel + ?Sized>(
         constraint: ActiveConstraint::from_limits(v_on, i_on),
         derated,
     }
+}
+
+/// A machine whose model depends on temperature: at given magnet and winding temperatures
+/// it is another [`MachineModel`] (of the same kind) — the seam beside [`MachineModel`] that
+/// makes every solver, envelope and table work at any temperature ([`crate::temperature`]).
+///
+/// Implemented by the constant-parameter [`crate::Motor`] here and by `lmc_io::AnyMotor` (either
+/// kind; a flux map's interpolated maps need the heap) in the std layer.
+pub trait AtTemperature {
+    /// The machine at fixed temperatures.
+    type Model: MachineModel;
+    /// Why a temperature was refused (at least a [`TemperatureError`]).
+    type Error: From<TemperatureError>;
+
+    /// The magnet temperatures (°C) the model covers: its maps' range, or where a linear
+    /// coefficient stays physical ([`crate::temperature::linear_range_c`]).
+    fn magnet_range_c(&self) -> (f64, f64);
+
+    /// The machine at `t`; an error for a temperature it does not cover.
+    fn at_temperature(&self, t: Temperatures) -> Result<Self::Model, Self::Error>;
 }
 
 #[cfg(test)]

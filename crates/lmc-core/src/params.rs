@@ -1,7 +1,8 @@
-//! The motor's parameters — the one table of their names, units, meanings and rules —
+//! The constant-parameter motor's parameters — the one table of their names, units, meanings
+//! and rules: its own keys here, the keys both kinds share in [`crate::drive::DriveParam`] —
 //! and the raw [`MotorParams`] (validated into a [`crate::Motor`]). TOML files, error
 //! messages, the Python constructor, getters and stubs all read this table.
-use crate::drive::DriveParams;
+use crate::drive::{DriveParam, DriveParams};
 use crate::vocabulary;
 
 vocabulary! {
@@ -43,149 +44,85 @@ vocabulary! {
     }
 }
 
-/// What values a parameter accepts.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Rule {
-    /// Finite and > 0.
-    Positive,
-    /// Finite and ≥ 0.
-    NonNegative,
-    /// An even whole number ≥ 2.
-    EvenCount,
-    /// Finite, within `[min, max]`.
-    Range {
-        /// Smallest accepted value.
-        min: f64,
-        /// Largest accepted value.
-        max: f64,
-    },
-    /// Finite, within `[min, max)`.
-    HalfOpen {
-        /// Smallest accepted value.
-        min: f64,
-        /// The bound it must stay below.
-        max: f64,
-    },
-}
-
-impl Rule {
-    /// Whether `value` meets the rule.
-    pub fn admits(self, value: f64) -> bool {
-        value.is_finite()
-            && match self {
-                Rule::Positive => value > 0.0,
-                Rule::NonNegative => value >= 0.0,
-                Rule::EvenCount => value >= 2.0 && value % 2.0 == 0.0,
-                Rule::Range { min, max } => (min..=max).contains(&value),
-                Rule::HalfOpen { min, max } => (min..max).contains(&value),
-            }
-    }
-}
-
-/// What `modulation_limit` accepts: `0.1 ..= 2√3/π` (six-step).
-pub const MODULATION_RULE: Rule = Rule::Range {
-    min: 0.1,
-    max: crate::drive::SIX_STEP_MODULATION,
+pub use crate::rule::{
+    GAMMA_RANGE, GAMMA_RULE, MODULATION_RULE, PSI_M_COEFF_RULE, RESERVE_RULE, RS_COEFF_RULE, Rule,
+    TEMP_REF_RULE,
 };
-
-/// What `voltage_reserve` accepts: `0 ≤ r < 0.5`.
-pub const RESERVE_RULE: Rule = Rule::HalfOpen { min: 0.0, max: 0.5 };
-
-/// What `temp_ref_c` accepts (°C).
-pub const TEMP_REF_RULE: Rule = Rule::Range {
-    min: -60.0,
-    max: 250.0,
-};
-/// What `psi_m_temp_coeff` accepts (1/K; NdFeB −0.0009 … −0.0012, ferrite about −0.002).
-pub const PSI_M_COEFF_RULE: Rule = Rule::Range {
-    min: -0.005,
-    max: 0.005,
-};
-/// What `rs_temp_coeff` accepts (1/K; copper 0.00393, aluminium 0.0040).
-pub const RS_COEFF_RULE: Rule = Rule::Range {
-    min: 0.0,
-    max: 0.01,
-};
-
-/// Accepted range of the iron-loss exponent γ (Steinmetz-type exponents lie in 1–2).
-pub const GAMMA_RANGE: (f64, f64) = (0.5, 3.0);
 
 impl Param {
+    /// The drive parameter this key is, if it is one of the keys both kinds share (its unit,
+    /// doc, rule and default are then [`DriveParam`]'s).
+    pub const fn drive(self) -> Option<DriveParam> {
+        Some(match self {
+            Param::Rs => DriveParam::Rs,
+            Param::Poles => DriveParam::Poles,
+            Param::IMax => DriveParam::IMax,
+            Param::Vdc => DriveParam::Vdc,
+            Param::CStr => DriveParam::CStr,
+            Param::RpmMax => DriveParam::RpmMax,
+            Param::ModulationLimit => DriveParam::ModulationLimit,
+            Param::VoltageReserve => DriveParam::VoltageReserve,
+            Param::TempRefC => DriveParam::TempRefC,
+            Param::RsTempCoeff => DriveParam::RsTempCoeff,
+            Param::Ld | Param::Lq | Param::PsiM | Param::CFe | Param::Gamma => return None,
+            Param::PsiMTempCoeff => return None,
+        })
+    }
+
     /// The SI unit, for messages and file comments (empty for pure numbers).
     pub const fn unit(self) -> &'static str {
-        match self {
-            Param::Ld | Param::Lq => "H",
-            Param::Rs => "ohm",
-            Param::PsiM => "Wb",
-            Param::Poles | Param::Gamma | Param::ModulationLimit | Param::VoltageReserve => "",
-            Param::TempRefC => "degC",
-            Param::PsiMTempCoeff | Param::RsTempCoeff => "1/K",
-            Param::IMax => "A",
-            Param::Vdc => "V",
-            Param::CFe => "W/(Wb^2 (rad/s)^gamma)",
-            Param::CStr => "W/(A^2 (rad/s)^2)",
-            Param::RpmMax => "rpm",
+        match self.drive() {
+            Some(d) => d.unit(),
+            None => match self {
+                Param::Ld | Param::Lq => "H",
+                Param::PsiM => "Wb",
+                Param::PsiMTempCoeff => "1/K",
+                Param::CFe => "W/(Wb^2 (rad/s)^gamma)",
+                _ => "",
+            },
         }
     }
 
     /// One line on what the parameter is (ASCII, for file comments and Python docs).
     pub const fn doc(self) -> &'static str {
-        match self {
-            Param::Ld => "d-axis inductance",
-            Param::Lq => "q-axis inductance",
-            Param::Rs => "stator phase resistance",
-            Param::PsiM => "magnet flux linkage (peak)",
-            Param::Poles => "number of poles (not pole pairs)",
-            Param::IMax => "peak current limit",
-            Param::Vdc => "largest DC-link voltage the table is made for",
-            Param::CFe => "iron-loss coefficient, P_fe = c_fe w^gamma (ld^2 + lq^2) (eq. 7)",
-            Param::CStr => "stray-loss coefficient, P_str = c_str w^2 i^2 (eq. 8)",
-            Param::Gamma => "iron-loss speed exponent (eq. 7)",
-            Param::RpmMax => "maximum mechanical speed",
-            Param::ModulationLimit => {
-                "modulation limit, Vmax = modulation_limit Vdc/sqrt(3) (1 SVPWM, at most 2 sqrt(3)/pi)"
-            }
-            Param::VoltageReserve => {
-                "fraction of Vmax left to the current controller, 0 <= r < 0.5"
-            }
-            Param::TempRefC => "temperature psi_m and rs are given at",
-            Param::PsiMTempCoeff => {
-                "psi_m(T) = psi_m (1 + psi_m_temp_coeff (T_magnet - temp_ref_c)); NdFeB about -0.001"
-            }
-            Param::RsTempCoeff => {
-                "rs(T) = rs (1 + rs_temp_coeff (T_winding - temp_ref_c)); copper 0.00393"
-            }
+        match self.drive() {
+            Some(d) => d.doc(),
+            None => match self {
+                Param::Ld => "d-axis inductance",
+                Param::Lq => "q-axis inductance",
+                Param::PsiM => "magnet flux linkage (peak)",
+                Param::CFe => "iron-loss coefficient, P_fe = c_fe w^gamma (ld^2 + lq^2) (eq. 7)",
+                Param::Gamma => "iron-loss speed exponent (eq. 7)",
+                Param::PsiMTempCoeff => {
+                    "psi_m(T) = psi_m (1 + psi_m_temp_coeff (T_magnet - temp_ref_c)); NdFeB about -0.001"
+                }
+                _ => "", // a drive key: answered above
+            },
         }
     }
 
     /// What values it accepts.
     pub const fn rule(self) -> Rule {
-        match self {
-            Param::CFe | Param::CStr => Rule::NonNegative,
-            Param::Poles => Rule::EvenCount,
-            Param::Gamma => Rule::Range {
-                min: GAMMA_RANGE.0,
-                max: GAMMA_RANGE.1,
+        match self.drive() {
+            Some(d) => d.rule(),
+            None => match self {
+                Param::CFe => Rule::NonNegative,
+                Param::Gamma => GAMMA_RULE,
+                Param::PsiMTempCoeff => PSI_M_COEFF_RULE,
+                _ => Rule::Positive,
             },
-            Param::ModulationLimit => MODULATION_RULE,
-            Param::VoltageReserve => RESERVE_RULE,
-            Param::TempRefC => TEMP_REF_RULE,
-            Param::PsiMTempCoeff => PSI_M_COEFF_RULE,
-            Param::RsTempCoeff => RS_COEFF_RULE,
-            _ => Rule::Positive,
         }
     }
 
     /// The value taken when a file or a constructor leaves the parameter out (`None`:
     /// required).
     pub const fn default(self) -> Option<f64> {
-        match self {
-            Param::ModulationLimit => Some(1.0),
-            Param::VoltageReserve => Some(0.0),
-            Param::TempRefC => Some(crate::drive::DEFAULT_TEMP_REF_C),
-            Param::PsiMTempCoeff => Some(0.0),
-            Param::RsTempCoeff => Some(crate::drive::COPPER_RS_TEMP_COEFF),
-            _ => None,
+        match self.drive() {
+            Some(d) => d.default(),
+            None => match self {
+                Param::PsiMTempCoeff => Some(0.0),
+                _ => None,
+            },
         }
     }
 
@@ -242,23 +179,15 @@ impl MotorParams {
 
     /// The value of `param` (`poles` as a float).
     pub fn get(&self, param: Param) -> f64 {
-        match param {
-            Param::Ld => self.ld,
-            Param::Lq => self.lq,
-            Param::PsiM => self.psi_m,
-            Param::CFe => self.c_fe,
-            Param::Gamma => self.gamma,
-            Param::Rs => self.drive.rs,
-            Param::Poles => f64::from(self.drive.poles),
-            Param::IMax => self.drive.i_max,
-            Param::Vdc => self.drive.vdc,
-            Param::CStr => self.drive.c_str,
-            Param::RpmMax => self.drive.rpm_max,
-            Param::ModulationLimit => self.drive.modulation_limit,
-            Param::VoltageReserve => self.drive.voltage_reserve,
-            Param::TempRefC => self.drive.temp_ref_c,
-            Param::PsiMTempCoeff => self.psi_m_temp_coeff,
-            Param::RsTempCoeff => self.drive.rs_temp_coeff,
+        match (param, param.drive()) {
+            (_, Some(d)) => self.drive.get(d),
+            (Param::Ld, _) => self.ld,
+            (Param::Lq, _) => self.lq,
+            (Param::PsiM, _) => self.psi_m,
+            (Param::CFe, _) => self.c_fe,
+            (Param::Gamma, _) => self.gamma,
+            (Param::PsiMTempCoeff, _) => self.psi_m_temp_coeff,
+            (_, None) => f64::NAN, // every other key is a drive key
         }
     }
 
@@ -266,29 +195,15 @@ impl MotorParams {
     /// stored as given (validation is [`crate::Motor::new`]'s). Returns `false` (and
     /// changes nothing) for a `poles` value that is not such a whole number.
     pub fn set(&mut self, param: Param, value: f64) -> bool {
-        let slot = match param {
-            Param::Ld => &mut self.ld,
-            Param::Lq => &mut self.lq,
-            Param::Rs => &mut self.drive.rs,
-            Param::PsiM => &mut self.psi_m,
-            Param::Poles => {
-                let whole = value >= 0.0 && value <= f64::from(u32::MAX) && value % 1.0 == 0.0;
-                if whole {
-                    self.drive.poles = value as u32;
-                }
-                return whole;
-            }
-            Param::IMax => &mut self.drive.i_max,
-            Param::Vdc => &mut self.drive.vdc,
-            Param::CFe => &mut self.c_fe,
-            Param::CStr => &mut self.drive.c_str,
-            Param::Gamma => &mut self.gamma,
-            Param::RpmMax => &mut self.drive.rpm_max,
-            Param::ModulationLimit => &mut self.drive.modulation_limit,
-            Param::VoltageReserve => &mut self.drive.voltage_reserve,
-            Param::TempRefC => &mut self.drive.temp_ref_c,
-            Param::PsiMTempCoeff => &mut self.psi_m_temp_coeff,
-            Param::RsTempCoeff => &mut self.drive.rs_temp_coeff,
+        let slot = match (param, param.drive()) {
+            (_, Some(d)) => return self.drive.set(d, value),
+            (Param::Ld, _) => &mut self.ld,
+            (Param::Lq, _) => &mut self.lq,
+            (Param::PsiM, _) => &mut self.psi_m,
+            (Param::CFe, _) => &mut self.c_fe,
+            (Param::Gamma, _) => &mut self.gamma,
+            (Param::PsiMTempCoeff, _) => &mut self.psi_m_temp_coeff,
+            (_, None) => return false, // every other key is a drive key
         };
         *slot = value;
         true

@@ -8,12 +8,16 @@
 //!   linearly in temperature between the two that bracket it (fluxes and loss columns); `rs`
 //!   as above.
 //!
-//! [`AtTemperature`] is the seam: a machine at given temperatures is again a
-//! [`crate::MachineModel`], so every solver, envelope, efficiency map and certificate works at
-//! any temperature.
+//! [`crate::model::AtTemperature`] (beside [`crate::MachineModel`]) is the seam: a machine at
+//! given temperatures is again a [`crate::MachineModel`], so every solver, envelope,
+//! efficiency map and certificate works at any temperature. The winding rule is written once,
+//! [`drive_at_winding`].
+use crate::drive::DriveParams;
 use core::fmt;
 
 pub use crate::drive::{COPPER_RS_TEMP_COEFF, DEFAULT_TEMP_REF_C};
+#[doc(no_inline)]
+pub use crate::model::AtTemperature;
 
 /// Temperatures a model accepts at all (°C): beyond them no magnet or winding survives.
 pub const PHYSICAL_RANGE_C: (f64, f64) = (-60.0, 250.0);
@@ -141,21 +145,14 @@ pub fn linear_range_c(coeff: f64, temp_ref_c: f64) -> (f64, f64) {
     }
 }
 
-/// A machine whose model depends on temperature: at given magnet and winding temperatures
-/// it is another [`crate::MachineModel`] (of the same kind).
-///
-/// Implemented by the constant-parameter [`crate::Motor`] here and by `lmc_io::AnyMotor` (either
-/// kind; a flux map's interpolated maps need the heap) in the std layer.
-pub trait AtTemperature {
-    /// The machine at fixed temperatures.
-    type Model: crate::MachineModel;
-    /// Why a temperature was refused (at least a [`TemperatureError`]).
-    type Error: From<TemperatureError>;
-
-    /// The magnet temperatures (°C) the model covers: its maps' range, or where a linear
-    /// coefficient stays physical ([`linear_range_c`]).
-    fn magnet_range_c(&self) -> (f64, f64);
-
-    /// The machine at `t`; an error for a temperature it does not cover.
-    fn at_temperature(&self, t: Temperatures) -> Result<Self::Model, Self::Error>;
+/// The drive at winding temperature `winding_c` (°C): `rs(θw) = rs·(1 + rs_temp_coeff·(θw −
+/// temp_ref_c))`, everything else unchanged — the one winding rule of both machine kinds. An
+/// error for a temperature outside [`linear_range_c`] of the coefficient.
+pub fn drive_at_winding(d: &DriveParams, winding_c: f64) -> Result<DriveParams, TemperatureError> {
+    let range = linear_range_c(d.rs_temp_coeff, d.temp_ref_c);
+    let winding = check(Which::Winding, winding_c, range)?;
+    Ok(DriveParams {
+        rs: d.rs * linear_factor(d.rs_temp_coeff, winding, d.temp_ref_c),
+        ..*d
+    })
 }

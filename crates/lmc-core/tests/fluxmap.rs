@@ -2,49 +2,19 @@
 //! cross-saturation built from a co-energy (so reciprocal), sampled on a grid; the paper's
 //! constant-parameter motor sampled as a map.
 use lmc_core::DriveParams;
-use lmc_core::fluxmap::map::FluxMap;
 use lmc_core::fluxmap::motor::FluxMapMotor;
-use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
+use lmc_core::fluxmap::params::FluxMapParams;
 use lmc_core::fluxmap::solver::{max_torque, mtpa, optimal_current};
-use lmc_core::{MachineModel, Motor, MotorParams, VoltageModel, optimal_current as paper_optimum};
+use lmc_core::{MachineModel, Motor, MotorParams, optimal_current as paper_optimum};
+use lmc_testkit::saturated::OwnedFluxMap;
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
-/// The analytic machine: co-energy
-/// `W' = ψm·id + ½Ld·id² − (α/3)Ld·id³/I0 + ½Lq·iq² − (β/4)Lq·iq⁴/I0² − (κ/2)(Ld/I0)·id·iq²`,
-/// `ψd = ∂W'/∂id`, `ψq = ∂W'/∂iq`.
-#[derive(Clone, Copy)]
-struct Analytic {
-    psi_m: f64,
-    ld: f64,
-    lq: f64,
-    i0: f64,
-    alpha: f64,
-    beta: f64,
-    kappa: f64,
-}
+/// The analytic machine of the test kit ([`lmc_testkit::saturated`]): a co-energy with self-
+/// and cross-saturation, `ψd = ∂W'/∂id`, `ψq = ∂W'/∂iq`; [`Analytic::MILD`] on the paper
+/// motor's ψm, Ld, Lq.
+use lmc_testkit::saturated::{self, Saturated as Analytic};
 
-const SAT: Analytic = Analytic {
-    psi_m: 0.074,
-    ld: 375e-6,
-    lq: 835e-6,
-    i0: 400.0,
-    alpha: 0.15,
-    beta: 0.2,
-    kappa: 0.3,
-};
-
-impl Analytic {
-    fn flux(&self, id: f64, iq: f64) -> (f64, f64) {
-        let a = self;
-        let psi_d = a.psi_m + a.ld * id
-            - a.alpha * a.ld * id * id / a.i0
-            - 0.5 * a.kappa * a.ld / a.i0 * iq * iq;
-        let psi_q = a.lq * iq
-            - a.beta * a.lq * iq.powi(3) / (a.i0 * a.i0)
-            - a.kappa * a.ld / a.i0 * id * iq;
-        (psi_d, psi_q)
-    }
-}
+const SAT: Analytic = Analytic::MILD;
 
 const POLES: u32 = 6;
 const RS: f64 = 9.5e-3;
@@ -52,69 +22,20 @@ const C_FE: f64 = 1.5;
 const GAMMA: f64 = 1.6;
 const C_STR: f64 = 3e-8;
 
+/// The kit's drive (the paper's constants at `i_max`, eq. 7 iron loss c_fe 1.5, γ 1.6): the
+/// constants [`Truth`] writes out again.
 fn params(i_max: f64) -> FluxMapParams {
-    FluxMapParams {
-        iron: IronLoss::Steinmetz {
-            c_fe: C_FE,
-            gamma: GAMMA,
-        },
-        drive: DriveParams {
-            temp_ref_c: lmc_core::drive::DEFAULT_TEMP_REF_C,
-            rs_temp_coeff: lmc_core::drive::COPPER_RS_TEMP_COEFF,
-            poles: POLES,
-            rs: RS,
-            i_max,
-            vdc: 240.0,
-            rpm_max: 11_000.0,
-            c_str: C_STR,
-            voltage_model: VoltageModel::NoOhmicDrop,
-            modulation_limit: 1.0,
-            voltage_reserve: 0.0,
-        },
-    }
+    saturated::params(i_max)
 }
 
-struct Grid {
-    id: Vec<f64>,
-    iq: Vec<f64>,
-    psi_d: Vec<f64>,
-    psi_q: Vec<f64>,
-}
-
-fn sample(flux: impl Fn(f64, f64) -> (f64, f64), n_id: usize, n_iq: usize, i_max: f64) -> Grid {
-    let id: Vec<f64> = (0..n_id)
-        .map(|k| -i_max + i_max * k as f64 / (n_id - 1) as f64)
-        .collect();
-    let iq: Vec<f64> = (0..n_iq)
-        .map(|k| -i_max + 2.0 * i_max * k as f64 / (n_iq - 1) as f64)
-        .collect();
-    let (mut psi_d, mut psi_q) = (Vec::new(), Vec::new());
-    for &q in &iq {
-        for &d in &id {
-            let (a, b) = flux(d, q);
-            psi_d.push(a);
-            psi_q.push(b);
-        }
-    }
-    Grid {
-        id,
-        iq,
-        psi_d,
-        psi_q,
-    }
-}
-
-impl Grid {
-    fn map(&self) -> FluxMap<'_> {
-        FluxMap::new(
-            &self.id,
-            &self.iq,
-            &self.psi_d,
-            &self.psi_q,
-            [&[], &[], &[]],
-        )
-        .unwrap()
-    }
+/// `flux` on `n_id × n_iq` nodes over the half disc of `i_max`.
+fn sample(
+    flux: impl Fn(f64, f64) -> (f64, f64),
+    n_id: usize,
+    n_iq: usize,
+    i_max: f64,
+) -> OwnedFluxMap {
+    saturated::sample(flux, &saturated::Grid::half_disc(i_max, n_id, n_iq))
 }
 
 /// The truth of the analytic machine: torque, voltage and loss in closed form, and the
@@ -220,20 +141,24 @@ fn interpolation_error_on_held_out_nodes_of_a_fine_map() {
     let i_max = 400.0;
     let fine = sample(|d, q| SAT.flux(d, q), 49, 49, i_max);
     let coarse = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
-    let map = coarse.map();
+    let map = coarse.map().unwrap();
     let motor = FluxMapMotor::new(map, params(i_max)).unwrap();
     let truth = Truth { a: SAT, i_max };
     let psi_scale = SAT.psi_m.max(SAT.lq * i_max);
     let t_peak = 0.75 * 6.0 * SAT.psi_m * i_max;
     let (mut worst_psi, mut worst_t) = (0.0f64, 0.0f64);
-    for (j, &q) in fine.iq.iter().enumerate() {
-        for (i, &d) in fine.id.iter().enumerate() {
+    for (j, &q) in fine.iq_a.iter().enumerate() {
+        for (i, &d) in fine.id_a.iter().enumerate() {
             if i % 2 == 0 && j % 2 == 0 {
                 continue; // a node of the coarse map
             }
             let (pd, pq) = motor.flux_wb(d, q);
-            let k = j * fine.id.len() + i;
-            worst_psi = worst_psi.max((pd - fine.psi_d[k]).abs().max((pq - fine.psi_q[k]).abs()));
+            let k = j * fine.id_a.len() + i;
+            worst_psi = worst_psi.max(
+                (pd - fine.psi_d_wb[k])
+                    .abs()
+                    .max((pq - fine.psi_q_wb[k]).abs()),
+            );
             worst_t = worst_t.max((motor.torque_nm(d, q) - truth.torque(d, q)).abs());
         }
     }
@@ -255,7 +180,7 @@ fn a_constant_parameter_motor_sampled_as_a_map_gives_todays_optimum() {
     let p = *paper.params();
     let m = paper.machine();
     let grid = sample(|d, q| (m.flux_d(d), m.flux_q(q)), 9, 17, p.drive.i_max);
-    let motor = FluxMapMotor::new(grid.map(), params(p.drive.i_max)).unwrap();
+    let motor = FluxMapMotor::new(grid.map().unwrap(), params(p.drive.i_max)).unwrap();
     let mut rng = StdRng::seed_from_u64(13);
     let mut worst = 0.0f64;
     for _ in 0..200 {
@@ -290,7 +215,7 @@ fn a_constant_parameter_motor_sampled_as_a_map_gives_todays_optimum() {
 fn saturated_machine_on_a_25x25_map_meets_the_accuracy_targets() {
     let i_max = 400.0;
     let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
-    let motor = FluxMapMotor::new(grid.map(), params(i_max)).unwrap();
+    let motor = FluxMapMotor::new(grid.map().unwrap(), params(i_max)).unwrap();
     let truth = Truth { a: SAT, i_max };
     let mut rng = StdRng::seed_from_u64(7);
     let (mut excess, mut worst_t, mut worst_v, mut n) = (Vec::new(), 0.0f64, f64::NEG_INFINITY, 0);
@@ -331,7 +256,7 @@ fn saturated_machine_on_a_25x25_map_meets_the_accuracy_targets() {
 #[test]
 fn beyond_the_envelope_a_map_motor_derates_with_the_same_sign() {
     let grid = sample(|d, q| SAT.flux(d, q), 25, 25, 400.0);
-    let motor = FluxMapMotor::new(grid.map(), params(400.0)).unwrap();
+    let motor = FluxMapMotor::new(grid.map().unwrap(), params(400.0)).unwrap();
     for (t, rpm) in [(1e4, 3000.0), (-1e4, 3000.0), (1e4, -6000.0)] {
         let op = optimal_current(&motor, t, rpm, 240.0).unwrap();
         let env = max_torque(&motor, rpm, 240.0).unwrap();
@@ -350,7 +275,7 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
     use lmc_core::table::fluxmap::{FluxTable, FluxTableLayout};
     let i_max = 400.0;
     let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
-    let motor = FluxMapMotor::new(grid.map(), params(i_max)).unwrap();
+    let motor = FluxMapMotor::new(grid.map().unwrap(), params(i_max)).unwrap();
     let layout = FluxTableLayout::DEFAULT;
     let (header, arrays) = per_tick_arrays(&motor, 11_000.0 / 0.55);
     let table = FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).unwrap();
@@ -455,7 +380,7 @@ fn per_tick_table_of_a_saturated_map_meets_the_accuracy_targets() {
 fn bind_torques_are_where_the_true_interior_optimum_meets_the_voltage_limit() {
     let i_max = 400.0;
     let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
-    let motor = FluxMapMotor::new(grid.map(), params(i_max)).unwrap();
+    let motor = FluxMapMotor::new(grid.map().unwrap(), params(i_max)).unwrap();
     let eq_max = 11_000.0 / 0.55;
     let (header, arrays) = per_tick_arrays(&motor, eq_max);
     let truth = Truth { a: SAT, i_max };
@@ -520,6 +445,7 @@ fn a_family_of_saturated_machines_on_uneven_maps_meets_the_targets() {
             alpha: rng.random_range(0.0..0.25),
             beta: rng.random_range(0.0..0.25),
             kappa: rng.random_range(0.0..0.4),
+            psi_m_temp_coeff: 0.0,
         };
         // Uneven axes: denser towards -Imax in id and towards 0 in iq.
         let id: Vec<f64> = (0..21)
@@ -531,20 +457,7 @@ fn a_family_of_saturated_machines_on_uneven_maps_meets_the_targets() {
                 i_max * u.signum() * u.abs().powf(1.2)
             })
             .collect();
-        let (mut psi_d, mut psi_q) = (Vec::new(), Vec::new());
-        for &q in &iq {
-            for &d in &id {
-                let (x, y) = a.flux(d, q);
-                psi_d.push(x);
-                psi_q.push(y);
-            }
-        }
-        let grid = Grid {
-            id,
-            iq,
-            psi_d,
-            psi_q,
-        };
+        let grid = saturated::sample(|d, q| a.flux(d, q), &saturated::Grid { id_a: id, iq_a: iq });
         // rpm_max below the top speed (ψd at id = −Imax, iq = 0) if there is one.
         let residual = a.flux(-i_max, 0.0).0;
         let per_rpm = std::f64::consts::PI / 30.0 * f64::from(POLES) / 2.0;
@@ -561,7 +474,7 @@ fn a_family_of_saturated_machines_on_uneven_maps_meets_the_targets() {
             },
             ..base
         };
-        let motor = FluxMapMotor::new(grid.map(), p).unwrap();
+        let motor = FluxMapMotor::new(grid.map().unwrap(), p).unwrap();
         let (header, arrays) = per_tick_arrays(&motor, p.drive.rpm_max / MIN_VDC_FRACTION);
         let table = FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).unwrap();
         let truth = Truth { a, i_max };

@@ -29,17 +29,14 @@ impl Owned {
 /// (1 µV of slack for f32 rounding; below 1 V of DC link the ellipse shrinks to the
 /// zero-flux point, which f32 meets only to its flux resolution, 1e-7 Wb).
 fn within_limits(motor: &Motor, id: f32, iq: f32, speed_rpm: f64, vdc: f64) -> bool {
-    let (id, iq) = (f64::from(id), f64::from(iq));
-    let omega = motor.omega(speed_rpm);
-    let slack = if vdc >= 1.0 {
+    let abs_v = if vdc >= 1.0 {
         1e-6
     } else {
-        1e-6 + 1e-7 * omega.abs()
+        1e-6 + 1e-7 * motor.omega(speed_rpm).abs()
     };
-    let vmax = motor.vmax(vdc.max(0.0)) + slack;
-    let p = motor.params();
-    motor.voltage_sq(id, iq, omega).sqrt() <= vmax
-        && id * id + iq * iq <= p.drive.i_max * p.drive.i_max
+    let slack = lmc_testkit::judge::Slack { rel: 0.0, abs_v };
+    let point = (f64::from(id), f64::from(iq));
+    lmc_testkit::judge::within_limits(motor, point, speed_rpm, vdc, slack)
 }
 
 struct Stats {
@@ -113,9 +110,7 @@ fn sweep(motor: &Motor, owned: &Owned, n: usize, seed: u64) -> Stats {
     st
 }
 
-fn pct(v: &[f64], q: f64) -> f64 {
-    v[((v.len() - 1) as f64 * q).round() as usize]
-}
+use lmc_testkit::judge::quantile as pct;
 
 #[test]
 fn default_table_meets_the_accuracy_targets() {

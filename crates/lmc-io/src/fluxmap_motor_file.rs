@@ -144,14 +144,8 @@ impl NamedFluxMapMotor {
     pub fn at_temperature(&self, t: lmc_core::Temperatures) -> Result<Self, Error> {
         use lmc_core::temperature::{self as temp, Which};
         let mut p = self.params();
-        let d = p.drive;
-        let winding = temp::check(
-            Which::Winding,
-            t.winding_c,
-            temp::linear_range_c(d.rs_temp_coeff, d.temp_ref_c),
-        )?;
+        p.drive = temp::drive_at_winding(&p.drive, t.winding_c)?;
         let magnet = temp::check(Which::Magnet, t.magnet_c, self.magnet_range_c())?;
-        p.drive.rs *= temp::linear_factor(d.rs_temp_coeff, winding, d.temp_ref_c);
         let mut hot = match &self.temperature_maps {
             Some(maps) => NamedFluxMapMotor::new(
                 self.name.clone(),

@@ -12,13 +12,15 @@
 //! i_max = 400.0      # A, peak
 //! vdc = 240.0        # V, the largest DC-link voltage the table is made for
 //! c_fe = 2.1e-2      # iron-loss coefficient (eq. 7)
-//! c_str = 3.0e-8     # stray-loss coefficient (eq. 8)
+//! c_str = 3.0e-8     # stray-loss coefficient (eq. 8), optional (default 0)
 //! gamma = 1.5        # iron-loss speed exponent (eq. 7)
 //! rpm_max = 11000.0  # rpm
 //! # voltage_model = "no-ohmic-drop"   # optional: or "with-ohmic-drop"
 //! ```
 //!
-//! Every key but `voltage_model` is required; unknown keys are errors.
+//! Keys with a default in the parameter table (`c_str`, `modulation_limit`, `voltage_reserve`,
+//! the temperature keys) and `voltage_model` are optional; the rest are required; unknown keys
+//! are errors.
 use std::path::{Path, PathBuf};
 
 use lmc_core::{Motor, MotorParams, Param, VoltageModel};

@@ -1,7 +1,6 @@
 //! An image of either kind borrowed in place (`AnyImage::table`, what the C library does)
 //! looks up exactly as the owned table it was written from, and a misaligned one is refused.
 use lmc_core::table::PerTickTable as _;
-use std::path::Path;
 
 use lmc_core::MachineModel;
 use lmc_core::image::{ImageError, parse};
@@ -10,14 +9,11 @@ use lmc_io::{AnyMotor, load_motor_spec};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 fn motors() -> Vec<AnyMotor> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    [
-        "motors/paper-fcev.toml",
-        "data/flux-maps/pm270l8/pm270l8.toml",
+    let paper = lmc_testkit::cli::repo_root().join("motors/paper-fcev.toml");
+    vec![
+        load_motor_spec(&paper).unwrap(),
+        lmc_testkit::pm270l8::any(),
     ]
-    .iter()
-    .map(|p| load_motor_spec(&root.join(p)).unwrap())
-    .collect()
 }
 
 /// `bytes` copied to a 4-byte aligned buffer, starting `offset` bytes in.

@@ -6,15 +6,9 @@ use std::path::Path;
 use lmc_core::image::{FluxImage, ImageError as FluxImageError};
 use lmc_core::table::fluxmap::{FluxTableError, FluxTableLayout};
 use lmc_io::owned::OwnedFluxTable;
-use lmc_io::{AnyMotor, Error, OwnedFluxMap, load_motor_spec, parse_motor_spec};
+use lmc_io::{Error, OwnedFluxMap, parse_motor_spec};
 
-fn pm270l8() -> std::sync::Arc<lmc_io::NamedFluxMapMotor> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8");
-    match load_motor_spec(&dir.join("pm270l8.toml")).unwrap() {
-        AnyMotor::FluxMap(m) => m,
-        AnyMotor::Constant(_) => panic!("a flux-map motor"),
-    }
-}
+use lmc_testkit::pm270l8::motor as pm270l8;
 
 #[test]
 fn flux_image_errors_name_their_values() {

@@ -6,7 +6,7 @@ use lmc_core::MachineModel;
 use lmc_io::{AnyMotor, OwnedFluxMap, load_motor_spec, parse_motor_spec};
 
 fn data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8")
+    lmc_testkit::pm270l8::dir()
 }
 
 fn pm270l8_csv() -> String {

@@ -144,9 +144,9 @@ impl PyMotor {
 
 #[pymethods]
 impl PyMotor {
-    /// Keywords: every name of `lmc.PARAMETERS` (required but `modulation_limit`, default 1,
-    /// and `voltage_reserve`, default 0), `voltage_model` ("no-ohmic-drop" or
-    /// "with-ohmic-drop") and `name` (optional).
+    /// Keywords: every name of `lmc.PARAMETERS` (required but those with a default:
+    /// `c_str` 0, `modulation_limit` 1, `voltage_reserve` 0, the temperature keys),
+    /// `voltage_model` ("no-ohmic-drop" or "with-ohmic-drop") and `name` (optional).
     #[new]
     #[pyo3(signature = (**kwargs))]
     fn new(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {

@@ -10,7 +10,7 @@ import pytest
 import lmc
 
 P = dict(ld=375e-6, lq=835e-6, rs=9.5e-3, psi_m=0.074, poles=6, i_max=400.0, vdc=240.0, c_fe=2.1e-2, c_str=3.0e-8, gamma=1.5, rpm_max=11000.0, modulation_limit=1.0, voltage_reserve=0.0, temp_ref_c=20.0, psi_m_temp_coeff=0.0, rs_temp_coeff=0.00393)
-OPTIONAL = {"modulation_limit", "voltage_reserve", "temp_ref_c", "psi_m_temp_coeff", "rs_temp_coeff"}  # parameters with a default
+OPTIONAL = {"c_str", "modulation_limit", "voltage_reserve", "temp_ref_c", "psi_m_temp_coeff", "rs_temp_coeff"}  # parameters with a default
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 
 

@@ -1,6 +1,7 @@
 //! MCAP logs that Foxglove opens and plots without plugins: JSON messages with a JSON Schema
-//! per channel, log times in nanoseconds of simulated time. The file is written to a
-//! temporary file in the destination folder and renamed when complete.
+//! per channel, log times in nanoseconds of simulated time; a typed [`Record`] per instant,
+//! one record type per channel ([`Channel`]). The file is written to a temporary file in the
+//! destination folder and renamed when complete.
 //!
 //! | topic | fields |
 //! |---|---|
@@ -21,40 +22,82 @@ use tempfile::NamedTempFile;
 
 use crate::Error;
 
-/// The channels, in the order of [`Sample`]'s groups: (topic, fields).
-pub const CHANNELS: [(&str, &[&str]); 8] = [
-    ("/plant/current", &["id_a", "iq_a"]),
-    ("/control/current_ref", &["id_a", "iq_a", "flags"]),
-    ("/control/voltage", &["vd_v", "vq_v", "saturated"]),
-    (
-        "/torque",
-        &[
-            "command_nm",
-            "reference_nm",
-            "electromagnetic_nm",
-            "shaft_nm",
-        ],
-    ),
-    ("/speed", &["rpm"]),
-    ("/dc_link", &["vdc_v", "idc_a", "power_w"]),
-    (
-        "/loss",
-        &[
-            "copper_w",
-            "iron_w",
-            "stray_w",
-            "inverter_w",
-            "model_w",
-            "measured_w",
-        ],
-    ),
-    (
-        "/temperature",
-        &["magnet_c", "winding_c", "housing_c", "magnet_estimate_c"],
-    ),
-];
+/// A logged channel's message: a typed record whose fields are the JSON message's keys.
+pub trait Channel {
+    /// The MCAP topic.
+    const TOPIC: &'static str;
+    /// The field names, in message order.
+    const FIELDS: &'static [&'static str];
+    /// The values, in [`Self::FIELDS`] order.
+    fn values(&self) -> impl Iterator<Item = f64>;
+}
 
-/// One logged instant: the values of every channel, in [`CHANNELS`] order.
+/// Declare the channels: one record type per topic (fields in SI units, named as in the
+/// log), its [`Channel`] impl, and [`Record`] holding one of each.
+macro_rules! channels {
+    ($(
+        $(#[$meta:meta])*
+        $record:ident $field:ident = $topic:literal { $($(#[$fmeta:meta])* $name:ident),+ $(,)? }
+    )+) => {
+        $(
+            $(#[$meta])*
+            #[derive(Clone, Copy, Debug, Default, PartialEq)]
+            pub struct $record {
+                $(
+                    $(#[$fmeta])*
+                    #[doc = concat!("`", stringify!($name), "` (the unit is in the name).")]
+                    pub $name: f64
+                ),+
+            }
+
+            impl Channel for $record {
+                const TOPIC: &'static str = $topic;
+                const FIELDS: &'static [&'static str] = &[$(stringify!($name)),+];
+                fn values(&self) -> impl Iterator<Item = f64> {
+                    [$(self.$name),+].into_iter()
+                }
+            }
+        )+
+
+        /// One logged instant: a record per channel.
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct Record { $(#[doc = $topic] pub $field: $record),+ }
+
+        /// The channels, in log order: (topic, fields).
+        pub const CHANNELS: &[(&str, &[&str])] = &[$(($record::TOPIC, $record::FIELDS)),+];
+
+        impl Record {
+            /// Every channel's values, in [`CHANNELS`] order.
+            fn messages(&self) -> impl Iterator<Item = Vec<f64>> + '_ {
+                [$(self.$field.values().collect::<Vec<f64>>()),+].into_iter()
+            }
+        }
+    };
+}
+
+channels! {
+    /// The plant's measured current (A).
+    PlantCurrent plant_current = "/plant/current" { id_a, iq_a }
+    /// The controller's current reference (A) and the per-tick flags (bits).
+    CurrentRef current_ref = "/control/current_ref" { id_a, iq_a, flags }
+    /// The applied voltage (V) and whether the inverter saturated it (0/1).
+    Voltage voltage = "/control/voltage" { vd_v, vq_v, saturated }
+    /// Torques (N·m): commanded, the reference after derating, electromagnetic, at the shaft.
+    Torque torque = "/torque" { command_nm, reference_nm, electromagnetic_nm, shaft_nm }
+    /// Mechanical speed (rpm).
+    Speed speed = "/speed" { rpm }
+    /// The DC link: voltage (V), current (A), power (W).
+    DcLink dc_link = "/dc_link" { vdc_v, idc_a, power_w }
+    /// Losses (W): the plant's copper, iron, stray and inverter loss, the model's motor total
+    /// and the measured one.
+    Loss loss = "/loss" { copper_w, iron_w, stray_w, inverter_w, model_w, measured_w }
+    /// Temperatures (°C): the plant's magnet, winding, housing and the controller's magnet
+    /// estimate.
+    Temperature temperature = "/temperature" { magnet_c, winding_c, housing_c, magnet_estimate_c }
+}
+
+/// One logged instant, by position (deprecated: use the typed [`Record`]).
+#[deprecated(note = "use the typed `Record`, one field per channel")]
 pub type Sample = [Vec<f64>; 8];
 
 /// An MCAP log being written.
@@ -120,13 +163,14 @@ impl McapLog {
         })
     }
 
-    /// Write one sample at simulated time `t_ns`.
-    pub fn write(&mut self, t_ns: u64, sample: &Sample) -> Result<(), Error> {
+    /// Write one record at simulated time `t_ns` (a message per channel).
+    pub fn write(&mut self, t_ns: u64, record: &Record) -> Result<(), Error> {
         let mut buf = String::with_capacity(160);
-        for ((ch, (_, fields)), values) in self.channels.iter().zip(CHANNELS).zip(sample) {
+        let channels = self.channels.iter().zip(CHANNELS);
+        for ((ch, (_, fields)), values) in channels.zip(record.messages()) {
             buf.clear();
             buf.push('{');
-            for (k, (f, v)) in fields.iter().zip(values).enumerate() {
+            for (k, (f, v)) in fields.iter().zip(&values).enumerate() {
                 if k > 0 {
                     buf.push(',');
                 }

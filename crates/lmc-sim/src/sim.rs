@@ -20,7 +20,7 @@ use crate::Error;
 use crate::control::{CurrentController, References, Strategy, StrategyKind};
 use crate::dclink::DcLink;
 use crate::inverter::Inverter;
-use crate::log::{McapLog, Sample};
+use crate::log::{self, McapLog, Record};
 use crate::plant::{Plant, PlantStep};
 use crate::vehicle::VehicleSim;
 
@@ -267,7 +267,7 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
                 let estimate = thermal.temps.magnet_c + temp.estimate_bias_c;
                 log.write(
                     (t * 1e9).round() as u64,
-                    &st.sample(&tick, &power, &thermal, estimate),
+                    &st.record(&tick, &power, &thermal, estimate),
                 )?;
             }
         }
@@ -480,36 +480,53 @@ impl State {
         }
     }
 
-    /// The logged instant, in the order of [`crate::log::CHANNELS`].
-    fn sample(&self, tick: &Tick, pw: &Power, thermal: &Thermal, estimate_c: f64) -> Sample {
+    /// The logged instant.
+    fn record(&self, tick: &Tick, pw: &Power, thermal: &Thermal, estimate_c: f64) -> Record {
         let refs = &self.refs;
-        let idc = pw.p_dc / self.vdc.max(1e-9);
-        [
-            vec![tick.step.i1.x, tick.step.i1.y],
-            vec![refs.id_a, refs.iq_a, f64::from(refs.flags.bits())],
-            vec![
-                tick.v_apply.x,
-                tick.v_apply.y,
-                f64::from(u8::from(tick.saturated)),
-            ],
-            vec![self.t_cmd, refs.torque_nm, pw.t_em, pw.t_shaft],
-            vec![tick.speed_rpm],
-            vec![self.vdc, idc, pw.p_dc],
-            vec![
-                pw.p_cu,
-                pw.p_fe,
-                pw.p_str,
-                pw.p_inv,
-                pw.p_cu + pw.p_fe + pw.p_str,
-                pw.p_meas,
-            ],
-            vec![
-                thermal.temps.magnet_c,
-                thermal.temps.winding_c,
-                thermal.temps.housing_c,
-                estimate_c,
-            ],
-        ]
+        Record {
+            plant_current: log::PlantCurrent {
+                id_a: tick.step.i1.x,
+                iq_a: tick.step.i1.y,
+            },
+            current_ref: log::CurrentRef {
+                id_a: refs.id_a,
+                iq_a: refs.iq_a,
+                flags: f64::from(refs.flags.bits()),
+            },
+            voltage: log::Voltage {
+                vd_v: tick.v_apply.x,
+                vq_v: tick.v_apply.y,
+                saturated: f64::from(u8::from(tick.saturated)),
+            },
+            torque: log::Torque {
+                command_nm: self.t_cmd,
+                reference_nm: refs.torque_nm,
+                electromagnetic_nm: pw.t_em,
+                shaft_nm: pw.t_shaft,
+            },
+            speed: log::Speed {
+                rpm: tick.speed_rpm,
+            },
+            dc_link: log::DcLink {
+                vdc_v: self.vdc,
+                idc_a: pw.p_dc / self.vdc.max(1e-9),
+                power_w: pw.p_dc,
+            },
+            loss: log::Loss {
+                copper_w: pw.p_cu,
+                iron_w: pw.p_fe,
+                stray_w: pw.p_str,
+                inverter_w: pw.p_inv,
+                model_w: pw.p_cu + pw.p_fe + pw.p_str,
+                measured_w: pw.p_meas,
+            },
+            temperature: log::Temperature {
+                magnet_c: thermal.temps.magnet_c,
+                winding_c: thermal.temps.winding_c,
+                housing_c: thermal.temps.housing_c,
+                magnet_estimate_c: estimate_c,
+            },
+        }
     }
 
     /// Torque error over ticks whose command is reachable (not clipped) and settled (20 ms

@@ -26,8 +26,7 @@ fn vdc_sag_run_prints_a_summary_and_writes_the_log() {
 /// A flux-map motor runs every strategy side by side (the PM270L8 of `data/flux-maps`).
 #[test]
 fn a_flux_map_motor_runs_with_compare() {
-    let pm270l8 = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data/flux-maps/pm270l8/pm270l8.toml");
+    let pm270l8 = lmc_testkit::pm270l8::toml_path();
     let o = sim()
         .args(["vdc-sag", "--compare", "--motor", pm270l8.to_str().unwrap()])
         .output()
@@ -75,23 +74,10 @@ fn bad_inputs_are_errors() {
     );
 }
 
-/// The `--flags` in `text` but `--help` and `--version`.
-fn long_flags(text: &str) -> std::collections::BTreeSet<String> {
-    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
-        .filter(|w| w.starts_with("--") && w.len() > 2 && !matches!(*w, "--help" | "--version"))
-        .map(str::to_string)
-        .collect()
-}
-
 #[test]
 fn the_readme_synopsis_names_every_flag_of_the_help_and_no_other() {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
-    let synopsis = readme
-        .split("```text\n")
-        .find(|b| b.starts_with("lmc-sim "))
-        .and_then(|b| b.split("```").next())
-        .expect("a synopsis of lmc-sim in README.md");
+    use lmc_testkit::cli::{long_flags, readme_block};
+    let synopsis = readme_block("lmc-sim ").expect("a synopsis of lmc-sim in README.md");
     let out = Command::cargo_bin("lmc-sim")
         .unwrap()
         .arg("--help")
@@ -99,7 +85,7 @@ fn the_readme_synopsis_names_every_flag_of_the_help_and_no_other() {
         .unwrap();
     let help = long_flags(&String::from_utf8_lossy(&out.stdout));
     assert_eq!(
-        long_flags(synopsis),
+        long_flags(&synopsis),
         help,
         "README.md's lmc-sim synopsis against `lmc-sim --help`"
     );

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
 use lmc_core::{Motor, VoltageModel};
-use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};
+use lmc_io::{AnyMotor, NamedFluxMapMotor};
 use lmc_sim::control::StrategyKind;
 use lmc_sim::data::DataSource;
 use lmc_sim::log::McapLog;
@@ -15,20 +15,16 @@ use lmc_sim::plant::Plant;
 use lmc_sim::plant::inverse_map::InverseFluxMap;
 use lmc_sim::scenario::{self, ScenarioOptions};
 use lmc_sim::sim::run;
+use lmc_testkit::saturated::{Grid, Saturated, sample};
 use nalgebra::Vector2;
 
 mod common;
 
-/// The strongly saturated machine: `W' = ψm·id + Ld/2·id² − (a/3)·Ld·id³/I0 + Lq/2·iq²
-/// − (b/4)·Lq·iq⁴/I0² − (k/2)·(Ld/I0)·id·iq²` with a = k = 0.3, b = 0.25 (the incremental
-/// Lq falls to 25 % of its small-signal value at 400 A and stays positive over the whole
-/// grid, to 1.1·Imax), the fluxes its partial derivatives.
+/// The strongly saturated machine of the test kit ([`Saturated::STRONG`]: the incremental
+/// Lq falls to 25 % of its small-signal value at 400 A and stays positive over the whole grid,
+/// to 1.1·Imax).
 fn saturated(id: f64, iq: f64) -> (f64, f64) {
-    let (psi_m, ld, lq, i0, a, b, k) = (0.074, 375e-6, 835e-6, 400.0, 0.3, 0.25, 0.3);
-    (
-        psi_m + ld * id - a * ld * id * id / i0 - 0.5 * k * ld / i0 * iq * iq,
-        lq * iq - b * lq * iq.powi(3) / (i0 * i0) - k * ld / i0 * id * iq,
-    )
+    Saturated::STRONG.flux(id, iq)
 }
 
 /// The paper's motor as flux: `(Ld·id + ψm, Lq·iq)`.
@@ -42,32 +38,7 @@ fn linear(id: f64, iq: f64) -> (f64, f64) {
 /// iq ∈ [−1.1·Imax, 1.1·Imax], with the paper motor's constants and eq. 7 iron loss.
 fn map_motor(flux: impl Fn(f64, f64) -> (f64, f64), n: usize, c_fe: f64) -> AnyMotor {
     let p = *Motor::paper().params();
-    let axis = |lo: f64, hi: f64| -> Vec<f64> {
-        (0..n)
-            .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
-            .collect()
-    };
-    let (id_a, iq_a) = (
-        axis(-1.1 * p.drive.i_max, 0.1 * p.drive.i_max),
-        axis(-1.1 * p.drive.i_max, 1.1 * p.drive.i_max),
-    );
-    let (mut psi_d_wb, mut psi_q_wb) = (Vec::new(), Vec::new());
-    for &iq in &iq_a {
-        for &id in &id_a {
-            let (d, q) = flux(id, iq);
-            psi_d_wb.push(d);
-            psi_q_wb.push(q);
-        }
-    }
-    let map = OwnedFluxMap {
-        id_a,
-        iq_a,
-        psi_d_wb,
-        psi_q_wb,
-        torque_nm: None,
-        losses_w: [Vec::new(), Vec::new(), Vec::new()],
-        mirrored: false,
-    };
+    let map = sample(flux, &Grid::padded(p.drive.i_max, n));
     let params = FluxMapParams {
         iron: IronLoss::Steinmetz {
             c_fe,
@@ -314,8 +285,7 @@ fn a_current_step_on_the_saturated_machine_settles_fast() {
 #[test]
 fn a_flux_map_motor_drives_a_cycle() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let motor =
-        lmc_sim::sim::motor_of(Some(&root.join("data/flux-maps/pm270l8/pm270l8.toml"))).unwrap();
+    let motor = lmc_sim::sim::motor_of(Some(&lmc_testkit::pm270l8::toml_path())).unwrap();
     let summary = |kind| {
         let data = root.join("data");
         let o = ScenarioOptions {

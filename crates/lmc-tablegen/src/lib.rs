@@ -9,6 +9,7 @@
 //! | module | content |
 //! |---|---|
 //! | [`generate`] | the grid of exact operating points and the per-tick table, either kind (rayon) |
+//! | [`job`] | the main job as stages: make → check → files → write |
 //! | [`kkt`] | one operating point as a scaled SOCP (clarabel) with a dual lower bound (constant parameters) |
 //! | [`certificate`] | the KKT check: feasibility + certified loss gap per point (constant parameters) |
 //! | [`scan`] | the paper's scanning check (constant parameters) |
@@ -19,6 +20,7 @@
 //! | [`export`] | CSV, Rust, C and binary exports |
 //! | [`report`] | `report.html`: plots of the table, the map and the checks (plotters SVG) |
 //! | [`fit`] | loss-coefficient fitting (faer) |
+//! | [`synth`] | `tablegen synth`: the test kit's analytic saturated machine as motor files |
 //! | [`tick_check`] | the per-tick table judged on the motor's own model (random requests, limits, torque, excess loss) |
 //! | [`temperature_check`] | a table set judged at and between its slices' temperatures |
 //! | [`error`] | [`Error`]: every failure of the tool |
@@ -31,9 +33,11 @@ pub mod export;
 pub mod family;
 pub mod fit;
 pub mod generate;
+pub mod job;
 pub mod kkt;
 pub mod report;
 pub mod scan;
+pub mod synth;
 pub mod temperature_check;
 pub mod tick_check;
 

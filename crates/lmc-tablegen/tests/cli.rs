@@ -185,7 +185,7 @@ fn report_is_one_self_contained_page_holding_every_plot() {
 fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("pm");
-    let toml = repo().join("data/flux-maps/pm270l8/pm270l8.toml");
+    let toml = lmc_testkit::pm270l8::toml_path();
     let stdout = run_ok(&[
         "--motor",
         toml.to_str().unwrap(),
@@ -303,7 +303,7 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
 #[test]
 fn a_bad_flux_map_is_refused_naming_the_file_and_row() {
     let dir = tempfile::tempdir().unwrap();
-    let src = repo().join("data/flux-maps/pm270l8");
+    let src = lmc_testkit::pm270l8::dir();
     let csv = std::fs::read_to_string(src.join("pm270l8.csv")).unwrap();
     std::fs::write(
         dir.path().join("pm270l8.csv"),
@@ -607,8 +607,7 @@ fn a_failed_write_leaves_no_partial_file() {
 fn report_of_a_flux_map_motor_holds_the_map_and_the_scan() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r");
-    let toml = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data/flux-maps/pm270l8/pm270l8.toml");
+    let toml = lmc_testkit::pm270l8::toml_path();
     run_ok(&[
         "--motor",
         toml.to_str().unwrap(),
@@ -658,37 +657,66 @@ fn report_of_a_flux_map_motor_holds_the_map_and_the_scan() {
     );
 }
 
-/// The `--flags` of the README's synopsis of `bin` (the ```text block that starts with it).
-fn readme_synopsis_flags(bin: &str) -> std::collections::BTreeSet<String> {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
-    let block = readme
-        .split("```text\n")
-        .find(|b| b.starts_with(&format!("{bin} [")))
-        .and_then(|b| b.split("```").next())
-        .unwrap_or_else(|| panic!("no synopsis of {bin} in README.md"));
-    long_flags(block)
-}
-
-/// Every `--flag` in `text` but `--help` and `--version`.
-fn long_flags(text: &str) -> std::collections::BTreeSet<String> {
-    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
-        .filter(|w| w.starts_with("--") && w.len() > 2 && !matches!(*w, "--help" | "--version"))
-        .map(str::to_string)
-        .collect()
-}
-
 #[test]
 fn the_readme_synopsis_names_every_flag_of_the_help_and_no_other() {
     let help = |args: &[&str]| {
         let out = tablegen().args(args).output().unwrap();
-        long_flags(&String::from_utf8_lossy(&out.stdout))
+        lmc_testkit::cli::long_flags(&String::from_utf8_lossy(&out.stdout))
     };
     let mut flags = help(&["--help"]);
     flags.extend(help(&["fit", "--help"]));
+    flags.extend(help(&["synth", "--help"]));
     assert_eq!(
-        readme_synopsis_flags("tablegen"),
+        lmc_testkit::cli::long_flags(
+            &lmc_testkit::cli::readme_block("tablegen [")
+                .expect("a synopsis of tablegen in README.md")
+        ),
         flags,
-        "README.md's tablegen synopsis against `tablegen --help` and `tablegen fit --help`"
+        "README.md's tablegen synopsis against the --help of tablegen, its fit and its synth"
     );
+}
+
+/// `tablegen synth` writes the test kit's analytic machine: the motor it writes reads back, its
+/// interpolant is the analytic flux off the nodes too (within the cubic interpolant's error),
+/// its torque is the co-energy's, and a grid it cannot make is an error naming `--n`.
+#[test]
+fn synth_writes_the_analytic_saturated_machine_as_a_flux_map_motor() {
+    use lmc_core::MachineModel as _;
+    use lmc_testkit::saturated::Saturated;
+    let dir = tempfile::tempdir().unwrap();
+    for (strong, truth, name) in [
+        (false, Saturated::MILD, "synthetic-saturated"),
+        (true, Saturated::STRONG, "synthetic-strong"),
+    ] {
+        let out = dir.path().join(name);
+        let mut args = vec!["synth", "--out", out.to_str().unwrap(), "--n", "41"];
+        if strong {
+            args.push("--strong");
+        }
+        run_ok(&args);
+        let m = lmc_io::load_motor_spec(&out.join("synthetic.toml")).unwrap();
+        assert_eq!(m.name(), name);
+        let (mut worst_psi, mut worst_t) = (0.0f64, 0.0f64);
+        for k in 0..200 {
+            let (id, iq) = (
+                -390.0 * (k as f64 * 0.37).fract(),
+                780.0 * (k as f64 * 0.61).fract() - 390.0,
+            );
+            let (d, q) = m.flux_wb(id, iq);
+            let (td, tq) = truth.flux(id, iq);
+            worst_psi = worst_psi.max((d - td).abs().max((q - tq).abs()));
+            worst_t = worst_t.max((m.torque_nm(id, iq) - truth.torque_nm(6, id, iq)).abs());
+        }
+        assert!(
+            worst_psi < 2e-4,
+            "{name}: flux off the analytic truth by {worst_psi} Wb"
+        );
+        assert!(
+            worst_t < 0.2,
+            "{name}: torque off the co-energy's by {worst_t} N·m"
+        );
+    }
+    let (code, err) = run_err(&["synth", "--out", dir.path().to_str().unwrap(), "--n", "3"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--n 3"), "{err}");
 }

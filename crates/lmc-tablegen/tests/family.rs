@@ -46,11 +46,12 @@ struct MotorResult {
 
 /// Output within the current circle and the actual voltage ellipse, checked in f64 with
 /// 1e-6 relative slack for the f32 rounding of the inputs and outputs.
-fn within_limits(motor: &Motor, (id, iq): (f64, f64), speed_rpm: f64, vdc: f64) -> bool {
-    let omega = motor.omega(speed_rpm);
-    let p = motor.params();
-    let vmax = motor.vmax(vdc) * (1.0 + 1e-6) + 1e-6;
-    motor.voltage_sq(id, iq, omega).sqrt() <= vmax && id.hypot(iq) <= p.drive.i_max * (1.0 + 1e-6)
+fn within_limits(motor: &Motor, point: (f64, f64), speed_rpm: f64, vdc: f64) -> bool {
+    let slack = lmc_testkit::judge::Slack {
+        rel: 1e-6,
+        abs_v: 1e-6,
+    };
+    lmc_testkit::judge::within_limits(motor, point, speed_rpm, vdc, slack)
 }
 
 fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
@@ -161,9 +162,7 @@ fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
     r
 }
 
-fn pct(v: &[f64], q: f64) -> f64 {
-    v[((v.len() - 1) as f64 * q).round() as usize]
-}
+use lmc_testkit::judge::quantile as pct;
 
 fn run_family(n: usize) {
     let mut motors = family(2026, n);

@@ -6,7 +6,6 @@
 //! where it is not derated; the exact solver is never beaten by a brute-force scan on the
 //! model with the effective voltage; bad values of each key are rejected with its name.
 use lmc_core::table::PerTickTable as _;
-use std::path::Path;
 
 use lmc_core::conventions::vmax_from_vdc;
 use lmc_core::table::Flags;
@@ -94,8 +93,8 @@ fn constant_motors_with_random_factors_stay_inside_the_effective_limit() {
 
 #[test]
 fn a_flux_map_motor_with_random_factors_stays_inside_the_effective_limit() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8");
-    let base = lmc_io::load_motor_spec(&dir.join("pm270l8.toml")).unwrap();
+    let dir = lmc_testkit::pm270l8::dir();
+    let base = lmc_testkit::pm270l8::any();
     let mut rng = ChaCha8Rng::seed_from_u64(230);
     let mut worst = [0.0f64; 3];
     let mut baseline = [0.0f64; 3];
@@ -202,7 +201,7 @@ fn a_flux_map_motor_with_random_factors_stays_inside_the_effective_limit() {
 #[test]
 fn bad_factors_are_rejected_with_the_key_name() {
     let paper = lmc_io::preset("paper").unwrap().to_toml();
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8");
+    let dir = lmc_testkit::pm270l8::dir();
     let flux = std::fs::read_to_string(dir.join("pm270l8.toml")).unwrap();
     for (key, value) in [
         ("modulation_limit", "1.2"),

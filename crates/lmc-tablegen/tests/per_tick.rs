@@ -84,9 +84,7 @@ fn deep_field_weakening_machines_land_on_the_limits_per_tick() {
 /// iq ≈ 1 A in deep field weakening (1.25 % at 3 N·m).
 #[test]
 fn the_coarse_fea_map_stays_within_the_tablegen_tolerance_per_tick() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data/flux-maps/pm270l8/pm270l8.toml");
-    let m = lmc_io::load_motor_spec(&path).unwrap();
+    let m = lmc_testkit::pm270l8::any();
     let requests = random_requests(&m, 1000, 1);
     // The default layout, and a coarse one (16 × 8: starts up to 35 A off; the Newton steps
     // used to stop there, 14 % beyond the voltage limit).

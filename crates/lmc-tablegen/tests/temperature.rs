@@ -12,12 +12,13 @@ use std::path::Path;
 use std::sync::Arc;
 
 use lmc_core::drive::{COPPER_RS_TEMP_COEFF, DEFAULT_TEMP_REF_C};
-use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
-use lmc_core::{DriveParams, MachineModel, Motor, Temperatures, VoltageModel};
+use lmc_core::fluxmap::params::FluxMapParams;
+use lmc_core::{DriveParams, MachineModel, Motor, Temperatures};
 use lmc_io::owned::{OwnedAnyTable, OwnedTables};
 use lmc_io::temperature_maps::{TemperatureMap, TemperatureMaps};
-use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};
+use lmc_io::{AnyMotor, NamedFluxMapMotor};
 use lmc_tablegen::tick_check::{TickStats, judge, random_requests};
+use lmc_testkit::saturated::{self, Grid, Saturated};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 const SET_TEMPS_C: [f64; 4] = [-40.0, 20.0, 80.0, 150.0];
@@ -123,77 +124,22 @@ fn a_constant_family_over_temperature_meets_the_targets_where_one_table_does_not
     );
 }
 
-/// A saturated IPMSM from a co-energy (as lmc-core's flux-map tests) whose magnet flux
-/// follows the temperature linearly: `ψd = ψm(θ) + Ld·id − α·Ld·id²/I0 − ½κ(Ld/I0)·iq²`,
-/// `ψq = Lq·iq − β·Lq·iq³/I0² − κ(Ld/I0)·id·iq`.
-struct Saturated {
-    psi_m: f64,
-    psi_coeff: f64,
-    ld: f64,
-    lq: f64,
-    i0: f64,
-}
-
-impl Saturated {
-    fn flux(&self, id: f64, iq: f64, magnet_c: f64) -> (f64, f64) {
-        let (a, b, k) = (0.15, 0.2, 0.3);
-        let psi_m = self.psi_m * (1.0 + self.psi_coeff * (magnet_c - DEFAULT_TEMP_REF_C));
-        let psi_d = psi_m + self.ld * id
-            - a * self.ld * id * id / self.i0
-            - 0.5 * k * self.ld / self.i0 * iq * iq;
-        let psi_q = self.lq * iq
-            - b * self.lq * iq.powi(3) / (self.i0 * self.i0)
-            - k * self.ld / self.i0 * id * iq;
-        (psi_d, psi_q)
-    }
-
-    /// The map at `magnet_c` on an `n × n` grid covering the current circle.
-    fn map(&self, magnet_c: f64, n: usize, i_max: f64) -> OwnedFluxMap {
-        let id_a: Vec<f64> = (0..n)
-            .map(|k| -i_max + i_max * k as f64 / (n - 1) as f64)
-            .collect();
-        let iq_a: Vec<f64> = (0..n)
-            .map(|k| -i_max + 2.0 * i_max * k as f64 / (n - 1) as f64)
-            .collect();
-        let (mut psi_d_wb, mut psi_q_wb) = (Vec::new(), Vec::new());
-        for &q in &iq_a {
-            for &d in &id_a {
-                let (a, b) = self.flux(d, q, magnet_c);
-                psi_d_wb.push(a);
-                psi_q_wb.push(b);
-            }
-        }
-        OwnedFluxMap {
-            id_a,
-            iq_a,
-            psi_d_wb,
-            psi_q_wb,
-            torque_nm: None,
-            losses_w: Default::default(),
-            mirrored: false,
-        }
-    }
-}
+/// The test kit's saturated IPMSM ([`lmc_testkit::saturated`]) with the paper motor's
+/// inductances, its magnet flux following the temperature linearly, on an 8-pole drive.
+const SATURATED: Saturated = Saturated {
+    psi_m_temp_coeff: -0.0011,
+    ..Saturated::MILD
+};
 
 fn flux_params(i_max: f64, rpm_max: f64) -> FluxMapParams {
+    let kit = saturated::params(i_max);
     FluxMapParams {
-        iron: IronLoss::Steinmetz {
-            c_fe: 1.5,
-            gamma: 1.6,
-        },
         drive: DriveParams {
             poles: 8,
-            rs: 9.5e-3,
-            i_max,
-            vdc: 240.0,
             rpm_max,
-            c_str: 3e-8,
-            voltage_model: VoltageModel::NoOhmicDrop,
-            modulation_limit: 1.0,
-            voltage_reserve: 0.0,
-            temp_ref_c: DEFAULT_TEMP_REF_C,
-            rs_temp_coeff: COPPER_RS_TEMP_COEFF,
+            ..kit.drive
         },
+        ..kit
     }
 }
 
@@ -207,20 +153,15 @@ fn saturated_machines_with_maps_at_three_temperatures_are_judged_on_their_truth(
     let mut rng = StdRng::seed_from_u64(7);
     let (mut set_stats, mut single_stats) = (TickStats::default(), TickStats::default());
     for (i_max, rpm_max) in machines {
-        let m = Saturated {
-            psi_m: 0.074,
-            psi_coeff: -0.0011,
-            ld: 375e-6,
-            lq: 835e-6,
-            i0: 400.0,
-        };
+        let m = SATURATED;
+        let grid = |n| Grid::half_disc(i_max, n, n);
         let params = flux_params(i_max, rpm_max);
         let maps = maps_c
             .iter()
             .map(|&t| TemperatureMap {
                 magnet_temp_c: t,
                 path: path.join(format!("{t}.csv")),
-                map: m.map(t, 25, i_max),
+                map: m.map(&grid(25), t),
             })
             .collect();
         let motor = NamedFluxMapMotor::with_temperature_maps(
@@ -243,7 +184,7 @@ fn saturated_machines_with_maps_at_three_temperatures_are_judged_on_their_truth(
             let fine = NamedFluxMapMotor::new(
                 "truth".into(),
                 path.into(),
-                m.map(t.magnet_c, 61, i_max),
+                m.map(&grid(61), t.magnet_c),
                 params,
             )
             .unwrap();

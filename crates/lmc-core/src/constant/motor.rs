@@ -5,7 +5,8 @@ use crate::constant::machine::Machine;
 use crate::drive::VoltageModel;
 use crate::error::{ParamError, ParamProblem};
 use crate::operating_point::LossBreakdown;
-use crate::params::{MotorParams, Param, Rule};
+use crate::params::{MotorParams, Param};
+use crate::rule::Rule;
 use crate::temperature::{self, TemperatureError, Temperatures, Which};
 #[allow(unused_imports)]
 use num_traits::Float;
@@ -126,7 +127,7 @@ impl Motor {
     }
 }
 
-impl crate::temperature::AtTemperature for Motor {
+impl crate::model::AtTemperature for Motor {
     type Model = Motor;
     type Error = TemperatureError;
 
@@ -137,16 +138,13 @@ impl crate::temperature::AtTemperature for Motor {
     /// `ψm(θm) = ψm·(1 + psi_m_temp_coeff·(θm − temp_ref_c))`, `rs(θw)` likewise
     /// ([`crate::temperature`]); everything else unchanged. At `temp_ref_c` the same motor.
     fn at_temperature(&self, t: Temperatures) -> Result<Motor, TemperatureError> {
-        let (p, d) = (&self.p, &self.p.drive);
+        let p = &self.p;
         let magnet = temperature::check(Which::Magnet, t.magnet_c, self.magnet_range_c())?;
-        let winding = temperature::check(
-            Which::Winding,
-            t.winding_c,
-            temperature::linear_range_c(d.rs_temp_coeff, d.temp_ref_c),
-        )?;
-        let mut hot = *p;
-        hot.psi_m *= temperature::linear_factor(p.psi_m_temp_coeff, magnet, d.temp_ref_c);
-        hot.drive.rs *= temperature::linear_factor(d.rs_temp_coeff, winding, d.temp_ref_c);
-        Ok(Motor { p: hot })
+        let drive = temperature::drive_at_winding(&p.drive, t.winding_c)?;
+        let psi_m =
+            p.psi_m * temperature::linear_factor(p.psi_m_temp_coeff, magnet, p.drive.temp_ref_c);
+        Ok(Motor {
+            p: MotorParams { psi_m, drive, ..*p },
+        })
     }
 }

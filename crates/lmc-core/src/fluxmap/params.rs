@@ -1,11 +1,11 @@
 //! The flux-map motor's parameters — the one table of their names, units, defaults, rules and
-//! meanings, as [`crate::params`] is for the constant-parameter motor — and how a set of
+//! meanings, as [`crate::params`] is for the constant-parameter motor: its own keys here, the
+//! keys both kinds share in [`crate::drive::DriveParam`] — and how a set of
 //! values becomes [`FluxMapParams`]. Motor files (read and written), the Python constructor
 //! `Motor.from_flux_map(fm, **kw)` and the Python getters all read this table.
-use crate::drive::DriveParams;
-use crate::drive::VoltageModel;
+use crate::drive::{DriveParam, DriveParams, VoltageModel};
 use crate::error::FluxMapError;
-use crate::params::Rule;
+use crate::rule::Rule;
 use crate::vocabulary;
 
 /// How the iron loss scales with speed.
@@ -88,73 +88,87 @@ pub enum Applies {
 }
 
 impl FluxMapParam {
+    /// The drive parameter this key is, if it is one of the keys both kinds share (its unit,
+    /// doc, rule and default are then [`DriveParam`]'s).
+    pub const fn drive(self) -> Option<DriveParam> {
+        Some(match self {
+            FluxMapParam::Poles => DriveParam::Poles,
+            FluxMapParam::Rs => DriveParam::Rs,
+            FluxMapParam::IMax => DriveParam::IMax,
+            FluxMapParam::Vdc => DriveParam::Vdc,
+            FluxMapParam::RpmMax => DriveParam::RpmMax,
+            FluxMapParam::CStr => DriveParam::CStr,
+            FluxMapParam::ModulationLimit => DriveParam::ModulationLimit,
+            FluxMapParam::VoltageReserve => DriveParam::VoltageReserve,
+            FluxMapParam::TempRefC => DriveParam::TempRefC,
+            FluxMapParam::RsTempCoeff => DriveParam::RsTempCoeff,
+            FluxMapParam::LossRefRpm
+            | FluxMapParam::HystExponent
+            | FluxMapParam::EddyExponent
+            | FluxMapParam::MagnetExponent
+            | FluxMapParam::CFe
+            | FluxMapParam::Gamma => return None,
+        })
+    }
+
+    /// The key of this kind that is drive parameter `d`.
+    pub fn of_drive(d: DriveParam) -> FluxMapParam {
+        let mine = FluxMapParam::ALL.iter().find(|p| p.drive() == Some(d));
+        mine.copied().unwrap_or(FluxMapParam::Poles) // every drive key is one (tested)
+    }
+
     /// The SI unit (empty for pure numbers).
     pub const fn unit(self) -> &'static str {
-        match self {
-            FluxMapParam::Rs => "ohm",
-            FluxMapParam::IMax => "A",
-            FluxMapParam::Vdc => "V",
-            FluxMapParam::RpmMax | FluxMapParam::LossRefRpm => "rpm",
-            FluxMapParam::CStr => "W/(A^2 (rad/s)^2)",
-            FluxMapParam::CFe => "W/(Wb^2 (rad/s)^gamma)",
-            FluxMapParam::TempRefC => "degC",
-            FluxMapParam::RsTempCoeff => "1/K",
-            _ => "",
+        match self.drive() {
+            Some(d) => d.unit(),
+            None => match self {
+                FluxMapParam::LossRefRpm => "rpm",
+                FluxMapParam::CFe => "W/(Wb^2 (rad/s)^gamma)",
+                _ => "",
+            },
         }
     }
 
     /// One line on what it is (ASCII, for file comments and Python docs).
     pub const fn doc(self) -> &'static str {
-        match self {
-            FluxMapParam::Poles => "number of poles (not pole pairs)",
-            FluxMapParam::Rs => "stator phase resistance",
-            FluxMapParam::IMax => "peak current limit",
-            FluxMapParam::Vdc => "largest DC-link voltage the table is made for",
-            FluxMapParam::RpmMax => "maximum mechanical speed",
-            FluxMapParam::CStr => "stray-loss coefficient, P_str = c_str w^2 i^2 (eq. 8)",
-            FluxMapParam::LossRefRpm => "speed of the map's loss columns",
-            FluxMapParam::HystExponent => "p_hyst scales as (n/loss_ref_rpm)^hyst_exponent",
-            FluxMapParam::EddyExponent => "p_eddy scales as (n/loss_ref_rpm)^eddy_exponent",
-            FluxMapParam::MagnetExponent => "p_magnet scales as (n/loss_ref_rpm)^magnet_exponent",
-            FluxMapParam::CFe => "iron-loss coefficient, P_fe = c_fe |w|^gamma |psi|^2 (eq. 7)",
-            FluxMapParam::Gamma => "iron-loss speed exponent (eq. 7)",
-            FluxMapParam::ModulationLimit => {
-                "modulation limit, Vmax = modulation_limit Vdc/sqrt(3) (1 SVPWM, at most 2 sqrt(3)/pi)"
-            }
-            FluxMapParam::VoltageReserve => {
-                "fraction of Vmax left to the current controller, 0 <= r < 0.5"
-            }
-            FluxMapParam::TempRefC => "winding temperature rs is given at",
-            FluxMapParam::RsTempCoeff => {
-                "rs(T) = rs (1 + rs_temp_coeff (T_winding - temp_ref_c)); copper 0.00393"
-            }
+        match self.drive() {
+            Some(d) => d.doc(),
+            None => match self {
+                FluxMapParam::LossRefRpm => "speed of the map's loss columns",
+                FluxMapParam::HystExponent => "p_hyst scales as (n/loss_ref_rpm)^hyst_exponent",
+                FluxMapParam::EddyExponent => "p_eddy scales as (n/loss_ref_rpm)^eddy_exponent",
+                FluxMapParam::MagnetExponent => {
+                    "p_magnet scales as (n/loss_ref_rpm)^magnet_exponent"
+                }
+                FluxMapParam::CFe => "iron-loss coefficient, P_fe = c_fe |w|^gamma |psi|^2 (eq. 7)",
+                FluxMapParam::Gamma => "iron-loss speed exponent (eq. 7)",
+                _ => "", // a drive key: answered above
+            },
         }
     }
 
     /// The value taken when the parameter is not given (`None`: required).
     pub const fn default(self) -> Option<f64> {
-        match self {
-            FluxMapParam::CStr => Some(0.0),
-            FluxMapParam::HystExponent => Some(1.0),
-            FluxMapParam::EddyExponent | FluxMapParam::MagnetExponent => Some(2.0),
-            FluxMapParam::ModulationLimit => Some(1.0),
-            FluxMapParam::VoltageReserve => Some(0.0),
-            FluxMapParam::TempRefC => Some(crate::drive::DEFAULT_TEMP_REF_C),
-            FluxMapParam::RsTempCoeff => Some(crate::drive::COPPER_RS_TEMP_COEFF),
-            _ => None,
+        match self.drive() {
+            Some(d) => d.default(),
+            None => match self {
+                FluxMapParam::HystExponent => Some(1.0),
+                FluxMapParam::EddyExponent | FluxMapParam::MagnetExponent => Some(2.0),
+                _ => None,
+            },
         }
     }
 
-    /// What values it accepts.
+    /// What values it accepts (`gamma` as for the constant-parameter motor,
+    /// [`crate::rule::GAMMA_RULE`]).
     pub const fn rule(self) -> Rule {
-        match self {
-            FluxMapParam::Poles => Rule::EvenCount,
-            FluxMapParam::CStr | FluxMapParam::CFe => Rule::NonNegative,
-            FluxMapParam::ModulationLimit => crate::params::MODULATION_RULE,
-            FluxMapParam::VoltageReserve => crate::params::RESERVE_RULE,
-            FluxMapParam::TempRefC => crate::params::TEMP_REF_RULE,
-            FluxMapParam::RsTempCoeff => crate::params::RS_COEFF_RULE,
-            _ => Rule::Positive,
+        match self.drive() {
+            Some(d) => d.rule(),
+            None => match self {
+                FluxMapParam::CFe => Rule::NonNegative,
+                FluxMapParam::Gamma => crate::rule::GAMMA_RULE,
+                _ => Rule::Positive,
+            },
         }
     }
 
@@ -197,23 +211,17 @@ impl FluxMapParams {
             IronLoss::Steinmetz { c_fe, gamma } => Some((c_fe, gamma)),
             IronLoss::Maps { .. } => None,
         };
+        if let Some(drive) = param.drive() {
+            return Some(d.get(drive));
+        }
         match param {
-            FluxMapParam::Poles => Some(f64::from(d.poles)),
-            FluxMapParam::Rs => Some(d.rs),
-            FluxMapParam::IMax => Some(d.i_max),
-            FluxMapParam::Vdc => Some(d.vdc),
-            FluxMapParam::RpmMax => Some(d.rpm_max),
-            FluxMapParam::CStr => Some(d.c_str),
             FluxMapParam::LossRefRpm => maps.map(|m| m.0),
             FluxMapParam::HystExponent => maps.map(|m| m.1[0]),
             FluxMapParam::EddyExponent => maps.map(|m| m.1[1]),
             FluxMapParam::MagnetExponent => maps.map(|m| m.1[2]),
             FluxMapParam::CFe => steinmetz.map(|s| s.0),
             FluxMapParam::Gamma => steinmetz.map(|s| s.1),
-            FluxMapParam::ModulationLimit => Some(d.modulation_limit),
-            FluxMapParam::VoltageReserve => Some(d.voltage_reserve),
-            FluxMapParam::TempRefC => Some(d.temp_ref_c),
-            FluxMapParam::RsTempCoeff => Some(d.rs_temp_coeff),
+            _ => None, // a drive key: answered above
         }
     }
 
@@ -268,21 +276,13 @@ impl FluxMapParams {
                 gamma: get(FluxMapParam::Gamma)?,
             }
         };
-        Ok(FluxMapParams {
-            iron,
-            drive: DriveParams {
-                poles: poles as u32,
-                rs: get(FluxMapParam::Rs)?,
-                i_max: get(FluxMapParam::IMax)?,
-                vdc: get(FluxMapParam::Vdc)?,
-                rpm_max: get(FluxMapParam::RpmMax)?,
-                c_str: get(FluxMapParam::CStr)?,
-                voltage_model,
-                modulation_limit: get(FluxMapParam::ModulationLimit)?,
-                voltage_reserve: get(FluxMapParam::VoltageReserve)?,
-                temp_ref_c: get(FluxMapParam::TempRefC)?,
-                rs_temp_coeff: get(FluxMapParam::RsTempCoeff)?,
-            },
-        })
+        let mut drive = DriveParams {
+            voltage_model,
+            ..DriveParams::PAPER
+        };
+        for &d in DriveParam::ALL {
+            drive.set(d, get(FluxMapParam::of_drive(d))?); // poles checked above
+        }
+        Ok(FluxMapParams { iron, drive })
     }
 }

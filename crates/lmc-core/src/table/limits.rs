@@ -9,7 +9,7 @@
 //! [`crate::table::fluxmap::MARGIN`] and flux-grid margin), which are part of its bits.
 use crate::conventions::electrical_rad_s_per_rpm;
 use crate::drive::DriveParams;
-use crate::params::{MODULATION_RULE, RESERVE_RULE};
+use crate::rule::{MODULATION_RULE, RESERVE_RULE};
 
 /// The limits and scales of a per-tick table (f32, as stored in flash).
 #[derive(Clone, Copy, Debug, PartialEq)]

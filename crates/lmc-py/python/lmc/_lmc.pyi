@@ -133,7 +133,7 @@ class Lookups:
 @final
 class Motor:
     def __new__(cls, **kwargs: Any) -> Motor:
-        """Keywords: every name of ``PARAMETERS`` (required), ``voltage_model``, ``name``."""
+        """Keywords: every name of ``PARAMETERS`` (required unless it has a default), ``voltage_model``, ``name``."""
     @staticmethod
     def paper() -> Motor: ...
     @staticmethod

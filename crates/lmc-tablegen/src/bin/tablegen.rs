@@ -13,13 +13,13 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use lmc_core::{MachineModel, TableLayout};
 use lmc_tablegen::certificate::{self, Certificate};
-use lmc_tablegen::check::{self, KktSummary, ScanSummary};
-use lmc_tablegen::efficiency::efficiency_map;
-use lmc_tablegen::generate::{Generated, generate};
+use lmc_tablegen::check::{KktSummary, ScanSummary};
+use lmc_tablegen::generate::Generated;
+use lmc_tablegen::job;
 use lmc_tablegen::lmc_io::atomic::write_atomic;
 use lmc_tablegen::lmc_io::{AnyMotor, load_motor, load_motor_spec, preset};
 use lmc_tablegen::scan::ScanRow;
-use lmc_tablegen::{Error, NamedMotor, export, fit, report};
+use lmc_tablegen::{Error, NamedMotor, fit};
 
 /// Loss-minimizing current tables for IPM motors (Lee, Nam et al., 2009).
 #[derive(Parser, Debug)]
@@ -35,6 +35,22 @@ struct Cli {
 enum Command {
     /// Fit rs, c_fe, c_str and gamma to measured losses (CSV: speed_rpm,id_a,iq_a,loss_w).
     Fit(FitArgs),
+    /// Write an analytic saturated machine (a co-energy with self- and cross-saturation) as a
+    /// flux-map motor: DIR/synthetic.csv and DIR/synthetic.toml.
+    Synth(SynthArgs),
+}
+
+#[derive(Args, Debug)]
+struct SynthArgs {
+    /// Folder to write synthetic.csv and synthetic.toml into.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Grid nodes per axis (5..=201).
+    #[arg(long, default_value_t = 25)]
+    n: usize,
+    /// Strong saturation (incremental Lq down to 25 % at 400 A) instead of mild.
+    #[arg(long)]
+    strong: bool,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -116,12 +132,6 @@ struct GenerateArgs {
     quiet: bool,
 }
 
-/// How far (relative) a per-tick command may lie beyond the current or voltage limit of the
-/// model before `tablegen` refuses the table (exit 2). The constant-parameter lookup lands
-/// inside by construction; the flux-map lookup works on the table's own flux grid, whose
-/// difference from the motor's map is the budget here.
-const TICK_LIMIT_TOLERANCE: f64 = 0.01;
-
 /// The magnet temperatures of the table set to make, if any.
 fn magnet_temps(arg: Option<&str>, motor: &AnyMotor) -> Result<Option<Vec<f64>>, Error> {
     match arg {
@@ -129,26 +139,17 @@ fn magnet_temps(arg: Option<&str>, motor: &AnyMotor) -> Result<Option<Vec<f64>>,
         Some(list) => lmc_tablegen::lmc_io::temperature_maps::parse_temperature_list(list)
             .map(Some)
             .map_err(|e| Error::Usage(format!("--magnet-temps: {e}"))),
-        None => Ok(match motor {
-            AnyMotor::Constant(m) if m.motor.params().psi_m_temp_coeff != 0.0 => {
-                Some(vec![-40.0, 20.0, 80.0, 150.0])
-            }
-            AnyMotor::FluxMap(m) => m
-                .temperature_maps
-                .as_ref()
-                .map(|t| t.maps().iter().map(|m| m.magnet_temp_c).collect()),
-            AnyMotor::Constant(_) => None,
-        }),
+        None => Ok(job::default_magnet_temps_c(motor)),
     }
 }
 
 /// Print the per-tick check of the single table; `true` if it passed.
 fn report_tick(stats: &lmc_tablegen::tick_check::TickStats) -> bool {
-    let ok = stats.within_limits(TICK_LIMIT_TOLERANCE);
+    let ok = stats.within_limits(job::TICK_LIMIT_TOLERANCE);
     println!(
         "per-tick check (the table.bin lookup vs the exact optimum, random requests at 60-100 % Vdc): {}; limit tolerance {} %: {}",
         stats.summary(),
-        100.0 * TICK_LIMIT_TOLERANCE,
+        100.0 * job::TICK_LIMIT_TOLERANCE,
         if ok { "PASS" } else { "FAIL" }
     );
     ok
@@ -158,7 +159,7 @@ fn report_tick(stats: &lmc_tablegen::tick_check::TickStats) -> bool {
 fn report_temperatures(rows: &[lmc_tablegen::temperature_check::TemperatureRow]) -> bool {
     let mut ok = true;
     for r in rows {
-        let pass = r.set.within_limits(TICK_LIMIT_TOLERANCE);
+        let pass = r.set.within_limits(job::TICK_LIMIT_TOLERANCE);
         ok &= pass;
         println!(
             "magnet {:>6.1} °C{}: Tmax(0 rpm) {:.1} N·m; set: {}: {}; one table at the reference temperature: torque error max {:.2} %, beyond the voltage limit max {:.2} %",
@@ -197,6 +198,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Fit(args)) => run_fit(&args),
+        Some(Command::Synth(args)) => run_synth(&args),
         None => run_generate(&cli.generate),
     };
     match result {
@@ -220,39 +222,6 @@ fn progress(quiet: bool, what: &str) -> ProgressBar {
     );
     pb.set_message(what.to_string());
     pb
-}
-
-struct Checks {
-    kkt: Option<Vec<Certificate>>,
-    scan: Option<Vec<ScanRow>>,
-}
-
-/// The checks asked for that hold for the motor: the KKT certificate where the loss is
-/// convex (constant parameters), else the dense scan in its place (said so); `--check none`
-/// runs none.
-fn run_checks(g: &Generated, which: &[Check], quiet: bool) -> Checks {
-    fn with_bar<T>(quiet: bool, what: &str, f: impl FnOnce(&ProgressBar) -> T) -> T {
-        let pb = progress(quiet, what);
-        let out = f(&pb);
-        pb.finish_and_clear();
-        out
-    }
-    let kkt = which
-        .contains(&Check::Kkt)
-        .then(|| with_bar(quiet, "kkt", |pb| check::certify_table(g, pb)));
-    let kkt_refused = matches!(kkt, Some(None));
-    if kkt_refused {
-        println!(
-            "kkt check: not for {} motors (the loss on a map is not convex); the dense scan runs instead",
-            g.motor.kind_name()
-        );
-    }
-    let scan = (which.contains(&Check::Scan) || kkt_refused)
-        .then(|| with_bar(quiet, "scan", |pb| check::scan_table(g, pb)));
-    Checks {
-        kkt: kkt.flatten(),
-        scan,
-    }
 }
 
 fn pass_fail(passed: bool, bad: usize) -> String {
@@ -310,70 +279,59 @@ fn out_dir(args: &GenerateArgs, name: &str) -> PathBuf {
         .unwrap_or_else(|| Path::new("out").join(name))
 }
 
-/// Make, check and export the table of a motor of either kind.
+/// The job the flags ask for on `motor`.
+fn job_of(args: &GenerateArgs, motor: &AnyMotor) -> Result<job::Job, Error> {
+    let d = TableLayout::DEFAULT;
+    Ok(job::Job {
+        layout: TableLayout {
+            n_speed: args.n_speed.unwrap_or(d.n_speed),
+            n_torque: args.n_torque.unwrap_or(d.n_torque),
+        },
+        per_tick: (args.n_speed, args.n_torque),
+        magnet_temps_c: magnet_temps(args.magnet_temps.as_deref(), motor)?,
+        kkt: args.check.contains(&Check::Kkt),
+        scan: args.check.contains(&Check::Scan),
+        tick_requests: args.tick_requests,
+        map_n: (args.map_n_speed, args.map_n_torque),
+        report: args.report,
+    })
+}
+
+/// Print every check's verdict (the KKT and scan checks, the per-tick table, the set).
+fn report_checks(checked: &job::Checked, motor: &AnyMotor) {
+    if checked.kkt_refused {
+        println!(
+            "kkt check: not for {} motors (the loss on a map is not convex); the dense scan runs instead",
+            motor.kind_name()
+        );
+    }
+    checked.kkt.as_deref().map(report_kkt);
+    checked.scan.as_deref().map(report_scan);
+    report_tick(&checked.tick);
+    checked.temperatures.as_deref().map(report_temperatures);
+}
+
+/// Make, check and export the table of a motor of either kind: the library's stages
+/// ([`job`]) with their verdicts printed and their times.
 fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     let start = Instant::now();
     let motor = args.motor.load_spec()?;
-    let temps = magnet_temps(args.magnet_temps.as_deref(), &motor)?;
+    let job = job_of(args, &motor)?;
     for w in motor.warnings() {
         eprintln!("tablegen: warning: {w}");
     }
-    let d = TableLayout::DEFAULT;
-    let layout = TableLayout {
-        n_speed: args.n_speed.unwrap_or(d.n_speed),
-        n_torque: args.n_torque.unwrap_or(d.n_torque),
-    };
     let out = out_dir(args, motor.name());
     let pb = progress(args.quiet, "table");
-    let g = generate(&motor, layout, (args.n_speed, args.n_torque), &pb)?;
+    let made = job::make(&motor, &job, &pb)?;
     pb.finish_and_clear();
     let t_gen = start.elapsed();
-    let checks = run_checks(&g, &args.check, args.quiet);
+    let checked = job::check(&made, &job, &|what| progress(args.quiet, what))?;
     let t_check = start.elapsed() - t_gen;
-    let mut failed = Vec::new();
-    if checks.kkt.as_deref().is_some_and(|c| !report_kkt(c)) {
-        failed.push("kkt");
+    report_checks(&checked, &motor);
+    if let Some(csv) = checked.crosscheck_csv(&made) {
+        write_atomic(&out.join("crosscheck.csv"), &csv)?;
     }
-    if checks.scan.as_deref().is_some_and(|r| !report_scan(r)) {
-        failed.push("scan");
-    }
-    let requests = lmc_tablegen::tick_check::random_requests(&motor, args.tick_requests, 2009);
-    let tick =
-        lmc_tablegen::tick_check::judge(&motor, &requests, |a, b, c| g.per_tick().lookup(a, b, c));
-    if !report_tick(&tick) {
-        failed.push("per-tick");
-    }
-    let set = match &temps {
-        Some(t) => Some(lmc_tablegen::lmc_io::OwnedTables::generate(
-            &motor,
-            args.n_speed,
-            args.n_torque,
-            Some(t),
-        )?),
-        None => None,
-    };
-    let temperature_rows = match &set {
-        Some(set) => {
-            let rows = lmc_tablegen::temperature_check::temperature_rows(
-                &motor,
-                set,
-                g.per_tick(),
-                args.tick_requests,
-            )?;
-            if !report_temperatures(&rows) {
-                failed.push("per-tick at temperature");
-            }
-            Some(rows)
-        }
-        None => None,
-    };
-    let map = efficiency_map(&motor, args.map_n_speed, args.map_n_torque)?;
-    if checks.kkt.is_some() || checks.scan.is_some() {
-        write_atomic(
-            &out.join("crosscheck.csv"),
-            &export::crosscheck_csv(&g.points, checks.kkt.as_deref(), checks.scan.as_deref()),
-        )?;
-    }
+    let failed = checked.failed();
     if !failed.is_empty() {
         eprintln!(
             "tablegen: cross-check failed ({}); table not written; see {}",
@@ -382,41 +340,16 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
         );
         return Ok(ExitCode::from(2));
     }
-    let mut files = vec![(
-        "table.csv".to_string(),
-        export::table_csv(&g.points, motor.vmax(motor.drive().vdc)),
-    )];
-    files.extend(export::table_files(
-        motor.name(),
-        set.as_ref().unwrap_or(&g.tables),
-    ));
-    files.extend([(
-        "efficiency_map.csv".to_string(),
-        export::efficiency_csv(&map),
-    )]);
-    files.extend(
-        motor
-            .files("motor.toml")
-            .into_iter()
-            .map(|(n, t)| (n, t.into_bytes())),
-    );
-    if args.report {
-        let html = report::report_html(
-            &g,
-            &map,
-            checks.kkt.as_deref(),
-            checks.scan.as_deref(),
-            temperature_rows.as_deref(),
-        )
-        .map_err(|e| Error::Report(e.to_string()))?;
-        files.push(("report.html".to_string(), html.into_bytes()));
-    }
-    for (name, bytes) in &files {
-        write_atomic(&out.join(name), bytes)?;
-    }
+    let files = job::files(&made, &checked, &job)?;
+    job::write(&out, &files)?;
     let names: Vec<&str> = files.iter().map(|f| f.0.as_str()).collect();
-    summary(&g, &out, &names, [t_gen, t_check, start.elapsed()]);
-    if let Some(set) = &set {
+    summary(
+        &made.generated,
+        &out,
+        &names,
+        [t_gen, t_check, start.elapsed()],
+    );
+    if let Some(set) = &made.set {
         println!(
             "table set over magnet temperature: {} slices at {:?} °C (reference {} °C); table.bin {} bytes (the single table above is the reference temperature's)",
             set.slices().len(),
@@ -518,5 +451,13 @@ fn run_fit(args: &FitArgs) -> Result<ExitCode, Error> {
     println!("  gamma = {:.4}", f.gamma);
     println!("  residual RMS = {:.4} W, R^2 = {:.6}", f.rms_w, f.r2);
     println!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_synth(args: &SynthArgs) -> Result<ExitCode, Error> {
+    for (name, bytes) in lmc_tablegen::synth::files(args.n, args.strong)? {
+        write_atomic(&args.out.join(name), &bytes)?;
+    }
+    println!("{}", args.out.join("synthetic.toml").display());
     Ok(ExitCode::SUCCESS)
 }

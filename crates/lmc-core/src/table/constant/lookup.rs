@@ -463,7 +463,7 @@ impl<'a> Table<'a> {
 }
 
 /// A table's modulation limit and voltage reserve within their rules
-/// ([`crate::params::MODULATION_RULE`], [`crate::params::RESERVE_RULE`]).
+/// ([`crate::rule::MODULATION_RULE`], [`crate::rule::RESERVE_RULE`]).
 pub(crate) fn check_voltage_factors(limits: &TickLimits) -> Result<(), TableError> {
     match limits.first_rejected_factor() {
         Some((what, _)) => Err(TableError::BadValue { what, index: 0 }),
