@@ -25,6 +25,9 @@ pub const RPM_TO_RAD_S: f64 = core::f64::consts::PI / 30.0;
 /// `√3`: DC-link volts per volt of peak phase voltage with linear SVPWM.
 pub const SQRT_3: f64 = 1.732_050_807_568_877_2;
 
+/// Six-step operation's modulation limit `2√3/π`: a peak phase voltage of `(2/π)·Vdc`.
+pub const SIX_STEP_MODULATION: f64 = 1.102_657_790_843_584_2;
+
 /// `1/√3`: peak phase voltage per volt of DC link with linear SVPWM.
 pub const INV_SQRT_3: f64 = 0.577_350_269_189_625_8;
 

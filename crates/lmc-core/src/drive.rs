@@ -161,8 +161,7 @@ pub const DEFAULT_TEMP_REF_C: f64 = 20.0;
 /// Copper's temperature coefficient of resistance near 20 °C (1/K).
 pub const COPPER_RS_TEMP_COEFF: f64 = 0.00393;
 
-/// Six-step operation's modulation limit `2√3/π`: a peak phase voltage of `(2/π)·Vdc`.
-pub const SIX_STEP_MODULATION: f64 = 1.102_657_790_843_584_2;
+pub use crate::conventions::SIX_STEP_MODULATION;
 
 impl DriveParams {
     /// The paper's drive (Table 1: 6 poles, 9.5 mΩ, 400 A, 240 V, 11 000 rpm; Table 2's

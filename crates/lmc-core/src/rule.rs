@@ -44,7 +44,7 @@ impl Rule {
 /// What `modulation_limit` accepts: `0.1 ..= 2√3/π` (six-step).
 pub const MODULATION_RULE: Rule = Rule::Range {
     min: 0.1,
-    max: crate::drive::SIX_STEP_MODULATION,
+    max: crate::conventions::SIX_STEP_MODULATION,
 };
 
 /// What `voltage_reserve` accepts: `0 ≤ r < 0.5`.

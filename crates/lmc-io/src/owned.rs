@@ -5,7 +5,7 @@ use lmc_core::AtTemperature as _;
 use lmc_core::fluxmap::motor::FluxMapMotor;
 use lmc_core::image::{AnyImage, ImageError, MotorRecord};
 use lmc_core::table::fluxmap::FluxTable;
-use lmc_core::table::{AnyTable, PerTickTable, TickLimits, fill};
+use lmc_core::table::{AnyTable, PerTickTable, fill};
 use lmc_core::{Motor, Table, TableError, TableHeader, TableLayout};
 use self_cell::self_cell;
 
@@ -184,6 +184,14 @@ pub enum OwnedAnyTable {
 }
 
 impl OwnedAnyTable {
+    /// The borrowed table of either kind.
+    pub fn as_any(&self) -> AnyTable<'_> {
+        match self {
+            OwnedAnyTable::Constant(t) => AnyTable::Constant(*t.table()),
+            OwnedAnyTable::FluxMap(t) => AnyTable::FluxMap(*t.table()),
+        }
+    }
+
     /// The per-tick table of `motor` at its `vdc`, either kind: `n_speed` speeds and
     /// `n_torque` torques, or the kind's default layout (constant parameters 64 × 32,
     /// [`TableLayout::DEFAULT`]; flux maps 48 × 24 with 48 equivalent speeds,
@@ -245,36 +253,7 @@ impl OwnedAnyTable {
     }
 }
 
-impl PerTickTable for OwnedAnyTable {
-    fn kind_name(&self) -> &'static str {
-        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().kind_name())
-    }
-    #[inline]
-    fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> lmc_core::Command {
-        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().lookup(torque_nm, speed_rpm, vdc))
-    }
-    fn lookup_block(
-        &self,
-        torque_nm: &[f32],
-        speed_rpm: &[f32],
-        vdc: &[f32],
-        out: &mut [lmc_core::Command],
-    ) {
-        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().lookup_block(torque_nm, speed_rpm, vdc, out))
-    }
-    fn limits(&self) -> &TickLimits {
-        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().limits())
-    }
-    fn tmax_nm(&self) -> &[f32] {
-        lmc_core::each_table!(self, OwnedAnyTable, t => PerTickTable::tmax_nm(t.table()))
-    }
-    fn carried_flags(&self) -> lmc_core::Flags {
-        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().carried_flags())
-    }
-    fn data_bytes(&self) -> usize {
-        lmc_core::each_table!(self, OwnedAnyTable, t => t.table().data_bytes())
-    }
-}
+lmc_core::per_tick_by_kind!(OwnedAnyTable, OwnedAnyTable, t => t.table());
 
 /// The per-tick tables of a motor over magnet temperature, owning their data: one table (a
 /// set of one, the same at every temperature) or a table set ([`lmc_core::image::set`]) —
@@ -430,7 +409,7 @@ impl OwnedTables {
     /// clamped into the set's range (a single table: a copy of itself, never clamped).
     pub fn blend_at(&self, magnet_temp_c: f32) -> Result<(OwnedAnyTable, bool), ImageError> {
         let Some(bytes) = &self.set_image else {
-            return Ok((OwnedAnyTable::from_image(&self.image())?, false));
+            return Ok((self.copy_of(&self.slices[0].as_any())?, false));
         };
         let set = lmc_core::image::TableSet::parse(bytes)?;
         let mut work = vec![0.0f32; set.working_len()];

@@ -3,9 +3,9 @@ use std::path::PathBuf;
 
 use lmc_sim::control::StrategyKind;
 use lmc_sim::data::DataSource;
-use lmc_sim::log::McapLog;
-use lmc_sim::scenario::{self, ScenarioKind, ScenarioOptions};
-use lmc_sim::sim::{Summary, run};
+use lmc_sim::scenario::{ScenarioKind, ScenarioOptions};
+use lmc_sim::sim::Summary;
+use lmc_sim::simulation::Simulation;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -67,43 +67,43 @@ pub fn simulate<'py>(
         Some(m) => m.kind.clone(),
         None => lmc_io::AnyMotor::from(lmc_core::Motor::paper()),
     };
-    let options = ScenarioOptions {
-        speed_rpm,
-        cycle,
-        data: data_dir
-            .as_deref()
-            .map_or(DataSource::Builtin, DataSource::Dir),
-        vdc,
-        vehicle_toml,
-        gear_ratio,
-        repeat,
-        temperature: temperature_setup(
-            &m,
-            (magnet_temp_c, winding_temp_c),
-            thermal,
-            initial_temp_c,
-            temp_bias_c,
-            magnet_temps_c,
-        )?,
-    };
-    let mut cfg = scenario::config(scenario_kind, &m, kind, &options).map_err(value_error)?;
-    if let Some(n) = log_every {
-        cfg.log_every = u64::try_from(n).map_err(|_| {
-            value_error(format!(
-                "`log_every` must be 0 (no log) or a positive tick count (got {n})"
-            ))
-        })?;
-    }
-    let summary = py
-        .detach(|| -> Result<_, lmc_sim::Error> {
-            let mut log = out.as_deref().map(McapLog::create).transpose()?;
-            let s = run(&cfg, log.as_mut())?;
-            if let Some(log) = log {
-                log.finish()?;
-            }
-            Ok(s)
+    let log_every = log_every
+        .map(|n| {
+            u64::try_from(n).map_err(|_| {
+                value_error(format!(
+                    "`log_every` must be 0 (no log) or a positive tick count (got {n})"
+                ))
+            })
         })
-        .map_err(value_error)?;
+        .transpose()?;
+    let temperature = temperature_setup(
+        &m,
+        (magnet_temp_c, winding_temp_c),
+        thermal,
+        initial_temp_c,
+        temp_bias_c,
+        magnet_temps_c,
+    )?;
+    let sim = Simulation {
+        scenario: scenario_kind,
+        strategy: kind,
+        motor: m,
+        options: ScenarioOptions {
+            speed_rpm,
+            cycle,
+            data: data_dir
+                .as_deref()
+                .map_or(DataSource::Builtin, DataSource::Dir),
+            vdc,
+            vehicle_toml,
+            gear_ratio,
+            repeat,
+            temperature,
+        },
+        log_every,
+        log: out,
+    };
+    let summary = py.detach(|| sim.run()).map_err(value_error)?;
     let d = PyDict::new(py);
     for (k, f) in SUMMARY {
         d.set_item(k, f(&summary))?;

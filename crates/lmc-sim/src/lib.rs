@@ -15,6 +15,7 @@
 //! | [`sim`] | the loop: timing, power accounting, summary |
 //! | [`log`] | MCAP logging (JSON + JSON Schema, Foxglove-ready) |
 //! | [`scenario`] | the named scenarios of the CLI |
+//! | [`simulation`] | [`simulation::Simulation`]: what one run is asked (CLI and Python alike), and its run |
 pub mod control;
 pub mod data;
 pub mod dclink;
@@ -23,6 +24,7 @@ pub mod log;
 pub mod plant;
 pub mod scenario;
 pub mod sim;
+pub mod simulation;
 pub mod vehicle;
 
 /// Errors of the simulator.

@@ -2,7 +2,7 @@
 //! unknown kind ([`crate::image::parse`]) becomes, e.g. in the C library. The dispatch over
 //! the kinds is written once, in [`each_table!`](crate::each_table).
 use super::fluxmap::FluxTable;
-use super::{Command, Flags, PerTickTable, Table, TickLimits};
+use super::{Command, PerTickTable, Table};
 
 /// A validated table of either kind, borrowing its data.
 ///
@@ -31,30 +31,47 @@ macro_rules! each_table {
     };
 }
 
-impl PerTickTable for AnyTable<'_> {
-    fn kind_name(&self) -> &'static str {
-        crate::each_table!(self, AnyTable, t => t.kind_name())
-    }
-    #[inline]
-    fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
-        crate::each_table!(self, AnyTable, t => t.lookup(torque_nm, speed_rpm, vdc))
-    }
-    fn lookup_block(&self, torque_nm: &[f32], speed_rpm: &[f32], vdc: &[f32], out: &mut [Command]) {
-        crate::each_table!(self, AnyTable, t => t.lookup_block(torque_nm, speed_rpm, vdc, out))
-    }
-    fn limits(&self) -> &TickLimits {
-        crate::each_table!(self, AnyTable, t => t.limits())
-    }
-    fn tmax_nm(&self) -> &[f32] {
-        crate::each_table!(self, AnyTable, t => PerTickTable::tmax_nm(t))
-    }
-    fn carried_flags(&self) -> Flags {
-        crate::each_table!(self, AnyTable, t => t.carried_flags())
-    }
-    fn data_bytes(&self) -> usize {
-        crate::each_table!(self, AnyTable, t => t.data_bytes())
-    }
+/// `per_tick_by_kind!(TYPE, ENUM, t => TABLE)`: implement [`PerTickTable`] for `TYPE`, an
+/// enum `ENUM` over the kinds, by forwarding every method to `TABLE` (an expression of `t`, the
+/// kind's value, giving that kind's table) — the one forwarding impl, used by [`AnyTable`] and
+/// the owned tables of `lmc-io`.
+#[macro_export]
+macro_rules! per_tick_by_kind {
+    ($ty:ty, $enum:ident, $t:ident => $table:expr) => {
+        impl $crate::table::PerTickTable for $ty {
+            fn kind_name(&self) -> &'static str {
+                $crate::each_table!(self, $enum, $t => $crate::table::PerTickTable::kind_name($table))
+            }
+            #[inline]
+            fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> $crate::table::Command {
+                $crate::each_table!(self, $enum, $t => $crate::table::PerTickTable::lookup($table, torque_nm, speed_rpm, vdc))
+            }
+            fn lookup_block(
+                &self,
+                torque_nm: &[f32],
+                speed_rpm: &[f32],
+                vdc: &[f32],
+                out: &mut [$crate::table::Command],
+            ) {
+                $crate::each_table!(self, $enum, $t => $crate::table::PerTickTable::lookup_block($table, torque_nm, speed_rpm, vdc, out))
+            }
+            fn limits(&self) -> &$crate::table::TickLimits {
+                $crate::each_table!(self, $enum, $t => $crate::table::PerTickTable::limits($table))
+            }
+            fn tmax_nm(&self) -> &[f32] {
+                $crate::each_table!(self, $enum, $t => $crate::table::PerTickTable::tmax_nm($table))
+            }
+            fn carried_flags(&self) -> $crate::table::Flags {
+                $crate::each_table!(self, $enum, $t => $crate::table::PerTickTable::carried_flags($table))
+            }
+            fn data_bytes(&self) -> usize {
+                $crate::each_table!(self, $enum, $t => $crate::table::PerTickTable::data_bytes($table))
+            }
+        }
+    };
 }
+
+crate::per_tick_by_kind!(AnyTable<'_>, AnyTable, t => t);
 
 impl AnyTable<'_> {
     /// The per-tick lookup of the kind ([`PerTickTable::lookup`]), callable without the

@@ -9,9 +9,9 @@ use clap::builder::TypedValueParser as _;
 use lmc_core::MachineModel as _;
 use lmc_sim::control::StrategyKind;
 use lmc_sim::data::DataSource;
-use lmc_sim::log::McapLog;
 use lmc_sim::scenario::{ScenarioKind, ScenarioOptions};
-use lmc_sim::sim::{Config, Summary, motor_of, print_summary, run};
+use lmc_sim::sim::{Summary, motor_of, print_summary, run};
+use lmc_sim::simulation::Simulation;
 use lmc_sim::{Error, scenario};
 
 /// Drive simulation of loss-minimizing current control.
@@ -179,21 +179,12 @@ where
         .try_map(|s: String| s.parse::<T>().map_err(|_| format!("unknown value {s:?}")))
 }
 
-fn config(cli: &Cli, strategy: StrategyKind) -> Result<Config, Error> {
+/// The run the flags ask for (`vehicle`: the text of `--vehicle`, read by the caller).
+fn simulation<'a>(cli: &'a Cli, vehicle: Option<&'a str>) -> Result<Simulation<'a>, Error> {
     let mut motor = motor_of(cli.motor.as_deref())?;
     if let Some(r) = cli.voltage_reserve {
         motor = motor.with_voltage_reserve(r)?;
     }
-    let vehicle = cli
-        .vehicle
-        .as_deref()
-        .map(|p| {
-            std::fs::read_to_string(p).map_err(|source| Error::Read {
-                path: p.into(),
-                source,
-            })
-        })
-        .transpose()?;
     let options = ScenarioOptions {
         speed_rpm: cli.speed_rpm,
         cycle: &cli.cycle,
@@ -202,16 +193,32 @@ fn config(cli: &Cli, strategy: StrategyKind) -> Result<Config, Error> {
             .as_deref()
             .map_or(DataSource::Builtin, DataSource::Dir),
         vdc: cli.vdc,
-        vehicle_toml: vehicle.as_deref(),
+        vehicle_toml: vehicle,
         gear_ratio: cli.gear_ratio,
         repeat: cli.repeat,
         temperature: temperature(cli, &motor)?,
     };
-    let mut cfg = scenario::config(cli.scenario, &motor, strategy, &options)?;
-    if let Some(n) = cli.log_every {
-        cfg.log_every = n;
-    }
-    Ok(cfg)
+    Ok(Simulation {
+        scenario: cli.scenario,
+        strategy: cli.strategy,
+        motor,
+        options,
+        log_every: cli.log_every,
+        log: cli.out.clone(),
+    })
+}
+
+/// The text of `--vehicle`, if given.
+fn vehicle_text(cli: &Cli) -> Result<Option<String>, Error> {
+    let Some(p) = cli.vehicle.as_deref() else {
+        return Ok(None);
+    };
+    std::fs::read_to_string(p)
+        .map(Some)
+        .map_err(|source| Error::Read {
+            path: p.into(),
+            source,
+        })
 }
 
 fn main() -> ExitCode {
@@ -236,17 +243,18 @@ fn real_main(cli: &Cli) -> Result<(), Error> {
     } else {
         vec![cli.strategy]
     };
+    let vehicle = vehicle_text(cli)?;
+    let base = simulation(cli, vehicle.as_deref())?;
     let mut results: Vec<(StrategyKind, Summary)> = Vec::new();
     for &st in &strategies {
-        let cfg = config(cli, st)?;
-        let mut log = match (&cli.out, st == cli.strategy) {
-            (Some(path), true) => Some(McapLog::create(path)?),
-            _ => None,
-        };
-        let s = run(&cfg, log.as_mut())?;
-        if let Some(log) = log {
-            log.finish()?;
+        // Only the selected strategy is logged.
+        let log = base.log.clone().filter(|_| st == cli.strategy);
+        let s = Simulation {
+            strategy: st,
+            log,
+            ..base.clone()
         }
+        .run()?;
         print_summary(&format!("{:?} / {}", cli.scenario, st.name()), &s);
         results.push((st, s));
     }
