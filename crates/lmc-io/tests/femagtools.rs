@@ -4,18 +4,14 @@
 //! with femagtools' `PmRelMachinePsidq`, which interpolates by scipy's cubic
 //! `RectBivariateSpline`; lmc uses a C¹ Hermite interpolant, so on this coarse 6 × 6 grid the two
 //! differ by their interpolation).
-use std::path::Path;
 
 use lmc_core::MachineModel;
 use lmc_core::fluxmap::solver::{max_torque, mtpa};
-use lmc_io::{AnyMotor, load_motor_spec};
 
 #[test]
 fn mtpa_and_peak_torque_agree_with_femagtools() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/flux-maps/pm270l8");
-    let AnyMotor::FluxMap(m) = load_motor_spec(&dir.join("pm270l8.toml")).unwrap() else {
-        panic!("a flux-map motor")
-    };
+    let dir = lmc_testkit::pm270l8::dir();
+    let m = lmc_testkit::pm270l8::motor();
     let motor = m.motor();
     let text = std::fs::read_to_string(dir.join("femagtools_mtpa.csv")).unwrap();
     let rows: Vec<Vec<f64>> = text
