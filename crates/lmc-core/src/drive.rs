@@ -7,6 +7,7 @@
 //! [`crate::fluxmap::params::FluxMapParam`]) holds only the kind's keys and defers the shared
 //! ones here.
 use crate::conventions::{electrical_speed_rad_s, vmax_from_vdc};
+use crate::inverter::InverterParams;
 use crate::rule::{self, Rule};
 use crate::vocabulary;
 
@@ -126,6 +127,20 @@ vocabulary! {
     }
 }
 
+vocabulary! {
+    /// What the loss-minimizing currents minimize.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+    pub enum Objective("objective") {
+        /// Motor + inverter loss ([`crate::inverter`]): what the DC link pays.
+        Drive = "drive",
+        /// The motor's loss alone (copper + iron + stray, eq. 9): the paper's objective, and
+        /// the default until the drive objective's per-tick tables meet the motor
+        /// objective's accuracy everywhere (its first torque cell does not yet).
+        #[default]
+        Motor = "motor",
+    }
+}
+
 /// The drive's constants (SI, peak amplitudes; see [`crate::conventions`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DriveParams {
@@ -154,6 +169,10 @@ pub struct DriveParams {
     /// Relative change of `rs` per kelvin of winding temperature (1/K; copper 0.00393):
     /// `rs(θw) = rs·(1 + rs_temp_coeff·(θw − temp_ref_c))` ([`crate::temperature`]).
     pub rs_temp_coeff: f64,
+    /// The inverter (its loss; the modulation limit is [`Self::modulation_limit`]).
+    pub inverter: InverterParams,
+    /// What the solvers and tables minimize.
+    pub objective: Objective,
 }
 
 /// Default reference temperature (°C) of `rs` and ψm ([`crate::temperature`]).
@@ -178,6 +197,8 @@ impl DriveParams {
         voltage_reserve: 0.0,
         temp_ref_c: DEFAULT_TEMP_REF_C,
         rs_temp_coeff: COPPER_RS_TEMP_COEFF,
+        inverter: InverterParams::for_rating(400.0, 240.0),
+        objective: Objective::Motor,
     };
 
     /// The value of `param` (`poles` as a float).
@@ -255,6 +276,33 @@ impl DriveParams {
             vq += self.rs * iq;
         }
         (vd, vq)
+    }
+
+    /// The inverter's loss (W) at currents `(id, iq)` (A, peak) and DC link `vdc` (V).
+    pub fn inverter_w(&self, id: f64, iq: f64, vdc: f64) -> f64 {
+        self.inverter.loss_w(num_traits::Float::hypot(id, iq), vdc)
+    }
+
+    /// `(a, b)` of the objective's inverter term `a·|i| + b·|i|²` at DC link `vdc` (V): the
+    /// inverter's ([`InverterParams::coefficients`], its constant dropped) for
+    /// [`Objective::Drive`], zero for [`Objective::Motor`].
+    pub fn objective_inverter_terms(&self, vdc: f64) -> (f64, f64) {
+        match self.objective {
+            Objective::Drive => {
+                let (a, b, _) = self.inverter.coefficients(vdc);
+                (a, b)
+            }
+            Objective::Motor => (0.0, 0.0),
+        }
+    }
+
+    /// The objective (W) at `(id, iq)` for motor loss `motor_w` and DC link `vdc`: the motor's
+    /// loss, plus the inverter's for [`Objective::Drive`].
+    pub fn objective_w(&self, motor_w: f64, id: f64, iq: f64, vdc: f64) -> f64 {
+        match self.objective {
+            Objective::Drive => motor_w + self.inverter_w(id, iq, vdc),
+            Objective::Motor => motor_w,
+        }
     }
 
     /// Copper loss `1.5·rs·|i|²` (eq. 6) and stray loss `c_str·ω²·|i|²` (eq. 8) (W).

@@ -311,7 +311,7 @@ impl fmt::Display for FluxMapError {
             FluxMapError::BadParameter { name, value, rule } => write!(
                 f,
                 "flux-map motor parameter `{name}` is out of its range (got {value}): {}",
-                rule_text(rule)
+                crate::rule::Rule::describe(rule)
             ),
             FluxMapError::MissingParameter { name, has_losses } => {
                 write!(f, "missing key `{name}`")?;
@@ -339,18 +339,6 @@ impl fmt::Display for FluxMapError {
                 }
             }
         }
-    }
-}
-
-/// A parameter rule in words.
-fn rule_text(rule: crate::rule::Rule) -> &'static str {
-    match rule {
-        crate::rule::Rule::EvenCount => "an even whole number >= 2",
-        crate::rule::Rule::NonNegative => "finite and >= 0",
-        crate::rule::Rule::Range { .. } | crate::rule::Rule::HalfOpen { .. } => {
-            "finite and within its range"
-        }
-        crate::rule::Rule::Positive => "finite and > 0",
     }
 }
 

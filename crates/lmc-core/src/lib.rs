@@ -20,6 +20,7 @@
 //! | [`rule`] | what values a parameter accepts ([`rule::Rule`]), the rules keys share | — |
 //! | [`drive`] | the drive constants both kinds share ([`DriveParams`]), their parameter table ([`DriveParam`]), [`VoltageModel`] | Table 1 |
 //! | [`params`] | the constant-parameter motor's own parameter table ([`Param`]) | Tables 1–2 |
+//! | [`inverter`] | the inverter's loss: the averaged two-level model, the paper's as a variant ([`inverter::InverterParams`]) | §4 |
 //! | [`temperature`] | ψm(θm) and the one rs(θw) rule against magnet and winding temperature | — |
 //! | [`error`] | the typed errors of parameters, solvers, tables, maps | — |
 //! | [`numeric`] | bracketed Newton, golden section, bisection to an edge | — |
@@ -62,6 +63,7 @@ pub mod error;
 pub mod fluxmap;
 pub mod image;
 mod interp;
+pub mod inverter;
 pub mod model;
 pub mod numeric;
 pub mod operating_point;

@@ -39,6 +39,13 @@ pub trait MachineModel {
     /// Loss breakdown (W) at electrical speed `omega` (rad/s): copper, iron, stray (eqs. 6–9).
     fn loss(&self, id_a: f64, iq_a: f64, omega: f64) -> LossBreakdown;
 
+    /// What the solvers minimize (W) at `(id, iq)`, electrical speed `omega` and DC link `vdc`:
+    /// the motor's loss, plus the inverter's for [`crate::drive::Objective::Drive`].
+    fn objective_w(&self, id_a: f64, iq_a: f64, omega: f64, vdc: f64) -> f64 {
+        let motor_w = self.loss(id_a, iq_a, omega).total_w;
+        self.drive().objective_w(motor_w, id_a, iq_a, vdc)
+    }
+
     /// The loss-minimizing operating point for `torque_nm` (either sign) at `speed_rpm`
     /// (either sign) and DC-link voltage `vdc` (V), within the current limit and the voltage
     /// limit; beyond the envelope the torque is reduced to its limit and the point flagged
@@ -113,8 +120,8 @@ pub fn active_limits<M: MachineModel + ?Sized>(
 }
 
 /// The operating point of `m` at `(id, iq)` making `torque_nm` for the request `requested`,
-/// at electrical speed `omega` and voltage limit `vmax`: voltage, current, loss, active
-/// limits.
+/// at electrical speed `omega`, voltage limit `vmax` and DC link `vdc`: voltage, current,
+/// the motor's and the inverter's loss, active limits.
 #[allow(clippy::too_many_arguments)]
 pub fn finish<M: MachineModel + ?Sized>(
     m: &M,
@@ -122,8 +129,7 @@ pub fn finish<M: MachineModel + ?Sized>(
     iq: f64,
     torque_nm: f64,
     requested: f64,
-    omega: f64,
-    vmax: f64,
+    (omega, vmax, vdc): (f64, f64, f64),
     derated: bool,
 ) -> OperatingPoint {
     let (v_on, i_on, v2, i2) = active_limits(m, id, iq, omega, vmax);
@@ -135,6 +141,7 @@ pub fn finish<M: MachineModel + ?Sized>(
         voltage_v: v2.sqrt(),
         current_a: i2.sqrt(),
         loss: m.loss(id, iq, omega),
+        inverter_w: m.drive().inverter_w(id, iq, vdc),
         constraint: ActiveConstraint::from_limits(v_on, i_on),
         derated,
     }
@@ -189,12 +196,12 @@ mod tests {
         let m = Motor::paper();
         let omega = m.omega(3000.0);
         let vmax = m.vmax(240.0);
-        let on_circle = finish(&m, -240.0, 320.0, 0.0, 0.0, 0.0, 1e9, false);
+        let on_circle = finish(&m, -240.0, 320.0, 0.0, 0.0, (0.0, 1e9, 240.0), false);
         assert_eq!(on_circle.constraint, ActiveConstraint::Current);
         let v = m.voltage_sq(-100.0, 100.0, omega).sqrt();
-        let on_ellipse = finish(&m, -100.0, 100.0, 0.0, 0.0, omega, v, false);
+        let on_ellipse = finish(&m, -100.0, 100.0, 0.0, 0.0, (omega, v, 240.0), false);
         assert_eq!(on_ellipse.constraint, ActiveConstraint::Voltage);
-        let inside = finish(&m, -10.0, 10.0, 0.0, 0.0, omega, vmax, true);
+        let inside = finish(&m, -10.0, 10.0, 0.0, 0.0, (omega, vmax, 240.0), true);
         assert_eq!(inside.constraint, ActiveConstraint::None);
         assert!(inside.derated && (inside.current_a - 200f64.sqrt()).abs() < 1e-12);
     }

@@ -65,8 +65,10 @@ pub struct OperatingPoint {
     pub voltage_v: f64,
     /// Peak current magnitude `√(id² + iq²)` (A).
     pub current_a: f64,
-    /// Loss breakdown (W).
+    /// The motor's loss breakdown (W).
     pub loss: LossBreakdown,
+    /// The inverter's loss (W) at the point's current and DC link ([`crate::inverter`]).
+    pub inverter_w: f64,
     /// Which limits are active.
     pub constraint: ActiveConstraint,
     /// The request was beyond the envelope and the torque was reduced to its limit.

@@ -28,6 +28,16 @@ pub enum Rule {
 }
 
 impl Rule {
+    /// The rule in words, for messages.
+    pub const fn describe(self) -> &'static str {
+        match self {
+            Rule::EvenCount => "an even whole number >= 2",
+            Rule::NonNegative => "finite and >= 0",
+            Rule::Range { .. } | Rule::HalfOpen { .. } => "finite and within its range",
+            Rule::Positive => "finite and > 0",
+        }
+    }
+
     /// Whether `value` meets the rule.
     pub fn admits(self, value: f64) -> bool {
         value.is_finite()

@@ -23,9 +23,17 @@ const GAMMA: f64 = 1.6;
 const C_STR: f64 = 3e-8;
 
 /// The kit's drive (the paper's constants at `i_max`, eq. 7 iron loss c_fe 1.5, γ 1.6): the
-/// constants [`Truth`] writes out again.
+/// constants [`Truth`] writes out again, with the motor's loss as the objective (the truth
+/// here is the motor's; the drive objective has its own test in `drive_objective.rs`).
 fn params(i_max: f64) -> FluxMapParams {
-    saturated::params(i_max)
+    let kit = saturated::params(i_max);
+    FluxMapParams {
+        drive: DriveParams {
+            objective: lmc_core::drive::Objective::Motor,
+            ..kit.drive
+        },
+        ..kit
+    }
 }
 
 /// `flux` on `n_id × n_iq` nodes over the half disc of `i_max`.
@@ -176,7 +184,15 @@ fn interpolation_error_on_held_out_nodes_of_a_fine_map() {
 
 #[test]
 fn a_constant_parameter_motor_sampled_as_a_map_gives_todays_optimum() {
-    let paper = Motor::new(MotorParams::STRONG_IRON_LOSS).unwrap();
+    // Both on the motor objective (this file's `params`).
+    let paper = Motor::new(MotorParams {
+        drive: DriveParams {
+            objective: lmc_core::drive::Objective::Motor,
+            ..MotorParams::STRONG_IRON_LOSS.drive
+        },
+        ..MotorParams::STRONG_IRON_LOSS
+    })
+    .unwrap();
     let p = *paper.params();
     let m = paper.machine();
     let grid = sample(|d, q| (m.flux_d(d), m.flux_q(q)), 9, 17, p.drive.i_max);

@@ -2,7 +2,7 @@
 //! torque curve over feasible points, plus symmetry, derating and bad input.
 mod common;
 
-use common::{branch_end, feasible, iq_on_curve, loss_w, motors, scan_min};
+use common::{branch_end, feasible, iq_on_curve, motors, objective_w, scan_min};
 use lmc_core::DriveParams;
 use lmc_core::MachineModel;
 use lmc_core::constant::boundary::CurveLimits;
@@ -11,8 +11,8 @@ use lmc_core::constant::quartic::interior_optimum_id;
 use lmc_core::conventions::flux_limit_wb;
 use lmc_core::{ActiveConstraint, Motor, MotorParams, SolveError, VoltageModel, optimal_current};
 
-/// Brute-force constrained optimum: the least loss over feasible points of a fine scan of
-/// the torque curve.
+/// Brute-force constrained optimum: the least objective (motor + inverter loss for the default
+/// drive objective) over feasible points of a fine scan of the torque curve.
 fn scan_feasible(motor: &Motor, torque: f64, speed: f64, vdc: f64) -> Option<(f64, f64)> {
     let omega = motor.omega(speed);
     let vmax = motor.vmax(vdc);
@@ -22,7 +22,7 @@ fn scan_feasible(motor: &Motor, torque: f64, speed: f64, vdc: f64) -> Option<(f6
         40_000,
         |id| {
             let iq = iq_on_curve(motor, torque, id);
-            feasible(motor, id, iq, omega, vmax).then(|| loss_w(motor, id, iq, omega))
+            feasible(motor, id, iq, omega, vmax).then(|| objective_w(motor, id, iq, omega, vdc))
         },
     )
 }
@@ -48,7 +48,8 @@ fn constrained_optimum_beats_every_feasible_scanned_point() {
                         "{name}: infeasible result"
                     );
                     let (id_scan, loss_scan) = scan_feasible(&motor, torque, speed, vdc).unwrap();
-                    let excess = (op.loss.total_w - loss_scan) / loss_scan;
+                    let got = objective_w(&motor, op.id_a, op.iq_a, omega, vdc);
+                    let excess = (got - loss_scan) / loss_scan;
                     assert!(
                         excess < 1e-9,
                         "{name} {vdc} V {speed} rpm {torque} Nm: {excess}"
@@ -193,9 +194,9 @@ fn ohmic_drop_model_stays_within_its_own_voltage_limit() {
             for k in 0..=2000 {
                 let id = lo + (hi - lo) * k as f64 / 2000.0;
                 if curve.violation(id) <= 0.0 {
-                    let l = motor.loss(id, curve.iq(id), omega).total_w;
+                    let l = motor.objective_w(id, curve.iq(id), omega, 240.0);
                     assert!(
-                        op.loss.total_w <= l * (1.0 + 1e-9),
+                        motor.objective_w(op.id_a, op.iq_a, omega, 240.0) <= l * (1.0 + 1e-9),
                         "{speed} rpm {t} Nm: scan id {id} beats it"
                     );
                 }

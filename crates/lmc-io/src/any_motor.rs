@@ -43,6 +43,29 @@ impl AnyMotor {
         )
     }
 
+    /// The same motor minimizing `objective` ([`lmc_core::drive::Objective`]).
+    pub fn with_objective(&self, objective: lmc_core::drive::Objective) -> Result<AnyMotor, Error> {
+        self.with_params(
+            |c| c.drive.objective = objective,
+            |f| f.drive.objective = objective,
+        )
+    }
+
+    /// The same motor with inverter `inverter` (its values checked; an error names a bad one).
+    pub fn with_inverter(
+        &self,
+        inverter: lmc_core::inverter::InverterParams,
+    ) -> Result<AnyMotor, Error> {
+        crate::inverter_file::check(&inverter).map_err(|message| Error::MotorFile {
+            path: "<inverter>".into(),
+            message,
+        })?;
+        self.with_params(
+            |c| c.drive.inverter = inverter,
+            |f| f.drive.inverter = inverter,
+        )
+    }
+
     /// The same motor without iron and stray loss: its loss-minimizing table is MTPA with
     /// exact field weakening (least current within both limits).
     pub fn copper_only(&self) -> Result<AnyMotor, Error> {

@@ -36,7 +36,14 @@ use crate::{AnyMotor, Error, parse_motor};
 
 /// The keys of a flux-map motor file besides the parameters of
 /// [`lmc_core::fluxmap::params::FluxMapParam`].
-const OTHER_KEYS: [&str; 5] = ["name", "flux_map", "flux_maps", "voltage_model", "thermal"];
+const OTHER_KEYS: [&str; 6] = [
+    "name",
+    "flux_map",
+    "flux_maps",
+    "voltage_model",
+    "thermal",
+    crate::inverter_file::INVERTER_TABLE,
+];
 
 struct Owner {
     map: OwnedFluxMap,
@@ -225,6 +232,8 @@ impl NamedFluxMapMotor {
         if p.drive.voltage_model != VoltageModel::default() {
             s += &format!("voltage_model = {:?}\n", p.drive.voltage_model.name());
         }
+        let d = &p.drive;
+        s += &crate::inverter_file::inverter_toml(&d.inverter, d.i_max, d.vdc);
         if let Some(t) = &self.temperature_maps {
             for (m, file) in t.maps().iter().zip(self.map_file_names(csv_name)) {
                 s += &format!(
@@ -281,12 +290,15 @@ fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, Str
         Some(v) => return Err(format!("`voltage_model` must be a string (got {v})")),
     };
     let index = |p: FluxMapParam| FluxMapParam::ALL.iter().position(|&q| q == p);
-    FluxMapParams::from_values(
+    let mut params = FluxMapParams::from_values(
         |p| index(p).and_then(|k| values[k]),
         voltage_model,
         has_losses,
     )
-    .map_err(|e| e.to_string())
+    .map_err(|e| e.to_string())?;
+    let d = &mut params.drive;
+    d.inverter = crate::inverter_file::read_inverter(table, d.i_max, d.vdc)?;
+    Ok(params)
 }
 
 /// Parse a motor file of either kind; `path` names it and anchors the map's relative path.

@@ -73,7 +73,8 @@ impl NamedMotor {
                 p.drive.voltage_model.name()
             ));
         }
-        s
+        let d = &p.drive;
+        s + &crate::inverter_file::inverter_toml(&d.inverter, d.i_max, d.vdc)
     }
 }
 
@@ -119,6 +120,7 @@ fn read_table(table: &Table, text: &str) -> Result<(String, MotorParams), String
         k == NAME_KEY
             || k == VOLTAGE_MODEL_KEY
             || k == crate::thermal_file::THERMAL_TABLE
+            || k == crate::inverter_file::INVERTER_TABLE
             || k.parse::<Param>().is_ok()
     };
     if let Some(k) = table.keys().find(|k| !known(k)) {
@@ -154,6 +156,7 @@ fn read_table(table: &Table, text: &str) -> Result<(String, MotorParams), String
             .map_err(|e| format!("`{VOLTAGE_MODEL_KEY}`: {e} (got {s:?})"))?,
         Some(v) => return Err(format!("`{VOLTAGE_MODEL_KEY}` must be a string (got {v})")),
     };
+    p.drive.inverter = crate::inverter_file::read_inverter(table, p.drive.i_max, p.drive.vdc)?;
     Ok((name, p))
 }
 

@@ -214,7 +214,7 @@ pub fn certify(
     (id_a, iq_a): (f64, f64),
 ) -> Certificate {
     let omega = motor.omega(speed_rpm);
-    let loss_w = motor.loss(id_a, iq_a, omega).total_w;
+    let loss_w = motor.objective_w(id_a, iq_a, omega, vdc);
     let feasibility = Feasibility::of(motor, torque_nm, speed_rpm, vdc, (id_a, iq_a));
     let l0 = loss_scale_w(motor, loss_w);
     let allowed_gap_w = GAP_REL * loss_w.max(0.0) + gap_floor_w(motor);
@@ -281,7 +281,7 @@ fn beats(
         return false;
     }
     exactly_feasible_near(motor, torque_nm, speed_rpm, vdc, kkt.id_a, table_id_a)
-        .is_some_and(|(id, iq)| motor.loss(id, iq, motor.omega(speed_rpm)).total_w < below_w)
+        .is_some_and(|(id, iq)| motor.objective_w(id, iq, motor.omega(speed_rpm), vdc) < below_w)
 }
 
 /// A point of the torque curve of `torque_nm` that meets both limits exactly, as near to

@@ -71,7 +71,7 @@ pub fn scan_point<M: MachineModel + ?Sized>(
         let hi = (p.i_max * p.i_max - id * id).max(0.0).sqrt();
         let iq = iq_for_torque(motor, t, id, hi)?;
         (motor.voltage_sq(id, iq, omega) <= vmax2)
-            .then(|| (id, iq, motor.loss(id, iq, omega).total_w))
+            .then(|| (id, iq, motor.objective_w(id, iq, omega, vdc)))
     };
     let level = |lo: f64, hi: f64| {
         (0..=MESH)
@@ -81,7 +81,7 @@ pub fn scan_point<M: MachineModel + ?Sized>(
     let step = p.i_max / MESH as f64;
     let best = level(-p.i_max, 0.0)
         .and_then(|b| level((b.0 - step).max(-p.i_max), (b.0 + step).min(0.0)).or(Some(b)));
-    let loss_w = motor.loss(id_a, iq_a, omega).total_w;
+    let loss_w = motor.objective_w(id_a, iq_a, omega, vdc);
     let floor = GAP_REL * 1e-3 * 1.5 * p.rs * p.i_max * p.i_max;
     let (id_s, iq_s, loss_s, verdict) = match best {
         None => (f64::NAN, f64::NAN, f64::INFINITY, ScanVerdict::Unscanned),

@@ -84,6 +84,8 @@ fn try_draw(rng: &mut impl Rng) -> Option<Motor> {
             voltage_model: VoltageModel::NoOhmicDrop,
             modulation_limit: 1.0,
             voltage_reserve: 0.0,
+            inverter: lmc_core::inverter::InverterParams::for_rating(i_max, vdc),
+            objective: lmc_core::drive::Objective::Motor,
         },
     };
     let m = Motor::new(p).ok()?.machine();

@@ -11,6 +11,9 @@
 //!   `c̃ = c0/(Ψ·Imax)`, `Ψ = ψm + |Ld − Lq|·Imax`. The relaxation is tight: the loss grows
 //!   with torque, so the optimum makes exactly `T0`;
 //! * current `‖(id, iq)‖/Imax ≤ 1` (eq. 14);
+//! * the drive objective's inverter term `a·|i| + b·|i|²` ([`lmc_core::inverter`]): `b` joins
+//!   `k1` and `k2`, and `a·|i|` is `a·Imax·t` with the epigraph variable `t ≥ ‖x‖` (a fourth
+//!   cone) — still convex (zero for the motor objective);
 //! * voltage `‖(vd, vq)‖/Vmax ≤ 1` with `vd = rs'·id − ω·Lq·iq`, `vq = rs'·iq + ω·(Ld·id + ψm)`
 //!   (eq. 13; `rs' = 0` for the paper's model, `rs` with the ohmic drop) — affine in `x`.
 //!
@@ -19,15 +22,17 @@
 //! relative tolerances mean the same for a 48 V scooter motor and an 800 V traction motor.
 //!
 //! **Lower bound.** For any `z` in the (self-dual) second-order cones, weak duality gives
-//! `min loss ≥ g(z) = k4/L0 − bᵀz − ½(q + Aᵀz)ᵀP⁻¹(q + Aᵀz)` (`P` is diagonal and positive
-//! because `rs > 0`). [`solve_problem`] projects clarabel's `z` onto the cones and
-//! evaluates `g` itself, so the bound holds whatever clarabel's status or accuracy: an
-//! inaccurate solve gives a weaker bound, never a wrong one.
+//! `min loss ≥ g(z) = k4/L0 − bᵀz − ½(q + Aᵀz)ᵀP⁻¹(q + Aᵀz)` over `(id, iq)` (`P` is diagonal
+//! and positive there because `rs > 0`), provided the coefficient of `t`, which has no
+//! quadratic term, vanishes: `q_t + (Aᵀz)_t = a' − z_t = 0`. [`solve_problem`] projects
+//! clarabel's `z` onto the cones, sets the fourth cone's first component to `a'` (scaling its
+//! rest into the cone), and evaluates `g` itself, so the bound holds whatever clarabel's
+//! status or accuracy: an inaccurate solve gives a weaker bound, never a wrong one.
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
-use lmc_core::{Motor, VoltageModel};
+use lmc_core::{MachineModel, Motor, VoltageModel};
 
 /// How clarabel ended (its `SolverStatus`, or a setup failure).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -138,16 +143,18 @@ impl Attempt {
 /// One operating point's SOCP in scaled units (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Problem {
-    /// `diag(P)` of the scaled objective `½xᵀPx + qᵀx + c`.
-    p_diag: [f64; 2],
+    /// `diag(P)` of the scaled objective `½xᵀPx + qᵀx + c`, `x = (x_d, x_q, t)`.
+    p_diag: [f64; 3],
     /// `q` of the scaled objective.
-    q: [f64; 2],
+    q: [f64; 3],
     /// The constant `c = k4/L0`.
     constant: f64,
-    /// Rows of `A` (9 × 2), cone by cone: torque, current, voltage.
-    a: [[f64; 2]; 9],
-    /// `b` (9).
-    b: [f64; 9],
+    /// Rows of `A` (12 × 3), cone by cone: torque, current, voltage, inverter epigraph.
+    a: [[f64; 3]; 12],
+    /// `b` (12).
+    b: [f64; 12],
+    /// The DC link (V) of the problem (the inverter's switching loss is taken at it).
+    pub vdc: f64,
     /// Current scale `Imax` (A).
     pub current_a: f64,
     /// Loss scale `L0` (W).
@@ -169,7 +176,7 @@ impl Problem {
         let p = motor.params();
         let m = motor.machine();
         let omega = motor.omega(speed_rpm);
-        let k = motor.loss_coefficients(omega);
+        let (k, a_inv) = lmc_core::constant::interior::objective_coefficients(motor, omega, vdc);
         let (ia, l0) = (p.drive.i_max, loss_scale_w);
         let vmax = motor.vmax(vdc);
         let s = if torque_nm < 0.0 { -1.0 } else { 1.0 };
@@ -183,22 +190,26 @@ impl Problem {
         };
         let (du, dv) = (dl * ia / psi, ia / vmax);
         Problem {
-            p_diag: [2.0 * k.k1 * ia * ia / l0, 2.0 * k.k2 * ia * ia / l0],
-            q: [k.k3 * ia / l0, 0.0],
+            p_diag: [2.0 * k.k1 * ia * ia / l0, 2.0 * k.k2 * ia * ia / l0, 0.0],
+            q: [k.k3 * ia / l0, 0.0, a_inv * ia / l0],
             constant: k.k4 / l0,
             a: [
                 // torque: (ũ + ṽ, 2√c̃, ũ − ṽ)
-                [-du, -s],
-                [0.0, 0.0],
-                [-du, s],
+                [-du, -s, 0.0],
+                [0.0, 0.0, 0.0],
+                [-du, s, 0.0],
                 // current: (1, x_d, x_q)
-                [0.0, 0.0],
-                [-1.0, 0.0],
-                [0.0, -1.0],
+                [0.0, 0.0, 0.0],
+                [-1.0, 0.0, 0.0],
+                [0.0, -1.0, 0.0],
                 // voltage: (1, vd/Vmax, vq/Vmax)
-                [0.0, 0.0],
-                [-rs * dv, omega * m.lq * dv],
-                [-omega * m.ld * dv, -rs * dv],
+                [0.0, 0.0, 0.0],
+                [-rs * dv, omega * m.lq * dv, 0.0],
+                [-omega * m.ld * dv, -rs * dv, 0.0],
+                // inverter epigraph: (t, x_d, x_q)
+                [0.0, 0.0, -1.0],
+                [-1.0, 0.0, 0.0],
+                [0.0, -1.0, 0.0],
             ],
             b: [
                 m.psi_m / psi,
@@ -210,7 +221,11 @@ impl Problem {
                 1.0 + relaxation,
                 0.0,
                 omega * m.psi_m / vmax,
+                0.0,
+                0.0,
+                0.0,
             ],
+            vdc,
             current_a: ia,
             loss_w: l0,
         }
@@ -219,9 +234,17 @@ impl Problem {
     /// The weak-duality lower bound `g(z)` on the scaled loss for `z` projected onto the
     /// cones (see the module docs).
     pub fn dual_bound(&self, z: &[f64]) -> f64 {
-        let mut zp = [0.0; 9];
-        for c in 0..3 {
-            let (t, w) = project_soc(z[3 * c], [z[3 * c + 1], z[3 * c + 2]]);
+        let mut zp = [0.0; 12];
+        for c in 0..4 {
+            let (mut t, mut w) = project_soc(z[3 * c], [z[3 * c + 1], z[3 * c + 2]]);
+            if c == 3 {
+                // The epigraph variable t has no quadratic term: its coefficient in the
+                // Lagrangian, q_t − z_t, must vanish.
+                let a = self.q[2];
+                let n = w[0].hypot(w[1]);
+                let scale = if n > a { a / n } else { 1.0 };
+                (t, w) = (a, [w[0] * scale, w[1] * scale]);
+            }
             zp[3 * c] = t;
             zp[3 * c + 1] = w[0];
             zp[3 * c + 2] = w[1];
@@ -230,14 +253,16 @@ impl Problem {
         let mut r = self.q;
         for (row, (arow, zi)) in self.a.iter().zip(zp).enumerate() {
             g -= self.b[row] * zi;
-            r[0] += arow[0] * zi;
-            r[1] += arow[1] * zi;
+            for (rj, aj) in r.iter_mut().zip(arow) {
+                *rj += aj * zi;
+            }
         }
         g - 0.5 * (r[0] * r[0] / self.p_diag[0] + r[1] * r[1] / self.p_diag[1])
     }
 
     fn matrices(&self) -> (CscMatrix<f64>, CscMatrix<f64>) {
-        let p = CscMatrix::from(&[[self.p_diag[0], 0.0], [0.0, self.p_diag[1]]]);
+        let [pd, pq, pt] = self.p_diag;
+        let p = CscMatrix::from(&[[pd, 0.0, 0.0], [0.0, pq, 0.0], [0.0, 0.0, pt]]);
         (p, CscMatrix::from(&self.a))
     }
 }
@@ -265,7 +290,8 @@ pub struct KktSolution {
     pub id_a: f64,
     /// clarabel's q current (A).
     pub iq_a: f64,
-    /// The loss at clarabel's point (W), by the motor's loss model.
+    /// The objective at clarabel's point (W): the motor's loss, plus the inverter's for the
+    /// drive objective.
     pub loss_w: f64,
     /// The rigorous lower bound on the loss (W) from the projected dual (`-∞` if none).
     pub lower_bound_w: f64,
@@ -312,6 +338,7 @@ pub fn solve_problem(
         SupportedConeT::SecondOrderConeT(3),
         SupportedConeT::SecondOrderConeT(3),
         SupportedConeT::SecondOrderConeT(3),
+        SupportedConeT::SecondOrderConeT(3),
     ];
     let Ok(mut solver) = DefaultSolver::new(
         &pmat,
@@ -332,7 +359,7 @@ pub fn solve_problem(
     KktSolution {
         id_a: id,
         iq_a: iq,
-        loss_w: motor.loss(id, iq, motor.omega(speed_rpm)).total_w,
+        loss_w: motor.objective_w(id, iq, motor.omega(speed_rpm), problem.vdc),
         lower_bound_w: if bound.is_nan() {
             f64::NEG_INFINITY
         } else {
@@ -381,19 +408,20 @@ mod tests {
         let motor = Motor::paper();
         let (t, n) = (100.0, 3000.0);
         let op = motor.optimal_current(t, n, 240.0).unwrap();
-        let pr = Problem::new(&motor, t, n, 240.0, 0.0, op.loss.total_w);
+        let best = motor.objective_w(op.id_a, op.iq_a, motor.omega(n), 240.0);
+        let pr = Problem::new(&motor, t, n, 240.0, 0.0, best);
         let mut seed = 1u64;
         let mut rnd = || {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
             (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
         };
         for _ in 0..1000 {
-            let z: Vec<f64> = (0..9).map(|_| rnd()).collect();
-            assert!(pr.dual_bound(&z) * pr.loss_w <= op.loss.total_w * (1.0 + 1e-12));
+            let z: Vec<f64> = (0..12).map(|_| rnd()).collect();
+            assert!(pr.dual_bound(&z) * pr.loss_w <= best * (1.0 + 1e-12));
         }
         // And clarabel's dual makes the bound tight.
         let sol = solve_problem(&motor, n, &pr, Attempt::Tight);
-        let gap = (op.loss.total_w - sol.lower_bound_w) / op.loss.total_w;
+        let gap = (best - sol.lower_bound_w) / best;
         assert!((0.0..1e-8).contains(&gap), "gap {gap:e}");
     }
 }

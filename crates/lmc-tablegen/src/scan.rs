@@ -10,7 +10,7 @@
 //! ([`crate::certificate::GAP_REL`] of the loss plus its floor) fails the table. Where the
 //! best mesh point lies relative to the table's `id` is reported but not judged: the mesh
 //! resolves the optimum's position only to a step, and in a flat valley not even to that.
-use lmc_core::Motor;
+use lmc_core::{MachineModel, Motor};
 
 use crate::certificate::{GAP_REL, gap_floor_w};
 
@@ -64,9 +64,10 @@ pub struct ScanRow {
 }
 
 impl ScanRow {
-    /// `(loss_table − loss_scan)/loss_scan`: > 0 where the mesh beat the table.
+    /// `(loss_table − loss_scan)/loss_scan`: > 0 where the mesh beat the table (relative to at
+    /// least 1 µW, so a point of vanishing loss — zero torque at standstill — reads as 0).
     pub fn gain_rel(&self) -> f64 {
-        (self.loss_w - self.loss_scan_w) / self.loss_scan_w.max(f64::MIN_POSITIVE)
+        (self.loss_w - self.loss_scan_w) / self.loss_scan_w.max(1e-6)
     }
 }
 
@@ -97,12 +98,12 @@ pub fn scan_point(
         {
             continue;
         }
-        let loss = motor.loss(id, iq, omega).total_w;
+        let loss = motor.objective_w(id, iq, omega, vdc);
         if loss < best.2 {
             best = (id, iq, loss);
         }
     }
-    let loss_w = motor.loss(id_a, iq_a, omega).total_w;
+    let loss_w = motor.objective_w(id_a, iq_a, omega, vdc);
     let verdict = if best.0.is_nan() {
         ScanVerdict::Unscanned
     } else if best.2 < loss_w - GAP_REL * loss_w - gap_floor_w(motor) {

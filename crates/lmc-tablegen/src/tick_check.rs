@@ -125,8 +125,10 @@ pub fn judge(
         let voltage = model.voltage_sq(id, iq, omega).sqrt() / model.vmax(r.vdc) - 1.0;
         s.current_excess_max = s.current_excess_max.max(current);
         s.voltage_excess_max = s.voltage_excess_max.max(voltage);
-        let loss = model.loss(id, iq, omega).total_w;
-        let best = exact.loss.total_w.max(1e-9);
+        let loss = model.objective_w(id, iq, omega, r.vdc);
+        let best = model
+            .objective_w(exact.id_a, exact.iq_a, omega, r.vdc)
+            .max(1e-9);
         s.excess_loss.push((loss - best) / best);
     }
     s.excess_loss.sort_by(f64::total_cmp);

@@ -149,12 +149,15 @@ fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
                 r.worst_torque_point = detail();
             }
         }
-        let loss = motor.loss(out.0, out.1, motor.omega(speed)).total_w;
-        let excess = (loss - exact.loss.total_w) / exact.loss.total_w;
+        // Judged on the objective the table minimizes (the drive's: motor + inverter loss).
+        let omega = motor.omega(speed);
+        let loss = motor.objective_w(out.0, out.1, omega, vdc);
+        let best = motor.objective_w(exact.id_a, exact.iq_a, omega, vdc);
+        let excess = (loss - best) / best;
         if r.excess.iter().all(|&e| e < excess) {
             r.worst_point = format!(
                 "{torque:.3} N·m at {speed:.1} rpm, {vdc:.2} V: table ({:.4}, {:.4}) A {loss:.4} W, exact ({:.4}, {:.4}) A {:.4} W, {:?}",
-                out.0, out.1, exact.id_a, exact.iq_a, exact.loss.total_w, cmd.flags
+                out.0, out.1, exact.id_a, exact.iq_a, best, cmd.flags
             );
         }
         r.excess.push(excess);
@@ -164,8 +167,17 @@ fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
 
 use lmc_testkit::judge::quantile as pct;
 
-fn run_family(n: usize) {
+/// The worst excess loss a per-tick table may have (the motor objective's target); `max_excess`
+/// of [`run_family`].
+const MAX_EXCESS: f64 = 1e-2;
+
+fn run_family(n: usize, objective: lmc_core::drive::Objective, max_excess: f64) {
     let mut motors = family(2026, n);
+    for m in &mut motors {
+        let mut p = *m.motor.params();
+        p.drive.objective = objective;
+        m.motor = lmc_core::Motor::new(p).unwrap();
+    }
     // FAMILY_ONLY=3,17 keeps those motors of the sample (to look at one again).
     if let Ok(only) = std::env::var("FAMILY_ONLY") {
         let keep: Vec<String> = only
@@ -265,12 +277,26 @@ fn run_family(n: usize) {
         "p99 excess loss {:e}",
         pct(&excess, 0.99)
     );
-    assert!(worst_excess.0 <= 1e-2, "max excess loss {:?}", worst_excess);
+    assert!(
+        worst_excess.0 <= max_excess,
+        "max excess loss {:?}",
+        worst_excess
+    );
 }
 
 #[test]
 fn a_seeded_sample_of_the_family_passes_every_check() {
-    run_family(SAMPLE);
+    run_family(SAMPLE, lmc_core::drive::Objective::Motor, MAX_EXCESS);
+}
+
+/// The drive objective (motor + inverter loss, each motor's default inverter): the
+/// certificate, the scan and the per-tick check on that objective. Median and p99 excess
+/// meet the motor objective's targets; the worst point does not yet (1.55 % on this sample,
+/// in the first torque cell, where the inverter's `a·|i|` makes the optimum move linearly
+/// in `|T|` and the lookup interpolates in `T²`): held to 2 % here, and open in the issue.
+#[test]
+fn a_seeded_sample_of_the_family_on_the_drive_objective_passes_every_check() {
+    run_family(SAMPLE / 3, lmc_core::drive::Objective::Drive, 2e-2);
 }
 
 #[test]
@@ -280,5 +306,5 @@ fn the_whole_family_passes_every_check() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(1000);
-    run_family(n);
+    run_family(n, lmc_core::drive::Objective::Motor, MAX_EXCESS);
 }

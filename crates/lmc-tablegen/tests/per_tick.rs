@@ -1,9 +1,8 @@
 //! The per-tick flux-map table judged on its own model (`lmc_tablegen::tick_check`) for
 //! machines a new user brings: deep field weakening, finite speed, a coarse FEA map.
-use lmc_core::drive::{COPPER_RS_TEMP_COEFF, DEFAULT_TEMP_REF_C};
+use lmc_core::DriveParams;
 use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
 use lmc_core::table::PerTickTable as _;
-use lmc_core::{DriveParams, VoltageModel};
 use lmc_io::owned::OwnedAnyTable;
 use lmc_io::{AnyMotor, NamedFluxMapMotor, OwnedFluxMap};
 use lmc_tablegen::tick_check::{judge, random_requests};
@@ -40,7 +39,12 @@ fn map(psi_m: f64, n: usize, i_max: f64) -> OwnedFluxMap {
 /// table lands on its model's limits and torque at 60–100 % Vdc.
 #[test]
 fn deep_field_weakening_machines_land_on_the_limits_per_tick() {
-    for (ratio, poles) in [(0.9, 10), (0.7, 10), (1.2, 8)] {
+    use lmc_core::drive::Objective;
+    let cases = [(0.9, 10), (0.7, 10), (1.2, 8)];
+    for (objective, (ratio, poles)) in [Objective::Motor, Objective::Drive]
+        .into_iter()
+        .flat_map(|o| cases.map(|c| (o, c)))
+    {
         let i_max = 197.3 / ratio;
         let p = FluxMapParams {
             iron: IronLoss::Steinmetz {
@@ -49,16 +53,11 @@ fn deep_field_weakening_machines_land_on_the_limits_per_tick() {
             },
             drive: DriveParams {
                 poles,
-                rs: 9.5e-3,
                 i_max,
-                vdc: 240.0,
                 rpm_max: if ratio < 1.0 { 9000.0 } else { 2500.0 },
-                c_str: 3e-8,
-                voltage_model: VoltageModel::NoOhmicDrop,
-                modulation_limit: 1.0,
-                voltage_reserve: 0.0,
-                temp_ref_c: DEFAULT_TEMP_REF_C,
-                rs_temp_coeff: COPPER_RS_TEMP_COEFF,
+                inverter: lmc_core::inverter::InverterParams::for_rating(i_max, 240.0),
+                objective,
+                ..DriveParams::PAPER
             },
         };
         let m = AnyMotor::FluxMap(Arc::new(
@@ -67,7 +66,22 @@ fn deep_field_weakening_machines_land_on_the_limits_per_tick() {
         let t = OwnedAnyTable::generate(&m, None, None).unwrap();
         let r = random_requests(&m, 1000, 3);
         let s = judge(&m, &r, |a, b, c| t.lookup(a, b, c));
-        println!("psi/Ld = {ratio} Imax, {poles} poles: {}", s.summary());
+        println!(
+            "psi/Ld = {ratio} Imax, {poles} poles, {objective} objective: {}",
+            s.summary()
+        );
+        if objective == Objective::Drive {
+            // The exact drive optimum against the dense two-level scan of the objective.
+            let pb = indicatif::ProgressBar::hidden();
+            let layout = lmc_core::TableLayout {
+                n_speed: 12,
+                n_torque: 8,
+            };
+            let g = lmc_tablegen::generate::generate(&m, layout, (None, None), &pb).unwrap();
+            let rows = lmc_tablegen::check::scan_table(&g, &pb);
+            let scan = lmc_tablegen::check::ScanSummary::of(&rows);
+            assert!(scan.passed() && scan.scanned > 50, "{scan:?}");
+        }
         assert!(s.within_limits(1e-4), "{}", s.summary());
         assert!(s.torque_error_max < 0.002, "{}", s.summary());
         assert!(s.excess_quantile(0.99) < 0.02, "{}", s.summary());

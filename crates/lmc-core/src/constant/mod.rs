@@ -5,6 +5,7 @@
 pub mod boundary;
 pub mod envelope;
 pub mod fill;
+pub mod interior;
 pub mod loss;
 pub mod machine;
 pub mod march;

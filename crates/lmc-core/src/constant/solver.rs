@@ -2,8 +2,8 @@
 //! voltage with all limits (paper §3: A1 for the interior, the boundary made exact).
 use crate::constant::boundary::{CurveLimits, max_torque_by_bisection};
 use crate::constant::envelope::max_torque_point;
+use crate::constant::interior::interior_id;
 use crate::constant::motor::Motor;
-use crate::constant::quartic::interior_optimum_id;
 use crate::conventions::flux_limit_wb;
 use crate::drive::DriveParams;
 use crate::drive::VoltageModel;
@@ -89,7 +89,9 @@ pub fn max_torque(
 /// `vdc` (V), within the current limit and the voltage limit of the motor's
 /// [`VoltageModel`].
 ///
-/// 1. A1: the interior optimum, the root of the quartic (eq. 17) on the physical branch.
+/// 1. A1: the interior optimum of the drive's objective on the physical branch — the root of
+///    the quartic (eq. 17) for the motor's loss, the strictly convex minimum with the
+///    inverter's ([`crate::constant::interior`]).
 /// 2. If it violates a limit, the optimum moves along the torque curve to the nearest
 ///    feasible point (exact, see [`crate::constant::boundary`]).
 /// 3. If no point of the torque curve is feasible, the torque is reduced to the envelope's
@@ -107,8 +109,7 @@ pub fn optimal_current(
     let m = motor.machine();
     let omega = motor.omega(speed_rpm);
     let vmax = motor.vmax(vdc);
-    let k = motor.loss_coefficients(omega);
-    let id_star = interior_optimum_id(&m, &k, torque_nm);
+    let id_star = interior_id(motor, omega, vdc, torque_nm);
     let curve = CurveLimits::new(motor, torque_nm, omega, vmax);
     if let Some(id) = curve.nearest_feasible(id_star) {
         return Ok(finish(
@@ -117,8 +118,7 @@ pub fn optimal_current(
             curve.iq(id),
             torque_nm,
             torque_nm,
-            omega,
-            vmax,
+            (omega, vmax, vdc),
             false,
         ));
     }
@@ -128,7 +128,7 @@ pub fn optimal_current(
     // loss-optimal end of what the bisection can still resolve.
     let limited = CurveLimits::new(motor, t, omega, vmax);
     let id = limited
-        .nearest_feasible(interior_optimum_id(&m, &k, t))
+        .nearest_feasible(interior_id(motor, omega, vdc, t))
         .unwrap_or(id);
     let iq = if limited.violation(id) <= 0.0 {
         limited.iq(id)
@@ -141,8 +141,7 @@ pub fn optimal_current(
         iq,
         m.torque(id, iq),
         torque_nm,
-        omega,
-        vmax,
+        (omega, vmax, vdc),
         true,
     ))
 }

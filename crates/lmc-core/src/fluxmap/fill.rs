@@ -19,7 +19,7 @@ pub fn fill(
     eq_speed_max: f64,
     out: [&mut [f32]; N_ARRAYS],
 ) -> Result<FluxTableHeader, crate::SolveError> {
-    use crate::fluxmap::solver::{max_torque, max_torque_at, optimal_current};
+    use crate::fluxmap::solver::{interior_optimum, max_torque, max_torque_at, optimal_current};
     let p = *motor.params();
     let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi, tbind] = out;
     // The flux grid first: its margin against the motor's map sets the voltage the rest of
@@ -45,10 +45,18 @@ pub fn fill(
         let env = max_torque(motor, speed, vdc)?;
         tmax[i] = env.torque_nm as f32;
         for j in 0..n_t {
-            // The optimum with the current limit only: an unbounded DC link.
-            let op = optimal_current(motor, tau(j) * env.torque_nm, speed, 1e12)?;
-            ids[i * n_t + j] = op.id_a as f32;
-            iqs[i * n_t + j] = op.iq_a as f32;
+            // The optimum with the current limit only, the inverter's switching loss at the
+            // table's DC link.
+            let t = tau(j) * env.torque_nm;
+            let (id, iq) = match interior_optimum(motor, t, speed, p.drive.vdc) {
+                Some(point) => point,
+                None => {
+                    let op = optimal_current(motor, t, speed, 1e12)?;
+                    (op.id_a, op.iq_a)
+                }
+            };
+            ids[i * n_t + j] = id as f32;
+            iqs[i * n_t + j] = iq as f32;
         }
     }
     for k in 0..layout.n_eq {

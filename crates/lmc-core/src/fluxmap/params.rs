@@ -283,6 +283,7 @@ impl FluxMapParams {
         for &d in DriveParam::ALL {
             drive.set(d, get(FluxMapParam::of_drive(d))?); // poles checked above
         }
+        drive.inverter = crate::inverter::InverterParams::for_rating(drive.i_max, drive.vdc);
         Ok(FluxMapParams { iron, drive })
     }
 }

@@ -36,8 +36,9 @@ pub const EDGE_BISECTIONS: usize = 60;
 
 /// What a search minimises along the torque curve.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Objective {
-    /// The motor's total loss.
+enum Target {
+    /// The drive's objective: the motor's loss, plus the inverter's for
+    /// [`crate::drive::Objective::Drive`].
     Loss,
     /// `|i|²` (MTPA with exact field weakening).
     Current,
@@ -49,7 +50,9 @@ struct Curve<'m, 'a> {
     torque_abs: f64,
     omega: f64,
     vmax: f64,
-    objective: Objective,
+    /// The DC link (V) the inverter's switching loss is taken at.
+    vdc: f64,
+    target: Target,
 }
 
 impl Curve<'_, '_> {
@@ -87,9 +90,13 @@ impl Curve<'_, '_> {
     /// The objective at `id`, `+∞` where the curve leaves a limit.
     fn cost(&self, id: f64) -> f64 {
         match self.iq(id) {
-            Some(iq) if self.voltage_ok(id, iq) => match self.objective {
-                Objective::Loss => self.motor.loss(id, iq, self.omega).total_w,
-                Objective::Current => id * id + iq * iq,
+            Some(iq) if self.voltage_ok(id, iq) => match self.target {
+                Target::Loss => {
+                    let motor_w = self.motor.loss(id, iq, self.omega).total_w;
+                    let d = &self.motor.params().drive;
+                    d.objective_w(motor_w, id, iq, self.vdc)
+                }
+                Target::Current => id * id + iq * iq,
             },
             _ => f64::INFINITY,
         }
@@ -142,6 +149,28 @@ fn check_inputs(
     check_operating_inputs(&m.params().drive, torque_nm, speed_rpm, vdc)
 }
 
+/// The optimum of the objective for `torque_nm` (either sign) at `speed_rpm` within the current
+/// limit only (no voltage limit), the inverter's switching loss taken at DC link `vdc`: the
+/// interior table's point. `None` beyond the current circle's torque.
+pub fn interior_optimum(
+    motor: &FluxMapMotor<'_>,
+    torque_nm: f64,
+    speed_rpm: f64,
+    vdc: f64,
+) -> Option<(f64, f64)> {
+    let c = Curve {
+        motor,
+        torque_abs: torque_nm.abs(),
+        omega: motor.omega(speed_rpm.abs()),
+        vmax: f64::INFINITY,
+        vdc,
+        target: Target::Loss,
+    };
+    let id = c.best_id(None)?;
+    let sign = if torque_nm < 0.0 { -1.0 } else { 1.0 };
+    Some((id, sign * c.iq(id)?))
+}
+
 /// The loss-minimizing operating point of `motor` for `torque_nm` (either sign) at
 /// `speed_rpm` (either sign) and `vdc`; beyond the envelope the torque is reduced to its
 /// limit and the point flagged `derated`. Errors as [`crate::constant::solver::optimal_current`].
@@ -157,7 +186,8 @@ pub fn optimal_current(
         torque_abs: t,
         omega: motor.omega(speed_rpm.abs()),
         vmax: motor.vmax(vdc),
-        objective: Objective::Loss,
+        vdc,
+        target: Target::Loss,
     };
     let sign = if torque_nm < 0.0 { -1.0 } else { 1.0 };
     let c = curve(torque_nm.abs());
@@ -188,7 +218,7 @@ fn finish(
     derated: bool,
 ) -> OperatingPoint {
     let t = m.torque_nm(id, iq);
-    crate::model::finish(m, id, iq, t, requested, c.omega, c.vmax, derated)
+    crate::model::finish(m, id, iq, t, requested, (c.omega, c.vmax, c.vdc), derated)
 }
 
 /// The largest `iq ≥ 0` at `id` inside the circle and the voltage limit, if `(id, 0)` meets
@@ -264,7 +294,8 @@ pub fn iq_on_torque_curve(motor: &FluxMapMotor<'_>, torque_nm: f64, id: f64) -> 
         torque_abs: torque_nm.abs(),
         omega: 0.0,
         vmax: f64::INFINITY,
-        objective: Objective::Loss,
+        vdc: 0.0,
+        target: Target::Loss,
     }
     .iq(id)
 }
@@ -277,7 +308,8 @@ pub fn mtpa(motor: &FluxMapMotor<'_>, torque_nm: f64) -> Option<(f64, f64)> {
         torque_abs: torque_nm.abs(),
         omega: 0.0,
         vmax: f64::INFINITY,
-        objective: Objective::Current,
+        vdc: 0.0,
+        target: Target::Current,
     };
     let id = c.best_id(None)?;
     let iq = c.iq(id)?;
@@ -298,7 +330,8 @@ pub fn mtpa_field_weakening(
         torque_abs: torque_nm.abs(),
         omega: motor.omega(speed_rpm.abs()),
         vmax: motor.vmax(vdc),
-        objective: Objective::Current,
+        vdc,
+        target: Target::Current,
     };
     let id = c.best_id(None).or_else(|| {
         let env = max_torque(motor, speed_rpm, vdc).ok()?;

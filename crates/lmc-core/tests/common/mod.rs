@@ -15,6 +15,25 @@ pub fn loss_w(motor: &Motor, id: f64, iq: f64, omega: f64) -> f64 {
         + p.drive.c_str * omega * omega * i2
 }
 
+/// The inverter's loss (W) at `(id, iq)` and DC link `vdc` by the averaged two-level model
+/// written out again: `(6/π)·(V0 + f_sw·e_sw·(Vdc/V_ref)/I_ref)·|i| + 1.5·r·|i|²` — zero for the
+/// motor objective.
+pub fn inverter_w(motor: &Motor, id: f64, iq: f64, vdc: f64) -> f64 {
+    let d = &motor.params().drive;
+    if d.objective == lmc_core::drive::Objective::Motor {
+        return 0.0;
+    }
+    let inv = &d.inverter;
+    let i = id.hypot(iq);
+    let per_amp = inv.f_sw_hz * inv.e_sw_j * (vdc / inv.e_sw_ref_v) / inv.e_sw_ref_a;
+    6.0 / std::f64::consts::PI * (inv.vce0_v + per_amp) * i + 1.5 * inv.r_on_ohm * i * i
+}
+
+/// The objective (W): the motor's loss, plus the inverter's for the drive objective.
+pub fn objective_w(motor: &Motor, id: f64, iq: f64, omega: f64, vdc: f64) -> f64 {
+    loss_w(motor, id, iq, omega) + inverter_w(motor, id, iq, vdc)
+}
+
 /// iq on the torque curve, from eq. 5 written out again.
 pub fn iq_on_curve(motor: &Motor, torque: f64, id: f64) -> f64 {
     let p = motor.params();
@@ -60,7 +79,8 @@ pub fn scan_min(lo: f64, hi: f64, n: usize, f: impl Fn(f64) -> Option<f64>) -> O
     best
 }
 
-/// Motor variants used across tests: the paper's, strong iron loss, and a surface PM.
+/// Motor variants used across tests: the paper's, strong iron loss (motor and drive objective),
+/// and a surface PM.
 pub fn motors() -> Vec<(&'static str, Motor)> {
     use lmc_core::MotorParams;
     vec![
@@ -68,6 +88,17 @@ pub fn motors() -> Vec<(&'static str, Motor)> {
         (
             "strong-iron",
             Motor::new(MotorParams::STRONG_IRON_LOSS).unwrap(),
+        ),
+        (
+            "strong-iron, drive objective",
+            Motor::new(MotorParams {
+                drive: lmc_core::DriveParams {
+                    objective: lmc_core::drive::Objective::Drive,
+                    ..MotorParams::STRONG_IRON_LOSS.drive
+                },
+                ..MotorParams::STRONG_IRON_LOSS
+            })
+            .unwrap(),
         ),
         (
             "surface-pm",

@@ -124,6 +124,10 @@ struct GenerateArgs {
     /// table]. `none`: one table.
     #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
     magnet_temps: Option<String>,
+    /// What the table minimizes: `motor` (the motor's loss alone, the paper's objective) or
+    /// `drive` (motor + inverter loss, what the DC link pays; the motor file's `[inverter]`).
+    #[arg(long, default_value = "motor", value_parser = ["drive", "motor"])]
+    objective: String,
     /// Requests per temperature of the per-tick check (random, at 60–100 % Vdc).
     #[arg(long, default_value_t = 400)]
     tick_requests: usize,
@@ -315,7 +319,11 @@ fn report_checks(checked: &job::Checked, motor: &AnyMotor) {
 /// ([`job`]) with their verdicts printed and their times.
 fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     let start = Instant::now();
-    let motor = args.motor.load_spec()?;
+    let objective = args
+        .objective
+        .parse()
+        .map_err(|e| Error::Usage(format!("--objective: {e}")))?;
+    let motor = args.motor.load_spec()?.with_objective(objective)?;
     let job = job_of(args, &motor)?;
     for w in motor.warnings() {
         eprintln!("tablegen: warning: {w}");
