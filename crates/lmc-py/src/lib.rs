@@ -76,6 +76,11 @@ fn _lmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
             .map(|p| (p.name(), p.unit(), p.doc(), p.default()))
             .collect();
     m.add("FLUX_MAP_PARAMETERS", flux_params)?;
+    let inverter_params: Vec<(&str, &str, &str)> = lmc_core::inverter::InverterParam::ALL
+        .iter()
+        .map(|p| (p.name(), p.unit(), p.doc()))
+        .collect();
+    m.add("INVERTER_PARAMETERS", inverter_params)?;
     m.add("REGIONS", lmc_core::ActiveConstraint::NAMES.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

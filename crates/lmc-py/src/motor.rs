@@ -105,7 +105,58 @@ fn flux_map_values(
     Ok(values)
 }
 
+/// The inverter of `inverter={...}` for a drive of `i_max_a`, `vdc_v`: its keys
+/// (`lmc.INVERTER_PARAMETERS` and `model`) over the defaults, a `ValueError` naming an unknown
+/// key or a bad value.
+fn inverter_of(
+    d: &Bound<'_, PyDict>,
+    i_max_a: f64,
+    vdc_v: f64,
+) -> PyResult<lmc_core::inverter::InverterParams> {
+    use lmc_core::inverter::{InverterParam, InverterParams};
+    let mut inv = InverterParams::for_rating(i_max_a, vdc_v);
+    for (key, value) in d {
+        let key: String = key.extract()?;
+        if key == lmc_io::inverter_file::MODEL_KEY {
+            let text: String = value.extract()?;
+            inv.model = text
+                .parse()
+                .map_err(|e| value_error(format!("`inverter` model: {e} (got {text:?})")))?;
+            continue;
+        }
+        let param: InverterParam = key
+            .parse()
+            .map_err(|e| value_error(format!("`{key}` is not a key of `inverter`: {e}")))?;
+        let v: f64 = value.extract().map_err(|_| {
+            value_error(format!(
+                "`inverter` key `{key}` must be a number (got {value})"
+            ))
+        })?;
+        inv.set(param, v);
+    }
+    lmc_io::inverter_file::check(&inv).map_err(value_error)?;
+    Ok(inv)
+}
+
+/// The objective of `objective=` (`None`: the motor's own).
+fn objective_of(objective: Option<&str>) -> PyResult<Option<lmc_core::drive::Objective>> {
+    objective
+        .map(|o| {
+            o.parse()
+                .map_err(|e| value_error(format!("`objective`: {e} (got {o:?})")))
+        })
+        .transpose()
+}
+
 impl PyMotor {
+    /// The motor with `objective` (`None`: as it is).
+    pub(crate) fn with_objective(&self, objective: Option<&str>) -> PyResult<Cow<'_, AnyMotor>> {
+        Ok(match objective_of(objective)? {
+            None => Cow::Borrowed(&self.kind),
+            Some(o) => Cow::Owned(self.kind.with_objective(o).map_err(io_error)?),
+        })
+    }
+
     fn vdc_or_default(&self, vdc: Option<f64>) -> f64 {
         vdc.unwrap_or(self.kind.drive().vdc)
     }
@@ -153,10 +204,12 @@ impl PyMotor {
         let mut p = MotorParams::PAPER;
         let mut given = Vec::new();
         let mut name = String::from("custom");
+        let mut inverter: Option<Bound<'_, PyDict>> = None;
         for (key, value) in kwargs.into_iter().flatten() {
             let key: String = key.extract()?;
             match key.as_str() {
                 "name" => name = value.extract()?,
+                "inverter" => inverter = Some(value.cast::<PyDict>()?.clone()),
                 "voltage_model" => {
                     let text: String = value.extract()?;
                     p.drive.voltage_model = text
@@ -183,6 +236,10 @@ impl PyMotor {
                 missing.doc()
             )));
         }
+        p.drive.inverter = match &inverter {
+            Some(d) => inverter_of(d, p.drive.i_max, p.drive.vdc)?,
+            None => lmc_core::inverter::InverterParams::for_rating(p.drive.i_max, p.drive.vdc),
+        };
         let motor = Motor::new(p).map_err(value_error)?;
         Ok(PyMotor::constant_motor(name, motor))
     }
@@ -250,11 +307,12 @@ impl PyMotor {
     /// required; `loss_ref_rpm` defaults to the map's own), validated exactly as a motor
     /// file: every error is a `ValueError` naming the keyword.
     #[staticmethod]
-    #[pyo3(signature = (fm, *, name = "fluxmap", voltage_model = None, **kwargs))]
+    #[pyo3(signature = (fm, *, name = "fluxmap", voltage_model = None, inverter = None, **kwargs))]
     fn from_flux_map(
         fm: &Bound<'_, PyAny>,
         name: &str,
         voltage_model: Option<&str>,
+        inverter: Option<&Bound<'_, PyDict>>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let csv: String = fm.call_method0("to_csv")?.extract()?;
@@ -274,9 +332,12 @@ impl PyMotor {
                 .map_err(|e| value_error(format!("`voltage_model`: {e} (got {t:?})")))?,
         };
         let value = |p: FluxMapParam| values.iter().find(|s| s.0 == p).and_then(|s| s.1);
-        let params =
+        let mut params =
             lmc_core::fluxmap::params::FluxMapParams::from_values(value, vm, map.has_losses())
                 .map_err(value_error)?;
+        if let Some(d) = inverter {
+            params.drive.inverter = inverter_of(d, params.drive.i_max, params.drive.vdc)?;
+        }
         let motor = lmc_io::NamedFluxMapMotor::new(name.to_string(), path, map, params)
             .map_err(io_error)?;
         Ok(PyMotor::of_spec(AnyMotor::FluxMap(Arc::new(motor))))
@@ -351,6 +412,25 @@ impl PyMotor {
         self.kind.drive().voltage_model.name()
     }
 
+    /// The inverter as a dict: `vce0_v`, `r_on_ohm`, `e_sw_j`, `e_sw_ref_a`, `e_sw_ref_v`,
+    /// `f_sw_hz` (SI) and `model` ("averaged" or "paper").
+    #[getter]
+    fn inverter<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let inv = self.kind.drive().inverter;
+        let d = PyDict::new(py);
+        for &p in lmc_core::inverter::InverterParam::ALL {
+            d.set_item(p.name(), inv.get(p))?;
+        }
+        d.set_item(lmc_io::inverter_file::MODEL_KEY, inv.model.name())?;
+        Ok(d)
+    }
+
+    /// What the solvers minimize unless told otherwise: "motor" or "drive".
+    #[getter]
+    fn objective(&self) -> &'static str {
+        self.kind.drive().objective.name()
+    }
+
     /// Electrical speed (rad/s) at `speed_rpm`.
     fn omega(&self, speed_rpm: f64) -> f64 {
         self.kind.omega(speed_rpm)
@@ -379,8 +459,10 @@ impl PyMotor {
     }
 
     /// Loss-minimizing currents for `torque_nm` at `speed_rpm` and `vdc` (default: the
-    /// motor's). Raises ValueError for non-finite inputs, vdc <= 0 or |speed| > rpm_max.
-    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None))]
+    /// motor's). `objective`: "drive" (motor + inverter loss) or "motor" (the motor's alone;
+    /// `None`: the motor's own, `m.objective`). Raises ValueError for non-finite inputs,
+    /// vdc <= 0 or |speed| > rpm_max.
+    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None, objective = None))]
     fn optimal_current(
         &self,
         torque_nm: f64,
@@ -388,8 +470,9 @@ impl PyMotor {
         vdc: Option<f64>,
         magnet_temp_c: Option<f64>,
         winding_temp_c: Option<f64>,
+        objective: Option<&str>,
     ) -> PyResult<PyOperatingPoint> {
-        let op = self
+        let op = PyMotor::of_spec(self.with_objective(objective)?.into_owned())
             .at(magnet_temp_c, winding_temp_c)?
             .optimal_current(torque_nm, speed_rpm, self.vdc_or_default(vdc))
             .map_err(value_error)?;
@@ -398,7 +481,8 @@ impl PyMotor {
 
     /// Vectorised `optimal_current`: arrays (or scalars) broadcast like numpy. Runs in
     /// parallel without the GIL. Raises ValueError naming the first bad element.
-    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None))]
+    #[pyo3(signature = (torque_nm, speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None, objective = None))]
+    #[allow(clippy::too_many_arguments)]
     fn optimal_currents(
         &self,
         py: Python<'_>,
@@ -407,11 +491,13 @@ impl PyMotor {
         vdc: Option<&Bound<'_, PyAny>>,
         magnet_temp_c: Option<f64>,
         winding_temp_c: Option<f64>,
+        objective: Option<&str>,
     ) -> PyResult<PyOperatingPoints> {
         let own = self.kind.drive().vdc.into_pyobject(py)?.into_any();
         let b = broadcast::<f64>(py, "float64", &[torque_nm, speed_rpm, vdc.unwrap_or(&own)])?;
         let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
-        let motor = &*self.at(magnet_temp_c, winding_temp_c)?;
+        let with = PyMotor::of_spec(self.with_objective(objective)?.into_owned());
+        let motor = &*with.at(magnet_temp_c, winding_temp_c)?;
         let results: Result<Vec<OperatingPoint>, (usize, SolveError)> = py.detach(|| {
             (0..t.len())
                 .into_par_iter()
@@ -524,19 +610,31 @@ impl PyMotor {
             })
     }
 
-    /// Loss breakdown (W) at `(id_a, iq_a)` (A) and `speed_rpm` (eqs. 6–8).
-    fn loss(&self, id_a: f64, iq_a: f64, speed_rpm: f64) -> PyResult<PyLossBreakdown> {
+    /// Loss breakdown (W) at `(id_a, iq_a)` (A) and `speed_rpm` (eqs. 6–8), with the
+    /// inverter's loss at DC link `vdc` (default: the motor's) and the sum `drive_w`.
+    #[pyo3(signature = (id_a, iq_a, speed_rpm, vdc = None))]
+    fn loss(
+        &self,
+        id_a: f64,
+        iq_a: f64,
+        speed_rpm: f64,
+        vdc: Option<f64>,
+    ) -> PyResult<PyLossBreakdown> {
         let (id, iq, s) = (
             finite("id_a", id_a)?,
             finite("iq_a", iq_a)?,
             finite("speed_rpm", speed_rpm)?,
         );
+        let v = finite("vdc", self.vdc_or_default(vdc))?;
         let b = self.kind.loss(id, iq, self.kind.omega(s));
+        let inverter_w = self.kind.drive().inverter_w(id, iq, v);
         Ok(PyLossBreakdown {
             copper_w: b.copper_w,
             iron_w: b.iron_w,
             stray_w: b.stray_w,
             total_w: b.total_w,
+            inverter_w,
+            drive_w: b.total_w + inverter_w,
         })
     }
 

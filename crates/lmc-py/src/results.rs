@@ -27,6 +27,8 @@ pub struct PyOperatingPoint {
     pub iron_w: f64,
     /// Stray loss (W).
     pub stray_w: f64,
+    /// The inverter's loss (W) at the point's current and DC link.
+    pub inverter_w: f64,
     /// Peak phase voltage (V).
     pub voltage_v: f64,
     /// Peak current (A).
@@ -63,6 +65,7 @@ impl From<OperatingPoint> for PyOperatingPoint {
             copper_w: op.loss.copper_w,
             iron_w: op.loss.iron_w,
             stray_w: op.loss.stray_w,
+            inverter_w: op.inverter_w,
             voltage_v: op.voltage_v,
             current_a: op.current_a,
             feasible: !op.derated,
@@ -81,16 +84,20 @@ pub struct PyLossBreakdown {
     pub iron_w: f64,
     /// Stray loss (W), eq. 8.
     pub stray_w: f64,
-    /// Total (W), eq. 9.
+    /// Total (W), eq. 9: the motor's.
     pub total_w: f64,
+    /// The inverter's loss (W) at the current and DC link ([`lmc_core::inverter`]).
+    pub inverter_w: f64,
+    /// Motor + inverter (W): what the DC link pays beyond the shaft power.
+    pub drive_w: f64,
 }
 
 #[pymethods]
 impl PyLossBreakdown {
     fn __repr__(&self) -> String {
         format!(
-            "LossBreakdown(copper_w={:.3}, iron_w={:.3}, stray_w={:.3}, total_w={:.3})",
-            self.copper_w, self.iron_w, self.stray_w, self.total_w
+            "LossBreakdown(copper_w={:.3}, iron_w={:.3}, stray_w={:.3}, total_w={:.3}, inverter_w={:.3}, drive_w={:.3})",
+            self.copper_w, self.iron_w, self.stray_w, self.total_w, self.inverter_w, self.drive_w
         )
     }
 }
@@ -120,6 +127,8 @@ pub struct PyOperatingPoints {
     pub iron_w: Py<PyArrayDyn<f64>>,
     /// Stray loss (W).
     pub stray_w: Py<PyArrayDyn<f64>>,
+    /// The inverter's loss (W).
+    pub inverter_w: Py<PyArrayDyn<f64>>,
     /// Peak phase voltage (V).
     pub voltage_v: Py<PyArrayDyn<f64>>,
     /// Peak current (A).
@@ -144,6 +153,7 @@ impl PyOperatingPoints {
             copper_w: col(|o| o.loss.copper_w)?,
             iron_w: col(|o| o.loss.iron_w)?,
             stray_w: col(|o| o.loss.stray_w)?,
+            inverter_w: col(|o| o.inverter_w)?,
             voltage_v: col(|o| o.voltage_v)?,
             current_a: col(|o| o.current_a)?,
             feasible: shaped(py, ops.iter().map(|o| !o.derated).collect(), shape)?.unbind(),

@@ -117,7 +117,7 @@ type Entry = (&'static str, fn(&Summary) -> f64);
 
 /// The real-valued entries of `simulate`'s result, in order (energies J, times s, currents A);
 /// with `messages` (an int) these are `lmc.SIMULATE_KEYS`.
-const SUMMARY: [Entry; 21] = [
+const SUMMARY: [Entry; 23] = [
     ("simulated_s", |s| s.simulated_s),
     ("wall_s", |s| s.wall_s),
     ("dc_j", |s| s.dc_j),
@@ -135,6 +135,8 @@ const SUMMARY: [Entry; 21] = [
     ("clipped_s", |s| s.clipped_s),
     ("voltage_limited_share", Summary::voltage_limited_share),
     ("max_current_a", |s| s.max_current_a),
+    ("min_vdc_v", |s| s.min_vdc_v),
+    ("max_vdc_v", |s| s.max_vdc_v),
     ("max_magnet_c", |s| s.max_magnet_c),
     ("max_winding_c", |s| s.max_winding_c),
     ("end_magnet_c", |s| s.end_magnet_c),

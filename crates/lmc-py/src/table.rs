@@ -74,16 +74,18 @@ impl PyTable {
     /// `magnet_temps_c` (°C, strictly increasing, 2..=16 values within the motor's range)
     /// makes a table set over magnet temperature: one table per temperature (winding at the
     /// motor's `temp_ref_c`), blended at the measured magnet temperature as firmware does.
+    /// `objective`: "drive" or "motor" (`None`: the motor's own, `m.objective`).
     #[staticmethod]
-    #[pyo3(signature = (motor, *, n_speed = None, n_torque = None, magnet_temps_c = None))]
+    #[pyo3(signature = (motor, *, n_speed = None, n_torque = None, magnet_temps_c = None, objective = None))]
     fn generate(
         py: Python<'_>,
         motor: PyRef<'_, PyMotor>,
         n_speed: Option<usize>,
         n_torque: Option<usize>,
         magnet_temps_c: Option<Vec<f64>>,
+        objective: Option<&str>,
     ) -> PyResult<Self> {
-        let m = &motor.kind;
+        let m = &*motor.with_objective(objective)?;
         let tables = py
             .detach(|| OwnedTables::generate(m, n_speed, n_torque, magnet_temps_c.as_deref()))
             .map_err(io_error)?;

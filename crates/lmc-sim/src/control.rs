@@ -3,6 +3,7 @@
 use lmc_core::AtTemperature as _;
 use lmc_core::Flags;
 use lmc_core::MachineModel;
+use lmc_core::drive::Objective;
 use lmc_io::AnyMotor;
 use lmc_io::PerTickTable as _;
 use lmc_io::owned::{OwnedAnyTable, OwnedTables};
@@ -14,9 +15,14 @@ lmc_core::vocabulary! {
     /// How torque commands become current references.
     #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
     pub enum StrategyKind("strategy") {
-        /// The lmc table (the motor's losses) with the run-time Vdc correction — the firmware
-        /// path (the ellipse table of a constant-parameter motor, the flux table of a map).
+        /// The lmc table of the motor's own objective (its `objective`: the motor's loss by
+        /// default) with the run-time Vdc correction — the firmware path (the ellipse table of
+        /// a constant-parameter motor, the flux table of a map).
         Lmc = "lmc",
+        /// The lmc table minimizing the motor's loss alone (the paper's objective).
+        LmcMotor = "lmc-motor",
+        /// The lmc table minimizing motor + inverter loss (what the DC link pays).
+        LmcDrive = "lmc-drive",
         /// MTPA with exact field weakening: the same table machinery for a copper-only loss,
         /// i.e. least current, moved onto the voltage limit when needed (the industrial baseline).
         Mtpa = "mtpa",
@@ -91,6 +97,8 @@ impl Strategy {
         };
         let source = match kind {
             StrategyKind::Lmc => table_of(motor)?,
+            StrategyKind::LmcMotor => table_of(&motor.with_objective(Objective::Motor)?)?,
+            StrategyKind::LmcDrive => table_of(&motor.with_objective(Objective::Drive)?)?,
             StrategyKind::Mtpa => table_of(&motor.copper_only()?)?,
             StrategyKind::Exact => Source::Exact(Box::new((motor.clone(), motor.clone()))),
         };

@@ -29,7 +29,7 @@ pub fn dynamo(
         motor: motor.clone(),
         strategy,
         dc_link,
-        inverter: Inverter::with_modulation_limit(motor.drive().modulation_limit),
+        inverter: Inverter::of_drive(motor.drive()),
         mechanics: Mechanics::Dynamo {
             speed_rpm,
             torque_nm,
@@ -153,7 +153,7 @@ pub fn drive_cycle(
             )
         }
     };
-    let inverter = Inverter::with_modulation_limit(motor.drive().modulation_limit);
+    let inverter = Inverter::of_drive(motor.drive());
     let duration_s = cycle.duration_s();
     Ok(Config {
         motor,

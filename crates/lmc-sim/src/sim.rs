@@ -159,6 +159,10 @@ pub struct Summary {
     pub messages: u64,
     /// Largest current magnitude of the plant over the run (A).
     pub max_current_a: f64,
+    /// Lowest DC-link voltage of the run (V).
+    pub min_vdc_v: f64,
+    /// Highest DC-link voltage of the run (V).
+    pub max_vdc_v: f64,
     /// Largest current-reference magnitude over the run (A).
     pub max_reference_a: f64,
     /// Largest applied voltage over the DC-link limit `Vdc/√3` (ratio, ≤ 1).
@@ -237,6 +241,8 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
     };
     let ticks = (cfg.duration_s * CONTROL_HZ).round() as u64;
     let mut s = Summary {
+        min_vdc_v: f64::INFINITY,
+        max_vdc_v: f64::NEG_INFINITY,
         max_magnet_c: thermal.temps.magnet_c,
         max_winding_c: thermal.temps.winding_c,
         ..Summary::default()
@@ -248,7 +254,7 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
             st.refresh_references(&strategy, &mut s, t, dt, speed_rpm, cfg.voltage_margin);
         }
         let tick = st.control_and_plant(cfg, &mut s, t, speed_rpm);
-        let power = Power::account(cfg, &st.plant_motor, &tick);
+        let power = Power::account(cfg, &st.plant_motor, &tick, st.vdc);
         s.add(&power, dt);
         thermal.heat(&power, dt);
         if (k + 1).is_multiple_of(THERMAL_TICKS) {
@@ -340,7 +346,7 @@ struct Power {
 impl Power {
     /// The period's powers: copper loss from the trapezoid of `|i|²`, iron and stray loss
     /// from the motor's loss model at the mean current, torque from the mean flux and current.
-    fn account(cfg: &Config, motor: &AnyMotor, tick: &Tick) -> Power {
+    fn account(cfg: &Config, motor: &AnyMotor, tick: &Tick, vdc: f64) -> Power {
         let step = &tick.step;
         let (i_mean, omega, w_mech) = (step.i_mean, tick.omega, tick.w_mech);
         let i2_mean = 0.5 * (step.i0.norm_squared() + step.i1.norm_squared());
@@ -354,7 +360,7 @@ impl Power {
         } else {
             t_em
         };
-        let p_inv = cfg.inverter.loss_w(i_mean.norm());
+        let p_inv = cfg.inverter.loss_w(i_mean.norm(), vdc);
         let p_dc = p_elec + p_inv;
         Power {
             p_cu,
@@ -452,6 +458,7 @@ impl State {
         };
         let step = self.plant.step(v_apply, omega);
         s.max_current_a = s.max_current_a.max(step.i1.norm());
+        (s.min_vdc_v, s.max_vdc_v) = (s.min_vdc_v.min(vdc), s.max_vdc_v.max(vdc));
         if vdc > 0.0 {
             s.max_applied_ratio = s.max_applied_ratio.max(v_apply.norm() / vmax_of(vdc));
         }
@@ -672,7 +679,9 @@ pub fn print_summary(name: &str, s: &Summary) {
         s.real_time_factor()
     );
     println!(
-        "  DC-link energy {:.3} Wh, shaft {:.3} Wh, friction brakes {:.3} Wh",
+        "  DC link {:.1}..{:.1} V; energy {:.3} Wh, shaft {:.3} Wh, friction brakes {:.3} Wh",
+        s.min_vdc_v,
+        s.max_vdc_v,
         wh(s.dc_j),
         wh(s.shaft_j),
         wh(s.brake_j)

@@ -34,10 +34,13 @@ fn a_flux_map_motor_runs_with_compare() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8(o.stdout).unwrap();
     for needle in [
-        "VdcSag / lmc",
+        "VdcSag / lmc-drive",
+        "VdcSag / lmc-motor",
         "VdcSag / mtpa",
         "VdcSag / exact",
-        "lmc saves",
+        "lmc-drive saves",
+        "lmc-motor saves",
+        "DC link ",
     ] {
         assert!(text.contains(needle), "{needle}: {text}");
     }

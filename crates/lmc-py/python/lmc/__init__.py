@@ -29,6 +29,7 @@ from ._lmc import (
     FLAG_VDC_INVALID,
     FLAG_VOLTAGE_LIMITED,
     FLUX_MAP_PARAMETERS,
+    INVERTER_PARAMETERS,
     LossBreakdown,
     Lookup,
     Lookups,
@@ -73,6 +74,7 @@ from .sweeps import Design, design_family, savings, sweep  # noqa: E402  (pandas
 __all__ = [
     "Design",
     "FLUX_MAP_PARAMETERS",
+    "INVERTER_PARAMETERS",
     "FluxMap",
     "PARAMETERS",
     "SIMULATE_KEYS",

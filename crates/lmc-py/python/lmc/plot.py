@@ -125,10 +125,17 @@ def optimal_vs_torque(motor: Motor, speeds_rpm: Sequence[float] = (1000, 3000, 6
     return ax
 
 
-def efficiency_map_data(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None):
+_EFFICIENCY_OF = ("motor", "inverter", "drive")
+
+
+def efficiency_map_data(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, objective: Optional[str] = None, of: str = "motor"):
     """The efficiency map's numbers: ``(speeds_rpm, torques_nm, efficiency, tmax_nm)`` —
-    efficiency P_shaft/(P_shaft + loss) under loss-minimizing control, NaN beyond the
-    envelope — at the magnet and winding temperatures (°C; None: the reference temperature)."""
+    under loss-minimizing control of ``objective`` ("drive", "motor"; None: the motor's own),
+    NaN beyond the envelope, at the magnet and winding temperatures (°C; None: the reference
+    temperature). ``of``: "motor" P_shaft/(P_shaft + motor loss), "inverter"
+    (P_shaft + motor loss)/(... + inverter loss), "drive" P_shaft/(P_shaft + both)."""
+    if of not in _EFFICIENCY_OF:
+        raise ValueError(f"`of` must be one of {_EFFICIENCY_OF} (got {of!r})")
     temps = dict(magnet_temp_c=magnet_temp_c, winding_temp_c=winding_temp_c)
     speeds = np.linspace(motor.rpm_max / n_speed, motor.rpm_max, n_speed)
     tpeak = motor.max_torque(0.0, vdc, **temps)
@@ -137,17 +144,24 @@ def efficiency_map_data(motor: Motor, vdc: Optional[float] = None, n_speed: int 
     tmax = motor.max_torques(speeds, vdc, **temps)
     inside = T <= tmax[None, :]
     eff = np.full(S.shape, np.nan)
-    r = motor.optimal_currents(T[inside], S[inside], vdc, **temps)
+    r = motor.optimal_currents(T[inside], S[inside], vdc, **temps, objective=objective)
     p = T[inside] * S[inside] * np.pi / 30
-    eff[inside] = p / (p + r.loss_w)
+    if of == "motor":
+        eff[inside] = p / (p + r.loss_w)
+    elif of == "inverter":
+        eff[inside] = (p + r.loss_w) / (p + r.loss_w + r.inverter_w)
+    else:
+        eff[inside] = p / (p + r.loss_w + r.inverter_w)
     return speeds, torques, eff, tmax
 
 
-def efficiency_map(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, ax=None, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None):
+def efficiency_map(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, ax=None, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, objective: Optional[str] = None, of: str = "motor"):
     """Fig. 12: motor efficiency P_shaft/(P_shaft + loss) under loss-minimizing control over
-    the envelope, at the magnet and winding temperatures (°C; None: the reference)."""
+    the envelope, at the magnet and winding temperatures (°C; None: the reference);
+    ``objective`` and ``of`` (the motor's, the inverter's or the drive's efficiency) as in
+    ``efficiency_map_data``."""
     ax = _axes(ax)
-    speeds, torques, eff, tmax = efficiency_map_data(motor, vdc, n_speed, n_torque, magnet_temp_c=magnet_temp_c, winding_temp_c=winding_temp_c)
+    speeds, torques, eff, tmax = efficiency_map_data(motor, vdc, n_speed, n_torque, magnet_temp_c=magnet_temp_c, winding_temp_c=winding_temp_c, objective=objective, of=of)
     S, T = np.meshgrid(speeds, torques)
     cs = ax.contourf(S, T, 100 * eff, levels=[50, 70, 80, 85, 88, 90, 92, 94, 95, 96, 97, 98, 99], cmap="viridis")
     ax.plot(speeds, tmax, "k", lw=1)

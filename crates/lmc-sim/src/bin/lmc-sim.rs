@@ -221,6 +221,49 @@ fn vehicle_text(cli: &Cli) -> Result<Option<String>, Error> {
         })
 }
 
+/// The strategies side by side: DC link, DC energy, the loss split, and each one's saving of
+/// DC-link energy against MTPA.
+fn print_comparison(results: &[(StrategyKind, Summary)]) {
+    let wh = |j: f64| j / 3600.0;
+    if let Some((_, s)) = results.first() {
+        println!("\nDC link {:.1}..{:.1} V", s.min_vdc_v, s.max_vdc_v);
+    }
+    println!(
+        "{:<10} {:>12} {:>14} {:>14} {:>14} {:>12} {:>10}",
+        "strategy", "dc_Wh", "motor_loss_Wh", "inverter_Wh", "motor+inv_Wh", "clipped_Wh", "rms_A"
+    );
+    for (st, s) in results {
+        println!(
+            "{:<10} {:>12.3} {:>14.3} {:>14.3} {:>14.3} {:>12.3} {:>10.3}",
+            st.name(),
+            wh(s.dc_j),
+            wh(s.motor_loss_j()),
+            wh(s.inverter_j),
+            wh(s.motor_loss_j() + s.inverter_j),
+            wh(s.clipped_j),
+            s.rms_tracking_a
+        );
+    }
+    let Some(m) = results
+        .iter()
+        .find(|r| r.0 == StrategyKind::Mtpa)
+        .map(|r| r.1)
+    else {
+        return;
+    };
+    for (st, l) in results.iter().filter(|r| r.0 != StrategyKind::Mtpa) {
+        let saving = m.dc_j - l.dc_j;
+        println!(
+            "{} saves {:.3} Wh of DC-link energy against mtpa ({:.2} %); motor + inverter loss {:.3} -> {:.3} Wh",
+            st.name(),
+            wh(saving),
+            100.0 * saving / m.dc_j.abs().max(1e-9),
+            wh(m.motor_loss_j() + m.inverter_j),
+            wh(l.motor_loss_j() + l.inverter_j)
+        );
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match real_main(&cli) {
@@ -236,10 +279,16 @@ fn real_main(cli: &Cli) -> Result<(), Error> {
     if cli.scenario == ScenarioKind::Temperature {
         return temperature_scenario(cli);
     }
-    let strategies = if cli.compare && cli.no_exact {
-        vec![StrategyKind::Lmc, StrategyKind::Mtpa]
-    } else if cli.compare {
-        vec![StrategyKind::Lmc, StrategyKind::Mtpa, StrategyKind::Exact]
+    let strategies = if cli.compare {
+        let mut s = vec![
+            StrategyKind::LmcDrive,
+            StrategyKind::LmcMotor,
+            StrategyKind::Mtpa,
+        ];
+        if !cli.no_exact {
+            s.push(StrategyKind::Exact);
+        }
+        s
     } else {
         vec![cli.strategy]
     };
@@ -259,33 +308,7 @@ fn real_main(cli: &Cli) -> Result<(), Error> {
         results.push((st, s));
     }
     if cli.compare {
-        let wh = |j: f64| j / 3600.0;
-        println!(
-            "\n{:<8} {:>12} {:>14} {:>14} {:>12} {:>10}",
-            "strategy", "dc_Wh", "motor_loss_Wh", "inverter_Wh", "clipped_Wh", "rms_A"
-        );
-        for (st, s) in &results {
-            println!(
-                "{:<8} {:>12.3} {:>14.3} {:>14.3} {:>12.3} {:>10.3}",
-                st.name(),
-                wh(s.dc_j),
-                wh(s.motor_loss_j()),
-                wh(s.inverter_j),
-                wh(s.clipped_j),
-                s.rms_tracking_a
-            );
-        }
-        let get = |k: StrategyKind| results.iter().find(|r| r.0 == k).map(|r| r.1);
-        if let (Some(l), Some(m)) = (get(StrategyKind::Lmc), get(StrategyKind::Mtpa)) {
-            let saving = m.dc_j - l.dc_j;
-            println!(
-                "lmc saves {:.3} Wh of DC-link energy against mtpa ({:.2} %); motor + inverter loss {:.3} -> {:.3} Wh",
-                wh(saving),
-                100.0 * saving / m.dc_j.abs().max(1e-9),
-                wh(m.motor_loss_j() + m.inverter_j),
-                wh(l.motor_loss_j() + l.inverter_j)
-            );
-        }
+        print_comparison(&results);
     }
     if let Some(path) = &cli.out {
         println!("log: {}", path.display());
