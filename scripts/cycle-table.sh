@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# LMC against MTPA (same map, exact field weakening) on the four drive cycles for the PM270L8
+# LMC (both objectives) against MTPA (same map, exact field weakening) on the four drive cycles for the PM270L8
 # flux map and a strongly saturated synthetic machine (tablegen synth --strong):
 # DC-link energy, motor + inverter loss and the saving, as a Markdown table.
 #   scripts/cycle-table.sh [--write]  (about 3 minutes on 2 cores; --write puts the table
@@ -24,19 +24,18 @@ for motor in "${motors[@]}"; do
     ./target/release/lmc-sim drive-cycle --cycle "$cycle" --motor "$motor" --compare --no-exact > "$out"
     # The per-strategy summaries: wall time, DC energy, motor loss, inverter loss, clipped.
     awk -v motor="$name" -v cycle="$cycle" '
-      / \/ (lmc|mtpa):$/ { split($3, a, ":"); st = a[1] }
+      / \/ (lmc-drive|lmc-motor|mtpa):$/ { split($3, a, ":"); st = a[1] }
       /simulated/ { wall[st] = $5 }
-      /^  DC-link energy/ { dc[st] = $3 }
-      /motor loss \(model\)/ { loss[st] = $4; inv[st] = $(NF-1) }
-      /beyond envelope/ { clip[st] = $(NF-3); sub(/\(/, "", clip[st]) }
+      /^(lmc-drive|lmc-motor|mtpa) +[0-9]/ { dc[$1] = $2; loss[$1] = $3; inv[$1] = $4; clip[$1] = $6 }
       END {
-        for (k = 1; k <= 2; k++) {
-          s = (k == 1) ? "lmc" : "mtpa"
+        split("lmc-drive lmc-motor mtpa", order, " ")
+        for (k = 1; k <= 3; k++) {
+          s = order[k]
           printf "| %s | %s | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", motor, cycle, s, dc[s], loss[s], inv[s], loss[s] + inv[s], clip[s], wall[s]
         }
-        printf "| %s | %s | **saving** | **%.2f %%** | %.2f %% | | **%.2f %%** | | |\n", motor, cycle,
-          100 * (dc["mtpa"] - dc["lmc"]) / dc["mtpa"], 100 * (loss["mtpa"] - loss["lmc"]) / loss["mtpa"],
-          100 * (loss["mtpa"] + inv["mtpa"] - loss["lmc"] - inv["lmc"]) / (loss["mtpa"] + inv["mtpa"])
+        printf "| %s | %s | **lmc-drive saving** | **%.2f %%** | %.2f %% | | **%.2f %%** | | |\n", motor, cycle,
+          100 * (dc["mtpa"] - dc["lmc-drive"]) / dc["mtpa"], 100 * (loss["mtpa"] - loss["lmc-drive"]) / loss["mtpa"],
+          100 * (loss["mtpa"] + inv["mtpa"] - loss["lmc-drive"] - inv["lmc-drive"]) / (loss["mtpa"] + inv["mtpa"])
       }' "$out"
   done
 done

@@ -131,12 +131,10 @@ vocabulary! {
     /// What the loss-minimizing currents minimize.
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
     pub enum Objective("objective") {
-        /// Motor + inverter loss ([`crate::inverter`]): what the DC link pays.
-        Drive = "drive",
-        /// The motor's loss alone (copper + iron + stray, eq. 9): the paper's objective, and
-        /// the default until the drive objective's per-tick tables meet the motor
-        /// objective's accuracy everywhere (its first torque cell does not yet).
+        /// Motor + inverter loss ([`crate::inverter`]): what the DC link pays. The default.
         #[default]
+        Drive = "drive",
+        /// The motor's loss alone (copper + iron + stray, eq. 9): the paper's objective.
         Motor = "motor",
     }
 }
@@ -198,7 +196,7 @@ impl DriveParams {
         temp_ref_c: DEFAULT_TEMP_REF_C,
         rs_temp_coeff: COPPER_RS_TEMP_COEFF,
         inverter: InverterParams::for_rating(400.0, 240.0),
-        objective: Objective::Motor,
+        objective: Objective::Drive,
     };
 
     /// The value of `param` (`poles` as a float).

@@ -161,6 +161,20 @@ fn on_grid_table_values_reproduce_the_exact_solver() {
             let t = tmax * layout.tau(j) as f32;
             let cmd = table.lookup(t, speed as f32, 240.0);
             let exact = optimal_current(&motor, f64::from(t), speed, 240.0).unwrap();
+            if j == 0 {
+                // The drive objective's zero-torque node is fitted to its first cell
+                // (`constant::fill`): its objective within 1 % of the exact one, or of the
+                // first torque node's where that is larger (0 W at standstill), not equal.
+                let w = motor.omega(speed);
+                let (id, iq) = (f64::from(cmd.id_a), f64::from(cmd.iq_a));
+                let got = motor.objective_w(id, iq, w, 240.0);
+                let best = motor.objective_w(exact.id_a, exact.iq_a, w, 240.0);
+                let t1 = f64::from(tmax * layout.tau(1) as f32);
+                let next = optimal_current(&motor, t1, speed, 240.0).unwrap();
+                let scale = best.max(motor.objective_w(next.id_a, next.iq_a, w, 240.0));
+                assert!(got - best <= 0.01 * scale, "{speed} rpm: {got} vs {best} W");
+                continue;
+            }
             assert!(
                 (f64::from(cmd.id_a) - exact.id_a).abs() < 0.05,
                 "{speed} rpm {t} Nm: {} vs {}",

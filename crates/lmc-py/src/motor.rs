@@ -150,7 +150,7 @@ fn objective_of(objective: Option<&str>) -> PyResult<Option<lmc_core::drive::Obj
 
 impl PyMotor {
     /// The motor with `objective` (`None`: as it is).
-    pub(crate) fn with_objective(&self, objective: Option<&str>) -> PyResult<Cow<'_, AnyMotor>> {
+    pub(crate) fn for_objective(&self, objective: Option<&str>) -> PyResult<Cow<'_, AnyMotor>> {
         Ok(match objective_of(objective)? {
             None => Cow::Borrowed(&self.kind),
             Some(o) => Cow::Owned(self.kind.with_objective(o).map_err(io_error)?),
@@ -425,10 +425,20 @@ impl PyMotor {
         Ok(d)
     }
 
-    /// What the solvers minimize unless told otherwise: "motor" or "drive".
+    /// What the solvers minimize unless told otherwise: "drive" (motor + inverter loss, the
+    /// default) or "motor" (the motor's loss alone, the paper's objective).
     #[getter]
     fn objective(&self) -> &'static str {
         self.kind.drive().objective.name()
+    }
+
+    /// The same motor minimizing `objective` ("drive" or "motor") by default — in its solver
+    /// calls, its tables and the simulator. Not written to its TOML (the files hold the motor,
+    /// not the objective).
+    fn with_objective(&self, objective: &str) -> PyResult<Self> {
+        Ok(PyMotor::of_spec(
+            self.for_objective(Some(objective))?.into_owned(),
+        ))
     }
 
     /// Electrical speed (rad/s) at `speed_rpm`.
@@ -472,7 +482,7 @@ impl PyMotor {
         winding_temp_c: Option<f64>,
         objective: Option<&str>,
     ) -> PyResult<PyOperatingPoint> {
-        let op = PyMotor::of_spec(self.with_objective(objective)?.into_owned())
+        let op = PyMotor::of_spec(self.for_objective(objective)?.into_owned())
             .at(magnet_temp_c, winding_temp_c)?
             .optimal_current(torque_nm, speed_rpm, self.vdc_or_default(vdc))
             .map_err(value_error)?;
@@ -496,7 +506,7 @@ impl PyMotor {
         let own = self.kind.drive().vdc.into_pyobject(py)?.into_any();
         let b = broadcast::<f64>(py, "float64", &[torque_nm, speed_rpm, vdc.unwrap_or(&own)])?;
         let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
-        let with = PyMotor::of_spec(self.with_objective(objective)?.into_owned());
+        let with = PyMotor::of_spec(self.for_objective(objective)?.into_owned());
         let motor = &*with.at(magnet_temp_c, winding_temp_c)?;
         let results: Result<Vec<OperatingPoint>, (usize, SolveError)> = py.detach(|| {
             (0..t.len())

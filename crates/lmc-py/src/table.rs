@@ -85,7 +85,7 @@ impl PyTable {
         magnet_temps_c: Option<Vec<f64>>,
         objective: Option<&str>,
     ) -> PyResult<Self> {
-        let m = &*motor.with_objective(objective)?;
+        let m = &*motor.for_objective(objective)?;
         let tables = py
             .detach(|| OwnedTables::generate(m, n_speed, n_torque, magnet_temps_c.as_deref()))
             .map_err(io_error)?;

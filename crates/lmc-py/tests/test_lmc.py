@@ -78,7 +78,7 @@ def test_bad_toml_and_missing_file():
 def test_optimal_current_matches_brute_force(params, rpm, frac, vdc):
     m = lmc.Motor(**params)
     t = frac * m.max_torque(rpm, vdc)
-    op = m.optimal_current(t, rpm, vdc)
+    op = m.optimal_current(t, rpm, vdc, objective="motor")  # the brute force is the motor's loss
     id_bf, iq_bf, loss_bf = brute_force_optimum(params, t, rpm, vdc)
     assert op.feasible
     assert abs(op.torque_nm - t) < 1e-9 * max(t, 1)
@@ -198,7 +198,7 @@ def test_table_load_reads_tablegen_output():
 def test_quartic_coefficients_root_is_the_optimum():
     m = lmc.Motor.strong_iron()
     A, B, C, D, E = m.quartic_coefficients(100.0, 3000.0)
-    op = m.optimal_current(100.0, 3000.0, 1e6)  # no voltage limit: the interior optimum
+    op = m.optimal_current(100.0, 3000.0, 1e6, objective="motor")  # no voltage limit: the quartic's interior optimum
     f = np.polyval([A, B, C, D, E], op.id_a)
     scale = abs(A) * 400 ** 4 + abs(E)
     assert abs(f) < 1e-9 * scale

@@ -18,6 +18,8 @@ pub struct MapPoint {
     /// The loss (W, under the motor's full loss model) of MTPA with exact field weakening:
     /// the optimum of a copper-only loss within the same limits; `None` beyond the envelope.
     pub mtpa_loss_w: Option<f64>,
+    /// The MTPA point's currents `(id, iq)` (A); `None` beyond the envelope.
+    pub mtpa_current_a: Option<(f64, f64)>,
 }
 
 impl MapPoint {
@@ -33,6 +35,7 @@ impl MapPoint {
             torque_nm,
             op: None,
             mtpa_loss_w: None,
+            mtpa_current_a: None,
         }
     }
 
@@ -79,14 +82,62 @@ pub fn efficiency_map<M: MachineModel + Sync + ?Sized>(
             }
             let op = motor.optimal_current(torque_nm, speed_rpm, d.vdc)?;
             let omega = motor.omega(speed_rpm);
-            let mtpa = motor
-                .mtpa_field_weakening(torque_nm, speed_rpm, d.vdc)
-                .map(|(id, iq)| motor.loss(id, iq, omega).total_w);
+            let mtpa_current_a = motor.mtpa_field_weakening(torque_nm, speed_rpm, d.vdc);
+            let mtpa = mtpa_current_a.map(|(id, iq)| motor.loss(id, iq, omega).total_w);
             Ok(MapPoint {
                 speed_rpm,
                 torque_nm,
                 op: Some(op),
                 mtpa_loss_w: mtpa,
+                mtpa_current_a,
+            })
+        })
+        .collect()
+}
+
+/// What one objective saves against MTPA with exact field weakening over the map's points
+/// within the envelope (mean W per point; > 0: less loss than MTPA).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectiveSaving {
+    /// The objective.
+    pub objective: lmc_core::drive::Objective,
+    /// Points averaged.
+    pub points: usize,
+    /// Motor loss saved (W).
+    pub motor_w: f64,
+    /// Inverter loss saved (W).
+    pub inverter_w: f64,
+}
+
+/// The saving of each objective against MTPA on the points of `map` (made for `motor`), at
+/// the motor's DC link, split into the motor's and the inverter's loss.
+pub fn objective_savings(
+    motor: &lmc_io::AnyMotor,
+    map: &[MapPoint],
+) -> Result<Vec<ObjectiveSaving>, Error> {
+    use lmc_core::drive::Objective;
+    let vdc = motor.drive().vdc;
+    let inside: Vec<&MapPoint> = map.iter().filter(|p| p.mtpa_current_a.is_some()).collect();
+    [Objective::Motor, Objective::Drive]
+        .into_iter()
+        .map(|objective| {
+            let m = motor.with_objective(objective)?;
+            let saved: Vec<(f64, f64)> = inside
+                .par_iter()
+                .map(|p| {
+                    let (id, iq) = p.mtpa_current_a.unwrap_or_default();
+                    let op = m.optimal_current(p.torque_nm, p.speed_rpm, vdc)?;
+                    let motor_w = p.mtpa_loss_w.unwrap_or(0.0) - op.loss.total_w;
+                    let inverter_w = m.drive().inverter_w(id, iq, vdc) - op.inverter_w;
+                    Ok((motor_w, inverter_w))
+                })
+                .collect::<Result<_, Error>>()?;
+            let n = saved.len().max(1) as f64;
+            Ok(ObjectiveSaving {
+                objective,
+                points: saved.len(),
+                motor_w: saved.iter().map(|s| s.0).sum::<f64>() / n,
+                inverter_w: saved.iter().map(|s| s.1).sum::<f64>() / n,
             })
         })
         .collect()

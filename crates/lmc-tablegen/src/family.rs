@@ -85,7 +85,7 @@ fn try_draw(rng: &mut impl Rng) -> Option<Motor> {
             modulation_limit: 1.0,
             voltage_reserve: 0.0,
             inverter: lmc_core::inverter::InverterParams::for_rating(i_max, vdc),
-            objective: lmc_core::drive::Objective::Motor,
+            objective: lmc_core::drive::Objective::Drive,
         },
     };
     let m = Motor::new(p).ok()?.machine();

@@ -505,8 +505,11 @@ pub fn report_html(
         );
     }
     let name = escape(g.motor.name());
+    let savings = crate::efficiency::objective_savings(&g.motor, map)
+        .map(|s| saving_table(&s))
+        .unwrap_or_default();
     Ok(format!(
-        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm; voltage limit {:.2} V = (1 − voltage_reserve {}) × modulation_limit {} × Vdc/√3.</p><h2>Motor</h2>{}{}<h2>Plots</h2>{body}</body></html>\n",
+        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm; voltage limit {:.2} V = (1 − voltage_reserve {}) × modulation_limit {} × Vdc/√3.</p><h2>Motor</h2>{}{}{savings}<h2>Plots</h2>{body}</body></html>\n",
         g.layout.n_speed,
         g.layout.n_torque,
         g.motor.drive().vdc,
@@ -517,6 +520,26 @@ pub fn report_html(
         parameter_table(g),
         temperatures.map(temperature_table).unwrap_or_default(),
     ))
+}
+
+/// The saving of each objective against MTPA with exact field weakening, split into the
+/// motor's and the inverter's loss (mean over the efficiency map's points).
+fn saving_table(rows: &[crate::efficiency::ObjectiveSaving]) -> String {
+    let mut s = String::from(
+        "<h2>Saving against MTPA by objective</h2><p>Mean over the efficiency map's points within the envelope, at the table's Vdc: the loss each objective saves against MTPA with exact field weakening (W; negative: it costs more). The motor objective minimizes the motor's loss alone (the paper's); the drive objective motor + inverter loss (the motor file's <code>[inverter]</code>).</p><table><tr><th>objective</th><th>points</th><th>motor loss saved (W)</th><th>inverter loss saved (W)</th><th>motor + inverter saved (W)</th></tr>",
+    );
+    for r in rows {
+        let _ = write!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td></tr>",
+            r.objective.name(),
+            r.points,
+            r.motor_w,
+            r.inverter_w,
+            r.motor_w + r.inverter_w
+        );
+    }
+    s + "</table>"
 }
 
 /// The table set's section: per magnet temperature the envelope (maximum torque at five

@@ -124,6 +124,12 @@ fn report_is_one_self_contained_page_holding_every_plot() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     let doc = roxmltree::Document::parse(html.trim_start_matches("<!DOCTYPE html>"))
         .expect("report.html is well-formed");
+    // The saving of each objective against MTPA, split into motor and inverter.
+    let saving = html
+        .split("Saving against MTPA by objective")
+        .nth(1)
+        .expect("saving table");
+    assert!(saving.contains("<td>motor</td>") && saving.contains("<td>drive</td>"));
     let svgs: Vec<_> = doc
         .descendants()
         .filter(|n| n.has_tag_name("svg"))

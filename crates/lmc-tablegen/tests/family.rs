@@ -286,17 +286,14 @@ fn run_family(n: usize, objective: lmc_core::drive::Objective, max_excess: f64) 
 
 #[test]
 fn a_seeded_sample_of_the_family_passes_every_check() {
-    run_family(SAMPLE, lmc_core::drive::Objective::Motor, MAX_EXCESS);
+    run_family(SAMPLE, lmc_core::drive::Objective::Drive, MAX_EXCESS);
 }
 
-/// The drive objective (motor + inverter loss, each motor's default inverter): the
-/// certificate, the scan and the per-tick check on that objective. Median and p99 excess
-/// meet the motor objective's targets; the worst point does not yet (1.55 % on this sample,
-/// in the first torque cell, where the inverter's `a·|i|` makes the optimum move linearly
-/// in `|T|` and the lookup interpolates in `T²`): held to 2 % here, and open in the issue.
+/// The paper's objective (the motor's loss alone) on a third of the sample: the certificate,
+/// the scan and the per-tick check on that objective, to the same targets.
 #[test]
-fn a_seeded_sample_of_the_family_on_the_drive_objective_passes_every_check() {
-    run_family(SAMPLE / 3, lmc_core::drive::Objective::Drive, 2e-2);
+fn a_seeded_sample_of_the_family_on_the_motor_objective_passes_every_check() {
+    run_family(SAMPLE / 3, lmc_core::drive::Objective::Motor, MAX_EXCESS);
 }
 
 #[test]
@@ -306,5 +303,5 @@ fn the_whole_family_passes_every_check() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(1000);
-    run_family(n, lmc_core::drive::Objective::Motor, MAX_EXCESS);
+    run_family(n, lmc_core::drive::Objective::Drive, MAX_EXCESS);
 }

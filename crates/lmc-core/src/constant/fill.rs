@@ -5,6 +5,7 @@ use crate::constant::interior::interior_id;
 use crate::constant::motor::Motor;
 use crate::constant::solver::{max_torque, top_speed_rpm};
 use crate::error::{SolveError, TableError};
+use crate::numeric::golden_section_min;
 use crate::table::{MAX_TORQUE_NODES, TableHeader, TableLayout};
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
 use num_traits::Float;
@@ -63,66 +64,61 @@ pub fn fill_speed_row(
         let id = interior_id(motor, omega, p.drive.vdc, layout.tau(j) * env.torque_nm);
         row.push(id.clamp(-p.drive.i_max, 0.0) as f32);
     }
-    let (k, a) = crate::constant::interior::objective_coefficients(motor, omega, p.drive.vdc);
-    if a > 0.0 && layout.n_torque > 1 {
-        let m = motor.machine();
+    if layout.n_torque > 1 {
         let t1 = layout.tau(1) * env.torque_nm;
-        let cost = |t: f64, id: f64| {
-            let iq = m.iq_for_torque(t, id);
-            k.total(id, iq) + a * id.hypot(iq)
-        };
-        let best = |t: f64| interior_id(motor, omega, p.drive.vdc, t);
-        let (id0, id1) = (f64::from(row.data[0]), f64::from(row.data[1]));
-        let fit = first_cell_node(best, t1, id1).clamp(-p.drive.i_max, 0.0);
-        if first_cell_excess(&cost, &best, t1, fit, id1)
-            < first_cell_excess(&cost, &best, t1, id0, id1)
-        {
-            row.data[0] = fit as f32;
+        let id1 = f64::from(row.data[1]);
+        if let Some(id0) = drive_first_node(motor, omega, t1, id1) {
+            row.data[0] = id0.clamp(-p.drive.i_max, 0.0) as f32;
         }
     }
     Ok((env, row))
 }
 
-/// The largest relative excess of the objective `cost(T, id)` over the first torque cell when
-/// the lookup interpolates from node `id0` (at 0) to `id1` (at `t1`) in `T²`, against the
-/// optimum `best(T)`, at [`FIRST_CELL_SAMPLES`] torques.
-fn first_cell_excess(
-    cost: &impl Fn(f64, f64) -> f64,
-    best: &impl Fn(f64) -> f64,
-    t1: f64,
-    id0: f64,
-    id1: f64,
-) -> f64 {
-    (0..FIRST_CELL_SAMPLES)
-        .map(|k| {
-            let s = k as f64 / FIRST_CELL_SAMPLES as f64;
-            let t = s * t1;
-            let opt = cost(t, best(t)).max(1e-12);
-            (cost(t, id0 + (id1 - id0) * s * s) - opt) / opt
-        })
-        .fold(0.0, f64::max)
-}
-
-/// Samples of the first torque cell that the drive objective's zero-torque node is fitted to.
+/// Samples of the first torque cell the drive objective's zero-torque node is fitted on
+/// (`0, 1/n, …, (n−1)/n` of the cell).
 pub const FIRST_CELL_SAMPLES: usize = 16;
 
-/// The zero-torque node of a row for the drive objective: the lookup interpolates the first
-/// cell in `T²` (`id0 + (id1 − id0)·(T/T1)²`, right for the motor objective, whose optimum
-/// is even and smooth in `T`), but the inverter's `a·|i|` has a kink at `i = 0`, so near zero
-/// torque the drive optimum moves linearly in `|T|`. The node is then the least-squares fit
-/// of that interpolation to the optimum `id_at(T)` at [`FIRST_CELL_SAMPLES`] torques of
-/// `[0, t1)`, the far node `id1` (at `t1`) kept: `id0 = Σ(1 − s²)(id*(s) − id1·s²) / Σ(1 − s²)²`
-/// — taken where its largest excess over the cell ([`first_cell_excess`]) is below the
-/// zero-torque optimum's.
-fn first_cell_node(id_at: impl Fn(f64) -> f64, t1: f64, id1: f64) -> f64 {
-    let (mut num, mut den) = (0.0, 0.0);
-    for k in 0..FIRST_CELL_SAMPLES {
-        let s = k as f64 / FIRST_CELL_SAMPLES as f64;
-        let w = 1.0 - s * s;
-        num += w * (id_at(s * t1) - id1 * s * s);
-        den += w * w;
+/// Golden-section steps of the zero-torque node's fit.
+pub const FIRST_NODE_ITERATIONS: usize = 48;
+
+/// The zero-torque node of a row for the drive objective, `None` for the motor objective.
+///
+/// The lookup interpolates the first torque cell in `T²` (`id0 + (id1 − id0)·(T/T1)²`), right
+/// for the motor objective, whose optimum is even and smooth in `T`. The inverter's `a·|i|`
+/// has a kink at `i = 0`, so where it outweighs the iron loss's pull on `id` the drive
+/// optimum leaves `id = 0` linearly in `|T|`, which that interpolation from the exact node
+/// misses (up to 2 % of loss). The node is then the one that minimizes the largest relative
+/// excess of the objective over the cell's [`FIRST_CELL_SAMPLES`] torques (golden section over
+/// `[min(id1, id*(0)), 0]`), the far node `id1` (at `t1`) kept; the exact `id*(0)` where that
+/// is no worse.
+fn drive_first_node(motor: &Motor, omega: f64, t1: f64, id1: f64) -> Option<f64> {
+    let vdc = motor.params().drive.vdc;
+    let (k, a) = crate::constant::interior::objective_coefficients(motor, omega, vdc);
+    if a <= 0.0 || t1 <= 0.0 {
+        return None;
     }
-    num / den
+    let m = motor.machine();
+    let cost = |t: f64, id: f64| {
+        let iq = m.iq_for_torque(t, id);
+        k.total(id, iq) + a * id.hypot(iq)
+    };
+    // The excess is relative to the optimum, but to at least 1 % of the cell's far end: at
+    // zero torque and speed the optimum is 0 W, and a command of zero torque is common.
+    let floor = 0.01 * cost(t1, id1);
+    let samples: [(f64, f64, f64); FIRST_CELL_SAMPLES + 1] = core::array::from_fn(|j| {
+        let s = j as f64 / FIRST_CELL_SAMPLES as f64;
+        let t = s * t1;
+        (s, t, cost(t, interior_id(motor, omega, vdc, t)))
+    });
+    let worst = |id0: f64| {
+        samples[..FIRST_CELL_SAMPLES]
+            .iter()
+            .map(|&(s, t, opt)| (cost(t, id0 + (id1 - id0) * s * s) - opt) / opt.max(floor))
+            .fold(0.0, f64::max)
+    };
+    let exact = interior_id(motor, omega, vdc, 0.0);
+    let (fit, fit_worst) = golden_section_min(worst, (id1.min(exact), 0.0), FIRST_NODE_ITERATIONS);
+    Some(if fit_worst < worst(exact) { fit } else { exact })
 }
 
 /// A fixed-capacity row of d currents (no allocator).

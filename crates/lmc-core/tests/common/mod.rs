@@ -90,10 +90,10 @@ pub fn motors() -> Vec<(&'static str, Motor)> {
             Motor::new(MotorParams::STRONG_IRON_LOSS).unwrap(),
         ),
         (
-            "strong-iron, drive objective",
+            "strong-iron, motor objective",
             Motor::new(MotorParams {
                 drive: lmc_core::DriveParams {
-                    objective: lmc_core::drive::Objective::Drive,
+                    objective: lmc_core::drive::Objective::Motor,
                     ..MotorParams::STRONG_IRON_LOSS.drive
                 },
                 ..MotorParams::STRONG_IRON_LOSS

@@ -171,7 +171,8 @@ class Motor:
     @property
     def inverter(self) -> dict[str, Any]: ...  # INVERTER_PARAMETERS names (SI) and "model"
     @property
-    def objective(self) -> str: ...  # "motor" or "drive": what the solvers minimize by default
+    def objective(self) -> str: ...  # "drive" (default) or "motor": what the solvers minimize by default
+    def with_objective(self, objective: str) -> Motor: ...
     # The parameters of PARAMETERS (constant kind) or FLUX_MAP_PARAMETERS (flux-map kind),
     # read through __getattr__; those the motor's kind lacks raise AttributeError.
     ld: float

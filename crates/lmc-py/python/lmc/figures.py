@@ -46,6 +46,7 @@ def _save(fig, path: str) -> None:
 
 def _caption(fig, text: str) -> None:
     fig.tight_layout()
+    text = text + " Objective: the motor's loss alone (the paper's)."
     fig.text(0.01, -0.01, text, ha="left", va="top", fontsize=8, wrap=True)
 
 
@@ -190,6 +191,9 @@ def main(argv=None) -> int:
     else:
         m = Motor.strong_iron() if args.strong_iron else Motor.paper()
     is_paper = not (args.motor or args.strong_iron)
+    # The paper's figures minimize the motor's loss alone (its objective); lmc's default is
+    # the drive's (motor + inverter), see `lmc-sim --compare`.
+    m = m.with_objective("motor")
     figs = model_figures(m, is_paper)
     with tempfile.TemporaryDirectory() as logs:
         figs.update(simulated_figures(m, logs))

@@ -124,9 +124,9 @@ struct GenerateArgs {
     /// table]. `none`: one table.
     #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
     magnet_temps: Option<String>,
-    /// What the table minimizes: `motor` (the motor's loss alone, the paper's objective) or
-    /// `drive` (motor + inverter loss, what the DC link pays; the motor file's `[inverter]`).
-    #[arg(long, default_value = "motor", value_parser = ["drive", "motor"])]
+    /// What the table minimizes: `drive` (motor + inverter loss, what the DC link pays; the
+    /// motor file's `[inverter]`) or `motor` (the motor's loss alone, the paper's objective).
+    #[arg(long, default_value = "drive", value_parser = ["drive", "motor"])]
     objective: String,
     /// Requests per temperature of the per-tick check (random, at 60–100 % Vdc).
     #[arg(long, default_value_t = 400)]
