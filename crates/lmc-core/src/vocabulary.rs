@@ -28,6 +28,50 @@ impl fmt::Display for UnknownName {
 
 impl core::error::Error for UnknownName {}
 
+/// The name of `names` nearest `given` by edit distance (insertions, deletions, substitutions),
+/// if it is at most 2 edits and nearer than any other (ties: none): the "did you mean" of a
+/// misspelt key. Names longer than 48 bytes are not compared.
+pub fn did_you_mean(given: &str, names: &[&'static str]) -> Option<&'static str> {
+    let mut best: Option<(usize, &'static str)> = None;
+    let mut tie = false;
+    for &n in names {
+        let Some(d) = edit_distance(given.as_bytes(), n.as_bytes()) else {
+            continue;
+        };
+        match best {
+            Some((b, _)) if d == b => tie = true,
+            Some((b, _)) if d > b => {}
+            _ => {
+                best = Some((d, n));
+                tie = false;
+            }
+        }
+    }
+    best.filter(|&(d, _)| d <= 2 && !tie).map(|(_, n)| n)
+}
+
+/// Levenshtein distance of two byte strings of at most 48 bytes (no allocator: one row).
+fn edit_distance(a: &[u8], b: &[u8]) -> Option<usize> {
+    const MAX: usize = 48;
+    if a.len() > MAX || b.len() > MAX {
+        return None;
+    }
+    let mut row = [0usize; MAX + 1];
+    for (j, r) in row.iter_mut().enumerate().take(b.len() + 1) {
+        *r = j;
+    }
+    for (i, &ca) in a.iter().enumerate() {
+        let mut diag = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let up = row[j + 1];
+            row[j + 1] = (up + 1).min(row[j] + 1).min(diag + usize::from(ca != cb));
+            diag = up;
+        }
+    }
+    Some(row[b.len()])
+}
+
 /// Declare an enum with one name per variant:
 ///
 /// ```

@@ -84,3 +84,14 @@ fn the_winding_rule_is_rs_linear_in_temperature_and_refuses_the_unphysical() {
         .unwrap();
     assert_eq!(at.params().drive, hot);
 }
+
+#[test]
+fn a_misspelt_key_gets_the_nearest_name_and_a_far_one_none() {
+    use lmc_core::vocabulary::did_you_mean;
+    assert_eq!(did_you_mean("psim", Param::NAMES), Some("psi_m"));
+    assert_eq!(did_you_mean("i_mx", Param::NAMES), Some("i_max"));
+    assert_eq!(did_you_mean("rpmmax", Param::NAMES), Some("rpm_max"));
+    assert_eq!(did_you_mean("flux", Param::NAMES), None);
+    // Equally near two names (ld and lq): no guess.
+    assert_eq!(did_you_mean("l", Param::NAMES), None);
+}

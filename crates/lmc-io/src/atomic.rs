@@ -27,15 +27,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
         .tempfile_in(dir)
         .map_err(err)?;
     tmp.write_all(bytes).map_err(err)?;
-    // tempfile creates 0600 files; outputs are ordinary files.
+    set_ordinary_mode(tmp.as_file()).map_err(err)?;
+    tmp.as_file().sync_all().map_err(err)?;
+    tmp.persist(path).map_err(|e| err(e.error))?;
+    Ok(())
+}
+
+/// Give a temporary file the mode of an ordinary output (0644 on Unix; tempfile creates
+/// 0600): every tool's outputs — tables, CSVs, MCAP logs — are readable alike.
+pub fn set_ordinary_mode(file: &std::fs::File) -> std::io::Result<()> {
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
-        tmp.as_file()
-            .set_permissions(std::fs::Permissions::from_mode(0o644))
-            .map_err(err)?;
+        file.set_permissions(std::fs::Permissions::from_mode(0o644))?;
     }
-    tmp.as_file().sync_all().map_err(err)?;
-    tmp.persist(path).map_err(|e| err(e.error))?;
+    #[cfg(not(unix))]
+    let _ = file;
     Ok(())
 }

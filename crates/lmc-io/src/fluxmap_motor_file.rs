@@ -256,8 +256,11 @@ fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, Str
             .chain(&OTHER_KEYS)
             .copied()
             .collect();
+        let hint = lmc_core::vocabulary::did_you_mean(k, FluxMapParam::NAMES)
+            .map(|n| format!(", did you mean `{n}`?"))
+            .unwrap_or_default();
         return Err(format!(
-            "unknown key `{k}` for a flux-map motor (known: {})",
+            "unknown key `{k}` for a flux-map motor{hint} (known: {})",
             names.join(", ")
         ));
     }

@@ -94,7 +94,10 @@ fn place_of(text: &str, key: &str) -> String {
 /// The value of `param` in `table`: a number (a whole number for counts).
 fn read_param(table: &Table, text: &str, param: Param) -> Result<f64, String> {
     let key = param.name();
-    let what = || format!("{key} ({}{})", param.unit(), param.doc());
+    let what = || match param.unit() {
+        "" => format!("{key} ({})", param.doc()),
+        unit => format!("{key} ({unit}, {})", param.doc()),
+    };
     match table.get(key) {
         None => param
             .default()
@@ -124,8 +127,11 @@ fn read_table(table: &Table, text: &str) -> Result<(String, MotorParams), String
             || k.parse::<Param>().is_ok()
     };
     if let Some(k) = table.keys().find(|k| !known(k)) {
+        let hint = lmc_core::vocabulary::did_you_mean(k, Param::NAMES)
+            .map(|n| format!("did you mean `{n}`? "))
+            .unwrap_or_default();
         return Err(format!(
-            "{}unknown key `{k}`, expected one of `{NAME_KEY}`, {}, `{VOLTAGE_MODEL_KEY}`",
+            "{}unknown key `{k}`, {hint}expected one of `{NAME_KEY}`, {}, `{VOLTAGE_MODEL_KEY}`",
             place_of(text, k),
             Param::NAMES
                 .iter()

@@ -209,3 +209,31 @@ fn a_flux_image_without_the_bind_torques_reads_and_looks_up() {
         Err(FluxImageError::BadSize { .. })
     ));
 }
+
+/// Defect (a new user's first hour): the missing-key message ran unit and meaning together
+/// ("ohmstator"), and a misspelt key got no suggestion.
+#[test]
+fn a_missing_key_reads_well_and_a_misspelt_one_gets_the_nearest_name() {
+    let paper = lmc_io::preset("paper").unwrap().to_toml();
+    let at = std::path::Path::new("m.toml");
+    let without_rs: String = paper
+        .lines()
+        .filter(|l| !l.starts_with("rs ="))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let e = lmc_io::parse_motor(&without_rs, at)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("rs (ohm, stator phase resistance)"), "{e}");
+    let misspelt = paper.replace("psi_m =", "psim =");
+    let e = lmc_io::parse_motor(&misspelt, at).unwrap_err().to_string();
+    assert!(e.contains("did you mean `psi_m`?"), "{e}");
+    let flux = std::fs::read_to_string(lmc_testkit::pm270l8::toml_path()).unwrap();
+    let e = parse_motor_spec(
+        &flux.replace("rpm_max", "rpm_mx"),
+        &lmc_testkit::pm270l8::dir().join("m.toml"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("did you mean `rpm_max`?"), "{e}");
+}

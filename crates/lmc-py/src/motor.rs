@@ -91,8 +91,11 @@ fn flux_map_values(
     for (key, value) in kwargs.into_iter().flatten() {
         let key: String = key.extract()?;
         let param: FluxMapParam = key.parse().map_err(|e| {
+            let hint = lmc_core::vocabulary::did_you_mean(&key, FluxMapParam::NAMES)
+                .map(|n| format!("did you mean `{n}`? "))
+                .unwrap_or_default();
             value_error(format!(
-                "`{key}` is not a keyword of Motor.from_flux_map: {e}"
+                "`{key}` is not a keyword of Motor.from_flux_map: {hint}{e}"
             ))
         })?;
         if !value.is_none() {
@@ -218,7 +221,10 @@ impl PyMotor {
                 }
                 _ => {
                     let param: Param = key.parse().map_err(|e| {
-                        value_error(format!("`{key}` is not a keyword of Motor: {e}"))
+                        let hint = lmc_core::vocabulary::did_you_mean(&key, Param::NAMES)
+                            .map(|n| format!("did you mean `{n}`? "))
+                            .unwrap_or_default();
+                        value_error(format!("`{key}` is not a keyword of Motor: {hint}{e}"))
                     })?;
                     set_param(&mut p, param, &value)?;
                     given.push(param);

@@ -12,9 +12,11 @@ use pyo3::types::PyDict;
 use crate::errors::value_error;
 use crate::motor::PyMotor;
 
-/// Run a scenario ("torque-steps", "envelope", "vdc-sag", "drive-cycle") with a strategy
-/// ("lmc", "mtpa", "exact") on `motor` (either kind: a flux-map motor runs on the flux-linkage
-/// plant) and return its summary (energies in J). `vdc` (V) makes the DC link stiff at that
+/// Run a scenario ("torque-steps", "envelope", "vdc-sag", "drive-cycle", "headroom",
+/// "temperature") with a strategy ("lmc", "lmc-motor", "lmc-drive", "mtpa", "exact") on
+/// `motor` (an `lmc.Motor` of either kind, or the path of a motor file, as `lmc.sweep`
+/// takes; default the paper's motor; a flux-map motor runs on the flux-linkage plant) and
+/// return its summary (energies in J). `vdc` (V) makes the DC link stiff at that
 /// voltage (drive cycles otherwise run on the fuel-cell stack, other scenarios at the motor's
 /// `vdc`); `vehicle_toml` (text) and `gear_ratio` change the FCEV of drive cycles; the cycle,
 /// vehicle and stack data are built in unless `data_dir` names a folder laid out like the
@@ -27,7 +29,7 @@ pub fn simulate<'py>(
     py: Python<'py>,
     scenario_name: &str,
     strategy: &str,
-    motor: Option<PyRef<'_, PyMotor>>,
+    motor: Option<&Bound<'py, PyAny>>,
     speed_rpm: f64,
     cycle: &str,
     vdc: Option<f64>,
@@ -64,7 +66,7 @@ pub fn simulate<'py>(
         .parse()
         .map_err(|e| value_error(format!("{e} (got {scenario_name:?})")))?;
     let m = match motor {
-        Some(m) => m.kind.clone(),
+        Some(m) => motor_of(m)?,
         None => lmc_io::AnyMotor::from(lmc_core::Motor::paper()),
     };
     let log_every = log_every
@@ -110,6 +112,21 @@ pub fn simulate<'py>(
     }
     d.set_item("messages", summary.messages)?;
     Ok(d)
+}
+
+/// The motor of `simulate(motor=...)`: an `lmc.Motor`, or a motor file's path (`str` or
+/// `os.PathLike`).
+fn motor_of(m: &Bound<'_, PyAny>) -> PyResult<lmc_io::AnyMotor> {
+    if let Ok(motor) = m.cast::<PyMotor>() {
+        return Ok(motor.get().kind.clone());
+    }
+    let path: PathBuf = m.extract().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "`motor` must be an lmc.Motor or the path of a motor file (got {})",
+            m.get_type()
+        ))
+    })?;
+    lmc_io::load_motor_spec(&path).map_err(crate::errors::io_error)
 }
 
 /// A real-valued entry of `simulate`'s result: its key and how it is read from the summary.

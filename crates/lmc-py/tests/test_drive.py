@@ -106,3 +106,53 @@ def test_the_simulator_compares_both_objectives():
     assert paid["lmc-drive"] <= min(paid["lmc-motor"], paid["mtpa"]) * (1 + 1e-4), paid
     assert all(v["clipped_j"] == 0.0 for v in s.values())
     assert 0 < s["mtpa"]["min_vdc_v"] <= s["mtpa"]["max_vdc_v"]
+
+
+# --- A new user's first hour (issue 34): paths where Motors are taken, extras named ---
+
+def test_simulate_takes_a_motor_file_path_as_sweep_does(tmp_path):
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[3]
+    path = root / "motors" / "strong-iron.toml"
+    by_motor = lmc.simulate("torque-steps", motor=lmc.Motor.from_toml(path))
+    for m in (path, str(path)):
+        assert lmc.simulate("torque-steps", motor=m)["dc_j"] == by_motor["dc_j"]
+    with pytest.raises(OSError):
+        lmc.simulate("torque-steps", motor=tmp_path / "missing.toml")
+    with pytest.raises(TypeError, match="lmc.Motor or the path"):
+        lmc.simulate("torque-steps", motor=3.5)
+
+
+def test_simulate_documents_every_scenario_and_strategy():
+    import re
+    for bad, kind in (("scenario_name", "warp"), ("strategy", "warp")):
+        kw = {"strategy": "warp"} if bad == "strategy" else {}
+        with pytest.raises(ValueError) as e:
+            lmc.simulate("warp" if bad == "scenario_name" else "torque-steps", **kw)
+        names = re.findall(r"'([a-z0-9-]+)'", str(e.value))
+        assert len(names) >= 5, str(e.value)
+        for n in names:
+            if n != "warp":
+                assert f'"{n}"' in lmc.simulate.__doc__, n
+
+
+def test_a_missing_optional_package_names_the_extra(monkeypatch):
+    import sys
+    for mod in ("femagtools", "femagtools.bch"):
+        monkeypatch.setitem(sys.modules, mod, None)
+    with pytest.raises(ImportError, match=r"lmc\[femag\]"):
+        lmc.FluxMap.from_femagtools("any.bch")
+    for mod in ("scipy", "scipy.io"):
+        monkeypatch.setitem(sys.modules, mod, None)
+    with pytest.raises(ImportError, match=r"lmc\[syre\]"):
+        lmc.FluxMap.from_syre("any.mat")
+    for mod in ("mcap", "mcap.reader"):
+        monkeypatch.setitem(sys.modules, mod, None)
+    with pytest.raises(ImportError, match=r"lmc\[sim\]"):
+        lmc.read_mcap("any.mcap")
+
+
+def test_a_misspelt_keyword_gets_the_nearest_name():
+    kw = {k: v for k, v in P.items() if k != "psi_m"}
+    with pytest.raises(ValueError, match="did you mean `psi_m`"):
+        lmc.Motor(**kw, psim=0.06)

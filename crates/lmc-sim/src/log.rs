@@ -205,6 +205,7 @@ impl McapLog {
         };
         self.writer.finish().map_err(|e| err(&e))?;
         drop(self.writer);
+        lmc_io::atomic::set_ordinary_mode(self.tmp.as_file()).map_err(|e| err(&e))?;
         self.tmp.as_file().sync_all().map_err(|e| err(&e))?;
         self.tmp.persist(&path).map_err(|e| err(&e.error))?;
         Ok(())

@@ -43,6 +43,13 @@ fn torque_step_settles_and_energy_balances() {
     let mut log = McapLog::create(&path).unwrap();
     let s = run(&cfg, Some(&mut log)).unwrap();
     log.finish().unwrap();
+    // The log is an ordinary output file, readable as tablegen's are (not tempfile's 0600).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(&path).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o644, "{mode:o}");
+    }
     // Energy balance: the paper's measured loss equals the model's loss plus stored energy.
     assert!(
         s.energy_balance_error().abs() < 1e-5,

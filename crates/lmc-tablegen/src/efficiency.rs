@@ -44,6 +44,18 @@ impl MapPoint {
         Some(self.op?.loss.total_w - self.mtpa_loss_w?)
     }
 
+    /// Drive efficiency `P_shaft/(P_shaft + motor loss + inverter loss)`; 0 at standstill,
+    /// `None` beyond the envelope.
+    pub fn drive_efficiency(&self) -> Option<f64> {
+        let op = self.op?;
+        let p = self.shaft_power_w();
+        Some(if p > 0.0 {
+            p / (p + op.loss.total_w + op.inverter_w)
+        } else {
+            0.0
+        })
+    }
+
     /// Motor efficiency `P_shaft/(P_shaft + loss)`; 0 at standstill, `None` beyond the
     /// envelope.
     pub fn efficiency(&self) -> Option<f64> {

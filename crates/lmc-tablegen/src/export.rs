@@ -179,11 +179,14 @@ pub fn efficiency_csv(map: &[MapPoint]) -> Vec<u8> {
         "shaft_power_w",
         "efficiency",
         "mtpa_loss_w",
+        "inverter_w",
+        "drive_efficiency",
     ];
     let rows = map.iter().map(|p| {
         let (id, iq, loss) = p.op.map_or((f64::NAN, f64::NAN, f64::NAN), |o| {
             (o.id_a, o.iq_a, o.loss.total_w)
         });
+        let inverter = p.op.map_or(f64::NAN, |o| o.inverter_w);
         vec![
             num(p.speed_rpm),
             num(p.torque_nm),
@@ -194,6 +197,8 @@ pub fn efficiency_csv(map: &[MapPoint]) -> Vec<u8> {
             num(p.shaft_power_w()),
             num(p.efficiency().unwrap_or(f64::NAN)),
             num(p.mtpa_loss_w.unwrap_or(f64::NAN)),
+            num(inverter),
+            num(p.drive_efficiency().unwrap_or(f64::NAN)),
         ]
     });
     csv_bytes(&header, rows)

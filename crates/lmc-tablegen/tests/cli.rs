@@ -100,6 +100,28 @@ fn default_run_writes_every_output_and_both_checks_pass() {
     assert_eq!(rows, 1 + 64 * 32);
     let e = header_of(&out.join("efficiency_map.csv"));
     assert!(e.contains(&"efficiency".to_string()));
+    // The drive efficiency recomputed from the columns: shaft / (shaft + motor + inverter loss).
+    let col = |name: &str| e.iter().position(|h| h == name).unwrap();
+    let text = std::fs::read_to_string(out.join("efficiency_map.csv")).unwrap();
+    let mut checked = 0;
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
+        let (p, loss, inv) = (
+            v[col("shaft_power_w")],
+            v[col("loss_w")],
+            v[col("inverter_w")],
+        );
+        if v[col("feasible")] == 1.0 && p > 0.0 {
+            let want = p / (p + loss + inv);
+            assert!((v[col("drive_efficiency")] - want).abs() < 1e-9, "{line}");
+            assert!(inv > 0.0 && want < v[col("efficiency")], "{line}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "{checked}");
     // No temporary files left behind.
     let names: Vec<_> = std::fs::read_dir(&out)
         .unwrap()

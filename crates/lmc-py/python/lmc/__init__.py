@@ -56,7 +56,9 @@ def read_mcap(path) -> dict:
     """
     import json
 
-    from mcap.reader import make_reader
+    from ._extras import require
+
+    make_reader = require("mcap.reader", "lmc.read_mcap").make_reader
 
     cols: dict = {}
     with open(path, "rb") as f:

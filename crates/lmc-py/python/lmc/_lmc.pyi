@@ -34,8 +34,10 @@ FLAG_TEMPERATURE_CLAMPED: int
 def flag_names(flags: int) -> list[str]:
     """Names of the flag bits set in ``flags``."""
 
-def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Optional[Motor] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, thermal: Union[bool, dict[str, float], None] = None, initial_temp_c: Optional[float] = None, temp_bias_c: float = 0.0, magnet_temps_c: Optional[Sequence[float]] = None, repeat: int = 1) -> dict[str, Any]:
-    """Run an lmc-sim scenario; energies in J. ``vdc`` (V): a stiff DC link at that voltage
+def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Union[Motor, str, PathLike[str], None] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, thermal: Union[bool, dict[str, float], None] = None, initial_temp_c: Optional[float] = None, temp_bias_c: float = 0.0, magnet_temps_c: Optional[Sequence[float]] = None, repeat: int = 1) -> dict[str, Any]:
+    """Run an lmc-sim scenario ("torque-steps", "envelope", "vdc-sag", "drive-cycle",
+    "headroom", "temperature") with a strategy ("lmc", "lmc-motor", "lmc-drive", "mtpa",
+    "exact") on ``motor`` (an ``lmc.Motor`` or a motor file's path); energies in J. ``vdc`` (V): a stiff DC link at that voltage
     (default: the fuel-cell stack on drive cycles, the motor's vdc elsewhere). Cycle, vehicle
     and stack data are built in unless ``data_dir`` is given. With ``out``, log to MCAP.
     Temperatures (°C): the plant fixed at ``magnet_temp_c``/``winding_temp_c``, or heated by

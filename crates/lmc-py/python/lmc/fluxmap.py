@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from typing import Optional
 
 import numpy as np
+from ._extras import require
 
 LOSS_COLUMNS = ("p_hyst_w", "p_eddy_w", "p_magnet_w")
 
@@ -127,9 +128,9 @@ class FluxMap:
         """A FEMAG BATCH/BCH result's ``psidq`` block via femagtools' ``bch.Reader``:
         ψd, ψq, torque and the loss maps (hysteresis and eddy-current loss summed over stator
         yoke, teeth and rotor; magnet loss), with ``loss_ref_rpm`` from the block's speed."""
-        import femagtools.bch
+        bch = require("femagtools.bch", "FluxMap.from_femagtools")
 
-        r = femagtools.bch.Reader()
+        r = bch.Reader()
         with open(path, encoding="latin1", errors="ignore") as f:
             r.read(f)
         p = r.psidq
@@ -170,7 +171,7 @@ class FluxMap:
         ``ψd = −Fq_SR``, ``ψq = Fd_SR`` (as motulator's ``import_syre_data``); a "PM" map is
         taken as it is. ``axis_type`` ("SR" or "PM") overrides the file's
         ``motorModel.data.axisType`` (default "SR", SyR-e's own)."""
-        from scipy.io import loadmat
+        loadmat = require("scipy.io", "FluxMap.from_syre").loadmat
 
         m = loadmat(path, squeeze_me=True, struct_as_record=False)
         model = m.get("motorModel")

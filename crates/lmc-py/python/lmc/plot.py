@@ -10,11 +10,12 @@ from typing import Iterable, Optional, Sequence
 import numpy as np
 
 from . import REGIONS, Motor
+from ._extras import require
 
 
 def _axes(ax):
     if ax is None:
-        import matplotlib.pyplot as plt
+        plt = require("matplotlib.pyplot", "lmc.plot")
 
         _, ax = plt.subplots(figsize=(6.4, 4.8))
     return ax

@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Optional, Sequence, Union
 
 from . import _lmc
+from ._extras import require
 
 #: Keys of the task that identify a row (with the lmc version).
 KEY_COLUMNS = ("design_hash", "cycle", "strategy", "vdc", "gear_ratio", "vehicle_hash", "lmc_version")
@@ -433,7 +434,7 @@ def sweep(
     (``SLURMCluster(cores=1, memory="2GB").scale(64)``, then ``client=Client(cluster)``);
     Kubernetes through dask-kubernetes' ``KubeCluster(name="lmc", image=...)``.
     """
-    import pandas as pd
+    pd = require("pandas", "lmc.sweep")
 
     if not (isinstance(retries, int) and retries >= 0):
         raise ValueError(f"`retries` must be an int >= 0 (got {retries!r})")
@@ -466,7 +467,7 @@ def savings(frame, baseline: str = "mtpa", strategy: str = "lmc"):
     """Per design, cycle and DC link: DC-link energy of ``strategy`` and ``baseline`` (Wh), the
     saving in Wh and in % of the baseline, and the energy not delivered (Wh) by each; rows
     whose runs are not both ok are left out."""
-    import pandas as pd
+    pd = require("pandas", "lmc.sweep")
 
     ok = frame[frame["status"] == "ok"].copy()
     ok["vdc"] = ok["vdc"].fillna(-1.0)  # NaN does not group; -1 marks the fuel-cell stack
@@ -534,7 +535,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     for _, r in errors.iterrows():
         print(f"error: {r['design']} / {r['cycle']} / {r['strategy']}: {r['error']}", file=sys.stderr)
     s = savings(frame)
-    import pandas as pd
+    pd = require("pandas", "lmc.sweep")
 
     with pd.option_context("display.width", 200, "display.max_rows", 500):
         print(s.to_string(index=False, float_format=lambda x: f"{x:.3f}") if len(s) else frame.to_string())
