@@ -157,6 +157,10 @@ typedef enum {
    * `lmc_table_from_set`.
    */
   LMC_ERR_NEEDS_TEMPERATURE = 16,
+  /**
+   * The image is a single table, not a table set: use `lmc_table_from_image`.
+   */
+  LMC_ERR_NOT_A_SET = 17,
 } lmc_status;
 
 /**

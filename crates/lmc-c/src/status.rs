@@ -46,10 +46,12 @@ pub enum lmc_status {
     /// The image is a table set over magnet temperature: use `lmc_set_from_image` and
     /// `lmc_table_from_set`.
     LMC_ERR_NEEDS_TEMPERATURE = 16,
+    /// The image is a single table, not a table set: use `lmc_table_from_image`.
+    LMC_ERR_NOT_A_SET = 17,
 }
 
 /// The names, indexed by status code (NUL-terminated).
-const NAMES: [&[u8]; 17] = [
+const NAMES: [&[u8]; 18] = [
     b"LMC_OK\0",
     b"LMC_ERR_NULL_POINTER\0",
     b"LMC_ERR_STORAGE_TOO_SMALL\0",
@@ -67,6 +69,7 @@ const NAMES: [&[u8]; 17] = [
     b"LMC_ERR_BAD_SET\0",
     b"LMC_ERR_WORK_TOO_SMALL\0",
     b"LMC_ERR_NEEDS_TEMPERATURE\0",
+    b"LMC_ERR_NOT_A_SET\0",
 ];
 
 const UNKNOWN: &[u8] = b"LMC_UNKNOWN_STATUS\0";
@@ -123,6 +126,7 @@ impl From<ImageError> for lmc_status {
             ImageError::FluxTable(t) => t.into(),
             ImageError::Set(SetError::WorkTooShort { .. }) => lmc_status::LMC_ERR_WORK_TOO_SMALL,
             ImageError::Set(SetError::NeedsTemperature) => lmc_status::LMC_ERR_NEEDS_TEMPERATURE,
+            ImageError::Set(SetError::NotASet { .. }) => lmc_status::LMC_ERR_NOT_A_SET,
             ImageError::Set(_) => lmc_status::LMC_ERR_BAD_SET,
         }
     }

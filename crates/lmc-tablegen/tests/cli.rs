@@ -748,3 +748,53 @@ fn synth_writes_the_analytic_saturated_machine_as_a_flux_map_motor() {
     assert_eq!(code, 1);
     assert!(err.contains("--n 3"), "{err}");
 }
+
+/// The usage in a table set's `table.h` compiles as C against the C library's `lmc.h` (it
+/// passed the image where `lmc_table_from_set` takes a set handle, and `sizeof work` in bytes
+/// where it takes floats).
+#[test]
+fn the_usage_in_a_set_table_h_compiles_as_c() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("set");
+    run_ok(&[
+        "--out",
+        out.to_str().unwrap(),
+        "--check",
+        "none",
+        "--magnet-temps",
+        "-40,20,150",
+        "--quiet",
+    ]);
+    let header = std::fs::read_to_string(out.join("table.h")).unwrap();
+    let usage: String = header
+        .split(" * Usage")
+        .nth(1)
+        .and_then(|u| u.split(" * End of usage").next())
+        .expect("a usage block in table.h")
+        .lines()
+        .skip(2) // the rest of the Usage line and its explanation
+        .map(|l| l.trim_start_matches(" *").to_string() + "\n")
+        .collect();
+    assert!(usage.contains("lmc_set_from_image") && usage.contains("lmc_table_from_set"));
+    let c_src = dir.path().join("usage.c");
+    let include = repo().join("crates/lmc-c/include");
+    std::fs::write(
+        &c_src,
+        format!(
+            "#include \"lmc.h\"\n#include \"{}\"\nconst uint8_t lmc_table_image[LMC_TABLE_IMAGE_BYTES] = {{0}};\nconst lmc_table *make(float magnet_temp_c) {{\n{usage}    return table;\n}}\n",
+            out.join("table.h").display()
+        ),
+    )
+    .unwrap();
+    let cc = StdCommand::new("cc")
+        .args(["-std=c11", "-Wall", "-Werror", "-fsyntax-only", "-I"])
+        .arg(&include)
+        .arg(&c_src)
+        .output()
+        .unwrap();
+    assert!(
+        cc.status.success(),
+        "table.h's usage does not compile:\n{usage}\n{}",
+        String::from_utf8_lossy(&cc.stderr)
+    );
+}

@@ -96,8 +96,8 @@ static const lmc_table *from_image(int slot, const uint8_t *img, size_t n) {
 }
 
 static void status_names(void) {
-    const char *names[17];
-    for (int s = 0; s <= LMC_ERR_NEEDS_TEMPERATURE; s++) {
+    const char *names[18];
+    for (int s = 0; s <= LMC_ERR_NOT_A_SET; s++) {
         names[s] = lmc_status_name((lmc_status)s);
         CHECK(names[s] && strncmp(names[s], "LMC_", 4) == 0, "status %d has name %s", s, names[s]);
         for (int k = 0; k < s; k++) CHECK(strcmp(names[k], names[s]) != 0, "names %d, %d equal", k, s);
@@ -326,7 +326,7 @@ static void set_checks(void) {
     CHECK(set == NULL, "set_out NULL after a refusal");
     EXPECT(lmc_set_from_image(set_storage, 0, paper_set_image, n, &set), LMC_ERR_STORAGE_TOO_SMALL);
     EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, NULL, n, &set), LMC_ERR_NULL_POINTER);
-    EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, paper_table_image, sizeof paper_table_image, &set), LMC_ERR_UNSUPPORTED_VERSION);
+    EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, paper_table_image, sizeof paper_table_image, &set), LMC_ERR_NOT_A_SET);
     uint8_t *base, *c = copy_image(paper_set_image, n, 0, &base);
     c[n / 3] ^= 4;
     EXPECT(lmc_set_from_image(set_storage, sizeof set_storage, c, n, &set), LMC_ERR_BAD_CRC);

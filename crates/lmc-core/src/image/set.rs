@@ -59,6 +59,12 @@ pub enum SetError {
     },
     /// A set needs a magnet temperature (and a working buffer) to make a table.
     NeedsTemperature,
+    /// The image is a single table (of the kind tag `kind`), not a set over magnet
+    /// temperature.
+    NotASet {
+        /// The image's kind tag.
+        kind: u16,
+    },
 }
 
 impl fmt::Display for SetError {
@@ -78,6 +84,10 @@ impl fmt::Display for SetError {
             }
             SetError::NeedsTemperature => f.write_str(
                 "a table set over magnet temperature: blend it at a magnet temperature into a working table",
+            ),
+            SetError::NotASet { kind } => write!(
+                f,
+                "this image is a single table (kind {kind}), not a table set over magnet temperature: make the table from it directly (C: lmc_table_from_image)"
             ),
         }
     }
@@ -117,10 +127,7 @@ impl<'a> TableSet<'a> {
     pub fn parse(bytes: &'a [u8]) -> Result<Self, ImageError> {
         let (_, kind) = super::version_and_kind(bytes)?;
         if kind != Kind::Set {
-            return Err(ImageError::UnsupportedVersion {
-                version: get_u16(bytes, 8),
-                kind: kind as u16,
-            });
+            return Err(SetError::NotASet { kind: kind as u16 }.into());
         }
         let n = usize::from(get_u16(bytes, 18));
         if !(2..=MAX_SLICES).contains(&n) {
