@@ -99,8 +99,36 @@ impl TemperatureMaps {
     }
 }
 
+/// Check the magnet temperatures (°C) of a table set against what the set and the motor
+/// take: 2 ..= 16 of them, strictly increasing, within `range_c` (the motor's magnet range) —
+/// before any work is done; the message names the first value at fault.
+pub fn check_set_temperatures(temps: &[f64], range_c: (f64, f64)) -> Result<(), String> {
+    let max = lmc_core::image::set::MAX_SLICES;
+    if !(2..=max).contains(&temps.len()) {
+        return Err(format!(
+            "a table set takes 2 ..= {max} temperatures (got {})",
+            temps.len()
+        ));
+    }
+    for (k, &t) in temps.iter().enumerate() {
+        if !(range_c.0..=range_c.1).contains(&t) {
+            return Err(format!(
+                "{t} °C is outside the motor's magnet range {} ..= {} °C",
+                range_c.0, range_c.1
+            ));
+        }
+        if k > 0 && t <= temps[k - 1] {
+            return Err(format!(
+                "{t} °C does not follow {} °C: the temperatures must increase",
+                temps[k - 1]
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// A command line's list of temperatures (°C), comma-separated (`-40,20,80,150`); an error
-/// names the entry that is not a number. Order and range are checked where the list is used.
+/// names the entry that is not a number. Order and range: [`check_set_temperatures`].
 pub fn parse_temperature_list(list: &str) -> Result<Vec<f64>, String> {
     list.split(',')
         .map(|t| {

@@ -39,6 +39,16 @@ impl PyTable {
         magnet_temp_c: Option<f64>,
         f: impl FnOnce(&OwnedAnyTable, bool) -> R,
     ) -> PyResult<R> {
+        if let (Some(t), false) = (magnet_temp_c, self.tables.is_set()) {
+            // A single table is the same at every temperature: say so rather than ignore it.
+            Python::attach(|py| {
+                let msg = format!(
+                    "magnet_temp_c={t} changes nothing: this is a single table, the same at every magnet temperature (make a set with Table.generate(..., magnet_temps_c=[...]))"
+                );
+                let c = std::ffi::CString::new(msg).unwrap_or_default();
+                PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyUserWarning>(), &c, 1)
+            })?;
+        }
         self.tables
             .with_table_at(magnet_temp_c.map(|t| t as f32), f)
             .map_err(value_error)
@@ -240,8 +250,12 @@ impl PyTable {
     fn __repr__(&self) -> String {
         let (n_speed, n_torque, vdc, rpm_max) =
             (self.n_speed(), self.n_torque(), self.vdc(), self.rpm_max());
+        let temps = match self.tables.magnet_temps_c() {
+            Some(t) => format!(", magnet_temps_c={t:?}"),
+            None => String::new(),
+        };
         format!(
-            "Table(kind='{}', n_speed={n_speed}, n_torque={n_torque}, vdc={vdc}, rpm_max={rpm_max})",
+            "Table(kind='{}', n_speed={n_speed}, n_torque={n_torque}, vdc={vdc}, rpm_max={rpm_max}{temps})",
             self.kind()
         )
     }

@@ -156,3 +156,15 @@ def test_a_misspelt_keyword_gets_the_nearest_name():
     kw = {k: v for k, v in P.items() if k != "psi_m"}
     with pytest.raises(ValueError, match="did you mean `psi_m`"):
         lmc.Motor(**kw, psim=0.06)
+
+
+def test_a_temperature_a_single_table_ignores_is_warned_about_and_a_set_says_what_it_is():
+    m = lmc.Motor.paper()
+    single = lmc.Table.generate(m, n_speed=8, n_torque=4)
+    with pytest.warns(UserWarning, match="changes nothing"):
+        single.lookup(100.0, 2000.0, 240.0, magnet_temp_c=140.0)
+    with pytest.warns(UserWarning, match="changes nothing"):
+        single.lookup_many([100.0], [2000.0], [240.0], magnet_temp_c=140.0)
+    hot = lmc.Motor(**{**dict(ld=375e-6, lq=835e-6, rs=9.5e-3, psi_m=0.074, poles=6, i_max=400.0, vdc=240.0, c_fe=2.1e-2, gamma=1.5, rpm_max=11000.0), "psi_m_temp_coeff": -0.0011})
+    s = lmc.Table.generate(hot, n_speed=8, n_torque=4, magnet_temps_c=[20.0, 80.0])
+    assert "magnet_temps_c=[20.0, 80.0]" in repr(s) and "magnet_temps_c" not in repr(single)

@@ -798,3 +798,44 @@ fn the_usage_in_a_set_table_h_compiles_as_c() {
         String::from_utf8_lossy(&cc.stderr)
     );
 }
+
+/// `--magnet-temps` is checked before any work (it was refused only after every check had run,
+/// as "temperature 1"), and a set whose slices cannot differ is warned about.
+#[test]
+fn magnet_temps_are_checked_before_any_work_and_pointless_sets_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let start = std::time::Instant::now();
+    let (code, err) = run_err(&["--out", out.to_str().unwrap(), "--magnet-temps", "150,20"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("--magnet-temps 150,20") && err.contains("20 °C does not follow 150 °C"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written");
+    assert!(
+        start.elapsed().as_secs_f64() < 5.0,
+        "refused before the table was made"
+    );
+    let (_, err) = run_err(&["--out", out.to_str().unwrap(), "--magnet-temps", "20"]);
+    assert!(err.contains("2 ..= 16 temperatures"), "{err}");
+    // The paper motor has no psi_m_temp_coeff: every slice is the same table.
+    let o = tablegen()
+        .args([
+            "--out",
+            out.to_str().unwrap(),
+            "--check",
+            "none",
+            "--magnet-temps",
+            "-40,20,150",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("does not depend on the magnet temperature"),
+        "{err}"
+    );
+}

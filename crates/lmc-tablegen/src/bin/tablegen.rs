@@ -3,6 +3,7 @@
 //!
 //! Exit codes: 0 success; 1 bad input (motor file, flags, data); 2 a cross-check failed
 //! (the table files are then not written; `crosscheck.csv` is, for diagnosis).
+use lmc_core::AtTemperature as _;
 use lmc_core::table::PerTickTable as _;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -140,10 +141,31 @@ struct GenerateArgs {
 fn magnet_temps(arg: Option<&str>, motor: &AnyMotor) -> Result<Option<Vec<f64>>, Error> {
     match arg {
         Some("none") => Ok(None),
-        Some(list) => lmc_tablegen::lmc_io::temperature_maps::parse_temperature_list(list)
-            .map(Some)
-            .map_err(|e| Error::Usage(format!("--magnet-temps: {e}"))),
+        Some(list) => {
+            use lmc_tablegen::lmc_io::temperature_maps::{
+                check_set_temperatures, parse_temperature_list,
+            };
+            let usage = |e: String| Error::Usage(format!("--magnet-temps {list}: {e}"));
+            let temps = parse_temperature_list(list).map_err(usage)?;
+            check_set_temperatures(&temps, motor.magnet_range_c()).map_err(usage)?;
+            if !depends_on_magnet_temperature(motor) {
+                eprintln!(
+                    "tablegen: warning: --magnet-temps {list}: motor `{}` does not depend on the magnet temperature (a constant motor without psi_m_temp_coeff, or one flux map): every slice of the set is the same table",
+                    motor.name()
+                );
+            }
+            Ok(Some(temps))
+        }
         None => Ok(job::default_magnet_temps_c(motor)),
+    }
+}
+
+/// Whether the motor's model changes with the magnet temperature: a constant motor with a
+/// `psi_m_temp_coeff`, or flux maps at several temperatures.
+fn depends_on_magnet_temperature(motor: &AnyMotor) -> bool {
+    match motor {
+        AnyMotor::Constant(m) => m.motor.params().psi_m_temp_coeff != 0.0,
+        AnyMotor::FluxMap(m) => m.temperature_maps.is_some(),
     }
 }
 
