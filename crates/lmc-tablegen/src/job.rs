@@ -238,6 +238,7 @@ pub fn files(made: &Made, checked: &Checked, job: &Job) -> Result<Vec<(String, V
             checked.kkt.as_deref(),
             checked.scan.as_deref(),
             checked.temperatures.as_deref(),
+            Some(&checked.tick),
         )
         .map_err(|e| Error::Report(e.to_string()))?;
         files.push(("report.html".to_string(), html.into_bytes()));

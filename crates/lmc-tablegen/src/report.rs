@@ -16,6 +16,7 @@ use crate::efficiency::MapPoint;
 use crate::generate::Generated;
 use crate::scan::{ScanRow, ScanVerdict};
 use crate::temperature_check::TemperatureRow;
+use crate::tick_check::TickStats;
 
 /// Pixel size of each plot.
 const SIZE: (u32, u32) = (640, 420);
@@ -411,6 +412,7 @@ pub fn report_html(
     kkt: Option<&[Certificate]>,
     scan: Option<&[ScanRow]>,
     temperatures: Option<&[TemperatureRow]>,
+    tick: Option<&TickStats>,
 ) -> Result<String, DrawError> {
     let mut figures: Vec<(String, String)> = vec![
         ("Envelope and regions".into(), envelope_svg(g)?),
@@ -445,9 +447,10 @@ pub fn report_html(
             )?,
         ),
         (
-            "Loss saved against MTPA with exact field weakening".into(),
+            "LMC loss − MTPA loss (negative: LMC saves), against MTPA with exact field weakening"
+                .into(),
             map_svg(
-                "LMC loss − MTPA loss (W)",
+                "LMC loss − MTPA loss (W; negative: LMC saves)",
                 "W",
                 OPERATING_AXES,
                 &map_cells(map, MapPoint::lmc_minus_mtpa_w),
@@ -508,8 +511,9 @@ pub fn report_html(
     let savings = crate::efficiency::objective_savings(&g.motor, map)
         .map(|s| saving_table(&s))
         .unwrap_or_default();
+    let verdicts = verdict_table(kkt, scan, tick) + &envelope_table(g);
     Ok(format!(
-        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm; voltage limit {:.2} V = (1 − voltage_reserve {}) × modulation_limit {} × Vdc/√3.</p><h2>Motor</h2>{}{}{savings}<h2>Plots</h2>{body}</body></html>\n",
+        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm; voltage limit {:.2} V = (1 − voltage_reserve {}) × modulation_limit {} × Vdc/√3.</p>{verdicts}<h2>Motor</h2>{}{}{savings}<h2>Plots</h2>{body}</body></html>\n",
         g.layout.n_speed,
         g.layout.n_torque,
         g.motor.drive().vdc,
@@ -520,6 +524,75 @@ pub fn report_html(
         parameter_table(g),
         temperatures.map(temperature_table).unwrap_or_default(),
     ))
+}
+
+/// The checks' verdicts, as the terminal prints them: KKT certificate, scan, per-tick.
+fn verdict_table(
+    kkt: Option<&[Certificate]>,
+    scan: Option<&[ScanRow]>,
+    tick: Option<&TickStats>,
+) -> String {
+    let verdict = |ok: bool| if ok { "PASS" } else { "FAIL" };
+    let mut s = String::from(
+        "<h2>Checks</h2><table><tr><th>check</th><th>verdict</th><th>what it found</th></tr>",
+    );
+    if let Some(c) = kkt {
+        let k = crate::check::KktSummary::of(c);
+        let _ = write!(
+            s,
+            "<tr><td>KKT certificate (clarabel)</td><td>{}</td><td>{} points: {} certified, {} uncertified, {} infeasible, {} beaten; worst certified gap {:.2e} of the loss</td></tr>",
+            verdict(k.passed()),
+            k.points,
+            k.certified,
+            k.uncertified,
+            k.infeasible,
+            k.beaten,
+            k.worst_gap_rel
+        );
+    }
+    if let Some(r) = scan {
+        let k = crate::check::ScanSummary::of(r);
+        let _ = write!(
+            s,
+            "<tr><td>scan</td><td>{}</td><td>{} points scanned, {} beaten; worst |d id| {:.3} A</td></tr>",
+            verdict(k.passed()),
+            k.scanned,
+            k.beaten,
+            k.worst_id_diff_a
+        );
+    }
+    if let Some(t) = tick {
+        let ok = t.within_limits(crate::job::TICK_LIMIT_TOLERANCE);
+        let _ = write!(
+            s,
+            "<tr><td>per tick (verdict on the limits only)</td><td>{}</td><td>{}</td></tr>",
+            verdict(ok),
+            escape(&t.summary())
+        );
+    }
+    s + "</table>"
+}
+
+/// The envelope at the table's Vdc: maximum torque, power and region at the table's speeds.
+fn envelope_table(g: &Generated) -> String {
+    let d = g.motor.drive();
+    let mut s = String::from(
+        "<h2>Envelope</h2><table><tr><th>speed (rpm)</th><th>Tmax (N·m)</th><th>Pmax (kW)</th><th>region</th></tr>",
+    );
+    let step = (g.layout.n_speed / 8).max(1);
+    for (i, e) in g.envelope.iter().enumerate() {
+        if i % step == 0 || i + 1 == g.layout.n_speed {
+            let rpm = g.layout.speed_rpm(d.rpm_max, i);
+            let kw = e.torque_nm * rpm * lmc_core::conventions::RPM_TO_RAD_S / 1e3;
+            let _ = write!(
+                s,
+                "<tr><td>{rpm:.0}</td><td>{:.2}</td><td>{kw:.2}</td><td>{}</td></tr>",
+                e.torque_nm,
+                e.region.name()
+            );
+        }
+    }
+    s + "</table>"
 }
 
 /// The saving of each objective against MTPA with exact field weakening, split into the

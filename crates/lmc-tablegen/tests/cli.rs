@@ -146,6 +146,29 @@ fn report_is_one_self_contained_page_holding_every_plot() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     let doc = roxmltree::Document::parse(html.trim_start_matches("<!DOCTYPE html>"))
         .expect("report.html is well-formed");
+    // The terminal's verdicts and the envelope table are in the page.
+    let checks = html
+        .split("<h2>Checks</h2>")
+        .nth(1)
+        .expect("a checks section");
+    assert!(
+        checks.contains("KKT certificate")
+            && checks.contains("per tick (verdict on the limits only)")
+    );
+    assert!(
+        checks.contains("<td>PASS</td>")
+            && !checks.split("</table>").next().unwrap().contains("FAIL")
+    );
+    assert!(
+        checks.contains("excess loss median"),
+        "the per-tick numbers"
+    );
+    let envelope = html
+        .split("<h2>Envelope</h2>")
+        .nth(1)
+        .expect("an envelope table");
+    assert!(envelope.contains("<td>mtpa-circle</td>"));
+    assert!(html.contains("negative: LMC saves"));
     // The saving of each objective against MTPA, split into motor and inverter.
     let saving = html
         .split("Saving against MTPA by objective")

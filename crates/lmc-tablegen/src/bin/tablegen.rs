@@ -173,7 +173,7 @@ fn depends_on_magnet_temperature(motor: &AnyMotor) -> bool {
 fn report_tick(stats: &lmc_tablegen::tick_check::TickStats) -> bool {
     let ok = stats.within_limits(job::TICK_LIMIT_TOLERANCE);
     println!(
-        "per-tick check (the table.bin lookup vs the exact optimum, random requests at 60-100 % Vdc): {}; limit tolerance {} %: {}",
+        "per-tick check (the table.bin lookup vs the exact optimum, random requests at 60-100 % Vdc): {}; verdict on the limits only (at most {} % beyond the current and voltage limits; torque error and excess loss are reported, not judged): {}",
         stats.summary(),
         100.0 * job::TICK_LIMIT_TOLERANCE,
         if ok { "PASS" } else { "FAIL" }
