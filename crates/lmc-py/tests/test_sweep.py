@@ -216,6 +216,15 @@ def test_design_family_grid_and_seeded_random():
     assert [d.motor().i_max for d in flux] == [150.0, 200.0] and flux[0].csv is not None
     with pytest.raises(ValueError, match="`n`"):
         lmc.design_family(base, random={"rs": (0.01, 0.02)})
+    # A base with an [inverter] table keeps it in every design (it used to be refused).
+    inv = dict(vce0_v=0.0, r_on_ohm=2e-3)
+    with_inv = lmc.Motor.from_toml_str(lmc.Motor.paper().to_toml() + "\n[inverter]\nvce0_v = 0.0\nr_on_ohm = 2e-3\n")
+    family = lmc.design_family(with_inv, grid={"rs": [0.01, 0.02]})
+    for d in family:
+        got = d.motor().inverter
+        assert (got["vce0_v"], got["r_on_ohm"]) == (inv["vce0_v"], inv["r_on_ohm"])
+    with pytest.raises(ValueError, match="`inverter` cannot be varied"):
+        lmc.design_family(with_inv, grid={"inverter": [1, 2]})
 
 
 def test_cli_prints_the_savings_table(tmp_path):

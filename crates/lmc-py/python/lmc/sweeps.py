@@ -85,8 +85,15 @@ def _toml_value(v: Any) -> str:
 
 
 def params_toml(params: Mapping[str, Any]) -> str:
-    """Flat motor TOML text from a parameter dict (``{"ld": 0.0004, ..., "name": "x"}``)."""
-    return "".join(f"{k} = {_toml_value(v)}\n" for k, v in params.items())
+    """Motor TOML text from a parameter dict (``{"ld": 0.0004, ..., "name": "x"}``); a dict
+    value is a table of its own (``{"inverter": {"vce0_v": 1.2}}`` → ``[inverter]``)."""
+    flat = "".join(f"{k} = {_toml_value(v)}\n" for k, v in params.items() if not isinstance(v, dict))
+    tables = "".join(
+        f"\n[{k}]\n" + "".join(f"{kk} = {_toml_value(vv)}\n" for kk, vv in v.items())
+        for k, v in params.items()
+        if isinstance(v, dict)
+    )
+    return flat + tables
 
 
 def _read_design_file(path: Path) -> Design:
@@ -138,7 +145,8 @@ def design_family(
     changed: every combination of ``grid``'s value lists, then (if ``random``) ``n`` seeded
     uniform draws of each ``random`` key from its ``(low, high)`` (``poles``: an even integer
     in the range). Both may be given: each grid point gets the random draws. Names are the
-    base's with ``-k`` appended. A flux-map design keeps its map."""
+    base's with ``-k`` appended. A flux-map design keeps its map; tables such as
+    ``[inverter]`` and ``[thermal]`` are kept as they are (only top-level keys vary)."""
     import numpy as np
 
     try:
@@ -149,12 +157,12 @@ def design_family(
     if b.error is not None:
         raise ValueError(f"base design: {b.error}")
     params = tomllib.loads(b.toml)
-    if any(isinstance(v, dict) for v in params.values()):
-        raise ValueError("design_family needs a flat motor file (top-level keys only)")
+    if any(isinstance(v, list) for v in params.values()):
+        raise ValueError("design_family needs a motor file with one flux map (no [[flux_maps]])")
     grid = dict(grid or {})
     random = dict(random or {})
     for key in (*grid, *random):
-        if key == "name" or key == "flux_map":
+        if key == "name" or key == "flux_map" or isinstance(params.get(key), dict):
             raise ValueError(f"`{key}` cannot be varied")
     if random and n < 1:
         raise ValueError(f"`n` must be >= 1 with `random` (got {n})")
