@@ -55,7 +55,26 @@ struct Curve<'m, 'a> {
     target: Target,
 }
 
-impl Curve<'_, '_> {
+impl<'m, 'a> Curve<'m, 'a> {
+    /// The curve of `torque_abs` at `speed_rpm` (its magnitude) for `target`, within the
+    /// voltage limit `vmax` (`f64::INFINITY`: none), the inverter's switching loss at `vdc`.
+    fn new(
+        motor: &'m FluxMapMotor<'a>,
+        target: Target,
+        torque_abs: f64,
+        speed_rpm: f64,
+        (vmax, vdc): (f64, f64),
+    ) -> Self {
+        Curve {
+            motor,
+            torque_abs,
+            omega: motor.omega(speed_rpm.abs()),
+            vmax,
+            vdc,
+            target,
+        }
+    }
+
     /// `iq ≥ 0` on the curve at `id` inside the current circle, if the circle reaches it.
     fn iq(&self, id: f64) -> Option<f64> {
         let i_max = self.motor.params().drive.i_max;
@@ -158,14 +177,13 @@ pub fn interior_optimum(
     speed_rpm: f64,
     vdc: f64,
 ) -> Option<(f64, f64)> {
-    let c = Curve {
+    let c = Curve::new(
         motor,
-        torque_abs: torque_nm.abs(),
-        omega: motor.omega(speed_rpm.abs()),
-        vmax: f64::INFINITY,
-        vdc,
-        target: Target::Loss,
-    };
+        Target::Loss,
+        torque_nm.abs(),
+        speed_rpm,
+        (f64::INFINITY, vdc),
+    );
     let id = c.best_id(None)?;
     let sign = if torque_nm < 0.0 { -1.0 } else { 1.0 };
     Some((id, sign * c.iq(id)?))
@@ -181,14 +199,8 @@ pub fn optimal_current(
     vdc: f64,
 ) -> Result<OperatingPoint, SolveError> {
     check_inputs(motor, torque_nm, speed_rpm, vdc)?;
-    let curve = |t: f64| Curve {
-        motor,
-        torque_abs: t,
-        omega: motor.omega(speed_rpm.abs()),
-        vmax: motor.vmax(vdc),
-        vdc,
-        target: Target::Loss,
-    };
+    let limits = (motor.vmax(vdc), vdc);
+    let curve = |t: f64| Curve::new(motor, Target::Loss, t, speed_rpm, limits);
     let sign = if torque_nm < 0.0 { -1.0 } else { 1.0 };
     let c = curve(torque_nm.abs());
     if let Some(id) = c.best_id(None) {
@@ -289,28 +301,26 @@ pub fn max_torque_at(
 /// `iq ≥ 0` (A) on the torque curve of `torque_nm ≥ 0` at `id` inside the current circle (no
 /// voltage limit), if the circle reaches the curve there.
 pub fn iq_on_torque_curve(motor: &FluxMapMotor<'_>, torque_nm: f64, id: f64) -> Option<f64> {
-    Curve {
+    Curve::new(
         motor,
-        torque_abs: torque_nm.abs(),
-        omega: 0.0,
-        vmax: f64::INFINITY,
-        vdc: 0.0,
-        target: Target::Loss,
-    }
+        Target::Loss,
+        torque_nm.abs(),
+        0.0,
+        (f64::INFINITY, 0.0),
+    )
     .iq(id)
 }
 
 /// MTPA: the least current (A) that makes `torque_nm` (either sign), ignoring the voltage
 /// limit; `None` beyond the current circle.
 pub fn mtpa(motor: &FluxMapMotor<'_>, torque_nm: f64) -> Option<(f64, f64)> {
-    let c = Curve {
+    let c = Curve::new(
         motor,
-        torque_abs: torque_nm.abs(),
-        omega: 0.0,
-        vmax: f64::INFINITY,
-        vdc: 0.0,
-        target: Target::Current,
-    };
+        Target::Current,
+        torque_nm.abs(),
+        0.0,
+        (f64::INFINITY, 0.0),
+    );
     let id = c.best_id(None)?;
     let iq = c.iq(id)?;
     Some((id, if torque_nm < 0.0 { -iq } else { iq }))
@@ -325,14 +335,8 @@ pub fn mtpa_field_weakening(
     speed_rpm: f64,
     vdc: f64,
 ) -> Option<(f64, f64)> {
-    let c = Curve {
-        motor,
-        torque_abs: torque_nm.abs(),
-        omega: motor.omega(speed_rpm.abs()),
-        vmax: motor.vmax(vdc),
-        vdc,
-        target: Target::Current,
-    };
+    let limits = (motor.vmax(vdc), vdc);
+    let c = Curve::new(motor, Target::Current, torque_nm.abs(), speed_rpm, limits);
     let id = c.best_id(None).or_else(|| {
         let env = max_torque(motor, speed_rpm, vdc).ok()?;
         c.best_id(Some(env.id))
