@@ -154,8 +154,11 @@ fn objective_of(objective: Option<&str>) -> PyResult<Option<lmc_core::drive::Obj
 impl PyMotor {
     /// The motor with `objective` (`None`: as it is).
     pub(crate) fn for_objective(&self, objective: Option<&str>) -> PyResult<Cow<'_, AnyMotor>> {
+        // The motor's own objective needs no copy (a flux-map motor's copy rebuilds its map).
+        let own = self.kind.drive().objective;
         Ok(match objective_of(objective)? {
             None => Cow::Borrowed(&self.kind),
+            Some(o) if o == own => Cow::Borrowed(&self.kind),
             Some(o) => Cow::Owned(self.kind.with_objective(o).map_err(io_error)?),
         })
     }
