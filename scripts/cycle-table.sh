@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # LMC (both objectives) against MTPA (same map, exact field weakening) on the four drive cycles for the PM270L8
-# flux map and a strongly saturated synthetic machine (tablegen synth --strong):
+# flux map and a strongly saturated synthetic machine (tablegen synth --strong), on the
+# fuel-cell stack (--fuel-cell):
 # DC-link energy, motor + inverter loss and the saving, as a Markdown table.
 #   scripts/cycle-table.sh [--write]  (about 3 minutes on 2 cores; --write puts the table
 #                                      into docs/results.md, section cycle-table)
@@ -21,7 +22,7 @@ for motor in "${motors[@]}"; do
   name=$(sed -n 's/^name = "\(.*\)"/\1/p' "$motor")
   for cycle in wltc3b udds hwfet us06; do
     out="$work/$name-$cycle.txt"
-    ./target/release/lmc-sim drive-cycle --cycle "$cycle" --motor "$motor" --compare --no-exact > "$out"
+    ./target/release/lmc-sim drive-cycle --cycle "$cycle" --motor "$motor" --compare --no-exact --fuel-cell > "$out"
     # The per-strategy summaries: wall time, DC energy, motor loss, inverter loss, clipped.
     awk -v motor="$name" -v cycle="$cycle" '
       / \/ (lmc-drive|lmc-motor|mtpa):$/ { split($3, a, ":"); st = a[1] }

@@ -39,7 +39,7 @@ run() {
   local name link out
   name=$(sed -n 's/^name = "\(.*\)"/\1/p' "$1")
   out="target/drive-objective/$name-$2-$3.txt"
-  if [ "$3" = stack ]; then link=(); else link=(--vdc "$3"); fi
+  if [ "$3" = stack ]; then link=(--fuel-cell); else link=(--vdc "$3"); fi
   ./target/release/lmc-sim drive-cycle --cycle "$2" --motor "$1" --compare --no-exact "${link[@]}" > "$out"
   awk -v motor="$name" -v cycle="$2" -v link="$3" '
     /^DC link / { range = $3 }

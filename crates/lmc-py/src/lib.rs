@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod errors;
+mod log;
 mod motor;
 mod results;
 mod sim;
@@ -61,6 +62,7 @@ fn _lmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<results::PyLookups>()?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
     m.add("SIMULATE_KEYS", sim::summary_keys())?;
     for (name, f) in FLAGS {
         m.add(name, f.bits())?;

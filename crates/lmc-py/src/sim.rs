@@ -16,14 +16,16 @@ use crate::motor::PyMotor;
 /// "temperature") with a strategy ("lmc", "lmc-motor", "lmc-drive", "mtpa", "exact") on
 /// `motor` (an `lmc.Motor` of either kind, or the path of a motor file, as `lmc.sweep`
 /// takes; default the paper's motor; a flux-map motor runs on the flux-linkage plant) and
-/// return its summary (energies in J). `vdc` (V) makes the DC link stiff at that
-/// voltage (drive cycles otherwise run on the fuel-cell stack, other scenarios at the motor's
-/// `vdc`); `vehicle_toml` (text) and `gear_ratio` change the FCEV of drive cycles; the cycle,
-/// vehicle and stack data are built in unless `data_dir` names a folder laid out like the
-/// repository's `data/`. With `out`, the run is logged to that MCAP file (read it with
-/// `lmc.read_mcap`). Releases the GIL.
+/// return its summary (energies in J). The DC link is stiff at the motor's `vdc`, or at
+/// `vdc` (V) when given (the table is made there); `fuel_cell=True` runs drive cycles on the
+/// paper's fuel-cell stack instead (about 240–313 V; the summary's `min_vdc_v`/`max_vdc_v`
+/// say what the link did); `vehicle_toml` (text) and `gear_ratio` change the FCEV of drive
+/// cycles; the cycle, vehicle and stack data are built in unless `data_dir` names a folder
+/// laid out like the repository's `data/`. With `out`, the run is logged to that MCAP file
+/// (read it with `lmc.read_mcap`; `log_every`: every n-th 125 µs tick, default 1, drive
+/// cycles 160 = 50 Hz, about 123 bytes per logged instant). Releases the GIL.
 #[pyfunction]
-#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1))]
+#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, fuel_cell = false, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -33,6 +35,7 @@ pub fn simulate<'py>(
     speed_rpm: f64,
     cycle: &str,
     vdc: Option<f64>,
+    fuel_cell: bool,
     vehicle_toml: Option<&str>,
     gear_ratio: Option<f64>,
     data_dir: Option<PathBuf>,
@@ -97,6 +100,7 @@ pub fn simulate<'py>(
                 .as_deref()
                 .map_or(DataSource::Builtin, DataSource::Dir),
             vdc,
+            fuel_cell,
             vehicle_toml,
             gear_ratio,
             repeat,

@@ -146,10 +146,6 @@ def test_a_missing_optional_package_names_the_extra(monkeypatch):
         monkeypatch.setitem(sys.modules, mod, None)
     with pytest.raises(ImportError, match=r"lmc\[syre\]"):
         lmc.FluxMap.from_syre("any.mat")
-    for mod in ("mcap", "mcap.reader"):
-        monkeypatch.setitem(sys.modules, mod, None)
-    with pytest.raises(ImportError, match=r"lmc\[sim\]"):
-        lmc.read_mcap("any.mcap")
 
 
 def test_a_misspelt_keyword_gets_the_nearest_name():

@@ -241,7 +241,6 @@ def test_figures_name_where_the_paper_differs():
 
 
 def test_simulate_and_read_mcap(tmp_path):
-    pytest.importorskip("mcap")
     out = tmp_path / "steps.mcap"
     strong = lmc.Motor.strong_iron()
     s = lmc.simulate("torque-steps", strategy="lmc", motor=strong, out=str(out))
@@ -259,6 +258,41 @@ def test_simulate_and_read_mcap(tmp_path):
         lmc.simulate("nope")
     with pytest.raises(ValueError):
         lmc.simulate("torque-steps", strategy="fast")
+    (tmp_path / "not.mcap").write_bytes(b"not a log")
+    with pytest.raises(ValueError, match="not.mcap"):
+        lmc.read_mcap(tmp_path / "not.mcap")
+
+
+def test_a_log_opens_in_the_ros2_reader_of_the_mcap_package(tmp_path):
+    """The independent check of the encoding: the Python ``mcap`` reader with its ROS 2
+    decoder (what Foxglove and ``ros2 bag`` read too) decodes every message to the values
+    ``lmc.read_mcap`` returns; the file is 0644 and progress reaches the total."""
+    pytest.importorskip("mcap_ros2")
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    out = tmp_path / "sag.mcap"
+    s = lmc.simulate("vdc-sag", out=out, log_every=8)
+    calls = []
+    log = lmc.read_mcap(out, progress=lambda done, total: calls.append((done, total)))
+    assert calls[-1] == (s["messages"], s["messages"])
+    assert os.stat(out).st_mode & 0o777 == 0o644
+    other: dict = {}
+    with open(out, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        assert reader.get_header().profile == "ros2"
+        for schema, channel, message, decoded in reader.iter_decoded_messages():
+            assert schema.encoding == "ros2msg" and channel.message_encoding == "cdr"
+            d = other.setdefault(channel.topic, {"t_s": []})
+            d["t_s"].append(message.log_time * 1e-9)
+            for field in schema.data.decode().split():
+                if field != "float32":
+                    d.setdefault(field, []).append(getattr(decoded, field))
+    assert set(other) == set(log)
+    for topic, cols in other.items():
+        assert set(cols) == set(log[topic]), topic
+        for field, values in cols.items():
+            np.testing.assert_array_equal(np.asarray(values), log[topic][field], err_msg=f"{topic} {field}")
     with pytest.raises(ValueError, match="log_every"):
         lmc.simulate("vdc-sag", log_every=-1)
 

@@ -60,7 +60,11 @@ def test_serial_rows_equal_direct_simulate_calls(serial):
     assert len(serial) == 8 and (serial["status"] == "ok").all(), serial[["design", "error"]]
     assert serial["key"].is_unique
     assert set(serial["cycle"]) == set(CYCLES) and set(serial["strategy"]) == set(STRATEGIES)
-    assert serial["vdc"].isna().all() and (serial["dc_link"] == "fuel-cell").all()
+    # Drive cycles run on a stiff link at each design's own vdc, and the rows say which.
+    assert (serial["dc_link"] == "stiff").all()
+    own = {d.name: d.motor().vdc for d in (lmc.sweeps.as_design(x, k) for k, x in enumerate(_designs()))}
+    assert (serial["vdc"] == serial["design"].map(own)).all()
+    assert (serial["min_vdc_v"] == serial["vdc"]).all() and (serial["max_vdc_v"] == serial["vdc"]).all()
     for col in lmc.SIMULATE_KEYS:
         assert col in serial.columns
     row = serial.iloc[5]
@@ -179,12 +183,19 @@ def test_bad_sweep_arguments_are_value_errors():
 
 def test_stiff_dc_link_and_gear_ratio_reach_the_simulation():
     m = lmc.Motor.paper()
-    frame = lmc.sweep(m, cycles="us06", strategies="lmc", vdc=[None, 200.0], gear_ratio=[None, 8.0], progress=False)
-    assert len(frame) == 4 and (frame["status"] == "ok").all()
-    assert list(frame["dc_link"]) == ["fuel-cell", "fuel-cell", "stiff", "stiff"]
+    frame = lmc.sweep(m, cycles="us06", strategies="lmc", vdc=[None, 200.0, "fuel-cell"], gear_ratio=[None, 8.0], progress=False)
+    assert len(frame) == 6 and (frame["status"] == "ok").all()
+    assert list(frame["dc_link"]) == ["stiff"] * 4 + ["fuel-cell"] * 2
+    assert list(frame["vdc"][:4]) == [m.vdc, m.vdc, 200.0, 200.0] and frame["vdc"][4:].isna().all()
+    # The stack sags under load below its open-circuit voltage (the table's).
+    assert (frame["min_vdc_v"][4:] < frame["max_vdc_v"][4:] - 20.0).all()
     direct = lmc.simulate("drive-cycle", motor=m, cycle="us06", vdc=200.0, gear_ratio=8.0, log_every=0)
     assert frame["dc_j"][3] == direct["dc_j"]
-    assert len(set(frame["dc_j"])) == 4
+    stack = lmc.simulate("drive-cycle", motor=m, cycle="us06", fuel_cell=True, log_every=0)
+    assert frame["dc_j"][4] == stack["dc_j"]
+    assert len(set(frame["dc_j"])) == 6
+    with pytest.raises(ValueError, match="exclude each other"):
+        lmc.simulate("drive-cycle", motor=m, vdc=200.0, fuel_cell=True)
 
 
 @pytest.mark.parametrize("which", ["constant", "flux-map"])

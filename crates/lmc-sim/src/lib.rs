@@ -60,6 +60,14 @@ pub enum Error {
         /// What failed.
         message: String,
     },
+    /// A log could not be read.
+    #[error("{}: cannot read log: {message}", path.display())]
+    ReadLog {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What failed.
+        message: String,
+    },
     /// A motor file, an owned table or a file write failed.
     #[error(transparent)]
     Io(#[from] lmc_io::Error),

@@ -125,10 +125,11 @@ const VDC_SAG_RPM: f64 = 3000.0;
 const VDC_SAG_NM: f64 = 80.0;
 
 /// The FCEV of `data/vehicle_fcev.toml` (or `o.vehicle_toml`, with `o.gear_ratio`) on a
-/// cycle with the fuel-cell DC link of `data/fuel_cell_stack.toml`; the table is made at the
-/// stack's open-circuit voltage (its largest) and corrected on line, as the paper proposes.
-/// With `o.vdc` the DC link is stiff at that voltage instead and the table is made there.
-/// Logs at 100 Hz by default.
+/// cycle, on the DC link [`DriveLink::of`] picks: stiff at the motor's `vdc` by default (the
+/// drive the motor file describes), stiff at `o.vdc`, or with `o.fuel_cell` the paper's
+/// fuel-cell stack of `data/fuel_cell_stack.toml`, the table then made at the stack's
+/// open-circuit voltage (its largest) and corrected on line, as the paper proposes.
+/// Logs at 50 Hz by default ([`DRIVE_CYCLE_LOG_EVERY`]).
 pub fn drive_cycle(
     motor: &AnyMotor,
     strategy: StrategyKind,
@@ -143,9 +144,10 @@ pub fn drive_cycle(
     if let Some(g) = o.gear_ratio {
         vehicle = vehicle.with_gear_ratio(g)?;
     }
-    let (motor, dc_link) = match o.vdc {
-        Some(v) => (motor.with_vdc(v)?, DcLink::Constant(v)),
-        None => {
+    let (motor, dc_link) = match DriveLink::of(o)? {
+        DriveLink::Motor => (motor.clone(), DcLink::Constant(motor.drive().vdc)),
+        DriveLink::Stiff(v) => (motor.with_vdc(v)?, DcLink::Constant(v)),
+        DriveLink::FuelCell => {
             let fc = data.fuel_cell()?;
             (
                 motor.with_vdc(fc.open_circuit_voltage())?,
@@ -163,12 +165,19 @@ pub fn drive_cycle(
         mechanics: Mechanics::Vehicle(Box::new(VehicleSim::new(vehicle, cycle))),
         duration_s,
         bandwidth_hz: BANDWIDTH_HZ,
-        log_every: 80,
+        log_every: DRIVE_CYCLE_LOG_EVERY,
         faults: Default::default(),
         voltage_margin: VOLTAGE_HEADROOM,
         temperature: Default::default(),
     })
 }
+
+/// Drive cycles log every 160th control tick (50 Hz, a logged instant every 20 ms): the
+/// speed trace is 1 Hz data and torque is refreshed at 800 Hz, so 50 Hz draws every
+/// manoeuvre; a logged instant takes about 123 bytes in the file (eight CDR messages and their
+/// MCAP index entries), a UDDS run (1369 s) 17 MB. Transients of the current loop are the
+/// other scenarios' business (they log every tick).
+pub const DRIVE_CYCLE_LOG_EVERY: u64 = 160;
 
 lmc_core::vocabulary! {
     /// The scenarios of the CLI and `lmc.simulate`.
@@ -201,9 +210,12 @@ pub struct ScenarioOptions<'a> {
     pub cycle: &'a str,
     /// Where the cycle, vehicle and fuel-cell data come from (`drive-cycle`).
     pub data: DataSource<'a>,
-    /// A stiff DC link at this voltage (V) instead of the scenario's own (the fuel-cell stack
-    /// on drive cycles, the motor's `vdc` elsewhere); the table is made at it.
+    /// A stiff DC link at this voltage (V) instead of the motor's `vdc`; the table is made
+    /// at it.
     pub vdc: Option<f64>,
+    /// Drive cycles on the fuel-cell stack of the data instead of a stiff link (the paper's
+    /// FCEV; `vdc-sag` has its own sagging profile).
+    pub fuel_cell: bool,
     /// Vehicle TOML text instead of the data's vehicle file (`drive-cycle`).
     pub vehicle_toml: Option<&'a str>,
     /// Reducer ratio instead of the vehicle file's (`drive-cycle`).
@@ -222,10 +234,37 @@ impl Default for ScenarioOptions<'_> {
             cycle: "wltc3b",
             data: DataSource::Builtin,
             vdc: None,
+            fuel_cell: false,
             vehicle_toml: None,
             gear_ratio: None,
             repeat: 1,
             temperature: Default::default(),
+        }
+    }
+}
+
+/// A drive cycle's DC link, as the options ask for it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DriveLink {
+    /// Stiff at the motor's `vdc` (the default).
+    Motor,
+    /// Stiff at this voltage (V): `vdc`.
+    Stiff(f64),
+    /// The fuel-cell stack of the data: `fuel_cell`.
+    FuelCell,
+}
+
+impl DriveLink {
+    /// The link `o` asks for; `vdc` and `fuel_cell` together are an error.
+    pub fn of(o: &ScenarioOptions<'_>) -> Result<Self, Error> {
+        match (o.vdc, o.fuel_cell) {
+            (Some(_), true) => Err(Error::Input {
+                message: "`vdc` (a stiff DC link) and `fuel_cell` (the stack) exclude each other"
+                    .into(),
+            }),
+            (Some(v), false) => Ok(DriveLink::Stiff(v)),
+            (None, true) => Ok(DriveLink::FuelCell),
+            (None, false) => Ok(DriveLink::Motor),
         }
     }
 }

@@ -36,10 +36,12 @@ fn motors() -> Vec<AnyMotor> {
     ]
 }
 
+/// `vdc`: `None` is the fuel-cell stack, else a stiff link at that voltage.
 fn cycle(motor: &AnyMotor, kind: StrategyKind, vdc: Option<f64>) -> Summary {
     let o = ScenarioOptions {
         cycle: "udds",
         vdc,
+        fuel_cell: vdc.is_none(),
         ..Default::default()
     };
     let mut cfg = scenario::drive_cycle(motor, kind, &o).unwrap();

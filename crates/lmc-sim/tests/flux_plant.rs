@@ -291,6 +291,7 @@ fn a_flux_map_motor_drives_a_cycle() {
         let o = ScenarioOptions {
             cycle: "udds",
             data: DataSource::Dir(&data),
+            fuel_cell: true,
             ..Default::default()
         };
         let mut cfg = scenario::drive_cycle(&motor, kind, &o).unwrap();

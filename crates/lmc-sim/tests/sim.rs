@@ -197,6 +197,26 @@ fn drive_cycle_options_stiff_dc_link_and_gear_ratio() {
     let cfg = scenario::drive_cycle(&paper, StrategyKind::Lmc, &stiff).unwrap();
     assert!(matches!(cfg.dc_link, lmc_sim::dclink::DcLink::Constant(v) if v == 200.0));
     assert_eq!(cfg.motor.drive().vdc, 200.0);
+    // By default the link is stiff at the motor's own vdc; `fuel_cell` asks for the stack,
+    // whose open-circuit voltage the table is made at; both at once are an error.
+    let own = scenario::drive_cycle(&paper, StrategyKind::Lmc, &base).unwrap();
+    let vdc = paper.drive().vdc;
+    assert!(matches!(own.dc_link, lmc_sim::dclink::DcLink::Constant(v) if v == vdc));
+    let stack = ScenarioOptions {
+        fuel_cell: true,
+        ..base.clone()
+    };
+    let cfg = scenario::drive_cycle(&paper, StrategyKind::Lmc, &stack).unwrap();
+    let lmc_sim::dclink::DcLink::FuelCell(fc) = &cfg.dc_link else {
+        panic!("fuel_cell asks for the stack");
+    };
+    assert_eq!(cfg.motor.drive().vdc, fc.open_circuit_voltage());
+    let both = ScenarioOptions {
+        fuel_cell: true,
+        ..stiff.clone()
+    };
+    let e = scenario::drive_cycle(&paper, StrategyKind::Lmc, &both).unwrap_err();
+    assert!(e.to_string().contains("exclude each other"), "{e}");
     let veh = |o: &ScenarioOptions<'_>| match scenario::drive_cycle(&paper, StrategyKind::Lmc, o)
         .unwrap()
         .mechanics
@@ -362,4 +382,73 @@ fn a_voltage_reserve_keeps_the_current_controller_out_of_saturation() {
     );
     assert!(five.rms_tracking_a < none.rms_tracking_a);
     assert!(paper.with_voltage_reserve(0.5).is_err() && paper.with_voltage_reserve(-0.1).is_err());
+}
+
+/// A log reads back what was written: every channel, in order, the values to `float32`
+/// precision; a JSON log as lmc-sim wrote it before 0.5 reads the same way; a file that is
+/// not MCAP is an error naming it.
+#[test]
+fn a_log_reads_back_what_was_written_and_old_json_logs_too() {
+    use lmc_sim::log::{self, Record};
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.mcap");
+    let mut out = McapLog::create(&path).unwrap();
+    let record = |k: u64| {
+        let mut r = Record::default();
+        r.speed.rpm = 1000.0 + k as f64 / 3.0;
+        r.loss.measured_w = -(k as f64) * 1e-3;
+        r
+    };
+    for k in 0..100_000 {
+        out.write(k * 125_000, &record(k)).unwrap();
+    }
+    out.finish().unwrap();
+    let mut calls = Vec::new();
+    let read = log::read(&path, |done, total| calls.push((done, total))).unwrap();
+    assert_eq!(read.len(), log::CHANNELS.len());
+    assert_eq!(calls.last(), Some(&(800_000, 800_000)));
+    assert!(calls.len() >= 12, "{calls:?}");
+    let speed = &read["/speed"];
+    assert_eq!(speed.fields[0].0, "rpm");
+    for (k, (t, rpm)) in speed.t_s.iter().zip(&speed.fields[0].1).enumerate() {
+        assert!((t - k as f64 * 125e-6).abs() < 1e-12);
+        assert!((rpm - record(k as u64).speed.rpm).abs() <= 1e-7 * rpm);
+    }
+    let names: Vec<&str> = read["/loss"]
+        .fields
+        .iter()
+        .map(|(f, _)| f.as_str())
+        .collect();
+    assert_eq!(names, <log::Loss as log::Channel>::FIELDS);
+    // A JSON log of the earlier format.
+    let json = dir.path().join("old.mcap");
+    let mut w = mcap::Writer::new(std::fs::File::create(&json).unwrap()).unwrap();
+    let sid = w.add_schema("lmc.speed", "jsonschema", b"{}").unwrap();
+    let ch = w
+        .add_channel(sid, "/speed", "json", &Default::default())
+        .unwrap();
+    for k in 0..3u64 {
+        let header = mcap::records::MessageHeader {
+            channel_id: ch,
+            sequence: k as u32,
+            log_time: k * 1000,
+            publish_time: k * 1000,
+        };
+        let data = format!("{{\"rpm\":{}}}", 10 * k);
+        w.write_to_known_channel(&header, data.as_bytes()).unwrap();
+    }
+    w.finish().unwrap();
+    drop(w);
+    let old = log::read(&json, |_, _| {}).unwrap();
+    assert_eq!(
+        old["/speed"].fields,
+        vec![("rpm".to_string(), vec![0.0, 10.0, 20.0])]
+    );
+    let bad = dir.path().join("not.mcap");
+    std::fs::write(&bad, b"not an mcap file").unwrap();
+    let e = log::read(&bad, |_, _| {}).unwrap_err().to_string();
+    assert!(
+        e.contains("not.mcap") && e.contains("cannot read log"),
+        "{e}"
+    );
 }

@@ -49,25 +49,31 @@ REGIONS = tuple(_lmc.REGIONS)
 """Names of the ``region_code`` values of :class:`OperatingPoints`."""
 
 
-def read_mcap(path) -> dict:
+def read_mcap(path, *, progress=None) -> dict:
     """Read an lmc-sim MCAP log into numpy arrays: ``{topic: {"t_s": ..., field: ...}}``.
 
-    Needs the ``mcap`` package (``pip install lmc[sim]``); messages are JSON.
+    Reads natively (no extra needed): the ROS 2 CDR logs lmc-sim writes (a UDDS log at the
+    default rate, about 17 MB, reads in well under a second) and the JSON logs of earlier
+    releases. ``progress``: ``None`` prints a progress line to stderr for files over 64 MB,
+    ``True`` always, ``False`` never; a callable is called as ``progress(done, total)``
+    (messages) every 65 536 messages and at the end. Other tools open the same file:
+    Foxglove, or ``mcap`` with ``mcap-ros2-support`` (``pip install lmc[sim]``).
+    A file that is not an lmc-sim log raises ``ValueError``.
     """
-    import json
+    import os
+    import sys
 
-    from ._extras import require
+    if progress is None:
+        progress = os.path.getsize(path) > 64 << 20
+    if progress is True:
 
-    make_reader = require("mcap.reader", "lmc.read_mcap").make_reader
+        def progress(done, total, _name=os.path.basename(path)):
+            share = f"{100 * done / total:3.0f} % of " if total else ""
+            print(f"\rread_mcap {_name}: {share}{done:,} messages", end="", file=sys.stderr, flush=True)
+            if done == total:
+                print(file=sys.stderr)
 
-    cols: dict = {}
-    with open(path, "rb") as f:
-        for _schema, channel, message in make_reader(f).iter_messages():
-            d = cols.setdefault(channel.topic, {"t_s": []})
-            d["t_s"].append(message.log_time * 1e-9)
-            for k, v in json.loads(message.data).items():
-                d.setdefault(k, []).append(v)
-    return {topic: {k: np.asarray(v) for k, v in d.items()} for topic, d in cols.items()}
+    return _lmc.read_log(os.fspath(path), progress or None)
 
 
 from .fluxmap import FluxMap  # noqa: E402

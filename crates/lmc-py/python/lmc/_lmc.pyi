@@ -10,7 +10,7 @@ import numpy.typing as npt
 __version__: str
 __all__ = [
     "Motor", "OperatingPoint", "OperatingPoints", "LossBreakdown", "Table", "Lookup", "Lookups",
-    "flag_names", "simulate", "SIMULATE_KEYS", "FLAG_TORQUE_INVALID", "FLAG_SPEED_INVALID",
+    "flag_names", "simulate", "read_log", "SIMULATE_KEYS", "FLAG_TORQUE_INVALID", "FLAG_SPEED_INVALID",
     "FLAG_VDC_INVALID", "FLAG_SPEED_BEYOND_TABLE", "FLAG_VOLTAGE_LIMITED", "FLAG_CURRENT_LIMITED",
     "FLAG_DERATED", "FLAG_UNREACHABLE", "FLAG_FALLBACK", "FLAG_TEMPERATURE_CLAMPED", "PARAMETERS", "FLUX_MAP_PARAMETERS",
     "INVERTER_PARAMETERS", "REGIONS", "__version__",
@@ -34,12 +34,18 @@ FLAG_TEMPERATURE_CLAMPED: int
 def flag_names(flags: int) -> list[str]:
     """Names of the flag bits set in ``flags``."""
 
-def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Union[Motor, str, PathLike[str], None] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, thermal: Union[bool, dict[str, float], None] = None, initial_temp_c: Optional[float] = None, temp_bias_c: float = 0.0, magnet_temps_c: Optional[Sequence[float]] = None, repeat: int = 1) -> dict[str, Any]:
+def read_log(path: Union[str, PathLike[str]], progress: Optional[Any] = None) -> dict[str, dict[str, npt.NDArray[np.float64]]]:
+    """Read an lmc-sim MCAP log into ``{topic: {"t_s": array, field: array}}``;
+    ``progress(done, total)`` every 65 536 messages and at the end."""
+
+def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Union[Motor, str, PathLike[str], None] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, fuel_cell: bool = False, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, thermal: Union[bool, dict[str, float], None] = None, initial_temp_c: Optional[float] = None, temp_bias_c: float = 0.0, magnet_temps_c: Optional[Sequence[float]] = None, repeat: int = 1) -> dict[str, Any]:
     """Run an lmc-sim scenario ("torque-steps", "envelope", "vdc-sag", "drive-cycle",
     "headroom", "temperature") with a strategy ("lmc", "lmc-motor", "lmc-drive", "mtpa",
-    "exact") on ``motor`` (an ``lmc.Motor`` or a motor file's path); energies in J. ``vdc`` (V): a stiff DC link at that voltage
-    (default: the fuel-cell stack on drive cycles, the motor's vdc elsewhere). Cycle, vehicle
-    and stack data are built in unless ``data_dir`` is given. With ``out``, log to MCAP.
+    "exact") on ``motor`` (an ``lmc.Motor`` or a motor file's path); energies in J. The DC link is stiff at the motor's vdc, or at
+    ``vdc`` (V); ``fuel_cell=True`` runs drive cycles on the paper's fuel-cell stack. Cycle,
+    vehicle and stack data are built in unless ``data_dir`` is given. With ``out``, log to
+    MCAP (``log_every``: every n-th 125 µs tick; default 1, drive cycles 160 = 50 Hz, about
+    123 bytes per logged instant).
     Temperatures (°C): the plant fixed at ``magnet_temp_c``/``winding_temp_c``, or heated by
     the thermal network (``thermal=True`` or a dict of its keys); the controller's table set
     over ``magnet_temps_c`` blended at its estimate (plant + ``temp_bias_c``); ``repeat``

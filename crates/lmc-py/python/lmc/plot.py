@@ -186,7 +186,8 @@ def temperature_torque_error(motor: Motor, set_table, one_table, temps_c: Sequen
         tmax = motor.max_torques(speeds, vdcs, magnet_temp_c=t)
         torques = rng.uniform(0.05, 1.0, n) * tmax
         for name, table in [("set", set_table), ("one", one_table)]:
-            c = table.lookup_many(torques, speeds, vdcs, magnet_temp_c=t)
+            temp = {} if table.magnet_temps_c is None else {"magnet_temp_c": t}  # one table has no axis
+            c = table.lookup_many(torques, speeds, vdcs, **temp)
             made = np.array([motor.torque(float(a), float(b), magnet_temp_c=t) for a, b in zip(c.id_a, c.iq_a)])
             errs[name].append(100.0 * float(np.max(np.abs(made - torques) / torques)))
     ax.plot(errs["temps_c"], errs["one"], "o-", label="one table (reference temperature)")

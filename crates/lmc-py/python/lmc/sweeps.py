@@ -44,6 +44,9 @@ CYCLES = ("wltc3b", "udds", "hwfet", "us06")
 #: The reference strategies.
 STRATEGIES = ("lmc", "mtpa", "exact")
 
+#: The ``vdc`` value (and ``dc_link`` column) of the paper's fuel-cell stack.
+FUEL_CELL = "fuel-cell"
+
 
 @dataclass(frozen=True)
 class Design:
@@ -189,7 +192,7 @@ class Task:
     design: Design
     cycle: str
     strategy: str
-    vdc: Optional[float]
+    vdc: Union[None, float, str]  # None: the motor's own vdc; FUEL_CELL: the stack
     gear_ratio: Optional[float]
     vehicle_name: str
     vehicle_toml: Optional[str]
@@ -201,9 +204,15 @@ class Task:
 
     @property
     def key(self) -> str:
-        """Hex key of the row: design hash, cycle, strategy, vdc, gear ratio, vehicle, version."""
-        ident = [self.design.hash, self.cycle, self.strategy, self.vdc, self.gear_ratio, self.vehicle_hash, self.version]
+        """Hex key of the row: design hash, cycle, strategy, DC link, vdc, gear ratio, vehicle,
+        version."""
+        ident = [self.design.hash, self.cycle, self.strategy, self.dc_link, self.vdc, self.gear_ratio, self.vehicle_hash, self.version]
         return hashlib.sha256(json.dumps(ident).encode()).hexdigest()[:24]
+
+    @property
+    def dc_link(self) -> str:
+        """"fuel-cell" (the paper's stack) or "stiff" (at ``vdc``, else the motor's own)."""
+        return FUEL_CELL if self.vdc == FUEL_CELL else "stiff"
 
     def identity(self) -> dict:
         """The row's identifying columns."""
@@ -214,8 +223,8 @@ class Task:
             "design_hash": self.design.hash,
             "cycle": self.cycle,
             "strategy": self.strategy,
-            "vdc": nan if self.vdc is None else float(self.vdc),
-            "dc_link": "fuel-cell" if self.vdc is None else "stiff",
+            "vdc": float(self.vdc) if isinstance(self.vdc, (int, float)) else nan,
+            "dc_link": self.dc_link,
             "gear_ratio": nan if self.gear_ratio is None else float(self.gear_ratio),
             "vehicle": self.vehicle_name,
             "vehicle_hash": self.vehicle_hash,
@@ -225,7 +234,8 @@ class Task:
     def simulate_kwargs(self) -> dict:
         """The keywords of the `lmc.simulate` call this task makes (besides the motor)."""
         return dict(
-            strategy=self.strategy, cycle=self.cycle, vdc=self.vdc,
+            strategy=self.strategy, cycle=self.cycle,
+            vdc=self.vdc if isinstance(self.vdc, (int, float)) else None, fuel_cell=self.dc_link == FUEL_CELL,
             gear_ratio=self.gear_ratio, vehicle_toml=self.vehicle_toml, log_every=0,
         )
 
@@ -240,6 +250,8 @@ def run_task(task: Task) -> dict:
     try:
         result = _lmc.simulate("drive-cycle", motor=task.design.motor(), **task.simulate_kwargs())
         row.update({k: float(v) for k, v in result.items()})
+        if row["dc_link"] == "stiff":
+            row["vdc"] = row["max_vdc_v"]  # the motor's own vdc when none was asked for
         row.update(status="ok", error=None)
     except (KeyboardInterrupt, SystemExit):
         raise
@@ -366,12 +378,15 @@ def _tasks(designs, cycles, strategies, vdc, gear_ratio, vehicle) -> list:
     for s in strategies:
         if s not in STRATEGIES:
             raise ValueError(f"`strategies`: unknown strategy {s!r} (known: {', '.join(STRATEGIES)})")
-    vdcs = list(vdc) if isinstance(vdc, Iterable) else [vdc]
+    vdcs = list(vdc) if isinstance(vdc, Iterable) and not isinstance(vdc, str) else [vdc]
     gears = list(gear_ratio) if isinstance(gear_ratio, Iterable) else [gear_ratio]
     for name, values in (("vdc", vdcs), ("gear_ratio", gears)):
         for v in values:
+            if name == "vdc" and v == FUEL_CELL:
+                continue
             if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"`{name}` must be None or finite numbers > 0 (got {v!r})")
+                also = f' or "{FUEL_CELL}"' if name == "vdc" else ""
+                raise ValueError(f"`{name}` must be None, finite numbers > 0{also} (got {v!r})")
     if vehicle is None:
         vehicle_name, vehicle_toml = "fcev", None
     else:
@@ -388,7 +403,7 @@ def sweep(
     designs,
     cycles: Union[str, Sequence[str]] = ("wltc3b",),
     strategies: Union[str, Sequence[str]] = ("lmc", "mtpa"),
-    vdc: Union[None, float, Sequence[Optional[float]]] = None,
+    vdc: Union[None, float, str, Sequence[Union[None, float, str]]] = None,
     client=None,
     out: Union[None, str, os.PathLike] = None,
     retries: int = 2,
@@ -403,8 +418,9 @@ def sweep(
     - ``designs``: motor files (either kind), :class:`lmc.Motor` objects, parameter dicts or
       :class:`Design` objects (one, or a list; see :func:`design_family`).
     - ``cycles``: names of `lmc.simulate`'s cycles; ``strategies``: "lmc", "mtpa", "exact".
-    - ``vdc``: ``None`` keeps the scenario's fuel-cell stack, a number (V) is a stiff DC link
-      at that voltage (the table is made there); a list sweeps them. ``gear_ratio`` (reducer
+    - ``vdc``: ``None`` is a stiff DC link at each design's own ``vdc``, a number (V) a stiff
+      link at that voltage (the table is made there), ``"fuel-cell"`` the paper's fuel-cell
+      stack (about 240–313 V); a list sweeps them. ``gear_ratio`` (reducer
       ratio; ``None``: the vehicle file's) and ``vehicle`` (a vehicle TOML file; ``None``: the
       built-in FCEV) likewise.
     - ``client``: ``None`` runs here on ``workers`` threads (default: all cores); a
@@ -415,7 +431,8 @@ def sweep(
 
     Returns a pandas DataFrame, one row per task in the order designs × cycles × strategies ×
     vdc × gear ratios: the task's columns (``design``, ``design_hash``, ``cycle``,
-    ``strategy``, ``vdc`` (NaN: the fuel-cell stack), ``dc_link``, ``gear_ratio``,
+    ``strategy``, ``vdc`` (the stiff link's voltage; NaN on the fuel-cell stack, whose range
+    ``min_vdc_v``..``max_vdc_v`` every row has), ``dc_link``, ``gear_ratio``,
     ``vehicle``), ``status`` ("ok" or "error"), ``error``, every key of `lmc.simulate`'s
     result (``lmc.SIMULATE_KEYS``: ``dc_j``, ``motor_loss_j``, ``clipped_j`` — the energy not
     delivered —, ``voltage_limited_share``, …), ``task_wall_s``, ``worker``, ``lmc_version``
@@ -480,7 +497,7 @@ def savings(frame, baseline: str = "mtpa", strategy: str = "lmc"):
     ok = frame[frame["status"] == "ok"].copy()
     ok["vdc"] = ok["vdc"].fillna(-1.0)  # NaN does not group; -1 marks the fuel-cell stack
     ok["gear_ratio"] = ok["gear_ratio"].fillna(-1.0)
-    idx = ["design", "cycle", "vdc", "gear_ratio"]
+    idx = ["design", "cycle", "dc_link", "vdc", "gear_ratio"]
     a = ok[ok["strategy"] == strategy].set_index(idx)
     b = ok[ok["strategy"] == baseline].set_index(idx)
     both = a.index.intersection(b.index)
@@ -509,7 +526,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("designs", nargs="+", help="motor TOML files (either kind)")
     ap.add_argument("--cycles", default="wltc3b", help=f"comma-separated, of {','.join(CYCLES)}")
     ap.add_argument("--strategies", default="lmc,mtpa", help="comma-separated, of lmc,mtpa,exact")
-    ap.add_argument("--vdc", default="", help="comma-separated stiff DC-link voltages (V); none: the fuel-cell stack")
+    ap.add_argument("--vdc", default="", help='comma-separated stiff DC-link voltages (V) or "fuel-cell" (the stack); none: each design\'s own vdc')
     ap.add_argument("--gear-ratio", type=float, default=None)
     ap.add_argument("--vehicle", default=None, help="vehicle TOML file (default: the built-in FCEV)")
     ap.add_argument("--out", default=None, help="Parquet dataset folder (resumable)")
@@ -519,7 +536,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--no-progress", action="store_true")
     a = ap.parse_args(argv)
     try:
-        vdc = [float(v) for v in a.vdc.split(",") if v.strip()] or None
+        vdc = [v.strip() if v.strip() == FUEL_CELL else float(v) for v in a.vdc.split(",") if v.strip()] or None
     except ValueError:
         ap.error(f"--vdc: not a list of numbers: {a.vdc!r}")
     client = None

@@ -42,17 +42,23 @@ struct Cli {
     /// Drive cycle: wltc3b, udds, hwfet or us06.
     #[arg(long, default_value = "wltc3b")]
     cycle: String,
-    /// Log every n-th 125 us control tick [default: 1, drive cycles 80].
+    /// Log every n-th 125 us control tick (0: no log) [default: 1, drive cycles 160 = 50 Hz]; a
+    /// logged instant is about 123 bytes: 1 s at every tick 1 MB, a UDDS run at 160 17 MB.
     #[arg(long)]
     log_every: Option<u64>,
     /// Folder with cycles/, vehicle_fcev.toml and fuel_cell_stack.toml [default: the
     /// built-in copies of the repository's data/].
     #[arg(long, value_name = "DIR")]
     data: Option<PathBuf>,
-    /// A stiff DC link at this voltage (V) instead of the scenario's own (drive cycles: the
-    /// fuel-cell stack); the table is made at it.
-    #[arg(long, value_name = "V")]
+    /// A stiff DC link at this voltage (V) instead of the motor's vdc; the table is made at
+    /// it.
+    #[arg(long, value_name = "V", conflicts_with = "fuel_cell")]
     vdc: Option<f64>,
+    /// Drive cycles on the fuel-cell stack of the data (the paper's FCEV, about 240-313 V)
+    /// instead of a stiff link at the motor's vdc; the table is made at its open-circuit
+    /// voltage.
+    #[arg(long)]
+    fuel_cell: bool,
     /// Vehicle TOML file of drive-cycle [default: the FCEV of data/].
     #[arg(long, value_name = "FILE")]
     vehicle: Option<PathBuf>,
@@ -193,6 +199,7 @@ fn simulation<'a>(cli: &'a Cli, vehicle: Option<&'a str>) -> Result<Simulation<'
             .as_deref()
             .map_or(DataSource::Builtin, DataSource::Dir),
         vdc: cli.vdc,
+        fuel_cell: cli.fuel_cell,
         vehicle_toml: vehicle,
         gear_ratio: cli.gear_ratio,
         repeat: cli.repeat,

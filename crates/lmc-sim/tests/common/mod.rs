@@ -8,16 +8,16 @@ pub fn read_topic(
     path: &Path,
     topic: &str,
 ) -> Vec<(f64, serde_json::Map<String, serde_json::Value>)> {
-    let bytes = std::fs::read(path).unwrap();
-    let mut out = Vec::new();
-    for msg in mcap::MessageStream::new(&bytes).unwrap() {
-        let msg = msg.unwrap();
-        if msg.channel.topic == topic {
-            let v: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
-            out.push((msg.log_time as f64 * 1e-9, v.as_object().unwrap().clone()));
-        }
-    }
-    out
+    let log = lmc_sim::log::read(path, |_, _| {}).unwrap();
+    let Some(t) = log.get(topic) else {
+        return Vec::new();
+    };
+    (0..t.t_s.len())
+        .map(|k| {
+            let m = t.fields.iter().map(|(f, v)| (f.clone(), v[k].into()));
+            (t.t_s[k], m.collect())
+        })
+        .collect()
 }
 
 /// A number field of a message.
