@@ -17,6 +17,7 @@
 //! | [`check`] | both checks over a table, and their summaries |
 //! | [`family`] | a documented random family of plausible motors, for tests |
 //! | [`efficiency`] | the efficiency map (Fig. 12), either kind |
+//! | [`loss_split`] | copper / iron / stray / inverter loss at the corner and top speed, and the loss-model sanity rules |
 //! | [`export`] | CSV, Rust, C and binary exports |
 //! | [`report`] | `report.html`: plots of the table, the map and the checks (plotters SVG) |
 //! | [`fit`] | loss-coefficient fitting (faer) |
@@ -35,6 +36,7 @@ pub mod fit;
 pub mod generate;
 pub mod job;
 pub mod kkt;
+pub mod loss_split;
 pub mod report;
 pub mod scan;
 pub mod synth;

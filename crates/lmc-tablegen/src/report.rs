@@ -511,7 +511,7 @@ pub fn report_html(
     let savings = crate::efficiency::objective_savings(&g.motor, map)
         .map(|s| saving_table(&s))
         .unwrap_or_default();
-    let verdicts = verdict_table(kkt, scan, tick) + &envelope_table(g);
+    let verdicts = verdict_table(kkt, scan, tick) + &envelope_table(g) + &loss_split_table(g);
     Ok(format!(
         "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>lmc table report: {name}</title><style>body{{font-family:sans-serif;max-width:1360px;margin:auto}}figure{{display:inline-block;margin:8px}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head><body><h1>lmc table report: {name}</h1><p>{} speeds × {} torques at {} V, 0 ..= {} rpm; voltage limit {:.2} V = (1 − voltage_reserve {}) × modulation_limit {} × Vdc/√3.</p>{verdicts}<h2>Motor</h2>{}{}{savings}<h2>Plots</h2>{body}</body></html>\n",
         g.layout.n_speed,
@@ -593,6 +593,37 @@ fn envelope_table(g: &Generated) -> String {
         }
     }
     s + "</table>"
+}
+
+/// The loss split at the corner and at top speed, and the loss-model warnings
+/// ([`crate::loss_split`]).
+fn loss_split_table(g: &Generated) -> String {
+    let Ok(points) = crate::loss_split::loss_split(&g.motor) else {
+        return String::new();
+    };
+    let mut s = String::from(
+        "<h2>Loss split</h2><p>At the loss-minimizing current and the table's Vdc, at peak torque: the corner (base speed) and top speed.</p><table><tr><th>point</th><th>speed (rpm)</th><th>torque (N·m)</th><th>shaft (kW)</th><th>copper (W)</th><th>iron (W)</th><th>stray (W)</th><th>inverter (W)</th><th>drive efficiency</th></tr>",
+    );
+    for p in &points {
+        let _ = write!(
+            s,
+            "<tr><td>{}</td><td>{:.0}</td><td>{:.2}</td><td>{:.2}</td><td>{:.0}</td><td>{:.0}</td><td>{:.0}</td><td>{:.0}</td><td>{:.2} %</td></tr>",
+            p.point,
+            p.speed_rpm,
+            p.torque_nm,
+            p.shaft_w / 1e3,
+            p.copper_w,
+            p.iron_w,
+            p.stray_w,
+            p.inverter_w,
+            100.0 * p.drive_efficiency()
+        );
+    }
+    s.push_str("</table>");
+    for w in points.iter().flat_map(|p| p.warnings()) {
+        let _ = write!(s, "<p><strong>Warning:</strong> {}</p>", escape(&w));
+    }
+    s
 }
 
 /// The saving of each objective against MTPA with exact field weakening, split into the

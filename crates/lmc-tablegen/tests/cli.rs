@@ -168,6 +168,14 @@ fn report_is_one_self_contained_page_holding_every_plot() {
         .nth(1)
         .expect("an envelope table");
     assert!(envelope.contains("<td>mtpa-circle</td>"));
+    // The loss split at the corner and top speed, one row each.
+    let split = html
+        .split("<h2>Loss split</h2>")
+        .nth(1)
+        .expect("a loss split");
+    let split = split.split("</table>").next().unwrap();
+    assert!(split.contains("<td>corner</td>") && split.contains("<td>top speed</td>"));
+    assert!(split.contains("<th>stray (W)</th>") && split.contains("<th>inverter (W)</th>"));
     assert!(html.contains("negative: LMC saves"));
     // The saving of each objective against MTPA, split into motor and inverter.
     let saving = html
@@ -861,4 +869,47 @@ fn magnet_temps_are_checked_before_any_work_and_pointless_sets_warned_about() {
         err.contains("does not depend on the magnet temperature"),
         "{err}"
     );
+}
+
+/// The paper motor's loss coefficients copied to an 8-pole 12 000 rpm motor: the summary
+/// prints the loss split and stderr says which term is absurd, by which rule, and what to do.
+#[test]
+fn copied_loss_coefficients_are_warned_about_with_the_split() {
+    let dir = tempfile::tempdir().unwrap();
+    let motor = dir.path().join("copied.toml");
+    std::fs::write(
+        &motor,
+        "name = \"copied\"\nld = 0.18e-3\nlq = 0.45e-3\npsi_m = 0.06\nrs = 0.012\npoles = 8\ni_max = 600.0\nvdc = 400.0\nrpm_max = 12000.0\nc_fe = 2.1e-2\nc_str = 3.0e-8\ngamma = 1.5\n",
+    )
+    .unwrap();
+    let out = tablegen()
+        .args(["--motor", motor.to_str().unwrap(), "--out"])
+        .arg(dir.path().join("t"))
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(
+        stdout.contains("loss split") && stdout.contains("top speed"),
+        "{stdout}"
+    );
+    assert!(
+        stderr.contains("warning: stray loss")
+            && stderr.contains("c_str")
+            && stderr.contains("tablegen fit"),
+        "{stderr}"
+    );
+    // The paper's own motor: the split, no warning.
+    let paper = tablegen()
+        .args(["--out"])
+        .arg(dir.path().join("p"))
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&paper.stdout).contains("loss split"));
+    assert!(!String::from_utf8_lossy(&paper.stderr).contains("warning"));
 }

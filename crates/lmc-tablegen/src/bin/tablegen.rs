@@ -431,6 +431,7 @@ fn summary(g: &Generated, out: &Path, files: &[&str], [t_gen, t_check, total]: [
             );
         }
     }
+    print_loss_split(&g.motor);
     let checked = if out.join("crosscheck.csv").exists() {
         ", crosscheck.csv"
     } else {
@@ -444,6 +445,43 @@ fn summary(g: &Generated, out: &Path, files: &[&str], [t_gen, t_check, total]: [
         t_check.as_secs_f64(),
         total.as_secs_f64()
     );
+}
+
+/// The loss split at the corner and top speed, and a warning on stderr per broken rule.
+fn print_loss_split(motor: &lmc_io::AnyMotor) {
+    let Ok(points) = lmc_tablegen::loss_split::loss_split(motor) else {
+        return;
+    };
+    println!("loss split at peak torque, loss-minimizing current:");
+    println!(
+        "  {:<10} {:>8} {:>10} {:>9} {:>10} {:>9} {:>9} {:>11} {:>10}",
+        "point",
+        "rpm",
+        "torque_Nm",
+        "shaft_kW",
+        "copper_W",
+        "iron_W",
+        "stray_W",
+        "inverter_W",
+        "drive_eff"
+    );
+    for p in &points {
+        println!(
+            "  {:<10} {:>8.0} {:>10.2} {:>9.2} {:>10.0} {:>9.0} {:>9.0} {:>11.0} {:>9.2}%",
+            p.point,
+            p.speed_rpm,
+            p.torque_nm,
+            p.shaft_w / 1e3,
+            p.copper_w,
+            p.iron_w,
+            p.stray_w,
+            p.inverter_w,
+            100.0 * p.drive_efficiency()
+        );
+    }
+    for w in points.iter().flat_map(|p| p.warnings()) {
+        eprintln!("tablegen: warning: {w}");
+    }
 }
 
 fn run_fit(args: &FitArgs) -> Result<ExitCode, Error> {
