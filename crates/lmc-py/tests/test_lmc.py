@@ -584,8 +584,18 @@ def test_flux_map_plots_draw(tmp_path):
     ax = plot.loss_difference_map(pm270l8(), n_speed=8, n_torque=6)
     ax.figure.savefig(tmp_path / "d.png")
     assert os.path.getsize(tmp_path / "d.png") > 5000 and len(np.ravel(axs)) == 4
-    ax = plot.efficiency_map(pm270l8(), n_speed=8, n_torque=6)
-    assert ax.get_title() == "efficiency map (LMC)"
+    ax = plot.efficiency_map(pm270l8(), n_speed=12, n_torque=10, magnet_temp_c=60.0)
+    # Engineers' map: title with motor, Vdc and temperatures; labelled iso-efficiency lines;
+    # the filled bands reach the envelope (the top row of the grid is the envelope itself).
+    title = ax.get_title()
+    assert "pm270l8" in title and "400 V" in title and "magnet 60 °C" in title and "motor efficiency" in title
+    labels = [t.get_text() for t in ax.texts]
+    assert labels and all(t.endswith("%") for t in labels)
+    m = pm270l8()
+    verts = np.concatenate([p.vertices for c in ax.collections[:1] for p in c.get_paths()])
+    at_top = verts[verts[:, 0] >= 0.999 * m.rpm_max, 1].max()  # deep in field weakening
+    want = m.max_torques([m.rpm_max], None, magnet_temp_c=60.0)[0]
+    assert abs(at_top - want) < 1e-6 * want, (at_top, want)
 
 
 def test_flux_map_table_generates_looks_up_saves_and_loads(tmp_path):

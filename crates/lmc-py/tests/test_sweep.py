@@ -238,6 +238,30 @@ def test_design_family_grid_and_seeded_random():
         lmc.design_family(with_inv, grid={"inverter": [1, 2]})
 
 
+def test_swept_values_are_columns_of_the_rows_and_the_savings(tmp_path):
+    """A family's varied keys (``vdc`` too, as ``design_vdc``) are columns of the sweep's rows,
+    kept when rows are resumed from ``out``, and of ``lmc.savings``, beside the loss split,
+    whose parts add up to the DC saving."""
+    fam = lmc.design_family(lmc.Motor.strong_iron(), grid={"psi_m": [0.07, 0.08], "vdc": [240.0, 300.0]})
+    assert fam[3].varied == (("psi_m", 0.08), ("vdc", 300.0))
+    frame = lmc.sweep(fam, cycles="us06", progress=False, out=tmp_path / "s")
+    assert (frame["status"] == "ok").all()
+    assert list(frame.columns[13:15]) == ["psi_m", "design_vdc"]
+    for d in fam:
+        rows = frame[frame["design"] == d.name]
+        assert (rows["psi_m"] == d.motor().psi_m).all() and (rows["design_vdc"] == d.motor().vdc).all()
+        assert (rows["vdc"] == d.motor().vdc).all()  # run on its own vdc
+    again = lmc.sweep(fam, cycles="us06", progress=False, out=tmp_path / "s")
+    pd.testing.assert_frame_equal(_comparable(frame), _comparable(again))
+    s = lmc.savings(frame)
+    assert list(s.columns[:3]) == ["design", "psi_m", "design_vdc"]
+    parts = s["motor_loss_saved_wh"] + s["inverter_loss_saved_wh"]
+    delivered = s["lmc_not_delivered_wh"] - s["mtpa_not_delivered_wh"]
+    # DC energy = shaft + motor loss + inverter loss (+ field energy); the shaft work differs
+    # only by what was not delivered, so the split explains the saving to rounding.
+    assert np.allclose(s["saving_wh"], parts - delivered, rtol=0.02, atol=0.05), s[["saving_wh", "motor_loss_saved_wh", "inverter_loss_saved_wh"]]
+
+
 def test_cli_prints_the_savings_table(tmp_path):
     cmd = [sys.executable, "-m", "lmc", "sweep", str(ROOT / "motors" / "strong-iron.toml"),
            "--cycles", "us06", "--no-progress"]
@@ -261,3 +285,4 @@ def test_savings_and_plot(serial):
 
     ax = sweep_savings(serial)
     assert len(ax.patches) == 4
+    assert "saved by lmc against mtpa" in ax.get_title()

@@ -129,12 +129,25 @@ def optimal_vs_torque(motor: Motor, speeds_rpm: Sequence[float] = (1000, 3000, 6
 _EFFICIENCY_OF = ("motor", "inverter", "drive")
 
 
+def _efficiency(motor: Motor, T, S, vdc, temps: dict, objective: Optional[str], of: str):
+    """Efficiency ``of`` ("motor", "inverter", "drive") at torques ``T`` and speeds ``S``
+    (arrays of one shape, within the envelope) under loss-minimizing control."""
+    r = motor.optimal_currents(T, S, vdc, **temps, objective=objective)
+    p = T * S * np.pi / 30
+    if of == "motor":
+        return p / (p + r.loss_w)
+    if of == "inverter":
+        return (p + r.loss_w) / (p + r.loss_w + r.inverter_w)
+    return p / (p + r.loss_w + r.inverter_w)
+
+
 def efficiency_map_data(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, objective: Optional[str] = None, of: str = "motor"):
-    """The efficiency map's numbers: ``(speeds_rpm, torques_nm, efficiency, tmax_nm)`` —
-    under loss-minimizing control of ``objective`` ("drive", "motor"; None: the motor's own),
-    NaN beyond the envelope, at the magnet and winding temperatures (°C; None: the reference
-    temperature). ``of``: "motor" P_shaft/(P_shaft + motor loss), "inverter"
-    (P_shaft + motor loss)/(... + inverter loss), "drive" P_shaft/(P_shaft + both)."""
+    """The efficiency map's numbers on a rectangular grid: ``(speeds_rpm, torques_nm,
+    efficiency, tmax_nm)`` — under loss-minimizing control of ``objective`` ("drive",
+    "motor"; None: the motor's own), NaN beyond the envelope, at the magnet and winding
+    temperatures (°C; None: the reference temperature). ``of``: "motor" P_shaft/(P_shaft +
+    motor loss), "inverter" (P_shaft + motor loss)/(... + inverter loss), "drive"
+    P_shaft/(P_shaft + both)."""
     if of not in _EFFICIENCY_OF:
         raise ValueError(f"`of` must be one of {_EFFICIENCY_OF} (got {of!r})")
     temps = dict(magnet_temp_c=magnet_temp_c, winding_temp_c=winding_temp_c)
@@ -145,29 +158,48 @@ def efficiency_map_data(motor: Motor, vdc: Optional[float] = None, n_speed: int 
     tmax = motor.max_torques(speeds, vdc, **temps)
     inside = T <= tmax[None, :]
     eff = np.full(S.shape, np.nan)
-    r = motor.optimal_currents(T[inside], S[inside], vdc, **temps, objective=objective)
-    p = T[inside] * S[inside] * np.pi / 30
-    if of == "motor":
-        eff[inside] = p / (p + r.loss_w)
-    elif of == "inverter":
-        eff[inside] = (p + r.loss_w) / (p + r.loss_w + r.inverter_w)
-    else:
-        eff[inside] = p / (p + r.loss_w + r.inverter_w)
+    eff[inside] = _efficiency(motor, T[inside], S[inside], vdc, temps, objective, of)
     return speeds, torques, eff, tmax
 
 
+#: Iso-efficiency lines (%) of the map, as catalogues draw them.
+EFFICIENCY_LINES = (70, 80, 85, 88, 90, 92, 93, 94, 95, 96, 97, 98)
+
+
 def efficiency_map(motor: Motor, vdc: Optional[float] = None, n_speed: int = 60, n_torque: int = 45, ax=None, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, objective: Optional[str] = None, of: str = "motor"):
-    """Fig. 12: motor efficiency P_shaft/(P_shaft + loss) under loss-minimizing control over
-    the envelope, at the magnet and winding temperatures (°C; None: the reference);
-    ``objective`` and ``of`` (the motor's, the inverter's or the drive's efficiency) as in
-    ``efficiency_map_data``."""
+    """Fig. 12 drawn as motor catalogues draw it: efficiency P_shaft/(P_shaft + loss) under
+    loss-minimizing control, filled bands between labelled iso-efficiency lines
+    (:data:`EFFICIENCY_LINES`, %), on a grid whose top row is the envelope itself (torque as
+    a fraction of the envelope's at each speed, so the bands reach it without steps), the
+    envelope drawn, the best point marked, and a title naming the motor, what is drawn, the
+    objective, the DC link and the temperatures. ``objective`` and ``of`` (the motor's, the
+    inverter's or the drive's efficiency) as in ``efficiency_map_data``; the temperatures
+    (°C; None: the reference)."""
+    if of not in _EFFICIENCY_OF:
+        raise ValueError(f"`of` must be one of {_EFFICIENCY_OF} (got {of!r})")
     ax = _axes(ax)
-    speeds, torques, eff, tmax = efficiency_map_data(motor, vdc, n_speed, n_torque, magnet_temp_c=magnet_temp_c, winding_temp_c=winding_temp_c, objective=objective, of=of)
-    S, T = np.meshgrid(speeds, torques)
-    cs = ax.contourf(S, T, 100 * eff, levels=[50, 70, 80, 85, 88, 90, 92, 94, 95, 96, 97, 98, 99], cmap="viridis")
-    ax.plot(speeds, tmax, "k", lw=1)
-    ax.figure.colorbar(cs, ax=ax, label="efficiency (%)")
-    ax.set(xlabel="speed (rpm)", ylabel="torque (N·m)", title="efficiency map (LMC)")
+    temps = dict(magnet_temp_c=magnet_temp_c, winding_temp_c=winding_temp_c)
+    speeds = np.linspace(motor.rpm_max / n_speed, motor.rpm_max, n_speed)
+    tmax = motor.max_torques(speeds, vdc, **temps)
+    frac = np.linspace(1.0 / n_torque, 1.0, n_torque)
+    S = np.broadcast_to(speeds, (n_torque, n_speed))
+    T = frac[:, None] * tmax[None, :]
+    eff = 100 * _efficiency(motor, T.ravel(), S.ravel(), vdc, temps, objective, of).reshape(T.shape)
+    lo = max(50.0, float(np.floor(np.nanmin(eff) / 5) * 5))
+    bands = [lo, *(v for v in EFFICIENCY_LINES if v > lo), 100.0]
+    cs = ax.contourf(S, T, eff, levels=bands, cmap="viridis")
+    lines = ax.contour(S, T, eff, levels=[v for v in EFFICIENCY_LINES if v > lo], colors="k", linewidths=0.6)
+    ax.clabel(lines, fmt="%g %%", fontsize=7, inline=True)
+    ax.plot(speeds, tmax, "k", lw=1.5, label="envelope")
+    k = np.unravel_index(np.nanargmax(eff), eff.shape)
+    ax.plot(S[k], T[k], "w*", ms=10, mec="k", label=f"best {eff[k]:.1f} % at {S[k]:.0f} rpm, {T[k]:.0f} N·m")
+    ax.figure.colorbar(cs, ax=ax, label=f"{of} efficiency (%)")
+    ax.legend(fontsize=7, loc="upper right")
+    v = motor.vdc if vdc is None else vdc
+    tm = motor.temp_ref_c if magnet_temp_c is None else magnet_temp_c
+    tw = motor.temp_ref_c if winding_temp_c is None else winding_temp_c
+    title = f"{motor.name}: {of} efficiency, {objective or motor.objective} objective\nVdc {v:g} V, magnet {tm:g} °C, winding {tw:g} °C"
+    ax.set(xlabel="speed (rpm)", ylabel="torque (N·m)", title=title, xlim=(0, motor.rpm_max), ylim=(0, 1.05 * float(np.max(tmax))))
     return ax
 
 
@@ -343,5 +375,6 @@ def sweep_savings(frame, baseline: str = "mtpa", strategy: str = "lmc", ax=None)
     ax.set_xticks(x)
     ax.set_xticklabels(designs, rotation=45 if len(designs) > 6 else 0, ha="right" if len(designs) > 6 else "center")
     ax.set_ylabel(f"DC energy saved by {strategy} vs {baseline} (%)")
+    ax.set_title(f"DC-link energy saved by {strategy} against {baseline}, per design and cycle")
     ax.legend(fontsize="small")
     return ax

@@ -60,6 +60,13 @@ class Design:
     toml: str
     csv: Optional[str] = None
     error: Optional[str] = None
+    #: ``(key, value)`` of the motor keys :func:`design_family` varied: a sweep's row has a
+    #: column per key (``design_<key>`` for a key that is a row column already, ``vdc``).
+    varied: tuple = ()
+
+    def varied_columns(self) -> dict:
+        """The varied keys as the sweep row's columns."""
+        return {(f"design_{k}" if k in ROW_COLUMNS else k): float(v) for k, v in self.varied}
 
     @property
     def hash(self) -> str:
@@ -148,8 +155,10 @@ def design_family(
     changed: every combination of ``grid``'s value lists, then (if ``random``) ``n`` seeded
     uniform draws of each ``random`` key from its ``(low, high)`` (``poles``: an even integer
     in the range). Both may be given: each grid point gets the random draws. Names are the
-    base's with ``-k`` appended. A flux-map design keeps its map; tables such as
-    ``[inverter]`` and ``[thermal]`` are kept as they are (only top-level keys vary)."""
+    base's with ``-k`` appended, and each design carries the values it was given
+    (``Design.varied``), which a sweep's rows have as columns (``lmc.savings`` too). A flux-map
+    design keeps its map; tables such as ``[inverter]`` and ``[thermal]`` are kept as they
+    are (only top-level keys vary)."""
     import numpy as np
 
     try:
@@ -181,7 +190,8 @@ def design_family(
                 else:
                     p[key] = float(rng.uniform(lo, hi))
             p["name"] = f"{b.name}-{len(out)}"
-            out.append(Design(p["name"], params_toml(p), b.csv))
+            varied = tuple((k, p[k]) for k in (*grid, *random))
+            out.append(Design(p["name"], params_toml(p), b.csv, varied=varied))
     return out
 
 
@@ -229,6 +239,7 @@ class Task:
             "vehicle": self.vehicle_name,
             "vehicle_hash": self.vehicle_hash,
             "lmc_version": self.version,
+            **self.design.varied_columns(),
         }
 
     def simulate_kwargs(self) -> dict:
@@ -279,10 +290,12 @@ ROW_COLUMNS = (
 )
 
 
-def _complete(row: Mapping[str, Any]) -> dict:
-    """The row with every column in order (NaN or None where an error row has none)."""
+def _complete(row: Mapping[str, Any], varied: Sequence[str] = ()) -> dict:
+    """The row with every column in order (NaN or None where an error row has none); the
+    ``varied`` design columns after the identity."""
     nan = float("nan")
     full = {k: row.get(k) for k in ROW_COLUMNS}
+    full.update({k: row.get(k, nan) for k in varied})
     for k in _lmc.SIMULATE_KEYS:
         v = row.get(k)
         if k == "messages":
@@ -320,7 +333,8 @@ class _Store:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        row = _complete(row)
+        known = {*ROW_COLUMNS, *_lmc.SIMULATE_KEYS, "task_wall_s", "worker"}
+        row = _complete(row, [k for k in row if k not in known])
         table = pa.Table.from_pylist([row], schema=_schema_of(row))
         final = self.path(row["key"])
         tmp = final.with_name(f".{final.name}.{os.getpid()}.tmp")
@@ -433,7 +447,8 @@ def sweep(
     vdc × gear ratios: the task's columns (``design``, ``design_hash``, ``cycle``,
     ``strategy``, ``vdc`` (the stiff link's voltage; NaN on the fuel-cell stack, whose range
     ``min_vdc_v``..``max_vdc_v`` every row has), ``dc_link``, ``gear_ratio``,
-    ``vehicle``), ``status`` ("ok" or "error"), ``error``, every key of `lmc.simulate`'s
+    ``vehicle``), the values :func:`design_family` varied (a column per key), ``status``
+    ("ok" or "error"), ``error``, every key of `lmc.simulate`'s
     result (``lmc.SIMULATE_KEYS``: ``dc_j``, ``motor_loss_j``, ``clipped_j`` — the energy not
     delivered —, ``voltage_limited_share``, …), ``task_wall_s``, ``worker``, ``lmc_version``
     and ``key``. A design that fails gives error rows; the others finish. A row equals the
@@ -484,14 +499,18 @@ def sweep(
     finally:
         if bar is not None:
             bar.close()
-    frame = pd.DataFrame([_complete(rows[t.key]) for t in tasks])
+    varied = list(dict.fromkeys(k for t in tasks for k in t.design.varied_columns()))
+    frame = pd.DataFrame([_complete(rows[t.key], varied) for t in tasks])
     return frame
 
 
 def savings(frame, baseline: str = "mtpa", strategy: str = "lmc"):
     """Per design, cycle and DC link: DC-link energy of ``strategy`` and ``baseline`` (Wh), the
-    saving in Wh and in % of the baseline, and the energy not delivered (Wh) by each; rows
-    whose runs are not both ok are left out."""
+    saving in Wh and in % of the baseline, where it comes from — the motor's loss and the
+    inverter's loss of each (Wh; saved = baseline − strategy, so the two savings and the
+    change of the energy not delivered add up to ``saving_wh``) — and the energy not
+    delivered (Wh) by each; the columns of the values :func:`design_family` varied follow the
+    design's name. Rows whose runs are not both ok are left out."""
     pd = require("pandas", "lmc.sweep")
 
     ok = frame[frame["status"] == "ok"].copy()
@@ -502,18 +521,31 @@ def savings(frame, baseline: str = "mtpa", strategy: str = "lmc"):
     b = ok[ok["strategy"] == baseline].set_index(idx)
     both = a.index.intersection(b.index)
     a, b = a.loc[both], b.loc[both]
+    wh = 1.0 / 3600.0
     out = pd.DataFrame(
         {
-            f"{strategy}_dc_wh": a["dc_j"] / 3600.0,
-            f"{baseline}_dc_wh": b["dc_j"] / 3600.0,
-            "saving_wh": (b["dc_j"] - a["dc_j"]) / 3600.0,
+            f"{strategy}_dc_wh": a["dc_j"] * wh,
+            f"{baseline}_dc_wh": b["dc_j"] * wh,
+            "saving_wh": (b["dc_j"] - a["dc_j"]) * wh,
             "saving_pct": 100.0 * (b["dc_j"] - a["dc_j"]) / b["dc_j"].abs(),
-            f"{strategy}_not_delivered_wh": a["clipped_j"] / 3600.0,
-            f"{baseline}_not_delivered_wh": b["clipped_j"] / 3600.0,
+            f"{strategy}_motor_loss_wh": a["motor_loss_j"] * wh,
+            f"{baseline}_motor_loss_wh": b["motor_loss_j"] * wh,
+            "motor_loss_saved_wh": (b["motor_loss_j"] - a["motor_loss_j"]) * wh,
+            f"{strategy}_inverter_wh": a["inverter_j"] * wh,
+            f"{baseline}_inverter_wh": b["inverter_j"] * wh,
+            "inverter_loss_saved_wh": (b["inverter_j"] - a["inverter_j"]) * wh,
+            f"{strategy}_not_delivered_wh": a["clipped_j"] * wh,
+            f"{baseline}_not_delivered_wh": b["clipped_j"] * wh,
         }
     ).reset_index()
     out["vdc"] = out["vdc"].where(out["vdc"] > 0)
     out["gear_ratio"] = out["gear_ratio"].where(out["gear_ratio"] > 0)
+    known = {*ROW_COLUMNS, *_lmc.SIMULATE_KEYS, "task_wall_s", "worker"}
+    varied = [c for c in frame.columns if c not in known]
+    if varied:
+        by_design = frame.drop_duplicates("design").set_index("design")[varied]
+        out = out.join(by_design, on="design")
+        out = out[["design", *varied, *(c for c in out.columns if c not in ("design", *varied))]]
     return out
 
 
