@@ -82,3 +82,12 @@ impl Error {
         matches!(self, Error::Read { .. } | Error::Write { .. })
     }
 }
+
+/// One message for several problems found in one file: the first alone, or their count and
+/// one indented line each.
+pub(crate) fn joined(problems: Vec<String>) -> String {
+    match problems.len() {
+        1 => problems.into_iter().next().unwrap_or_default(),
+        n => format!("{n} problems:\n  {}", problems.join("\n  ")),
+    }
+}

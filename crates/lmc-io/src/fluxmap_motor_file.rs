@@ -250,20 +250,24 @@ impl NamedFluxMapMotor {
 /// here, the rest by [`FluxMapParams::from_values`]).
 fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, String> {
     let known = |k: &str| OTHER_KEYS.contains(&k) || k.parse::<FluxMapParam>().is_ok();
-    if let Some(k) = table.keys().find(|k| !known(k)) {
-        let names: Vec<&str> = FluxMapParam::NAMES
-            .iter()
-            .chain(&OTHER_KEYS)
-            .copied()
-            .collect();
-        let hint = lmc_core::vocabulary::did_you_mean(k, FluxMapParam::NAMES)
-            .map(|n| format!(", did you mean `{n}`?"))
-            .unwrap_or_default();
-        return Err(format!(
-            "unknown key `{k}` for a flux-map motor{hint} (known: {})",
-            names.join(", ")
-        ));
-    }
+    let names: Vec<&str> = FluxMapParam::NAMES
+        .iter()
+        .chain(&OTHER_KEYS)
+        .copied()
+        .collect();
+    let mut problems: Vec<String> = table
+        .keys()
+        .filter(|k| !known(k))
+        .map(|k| {
+            let hint = lmc_core::vocabulary::did_you_mean(k, FluxMapParam::NAMES)
+                .map(|n| format!(", did you mean `{n}`?"))
+                .unwrap_or_default();
+            format!(
+                "unknown key `{k}` for a flux-map motor{hint} (known: {})",
+                names.join(", ")
+            )
+        })
+        .collect();
     let mut values = [None; FluxMapParam::ALL.len()];
     for (slot, &param) in values.iter_mut().zip(FluxMapParam::ALL) {
         *slot = match (table.get(param.name()), param.is_count()) {
@@ -271,19 +275,24 @@ fn flux_map_params(table: &Table, has_losses: bool) -> Result<FluxMapParams, Str
             (Some(Value::Integer(i)), _) => Some(*i as f64),
             (Some(Value::Float(f)), false) => Some(*f),
             (Some(v), true) => {
-                return Err(format!(
+                problems.push(format!(
                     "`{}` must be an even whole number >= 2 (got {v})",
                     param.name()
                 ));
+                None
             }
             (Some(v), false) => {
-                return Err(format!(
+                problems.push(format!(
                     "`{}` must be a number (got {} {v})",
                     param.name(),
                     v.type_str()
                 ));
+                None
             }
         };
+    }
+    if !problems.is_empty() {
+        return Err(crate::error::joined(problems));
     }
     let voltage_model = match table.get("voltage_model") {
         None => VoltageModel::default(),

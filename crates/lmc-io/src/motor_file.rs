@@ -117,8 +117,46 @@ fn read_param(table: &Table, text: &str, param: Param) -> Result<f64, String> {
     }
 }
 
-/// The parameters (and name) of a parsed TOML table, unvalidated.
-fn read_table(table: &Table, text: &str) -> Result<(String, MotorParams), String> {
+/// The parameters (and name) of a parsed TOML table, unvalidated; every problem found (an
+/// unknown key, a missing one, a wrong type), one message each.
+fn read_table(table: &Table, text: &str) -> Result<(String, MotorParams), Vec<String>> {
+    let mut problems: Vec<String> = unknown_keys(table, text).collect();
+    let name = match table.get(NAME_KEY) {
+        Some(Value::String(s)) => s.clone(),
+        None => {
+            problems.push(format!("missing key `{NAME_KEY}`"));
+            String::new()
+        }
+        Some(v) => {
+            problems.push(format!("`{NAME_KEY}` must be a string (got {v})"));
+            String::new()
+        }
+    };
+    let mut p = MotorParams::PAPER;
+    for &param in Param::ALL {
+        match read_param(table, text, param) {
+            Ok(v) if !p.set(param, v) => problems.push(format!(
+                "motor parameter `{}` must be an even number >= 2 (got {v})",
+                param.name()
+            )),
+            Ok(_) => {}
+            Err(e) => problems.push(e),
+        }
+    }
+    match read_voltage_model(table) {
+        Ok(m) => p.drive.voltage_model = m,
+        Err(e) => problems.push(e),
+    }
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    p.drive.inverter = crate::inverter_file::read_inverter(table, p.drive.i_max, p.drive.vdc)
+        .map_err(|e| vec![e])?;
+    Ok((name, p))
+}
+
+/// A message per key of `table` that no motor file has, with the nearest known name.
+fn unknown_keys<'a>(table: &'a Table, text: &'a str) -> impl Iterator<Item = String> + 'a {
     let known = |k: &str| {
         k == NAME_KEY
             || k == VOLTAGE_MODEL_KEY
@@ -126,11 +164,11 @@ fn read_table(table: &Table, text: &str) -> Result<(String, MotorParams), String
             || k == crate::inverter_file::INVERTER_TABLE
             || k.parse::<Param>().is_ok()
     };
-    if let Some(k) = table.keys().find(|k| !known(k)) {
+    table.keys().filter(move |k| !known(k)).map(move |k| {
         let hint = lmc_core::vocabulary::did_you_mean(k, Param::NAMES)
             .map(|n| format!("did you mean `{n}`? "))
             .unwrap_or_default();
-        return Err(format!(
+        format!(
             "{}unknown key `{k}`, {hint}expected one of `{NAME_KEY}`, {}, `{VOLTAGE_MODEL_KEY}`",
             place_of(text, k),
             Param::NAMES
@@ -138,32 +176,19 @@ fn read_table(table: &Table, text: &str) -> Result<(String, MotorParams), String
                 .map(|n| format!("`{n}`"))
                 .collect::<Vec<_>>()
                 .join(", ")
-        ));
-    }
-    let name = match table.get(NAME_KEY) {
-        Some(Value::String(s)) => s.clone(),
-        None => return Err(format!("missing key `{NAME_KEY}`")),
-        Some(v) => return Err(format!("`{NAME_KEY}` must be a string (got {v})")),
-    };
-    let mut p = MotorParams::PAPER;
-    for &param in Param::ALL {
-        let v = read_param(table, text, param)?;
-        if !p.set(param, v) {
-            return Err(format!(
-                "motor parameter `{}` must be an even number >= 2 (got {v})",
-                param.name()
-            ));
-        }
-    }
-    p.drive.voltage_model = match table.get(VOLTAGE_MODEL_KEY) {
-        None => VoltageModel::default(),
+        )
+    })
+}
+
+/// The file's `voltage_model` (default: the paper's).
+fn read_voltage_model(table: &Table) -> Result<VoltageModel, String> {
+    match table.get(VOLTAGE_MODEL_KEY) {
+        None => Ok(VoltageModel::default()),
         Some(Value::String(s)) => s
             .parse()
-            .map_err(|e| format!("`{VOLTAGE_MODEL_KEY}`: {e} (got {s:?})"))?,
-        Some(v) => return Err(format!("`{VOLTAGE_MODEL_KEY}` must be a string (got {v})")),
-    };
-    p.drive.inverter = crate::inverter_file::read_inverter(table, p.drive.i_max, p.drive.vdc)?;
-    Ok((name, p))
+            .map_err(|e| format!("`{VOLTAGE_MODEL_KEY}`: {e} (got {s:?})")),
+        Some(v) => Err(format!("`{VOLTAGE_MODEL_KEY}` must be a string (got {v})")),
+    }
 }
 
 /// Parse a motor from TOML text; `origin` names the source in errors.
@@ -182,7 +207,19 @@ pub fn parse_motor(text: &str, origin: &Path) -> Result<NamedMotor, Error> {
         });
         bad(format!("{}{}", place.unwrap_or_default(), e.message()))
     })?;
-    let (name, params) = read_table(&table, text).map_err(bad)?;
+    let (name, params) = read_table(&table, text).map_err(|p| bad(crate::error::joined(p)))?;
+    let mut problems: Vec<_> = Motor::problems(&params).collect();
+    if problems.len() > 1 {
+        return Err(bad(crate::error::joined(
+            problems.iter().map(|e| e.to_string()).collect(),
+        )));
+    }
+    if let Some(source) = problems.pop() {
+        return Err(Error::Param {
+            path: origin.to_path_buf(),
+            source,
+        });
+    }
     let motor = Motor::new(params).map_err(|source| Error::Param {
         path: origin.to_path_buf(),
         source,

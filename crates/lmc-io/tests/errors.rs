@@ -237,3 +237,55 @@ fn a_missing_key_reads_well_and_a_misspelt_one_gets_the_nearest_name() {
     .to_string();
     assert!(e.contains("did you mean `rpm_max`?"), "{e}");
 }
+
+/// A file with several problems gets all of them in one error, a line each: of the keys
+/// (unknown, missing, wrong type) in both kinds of file, and of the rules (two parameters
+/// out of range).
+#[test]
+fn every_problem_of_a_file_is_reported_at_once() {
+    let paper = lmc_io::preset("paper").unwrap().to_toml();
+    let at = std::path::Path::new("m.toml");
+    let bad: String = paper
+        .lines()
+        .filter(|l| !l.starts_with("rs ="))
+        .map(|l| {
+            l.replace("psi_m =", "psim =")
+                .replace("poles = 6", "poles = 6.5")
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let e = lmc_io::parse_motor(&bad, at).unwrap_err().to_string();
+    // missing `rs`, missing `psi_m`, unknown `psim`, fractional poles.
+    assert!(e.contains("4 problems:"), "{e}");
+    for want in [
+        "unknown key `psim`",
+        "did you mean `psi_m`",
+        "missing key `rs`",
+        "missing key `psi_m`",
+        "`poles` must be a whole number",
+    ] {
+        assert!(e.contains(want), "{want}: {e}");
+    }
+    assert_eq!(e.lines().count(), 5, "{e}");
+    let rules = paper
+        .replace("i_max = ", "i_max = -")
+        .replace("gamma = 1.5", "gamma = 15.0");
+    let e = lmc_io::parse_motor(&rules, at).unwrap_err().to_string();
+    assert!(
+        e.contains("2 problems:") && e.contains("i_max") && e.contains("gamma"),
+        "{e}"
+    );
+    let flux = std::fs::read_to_string(lmc_testkit::pm270l8::toml_path()).unwrap();
+    let e = parse_motor_spec(
+        &flux
+            .replace("rpm_max", "rpm_mx")
+            .replace("poles = 8", "poles = 8.5"),
+        &lmc_testkit::pm270l8::dir().join("m.toml"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("2 problems:") && e.contains("rpm_mx") && e.contains("`poles`"),
+        "{e}"
+    );
+}

@@ -603,9 +603,11 @@ impl PyMotor {
             .ok_or_else(|| value_error(format!("{t} N·m is beyond the current limit")))
     }
 
-    /// MTPA with exact field weakening `(id_a, iq_a)` (A) for `torque_nm` at `speed_rpm` and
-    /// `vdc` (default: the motor's): the least-current point within both limits — the
-    /// baseline LMC is compared with. ValueError beyond the envelope.
+    /// MTPA with exact field weakening for `torque_nm` at `speed_rpm` and `vdc` (default: the
+    /// motor's): the least-current point within both limits — the baseline LMC is compared
+    /// with — as an `OperatingPoint` like `optimal_current`'s (its loss, voltage, inverter
+    /// loss and active limits; it unpacks as `(id_a, iq_a)`, the tuple it returned before,
+    /// with a DeprecationWarning). ValueError beyond the envelope.
     #[pyo3(signature = (torque_nm, speed_rpm, vdc = None, *, magnet_temp_c = None, winding_temp_c = None))]
     fn mtpa_field_weakening(
         &self,
@@ -614,19 +616,21 @@ impl PyMotor {
         vdc: Option<f64>,
         magnet_temp_c: Option<f64>,
         winding_temp_c: Option<f64>,
-    ) -> PyResult<(f64, f64)> {
+    ) -> PyResult<PyOperatingPoint> {
         let (t, s) = (
             finite("torque_nm", torque_nm)?,
             finite("speed_rpm", speed_rpm)?,
         );
         let v = finite("vdc", self.vdc_or_default(vdc))?;
-        self.at(magnet_temp_c, winding_temp_c)?
-            .mtpa_field_weakening(t, s, v)
-            .ok_or_else(|| {
-                value_error(format!(
-                    "{t} N·m at {s} rpm and {v} V is beyond the envelope"
-                ))
-            })
+        let m = self.at(magnet_temp_c, winding_temp_c)?;
+        let (id, iq) = m.mtpa_field_weakening(t, s, v).ok_or_else(|| {
+            value_error(format!(
+                "{t} N·m at {s} rpm and {v} V is beyond the envelope"
+            ))
+        })?;
+        let limits = (m.omega(s), m.vmax(v), v);
+        let op = lmc_core::model::finish(&*m, id, iq, m.torque_nm(id, iq), t, limits, false);
+        Ok(op.into())
     }
 
     /// Loss breakdown (W) at `(id_a, iq_a)` (A) and `speed_rpm` (eqs. 6–8), with the

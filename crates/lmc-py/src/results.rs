@@ -41,6 +41,18 @@ pub struct PyOperatingPoint {
 
 #[pymethods]
 impl PyOperatingPoint {
+    /// Unpacks as `(id_a, iq_a)`, what `mtpa_field_weakening` returned before it returned an
+    /// `OperatingPoint` (deprecated: read `.id_a`, `.iq_a`).
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyIterator>> {
+        PyErr::warn(
+            py,
+            &py.get_type::<pyo3::exceptions::PyDeprecationWarning>(),
+            c"unpacking an OperatingPoint as (id_a, iq_a) is deprecated: read .id_a and .iq_a",
+            1,
+        )?;
+        pyo3::types::PyTuple::new(py, [self.id_a, self.iq_a])?.try_iter()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "OperatingPoint(id_a={:.3}, iq_a={:.3}, torque_nm={:.3}, loss_w={:.2}, feasible={}, region='{}')",

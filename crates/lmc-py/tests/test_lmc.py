@@ -425,8 +425,14 @@ def test_flux_map_motor_from_toml_has_the_same_methods():
     assert op.feasible and abs(op.torque_nm - 40.0) < 1e-6 and op.current_a <= 200.0 + 1e-9
     assert op.voltage_v <= 400.0 / math.sqrt(3) * (1 + 1e-9)
     # LMC never loses more than MTPA with exact field weakening.
-    id, iq = m.mtpa_field_weakening(40.0, 6000.0)
-    assert op.loss_w <= m.loss(id, iq, 6000.0).total_w * (1 + 1e-9)
+    mtpa = m.mtpa_field_weakening(40.0, 6000.0)
+    # An OperatingPoint like optimal_current's: its loss is the loss at its currents.
+    assert mtpa.loss_w == m.loss(mtpa.id_a, mtpa.iq_a, 6000.0).total_w and abs(mtpa.torque_nm - 40.0) < 1e-6
+    assert mtpa.current_a <= op.current_a * (1 + 1e-9) and mtpa.region in lmc.REGIONS
+    assert op.loss_w <= mtpa.loss_w * (1 + 1e-9)
+    with pytest.warns(DeprecationWarning, match="unpacking"):
+        id, iq = mtpa  # the tuple it returned before
+    assert (id, iq) == (mtpa.id_a, mtpa.iq_a)
     r = m.optimal_currents([50.0, 20.0], [3000.0, 9000.0])
     assert r.id_a.shape == (2,) and np.all(r.feasible)
     with pytest.raises(ValueError, match="flux-map"):
@@ -445,6 +451,14 @@ def test_flux_map_csv_round_trips_and_makes_the_same_motor(tmp_path):
     fm.to_csv(tmp_path / "again.csv")
     again = lmc.FluxMap.from_csv(tmp_path / "again.csv")
     assert np.array_equal(again.psi_q_wb, fm.psi_q_wb)
+    # Arithmetic noise is not written; the repr is a summary, not every array.
+    noisy = lmc.FluxMap(fm.id_a, fm.iq_a, fm.psi_d_wb + 0.1 - 0.1, fm.psi_q_wb)
+    assert not np.array_equal(noisy.psi_d_wb, fm.psi_d_wb)  # the sum left noise in the last bit
+    noisy.to_csv(tmp_path / "noisy.csv")
+    assert "00000000" not in (tmp_path / "noisy.csv").read_text()
+    assert np.allclose(lmc.FluxMap.from_csv(tmp_path / "noisy.csv").psi_d_wb, noisy.psi_d_wb, rtol=1e-14, atol=0)
+    r = repr(fm)
+    assert r.startswith("FluxMap(6 x 6 grid") and "Wb" in r and "torque_nm" in r and len(r) < 300, r
     m = lmc.Motor.from_flux_map(fm, rs=0.02, poles=8, i_max=200.0, vdc=400.0, rpm_max=12000.0, loss_ref_rpm=3000.0)
     ref = pm270l8()
     for t, s in [(100.0, 2000.0), (200.0, 5000.0), (50.0, 11000.0)]:

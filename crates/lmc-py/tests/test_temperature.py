@@ -32,7 +32,8 @@ def test_a_motor_at_temperature_is_the_motor_with_scaled_psi_m_and_rs():
         assert (a.id_a, a.iq_a, a.copper_w) == (b.id_a, b.iq_a, b.copper_w)
         assert m.max_torque(6000, **kw) == scaled.max_torque(6000)
         assert m.mtpa(100, **kw) == scaled.mtpa(100)
-        assert m.mtpa_field_weakening(40, 6000, **kw) == scaled.mtpa_field_weakening(40, 6000)
+        a, b = m.mtpa_field_weakening(40, 6000, **kw), scaled.mtpa_field_weakening(40, 6000)
+        assert (a.id_a, a.iq_a, a.loss_w) == (b.id_a, b.iq_a, b.loss_w)
         np.testing.assert_array_equal(m.max_torques([0, 5000], **kw), scaled.max_torques([0, 5000]))
         np.testing.assert_array_equal(m.optimal_currents([50, 100], 3000, **kw).id_a, scaled.optimal_currents([50, 100], 3000).id_a)
     # Hot magnets: less torque per ampere (−10 % of ψm at 150 °C for the paper motor).
@@ -76,7 +77,7 @@ def test_between_slices_the_set_is_near_the_exact_optimum_and_one_table_is_not()
     for temp, torque, speed in [(120.0, 220.0, 1500.0), (-20.0, 150.0, 3000.0), (135.0, 60.0, 7000.0)]:
         exact = m.optimal_current(torque, speed, magnet_temp_c=temp)
         for table, worst in [(s, "set"), (one, "one")]:
-            c = table.lookup(torque, speed, 240.0, magnet_temp_c=temp)
+            c = table.lookup(torque, speed, 240.0, **({"magnet_temp_c": temp} if worst == "set" else {}))
             hot = lmc.Motor(**{**P, "psi_m": P["psi_m"] * (1 + ALPHA * (temp - 20))})
             err = abs(hot.torque(c.id_a, c.iq_a) - exact.torque_nm) / exact.torque_nm
             if worst == "set":

@@ -48,17 +48,24 @@ impl Motor {
     /// Validate `params`: each parameter against its [`Param::rule`] (errors name the first
     /// bad one, in [`Param::ALL`] order), then `Ld ≤ Lq`.
     pub fn new(params: MotorParams) -> Result<Motor, ParamError> {
-        for &param in Param::ALL {
-            check(param, params.get(param))?;
+        match Motor::problems(&params).next() {
+            Some(e) => Err(e),
+            None => Ok(Motor { p: params }),
         }
-        if params.ld > params.lq {
-            return Err(ParamError {
-                param: Param::Ld,
-                value: params.ld,
-                problem: ParamProblem::LdGreaterThanLq { lq: params.lq },
-            });
-        }
-        Ok(Motor { p: params })
+    }
+
+    /// Every rule `params` breaks, in [`Param::ALL`] order, then `Ld ≤ Lq` (what a motor file
+    /// reports all at once; [`Motor::new`] stops at the first).
+    pub fn problems(params: &MotorParams) -> impl Iterator<Item = ParamError> + '_ {
+        let rules = Param::ALL
+            .iter()
+            .filter_map(|&param| check(param, params.get(param)).err());
+        let saliency = (params.ld > params.lq).then_some(ParamError {
+            param: Param::Ld,
+            value: params.ld,
+            problem: ParamProblem::LdGreaterThanLq { lq: params.lq },
+        });
+        rules.chain(saliency)
     }
 
     /// The paper's motor ([`MotorParams::PAPER`]).

@@ -2,7 +2,7 @@
 
 Checked against the module by ``python -m mypy.stubtest lmc._lmc`` in the test command."""
 from os import PathLike
-from typing import Any, Optional, Sequence, Union, final
+from typing import Any, Iterator, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -80,6 +80,8 @@ class OperatingPoint:
     def feasible(self) -> bool: ...  # False: derated to the envelope
     @property
     def region(self) -> str: ...  # "interior", "voltage", "current", "voltage+current"
+    def __iter__(self) -> Iterator[float]:
+        """Unpacks as ``(id_a, iq_a)`` (deprecated; DeprecationWarning)."""
 
 @final
 class OperatingPoints:
@@ -205,7 +207,7 @@ class Motor:
     magnet_exponent: float
     def flux(self, id_a: float, iq_a: float) -> tuple[float, float]: ...
     def torque(self, id_a: float, iq_a: float, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None) -> float: ...
-    def mtpa_field_weakening(self, torque_nm: float, speed_rpm: float, vdc: Optional[float] = None, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None) -> tuple[float, float]: ...
+    def mtpa_field_weakening(self, torque_nm: float, speed_rpm: float, vdc: Optional[float] = None, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None) -> OperatingPoint: ...
     def to_toml(self) -> str: ...
     def omega(self, speed_rpm: float) -> float: ...
     def optimal_current(self, torque_nm: float, speed_rpm: float, vdc: Optional[float] = None, *, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, objective: Optional[str] = None) -> OperatingPoint: ...

@@ -36,7 +36,14 @@ def _write_atomic(path: str, text: str) -> None:
             os.remove(tmp)
 
 
-@dataclass
+def _number(x) -> str:
+    """A CSV number: 15 significant digits, so arithmetic noise in the last bit
+    (``767.4110000000001``) is not written and every decimal of up to 15 digits reads back
+    exactly."""
+    return f"{float(x):.15g}"
+
+
+@dataclass(repr=False)
 class FluxMap:
     """ψd, ψq (and optionally the FEA torque and the iron-loss maps) on a rectangular grid."""
 
@@ -64,6 +71,19 @@ class FluxMap:
             raise ValueError(f"losses_w takes any of {LOSS_COLUMNS} (got {sorted(unknown)}); a missing one is zero loss")
         self.losses_w = {k: np.asarray(v, dtype=float).reshape(shape) for k, v in self.losses_w.items()}
 
+    def __repr__(self) -> str:
+        """A summary: the grid, the ranges, the optional columns (not every array)."""
+        def span(a, unit):
+            return f"{np.min(a):.4g}..{np.max(a):.4g} {unit}"
+
+        extra = (["torque_nm"] if self.torque_nm is not None else []) + list(self.losses_w)
+        at = f" at {self.loss_ref_rpm:g} rpm" if self.loss_ref_rpm is not None and self.losses_w else ""
+        return (
+            f"FluxMap({self.id_a.size} x {self.iq_a.size} grid, id {span(self.id_a, 'A')}, "
+            f"iq {span(self.iq_a, 'A')}, psi_d {span(self.psi_d_wb, 'Wb')}, psi_q {span(self.psi_q_wb, 'Wb')}"
+            + (f", with {', '.join(extra)}{at}" if extra else "") + ")"
+        )
+
     # --- CSV -------------------------------------------------------------------------------
     def to_csv(self, path: Optional[str] = None) -> str:
         """The map as lmc's flux-map CSV text; written to ``path`` (whole or not at all) if given."""
@@ -79,7 +99,7 @@ class FluxMap:
                 if self.torque_nm is not None:
                     v.append(self.torque_nm[j, i])
                 v += [self.losses_w[k][j, i] for k in losses]
-                lines.append(",".join(repr(float(x)) for x in v))
+                lines.append(",".join(_number(x) for x in v))
         text = "\n".join(lines) + "\n"
         if path is not None:
             _write_atomic(os.fspath(path), text)

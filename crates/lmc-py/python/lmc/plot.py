@@ -336,10 +336,10 @@ def loss_difference_map(motor: Motor, vdc: Optional[float] = None, n_speed: int 
             if t <= tmax[i]:
                 lmc_loss = motor.optimal_current(t, s, vdc).loss_w
                 try:
-                    id, iq = motor.mtpa_field_weakening(t, s, vdc)
+                    mtpa = motor.mtpa_field_weakening(t, s, vdc)
                 except ValueError:
                     continue
-                diff[j, i] = lmc_loss - motor.loss(id, iq, s).total_w
+                diff[j, i] = lmc_loss - mtpa.loss_w
     cs = ax.contourf(speeds, torques, diff, levels=20, cmap="viridis")
     ax.figure.colorbar(cs, ax=ax, label="LMC − MTPA loss (W)")
     ax.plot(speeds, tmax, "k", lw=1)
