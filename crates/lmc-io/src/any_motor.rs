@@ -29,6 +29,16 @@ impl From<Motor> for AnyMotor {
 }
 
 impl AnyMotor {
+    /// Whether the motor's flux depends on the magnet temperature (a constant motor with
+    /// `psi_m_temp_coeff`, a flux-map motor with maps at several temperatures): a table set
+    /// over magnet temperature of a motor that does not has identical slices.
+    pub fn depends_on_magnet_temperature(&self) -> bool {
+        match self {
+            AnyMotor::Constant(m) => m.motor.params().psi_m_temp_coeff != 0.0,
+            AnyMotor::FluxMap(m) => m.temperature_maps.is_some(),
+        }
+    }
+
     /// The same motor made for the largest DC-link voltage `vdc` (V).
     pub fn with_vdc(&self, vdc: f64) -> Result<AnyMotor, Error> {
         self.with_params(|c| c.drive.vdc = vdc, |f| f.drive.vdc = vdc)

@@ -387,9 +387,10 @@ impl OwnedTables {
     }
 
     /// `f(table, clamped)` with the table at `magnet_temp_c` (°C; `None`: the reference
-    /// temperature): a single table is itself at every temperature; a set blends the two
-    /// slices around it as firmware does ([`lmc_core::image::TableSet::blend`]), `clamped`
-    /// where it was outside the set's range (its lookups then carry
+    /// temperature): a single table is itself at every temperature, `clamped` at any but its
+    /// reference temperature (the range it covers); a set blends the two slices around it
+    /// as firmware does ([`lmc_core::image::TableSet::blend`]), `clamped` where it was
+    /// outside the set's range (the lookups then carry
     /// [`lmc_core::Flags::TEMPERATURE_CLAMPED`]).
     pub fn with_table_at<R>(
         &self,
@@ -401,7 +402,9 @@ impl OwnedTables {
                 let (table, clamped) = self.blend_at(t)?;
                 Ok(f(&table, clamped))
             }
-            _ => Ok(f(self.table(), false)),
+            // A single table covers its reference temperature only: any other is clamped.
+            Some(t) => Ok(f(self.table(), t != self.reference_temp_c)),
+            None => Ok(f(self.table(), false)),
         }
     }
 

@@ -38,3 +38,10 @@ pub(crate) fn finite(name: &str, v: f64) -> Result<f64, PyErr> {
         )))
     }
 }
+
+/// Issue a `UserWarning` with `message` (an argument that changes nothing, say); raises only
+/// if warnings are turned into errors.
+pub(crate) fn user_warning(py: pyo3::Python<'_>, message: &str) -> pyo3::PyResult<()> {
+    let c = std::ffi::CString::new(message.replace('\0', " ")).unwrap_or_default();
+    PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyUserWarning>(), &c, 1)
+}

@@ -39,15 +39,19 @@ impl PyTable {
         magnet_temp_c: Option<f64>,
         f: impl FnOnce(&OwnedAnyTable, bool) -> R,
     ) -> PyResult<R> {
+        let reference = f64::from(self.tables.reference_temp_c());
         if let (Some(t), false) = (magnet_temp_c, self.tables.is_set()) {
-            // A single table is the same at every temperature: say so rather than ignore it.
-            Python::attach(|py| {
-                let msg = format!(
-                    "magnet_temp_c={t} changes nothing: this is a single table, the same at every magnet temperature (make a set with Table.generate(..., magnet_temps_c=[...]))"
-                );
-                let c = std::ffi::CString::new(msg).unwrap_or_default();
-                PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyUserWarning>(), &c, 1)
-            })?;
+            if t != reference {
+                // A single table is the same at every temperature: say so rather than ignore it.
+                Python::attach(|py| {
+                    crate::errors::user_warning(
+                        py,
+                        &format!(
+                            "magnet_temp_c={t} changes nothing: this is a single table, made at {reference} °C and the same at every magnet temperature (flagged TEMPERATURE_CLAMPED; make a set with Table.generate(..., magnet_temps_c=[...]))"
+                        ),
+                    )
+                })?;
+            }
         }
         self.tables
             .with_table_at(magnet_temp_c.map(|t| t as f32), f)
@@ -96,6 +100,15 @@ impl PyTable {
         objective: Option<&str>,
     ) -> PyResult<Self> {
         let m = &*motor.for_objective(objective)?;
+        if let (Some(temps), false) = (&magnet_temps_c, m.depends_on_magnet_temperature()) {
+            crate::errors::user_warning(
+                py,
+                &format!(
+                    "magnet_temps_c={temps:?}: motor `{}` does not depend on the magnet temperature (a constant motor without psi_m_temp_coeff, or one flux map): every slice of the set is the same table",
+                    m.name()
+                ),
+            )?;
+        }
         let tables = py
             .detach(|| OwnedTables::generate(m, n_speed, n_torque, magnet_temps_c.as_deref()))
             .map_err(io_error)?;
@@ -106,7 +119,8 @@ impl PyTable {
     /// firmware's per-tick path. Never raises for bad torque, speed or Vdc: they are
     /// saturated and flagged. A table set looks up its blend at `magnet_temp_c` (°C; `None`:
     /// the reference temperature; outside the set's range clamped and flagged
-    /// `TEMPERATURE_CLAMPED`); a single table is the same at every temperature. The per-tick
+    /// `TEMPERATURE_CLAMPED`); a single table is the same at every temperature (a temperature
+    /// other than its reference is warned about and flagged `TEMPERATURE_CLAMPED`). The per-tick
     /// path does not use the winding temperature (`winding_temp_c` is checked, not used: its
     /// effect on the optimum is measured in docs/results.md). NaN temperatures: ValueError.
     #[pyo3(signature = (torque_nm, speed_rpm, vdc, magnet_temp_c = None, winding_temp_c = None))]

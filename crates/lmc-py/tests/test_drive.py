@@ -158,9 +158,16 @@ def test_a_temperature_a_single_table_ignores_is_warned_about_and_a_set_says_wha
     m = lmc.Motor.paper()
     single = lmc.Table.generate(m, n_speed=8, n_torque=4)
     with pytest.warns(UserWarning, match="changes nothing"):
-        single.lookup(100.0, 2000.0, 240.0, magnet_temp_c=140.0)
+        c = single.lookup(100.0, 2000.0, 240.0, magnet_temp_c=140.0)
+    # ... and flagged: the table covers its reference temperature only.
+    assert c.flags & lmc.FLAG_TEMPERATURE_CLAMPED
+    assert not single.lookup(100.0, 2000.0, 240.0, magnet_temp_c=20.0).flags & lmc.FLAG_TEMPERATURE_CLAMPED
     with pytest.warns(UserWarning, match="changes nothing"):
-        single.lookup_many([100.0], [2000.0], [240.0], magnet_temp_c=140.0)
+        many = single.lookup_many([100.0], [2000.0], [240.0], magnet_temp_c=140.0)
+    assert many.flags[0] & lmc.FLAG_TEMPERATURE_CLAMPED
+    # A set of a motor whose flux does not depend on the magnet temperature is warned about.
+    with pytest.warns(UserWarning, match="does not depend on the magnet temperature"):
+        lmc.Table.generate(m, n_speed=8, n_torque=4, magnet_temps_c=[20.0, 80.0])
     hot = lmc.Motor(**{**dict(ld=375e-6, lq=835e-6, rs=9.5e-3, psi_m=0.074, poles=6, i_max=400.0, vdc=240.0, c_fe=2.1e-2, gamma=1.5, rpm_max=11000.0), "psi_m_temp_coeff": -0.0011})
     s = lmc.Table.generate(hot, n_speed=8, n_torque=4, magnet_temps_c=[20.0, 80.0])
     assert "magnet_temps_c=[20.0, 80.0]" in repr(s) and "magnet_temps_c" not in repr(single)

@@ -64,7 +64,10 @@ fn default_run_writes_every_output_and_both_checks_pass() {
     // kkt, scan and the per-tick check of the table written.
     assert_eq!(stdout.matches(": PASS").count(), 3, "{stdout}");
     assert!(stdout.contains("per-tick check"), "{stdout}");
-    assert!(stdout.contains("8448 bytes"), "{stdout}");
+    assert!(
+        stdout.contains("8448 data bytes; table.bin 8540 bytes"),
+        "{stdout}"
+    );
     for f in [
         "table.csv",
         "crosscheck.csv",
@@ -787,7 +790,7 @@ fn synth_writes_the_analytic_saturated_machine_as_a_flux_map_motor() {
 fn the_usage_in_a_set_table_h_compiles_as_c() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("set");
-    run_ok(&[
+    let stdout = run_ok(&[
         "--out",
         out.to_str().unwrap(),
         "--check",
@@ -796,6 +799,16 @@ fn the_usage_in_a_set_table_h_compiles_as_c() {
         "-40,20,150",
         "--quiet",
     ]);
+    // The summary gives one table.bin size, the file's (it printed a slice's beside it).
+    let bin = std::fs::metadata(out.join("table.bin")).unwrap().len();
+    let sizes = stdout
+        .match_indices("table.bin ")
+        .filter(|(i, _)| stdout[i + 10..].starts_with(|c: char| c.is_ascii_digit()));
+    assert_eq!(sizes.count(), 1, "{stdout}");
+    assert!(
+        stdout.contains(&format!("table.bin {bin} bytes")),
+        "{stdout}"
+    );
     let header = std::fs::read_to_string(out.join("table.h")).unwrap();
     let usage: String = header
         .split(" * Usage")

@@ -148,7 +148,7 @@ fn magnet_temps(arg: Option<&str>, motor: &AnyMotor) -> Result<Option<Vec<f64>>,
             let usage = |e: String| Error::Usage(format!("--magnet-temps {list}: {e}"));
             let temps = parse_temperature_list(list).map_err(usage)?;
             check_set_temperatures(&temps, motor.magnet_range_c()).map_err(usage)?;
-            if !depends_on_magnet_temperature(motor) {
+            if !motor.depends_on_magnet_temperature() {
                 eprintln!(
                     "tablegen: warning: --magnet-temps {list}: motor `{}` does not depend on the magnet temperature (a constant motor without psi_m_temp_coeff, or one flux map): every slice of the set is the same table",
                     motor.name()
@@ -162,13 +162,6 @@ fn magnet_temps(arg: Option<&str>, motor: &AnyMotor) -> Result<Option<Vec<f64>>,
 
 /// Whether the motor's model changes with the magnet temperature: a constant motor with a
 /// `psi_m_temp_coeff`, or flux maps at several temperatures.
-fn depends_on_magnet_temperature(motor: &AnyMotor) -> bool {
-    match motor {
-        AnyMotor::Constant(m) => m.motor.params().psi_m_temp_coeff != 0.0,
-        AnyMotor::FluxMap(m) => m.temperature_maps.is_some(),
-    }
-}
-
 /// Print the per-tick check of the single table; `true` if it passed.
 fn report_tick(stats: &lmc_tablegen::tick_check::TickStats) -> bool {
     let ok = stats.within_limits(job::TICK_LIMIT_TOLERANCE);
@@ -375,38 +368,43 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     let names: Vec<&str> = files.iter().map(|f| f.0.as_str()).collect();
     summary(
         &made.generated,
+        made.set.as_ref(),
         &out,
         &names,
         [t_gen, t_check, start.elapsed()],
     );
-    if let Some(set) = &made.set {
-        println!(
-            "table set over magnet temperature: {} slices at {:?} °C (reference {} °C); table.bin {} bytes (the single table above is the reference temperature's)",
-            set.slices().len(),
-            set.magnet_temps_c().unwrap_or_default(),
-            set.reference_temp_c(),
-            set.image().len()
-        );
-    }
     Ok(ExitCode::SUCCESS)
 }
 
-/// What was made: the motor, its tables, the envelope, the files, the times.
-fn summary(g: &Generated, out: &Path, files: &[&str], [t_gen, t_check, total]: [Duration; 3]) {
+/// What was made: the motor, its tables (a set's slices), the envelope, the files, the times.
+fn summary(
+    g: &Generated,
+    set: Option<&lmc_io::OwnedTables>,
+    out: &Path,
+    files: &[&str],
+    [t_gen, t_check, total]: [Duration; 3],
+) {
     let l = g.layout;
     let d = g.motor.drive();
-    let image = g.per_tick().image();
+    let (kind, data) = (g.per_tick().kind_name(), g.per_tick().data_bytes());
+    let tables = match set {
+        Some(set) => format!(
+            "per-tick table set over magnet temperature: {} {kind} tables of {data} data bytes at {:?} °C (reference {} °C)",
+            set.slices().len(),
+            set.magnet_temps_c().unwrap_or_default(),
+            set.reference_temp_c()
+        ),
+        None => format!("per-tick {kind} table: {data} data bytes"),
+    };
+    let bin = set.map_or_else(|| g.per_tick().image().len(), |s| s.image().len());
     println!(
-        "{} motor {}: {} speeds (0..={} rpm) x {} torques = {} exact points; per-tick {} table: data {} bytes, table.bin {} bytes",
+        "{} motor {}: {} speeds (0..={} rpm) x {} torques = {} exact points; {tables}; table.bin {bin} bytes",
         g.motor.kind_name(),
         g.motor.name(),
         l.n_speed,
         d.rpm_max,
         l.n_torque,
         l.id_len(),
-        g.per_tick().kind_name(),
-        g.per_tick().data_bytes(),
-        image.len()
     );
     println!(
         "envelope at {} V (voltage limit {:.2} V = (1 - reserve {}) x modulation {} x Vdc/sqrt(3)):",
