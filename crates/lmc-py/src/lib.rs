@@ -8,6 +8,7 @@
 //! | `motor` | `lmc.Motor`: either kind through the machine seam |
 //! | `table` | `lmc.Table`: the per-tick table of either kind |
 //! | `sim` | `lmc.simulate` |
+//! | `log` | `lmc.read_mcap`'s native half: a log read into numpy columns |
 //!
 //! The per-tick lookup never raises: it saturates and flags, as on the firmware path.
 use pyo3::prelude::*;

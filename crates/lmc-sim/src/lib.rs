@@ -2,7 +2,7 @@
 //!
 //! Simulation of an IPMSM drive — constant parameters or flux maps — under current control, for checking loss-minimizing tables
 //! before they are flashed: the paper's dynamo-bench experiments (Figs. 9–11, the Vdc sag of
-//! Fig. 2) and real drive cycles with a fuel-cell DC link, logged to MCAP.
+//! Fig. 2) and real drive cycles on a stiff or a fuel-cell DC link, logged to MCAP.
 //!
 //! | module | content |
 //! |---|---|
@@ -13,7 +13,7 @@
 //! | [`dclink`] | constant, scripted, or fuel-cell (Larminie–Dicks) DC link |
 //! | [`vehicle`] | drive cycles, road load, driveline, driver |
 //! | [`sim`] | the loop: timing, power accounting, summary |
-//! | [`log`] | MCAP logging (JSON + JSON Schema, Foxglove-ready) |
+//! | [`log`] | MCAP logs (ROS 2 CDR, Foxglove-ready): writing and reading back |
 //! | [`scenario`] | the named scenarios of the CLI |
 //! | [`simulation`] | [`simulation::Simulation`]: what one run is asked (CLI and Python alike), and its run |
 pub mod control;
