@@ -23,7 +23,7 @@ use crate::motor::PyMotor;
 /// cycles; the cycle, vehicle and stack data are built in unless `data_dir` names a folder
 /// laid out like the repository's `data/`. With `out`, the run is logged to that MCAP file
 /// (read it with `lmc.read_mcap`; `log_every`: every n-th 125 µs tick, default 1, drive
-/// cycles 160 = 50 Hz, about 123 bytes per logged instant). Releases the GIL.
+/// cycles 160 = 50 Hz, about 245 bytes per logged instant). Releases the GIL.
 #[pyfunction]
 #[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, fuel_cell = false, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1))]
 #[allow(clippy::too_many_arguments)]

@@ -174,7 +174,7 @@ pub fn drive_cycle(
 
 /// Drive cycles log every 160th control tick (50 Hz, a logged instant every 20 ms): the
 /// speed trace is 1 Hz data and torque is refreshed at 800 Hz, so 50 Hz draws every
-/// manoeuvre; a logged instant takes about 123 bytes in the file (eight CDR messages and their
+/// manoeuvre; a logged instant takes about 245 bytes in the file (eight CDR messages and their
 /// MCAP index entries), a UDDS run (1369 s) 17 MB. Transients of the current loop are the
 /// other scenarios' business (they log every tick).
 pub const DRIVE_CYCLE_LOG_EVERY: u64 = 160;

@@ -45,7 +45,7 @@ def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Union[Motor, s
     ``vdc`` (V); ``fuel_cell=True`` runs drive cycles on the paper's fuel-cell stack. Cycle,
     vehicle and stack data are built in unless ``data_dir`` is given. With ``out``, log to
     MCAP (``log_every``: every n-th 125 µs tick; default 1, drive cycles 160 = 50 Hz, about
-    123 bytes per logged instant).
+    245 bytes per logged instant).
     Temperatures (°C): the plant fixed at ``magnet_temp_c``/``winding_temp_c``, or heated by
     the thermal network (``thermal=True`` or a dict of its keys); the controller's table set
     over ``magnet_temps_c`` blended at its estimate (plant + ``temp_bias_c``); ``repeat``

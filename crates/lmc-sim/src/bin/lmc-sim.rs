@@ -43,7 +43,7 @@ struct Cli {
     #[arg(long, default_value = "wltc3b")]
     cycle: String,
     /// Log every n-th 125 us control tick (0: no log) [default: 1, drive cycles 160 = 50 Hz]; a
-    /// logged instant is about 123 bytes: 1 s at every tick 1 MB, a UDDS run at 160 17 MB.
+    /// logged instant is about 245 bytes: a UDDS run 17 MB at 160, 2.1 GB at 1.
     #[arg(long)]
     log_every: Option<u64>,
     /// Folder with cycles/, vehicle_fcev.toml and fuel_cell_stack.toml [default: the

@@ -6,8 +6,9 @@
 //! in the destination folder and renames it when complete; [`read`] reads a log back into
 //! columns (also the JSON logs lmc-sim wrote before 0.5).
 //!
-//! Size: about 123 bytes per logged instant (eight messages of 4–24 bytes, compressed, and
-//! the 16-byte index entry each that Foxglove's indexed reader needs); see
+//! Size: about 245 bytes per logged instant at the drive cycles' rate, 195 at every tick (eight
+//! messages of 4–24 bytes, compressed, and the 16-byte index entry each that Foxglove's indexed
+//! reader needs); see
 //! [`crate::scenario::DRIVE_CYCLE_LOG_EVERY`] for the drive cycles' default rate.
 //!
 //! | topic | fields |
