@@ -44,6 +44,8 @@ pub struct OwnedFluxMap {
     pub losses_w: [Vec<f64>; 3],
     /// Whether the `iq < 0` half was made by mirroring.
     pub mirrored: bool,
+    /// What making the map monotone changed, per axis (empty: nothing; [`crate::monotone`]).
+    pub regularized: Vec<crate::monotone::Regularization>,
 }
 
 struct Rows {
@@ -192,10 +194,12 @@ impl OwnedFluxMap {
             id_a,
             iq_a,
             mirrored: false,
+            regularized: Vec::new(),
         };
         if map.iq_a[0] == 0.0 {
             map.mirror();
         }
+        map.regularize_noise();
         map.check_monotone(path, &rows, &at, (ci, cq))?;
         Ok(map)
     }
@@ -231,6 +235,46 @@ impl OwnedFluxMap {
             self.losses_w = [0, 1, 2].map(|k| even(&self.losses_w[k]));
         }
         self.mirrored = true;
+    }
+
+    /// Make ψd increase along id and ψq along iq where they fail by no more than measurement
+    /// noise ([`crate::monotone`]), recording what changed; a map that fails by more is left
+    /// as it is for [`Self::check_monotone`] to refuse.
+    fn regularize_noise(&mut self) {
+        use crate::monotone::{Axis, regularize};
+        let (n_id, n_iq) = (self.id_a.len(), self.iq_a.len());
+        let psi_max = self
+            .psi_d_wb
+            .iter()
+            .chain(&self.psi_q_wb)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let (ids, iqs) = (self.id_a.clone(), self.iq_a.clone());
+        let at = |k: usize| (ids[k % n_id], iqs[k / n_id]);
+        let along_id = |j: usize, i: usize| j * n_id + i;
+        let along_iq = |i: usize, j: usize| j * n_id + i;
+        let d = Axis {
+            name: "psi_d along id",
+            x: &ids,
+            lines: n_iq,
+            index: &along_id,
+            at: &at,
+        };
+        let q = Axis {
+            name: "psi_q along iq",
+            x: &iqs,
+            lines: n_id,
+            index: &along_iq,
+            at: &at,
+        };
+        let (Some((psi_d, fd)), Some((psi_q, fq))) = (
+            regularize(&self.psi_d_wb, &d, psi_max),
+            regularize(&self.psi_q_wb, &q, psi_max),
+        ) else {
+            return;
+        };
+        self.psi_d_wb = psi_d;
+        self.psi_q_wb = psi_q;
+        self.regularized = fd.into_iter().chain(fq).collect();
     }
 
     /// ψd must increase along id and ψq along iq everywhere; errors name the file rows of the
@@ -336,6 +380,8 @@ impl OwnedFluxMap {
             },
             losses_w: std::array::from_fn(|k| mix(&self.losses_w[k], &other.losses_w[k])),
             mirrored: self.mirrored,
+            // A blend of two increasing maps increases: nothing more to regularise.
+            regularized: Vec::new(),
         }
     }
 

@@ -92,7 +92,11 @@ impl NamedFluxMapMotor {
         map: OwnedFluxMap,
         params: FluxMapParams,
     ) -> Result<Self, Error> {
-        let mut warnings = Vec::new();
+        let mut warnings: Vec<String> = map
+            .regularized
+            .iter()
+            .map(|r| format!("{}: {r}", csv_path.display()))
+            .collect();
         if let Some((id, iq, fea, computed)) = map.torque_mismatch(params.drive.poles) {
             warnings.push(format!(
                 "{}: at (id {id}, iq {iq}) the FEA torque {fea} N·m differs from 3/2·(poles/2)·(psi_d·iq − psi_q·id) = {computed:.4} N·m by more than 1 % of the map's largest torque",

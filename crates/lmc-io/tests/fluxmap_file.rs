@@ -230,3 +230,57 @@ fn a_map_with_some_loss_columns_reads_missing_ones_as_zero() {
         &["m.toml", "loss_ref_rpm"],
     );
 }
+
+/// The measured-map reproduction, with a ridge of ψd along iq = 0 strong enough that
+/// ψd does not increase along id there: the map is read, made monotone by the least change,
+/// and the change is reported where it was; cells away from the ridge are bit-identical; the
+/// motor's warnings carry it. A map broken by more than noise is still refused.
+#[test]
+fn a_ridge_of_measurement_noise_is_regularised_and_reported() {
+    let truth = |d: f64, q: f64| {
+        let ridge = 0.006 * (-(q / 5.0).powi(2) - (d / 8.0).powi(2)).exp();
+        (0.04 + 2.5e-4 * d + ridge, 6e-4 * q)
+    };
+    let mut csv = String::from("id_a,iq_a,psi_d_wb,psi_q_wb\n");
+    let axis: Vec<f64> = (-30..=30).map(|k| 5.0 * f64::from(k)).collect();
+    for &q in &axis {
+        for &d in &axis {
+            let (pd, pq) = truth(d, q);
+            csv += &format!("{d},{q},{pd:?},{pq:?}\n");
+        }
+    }
+    let m = OwnedFluxMap::parse(&csv, Path::new("bench.csv")).unwrap();
+    assert_eq!(m.regularized.len(), 1, "{:?}", m.regularized);
+    let r = &m.regularized[0];
+    assert_eq!(r.axis, "psi_d along id");
+    assert!(r.pairs > 0 && r.pairs < 20, "{r:?}");
+    assert!(r.max_change_wb > 1e-4 && r.max_change_wb < 0.006, "{r:?}");
+    assert!(r.at.0.abs() <= 15.0 && r.at.1.abs() <= 5.0, "{r:?}");
+    let n = axis.len();
+    for (j, &q) in axis.iter().enumerate() {
+        for (i, &d) in axis.iter().enumerate() {
+            let k = j * n + i;
+            if i + 1 < n {
+                assert!(m.psi_d_wb[k + 1] > m.psi_d_wb[k], "monotone at ({d}, {q})");
+            }
+            if q.abs() > 10.0 {
+                assert_eq!(m.psi_d_wb[k], truth(d, q).0, "untouched at ({d}, {q})");
+            }
+        }
+    }
+    // The motor reads it and says what was changed.
+    let toml = "name = \"bench\"\nflux_map = \"bench.csv\"\nrs = 0.02\npoles = 10\ni_max = 145.0\nvdc = 400.0\nrpm_max = 9500.0\nc_fe = 0.0\ngamma = 1.5\n";
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bench.csv"), &csv).unwrap();
+    std::fs::write(dir.path().join("bench.toml"), toml).unwrap();
+    let motor = load_motor_spec(&dir.path().join("bench.toml")).unwrap();
+    assert!(
+        motor
+            .warnings()
+            .iter()
+            .any(|w| w.contains("measurement noise") && w.contains("mWb")),
+        "{:?}",
+        motor.warnings()
+    );
+    assert!(motor.optimal_current(20.0, 3000.0, 400.0).is_ok());
+}

@@ -187,6 +187,15 @@ impl PyMotor {
         PyMotor { kind }
     }
 
+    /// The motor, with a `UserWarning` for each non-fatal finding of reading it (a flux map
+    /// made monotone, an FEA torque that disagrees with the fluxes).
+    fn warned(py: Python<'_>, kind: AnyMotor) -> PyResult<Self> {
+        for w in kind.warnings() {
+            crate::errors::user_warning(py, w)?;
+        }
+        Ok(PyMotor::of_spec(kind))
+    }
+
     /// The constant-parameter motor, or a `ValueError` naming what needs one.
     pub(crate) fn constant(&self, what: &str) -> PyResult<Motor> {
         match &self.kind {
@@ -270,21 +279,19 @@ impl PyMotor {
     /// Read a motor TOML file of either kind (the `tablegen` format; a flux-map file names
     /// its CSV with `flux_map`).
     #[staticmethod]
-    fn from_toml(path: PathBuf) -> PyResult<Self> {
-        Ok(PyMotor::of_spec(load_motor_spec(&path).map_err(io_error)?))
+    fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        PyMotor::warned(py, load_motor_spec(&path).map_err(io_error)?)
     }
 
     /// Parse motor TOML text; a flux-map file's CSV path is relative to `base_dir`
     /// (default: the current folder).
     #[staticmethod]
     #[pyo3(signature = (text, base_dir = None))]
-    fn from_toml_str(text: &str, base_dir: Option<PathBuf>) -> PyResult<Self> {
+    fn from_toml_str(py: Python<'_>, text: &str, base_dir: Option<PathBuf>) -> PyResult<Self> {
         let origin = base_dir
             .unwrap_or_else(|| PathBuf::from("."))
             .join("<string>");
-        Ok(PyMotor::of_spec(
-            parse_motor_spec(text, &origin).map_err(io_error)?,
-        ))
+        PyMotor::warned(py, parse_motor_spec(text, &origin).map_err(io_error)?)
     }
 
     /// Build a motor from its plain text: motor TOML and, for a flux-map motor, the map's CSV
@@ -318,6 +325,7 @@ impl PyMotor {
     #[staticmethod]
     #[pyo3(signature = (fm, *, name = "fluxmap", voltage_model = None, inverter = None, **kwargs))]
     fn from_flux_map(
+        py: Python<'_>,
         fm: &Bound<'_, PyAny>,
         name: &str,
         voltage_model: Option<&str>,
@@ -349,7 +357,7 @@ impl PyMotor {
         }
         let motor = lmc_io::NamedFluxMapMotor::new(name.to_string(), path, map, params)
             .map_err(io_error)?;
-        Ok(PyMotor::of_spec(AnyMotor::FluxMap(Arc::new(motor))))
+        PyMotor::warned(py, AnyMotor::FluxMap(Arc::new(motor)))
     }
 
     /// `(toml, csv)`: the motor as plain text, `csv` the flux map's CSV text (`None` for a

@@ -31,6 +31,7 @@ fn map(psi_m: f64, n: usize, i_max: f64) -> OwnedFluxMap {
         torque_nm: None,
         losses_w: Default::default(),
         mirrored: false,
+        regularized: Vec::new(),
     }
 }
 

@@ -171,5 +171,6 @@ pub fn sample(flux: impl Fn(f64, f64) -> (f64, f64), grid: &Grid) -> OwnedFluxMa
         torque_nm: None,
         losses_w: Default::default(),
         mirrored: false,
+        regularized: Vec::new(),
     }
 }

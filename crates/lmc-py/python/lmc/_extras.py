@@ -15,13 +15,13 @@ EXTRA_OF = {
 }
 
 
-def require(module: str, what: str) -> ModuleType:
+def require(module: str, what: str, extra: "str | None" = None) -> ModuleType:
     """``import module`` (a dotted name) for ``what``; an ImportError naming the extra to
-    install where it is missing."""
+    install where it is missing (``extra``, else the package's own in :data:`EXTRA_OF`)."""
     try:
         return importlib.import_module(module)
     except ModuleNotFoundError as e:
         top = module.split(".")[0]
-        extra = EXTRA_OF.get(top)
+        extra = extra or EXTRA_OF.get(top)
         hint = f"pip install 'lmc[{extra}]'" if extra else f"pip install {top}"
         raise ImportError(f"{what} needs the `{top}` package: {hint}") from e

@@ -6,7 +6,10 @@ iq-major: ``psi_d_wb[j, i]`` is the value at ``(id_a[i], iq_a[j])``.
 
 Importers use the other tools' own packages as optional extras: ``from_femagtools`` needs
 ``femagtools`` (``pip install lmc[femag]``), ``from_syre`` needs ``scipy`` (``lmc[syre]``);
-``from_motulator`` reads its ``.npz`` with numpy alone.
+``from_motulator`` reads its ``.npz`` with numpy alone (its ``.mat`` with scipy). Measured maps
+that are clouds of points rather than full grids (``from_scattered``, and ``from_csv`` /
+``from_motulator`` when their points do not form a grid) are resampled with scipy
+(``lmc[measured]``) by the method stated in ``lmc._resample``.
 """
 from __future__ import annotations
 
@@ -43,6 +46,22 @@ def _number(x) -> str:
     return f"{float(x):.15g}"
 
 
+def _load_arrays(path, required: tuple, optional: tuple = ()) -> dict:
+    """The named arrays of an ``.npz`` (numpy) or ``.mat`` (scipy) file; a missing required
+    one is a ``ValueError`` naming it and the keys the file has."""
+    path = os.fspath(path)
+    if path.lower().endswith(".mat"):
+        loadmat = require("scipy.io", "FluxMap.from_motulator (.mat)", extra="measured").loadmat
+        z = {k: v for k, v in loadmat(path, squeeze_me=True).items() if not k.startswith("__")}
+    else:
+        with np.load(path) as f:
+            z = {k: f[k] for k in f.files}
+    missing = [k for k in required if k not in z]
+    if missing:
+        raise ValueError(f"{path}: missing {', '.join(f'`{k}`' for k in missing)} (the file has {', '.join(sorted(z)) or 'no arrays'})")
+    return {k: np.asarray(z[k]) for k in (*required, *optional) if k in z}
+
+
 @dataclass(repr=False)
 class FluxMap:
     """ψd, ψq (and optionally the FEA torque and the iron-loss maps) on a rectangular grid."""
@@ -54,6 +73,9 @@ class FluxMap:
     torque_nm: Optional[np.ndarray] = None
     losses_w: dict = field(default_factory=dict)  # p_hyst_w, p_eddy_w, p_magnet_w (iq-major grids)
     loss_ref_rpm: Optional[float] = None
+    #: Cells outside the measured points' hull, extended linearly (``from_scattered``);
+    #: ``None``: every cell was measured.
+    extrapolated: Optional[np.ndarray] = None
 
     def __post_init__(self):
         self.id_a = np.asarray(self.id_a, dtype=float)
@@ -70,6 +92,8 @@ class FluxMap:
         if unknown:
             raise ValueError(f"losses_w takes any of {LOSS_COLUMNS} (got {sorted(unknown)}); a missing one is zero loss")
         self.losses_w = {k: np.asarray(v, dtype=float).reshape(shape) for k, v in self.losses_w.items()}
+        if self.extrapolated is not None:
+            self.extrapolated = np.asarray(self.extrapolated, dtype=bool).reshape(shape)
 
     def __repr__(self) -> str:
         """A summary: the grid, the ranges, the optional columns (not every array)."""
@@ -78,10 +102,11 @@ class FluxMap:
 
         extra = (["torque_nm"] if self.torque_nm is not None else []) + list(self.losses_w)
         at = f" at {self.loss_ref_rpm:g} rpm" if self.loss_ref_rpm is not None and self.losses_w else ""
+        ext = f", {100 * np.mean(self.extrapolated):.1f} % extrapolated" if self.extrapolated is not None else ""
         return (
             f"FluxMap({self.id_a.size} x {self.iq_a.size} grid, id {span(self.id_a, 'A')}, "
             f"iq {span(self.iq_a, 'A')}, psi_d {span(self.psi_d_wb, 'Wb')}, psi_q {span(self.psi_q_wb, 'Wb')}"
-            + (f", with {', '.join(extra)}{at}" if extra else "") + ")"
+            + (f", with {', '.join(extra)}{at}" if extra else "") + ext + ")"
         )
 
     # --- CSV -------------------------------------------------------------------------------
@@ -106,8 +131,10 @@ class FluxMap:
         return text
 
     @classmethod
-    def from_csv(cls, path) -> "FluxMap":
-        """Read lmc's flux-map CSV (any row order; the rows must form a full grid)."""
+    def from_csv(cls, path, *, step_a: Optional[float] = None) -> "FluxMap":
+        """Read lmc's flux-map CSV, or a bench's CSV of measured points with the same columns
+        (``id_a, iq_a, psi_d_wb, psi_q_wb[, torque_nm][, loss columns]``), in any row order.
+        Rows that do not form a full grid are resampled (``from_scattered``, ``step_a``)."""
         with open(path) as f:
             header = f.readline().strip().split(",")
             rows = np.array([[float(x) for x in line.split(",")] for line in f if line.strip()])
@@ -118,9 +145,62 @@ class FluxMap:
         extra = [c for c in ("torque_nm", *LOSS_COLUMNS) if c in col]
         values = {c: rows[:, col[c]] for c in ("psi_d_wb", "psi_q_wb", *extra)}
         try:
-            return cls.from_points(rows[:, col["id_a"]], rows[:, col["iq_a"]], values)
+            return cls._from_any_points(rows[:, col["id_a"]], rows[:, col["iq_a"]], values, step_a)
         except ValueError as e:
             raise ValueError(f"{path}: {e}") from None
+
+    @classmethod
+    def _from_any_points(cls, id_a, iq_a, values: dict, step_a: Optional[float] = None) -> "FluxMap":
+        """A full grid as it is (``from_points``), anything else resampled (``from_scattered``)."""
+        id_a, iq_a = np.ravel(id_a).astype(float), np.ravel(iq_a).astype(float)
+        full = id_a.size == np.unique(id_a).size * np.unique(iq_a).size and len(set(zip(id_a, iq_a))) == id_a.size
+        if full and step_a is None:
+            return cls.from_points(id_a, iq_a, values)
+        return cls.from_scattered(id_a, iq_a, values, step_a=step_a)
+
+    @classmethod
+    def from_scattered(cls, id_a, iq_a, values: dict, *, step_a: Optional[float] = None, loss_ref_rpm: Optional[float] = None) -> "FluxMap":
+        """A map from measured points that need not form a grid (a bench cannot reach every
+        current): ``id_a``, ``iq_a`` and each of ``values`` (``psi_d_wb``, ``psi_q_wb``,
+        optionally ``torque_nm`` and loss columns) arrays of one length, resampled onto a
+        regular grid over their bounding box in steps of ``step_a`` (A; default: the median
+        measured spacing) — linear on a Delaunay triangulation inside the points' hull,
+        extended linearly from the hull's edge outside it (those cells in ``extrapolated``,
+        with a warning of their share). The method: ``lmc._resample``. Needs scipy
+        (``lmc[measured]``); too few or collinear points are a ``ValueError``."""
+        from ._resample import resample
+
+        for k in ("psi_d_wb", "psi_q_wb"):
+            if k not in values:
+                raise ValueError(f"missing `{k}`")
+        ids, iqs, g, outside = resample(id_a, iq_a, values, step_a)
+        losses = {c: g[c] for c in LOSS_COLUMNS if c in g}
+        return cls(ids, iqs, g["psi_d_wb"], g["psi_q_wb"], g.get("torque_nm"), losses, loss_ref_rpm, outside)
+
+    def torque_agreement(self, poles: int) -> Optional[dict]:
+        """How the torque the fluxes imply, ``1.5·(poles/2)·(ψd·iq − ψq·id)``, compares with the
+        map's torque column (a measured or FEA torque): ``{"median_pct", "p95_pct",
+        "max_pct", "cells"}`` of ``100·(implied − column)/|column|`` over the measured cells
+        where ``|column|`` is at least 5 % of its largest value; ``None`` without a torque
+        column. Positive: the fluxes give more torque than was measured (losses and
+        harmonics the dq model does not carry make a measured torque a little smaller)."""
+        if self.torque_nm is None:
+            return None
+        D, Q = np.meshgrid(self.id_a, self.iq_a)
+        implied = 1.5 * (poles / 2) * (self.psi_d_wb * Q - self.psi_q_wb * D)
+        t = self.torque_nm
+        use = np.abs(t) >= 0.05 * np.max(np.abs(t))
+        if self.extrapolated is not None:
+            use &= ~self.extrapolated
+        rel = 100 * (implied[use] - t[use]) / t[use]  # > 0: more torque, of either sign
+        if rel.size == 0:
+            return None
+        return {
+            "median_pct": float(np.median(rel)),
+            "p95_pct": float(np.percentile(np.abs(rel), 95)),
+            "max_pct": float(np.max(np.abs(rel))),
+            "cells": int(rel.size),
+        }
 
     @classmethod
     def from_points(cls, id_a, iq_a, values: dict, loss_ref_rpm: Optional[float] = None) -> "FluxMap":
@@ -168,18 +248,30 @@ class FluxMap:
         return cls(p["id"], p["iq"], p["psid"], p["psiq"], p.get("torque"), losses, ref)
 
     @classmethod
-    def from_motulator(cls, path) -> "FluxMap":
-        """A motulator flux map saved as ``.npz`` with complex grids ``i_s_dq`` (A) and
-        ``psi_s_dq`` (Wb) on a rectangular (id, iq) mesh (``id + 1j·iq`` / ``ψd + 1j·ψq``)."""
-        with np.load(path) as z:
-            i = np.asarray(z["i_s_dq"])
-            psi = np.asarray(z["psi_s_dq"])
-        if i.ndim != 2:
-            raise ValueError("`i_s_dq` must be a 2-D grid")
-        # Put iq along axis 0 and id along axis 1 (iq-major), whichever way the file has it.
-        if np.allclose(i.real[0, :], i.real[0, 0]):
-            i, psi = i.T, psi.T
-        return cls(i.real[0, :], i.imag[:, 0], psi.real, psi.imag)
+    def from_motulator(cls, path, *, step_a: Optional[float] = None) -> "FluxMap":
+        """A flux map as motulator stores its ``MagneticModel`` data, from ``.npz`` (numpy) or
+        ``.mat`` (scipy): complex ``i_s_dq`` (A, ``id + 1j·iq``) and ``psi_s_dq`` (Wb,
+        ``ψd + 1j·ψq``) and optionally ``tau_M`` (N·m), in either of motulator's layouts — 2-D
+        grids (``meshgrid`` with ``indexing="ij"``, d along axis 0, or iq-major) or flat
+        columns. Flat columns that do not form a full grid (a measured cloud) are resampled
+        as ``from_scattered`` does (``step_a``)."""
+        data = _load_arrays(path, ("i_s_dq", "psi_s_dq"), ("tau_M",))
+        i = np.asarray(data["i_s_dq"], dtype=complex)
+        psi = np.asarray(data["psi_s_dq"], dtype=complex)
+        if i.shape != psi.shape:
+            raise ValueError(f"{path}: `i_s_dq` has shape {i.shape}, `psi_s_dq` {psi.shape}: they must match")
+        tau = data.get("tau_M")
+        if tau is not None and np.shape(tau) != i.shape:
+            raise ValueError(f"{path}: `tau_M` has shape {np.shape(tau)}, `i_s_dq` {i.shape}: they must match")
+        values = {"psi_d_wb": psi.real, "psi_q_wb": psi.imag}
+        if tau is not None:
+            values["torque_nm"] = np.asarray(tau, dtype=float)
+        if i.ndim not in (1, 2):
+            raise ValueError(f"{path}: `i_s_dq` must be a 2-D grid or a flat column (got {i.ndim} dimensions)")
+        try:
+            return cls._from_any_points(i.real, i.imag, values, step_a)
+        except ValueError as e:
+            raise ValueError(f"{path}: {e}") from None
 
     @classmethod
     def from_syre(cls, path, axis_type: Optional[str] = None) -> "FluxMap":
