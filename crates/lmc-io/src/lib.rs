@@ -12,6 +12,7 @@
 //! | [`any_motor`] | [`AnyMotor`]: either kind behind one set of solver calls |
 //! | [`atomic`] | [`atomic::write_atomic`]: temporary file + rename |
 //! | [`fluxmap_file`] | flux-map CSV files: grid, mirroring, validation |
+//! | [`map_findings`] | what a user's flux map looks like: noise, regularisation, torque column, halves |
 //! | [`monotone`] | measurement noise in a flux map: the least-squares monotone fit and what it changed |
 //! | [`fluxmap_motor_file`] | flux-map motor TOML files; either kind's file read into an [`AnyMotor`] |
 //! | [`temperature_maps`] | flux maps at several magnet temperatures |
@@ -24,6 +25,7 @@ pub mod error;
 pub mod fluxmap_file;
 pub mod fluxmap_motor_file;
 pub mod inverter_file;
+pub mod map_findings;
 pub mod monotone;
 pub mod motor_file;
 pub mod owned;

@@ -926,3 +926,58 @@ fn copied_loss_coefficients_are_warned_about_with_the_split() {
     assert!(String::from_utf8_lossy(&paper.stdout).contains("loss split"));
     assert!(!String::from_utf8_lossy(&paper.stderr).contains("warning"));
 }
+
+/// A measured map with white noise on ψd (σ = 0.2 mWb) and both halves measured: before the
+/// table, tablegen prints what it found — the noise level (estimated within 25 %), that the
+/// map is monotone as read, and how much the halves differ — and still makes the table.
+#[test]
+fn a_measured_map_gets_its_findings_printed_before_the_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let sigma = 2e-4;
+    let mut rng = 11u64;
+    let mut gauss = || {
+        let mut u = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((rng >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let (a, b) = (u(), u());
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    };
+    let mut csv = String::from("id_a,iq_a,psi_d_wb,psi_q_wb\n");
+    for q in (-30..=30).map(|k| 5.0 * f64::from(k)) {
+        for d in (-30..=30).map(|k| 5.0 * f64::from(k)) {
+            let pd = 0.04 + 2.5e-4 * d + sigma * gauss();
+            csv += &format!("{d},{q},{pd:?},{:?}\n", 6e-4 * q);
+        }
+    }
+    std::fs::write(dir.path().join("bench.csv"), csv).unwrap();
+    let toml = "name = \"bench\"\nflux_map = \"bench.csv\"\nrs = 0.02\npoles = 10\ni_max = 145.0\nvdc = 400.0\nrpm_max = 9000.0\nc_fe = 0.0\ngamma = 1.5\n";
+    std::fs::write(dir.path().join("bench.toml"), toml).unwrap();
+    let motor = dir.path().join("bench.toml");
+    let out = dir.path().join("t");
+    let stdout = run_ok(&[
+        "--motor",
+        motor.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--check",
+        "none",
+        "--quiet",
+    ]);
+    let first = stdout.lines().next().unwrap();
+    assert!(first.starts_with("flux map 61 x 61 nodes"), "{first}");
+    let noise: f64 = first
+        .split("psi_d ")
+        .nth(1)
+        .and_then(|r| r.split(" mWb").next())
+        .and_then(|v| v.parse().ok())
+        .expect("a noise figure");
+    assert!((noise / 0.2 - 1.0).abs() < 0.25, "{first}");
+    assert!(
+        first.contains("monotone as read") && first.contains("measured halves differ"),
+        "{first}"
+    );
+    assert!(out.join("table.bin").exists());
+}

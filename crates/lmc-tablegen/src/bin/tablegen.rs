@@ -340,6 +340,10 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
         .map_err(|e| Error::Usage(format!("--objective: {e}")))?;
     let motor = args.motor.load_spec()?.with_objective(objective)?;
     let job = job_of(args, &motor)?;
+    if let AnyMotor::FluxMap(m) = &motor {
+        let findings = lmc_io::map_findings::MapFindings::of(m.map(), m.params().drive.poles);
+        println!("{findings}");
+    }
     for w in motor.warnings() {
         eprintln!("tablegen: warning: {w}");
     }

@@ -1,0 +1,235 @@
+//! What a flux map a user brings looks like, printed by `tablegen` before the table: its
+//! noise level, what making it monotone changed ([`crate::monotone`]), how its torque column
+//! agrees with the torque its fluxes imply, and how its two halves (iq < 0 and iq > 0) differ
+//! where both were measured.
+//!
+//! - **Noise** (per flux): from the k-th differences along each axis on the grid (k = 2, 3,
+//!   4), robustly — `σ ≈ 1.4826·MAD(Δᵏψ)/√C(2k, k)`, since white noise of σ gives k-th
+//!   differences of variance `C(2k, k)·σ²` (uniform steps) — the least of the three. Smooth
+//!   curvature adds to each, so on a coarse, curved map it is an upper bound.
+//! - **Torque column**: `100·(T_ψ − T)/T` with `T_ψ = 3/2·(poles/2)·(ψd·iq − ψq·id)`, over
+//!   the nodes where `|T|` is at least 5 % of its largest value (positive: the fluxes give
+//!   more torque than the column).
+//! - **Halves**: where the map holds both `iq` and `−iq`, the largest `|ψd(id, iq) −
+//!   ψd(id, −iq)|` and `|ψq(id, iq) + ψq(id, −iq)|` — zero for a mirrored map. lmc solves a
+//!   negative torque on the mirror image of the iq ≥ 0 half.
+use std::fmt;
+
+use crate::fluxmap_file::OwnedFluxMap;
+use crate::monotone::Regularization;
+
+/// Robust standard deviation: 1.4826 × the median absolute deviation.
+fn robust_sigma(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let m = median(&mut v);
+    let mut dev: Vec<f64> = v.iter().map(|x| (x - m).abs()).collect();
+    1.4826 * median(&mut dev)
+}
+
+/// The `k`-th differences of `psi` along both grid axes, each divided by `√C(2k, k)`: for
+/// white noise of σ every one has standard deviation σ.
+fn differences(m: &OwnedFluxMap, psi: &[f64], k: usize) -> Vec<f64> {
+    let (n_id, n_iq) = (m.id_a.len(), m.iq_a.len());
+    // Binomial weights (−1)^(k−r)·C(k, r) and the normalisation √C(2k, k).
+    let binom = |n: usize, r: usize| (0..r).fold(1.0, |c, t| c * (n - t) as f64 / (t + 1) as f64);
+    let w: Vec<f64> = (0..=k)
+        .map(|r| {
+            if (k - r) % 2 == 0 {
+                binom(k, r)
+            } else {
+                -binom(k, r)
+            }
+        })
+        .collect();
+    let norm = binom(2 * k, k).sqrt();
+    let mut out = Vec::new();
+    let mut line = |values: Vec<f64>| {
+        for win in values.windows(k + 1) {
+            out.push(win.iter().zip(&w).map(|(v, c)| v * c).sum::<f64>() / norm);
+        }
+    };
+    for j in 0..n_iq {
+        line((0..n_id).map(|i| psi[j * n_id + i]).collect());
+    }
+    for i in 0..n_id {
+        line((0..n_iq).map(|j| psi[j * n_id + i]).collect());
+    }
+    out
+}
+
+/// The noise estimate of `psi` (Wb): the least of the robust σ of its 2nd, 3rd and 4th
+/// differences (smooth curvature inflates the low orders, noise shows in all).
+fn noise(m: &OwnedFluxMap, psi: &[f64]) -> f64 {
+    (2..=4)
+        .map(|k| differences(m, psi, k))
+        .filter(|d| d.len() >= 8)
+        .map(robust_sigma)
+        .fold(f64::INFINITY, f64::min)
+        .min(f64::MAX)
+}
+
+/// The torque column against the fluxes' torque: `(median, p95 of |·|, max |·|, nodes)` (%).
+fn torque_agreement(m: &OwnedFluxMap, poles: u32) -> Option<(f64, f64, f64, usize)> {
+    let t = m.torque_nm.as_ref()?;
+    let k = lmc_core::conventions::torque_const(poles);
+    let peak = t.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let n_id = m.id_a.len();
+    let mut rel: Vec<f64> = (0..t.len())
+        .filter(|&n| t[n].abs() >= 0.05 * peak && t[n] != 0.0)
+        .map(|n| {
+            let (id, iq) = (m.id_a[n % n_id], m.iq_a[n / n_id]);
+            let implied = k * (m.psi_d_wb[n] * iq - m.psi_q_wb[n] * id);
+            100.0 * (implied - t[n]) / t[n]
+        })
+        .collect();
+    if rel.is_empty() {
+        return None;
+    }
+    rel.sort_by(f64::total_cmp);
+    let median = rel[rel.len() / 2];
+    let mut abs: Vec<f64> = rel.iter().map(|r| r.abs()).collect();
+    abs.sort_by(f64::total_cmp);
+    let p95 = abs[((abs.len() - 1) as f64 * 0.95).round() as usize];
+    Some((median, p95, abs[abs.len() - 1], rel.len()))
+}
+
+/// The largest differences between the halves where both were measured: `(ψd even part
+/// broken, ψq odd part broken)` (Wb); `None` for a map without both halves.
+fn half_asymmetry(m: &OwnedFluxMap) -> Option<(f64, f64)> {
+    if m.mirrored {
+        return None;
+    }
+    let n_id = m.id_a.len();
+    let mut worst = None::<(f64, f64)>;
+    for (j, &iq) in m.iq_a.iter().enumerate().filter(|(_, q)| **q > 0.0) {
+        let Some(jn) = m.iq_a.iter().position(|&q| q == -iq) else {
+            continue;
+        };
+        for i in 0..n_id {
+            let (p, n) = (j * n_id + i, jn * n_id + i);
+            let d = (m.psi_d_wb[p] - m.psi_d_wb[n]).abs();
+            let q = (m.psi_q_wb[p] + m.psi_q_wb[n]).abs();
+            let w = worst.get_or_insert((0.0, 0.0));
+            *w = (w.0.max(d), w.1.max(q));
+        }
+    }
+    worst
+}
+
+/// What a map looks like.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapFindings {
+    /// Grid nodes `(id, iq)`.
+    pub nodes: (usize, usize),
+    /// Noise estimate of ψd and ψq (Wb), an upper bound on a coarse curved map.
+    pub noise_wb: (f64, f64),
+    /// What making the map monotone changed.
+    pub regularized: Vec<Regularization>,
+    /// Torque column against the fluxes: `(median, p95, max, nodes)` (%).
+    pub torque_pct: Option<(f64, f64, f64, usize)>,
+    /// The halves' largest differences `(ψd, ψq)` (Wb), where both were measured.
+    pub halves_wb: Option<(f64, f64)>,
+}
+
+impl MapFindings {
+    /// The findings of `m` for a motor of `poles` poles.
+    pub fn of(m: &OwnedFluxMap, poles: u32) -> Self {
+        MapFindings {
+            nodes: (m.id_a.len(), m.iq_a.len()),
+            noise_wb: (noise(m, &m.psi_d_wb), noise(m, &m.psi_q_wb)),
+            regularized: m.regularized.clone(),
+            torque_pct: torque_agreement(m, poles),
+            halves_wb: half_asymmetry(m),
+        }
+    }
+}
+
+impl fmt::Display for MapFindings {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "flux map {} x {} nodes; noise at most psi_d {:.3} mWb, psi_q {:.3} mWb (robust, from the grid differences); ",
+            self.nodes.0,
+            self.nodes.1,
+            1e3 * self.noise_wb.0,
+            1e3 * self.noise_wb.1
+        )?;
+        match self.regularized.len() {
+            0 => write!(f, "monotone as read")?,
+            _ => {
+                let parts: Vec<String> = self.regularized.iter().map(|r| r.to_string()).collect();
+                write!(f, "{}", parts.join("; "))?
+            }
+        }
+        match self.torque_pct {
+            Some((med, p95, max, n)) => write!(
+                f,
+                "; torque column: the fluxes give {med:+.2} % (median; |.| p95 {p95:.2} %, max {max:.2} %) over {n} nodes"
+            )?,
+            None => write!(f, "; no torque column")?,
+        }
+        match self.halves_wb {
+            Some((d, q)) => write!(
+                f,
+                "; measured halves differ by up to {:.3} mWb (psi_d even part) and {:.3} mWb (psi_q odd part): negative torques are solved on the mirror of the iq >= 0 half",
+                1e3 * d,
+                1e3 * q
+            ),
+            None => write!(f, "; one half measured (mirrored)"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// White noise of a known σ on a plane: the estimate finds σ within 10 %.
+    #[test]
+    fn the_noise_estimate_finds_white_noise_on_a_plane() {
+        let ax: Vec<f64> = (-20..=20).map(|k| 5.0 * f64::from(k)).collect();
+        let n = ax.len();
+        let mut rng = 7u64;
+        let mut gauss = || {
+            // Box–Muller from a 64-bit LCG.
+            let mut u = || {
+                rng = rng
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((rng >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+            };
+            let (a, b) = (u(), u());
+            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+        };
+        let sigma = 2e-4;
+        let mut psi_d = Vec::new();
+        let mut psi_q = Vec::new();
+        for &q in &ax {
+            for &d in &ax {
+                psi_d.push(0.04 + 2.5e-4 * d + sigma * gauss());
+                psi_q.push(6e-4 * q);
+            }
+        }
+        let m = OwnedFluxMap {
+            id_a: ax.clone(),
+            iq_a: ax.clone(),
+            psi_d_wb: psi_d,
+            psi_q_wb: psi_q,
+            torque_nm: None,
+            losses_w: Default::default(),
+            mirrored: false,
+            regularized: Vec::new(),
+        };
+        let f = MapFindings::of(&m, 8);
+        assert!((f.noise_wb.0 / sigma - 1.0).abs() < 0.1, "{:?}", f.noise_wb);
+        assert!(f.noise_wb.1 < 1e-9);
+        assert_eq!(f.halves_wb, Some((f.halves_wb.unwrap().0, 0.0)));
+        assert!(f.halves_wb.unwrap().0 > sigma && n > 0);
+    }
+}
