@@ -40,7 +40,7 @@ fn differences(m: &OwnedFluxMap, psi: &[f64], k: usize) -> Vec<f64> {
     let binom = |n: usize, r: usize| (0..r).fold(1.0, |c, t| c * (n - t) as f64 / (t + 1) as f64);
     let w: Vec<f64> = (0..=k)
         .map(|r| {
-            if (k - r) % 2 == 0 {
+            if (k - r).is_multiple_of(2) {
                 binom(k, r)
             } else {
                 -binom(k, r)
