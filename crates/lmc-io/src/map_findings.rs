@@ -11,8 +11,9 @@
 //!   the nodes where `|T|` is at least 5 % of its largest value (positive: the fluxes give
 //!   more torque than the column).
 //! - **Halves**: where the map holds both `iq` and `−iq`, the largest `|ψd(id, iq) −
-//!   ψd(id, −iq)|` and `|ψq(id, iq) + ψq(id, −iq)|` — zero for a mirrored map. lmc solves a
-//!   negative torque on the mirror image of the iq ≥ 0 half.
+//!   ψd(id, −iq)|` and `|ψq(id, iq) + ψq(id, −iq)|` — zero for a mirrored map. The exact
+//!   solver solves a negative torque on the measured `iq < 0` half; the per-tick table still
+//!   mirrors the `iq ≥ 0` half.
 use std::fmt;
 
 use crate::fluxmap_file::OwnedFluxMap;
@@ -177,7 +178,7 @@ impl fmt::Display for MapFindings {
         match self.halves_wb {
             Some((d, q)) => write!(
                 f,
-                "; measured halves differ by up to {:.3} mWb (psi_d even part) and {:.3} mWb (psi_q odd part): negative torques are solved on the mirror of the iq >= 0 half",
+                "; measured halves differ by up to {:.3} mWb (psi_d even part) and {:.3} mWb (psi_q odd part): the exact solver uses each half as measured, the per-tick table mirrors the iq >= 0 half",
                 1e3 * d,
                 1e3 * q
             ),

@@ -35,6 +35,10 @@ pub struct FluxMap<'a> {
     nodes: [&'a [NodeData]; COLUMNS],
 }
 
+/// How closely the two halves of a map must mirror each other to count as mirror images
+/// ([`FluxMap::halves_mirror_images`]), as a share of each column's largest magnitude.
+pub const MIRROR_TOLERANCE: f64 = 1e-9;
+
 /// Number of value columns: ψd, ψq and the three losses.
 pub const COLUMNS: usize = 5;
 
@@ -99,6 +103,29 @@ impl<'a> FluxMap<'a> {
             losses_w,
             nodes: [&[]; COLUMNS],
         })
+    }
+
+    /// Whether the `iq < 0` half is the mirror image of the `iq > 0` half: the iq axis
+    /// symmetric about 0, ψd and the losses even in iq, ψq odd — to [`MIRROR_TOLERANCE`] of
+    /// each column's (and the axis's) largest magnitude, so a grid computed in floating point
+    /// from a symmetric formula counts (a map mirrored from one measured half always does, a
+    /// map with both halves measured rarely).
+    pub fn halves_mirror_images(&self) -> bool {
+        let (n_id, n_iq) = (self.id_a.len(), self.iq_a.len());
+        let flip = |j: usize| n_iq - 1 - j;
+        let tol = |v: &[f64]| MIRROR_TOLERANCE * v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let axis_tol = tol(self.iq_a);
+        let axis = (0..n_iq).all(|j| (self.iq_a[j] + self.iq_a[flip(j)]).abs() <= axis_tol);
+        let mirrored = |v: &[f64], parity: f64| {
+            let t = tol(v);
+            v.is_empty()
+                || (0..n_iq).all(|j| {
+                    (0..n_id).all(|i| (v[j * n_id + i] - parity * v[flip(j) * n_id + i]).abs() <= t)
+                })
+        };
+        axis && mirrored(self.psi_q_wb, -1.0)
+            && mirrored(self.psi_d_wb, 1.0)
+            && self.losses_w.iter().all(|l| mirrored(l, 1.0))
     }
 
     /// The value columns in the order of [`COLUMNS`] (loss columns empty without losses).

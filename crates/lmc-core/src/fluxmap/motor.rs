@@ -22,6 +22,8 @@ use num_traits::Float;
 pub struct FluxMapMotor<'a> {
     map: FluxMap<'a>,
     p: FluxMapParams,
+    /// [`FluxMap::halves_mirror_images`], found once.
+    mirrored_halves: bool,
 }
 
 impl<'a> FluxMapMotor<'a> {
@@ -54,7 +56,18 @@ impl<'a> FluxMapMotor<'a> {
                 i_max: p.drive.i_max,
             });
         }
-        Ok(FluxMapMotor { map, p })
+        let mirrored_halves = map.halves_mirror_images();
+        Ok(FluxMapMotor {
+            map,
+            p,
+            mirrored_halves,
+        })
+    }
+
+    /// Whether the map's `iq < 0` half is the mirror image of its `iq > 0` half; if not, the
+    /// solver solves negative torques on the `iq < 0` half as measured.
+    pub fn halves_mirrored(&self) -> bool {
+        self.mirrored_halves
     }
 
     /// The constants.

@@ -11,8 +11,12 @@
 //! golden section ([`REFINE_ITERATIONS`]) over its two neighbouring cells, cut at the
 //! feasibility edge by bisection ([`EDGE_BISECTIONS`]) where a neighbour is infeasible. A
 //! second local minimum more than a cell away from the best node is found only if it is
-//! better at a node. Negative torque mirrors iq (ψq odd, ψd and the losses even in iq);
-//! negative speed uses |speed| (exact without ohmic drop).
+//! better at a node. **Both halves as measured**: a negative torque is solved on the map's
+//! `iq < 0` half, reflected (`iq → −iq`, torque → −torque, see [`side_of`]) so that every
+//! search runs on `iq ≥ 0`; on a map whose halves are mirror images (one half measured and
+//! mirrored, [`crate::fluxmap::map::FluxMap::halves_mirror_images`]) a negative torque is
+//! the mirror of the positive solution, bit for bit, as before. Negative speed uses
+//! |speed| (exact without ohmic drop).
 use crate::drive::DriveParams;
 use crate::error::SolveError;
 use crate::fluxmap::motor::FluxMapMotor;
@@ -44,10 +48,23 @@ enum Target {
     Current,
 }
 
+/// The half of the map a torque of this sign is solved on, as a factor on iq: `+1` the
+/// `iq ≥ 0` half; `−1` the `iq ≤ 0` half, evaluated at `(id, −iq)` with the torque's sign
+/// flipped, for a negative torque on a map whose halves are not mirror images.
+fn side_of(motor: &FluxMapMotor<'_>, torque_nm: f64) -> f64 {
+    if torque_nm < 0.0 && !motor.halves_mirrored() {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
 /// One torque curve at one speed and voltage limit.
 struct Curve<'m, 'a> {
     motor: &'m FluxMapMotor<'a>,
     torque_abs: f64,
+    /// The half searched ([`side_of`]): the map is read at `(id, side·iq)`.
+    side: f64,
     omega: f64,
     vmax: f64,
     /// The DC link (V) the inverter's switching loss is taken at.
@@ -56,18 +73,20 @@ struct Curve<'m, 'a> {
 }
 
 impl<'m, 'a> Curve<'m, 'a> {
-    /// The curve of `torque_abs` at `speed_rpm` (its magnitude) for `target`, within the
-    /// voltage limit `vmax` (`f64::INFINITY`: none), the inverter's switching loss at `vdc`.
+    /// The curve of `torque_nm` (either sign: its magnitude on its half) at `speed_rpm` (its
+    /// magnitude) for `target`, within the voltage limit `vmax` (`f64::INFINITY`: none), the
+    /// inverter's switching loss at `vdc`.
     fn new(
         motor: &'m FluxMapMotor<'a>,
         target: Target,
-        torque_abs: f64,
+        torque_nm: f64,
         speed_rpm: f64,
         (vmax, vdc): (f64, f64),
     ) -> Self {
         Curve {
             motor,
-            torque_abs,
+            torque_abs: torque_nm.abs(),
+            side: side_of(motor, torque_nm),
             omega: motor.omega(speed_rpm.abs()),
             vmax,
             vdc,
@@ -75,11 +94,16 @@ impl<'m, 'a> Curve<'m, 'a> {
         }
     }
 
-    /// `iq ≥ 0` on the curve at `id` inside the current circle, if the circle reaches it.
+    /// `|iq|` on the curve at `id` inside the current circle (on its half), if the circle
+    /// reaches it.
     fn iq(&self, id: f64) -> Option<f64> {
         let i_max = self.motor.params().drive.i_max;
         let hi = (i_max * i_max - id * id).max(0.0).sqrt();
-        let t = |iq: f64| self.motor.torque_and_slope(id, iq);
+        // The reflected torque s·T(id, s·iq) and its slope ∂T/∂iq(id, s·iq).
+        let t = |iq: f64| {
+            let (v, dv) = self.motor.torque_and_slope(id, self.side * iq);
+            (self.side * v, dv)
+        };
         if self.torque_abs <= 0.0 {
             return Some(0.0);
         }
@@ -103,7 +127,7 @@ impl<'m, 'a> Curve<'m, 'a> {
     }
 
     fn voltage_ok(&self, id: f64, iq: f64) -> bool {
-        self.motor.voltage_sq(id, iq, self.omega) <= self.vmax * self.vmax
+        self.motor.voltage_sq(id, self.side * iq, self.omega) <= self.vmax * self.vmax
     }
 
     /// The objective at `id`, `+∞` where the curve leaves a limit.
@@ -111,7 +135,7 @@ impl<'m, 'a> Curve<'m, 'a> {
         match self.iq(id) {
             Some(iq) if self.voltage_ok(id, iq) => match self.target {
                 Target::Loss => {
-                    let motor_w = self.motor.loss(id, iq, self.omega).total_w;
+                    let motor_w = self.motor.loss(id, self.side * iq, self.omega).total_w;
                     let d = &self.motor.params().drive;
                     d.objective_w(motor_w, id, iq, self.vdc)
                 }
@@ -180,7 +204,7 @@ pub fn interior_optimum(
     let c = Curve::new(
         motor,
         Target::Loss,
-        torque_nm.abs(),
+        torque_nm,
         speed_rpm,
         (f64::INFINITY, vdc),
     );
@@ -202,12 +226,12 @@ pub fn optimal_current(
     let limits = (motor.vmax(vdc), vdc);
     let curve = |t: f64| Curve::new(motor, Target::Loss, t, speed_rpm, limits);
     let sign = if torque_nm < 0.0 { -1.0 } else { 1.0 };
-    let c = curve(torque_nm.abs());
+    let c = curve(torque_nm);
     if let Some(id) = c.best_id(None) {
         let iq = c.iq(id).unwrap_or(0.0);
         return Ok(finish(motor, &c, id, sign * iq, torque_nm, false));
     }
-    let env = max_torque(motor, speed_rpm, vdc)?;
+    let env = envelope_of_half(motor, speed_rpm, vdc, c.side)?;
     if torque_nm.abs() <= env.torque_nm {
         if let Some(id) = c.best_id(Some(env.id)) {
             let iq = c.iq(id).unwrap_or(0.0);
@@ -215,7 +239,7 @@ pub fn optimal_current(
         }
     }
     // Beyond the envelope: the envelope's own point, feasible by construction.
-    let c = curve(env.torque_nm);
+    let c = curve(sign * env.torque_nm);
     Ok(finish(motor, &c, env.id, sign * env.iq, torque_nm, true))
 }
 
@@ -233,12 +257,12 @@ fn finish(
     crate::model::finish(m, id, iq, t, requested, (c.omega, c.vmax, c.vdc), derated)
 }
 
-/// The largest `iq ≥ 0` at `id` inside the circle and the voltage limit, if `(id, 0)` meets
-/// the voltage limit.
-fn iq_limit(m: &FluxMapMotor<'_>, id: f64, omega: f64, vmax: f64) -> Option<f64> {
+/// The largest `|iq|` at `id` on the half `side` ([`side_of`]) inside the circle and the
+/// voltage limit, if `(id, 0)` meets the voltage limit.
+fn iq_limit(m: &FluxMapMotor<'_>, id: f64, omega: f64, vmax: f64, side: f64) -> Option<f64> {
     let i_max = m.params().drive.i_max;
     let hi = (i_max * i_max - id * id).max(0.0).sqrt();
-    let ok = |iq: f64| m.voltage_sq(id, iq, omega) <= vmax * vmax;
+    let ok = |iq: f64| m.voltage_sq(id, side * iq, omega) <= vmax * vmax;
     if !ok(0.0) {
         return None;
     }
@@ -269,9 +293,20 @@ pub fn max_torque_at(
     omega: f64,
     vmax: f64,
 ) -> Option<EnvelopePoint<f64>> {
+    max_torque_on(motor, omega, vmax, 1.0)
+}
+
+/// The largest torque magnitude on the half `side` ([`side_of`]; `+1`: motoring), its `id`
+/// and `|iq|`: [`max_torque_at`] on the reflected half.
+fn max_torque_on(
+    motor: &FluxMapMotor<'_>,
+    omega: f64,
+    vmax: f64,
+    side: f64,
+) -> Option<EnvelopePoint<f64>> {
     let i_max = motor.params().drive.i_max;
-    let neg_torque = |id: f64| match iq_limit(motor, id, omega, vmax) {
-        Some(iq) => -motor.torque_nm(id, iq),
+    let neg_torque = |id: f64| match iq_limit(motor, id, omega, vmax, side) {
+        Some(iq) => -side * motor.torque_nm(id, side * iq),
         None => f64::INFINITY,
     };
     let node = |k: usize| -i_max + i_max * k as f64 / SCAN_POINTS as f64;
@@ -287,15 +322,30 @@ pub fn max_torque_at(
     } else {
         node(k)
     };
-    let iq = iq_limit(motor, id, omega, vmax).unwrap_or(0.0);
-    let (v_on, i_on, ..) = active_limits(motor, id, iq, omega, vmax);
+    let iq = iq_limit(motor, id, omega, vmax, side).unwrap_or(0.0);
+    let (v_on, i_on, ..) = active_limits(motor, id, side * iq, omega, vmax);
     let region = EnvelopeRegion::from_limits(v_on, i_on);
     Some(EnvelopePoint {
         id,
         iq,
-        torque_nm: motor.torque_nm(id, iq),
+        torque_nm: side * motor.torque_nm(id, side * iq),
         region,
     })
+}
+
+/// The envelope point of the half `side` at `speed_rpm` and `vdc` (`+1`: [`max_torque`]).
+fn envelope_of_half(
+    motor: &FluxMapMotor<'_>,
+    speed_rpm: f64,
+    vdc: f64,
+    side: f64,
+) -> Result<EnvelopePoint<f64>, SolveError> {
+    if side > 0.0 {
+        return max_torque(motor, speed_rpm, vdc);
+    }
+    let omega = motor.omega(speed_rpm.abs());
+    max_torque_on(motor, omega, motor.vmax(vdc), side)
+        .ok_or(SolveError::NoFeasiblePoint { speed_rpm, vdc })
 }
 
 /// `iq ≥ 0` (A) on the torque curve of `torque_nm ≥ 0` at `id` inside the current circle (no
@@ -314,13 +364,7 @@ pub fn iq_on_torque_curve(motor: &FluxMapMotor<'_>, torque_nm: f64, id: f64) -> 
 /// MTPA: the least current (A) that makes `torque_nm` (either sign), ignoring the voltage
 /// limit; `None` beyond the current circle.
 pub fn mtpa(motor: &FluxMapMotor<'_>, torque_nm: f64) -> Option<(f64, f64)> {
-    let c = Curve::new(
-        motor,
-        Target::Current,
-        torque_nm.abs(),
-        0.0,
-        (f64::INFINITY, 0.0),
-    );
+    let c = Curve::new(motor, Target::Current, torque_nm, 0.0, (f64::INFINITY, 0.0));
     let id = c.best_id(None)?;
     let iq = c.iq(id)?;
     Some((id, if torque_nm < 0.0 { -iq } else { iq }))
@@ -336,9 +380,9 @@ pub fn mtpa_field_weakening(
     vdc: f64,
 ) -> Option<(f64, f64)> {
     let limits = (motor.vmax(vdc), vdc);
-    let c = Curve::new(motor, Target::Current, torque_nm.abs(), speed_rpm, limits);
+    let c = Curve::new(motor, Target::Current, torque_nm, speed_rpm, limits);
     let id = c.best_id(None).or_else(|| {
-        let env = max_torque(motor, speed_rpm, vdc).ok()?;
+        let env = envelope_of_half(motor, speed_rpm, vdc, c.side).ok()?;
         c.best_id(Some(env.id))
     })?;
     let iq = c.iq(id)?;
