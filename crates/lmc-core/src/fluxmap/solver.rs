@@ -12,7 +12,7 @@
 //! feasibility edge by bisection ([`EDGE_BISECTIONS`]) where a neighbour is infeasible. A
 //! second local minimum more than a cell away from the best node is found only if it is
 //! better at a node. **Both halves as measured**: a negative torque is solved on the map's
-//! `iq < 0` half, reflected (`iq → −iq`, torque → −torque, see [`side_of`]) so that every
+//! `iq < 0` half, reflected (`iq → −iq`, torque → −torque, see `side_of`) so that every
 //! search runs on `iq ≥ 0`; on a map whose halves are mirror images (one half measured and
 //! mirrored, [`crate::fluxmap::map::FluxMap::halves_mirror_images`]) a negative torque is
 //! the mirror of the positive solution, bit for bit, as before. Negative speed uses
