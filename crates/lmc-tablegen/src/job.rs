@@ -19,11 +19,7 @@ use crate::temperature_check::{TemperatureRow, temperature_rows};
 use crate::tick_check::{TickStats, judge, random_requests};
 use crate::{Error, export, report};
 
-/// How far (relative) a per-tick command may lie beyond the current or voltage limit of the
-/// model before the job refuses the table. The constant-parameter lookup lands inside by
-/// construction; the flux-map lookup works on the table's own flux grid, whose difference
-/// from the motor's map is the budget here.
-pub const TICK_LIMIT_TOLERANCE: f64 = 0.01;
+pub use crate::tick_check::TICK_LIMIT_TOLERANCE;
 
 /// The seed of the per-tick check's random requests (the paper's year).
 pub const TICK_SEED: u64 = 2009;

@@ -562,7 +562,7 @@ fn verdict_table(
         );
     }
     if let Some(t) = tick {
-        let ok = t.within_limits(crate::job::TICK_LIMIT_TOLERANCE);
+        let ok = t.within_limits(crate::tick_check::TICK_LIMIT_TOLERANCE);
         let _ = write!(
             s,
             "<tr><td>per tick (verdict on the limits only)</td><td>{}</td><td>{}</td></tr>",

@@ -5,6 +5,12 @@
 //! temperature tests measure (there on the model at the actual temperature).
 use lmc_core::MachineModel;
 use lmc_core::table::Command;
+
+/// How far (relative) a per-tick command may lie beyond the current or voltage limit of the
+/// model before the job refuses the table ([`crate::job`]; the verdict in `report.html`). The
+/// constant-parameter lookup lands inside by construction; the flux-map lookup works on the
+/// table's own flux grid, whose difference from the motor's map is the budget here.
+pub const TICK_LIMIT_TOLERANCE: f64 = 0.01;
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 /// One per-tick request.
