@@ -38,6 +38,8 @@ pub struct Regularization {
     pub max_change_wb: f64,
     /// Where it was: `(id_a, iq_a)`.
     pub at: (f64, f64),
+    /// Every node the fit changed: `(id_a, iq_a, |change| in Wb)`.
+    pub changed: Vec<(f64, f64, f64)>,
 }
 
 impl fmt::Display for Regularization {
@@ -160,12 +162,23 @@ pub(crate) fn regularize(
     if change > NOISE_SHARE_MAX * psi_max {
         return None;
     }
+    let changed = out
+        .iter()
+        .zip(psi)
+        .enumerate()
+        .filter(|(_, (a, b))| a != b)
+        .map(|(n, (a, b))| {
+            let (id, iq) = (axis.at)(n);
+            (id, iq, (a - b).abs())
+        })
+        .collect();
     let fixed = Regularization {
         axis: axis.name,
         pairs: fails,
         of_pairs: slopes.len(),
         max_change_wb: change,
         at: (axis.at)(k),
+        changed,
     };
     Some((out, Some(fixed)))
 }

@@ -405,6 +405,51 @@ fn machine_figures(g: &Generated) -> Result<Vec<(String, String)>, DrawError> {
         .collect()
 }
 
+/// Where a measured map was made monotone ([`lmc_io::monotone`]): a square per changed node,
+/// its colour the change (mWb); `None` for a map read as it was.
+fn regularization_figure(g: &Generated) -> Result<Option<(String, String)>, DrawError> {
+    let lmc_io::AnyMotor::FluxMap(m) = &g.motor else {
+        return Ok(None);
+    };
+    let map = m.map();
+    if map.regularized.is_empty() {
+        return Ok(None);
+    }
+    let step = |a: &[f64]| {
+        a.windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (hd, hq) = (0.5 * step(&map.id_a), 0.5 * step(&map.iq_a));
+    let cells: Vec<Cell> = map
+        .regularized
+        .iter()
+        .flat_map(|r| r.changed.iter())
+        .map(|&(id, iq, w)| Cell {
+            corners: [
+                (id - hd, iq - hq),
+                (id + hd, iq - hq),
+                (id + hd, iq + hq),
+                (id - hd, iq + hq),
+            ],
+            value: 1e3 * w,
+        })
+        .collect();
+    let what: Vec<String> = map.regularized.iter().map(|r| r.to_string()).collect();
+    let caption = format!(
+        "Measured map made monotone where it was not (measurement noise): {}",
+        what.join("; ")
+    );
+    let svg = map_svg(
+        "|change| of the flux (mWb) at the nodes the fit moved",
+        "mWb",
+        CURRENT_AXES,
+        &cells,
+        None,
+    )?;
+    Ok(Some((caption, svg)))
+}
+
 /// The whole page.
 pub fn report_html(
     g: &Generated,
@@ -459,6 +504,7 @@ pub fn report_html(
         ),
     ];
     figures.extend(machine_figures(g)?);
+    figures.extend(regularization_figure(g)?);
     if let Some(certs) = kkt {
         let gaps: Vec<f64> = certs
             .iter()

@@ -981,3 +981,46 @@ fn a_measured_map_gets_its_findings_printed_before_the_table() {
     );
     assert!(out.join("table.bin").exists());
 }
+
+/// A measured map with a ridge of ψd along iq = 0 that breaks monotonicity by noise: tablegen
+/// reads it, warns what the fit changed, and `report.html` shows where, one square per moved
+/// node.
+#[test]
+fn the_report_shows_where_a_measured_map_was_made_monotone() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("id_a,iq_a,psi_d_wb,psi_q_wb\n");
+    for q in (-30..=30).map(|k| 5.0 * f64::from(k)) {
+        for d in (-30..=30).map(|k| 5.0 * f64::from(k)) {
+            let ridge = 0.006 * (-(q / 5.0f64).powi(2) - (d / 8.0f64).powi(2)).exp();
+            csv += &format!("{d},{q},{:?},{:?}\n", 0.04 + 2.5e-4 * d + ridge, 6e-4 * q);
+        }
+    }
+    std::fs::write(dir.path().join("bench.csv"), csv).unwrap();
+    let toml = "name = \"bench\"\nflux_map = \"bench.csv\"\nrs = 0.02\npoles = 10\ni_max = 145.0\nvdc = 400.0\nrpm_max = 9000.0\nc_fe = 0.0\ngamma = 1.5\n";
+    std::fs::write(dir.path().join("bench.toml"), toml).unwrap();
+    let out = dir.path().join("t");
+    let o = tablegen()
+        .args(["--motor"])
+        .arg(dir.path().join("bench.toml"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--check", "none", "--report", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("measurement noise"), "{stderr}");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let doc = roxmltree::Document::parse(html.trim_start_matches("<!DOCTYPE html>")).unwrap();
+    let figure = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("figure"))
+        .find(|f| {
+            f.descendants().any(|n| {
+                n.has_tag_name("figcaption")
+                    && n.text().is_some_and(|t| t.contains("made monotone"))
+            })
+        })
+        .expect("a figure of where the map was made monotone");
+    assert!(figure.descendants().any(|n| n.has_tag_name("svg")));
+}
