@@ -196,18 +196,7 @@ mod tests {
     fn the_noise_estimate_finds_white_noise_on_a_plane() {
         let ax: Vec<f64> = (-20..=20).map(|k| 5.0 * f64::from(k)).collect();
         let n = ax.len();
-        let mut rng = 7u64;
-        let mut gauss = || {
-            // Box–Muller from a 64-bit LCG.
-            let mut u = || {
-                rng = rng
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((rng >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-            };
-            let (a, b) = (u(), u());
-            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-        };
+        let mut gauss = lmc_testkit::noise::gauss(7);
         let sigma = 2e-4;
         let mut psi_d = Vec::new();
         let mut psi_q = Vec::new();

@@ -934,17 +934,7 @@ fn copied_loss_coefficients_are_warned_about_with_the_split() {
 fn a_measured_map_gets_its_findings_printed_before_the_table() {
     let dir = tempfile::tempdir().unwrap();
     let sigma = 2e-4;
-    let mut rng = 11u64;
-    let mut gauss = || {
-        let mut u = || {
-            rng = rng
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((rng >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-        };
-        let (a, b) = (u(), u());
-        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-    };
+    let mut gauss = lmc_testkit::noise::gauss(11);
     let mut csv = String::from("id_a,iq_a,psi_d_wb,psi_q_wb\n");
     for q in (-30..=30).map(|k| 5.0 * f64::from(k)) {
         for d in (-30..=30).map(|k| 5.0 * f64::from(k)) {

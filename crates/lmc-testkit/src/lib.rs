@@ -9,10 +9,12 @@
 //! | [`saturated`] | the analytic saturated IPMSM (a co-energy, so reciprocal), its grids and sampler |
 //! | [`pm270l8`] | the PM270L8 FEA flux-map motor of `data/flux-maps/pm270l8`, loaded once |
 //! | [`judge`] | percentiles, relative excesses, the limits an operating point must meet |
+//! | [`noise`] | seeded standard normal samples (measurement noise for noisy-map tests) |
 //! | [`cli`] | the long flags of a `--help` text (README synopses are checked against them) |
 #![forbid(unsafe_code)]
 
 pub mod cli;
 pub mod judge;
+pub mod noise;
 pub mod pm270l8;
 pub mod saturated;
