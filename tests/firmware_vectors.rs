@@ -112,10 +112,10 @@ fn the_c_firmwares_images_hold_the_rust_firmwares_tables() {
         .iter()
         .map(|a| vec![0.0; a.len()])
         .collect();
-    let [a0, a1, a2, a3, a4, a5, a6, a7] = &mut arrays[..] else {
+    let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = &mut arrays[..] else {
         unreachable!()
     };
-    img.copy_into([a0, a1, a2, a3, a4, a5, a6, a7]).unwrap();
+    img.copy_into([a0, a1, a2, a3, a4, a5, a6, a7, a8]).unwrap();
     for (a, b) in arrays.iter().zip(fluxmap::FLUX_ARRAYS) {
         assert!(
             a.iter()

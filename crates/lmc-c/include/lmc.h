@@ -410,11 +410,12 @@ lmc_status lmc_table_from_constant_arrays(void *storage,
 
 /**
  * Make a flux-map table from the arrays of `table.h`: `header` (e.g.
- * `LMC_FLUX_HEADER_INIT`), `arrays` and `lengths`, `n_arrays` (= `LMC_FLUX_N_ARRAYS`, 8)
- * of each, in the order `tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi, tbind_nm`
- * (`LMC_FLUX_ARRAYS_INIT`, `LMC_FLUX_LENGTHS_INIT`), borrowed as [`lmc_table_from_image`]
- * borrows its image. 7 arrays (a `table.h` written before `tbind_nm`) are taken too: the
- * lookup then checks the voltage at the interior point.
+ * `LMC_FLUX_HEADER_INIT`), `arrays` and `lengths`, `n_arrays` (= `LMC_FLUX_N_ARRAYS`, 9)
+ * of each, in the order `tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi, tbind_nm,
+ * flux_margin_eq` (`LMC_FLUX_ARRAYS_INIT`, `LMC_FLUX_LENGTHS_INIT`), borrowed as
+ * [`lmc_table_from_image`] borrows its image. The 8 arrays of a `table.h` written before
+ * `flux_margin_eq` are taken too (the header's `flux_margin` then kept everywhere), and the
+ * 7 of one written before `tbind_nm` (the voltage then checked at the interior point).
  *
  * # Safety
  * Each pointer is NULL or valid for its length; `arrays` and `lengths` readable for

@@ -2,7 +2,8 @@
 //! arrays of `table.h`; and what a made table is ([`lmc_table_get_info`]).
 use lmc_core::image;
 use lmc_core::table::fluxmap::{
-    FluxTable, FluxTableHeader, FluxTableLayout, N_ARRAYS, N_ARRAYS_WITHOUT_TBIND,
+    FluxTable, FluxTableHeader, FluxTableLayout, N_ARRAYS, N_ARRAYS_WITHOUT_MARGIN,
+    N_ARRAYS_WITHOUT_TBIND,
 };
 use lmc_core::table::{AnyTable, PerTickTable, Table, TableHeader, TableLayout, TickLimits};
 
@@ -231,11 +232,12 @@ fn constant_header(h: &lmc_constant_header) -> TableHeader {
 }
 
 /// Make a flux-map table from the arrays of `table.h`: `header` (e.g.
-/// `LMC_FLUX_HEADER_INIT`), `arrays` and `lengths`, `n_arrays` (= `LMC_FLUX_N_ARRAYS`, 8)
-/// of each, in the order `tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi, tbind_nm`
-/// (`LMC_FLUX_ARRAYS_INIT`, `LMC_FLUX_LENGTHS_INIT`), borrowed as [`lmc_table_from_image`]
-/// borrows its image. 7 arrays (a `table.h` written before `tbind_nm`) are taken too: the
-/// lookup then checks the voltage at the interior point.
+/// `LMC_FLUX_HEADER_INIT`), `arrays` and `lengths`, `n_arrays` (= `LMC_FLUX_N_ARRAYS`, 9)
+/// of each, in the order `tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi, tbind_nm,
+/// flux_margin_eq` (`LMC_FLUX_ARRAYS_INIT`, `LMC_FLUX_LENGTHS_INIT`), borrowed as
+/// [`lmc_table_from_image`] borrows its image. The 8 arrays of a `table.h` written before
+/// `flux_margin_eq` are taken too (the header's `flux_margin` then kept everywhere), and the
+/// 7 of one written before `tbind_nm` (the voltage then checked at the interior point).
 ///
 /// # Safety
 /// Each pointer is NULL or valid for its length; `arrays` and `lengths` readable for
@@ -255,7 +257,7 @@ pub unsafe extern "C" fn lmc_table_from_flux_arrays(
         make(storage.cast(), storage_len, table_out, || {
             let h = read(header)?;
             let (ptrs, lens) = (slice(arrays, n_arrays)?, slice(lengths, n_arrays)?);
-            if n_arrays != N_ARRAYS && n_arrays != N_ARRAYS_WITHOUT_TBIND {
+            if ![N_ARRAYS, N_ARRAYS_WITHOUT_MARGIN, N_ARRAYS_WITHOUT_TBIND].contains(&n_arrays) {
                 return Err(lmc_status::LMC_ERR_LENGTH_MISMATCH);
             }
             let mut data: [&'static [f32]; N_ARRAYS] = [&[]; N_ARRAYS];

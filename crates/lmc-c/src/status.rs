@@ -106,9 +106,9 @@ impl From<FluxTableError> for lmc_status {
         match e {
             FluxTableError::BadLayout { .. } => lmc_status::LMC_ERR_BAD_LAYOUT,
             FluxTableError::LengthMismatch { .. } => lmc_status::LMC_ERR_LENGTH_MISMATCH,
-            FluxTableError::NonFiniteValue { .. } | FluxTableError::BadConstant { .. } => {
-                lmc_status::LMC_ERR_BAD_VALUE
-            }
+            FluxTableError::NonFiniteValue { .. }
+            | FluxTableError::BadConstant { .. }
+            | FluxTableError::BadMargin { .. } => lmc_status::LMC_ERR_BAD_VALUE,
         }
     }
 }

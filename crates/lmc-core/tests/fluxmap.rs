@@ -400,7 +400,7 @@ fn bind_torques_are_where_the_true_interior_optimum_meets_the_voltage_limit() {
     let eq_max = 11_000.0 / 0.55;
     let (header, arrays) = per_tick_arrays(&motor, eq_max);
     let truth = Truth { a: SAT, i_max };
-    let [_, _, _, tenv, _, _, _, tbind] = &arrays;
+    let [_, _, _, tenv, _, _, _, tbind, _] = &arrays;
     let n_eq = header.layout.n_eq;
     let (t_scale, vmax) = (f64::from(tenv[0]), 240.0 / 3f64.sqrt());
     let (mut bound, mut below, mut above) = (0, 0.0f64, 0.0f64);
@@ -539,4 +539,27 @@ fn a_family_of_saturated_machines_on_uneven_maps_meets_the_targets() {
     assert!(worst_t <= 2e-3 && worst_v <= 3e-3);
     assert!(q(&tick_excess, 0.5) <= 2e-3 && q(&tick_excess, 0.99) <= 2e-2);
     assert!(worst_tick_t <= 5e-3 && worst_tick_v <= 5e-3);
+}
+
+/// `flux_margin_eq` holds relative margins no larger than the header's (its largest): a
+/// value above it or below zero is a typed error naming the node, and the table's own
+/// margins are within it, the largest equal to it.
+#[test]
+fn a_flux_margin_beyond_the_headers_is_refused() {
+    use lmc_core::table::fluxmap::{FluxTable, FluxTableError, N_ARRAYS};
+    let i_max = 400.0;
+    let grid = sample(|d, q| SAT.flux(d, q), 25, 25, i_max);
+    let motor = FluxMapMotor::new(grid.map().unwrap(), params(i_max)).unwrap();
+    let (header, mut arrays) = per_tick_arrays(&motor, 11_000.0 / 0.55);
+    let most = arrays[N_ARRAYS - 1].iter().copied().fold(0.0f32, f32::max);
+    assert_eq!(most, header.flux_margin);
+    for bad in [header.flux_margin + 1e-3, -1e-6] {
+        arrays[N_ARRAYS - 1][3] = bad;
+        let e = FluxTable::new(header, arrays.each_ref().map(|v| v.as_slice())).unwrap_err();
+        assert!(
+            matches!(e, FluxTableError::BadMargin { index: 3, value, .. } if value == bad),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("flux_margin_eq"), "{e}");
+    }
 }

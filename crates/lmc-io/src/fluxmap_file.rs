@@ -23,6 +23,25 @@ pub const COLUMNS: [(&str, bool); 8] = [
     ("p_magnet_w", false),
 ];
 
+/// `values` (iq-major, rows of `n_id`, on an iq axis symmetric about 0) made exactly even
+/// (`parity` 1) or odd (−1) in iq: each pair of mirror rows replaced by its mean.
+fn symmetrize(values: &mut [f64], n_id: usize, parity: f64) {
+    let n_iq = values.len() / n_id;
+    for j in 0..n_iq.div_ceil(2) {
+        let m = n_iq - 1 - j;
+        for i in 0..n_id {
+            let (a, b) = (values[j * n_id + i], values[m * n_id + i]);
+            let mean = 0.5 * (a * parity + b);
+            values[m * n_id + i] = mean;
+            values[j * n_id + i] = if j == m && parity < 0.0 {
+                0.0
+            } else {
+                parity * mean
+            };
+        }
+    }
+}
+
 /// The loss columns, in the order of [`OwnedFluxMap::losses_w`]: each optional; once one
 /// is there, a missing one is zero loss of that component.
 pub const LOSS_COLUMNS: [&str; 3] = ["p_hyst_w", "p_eddy_w", "p_magnet_w"];
@@ -46,6 +65,9 @@ pub struct OwnedFluxMap {
     pub mirrored: bool,
     /// What making the map monotone changed, per axis (empty: nothing; [`crate::monotone`]).
     pub regularized: Vec<crate::monotone::Regularization>,
+    /// What smoothing its measurement noise changed, per flux (empty: nothing;
+    /// [`crate::smooth`]).
+    pub smoothed: Vec<crate::smooth::Smoothing>,
 }
 
 struct Rows {
@@ -195,10 +217,12 @@ impl OwnedFluxMap {
             iq_a,
             mirrored: false,
             regularized: Vec::new(),
+            smoothed: Vec::new(),
         };
         if map.iq_a[0] == 0.0 {
             map.mirror();
         }
+        map.smooth_noise();
         map.regularize_noise();
         map.check_monotone(path, &rows, &at, (ci, cq))?;
         Ok(map)
@@ -235,6 +259,34 @@ impl OwnedFluxMap {
             self.losses_w = [0, 1, 2].map(|k| even(&self.losses_w[k]));
         }
         self.mirrored = true;
+    }
+
+    /// Smooth ψd and ψq where cross-validation finds measurement noise ([`crate::smooth`]),
+    /// recording what changed; a mirrored map stays mirrored (ψd even, ψq odd in iq).
+    fn smooth_noise(&mut self) {
+        let psi_max = self
+            .psi_d_wb
+            .iter()
+            .chain(&self.psi_q_wb)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let axes = (self.id_a.as_slice(), self.iq_a.as_slice());
+        let d = crate::smooth::smooth(&self.psi_d_wb, axes, psi_max, "psi_d");
+        let q = crate::smooth::smooth(&self.psi_q_wb, axes, psi_max, "psi_q");
+        let mirrored = self.mirrored;
+        let n_id = self.id_a.len();
+        for ((values, parity), found) in [(&mut self.psi_d_wb, 1.0), (&mut self.psi_q_wb, -1.0)]
+            .into_iter()
+            .zip([d, q])
+        {
+            let Some((mut smoothed, report)) = found else {
+                continue;
+            };
+            if mirrored {
+                symmetrize(&mut smoothed, n_id, parity);
+            }
+            *values = smoothed;
+            self.smoothed.push(report);
+        }
     }
 
     /// Make ψd increase along id and ψq along iq where they fail by no more than measurement
@@ -382,6 +434,7 @@ impl OwnedFluxMap {
             mirrored: self.mirrored,
             // A blend of two increasing maps increases: nothing more to regularise.
             regularized: Vec::new(),
+            smoothed: Vec::new(),
         }
     }
 

@@ -92,10 +92,11 @@ impl NamedFluxMapMotor {
         map: OwnedFluxMap,
         params: FluxMapParams,
     ) -> Result<Self, Error> {
-        let mut warnings: Vec<String> = map
-            .regularized
-            .iter()
-            .map(|r| format!("{}: {r}", csv_path.display()))
+        let smoothed = map.smoothed.iter().map(|s| s.to_string());
+        let regularized = map.regularized.iter().map(|r| r.to_string());
+        let mut warnings: Vec<String> = smoothed
+            .chain(regularized)
+            .map(|w| format!("{}: {w}", csv_path.display()))
             .collect();
         if let Some((id, iq, fea, computed)) = map.torque_mismatch(params.drive.poles) {
             warnings.push(format!(

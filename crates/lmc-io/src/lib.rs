@@ -13,6 +13,7 @@
 //! | [`atomic`] | [`atomic::write_atomic`]: temporary file + rename |
 //! | [`fluxmap_file`] | flux-map CSV files: grid, mirroring, validation |
 //! | [`map_findings`] | what a user's flux map looks like: noise, regularisation, torque column, halves |
+//! | [`smooth`] | measurement noise in a flux map: the Whittaker smoother, λ by cross-validation, and what it changed |
 //! | [`monotone`] | measurement noise in a flux map: the least-squares monotone fit and what it changed |
 //! | [`fluxmap_motor_file`] | flux-map motor TOML files; either kind's file read into an [`AnyMotor`] |
 //! | [`temperature_maps`] | flux maps at several magnet temperatures |
@@ -29,6 +30,7 @@ pub mod map_findings;
 pub mod monotone;
 pub mod motor_file;
 pub mod owned;
+pub mod smooth;
 pub mod temperature_maps;
 pub mod thermal_file;
 

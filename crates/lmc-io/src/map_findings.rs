@@ -7,6 +7,9 @@
 //!   4), robustly — `σ ≈ 1.4826·MAD(Δᵏψ)/√C(2k, k)`, since white noise of σ gives k-th
 //!   differences of variance `C(2k, k)·σ²` (uniform steps) — the least of the three. Smooth
 //!   curvature adds to each, so on a coarse, curved map it is an upper bound.
+//! - **Smoothing**: where [`crate::smooth`] found measurement noise and smoothed it, the
+//!   noise it found and the largest change (the noise estimate above is then the smoothed
+//!   map's).
 //! - **Torque column**: `100·(T_ψ − T)/T` with `T_ψ = 3/2·(poles/2)·(ψd·iq − ψq·id)`, over
 //!   the nodes where `|T|` is at least 5 % of its largest value (positive: the fluxes give
 //!   more torque than the column).
@@ -75,6 +78,15 @@ fn noise(m: &OwnedFluxMap, psi: &[f64]) -> f64 {
         .min(f64::MAX)
 }
 
+/// The noise `flux` (`"psi_d"`, `"psi_q"`, values `psi`) was read with: the smoothing's
+/// where it was smoothed, else [`noise`].
+fn read_noise(m: &OwnedFluxMap, psi: &[f64], flux: &str) -> f64 {
+    m.smoothed
+        .iter()
+        .find(|s| s.flux == flux)
+        .map_or_else(|| noise(m, psi), |s| s.noise_wb)
+}
+
 /// The torque column against the fluxes' torque: `(median, p95 of |·|, max |·|, nodes)` (%).
 fn torque_agreement(m: &OwnedFluxMap, poles: u32) -> Option<(f64, f64, f64, usize)> {
     let t = m.torque_nm.as_ref()?;
@@ -128,8 +140,12 @@ fn half_asymmetry(m: &OwnedFluxMap) -> Option<(f64, f64)> {
 pub struct MapFindings {
     /// Grid nodes `(id, iq)`.
     pub nodes: (usize, usize),
-    /// Noise estimate of ψd and ψq (Wb), an upper bound on a coarse curved map.
+    /// Noise estimate of ψd and ψq (Wb) of the map as read: the cross-validation's where the
+    /// flux was smoothed, else the robust one from the grid differences (an upper bound on a
+    /// coarse curved map).
     pub noise_wb: (f64, f64),
+    /// What smoothing the measurement noise changed ([`crate::smooth`]).
+    pub smoothed: Vec<crate::smooth::Smoothing>,
     /// What making the map monotone changed.
     pub regularized: Vec<Regularization>,
     /// Torque column against the fluxes: `(median, p95, max, nodes)` (%).
@@ -143,7 +159,11 @@ impl MapFindings {
     pub fn of(m: &OwnedFluxMap, poles: u32) -> Self {
         MapFindings {
             nodes: (m.id_a.len(), m.iq_a.len()),
-            noise_wb: (noise(m, &m.psi_d_wb), noise(m, &m.psi_q_wb)),
+            noise_wb: (
+                read_noise(m, &m.psi_d_wb, "psi_d"),
+                read_noise(m, &m.psi_q_wb, "psi_q"),
+            ),
+            smoothed: m.smoothed.clone(),
             regularized: m.regularized.clone(),
             torque_pct: torque_agreement(m, poles),
             halves_wb: half_asymmetry(m),
@@ -155,12 +175,15 @@ impl fmt::Display for MapFindings {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "flux map {} x {} nodes; noise at most psi_d {:.3} mWb, psi_q {:.3} mWb (robust, from the grid differences); ",
+            "flux map {} x {} nodes; noise at most psi_d {:.3} mWb, psi_q {:.3} mWb (robust, from the grid differences; by cross-validation where smoothed); ",
             self.nodes.0,
             self.nodes.1,
             1e3 * self.noise_wb.0,
             1e3 * self.noise_wb.1
         )?;
+        for s in &self.smoothed {
+            write!(f, "{s}; ")?;
+        }
         match self.regularized.len() {
             0 => write!(f, "monotone as read")?,
             _ => {
@@ -215,6 +238,7 @@ mod tests {
             losses_w: Default::default(),
             mirrored: false,
             regularized: Vec::new(),
+            smoothed: Vec::new(),
         };
         let f = MapFindings::of(&m, 8);
         assert!((f.noise_wb.0 / sigma - 1.0).abs() < 0.1, "{:?}", f.noise_wb);

@@ -138,38 +138,77 @@ fn a_flux_image_with_the_short_header_reads_as_the_default_factors() {
     ));
 }
 
-/// A flux-map image of before `tbind_nm` (seven arrays; its data bytes say so) reads: the
-/// borrowed table has no `tbind_nm`, a copy has it [`TBIND_ABSENT`], and both look up alike
-/// (the voltage checked at the interior point) and close to today's table, within the
-/// motor's limits. A data-bytes field of neither size is refused.
+/// Flux-map images of before `flux_margin_eq` (eight arrays) and of before `tbind_nm` (seven;
+/// their data bytes say so) read: the borrowed table lacks those arrays, a copy has
+/// `tbind_nm` [`TBIND_ABSENT`] and `flux_margin_eq` the header's margin at every node, and
+/// both look up alike (the header's margin kept everywhere; the voltage checked at the
+/// interior point without `tbind_nm`), within the motor's limits and but for one request in
+/// 20 as today's table does.
+/// A data-bytes field of none of the sizes is refused.
 #[test]
-fn a_flux_image_without_the_bind_torques_reads_and_looks_up() {
-    use lmc_core::MachineModel;
-    use lmc_core::table::fluxmap::{N_ARRAYS_WITHOUT_TBIND, TBIND_ABSENT};
+fn flux_images_written_before_the_last_arrays_read_and_look_up() {
+    use lmc_core::table::fluxmap::{N_ARRAYS, N_ARRAYS_WITHOUT_TBIND, TBIND_ABSENT};
     let m = pm270l8();
     let layout = FluxTableLayout::DEFAULT;
     let table = OwnedFluxTable::generate(m.motor(), layout).unwrap();
     let image = table.image();
-    let (header_bytes, n_eq) = (72, layout.n_eq);
-    let mut old = image[..image.len() - 4 - 4 * n_eq].to_vec();
-    let without = layout.data_bytes_without_tbind();
-    assert_eq!(old.len(), header_bytes + without);
-    old[56..60].copy_from_slice(&(without as u32).to_le_bytes());
-    let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&old);
-    old.extend_from_slice(&crc.to_le_bytes());
-    // 4-byte aligned for the borrow in place.
-    let words: Vec<u32> = old
-        .chunks(4)
-        .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
-        .collect();
-    let aligned: &[u8] = bytemuck::cast_slice(&words);
-    let img = FluxImage::parse(aligned).unwrap();
-    assert!(!img.has_tbind() && FluxImage::parse(&image).unwrap().has_tbind());
-    let borrowed = img.table().unwrap();
-    let copied = OwnedFluxTable::from_image(&img).unwrap();
-    let tbind = copied.table().arrays()[N_ARRAYS_WITHOUT_TBIND];
-    assert!(borrowed.arrays()[N_ARRAYS_WITHOUT_TBIND].is_empty());
-    assert!(tbind.len() == n_eq && tbind.iter().all(|&t| t == TBIND_ABSENT));
+    assert!(FluxImage::parse(&image).unwrap().has_margins());
+    for arrays in [N_ARRAYS - 1, N_ARRAYS_WITHOUT_TBIND] {
+        let data = layout.data_bytes_of(arrays);
+        let mut old = image[..72 + data].to_vec();
+        old[56..60].copy_from_slice(&(data as u32).to_le_bytes());
+        let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&old);
+        old.extend_from_slice(&crc.to_le_bytes());
+        // 4-byte aligned for the borrow in place.
+        let words: Vec<u32> = old
+            .chunks(4)
+            .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
+            .collect();
+        let aligned: &[u8] = bytemuck::cast_slice(&words);
+        let img = FluxImage::parse(aligned).unwrap();
+        assert!(!img.has_margins());
+        assert_eq!(img.has_tbind(), arrays > N_ARRAYS_WITHOUT_TBIND);
+        let borrowed = img.table().unwrap();
+        let copied = OwnedFluxTable::from_image(&img).unwrap();
+        let [.., tbind, margins] = copied.table().arrays();
+        assert!(borrowed.arrays()[arrays..].iter().all(|a| a.is_empty()));
+        let margin = img.header.flux_margin;
+        assert!(margins.len() == layout.n_eq && margins.iter().all(|&v| v == margin));
+        if arrays == N_ARRAYS_WITHOUT_TBIND {
+            assert!(tbind.iter().all(|&t| t == TBIND_ABSENT));
+        }
+        let (worst_i, worst_v, differ) = compare_lookups(&m, &borrowed, &copied, &table);
+        assert!(
+            worst_i <= 0.0 && worst_v <= 1e-3,
+            "{arrays} arrays: current {worst_i:e}, voltage {worst_v:e}"
+        );
+        // The truncated data were made for today's margins per equivalent speed, the old
+        // lookup keeps to the largest: some flux-limited requests move (as the C library's
+        // host test allows, one in 20).
+        println!("{arrays} arrays: {differ} of 600 lookups differ from today's table");
+        assert!(
+            differ <= 30,
+            "{arrays} arrays: {differ} of 600 lookups differ from today's table"
+        );
+        let mut bad = old.clone();
+        bad[56..60].copy_from_slice(&((data + 4) as u32).to_le_bytes());
+        assert!(matches!(
+            FluxImage::parse(&bad),
+            Err(FluxImageError::BadSize { .. })
+        ));
+    }
+}
+
+/// 600 lookups over speed, DC link and torque: the borrowed and the copied old table alike
+/// bit for bit; their worst current and voltage beyond the motor's limits (relative) and how
+/// many differ from today's table (flags, or currents by more than 1 % of Imax).
+fn compare_lookups(
+    m: &lmc_io::NamedFluxMapMotor,
+    borrowed: &lmc_core::table::fluxmap::FluxTable<'_>,
+    copied: &OwnedFluxTable,
+    today: &OwnedFluxTable,
+) -> (f64, f64, usize) {
+    use lmc_core::MachineModel;
     let model = m.motor();
     let d = *model.drive();
     let (mut worst_i, mut worst_v, mut differ) = (0.0f64, f64::NEG_INFINITY, 0);
@@ -181,7 +220,7 @@ fn a_flux_image_without_the_bind_torques_reads_and_looks_up() {
         let (a, b, new) = (
             borrowed.lookup(t, s, v),
             copied.table().lookup(t, s, v),
-            table.table().lookup(t, s, v),
+            today.table().lookup(t, s, v),
         );
         assert_eq!(
             (a.id_a.to_bits(), a.iq_a.to_bits(), a.flags),
@@ -194,20 +233,7 @@ fn a_flux_image_without_the_bind_torques_reads_and_looks_up() {
         let gap = f64::from(a.id_a - new.id_a).hypot(f64::from(a.iq_a - new.iq_a));
         differ += usize::from(a.flags != new.flags || gap > 0.01 * d.i_max);
     }
-    assert!(
-        worst_i <= 0.0 && worst_v <= 1e-3,
-        "current {worst_i:e}, voltage {worst_v:e}"
-    );
-    assert!(
-        differ <= 6,
-        "{differ} of 600 lookups differ from today's table"
-    );
-    let mut bad = old.clone();
-    bad[56..60].copy_from_slice(&((without + 4) as u32).to_le_bytes());
-    assert!(matches!(
-        FluxImage::parse(&bad),
-        Err(FluxImageError::BadSize { .. })
-    ));
+    (worst_i, worst_v, differ)
 }
 
 /// Defect (a new user's first hour): the missing-key message ran unit and meaning together

@@ -284,3 +284,102 @@ fn a_ridge_of_measurement_noise_is_regularised_and_reported() {
     );
     assert!(motor.optimal_current(20.0, 3000.0, 400.0).is_ok());
 }
+
+/// The reproduction of one local feature shrinking the voltage limit everywhere: a
+/// 5 A grid of ±150 A, `ψd = 0.04 + 2.5e-4·d` plus a ridge `0.003·exp(−(q/5)² − (d/30)²)`,
+/// `ψq = 6e-4·q`, 10 poles, 145 A, a 400 V table looked up at 250 V. With one margin over
+/// the whole disc `lookup(1.0, 9500, 250)` sat 0.57 % inside the voltage limit and cost 2.7 %
+/// more loss than the exact optimum; with the margin per equivalent speed the ridge costs
+/// only the speeds whose flux limit passes it: within 0.1 % of the limit, 0.5 % of the loss.
+#[test]
+fn a_ridge_near_the_origin_costs_no_voltage_at_speeds_whose_flux_limit_is_elsewhere() {
+    use lmc_core::drive::Objective;
+    use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
+    use lmc_core::fluxmap::solver::optimal_current;
+    use lmc_testkit::saturated::{Grid, axis, sample};
+    let flux = |d: f64, q: f64| {
+        let ridge = 0.003 * (-(q / 5.0).powi(2) - (d / 30.0).powi(2)).exp();
+        (0.04 + 2.5e-4 * d + ridge, 6e-4 * q)
+    };
+    let grid = Grid {
+        id_a: axis(-150.0, 150.0, 61),
+        iq_a: axis(-150.0, 150.0, 61),
+    };
+    let kit = lmc_testkit::saturated::params(145.0);
+    let params = FluxMapParams {
+        iron: IronLoss::Steinmetz {
+            c_fe: 0.0,
+            gamma: 1.5,
+        },
+        drive: lmc_core::DriveParams {
+            poles: 10,
+            rs: 0.02,
+            c_str: 0.0,
+            i_max: 145.0,
+            vdc: 400.0,
+            rpm_max: 9500.0,
+            objective: Objective::Motor,
+            ..kit.drive
+        },
+    };
+    let m = lmc_io::NamedFluxMapMotor::new(
+        "ridge".into(),
+        "ridge.csv".into(),
+        sample(flux, &grid),
+        params,
+    )
+    .unwrap();
+    let motor = m.motor();
+    let table = lmc_io::owned::OwnedFluxTable::generate(
+        motor,
+        lmc_core::table::fluxmap::FluxTableLayout::DEFAULT,
+    )
+    .unwrap();
+    let (t, speed, vdc) = (1.0, 9500.0, 250.0);
+    let c = table.table().lookup(t as f32, speed as f32, vdc as f32);
+    let (id, iq) = (f64::from(c.id_a), f64::from(c.iq_a));
+    let omega = motor.omega(speed);
+    let headroom = 1.0 - motor.voltage_sq(id, iq, omega).sqrt() / motor.vmax(vdc);
+    let exact = optimal_current(motor, t, speed, vdc).unwrap();
+    let loss = |id: f64, iq: f64| motor.loss(id, iq, omega).total_w;
+    let excess = loss(id, iq) / loss(exact.id_a, exact.iq_a) - 1.0;
+    println!(
+        "lookup(1, 9500, 250) on the ridged map: {:.3} % inside the voltage limit, {:.3} % more loss than the exact optimum (header margin {:.3} %)",
+        100.0 * headroom,
+        100.0 * excess,
+        100.0 * table.table().header().flux_margin
+    );
+    assert!(c.flags.contains(lmc_core::Flags::VOLTAGE_LIMITED), "{c:?}");
+    assert!((-1e-4..=1e-3).contains(&headroom), "headroom {headroom:e}");
+    assert!(excess <= 5e-3, "excess {excess:e}");
+}
+
+/// A noisy half map (iq ≥ 0, as FEA and many benches give it) is mirrored, then smoothed:
+/// the smoothing is reported and the map stays exactly mirrored (ψd even, ψq odd, ψq = 0 on
+/// iq = 0).
+#[test]
+fn a_noisy_half_map_is_smoothed_and_stays_mirrored() {
+    let mut g = lmc_testkit::noise::gauss(17);
+    let mut csv = String::from("id_a,iq_a,psi_d_wb,psi_q_wb\n");
+    for q in (0..=20).map(|k| 10.0 * f64::from(k)) {
+        for d in (-20..=0).map(|k| 10.0 * f64::from(k)) {
+            let (pd, pq) = (0.06 + 2e-4 * d - 2e-7 * q * q, 5e-4 * q - 2e-7 * d * q);
+            let noise = if q == 0.0 { 0.0 } else { 2e-4 };
+            csv += &format!("{d},{q},{:?},{:?}\n", pd + noise * g(), pq + noise * g());
+        }
+    }
+    let m = OwnedFluxMap::parse(&csv, Path::new("half.csv")).unwrap();
+    assert!(m.mirrored);
+    let fluxes: Vec<&str> = m.smoothed.iter().map(|s| s.flux).collect();
+    assert_eq!(fluxes, ["psi_d", "psi_q"], "{:?}", m.smoothed);
+    let (n_id, n_iq) = (m.id_a.len(), m.iq_a.len());
+    for j in 0..n_iq {
+        let jm = n_iq - 1 - j;
+        assert_eq!(m.iq_a[j], -m.iq_a[jm]);
+        for i in 0..n_id {
+            let (k, km) = (j * n_id + i, jm * n_id + i);
+            assert_eq!(m.psi_d_wb[k], m.psi_d_wb[km], "psi_d even at ({i}, {j})");
+            assert_eq!(m.psi_q_wb[k], -m.psi_q_wb[km], "psi_q odd at ({i}, {j})");
+        }
+    }
+}

@@ -928,8 +928,9 @@ fn copied_loss_coefficients_are_warned_about_with_the_split() {
 }
 
 /// A measured map with white noise on ψd (σ = 0.2 mWb) and both halves measured: before the
-/// table, tablegen prints what it found — the noise level (estimated within 25 %), that the
-/// map is monotone as read, and how much the halves differ — and still makes the table.
+/// table, tablegen prints what it found — the noise level (estimated within 25 %), that ψd
+/// was smoothed and ψq not, that the map is monotone as read, and how much the halves differ
+/// — and still makes the table.
 #[test]
 fn a_measured_map_gets_its_findings_printed_before_the_table() {
     let dir = tempfile::tempdir().unwrap();
@@ -967,6 +968,10 @@ fn a_measured_map_gets_its_findings_printed_before_the_table() {
     assert!((noise / 0.2 - 1.0).abs() < 0.25, "{first}");
     assert!(
         first.contains("monotone as read") && first.contains("measured halves differ"),
+        "{first}"
+    );
+    assert!(
+        first.contains("psi_d has measurement noise") && !first.contains("psi_q has"),
         "{first}"
     );
     assert!(out.join("table.bin").exists());

@@ -32,6 +32,7 @@ fn map(psi_m: f64, n: usize, i_max: f64) -> OwnedFluxMap {
         losses_w: Default::default(),
         mirrored: false,
         regularized: Vec::new(),
+        smoothed: Vec::new(),
     }
 }
 

@@ -172,5 +172,6 @@ pub fn sample(flux: impl Fn(f64, f64) -> (f64, f64), grid: &Grid) -> OwnedFluxMa
         losses_w: Default::default(),
         mirrored: false,
         regularized: Vec::new(),
+        smoothed: Vec::new(),
     }
 }

@@ -263,7 +263,7 @@ static void flux_arrays(const lmc_table *from_img) {
     size_t na = 0;
     EXPECT(make_flux_from_arrays(storage[2], LMC_TABLE_STORAGE_BYTES, &t, &a, &n, &na, &h),
            LMC_OK);
-    CHECK(na == 8, "table.h has %zu flux arrays", na);
+    CHECK(na == 9, "table.h has %zu flux arrays", na);
     size_t m = sizeof FLUX_VECTORS / sizeof FLUX_VECTORS[0], bad = 0;
     for (size_t k = 0; k < m; k++) {
         float x = from_bits(FLUX_VECTORS[k].torque_nm), y = from_bits(FLUX_VECTORS[k].speed_rpm),
@@ -277,25 +277,28 @@ static void flux_arrays(const lmc_table *from_img) {
     EXPECT(lmc_table_from_flux_arrays(S, L, &h, NULL, n, na, &t), LMC_ERR_NULL_POINTER);
     EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, NULL, na, &t), LMC_ERR_NULL_POINTER);
     EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 6, &t), LMC_ERR_LENGTH_MISMATCH);
-    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 9, &t), LMC_ERR_LENGTH_MISMATCH);
-    /* The seven arrays of a table.h written before tbind_nm: taken, the voltage then checked
-     * at the interior point; the same flags and currents within 1 % of Imax but for a few
-     * requests at the onset of the flux limit. */
-    const lmc_table *seven = NULL;
-    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 7, &seven), LMC_OK);
-    size_t differ = 0;
-    for (size_t k = 0; k < m; k++) {
-        float x = from_bits(FLUX_VECTORS[k].torque_nm), y = from_bits(FLUX_VECTORS[k].speed_rpm),
-              v = from_bits(FLUX_VECTORS[k].vdc_v);
-        lmc_command p = lmc_lookup(seven, x, y, v), q = lmc_lookup(from_img, x, y, v);
-        float gap = fabsf(p.id_a - q.id_a) + fabsf(p.iq_a - q.iq_a);
-        CHECK(isfinite(p.id_a) && isfinite(p.iq_a), "seven arrays: NaN at vector %zu", k);
-        differ += p.flags != q.flags || !(gap <= 0.01f * h.i_max_a);
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 10, &t), LMC_ERR_LENGTH_MISMATCH);
+    /* The eight arrays of a table.h written before flux_margin_eq (the header's margin then
+     * kept everywhere) and the seven of one written before tbind_nm (the voltage then checked
+     * at the interior point): taken; the same flags and currents within 1 % of Imax but for
+     * a few requests at the onset of the flux limit. */
+    for (size_t older = 8; older >= 7; older--) {
+        const lmc_table *old = NULL;
+        EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, older, &old), LMC_OK);
+        size_t differ = 0;
+        for (size_t k = 0; k < m; k++) {
+            float x = from_bits(FLUX_VECTORS[k].torque_nm),
+                  y = from_bits(FLUX_VECTORS[k].speed_rpm), v = from_bits(FLUX_VECTORS[k].vdc_v);
+            lmc_command p = lmc_lookup(old, x, y, v), q = lmc_lookup(from_img, x, y, v);
+            float gap = fabsf(p.id_a - q.id_a) + fabsf(p.iq_a - q.iq_a);
+            CHECK(isfinite(p.id_a) && isfinite(p.iq_a), "%zu arrays: NaN at vector %zu", older, k);
+            differ += p.flags != q.flags || !(gap <= 0.01f * h.i_max_a);
+        }
+        CHECK(differ <= m / 20, "%zu arrays vs nine: %zu of %zu differ", older, differ, m);
     }
-    CHECK(differ <= m / 20, "seven arrays vs eight: %zu of %zu differ", differ, m);
     EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 0, &t), LMC_ERR_LENGTH_MISMATCH);
-    const float *holes[8];
-    size_t lens[8];
+    const float *holes[9];
+    size_t lens[9];
     memcpy(holes, a, sizeof holes);
     memcpy(lens, n, sizeof lens);
     holes[4] = NULL;

@@ -21,9 +21,9 @@ pub fn fill(
 ) -> Result<FluxTableHeader, crate::SolveError> {
     use crate::fluxmap::solver::{interior_optimum, max_torque, max_torque_at, optimal_current};
     let p = *motor.params();
-    let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi, tbind] = out;
-    // The flux grid first: its margin against the motor's map sets the voltage the rest of
-    // the table is made for, `(1 − flux_margin)` of the motor's.
+    let [tmax, ids, iqs, tenv, id_fw, iq_fw, psi, tbind, margins] = out;
+    // The flux grid first: its margins against the motor's map, per equivalent speed, set the
+    // voltage the rest of the table is made for, `(1 − margin)` of the motor's there.
     fill_flux_grid(motor, layout, psi);
     let mut header = FluxTableHeader {
         limits: TickLimits::for_drive(&p.drive, motor.torque_const()),
@@ -31,18 +31,31 @@ pub fn fill(
         flux_margin: 0.0,
         layout,
     };
-    let grid_only = [&*tmax, &*ids, &*iqs, &*tenv, &*id_fw, &*iq_fw, &*psi, &[]];
+    let grid_only = [
+        &*tmax,
+        &*ids,
+        &*iqs,
+        &*tenv,
+        &*id_fw,
+        &*iq_fw,
+        &*psi,
+        &[],
+        &[],
+    ];
     header.flux_margin = match FluxTable::new(header, grid_only) {
-        Ok(table) => flux_grid_margin(motor, &table),
-        Err(_) => 0.0,
+        Ok(table) => fill_margins(motor, &table, margins),
+        Err(_) => {
+            margins.fill(0.0);
+            0.0
+        }
     };
-    let shrink = 1.0 - f64::from(header.flux_margin);
-    let vdc = p.drive.vdc * shrink;
+    // The DC link the motor is solved at for equivalent speed `eq` (rpm).
+    let vdc_at = |eq: f64| p.drive.vdc * (1.0 - margin_at(margins, eq / eq_speed_max));
     let n_t = layout.n_torque;
     let tau = |j: usize| j as f64 / (n_t - 1) as f64;
     for i in 0..layout.n_speed {
         let speed = (p.drive.rpm_max * i as f64 / (layout.n_speed - 1) as f64).min(p.drive.rpm_max);
-        let env = max_torque(motor, speed, vdc)?;
+        let env = max_torque(motor, speed, vdc_at(speed))?;
         tmax[i] = env.torque_nm as f32;
         for j in 0..n_t {
             // The optimum with the current limit only, the inverter's switching loss at the
@@ -61,7 +74,7 @@ pub fn fill(
     }
     for k in 0..layout.n_eq {
         let speed = eq_speed_max * k as f64 / (layout.n_eq - 1) as f64;
-        let vmax = motor.vmax(vdc);
+        let vmax = motor.vmax(p.drive.vdc * (1.0 - f64::from(margins[k])));
         let env = max_torque_at(motor, motor.omega(speed), vmax);
         let t_env = env.map_or(0.0, |e| e.torque_nm);
         tenv[k] = t_env as f32;
@@ -77,7 +90,17 @@ pub fn fill(
             iq_fw[k * n_t + j] = iq as f32;
         }
     }
-    let filled = [&*tmax, &*ids, &*iqs, &*tenv, &*id_fw, &*iq_fw, &*psi, &[]];
+    let filled = [
+        &*tmax,
+        &*ids,
+        &*iqs,
+        &*tenv,
+        &*id_fw,
+        &*iq_fw,
+        &*psi,
+        &[],
+        &*margins,
+    ];
     if let Ok(table) = FluxTable::new(header, filled) {
         table.fill_bind_torques(tbind);
     }
@@ -103,18 +126,25 @@ fn fill_flux_grid(
     }
 }
 
-/// `max(|ψ_motor|/|ψ_table| − 1, 0)` over the current disc (`iq ≥ 0`) on a grid four times
-/// finer than the table's flux grid, where the flux can be on the limit (at least the flux
-/// limit at the table's top equivalent speed), with a tenth added for the points between
-/// samples: [`FluxTableHeader::flux_margin`].
-fn flux_grid_margin(motor: &crate::fluxmap::motor::FluxMapMotor<'_>, table: &FluxTable<'_>) -> f32 {
+/// `margins[k]` at the fraction `u ∈ [0, 1]` of the equivalent-speed axis, linearly.
+fn margin_at(margins: &[f32], u: f64) -> f64 {
+    let pos = u.clamp(0.0, 1.0) * (margins.len() - 1) as f64;
+    let k = (pos as usize).min(margins.len().saturating_sub(2));
+    let f = pos - k as f64;
+    let m = |k: usize| f64::from(margins.get(k).copied().unwrap_or(0.0));
+    m(k) + (m(k + 1) - m(k)) * f
+}
+
+/// The points of the current disc (`iq ≥ 0`) on a grid four times finer than the table's
+/// flux grid, each as `(|ψ_table|, |ψ_motor|/|ψ_table| − 1)`.
+fn for_fine_points(
+    motor: &crate::fluxmap::motor::FluxMapMotor<'_>,
+    table: &FluxTable<'_>,
+    mut visit: impl FnMut(f64, f64),
+) {
     let l = table.header().layout;
     let i_max = f64::from(table.header().limits.i_max);
-    let omega_top =
-        f64::from(table.header().eq_speed_max) * f64::from(table.header().limits.rad_s_per_rpm);
-    let lambda_min = motor.vmax(f64::from(table.header().limits.vdc)) / omega_top.max(1e-9);
     let (nd, nq) = (4 * (l.n_fd - 1), 4 * (l.n_fq - 1));
-    let mut worst = 0.0f64;
     for j in 0..=nq {
         for i in 0..=nd {
             let (id, iq) = (
@@ -130,12 +160,71 @@ fn flux_grid_margin(motor: &crate::fluxmap::motor::FluxMapMotor<'_>, table: &Flu
                 num_traits::Float::hypot(md, mq),
                 num_traits::Float::hypot(f64::from(td), f64::from(tq)),
             );
-            if t >= lambda_min && t > 1e-9 {
-                worst = worst.max(m / t - 1.0);
+            if t > 1e-9 {
+                visit(t, m / t - 1.0);
             }
         }
     }
-    ((1.1 * worst) as f32).clamp(0.0, MAX_FLUX_MARGIN)
+}
+
+/// Fill `margins` (`n_eq` values, [`FluxTableHeader::flux_margin`] per equivalent speed) and
+/// return their largest. At node `k`, of flux limit `λ_k = Vmax/ω(eq_k)`, the margin is
+/// `1.1·max(|ψ_motor|/|ψ_table| − 1, 0)` (a tenth added for the points between samples) over
+/// the points of [`for_fine_points`] whose table flux can be on a flux limit the lookup
+/// interpolates from node `k`: `|ψ_table| ∈ [(1 − m)·λ_{k+1}, λ_{k−1}]`, `m` the disc's
+/// worst. A lookup between nodes `k` and `k + 1` keeps to the smaller of their margins or
+/// more, and both bands hold every point on its flux limit, so a point on the table's flux
+/// limit is within the motor's wherever the margin was measured; a feature of the map far
+/// from a speed's flux limit costs that speed nothing.
+fn fill_margins(
+    motor: &crate::fluxmap::motor::FluxMapMotor<'_>,
+    table: &FluxTable<'_>,
+    margins: &mut [f32],
+) -> f32 {
+    let h = table.header();
+    let vmax = motor.vmax(f64::from(h.limits.vdc));
+    let n = margins.len();
+    let lambda = |k: usize| {
+        let eq = f64::from(h.eq_speed_max) * k as f64 / (n - 1) as f64;
+        let omega = eq * f64::from(h.limits.rad_s_per_rpm);
+        if omega > 0.0 {
+            vmax / omega
+        } else {
+            f64::INFINITY
+        }
+    };
+    let lambda_min = lambda(n - 1);
+    let mut worst = 0.0f64;
+    for_fine_points(motor, table, |t, e| {
+        if t >= lambda_min {
+            worst = worst.max(e);
+        }
+    });
+    let shrink = 1.0 - (1.1 * worst).clamp(0.0, f64::from(MAX_FLUX_MARGIN));
+    let band = |k: usize| {
+        let lo = shrink * lambda((k + 1).min(n - 1)) * (1.0 - 1e-3);
+        let hi = if k == 0 {
+            f64::INFINITY
+        } else {
+            lambda(k - 1) * (1.0 + 1e-3)
+        };
+        (lo, hi)
+    };
+    margins.fill(0.0);
+    for_fine_points(motor, table, |t, e| {
+        for (k, m) in margins.iter_mut().enumerate() {
+            let (lo, hi) = band(k);
+            if (lo..=hi).contains(&t) {
+                *m = m.max((1.1 * e) as f32);
+            }
+        }
+    });
+    let mut most = 0.0f32;
+    for m in margins.iter_mut() {
+        *m = m.clamp(0.0, MAX_FLUX_MARGIN);
+        most = most.max(*m);
+    }
+    most
 }
 
 /// The largest `id ≤ 0` where the torque curve of `t` crosses the flux limit `|ψ| = λ`

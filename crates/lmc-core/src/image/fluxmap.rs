@@ -12,7 +12,7 @@
 //! | 60 | 4 | `f32` modulation limit m |
 //! | 64 | 4 | `f32` voltage reserve r |
 //! | 68 | 4 | `f32` flux margin ([`crate::table::fluxmap::FluxTableHeader::flux_margin`]; zero in images written before it) |
-//! | 72 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]; an image written before `tbind_nm` lacks that last array, its data bytes say so, and reads it as [`crate::table::fluxmap::TBIND_ABSENT`]) |
+//! | 72 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]; an image written before `flux_margin_eq` lacks that last array and reads it as the header's flux margin at every node; one written before `tbind_nm` lacks both, and reads that as [`crate::table::fluxmap::TBIND_ABSENT`]; the data bytes say which) |
 //! | end−4 | 4 | CRC-32 |
 use super::{
     ImageError, Kind, begin_frame, check_frame, end_frame, get_f32, get_u16, get_u32, put_u16,
@@ -21,7 +21,7 @@ use super::{
 use crate::table::TickLimits;
 use crate::table::fluxmap::{
     ARRAY_NAMES, FluxTable, FluxTableError, FluxTableHeader, FluxTableLayout, N_ARRAYS,
-    N_ARRAYS_WITHOUT_TBIND, TBIND_ABSENT,
+    N_ARRAYS_WITHOUT_MARGIN, N_ARRAYS_WITHOUT_TBIND, TBIND_ABSENT,
 };
 
 /// Offset of the data-bytes field (`u32`) of a flux-map image.
@@ -75,7 +75,8 @@ pub struct FluxImage<'a> {
     pub header: FluxTableHeader,
     /// Number of poles.
     pub poles: u32,
-    /// Arrays stored: [`N_ARRAYS`], or [`N_ARRAYS_WITHOUT_TBIND`] (written before it).
+    /// Arrays stored: [`N_ARRAYS`], [`N_ARRAYS_WITHOUT_MARGIN`] or [`N_ARRAYS_WITHOUT_TBIND`]
+    /// (written before the later ones).
     arrays: usize,
     data: &'a [u8],
 }
@@ -108,11 +109,10 @@ impl<'a> FluxImage<'a> {
             return Err(FluxTableError::BadLayout { layout }.into());
         }
         let stated = get_u32(bytes, DATA_BYTES_AT) as usize;
-        let arrays = if stated == layout.data_bytes() {
-            N_ARRAYS
-        } else if stated == layout.data_bytes_without_tbind() {
-            N_ARRAYS_WITHOUT_TBIND
-        } else {
+        let Some(arrays) = [N_ARRAYS, N_ARRAYS_WITHOUT_MARGIN, N_ARRAYS_WITHOUT_TBIND]
+            .into_iter()
+            .find(|&a| stated == layout.data_bytes_of(a))
+        else {
             return Err(ImageError::BadSize {
                 expected: layout.data_bytes(),
                 got: stated,
@@ -155,24 +155,35 @@ impl<'a> FluxImage<'a> {
     /// Whether the image holds `tbind_nm` (images written before it do not: the borrowed
     /// table has it empty, a copy [`TBIND_ABSENT`]).
     pub fn has_tbind(&self) -> bool {
+        self.arrays > N_ARRAYS_WITHOUT_TBIND
+    }
+
+    /// Whether the image holds `flux_margin_eq` (images written before it do not: the
+    /// borrowed table has it empty, a copy the header's flux margin at every node).
+    pub fn has_margins(&self) -> bool {
         self.arrays == N_ARRAYS
     }
 
-    /// Lengths of the stored arrays (`tbind_nm` 0 in an image without it).
+    /// Lengths of the stored arrays (0 for those an older image lacks).
     fn stored_lengths(&self) -> [usize; N_ARRAYS] {
         let mut n = self.header.layout.lengths();
         n[self.arrays..].fill(0);
         n
     }
 
-    /// The `k`-th value of the arrays in order: stored, [`TBIND_ABSENT`] for the `tbind_nm`
-    /// an image without it lacks, 0 beyond the end.
+    /// The `k`-th value of the arrays in order: stored; for an array an older image lacks,
+    /// what the lookup reads it as ([`TBIND_ABSENT`] for `tbind_nm`, the header's flux margin
+    /// for `flux_margin_eq`); 0 beyond the end.
     pub(crate) fn value(&self, k: usize) -> f32 {
-        let stored = self.data.len() / 4;
-        if k >= stored && k < self.header.layout.data_bytes() / 4 {
-            TBIND_ABSENT
-        } else {
+        let l = self.header.layout;
+        if k < self.data.len() / 4 {
             get_f32(self.data, 4 * k)
+        } else if k < l.data_bytes_of(N_ARRAYS_WITHOUT_MARGIN) / 4 {
+            TBIND_ABSENT
+        } else if k < l.data_bytes() / 4 {
+            self.header.flux_margin
+        } else {
+            0.0
         }
     }
 
@@ -214,7 +225,9 @@ impl<'a> FluxImage<'a> {
 
     /// Copy the arrays into caller buffers (lengths of [`FluxTableLayout::lengths`]); the
     /// `tbind_nm` of an image without it is filled with [`TBIND_ABSENT`] (the lookup then
-    /// tests the voltage at the interior point, as for the borrowed table).
+    /// tests the voltage at the interior point, as for the borrowed table), the
+    /// `flux_margin_eq` of one without it with the header's flux margin (the lookup keeps to
+    /// it everywhere, as for the borrowed table).
     pub fn copy_into(&self, out: [&mut [f32]; N_ARRAYS]) -> Result<(), ImageError> {
         let mut k = 0;
         for ((buf, n), array) in out

@@ -198,8 +198,9 @@ impl<'a> TableSet<'a> {
                         ..h
                     }
                 };
-                // Slices with and without `tbind_nm`: all or none.
-                if plain(a.header) == plain(b.header) && a.has_tbind() == b.has_tbind() {
+                // Slices with and without `tbind_nm` and `flux_margin_eq`: all or none.
+                let arrays = |i: &super::FluxImage<'_>| (i.has_tbind(), i.has_margins());
+                if plain(a.header) == plain(b.header) && arrays(&a) == arrays(&b) {
                     Ok(())
                 } else {
                     Err(mismatch)
@@ -302,8 +303,13 @@ impl<'a> TableSet<'a> {
                     *slot = head;
                     rest = tail;
                 }
+                // The blended margins are within the larger slice's.
+                let h = crate::table::fluxmap::FluxTableHeader {
+                    flux_margin: a.header.flux_margin.max(b.header.flux_margin),
+                    ..a.header
+                };
                 Ok(AnyTable::FluxMap(
-                    FluxTable::new(a.header, arrays)?.with_flags(extra),
+                    FluxTable::new(h, arrays)?.with_flags(extra),
                 ))
             }
             _ => Err(SetError::SliceMismatch { index: k }.into()),

@@ -34,6 +34,15 @@ pub enum FluxTableError {
         /// The value.
         value: f32,
     },
+    /// A value of `flux_margin_eq` outside `0 ..= ` the header's `flux_margin` (the largest).
+    BadMargin {
+        /// Its index (equivalent-speed node).
+        index: usize,
+        /// The value.
+        value: f32,
+        /// The header's `flux_margin`.
+        most: f32,
+    },
 }
 
 impl core::fmt::Display for FluxTableError {
@@ -63,6 +72,10 @@ impl core::fmt::Display for FluxTableError {
             FluxTableError::BadConstant { name, value } => write!(
                 f,
                 "flux-map table constant `{name}` is out of its range (got {value})"
+            ),
+            FluxTableError::BadMargin { index, value, most } => write!(
+                f,
+                "flux-map table array `flux_margin_eq` has {value} at index {index}, outside 0 ..= the header's flux_margin {most}"
             ),
         }
     }

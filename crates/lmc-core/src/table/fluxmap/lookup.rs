@@ -20,7 +20,7 @@ pub struct FluxTable<'a> {
     /// The current-limited maximum torque `T_max(0)`, less the limit margin (N·m): an
     /// envelope below it is on the flux limit.
     current_limited_nm: f32,
-    /// `(1 − r)·m·(1 − flux_margin)`: the share of `Vdc/√3` the lookup may use.
+    /// `(1 − r)·m`: the share of `Vdc/√3` the lookup may use before the flux margin.
     voltage_factor: f32,
     tmax_nm: &'a [f32],
     id_a: &'a [f32],
@@ -32,6 +32,9 @@ pub struct FluxTable<'a> {
     /// The torque above which the flux limit binds, per equivalent speed (empty for a table
     /// written before it).
     tbind_nm: &'a [f32],
+    /// The flux margin per equivalent speed (empty for a table written before it: the
+    /// header's everywhere).
+    flux_margin_eq: &'a [f32],
     /// Flags every lookup carries ([`FluxTable::with_flags`]).
     extra_flags: Flags,
 }
@@ -87,8 +90,8 @@ impl<'a> FluxTable<'a> {
             return Err(FluxTableError::BadLayout { layout: h.layout });
         }
         for ((a, n), array) in arrays.iter().zip(h.layout.lengths()).zip(ARRAY_NAMES) {
-            // `tbind_nm` may be absent (a table written before it).
-            let absent = array == ARRAY_NAMES[N_ARRAYS_WITHOUT_TBIND] && a.is_empty();
+            // `tbind_nm` and `flux_margin_eq` may be absent (a table written before them).
+            let absent = ARRAY_NAMES[N_ARRAYS_WITHOUT_TBIND..].contains(&array) && a.is_empty();
             if a.len() != n && !absent {
                 return Err(FluxTableError::LengthMismatch {
                     array,
@@ -117,6 +120,17 @@ impl<'a> FluxTable<'a> {
                 value: h.flux_margin,
             });
         }
+        let margins = arrays[N_ARRAYS - 1];
+        if let Some(index) = margins
+            .iter()
+            .position(|m| !(0.0..=h.flux_margin).contains(m))
+        {
+            return Err(FluxTableError::BadMargin {
+                index,
+                value: margins[index],
+                most: h.flux_margin,
+            });
+        }
         let l = h.layout;
         let [
             tmax_nm,
@@ -127,6 +141,7 @@ impl<'a> FluxTable<'a> {
             iq_fw_a,
             psi,
             tbind_nm,
+            flux_margin_eq,
         ] = arrays;
         Ok(FluxTable {
             h,
@@ -136,7 +151,7 @@ impl<'a> FluxTable<'a> {
             eq_scale: (l.n_eq - 1) as f32 / h.eq_speed_max,
             tau_scale: (l.n_torque - 1) as f32,
             current_limited_nm: (1.0 - MARGIN) * tmax_nm.first().copied().unwrap_or(0.0),
-            voltage_factor: h.voltage_factor() * (1.0 - h.flux_margin),
+            voltage_factor: h.voltage_factor(),
             tmax_nm,
             id_a,
             iq_a,
@@ -145,6 +160,7 @@ impl<'a> FluxTable<'a> {
             iq_fw_a,
             psi,
             tbind_nm,
+            flux_margin_eq,
             extra_flags: Flags::empty(),
         })
     }
@@ -189,6 +205,7 @@ impl<'a> FluxTable<'a> {
             self.iq_fw_a,
             self.psi,
             self.tbind_nm,
+            self.flux_margin_eq,
         ]
     }
 
@@ -257,18 +274,13 @@ impl<'a> FluxTable<'a> {
         let sign = if torque < 0.0 { -1.0 } else { 1.0 };
         let t = torque.abs();
         let omega = speed * h.limits.rad_s_per_rpm;
-        let vmax = self.vmax_v(vdc);
         let eq = if vdc > 0.0 {
             speed * h.limits.vdc / vdc
         } else {
             f32::INFINITY
         };
-        let eq_pos = (if eq < h.eq_speed_max {
-            eq
-        } else {
-            h.eq_speed_max
-        }) * self.eq_scale;
-        let eq_cell = cell(eq_pos, h.layout.n_eq);
+        let eq_cell = self.eq_cell(eq);
+        let vmax = self.vmax_v(vdc, eq_cell);
         let [e0, e1] = pair(self.tenv_nm, eq_cell.0);
         let tenv = lerp(e0, e1, eq_cell.1);
         if t > tenv || eq > h.eq_speed_max {
@@ -286,17 +298,66 @@ impl<'a> FluxTable<'a> {
             Some(point) => point,
             None => {
                 flags |= Flags::VOLTAGE_LIMITED;
-                self.flux_limited(t, eq_cell, flux_limit_wb(vmax, omega))
+                let point = self.flux_limited(t, eq_cell, flux_limit_wb(vmax, omega));
+                if self.short_near_envelope(point, t, tenv) {
+                    flags |= Flags::DERATED;
+                    return self.derated(tenv, false, eq_cell, vmax, omega, sign, flags);
+                }
+                point
             }
         };
         self.finish(id, iq, Made::Flux(pd, pq), sign, flags)
     }
 
-    /// The voltage limit the lookup keeps to at DC link `vdc` (V): `Vdc/√3` times the
-    /// drive's factor and the flux margin, less [`MARGIN`].
+    /// Whether the flux-limited point `(id, iq, ψd, ψq)` for `t` falls short of it by more
+    /// than [`SHORT_OF_TORQUE`] with `t` within [`ENVELOPE_BAND`] of the interpolated envelope
+    /// `tenv`: between the table's equivalent speeds the interpolated envelope lies above the
+    /// envelope (it is convex in speed), and a request between the two is beyond the flux
+    /// limit's reach; it takes the envelope point instead (flagged derated).
     #[inline(always)]
-    fn vmax_v(&self, vdc: f32) -> f32 {
-        vdc * (1.0 - MARGIN) * INV_SQRT_3 as f32 * self.voltage_factor
+    fn short_near_envelope(
+        &self,
+        (id, iq, pd, pq): (f32, f32, f32, f32),
+        t: f32,
+        tenv: f32,
+    ) -> bool {
+        let made = self.h.limits.torque_const * (pd * iq - pq * id);
+        t > (1.0 - ENVELOPE_BAND) * tenv && made < (1.0 - SHORT_OF_TORQUE) * t
+    }
+
+    /// The voltage limit the lookup keeps to at DC link `vdc` (V) and equivalent-speed cell
+    /// `eq_cell`: `Vdc/√3` times the drive's factor and `1 − flux margin` there, less
+    /// [`MARGIN`].
+    #[inline(always)]
+    fn vmax_v(&self, vdc: f32, eq_cell: (usize, f32)) -> f32 {
+        vdc * (1.0 - MARGIN)
+            * INV_SQRT_3 as f32
+            * self.voltage_factor
+            * (1.0 - self.margin(eq_cell))
+    }
+
+    /// The cell of equivalent speed `eq` (rpm, ≥ 0 or +∞) on the flux-limit table's axis,
+    /// clamped to its top.
+    #[inline(always)]
+    fn eq_cell(&self, eq: f32) -> (usize, f32) {
+        let h = &self.h;
+        let eq_pos = (if eq < h.eq_speed_max {
+            eq
+        } else {
+            h.eq_speed_max
+        }) * self.eq_scale;
+        cell(eq_pos, h.layout.n_eq)
+    }
+
+    /// `flux_margin_eq` at equivalent-speed cell `(r, fr)`; the header's margin for a table
+    /// without it.
+    #[inline(always)]
+    pub(crate) fn margin(&self, (r, fr): (usize, f32)) -> f32 {
+        if self.flux_margin_eq.is_empty() {
+            return self.h.flux_margin;
+        }
+        let [m0, m1] = pair(self.flux_margin_eq, r);
+        lerp(m0, m1, fr)
     }
 
     /// `tbind_nm` at equivalent-speed cell `(r, fr)` ([`TBIND_ABSENT`] for a table without it).
@@ -627,7 +688,7 @@ impl FluxTable<'_> {
             h.limits.rpm_max
         };
         let omega = eq * h.limits.rad_s_per_rpm;
-        let vmax = self.vmax_v(h.limits.vdc);
+        let vmax = self.vmax_v(h.limits.vdc, self.eq_cell(eq));
         let beyond = |t: f32| {
             let (_, _, pd, pq) = self.interior_point(t, speed);
             omega * omega * (pd * pd + pq * pq) > vmax * vmax

@@ -18,7 +18,12 @@
 //! * `tbind_nm[n_eq]`: the torque above which the interior point (at the equivalent speed,
 //!   the table's Vdc) is beyond the flux limit: the flux-limit test without a grid
 //!   evaluation (absent in a table written before it, read as [`TBIND_ABSENT`]: the test
-//!   then never fires and the voltage is checked at the interior point).
+//!   then never fires and the voltage is checked at the interior point);
+//! * `flux_margin_eq[n_eq]`: the flux grid's margin against the map per equivalent speed,
+//!   measured where the flux can be on that speed's limit (`fill`): the voltage limit the
+//!   lookup keeps to is shrunk by it, so a local feature of a measured map (a ridge near the
+//!   origin) costs margin only at the speeds whose flux limit passes it (absent in a table
+//!   written before it: the header's one [`FluxTableHeader::flux_margin`] everywhere).
 //!
 //! Both tables store `iq` beside `id`. Per tick: first `T_env` at the equivalent speed — a
 //! request beyond it takes the envelope point of the second table (one column), moved onto
@@ -52,20 +57,37 @@ pub const MAX_STEP: f32 = 0.05;
 /// A last Newton step longer than this (fraction of `Imax`) leaves the point unsettled: its
 /// fluxes are evaluated again and it is moved onto the flux limit if beyond it.
 pub const SETTLED_STEP: f32 = 0.002;
+/// A flux-limited point this much short of its torque (relative) with the request within
+/// [`ENVELOPE_BAND`] of the interpolated envelope takes the envelope point instead.
+pub const SHORT_OF_TORQUE: f32 = 5e-3;
+/// How near the interpolated envelope (relative) a request must be for
+/// [`SHORT_OF_TORQUE`] to apply.
+pub const ENVELOPE_BAND: f32 = 0.03;
 /// Relative inward margin on both limits.
 pub const MARGIN: f32 = 1e-4;
 /// Largest [`FluxTableHeader::flux_margin`] a table may carry.
 pub const MAX_FLUX_MARGIN: f32 = 0.2;
 
 /// Arrays of a flux-map table.
-pub const N_ARRAYS: usize = 8;
+pub const N_ARRAYS: usize = 9;
 /// Their names (as in exports and images), in order.
 pub const ARRAY_NAMES: [&str; N_ARRAYS] = [
-    "tmax_nm", "id_a", "iq_a", "tenv_nm", "id_fw_a", "iq_fw_a", "psi", "tbind_nm",
+    "tmax_nm",
+    "id_a",
+    "iq_a",
+    "tenv_nm",
+    "id_fw_a",
+    "iq_fw_a",
+    "psi",
+    "tbind_nm",
+    "flux_margin_eq",
 ];
-/// Arrays of a table written before `tbind_nm` (it is last): read, the voltage then tested
-/// at the interior point.
+/// Arrays of a table written before `tbind_nm` (and `flux_margin_eq`, both last): read, the
+/// voltage then tested at the interior point.
 pub const N_ARRAYS_WITHOUT_TBIND: usize = 7;
+/// Arrays of a table written before `flux_margin_eq` (it is last): read, the header's
+/// [`FluxTableHeader::flux_margin`] then kept at every equivalent speed.
+pub const N_ARRAYS_WITHOUT_MARGIN: usize = 8;
 /// `tbind_nm` of a table written without it: above every torque, so the flux-limit test
 /// never fires.
 pub const TBIND_ABSENT: f32 = f32::MAX;
@@ -86,7 +108,7 @@ pub struct FluxTableLayout {
 }
 
 impl FluxTableLayout {
-    /// 48 speeds, 24 torques, 48 equivalent speeds, a 41 × 41 flux grid: 8.1 K values (32 KiB;
+    /// 48 speeds, 24 torques, 48 equivalent speeds, a 41 × 41 flux grid: 8.2 K values (32 KiB;
     /// the grid fine enough that a coarse FEA map costs little voltage margin, see `fill`).
     pub const DEFAULT: FluxTableLayout = FluxTableLayout {
         n_speed: 48,
@@ -108,6 +130,7 @@ impl FluxTableLayout {
             fw,
             2 * self.n_fd * self.n_fq,
             self.n_eq,
+            self.n_eq,
         ]
     }
 
@@ -118,9 +141,12 @@ impl FluxTableLayout {
 
     /// Bytes of f32 data of a table written before `tbind_nm` ([`N_ARRAYS_WITHOUT_TBIND`]).
     pub fn data_bytes_without_tbind(&self) -> usize {
-        4 * self.lengths()[..N_ARRAYS_WITHOUT_TBIND]
-            .iter()
-            .sum::<usize>()
+        self.data_bytes_of(N_ARRAYS_WITHOUT_TBIND)
+    }
+
+    /// Bytes of f32 data of the first `arrays` arrays (a table written before the later ones).
+    pub fn data_bytes_of(&self, arrays: usize) -> usize {
+        4 * self.lengths().iter().take(arrays).sum::<usize>()
     }
 
     /// Every axis 2 ..= 256 nodes.
@@ -141,8 +167,10 @@ pub struct FluxTableHeader {
     /// Top of the equivalent-speed axis (rpm).
     pub eq_speed_max: f32,
     /// How far (relative) the motor's flux may exceed the table's flux grid over the current
-    /// disc, measured by [`fill`] on a grid four times finer: the lookup shrinks the voltage
-    /// limit by it, so a point on the table's flux limit is within the motor's (0 ..= 0.2).
+    /// disc, measured by [`fill`] on a grid four times finer (0 ..= 0.2): the largest of
+    /// `flux_margin_eq`, which the lookup shrinks the voltage limit by, so that a point on
+    /// the table's flux limit is within the motor's; a table without that array keeps to this
+    /// one everywhere.
     pub flux_margin: f32,
     /// Grid sizes.
     pub layout: FluxTableLayout,
