@@ -413,7 +413,9 @@ lmc_status lmc_table_from_constant_arrays(void *storage,
  * `LMC_FLUX_HEADER_INIT`), `arrays` and `lengths`, `n_arrays` (= `LMC_FLUX_N_ARRAYS`, 9)
  * of each, in the order `tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi, tbind_nm,
  * flux_margin_eq` (`LMC_FLUX_ARRAYS_INIT`, `LMC_FLUX_LENGTHS_INIT`), borrowed as
- * [`lmc_table_from_image`] borrows its image. The 8 arrays of a `table.h` written before
+ * [`lmc_table_from_image`] borrows its image; 18 for a map whose halves differ (the
+ * `iq ≥ 0` half's, then the `iq < 0` half's; `LMC_FLUX_N_ARRAYS` says which). The 8 arrays
+ * of a `table.h` written before
  * `flux_margin_eq` are taken too (the header's `flux_margin` then kept everywhere), and the
  * 7 of one written before `tbind_nm` (the voltage then checked at the interior point).
  *

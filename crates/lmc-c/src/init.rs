@@ -235,7 +235,9 @@ fn constant_header(h: &lmc_constant_header) -> TableHeader {
 /// `LMC_FLUX_HEADER_INIT`), `arrays` and `lengths`, `n_arrays` (= `LMC_FLUX_N_ARRAYS`, 9)
 /// of each, in the order `tmax_nm, id_a, iq_a, tenv_nm, id_fw_a, iq_fw_a, psi, tbind_nm,
 /// flux_margin_eq` (`LMC_FLUX_ARRAYS_INIT`, `LMC_FLUX_LENGTHS_INIT`), borrowed as
-/// [`lmc_table_from_image`] borrows its image. The 8 arrays of a `table.h` written before
+/// [`lmc_table_from_image`] borrows its image; 18 for a map whose halves differ (the
+/// `iq ≥ 0` half's, then the `iq < 0` half's; `LMC_FLUX_N_ARRAYS` says which). The 8 arrays
+/// of a `table.h` written before
 /// `flux_margin_eq` are taken too (the header's `flux_margin` then kept everywhere), and the
 /// 7 of one written before `tbind_nm` (the voltage then checked at the interior point).
 ///
@@ -257,14 +259,32 @@ pub unsafe extern "C" fn lmc_table_from_flux_arrays(
         make(storage.cast(), storage_len, table_out, || {
             let h = read(header)?;
             let (ptrs, lens) = (slice(arrays, n_arrays)?, slice(lengths, n_arrays)?);
-            if ![N_ARRAYS, N_ARRAYS_WITHOUT_MARGIN, N_ARRAYS_WITHOUT_TBIND].contains(&n_arrays) {
+            let counts = [
+                2 * N_ARRAYS,
+                N_ARRAYS,
+                N_ARRAYS_WITHOUT_MARGIN,
+                N_ARRAYS_WITHOUT_TBIND,
+            ];
+            if !counts.contains(&n_arrays) {
                 return Err(lmc_status::LMC_ERR_LENGTH_MISMATCH);
             }
-            let mut data: [&'static [f32]; N_ARRAYS] = [&[]; N_ARRAYS];
-            for ((d, &p), &n) in data.iter_mut().zip(ptrs).zip(lens) {
+            let mut data: [[&'static [f32]; N_ARRAYS]; 2] = [[&[]; N_ARRAYS]; 2];
+            let slots = data.iter_mut().flat_map(|half| half.iter_mut());
+            for ((d, &p), &n) in slots.zip(ptrs).zip(lens) {
                 *d = slice(p, n)?;
             }
-            Ok(AnyTable::FluxMap(FluxTable::new(flux_header(&h), data)?))
+            let header = flux_header(&h);
+            let table = FluxTable::new(header, data[0])?;
+            if n_arrays < 2 * N_ARRAYS {
+                return Ok(AnyTable::FluxMap(table));
+            }
+            // The iq < 0 half's flux margin: the largest of its `flux_margin_eq`.
+            let most = data[1][N_ARRAYS - 1].iter().fold(0.0f32, |m, &v| m.max(v));
+            let lower = FluxTableHeader {
+                flux_margin: most,
+                ..header
+            };
+            Ok(AnyTable::FluxMap(table.with_lower_half(lower, data[1])?))
         })
     }
 }

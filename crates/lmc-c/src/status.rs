@@ -108,7 +108,8 @@ impl From<FluxTableError> for lmc_status {
             FluxTableError::LengthMismatch { .. } => lmc_status::LMC_ERR_LENGTH_MISMATCH,
             FluxTableError::NonFiniteValue { .. }
             | FluxTableError::BadConstant { .. }
-            | FluxTableError::BadMargin { .. } => lmc_status::LMC_ERR_BAD_VALUE,
+            | FluxTableError::BadMargin { .. }
+            | FluxTableError::HalvesDiffer => lmc_status::LMC_ERR_BAD_VALUE,
         }
     }
 }

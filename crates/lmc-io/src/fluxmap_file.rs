@@ -12,7 +12,7 @@ use lmc_core::fluxmap::map::FluxMap;
 use crate::Error;
 
 /// The columns of a flux-map CSV: (name, required).
-pub const COLUMNS: [(&str, bool); 8] = [
+pub const COLUMNS: [(&str, bool); 9] = [
     ("id_a", true),
     ("iq_a", true),
     ("psi_d_wb", true),
@@ -21,7 +21,38 @@ pub const COLUMNS: [(&str, bool); 8] = [
     ("p_hyst_w", false),
     ("p_eddy_w", false),
     ("p_magnet_w", false),
+    ("extrapolated", false),
 ];
+
+/// `map` reflected in iq (`iq → −iq`; ψd and the losses even, ψq odd): its `iq ≥ 0` half is
+/// `map`'s `iq ≤ 0` half, so a negative torque of `map` is a positive one of the reflection
+/// (the per-tick table's `iq < 0` half is the reflection's table).
+pub fn reflected(map: &lmc_core::fluxmap::map::FluxMap<'_>) -> OwnedFluxMap {
+    let (id, iq) = (map.id_axis(), map.iq_axis());
+    let n_id = id.len();
+    let flip = |v: &[f64], parity: f64| -> Vec<f64> {
+        if v.is_empty() {
+            return Vec::new();
+        }
+        v.chunks(n_id)
+            .rev()
+            .flat_map(|row| row.iter().map(move |x| parity * x))
+            .collect()
+    };
+    let [psi_d, psi_q, hyst, eddy, magnet] = map.columns();
+    OwnedFluxMap {
+        id_a: id.to_vec(),
+        iq_a: iq.iter().rev().map(|q| -q).collect(),
+        psi_d_wb: flip(psi_d, 1.0),
+        psi_q_wb: flip(psi_q, -1.0),
+        torque_nm: None,
+        losses_w: [flip(hyst, 1.0), flip(eddy, 1.0), flip(magnet, 1.0)],
+        mirrored: false,
+        regularized: Vec::new(),
+        smoothed: Vec::new(),
+        extrapolated: None,
+    }
+}
 
 /// `values` (iq-major, rows of `n_id`, on an iq axis symmetric about 0) made exactly even
 /// (`parity` 1) or odd (−1) in iq: each pair of mirror rows replaced by its mean.
@@ -68,6 +99,10 @@ pub struct OwnedFluxMap {
     /// What smoothing its measurement noise changed, per flux (empty: nothing;
     /// [`crate::smooth`]).
     pub smoothed: Vec<crate::smooth::Smoothing>,
+    /// Which nodes were not measured but extended from the measured points' hull (the
+    /// optional `extrapolated` column, 1 or 0, as `lmc.FluxMap.to_csv` writes it for a
+    /// resampled cloud); `None` without the column.
+    pub extrapolated: Option<Vec<bool>>,
 }
 
 struct Rows {
@@ -204,6 +239,8 @@ impl OwnedFluxMap {
         // Each loss column is optional; once one is there, a missing one is zero loss.
         let losses = LOSS_COLUMNS.map(grid_column);
         let any = losses.iter().any(Option::is_some);
+        let extrapolated =
+            grid_column("extrapolated").map(|v| v.iter().map(|&x| x != 0.0).collect());
         let mut map = OwnedFluxMap {
             psi_d_wb: grid_column("psi_d_wb").unwrap_or_default(),
             psi_q_wb: grid_column("psi_q_wb").unwrap_or_default(),
@@ -218,6 +255,7 @@ impl OwnedFluxMap {
             mirrored: false,
             regularized: Vec::new(),
             smoothed: Vec::new(),
+            extrapolated,
         };
         if map.iq_a[0] == 0.0 {
             map.mirror();
@@ -255,6 +293,10 @@ impl OwnedFluxMap {
         self.psi_d_wb = even(&self.psi_d_wb);
         self.psi_q_wb = odd(&self.psi_q_wb);
         self.torque_nm = self.torque_nm.as_deref().map(odd);
+        self.extrapolated = self.extrapolated.as_ref().map(|e| {
+            let as_f: Vec<f64> = e.iter().map(|&b| f64::from(u8::from(b))).collect();
+            even(&as_f).iter().map(|&x| x != 0.0).collect()
+        });
         if !self.losses_w[0].is_empty() {
             self.losses_w = [0, 1, 2].map(|k| even(&self.losses_w[k]));
         }
@@ -435,6 +477,10 @@ impl OwnedFluxMap {
             // A blend of two increasing maps increases: nothing more to regularise.
             regularized: Vec::new(),
             smoothed: Vec::new(),
+            extrapolated: match (&self.extrapolated, &other.extrapolated) {
+                (Some(a), Some(b)) => Some(a.iter().zip(b).map(|(x, y)| *x || *y).collect()),
+                (a, b) => a.clone().or_else(|| b.clone()),
+            },
         }
     }
 
@@ -452,6 +498,9 @@ impl OwnedFluxMap {
         if self.has_losses() {
             header.extend(LOSS_COLUMNS);
         }
+        if self.extrapolated.is_some() {
+            header.push("extrapolated");
+        }
         let mut s = header.join(",") + "\n";
         let n_id = self.id_a.len();
         for (j, iq) in self.iq_a.iter().enumerate() {
@@ -463,6 +512,9 @@ impl OwnedFluxMap {
                 }
                 if self.has_losses() {
                     v.extend(self.losses_w.iter().map(|l| l[k]));
+                }
+                if let Some(e) = &self.extrapolated {
+                    v.push(f64::from(u8::from(e[k])));
                 }
                 let row: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
                 s.push_str(&row.join(","));

@@ -98,6 +98,9 @@ impl NamedFluxMapMotor {
             .chain(regularized)
             .map(|w| format!("{}: {w}", csv_path.display()))
             .collect();
+        if let Some(r) = crate::map_findings::reciprocity(&map).filter(|r| r.beyond_noise) {
+            warnings.push(format!("{}: {r}", csv_path.display()));
+        }
         if let Some((id, iq, fea, computed)) = map.torque_mismatch(params.drive.poles) {
             warnings.push(format!(
                 "{}: at (id {id}, iq {iq}) the FEA torque {fea} N·m differs from 3/2·(poles/2)·(psi_d·iq − psi_q·id) = {computed:.4} N·m by more than 1 % of the map's largest torque",

@@ -13,10 +13,18 @@
 //! - **Torque column**: `100·(T_ψ − T)/T` with `T_ψ = 3/2·(poles/2)·(ψd·iq − ψq·id)`, over
 //!   the nodes where `|T|` is at least 5 % of its largest value (positive: the fluxes give
 //!   more torque than the column).
+//! - **Reciprocity**: a map from a co-energy is conservative, `∂ψd/∂iq = ∂ψq/∂id`. By
+//!   central differences at the inner nodes, the largest `|∂ψd/∂iq − ∂ψq/∂id|`, where, and
+//!   its share of the median `∂ψq/∂iq`; beyond noise ([`Reciprocity::beyond_noise`]) it is
+//!   a warning. Nothing in lmc needs the map conservative (the torque comes from the fluxes);
+//!   the simulator's energy balance is then off by what the map itself does not conserve.
+//! - **Hull coverage**: for a map with an `extrapolated` column (a resampled cloud of
+//!   measured points), the share of the nodes in the control's half disc that were extended
+//!   from the measured hull rather than measured.
 //! - **Halves**: where the map holds both `iq` and `−iq`, the largest `|ψd(id, iq) −
 //!   ψd(id, −iq)|` and `|ψq(id, iq) + ψq(id, −iq)|` — zero for a mirrored map. The exact
-//!   solver solves a negative torque on the measured `iq < 0` half; the per-tick table still
-//!   mirrors the `iq ≥ 0` half.
+//!   solver solves a negative torque on the measured `iq < 0` half, and the per-tick table of
+//!   such a map has that half too ([`lmc_core::table::fluxmap::FluxTable::with_lower_half`]).
 use std::fmt;
 
 use crate::fluxmap_file::OwnedFluxMap;
@@ -135,6 +143,114 @@ fn half_asymmetry(m: &OwnedFluxMap) -> Option<(f64, f64)> {
     worst
 }
 
+/// How far a map is from conservative (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reciprocity {
+    /// The largest `|∂ψd/∂iq − ∂ψq/∂id|` (H).
+    pub worst_h: f64,
+    /// Where: `(id_a, iq_a)`.
+    pub at: (f64, f64),
+    /// `worst_h` as a share of the median `|∂ψq/∂iq|`.
+    pub share: f64,
+    /// Whether it is beyond [`RECIPROCITY_NOISE_SIGMAS`] times what the map's noise gives there
+    /// and beyond [`RECIPROCITY_SHARE`] of the median `|∂ψq/∂iq|` (the central differences'
+    /// own error on a coarse curved map).
+    pub beyond_noise: bool,
+}
+
+/// Standard deviations of the noise a difference of cross-derivatives may reach.
+pub const RECIPROCITY_NOISE_SIGMAS: f64 = 5.0;
+/// The share of the median `|∂ψq/∂iq|` below which a difference counts as reciprocal.
+pub const RECIPROCITY_SHARE: f64 = 0.05;
+
+impl fmt::Display for Reciprocity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (what, tail) = if self.beyond_noise {
+            (
+                "not conservative beyond its noise",
+                ": read as it is (the torque comes from the fluxes), but a simulation's energy balance is off by what the map does not conserve",
+            )
+        } else {
+            ("conservative within its noise", "")
+        };
+        write!(
+            f,
+            "{what}: dpsi_d/diq - dpsi_q/did up to {:.4} mH at (id {}, iq {}), {:.1} % of the median dpsi_q/diq{tail}",
+            1e3 * self.worst_h,
+            self.at.0,
+            self.at.1,
+            100.0 * self.share
+        )
+    }
+}
+
+/// `|∂ψd/∂iq − ∂ψq/∂id|` at one inner node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodeGap {
+    /// Where: `(id_a, iq_a)`.
+    pub at: (f64, f64),
+    /// The difference (H).
+    pub gap_h: f64,
+    /// It in standard deviations of what the map's noise gives there.
+    pub sigmas: f64,
+}
+
+/// [`NodeGap`] at every inner node of `m` by central differences, and each node's
+/// `|∂ψq/∂iq|`.
+pub fn reciprocity_gaps(m: &OwnedFluxMap) -> (Vec<NodeGap>, Vec<f64>) {
+    let (ids, iqs) = (&m.id_a, &m.iq_a);
+    let (n_id, n_iq) = (ids.len(), iqs.len());
+    let (pd, pq) = (&m.psi_d_wb, &m.psi_q_wb);
+    let (sd, sq) = (noise(m, pd), noise(m, pq));
+    let at = |i: usize, j: usize| j * n_id + i;
+    let (mut gaps, mut lq) = (Vec::new(), Vec::new());
+    for j in 1..n_iq.saturating_sub(1) {
+        for i in 1..n_id.saturating_sub(1) {
+            let (hd, hq) = (ids[i + 1] - ids[i - 1], iqs[j + 1] - iqs[j - 1]);
+            let dpd_dq = (pd[at(i, j + 1)] - pd[at(i, j - 1)]) / hq;
+            let dpq_dd = (pq[at(i + 1, j)] - pq[at(i - 1, j)]) / hd;
+            lq.push(((pq[at(i, j + 1)] - pq[at(i, j - 1)]) / hq).abs());
+            let gap = (dpd_dq - dpq_dd).abs();
+            // Noise σ on every value: each central difference has σ·√2 / (its span).
+            let sigma = (2.0 * (sd / hq).powi(2) + 2.0 * (sq / hd).powi(2)).sqrt();
+            let sigmas = if sigma > 0.0 {
+                gap / sigma
+            } else {
+                f64::INFINITY
+            };
+            gaps.push(NodeGap {
+                at: (ids[i], iqs[j]),
+                gap_h: gap,
+                sigmas,
+            });
+        }
+    }
+    (gaps, lq)
+}
+
+/// The reciprocity of `m` (`None` for a grid without inner nodes or with a flat ψq).
+pub fn reciprocity(m: &OwnedFluxMap) -> Option<Reciprocity> {
+    let (gaps, mut lq) = reciprocity_gaps(m);
+    if lq.is_empty() {
+        return None;
+    }
+    lq.sort_by(f64::total_cmp);
+    let median = lq[lq.len() / 2];
+    let worst = gaps
+        .iter()
+        .copied()
+        .max_by(|a, b| a.gap_h.total_cmp(&b.gap_h))?;
+    (median > 0.0).then(|| {
+        let share = worst.gap_h / median;
+        Reciprocity {
+            worst_h: worst.gap_h,
+            at: worst.at,
+            share,
+            beyond_noise: worst.sigmas > RECIPROCITY_NOISE_SIGMAS && share > RECIPROCITY_SHARE,
+        }
+    })
+}
+
 /// What a map looks like.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MapFindings {
@@ -152,11 +268,17 @@ pub struct MapFindings {
     pub torque_pct: Option<(f64, f64, f64, usize)>,
     /// The halves' largest differences `(ψd, ψq)` (Wb), where both were measured.
     pub halves_wb: Option<(f64, f64)>,
+    /// How far from conservative the map is.
+    pub reciprocity: Option<Reciprocity>,
+    /// Of the grid nodes in the control's half disc (`id ≤ 0`, `|i| ≤ Imax`): `(share
+    /// extrapolated outside the measured hull, nodes)`, for a map with an `extrapolated`
+    /// column.
+    pub extrapolated: Option<(f64, usize)>,
 }
 
 impl MapFindings {
-    /// The findings of `m` for a motor of `poles` poles.
-    pub fn of(m: &OwnedFluxMap, poles: u32) -> Self {
+    /// The findings of `m` for a motor of `poles` poles and current limit `i_max` (A).
+    pub fn of(m: &OwnedFluxMap, poles: u32, i_max: f64) -> Self {
         MapFindings {
             nodes: (m.id_a.len(), m.iq_a.len()),
             noise_wb: (
@@ -167,8 +289,27 @@ impl MapFindings {
             regularized: m.regularized.clone(),
             torque_pct: torque_agreement(m, poles),
             halves_wb: half_asymmetry(m),
+            reciprocity: reciprocity(m),
+            extrapolated: coverage(m, i_max),
         }
     }
+}
+
+/// `(share extrapolated, nodes)` of the nodes of `m` in the half disc of `i_max`, where `m`
+/// says which nodes were extrapolated.
+fn coverage(m: &OwnedFluxMap, i_max: f64) -> Option<(f64, usize)> {
+    let e = m.extrapolated.as_ref()?;
+    let n_id = m.id_a.len();
+    let inside: Vec<bool> = (0..e.len())
+        .filter(|&k| {
+            let (id, iq) = (m.id_a[k % n_id], m.iq_a[k / n_id]);
+            id <= 0.0 && id.hypot(iq) <= i_max
+        })
+        .map(|k| e[k])
+        .collect();
+    let n = inside.len();
+    let out = inside.iter().filter(|&&x| x).count();
+    (n > 0).then(|| (out as f64 / n as f64, n))
 }
 
 impl fmt::Display for MapFindings {
@@ -201,11 +342,23 @@ impl fmt::Display for MapFindings {
         match self.halves_wb {
             Some((d, q)) => write!(
                 f,
-                "; measured halves differ by up to {:.3} mWb (psi_d even part) and {:.3} mWb (psi_q odd part): the exact solver uses each half as measured, the per-tick table mirrors the iq >= 0 half",
+                "; measured halves differ by up to {:.3} mWb (psi_d even part) and {:.3} mWb (psi_q odd part): the exact solver and the per-tick table use each half as measured",
                 1e3 * d,
                 1e3 * q
             ),
             None => write!(f, "; one half measured (mirrored)"),
+        }?;
+        if let Some(r) = &self.reciprocity {
+            write!(f, "; {r}")?;
+        }
+        match self.extrapolated {
+            Some((share, n)) => write!(
+                f,
+                "; hull coverage: {:.1} % of the {n} nodes in the current half disc measured, {:.1} % extended from the measured hull",
+                100.0 * (1.0 - share),
+                100.0 * share
+            ),
+            None => Ok(()),
         }
     }
 }
@@ -239,8 +392,9 @@ mod tests {
             mirrored: false,
             regularized: Vec::new(),
             smoothed: Vec::new(),
+            extrapolated: None,
         };
-        let f = MapFindings::of(&m, 8);
+        let f = MapFindings::of(&m, 8, 100.0);
         assert!((f.noise_wb.0 / sigma - 1.0).abs() < 0.1, "{:?}", f.noise_wb);
         assert!(f.noise_wb.1 < 1e-9);
         assert_eq!(f.halves_wb, Some((f.halves_wb.unwrap().0, 0.0)));

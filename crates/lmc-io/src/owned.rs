@@ -93,6 +93,18 @@ pub struct FluxTableData {
     pub arrays: [Vec<f32>; lmc_core::table::fluxmap::N_ARRAYS],
     /// Number of poles (for the image).
     pub poles: u32,
+    /// The `iq < 0` half (its header and arrays), for a map whose measured halves differ
+    /// ([`FluxTable::with_lower_half`]).
+    pub lower: Option<FluxHalfData>,
+}
+
+/// The `iq < 0` half of a flux-map table, owned: the table of the map reflected in iq.
+#[derive(Clone, Debug)]
+pub struct FluxHalfData {
+    /// Its lookup constants.
+    pub header: lmc_core::table::fluxmap::FluxTableHeader,
+    /// Its arrays, in the order of [`lmc_core::table::fluxmap::ARRAY_NAMES`].
+    pub arrays: [Vec<f32>; lmc_core::table::fluxmap::N_ARRAYS],
 }
 
 self_cell!(
@@ -114,13 +126,21 @@ impl OwnedFluxTable {
     /// Validate `data` (as [`FluxTable::new`]).
     pub fn new(data: FluxTableData) -> Result<Self, lmc_core::table::fluxmap::FluxTableError> {
         let cell = FluxCell::try_new(data, |d| {
-            FluxTable::new(d.header, d.arrays.each_ref().map(|v| v.as_slice()))
+            let table = FluxTable::new(d.header, d.arrays.each_ref().map(|v| v.as_slice()))?;
+            match &d.lower {
+                Some(l) => {
+                    table.with_lower_half(l.header, l.arrays.each_ref().map(|v| v.as_slice()))
+                }
+                None => Ok(table),
+            }
         })?;
         Ok(OwnedFluxTable { cell })
     }
 
     /// Fill `layout` for `motor` (DC-link voltages down to 55 % of its own); a layout outside
-    /// the flux table's rule (every axis 2 ..= 256) is an error naming it.
+    /// the flux table's rule (every axis 2 ..= 256) is an error naming it. A map whose halves
+    /// are not mirror images gets its `iq < 0` half too: the table of the map reflected in iq
+    /// ([`crate::fluxmap_file::reflected`]).
     pub fn generate(
         motor: &FluxMapMotor<'_>,
         layout: lmc_core::table::fluxmap::FluxTableLayout,
@@ -128,15 +148,26 @@ impl OwnedFluxTable {
         if !layout.is_valid() {
             return Err(lmc_core::table::fluxmap::FluxTableError::BadLayout { layout }.into());
         }
-        let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
-        let out = arrays.each_mut().map(|v| v.as_mut_slice());
-        let header =
-            lmc_core::table::fluxmap::fill(motor, layout, motor.params().drive.rpm_max / 0.55, out)
-                .map_err(|e| crate::Error::Table(lmc_core::TableError::Solve(e)))?;
+        let (header, arrays) = fill_half(motor, layout)?;
+        let lower = if motor.halves_mirrored() {
+            None
+        } else {
+            let map = crate::fluxmap_file::reflected(motor.map());
+            let m = map
+                .map()
+                .and_then(|m| FluxMapMotor::new(m, *motor.params()));
+            let reflected = m.map_err(|source| crate::Error::FluxMapMotor {
+                path: "(the map reflected in iq)".into(),
+                source,
+            })?;
+            let (header, arrays) = fill_half(&reflected, layout)?;
+            Some(FluxHalfData { header, arrays })
+        };
         Self::new(FluxTableData {
             header,
             arrays,
             poles: motor.params().drive.poles,
+            lower,
         })
         .map_err(crate::Error::FluxTable)
     }
@@ -151,26 +182,57 @@ impl OwnedFluxTable {
         self.cell.borrow_owner()
     }
 
-    /// The binary image (`table.bin`, format version 2, kind flux map).
+    /// The binary image (`table.bin`, format version 2, kind flux map; one half or two).
     pub fn image(&self) -> Vec<u8> {
-        let d = self.data();
-        let mut out = vec![0u8; lmc_core::image::flux_image_len(d.header.layout)];
-        let arrays = d.arrays.each_ref().map(|v| v.as_slice());
+        let t = self.table();
+        let mut out = vec![0u8; lmc_core::image::flux_table_image_len(t)];
         // The data passed `FluxTable::new` at construction, so encoding cannot fail.
-        let _ = lmc_core::image::encode_flux(&d.header, d.poles, arrays, &mut out);
+        let _ = lmc_core::image::encode_flux_table(t, self.data().poles, &mut out);
         out
     }
 
-    /// A copy of a validated image's table.
+    /// A copy of a validated image's table (both halves where it has two).
     pub fn from_image(img: &lmc_core::image::FluxImage<'_>) -> Result<Self, ImageError> {
-        let mut arrays = img.header.layout.lengths().map(|n| vec![0.0f32; n]);
+        let empty = || img.header.layout.lengths().map(|n| vec![0.0f32; n]);
+        let mut arrays = empty();
         img.copy_into(arrays.each_mut().map(|v| v.as_mut_slice()))?;
+        let mut lower = empty();
+        let lower = match img.lower_header() {
+            Some(header) => {
+                img.copy_lower_into(lower.each_mut().map(|v| v.as_mut_slice()))?;
+                Some(FluxHalfData {
+                    header,
+                    arrays: lower,
+                })
+            }
+            None => None,
+        };
         Ok(Self::new(FluxTableData {
             header: img.header,
             arrays,
             poles: img.poles,
+            lower,
         })?)
     }
+}
+
+/// One half of `motor`'s flux-map table (its `iq ≥ 0` half): header and arrays.
+fn fill_half(
+    motor: &FluxMapMotor<'_>,
+    layout: lmc_core::table::fluxmap::FluxTableLayout,
+) -> Result<
+    (
+        lmc_core::table::fluxmap::FluxTableHeader,
+        [Vec<f32>; lmc_core::table::fluxmap::N_ARRAYS],
+    ),
+    crate::Error,
+> {
+    let mut arrays = layout.lengths().map(|n| vec![0.0f32; n]);
+    let out = arrays.each_mut().map(|v| v.as_mut_slice());
+    let header =
+        lmc_core::table::fluxmap::fill(motor, layout, motor.params().drive.rpm_max / 0.55, out)
+            .map_err(|e| crate::Error::Table(lmc_core::TableError::Solve(e)))?;
+    Ok((header, arrays))
 }
 
 /// A per-tick table of either kind owning its data; the seam [`PerTickTable`] through its
@@ -438,6 +500,10 @@ impl OwnedTables {
                     header: *t.header(),
                     arrays: t.arrays().map(<[f32]>::to_vec),
                     poles: slice.data().poles,
+                    lower: t.lower().map(|l| FluxHalfData {
+                        header: *l.header(),
+                        arrays: l.arrays().map(<[f32]>::to_vec),
+                    }),
                 })?)
             }
             _ => return Err(lmc_core::image::SetError::SliceMismatch { index: 0 }.into()),

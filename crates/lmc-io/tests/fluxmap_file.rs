@@ -293,42 +293,12 @@ fn a_ridge_of_measurement_noise_is_regularised_and_reported() {
 /// only the speeds whose flux limit passes it: within 0.1 % of the limit, 0.5 % of the loss.
 #[test]
 fn a_ridge_near_the_origin_costs_no_voltage_at_speeds_whose_flux_limit_is_elsewhere() {
-    use lmc_core::drive::Objective;
-    use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
     use lmc_core::fluxmap::solver::optimal_current;
-    use lmc_testkit::saturated::{Grid, axis, sample};
     let flux = |d: f64, q: f64| {
         let ridge = 0.003 * (-(q / 5.0).powi(2) - (d / 30.0).powi(2)).exp();
         (0.04 + 2.5e-4 * d + ridge, 6e-4 * q)
     };
-    let grid = Grid {
-        id_a: axis(-150.0, 150.0, 61),
-        iq_a: axis(-150.0, 150.0, 61),
-    };
-    let kit = lmc_testkit::saturated::params(145.0);
-    let params = FluxMapParams {
-        iron: IronLoss::Steinmetz {
-            c_fe: 0.0,
-            gamma: 1.5,
-        },
-        drive: lmc_core::DriveParams {
-            poles: 10,
-            rs: 0.02,
-            c_str: 0.0,
-            i_max: 145.0,
-            vdc: 400.0,
-            rpm_max: 9500.0,
-            objective: Objective::Motor,
-            ..kit.drive
-        },
-    };
-    let m = lmc_io::NamedFluxMapMotor::new(
-        "ridge".into(),
-        "ridge.csv".into(),
-        sample(flux, &grid),
-        params,
-    )
-    .unwrap();
+    let m = lmc_testkit::saturated::bench("ridge", flux).unwrap();
     let motor = m.motor();
     let table = lmc_io::owned::OwnedFluxTable::generate(
         motor,
@@ -382,4 +352,34 @@ fn a_noisy_half_map_is_smoothed_and_stays_mirrored() {
             assert_eq!(m.psi_q_wb[k], -m.psi_q_wb[km], "psi_q odd at ({i}, {j})");
         }
     }
+}
+
+/// The test kit's co-energy machine is conservative (with and without noise of 0.2 mWb);
+/// the same with a cross term of ψq doubled is not, found where the cross-derivatives part
+/// most and beyond noise.
+#[test]
+fn reciprocity_tells_a_conservative_map_from_one_that_is_not() {
+    use lmc_testkit::saturated::{Grid, Saturated, sample};
+    let a = Saturated::STRONG;
+    let grid = Grid::half_disc(400.0, 25, 49);
+    let conservative = sample(|d, q| a.flux(d, q), &grid);
+    let r = lmc_io::map_findings::reciprocity(&conservative).unwrap();
+    assert!(!r.beyond_noise && r.share < 0.01, "{r}");
+    let mut g = lmc_testkit::noise::gauss(23);
+    let mut noisy = conservative.clone();
+    for v in noisy.psi_d_wb.iter_mut().chain(noisy.psi_q_wb.iter_mut()) {
+        *v += 2e-4 * g();
+    }
+    let r = lmc_io::map_findings::reciprocity(&noisy).unwrap();
+    assert!(!r.beyond_noise, "{r}");
+    let extra = |d: f64, q: f64| a.kappa * a.ld / a.i0 * d * q;
+    let broken = sample(|d, q| (a.flux(d, q).0, a.flux(d, q).1 - extra(d, q)), &grid);
+    let r = lmc_io::map_findings::reciprocity(&broken).unwrap();
+    assert!(r.beyond_noise && r.share > 0.1, "{r}");
+    assert!(r.to_string().contains("not conservative") && r.to_string().contains("at (id"));
+    let f = lmc_io::map_findings::MapFindings::of(&broken, 6, 400.0);
+    assert!(
+        f.to_string().contains("not conservative beyond its noise"),
+        "{f}"
+    );
 }

@@ -86,6 +86,11 @@ def test_a_measured_cloud_is_resampled_exactly_where_the_truth_is_planar(tmp_pat
     corner = (Dq < -100) & (np.abs(Qq) > 100)
     assert fm.extrapolated.any() and not (fm.extrapolated & ~corner).any() and "extrapolated" in repr(fm)
     lmc.Motor.from_flux_map(fm, rs=0.02, poles=POLES, i_max=145.0, vdc=400.0, rpm_max=9000.0, c_fe=0.0, gamma=1.5)
+    # Written out and read back (an `extrapolated` column, which tablegen's findings count).
+    fm.to_csv(tmp_path / "grid.csv")
+    assert "extrapolated" in (tmp_path / "grid.csv").read_text().splitlines()[0]
+    back = lmc.FluxMap.from_csv(tmp_path / "grid.csv")
+    np.testing.assert_array_equal(back.extrapolated, fm.extrapolated)
 
 
 def test_a_random_cloud_of_a_saturated_map_resamples_within_its_curvature():
@@ -136,3 +141,20 @@ def test_measurement_noise_is_read_with_a_warning_saying_where_and_how_much():
         m = lmc.Motor.from_flux_map(fm, rs=0.02, poles=POLES, i_max=145.0, vdc=400.0, rpm_max=9500.0, c_fe=0.0, gamma=1.5)
     op = m.optimal_current(20.0, 3000.0)
     assert op.feasible and abs(op.torque_nm - 20.0) < 1e-6
+
+
+def test_a_map_whose_halves_differ_is_looked_up_on_the_half_of_the_torque():
+    """The issue's asymmetric map (item 4): ψd = 0.04 + 2.5e-4·d + 2e-6·q, ψq = 6e-4·q +
+    0.004·tanh(q/50)². The per-tick table solves a negative torque on the measured iq < 0 half
+    (it mirrored the iq ≥ 0 half): −30 N·m at 1000 rpm is −30 N·m on the map, as +30 is +30."""
+    ax = np.arange(-150.0, 150.0 + 1e-9, 5.0)
+    D, Q = np.meshgrid(ax, ax)
+    fm = lmc.FluxMap(ax, ax, 0.04 + 2.5e-4 * D + 2e-6 * Q, 6e-4 * Q + 0.004 * np.tanh(Q / 50) ** 2)
+    m = lmc.Motor.from_flux_map(fm, rs=0.02, poles=POLES, i_max=145.0, vdc=400.0, rpm_max=9500.0, c_fe=0.0, gamma=1.5)
+    tab = lmc.Table.generate(m)
+    for t in (30.0, -30.0):
+        c = tab.lookup(t, 1000.0, 400.0)
+        assert math.copysign(1.0, c.iq_a) == math.copysign(1.0, t)
+        assert abs(m.torque(c.id_a, c.iq_a) - t) <= 5e-3 * abs(t), (t, c)
+        exact = m.optimal_current(t, 1000.0)
+        assert abs(m.torque(exact.id_a, exact.iq_a) - t) <= 1e-6 * abs(t)

@@ -405,6 +405,30 @@ fn machine_figures(g: &Generated) -> Result<Vec<(String, String)>, DrawError> {
         .collect()
 }
 
+/// A square of the map's least node spacing around each `(id, iq, value)`.
+fn node_squares(
+    map: &lmc_io::OwnedFluxMap,
+    nodes: impl Iterator<Item = (f64, f64, f64)>,
+) -> Vec<Cell> {
+    let step = |a: &[f64]| {
+        a.windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (hd, hq) = (0.5 * step(&map.id_a), 0.5 * step(&map.iq_a));
+    nodes
+        .map(|(id, iq, value)| Cell {
+            corners: [
+                (id - hd, iq - hq),
+                (id + hd, iq - hq),
+                (id + hd, iq + hq),
+                (id - hd, iq + hq),
+            ],
+            value,
+        })
+        .collect()
+}
+
 /// Where a measured map was made monotone ([`lmc_io::monotone`]): a square per changed node,
 /// its colour the change (mWb); `None` for a map read as it was.
 fn regularization_figure(g: &Generated) -> Result<Option<(String, String)>, DrawError> {
@@ -415,26 +439,8 @@ fn regularization_figure(g: &Generated) -> Result<Option<(String, String)>, Draw
     if map.regularized.is_empty() {
         return Ok(None);
     }
-    let step = |a: &[f64]| {
-        a.windows(2)
-            .map(|w| w[1] - w[0])
-            .fold(f64::INFINITY, f64::min)
-    };
-    let (hd, hq) = (0.5 * step(&map.id_a), 0.5 * step(&map.iq_a));
-    let cells: Vec<Cell> = map
-        .regularized
-        .iter()
-        .flat_map(|r| r.changed.iter())
-        .map(|&(id, iq, w)| Cell {
-            corners: [
-                (id - hd, iq - hq),
-                (id + hd, iq - hq),
-                (id + hd, iq + hq),
-                (id - hd, iq + hq),
-            ],
-            value: 1e3 * w,
-        })
-        .collect();
+    let changed = map.regularized.iter().flat_map(|r| r.changed.iter());
+    let cells = node_squares(map, changed.map(|&(id, iq, w)| (id, iq, 1e3 * w)));
     let what: Vec<String> = map.regularized.iter().map(|r| r.to_string()).collect();
     let caption = format!(
         "Measured map made monotone where it was not (measurement noise): {}",
@@ -443,6 +449,30 @@ fn regularization_figure(g: &Generated) -> Result<Option<(String, String)>, Draw
     let svg = map_svg(
         "|change| of the flux (mWb) at the nodes the fit moved",
         "mWb",
+        CURRENT_AXES,
+        &cells,
+        None,
+    )?;
+    Ok(Some((caption, svg)))
+}
+
+/// Where a measured map is not conservative beyond its noise
+/// ([`lmc_io::map_findings::reciprocity`]): a square per inner node, its colour
+/// `|∂ψd/∂iq − ∂ψq/∂id|` (mH); `None` for a map conservative within its noise.
+fn reciprocity_figure(g: &Generated) -> Result<Option<(String, String)>, DrawError> {
+    let lmc_io::AnyMotor::FluxMap(m) = &g.motor else {
+        return Ok(None);
+    };
+    let map = m.map();
+    let Some(r) = lmc_io::map_findings::reciprocity(map).filter(|r| r.beyond_noise) else {
+        return Ok(None);
+    };
+    let (gaps, _) = lmc_io::map_findings::reciprocity_gaps(map);
+    let cells = node_squares(map, gaps.iter().map(|n| (n.at.0, n.at.1, 1e3 * n.gap_h)));
+    let caption = format!("Measured map {r}");
+    let svg = map_svg(
+        "|dpsi_d/diq - dpsi_q/did| (mH) at the inner nodes",
+        "mH",
         CURRENT_AXES,
         &cells,
         None,
@@ -505,6 +535,7 @@ pub fn report_html(
     ];
     figures.extend(machine_figures(g)?);
     figures.extend(regularization_figure(g)?);
+    figures.extend(reciprocity_figure(g)?);
     if let Some(certs) = kkt {
         let gaps: Vec<f64> = certs
             .iter()

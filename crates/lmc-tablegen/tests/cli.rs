@@ -929,18 +929,27 @@ fn copied_loss_coefficients_are_warned_about_with_the_split() {
 
 /// A measured map with white noise on ψd (σ = 0.2 mWb) and both halves measured: before the
 /// table, tablegen prints what it found — the noise level (estimated within 25 %), that ψd
-/// was smoothed and ψq not, that the map is monotone as read, and how much the halves differ
-/// — and still makes the table.
+/// was smoothed and ψq not, that the map is monotone as read, how much the halves differ and
+/// how much of the current half disc was measured (an `extrapolated` column) — and still
+/// makes the table, with both halves (`table.bin`, `table.h`, `table.rs`).
 #[test]
 fn a_measured_map_gets_its_findings_printed_before_the_table() {
     let dir = tempfile::tempdir().unwrap();
     let sigma = 2e-4;
     let mut gauss = lmc_testkit::noise::gauss(11);
-    let mut csv = String::from("id_a,iq_a,psi_d_wb,psi_q_wb\n");
+    // Nodes with |iq| > 120 A marked as extended from the measured hull (a resampled cloud).
+    let mut csv = String::from("id_a,iq_a,psi_d_wb,psi_q_wb,extrapolated\n");
+    let (mut in_disc, mut outside) = (0, 0);
     for q in (-30..=30).map(|k| 5.0 * f64::from(k)) {
         for d in (-30..=30).map(|k| 5.0 * f64::from(k)) {
             let pd = 0.04 + 2.5e-4 * d + sigma * gauss();
-            csv += &format!("{d},{q},{pd:?},{:?}\n", 6e-4 * q);
+            let extrapolated = q.abs() > 120.0;
+            if d <= 0.0 && d.hypot(q) <= 145.0 {
+                in_disc += 1;
+                outside += usize::from(extrapolated);
+            }
+            let e = u8::from(extrapolated);
+            csv += &format!("{d},{q},{pd:?},{:?},{e}\n", 6e-4 * q);
         }
     }
     std::fs::write(dir.path().join("bench.csv"), csv).unwrap();
@@ -974,12 +983,25 @@ fn a_measured_map_gets_its_findings_printed_before_the_table() {
         first.contains("psi_d has measurement noise") && !first.contains("psi_q has"),
         "{first}"
     );
-    assert!(out.join("table.bin").exists());
+    let coverage = format!(
+        "hull coverage: {:.1} % of the {in_disc} nodes in the current half disc measured",
+        100.0 * (1.0 - outside as f64 / in_disc as f64)
+    );
+    assert!(first.contains(&coverage), "{first}\n{coverage}");
+    // The halves differ (independent noise): the table has both, in every firmware file.
+    let image = std::fs::read(out.join("table.bin")).unwrap();
+    let img = lmc_core::image::FluxImage::parse(&image).unwrap();
+    assert!(img.has_lower_half());
+    let header = std::fs::read_to_string(out.join("table.h")).unwrap();
+    assert!(header.contains("#define LMC_FLUX_N_ARRAYS 18"));
+    assert!(header.contains("static const float lmc_flux_lower_psi["));
+    let rust = std::fs::read_to_string(out.join("table.rs")).unwrap();
+    assert!(rust.contains("pub static FLUX_LOWER_ARRAYS") && rust.contains("with_lower_half"));
 }
 
 /// A measured map with a ridge of ψd along iq = 0 that breaks monotonicity by noise: tablegen
 /// reads it, warns what the fit changed, and `report.html` shows where, one square per moved
-/// node.
+/// node; the same for where the map is not conservative.
 #[test]
 fn the_report_shows_where_a_measured_map_was_made_monotone() {
     let dir = tempfile::tempdir().unwrap();
@@ -1018,4 +1040,21 @@ fn the_report_shows_where_a_measured_map_was_made_monotone() {
         })
         .expect("a figure of where the map was made monotone");
     assert!(figure.descendants().any(|n| n.has_tag_name("svg")));
+    // The ridge varies along iq with nothing in ψq to match it: the map is not conservative,
+    // warned about and drawn where.
+    assert!(
+        stderr.contains("not conservative beyond its noise"),
+        "{stderr}"
+    );
+    let curl = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("figure"))
+        .find(|f| {
+            f.descendants().any(|n| {
+                n.has_tag_name("figcaption")
+                    && n.text().is_some_and(|t| t.contains("not conservative"))
+            })
+        })
+        .expect("a figure of where the map is not conservative");
+    assert!(curl.descendants().any(|n| n.has_tag_name("svg")));
 }

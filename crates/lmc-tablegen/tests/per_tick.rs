@@ -33,6 +33,7 @@ fn map(psi_m: f64, n: usize, i_max: f64) -> OwnedFluxMap {
         mirrored: false,
         regularized: Vec::new(),
         smoothed: Vec::new(),
+        extrapolated: None,
     }
 }
 

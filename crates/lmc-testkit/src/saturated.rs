@@ -117,6 +117,37 @@ pub fn params(i_max: f64) -> FluxMapParams {
     }
 }
 
+/// The measured-map issue's bench machine: `flux` on a 5 A grid of ±150 A, 10 poles, 20 mΩ,
+/// 145 A, 400 V, 9500 rpm, copper loss only, the motor's loss as the objective.
+pub fn bench(
+    name: &str,
+    flux: impl Fn(f64, f64) -> (f64, f64),
+) -> Result<NamedFluxMapMotor, Error> {
+    let grid = Grid {
+        id_a: axis(-150.0, 150.0, 61),
+        iq_a: axis(-150.0, 150.0, 61),
+    };
+    let kit = params(145.0);
+    let params = FluxMapParams {
+        iron: IronLoss::Steinmetz {
+            c_fe: 0.0,
+            gamma: 1.5,
+        },
+        drive: DriveParams {
+            poles: 10,
+            rs: 0.02,
+            c_str: 0.0,
+            i_max: 145.0,
+            vdc: 400.0,
+            rpm_max: 9500.0,
+            objective: lmc_core::drive::Objective::Motor,
+            ..kit.drive
+        },
+    };
+    let csv = format!("{name}.csv");
+    NamedFluxMapMotor::new(name.into(), csv.into(), sample(flux, &grid), params)
+}
+
 /// A rectangular current grid: ascending `id` and `iq` axes (A).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
@@ -173,5 +204,6 @@ pub fn sample(flux: impl Fn(f64, f64) -> (f64, f64), grid: &Grid) -> OwnedFluxMa
         mirrored: false,
         regularized: Vec::new(),
         smoothed: Vec::new(),
+        extrapolated: None,
     }
 }

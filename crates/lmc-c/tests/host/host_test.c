@@ -296,6 +296,26 @@ static void flux_arrays(const lmc_table *from_img) {
         }
         CHECK(differ <= m / 20, "%zu arrays vs nine: %zu of %zu differ", older, differ, m);
     }
+    /* Eighteen arrays: a table with its iq < 0 half (a map whose measured halves differ).
+     * With that half the iq >= 0 half's own data, every lookup is the nine arrays' bit for
+     * bit; with its layout changed, refused. */
+    const float *a18[18];
+    size_t n18[18];
+    memcpy(a18, a, 9 * sizeof a[0]);
+    memcpy(a18 + 9, a, 9 * sizeof a[0]);
+    memcpy(n18, n, 9 * sizeof n[0]);
+    memcpy(n18 + 9, n, 9 * sizeof n[0]);
+    const lmc_table *two = NULL;
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a18, n18, 18, &two), LMC_OK);
+    size_t unlike = 0;
+    for (size_t k = 0; k < m; k++) {
+        float x = from_bits(FLUX_VECTORS[k].torque_nm), y = from_bits(FLUX_VECTORS[k].speed_rpm),
+              v = from_bits(FLUX_VECTORS[k].vdc_v);
+        unlike += !same(lmc_lookup(two, x, y, v), lmc_lookup(from_img, x, y, v));
+    }
+    CHECK(unlike == 0, "eighteen arrays vs nine: %zu of %zu differ", unlike, m);
+    n18[10] -= 1;
+    EXPECT(lmc_table_from_flux_arrays(S, L, &h, a18, n18, 18, &two), LMC_ERR_LENGTH_MISMATCH);
     EXPECT(lmc_table_from_flux_arrays(S, L, &h, a, n, 0, &t), LMC_ERR_LENGTH_MISMATCH);
     const float *holes[9];
     size_t lens[9];

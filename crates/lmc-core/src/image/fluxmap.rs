@@ -5,14 +5,14 @@
 //! |---|---|---|
 //! | 0 | 16 | framing: magic, version 2, header bytes = [`FLUX_HEADER_BYTES`], kind 1, reserved |
 //! | 16 | 5×2 | `u16`: n_speed, n_torque, n_eq, n_fd, n_fq |
-//! | 26 | 2 | reserved, zero |
+//! | 26 | 2 | `u16` halves: 0 (one half, serving both signs of torque; images written before this field) or 2 (the `iq ≥ 0` half, then the `iq < 0` half reflected: [`crate::table::fluxmap::FluxTable::with_lower_half`]) |
 //! | 28 | 6×4 | `f32`: torque constant (3/2)(p/2), Imax (A), Vdc (V), rpm_max, eq_speed_max (rpm), rad/s per rpm |
 //! | 52 | 4 | poles `u32` |
 //! | 56 | 4 | data bytes `u32` |
 //! | 60 | 4 | `f32` modulation limit m |
 //! | 64 | 4 | `f32` voltage reserve r |
-//! | 68 | 4 | `f32` flux margin ([`crate::table::fluxmap::FluxTableHeader::flux_margin`]; zero in images written before it) |
-//! | 72 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]; an image written before `flux_margin_eq` lacks that last array and reads it as the header's flux margin at every node; one written before `tbind_nm` lacks both, and reads that as [`crate::table::fluxmap::TBIND_ABSENT`]; the data bytes say which) |
+//! | 68 | 4 | `f32` flux margin ([`crate::table::fluxmap::FluxTableHeader::flux_margin`] of the `iq ≥ 0` half; zero in images written before it; the `iq < 0` half's is the largest of its `flux_margin_eq`) |
+//! | 72 | data | the arrays of [`crate::table::fluxmap::ARRAY_NAMES`] in order (`f32`, lengths of [`FluxTableLayout::lengths`]; an image written before `flux_margin_eq` lacks that last array and reads it as the header's flux margin at every node; one written before `tbind_nm` lacks both, and reads that as [`crate::table::fluxmap::TBIND_ABSENT`]; the data bytes say which; with two halves, the nine arrays of each, one half after the other) |
 //! | end−4 | 4 | CRC-32 |
 use super::{
     ImageError, Kind, begin_frame, check_frame, end_frame, get_f32, get_u16, get_u32, put_u16,
@@ -33,9 +33,57 @@ pub const FLUX_HEADER_BYTES: usize = 72;
 /// default factors (modulation limit 1, no reserve) and flux margin 0.
 pub const FLUX_SHORT_HEADER_BYTES: usize = 64;
 
-/// Size of the image of a table with `layout`.
+/// Offset of the halves field (`u16`).
+const HALVES_AT: usize = 26;
+
+/// Size of the image of a table with `layout` and one half.
 pub fn flux_image_len(layout: FluxTableLayout) -> usize {
     FLUX_HEADER_BYTES + layout.data_bytes() + 4
+}
+
+/// Size of the image of `table` (one half or two).
+pub fn flux_table_image_len(table: &FluxTable<'_>) -> usize {
+    let halves = if table.lower().is_some() { 2 } else { 1 };
+    FLUX_HEADER_BYTES + halves * table.header().layout.data_bytes() + 4
+}
+
+/// Write the image of `table` (one half or two, [`FluxTable::with_lower_half`]) into `out`
+/// (at least [`flux_table_image_len`] bytes).
+pub fn encode_flux_table(
+    table: &FluxTable<'_>,
+    poles: u32,
+    out: &mut [u8],
+) -> Result<usize, ImageError> {
+    let Some(lower) = table.lower() else {
+        return encode_flux(table.header(), poles, table.arrays(), out);
+    };
+    let (h, l) = (table.header(), table.header().layout);
+    let len = flux_table_image_len(table);
+    let out = begin_frame(out, Kind::FluxMap, FLUX_HEADER_BYTES, len)?;
+    put_header(out, h, poles, 2 * l.data_bytes());
+    put_u16(out, HALVES_AT, 2);
+    let values = table.arrays().into_iter().chain(lower.arrays());
+    end_frame(out, FLUX_HEADER_BYTES, values.flat_map(|a| a.iter()));
+    Ok(len)
+}
+
+/// The header fields of a flux-map image (after the framing), `data_bytes` of data.
+fn put_header(out: &mut [u8], h: &FluxTableHeader, poles: u32, data_bytes: usize) {
+    let l = h.layout;
+    for (k, n) in [l.n_speed, l.n_torque, l.n_eq, l.n_fd, l.n_fq]
+        .iter()
+        .enumerate()
+    {
+        put_u16(out, 16 + 2 * k, *n as u16);
+    }
+    for (k, (_, v)) in h.constants().iter().enumerate() {
+        put_u32(out, 28 + 4 * k, v.to_bits());
+    }
+    put_u32(out, 52, poles);
+    put_u32(out, 56, data_bytes as u32);
+    put_u32(out, 60, h.limits.modulation_limit.to_bits());
+    put_u32(out, 64, h.limits.voltage_reserve.to_bits());
+    put_u32(out, 68, h.flux_margin.to_bits());
 }
 
 /// Write the image of a flux-map table into `out` (at least [`flux_image_len`] bytes).
@@ -49,20 +97,7 @@ pub fn encode_flux(
     let l = h.layout;
     let len = flux_image_len(l);
     let out = begin_frame(out, Kind::FluxMap, FLUX_HEADER_BYTES, len)?;
-    for (k, n) in [l.n_speed, l.n_torque, l.n_eq, l.n_fd, l.n_fq]
-        .iter()
-        .enumerate()
-    {
-        put_u16(out, 16 + 2 * k, *n as u16);
-    }
-    for (k, (_, v)) in h.constants().iter().enumerate() {
-        put_u32(out, 28 + 4 * k, v.to_bits());
-    }
-    put_u32(out, 52, poles);
-    put_u32(out, 56, l.data_bytes() as u32);
-    put_u32(out, 60, h.limits.modulation_limit.to_bits());
-    put_u32(out, 64, h.limits.voltage_reserve.to_bits());
-    put_u32(out, 68, h.flux_margin.to_bits());
+    put_header(out, h, poles, l.data_bytes());
     end_frame(out, FLUX_HEADER_BYTES, arrays.iter().flat_map(|a| a.iter()));
     Ok(len)
 }
@@ -75,9 +110,11 @@ pub struct FluxImage<'a> {
     pub header: FluxTableHeader,
     /// Number of poles.
     pub poles: u32,
-    /// Arrays stored: [`N_ARRAYS`], [`N_ARRAYS_WITHOUT_MARGIN`] or [`N_ARRAYS_WITHOUT_TBIND`]
-    /// (written before the later ones).
+    /// Arrays stored per half: [`N_ARRAYS`], [`N_ARRAYS_WITHOUT_MARGIN`] or
+    /// [`N_ARRAYS_WITHOUT_TBIND`] (written before the later ones).
     arrays: usize,
+    /// Halves stored: 1, or 2 (the `iq < 0` half after the other, all arrays).
+    halves: usize,
     data: &'a [u8],
 }
 
@@ -109,12 +146,14 @@ impl<'a> FluxImage<'a> {
             return Err(FluxTableError::BadLayout { layout }.into());
         }
         let stated = get_u32(bytes, DATA_BYTES_AT) as usize;
-        let Some(arrays) = [N_ARRAYS, N_ARRAYS_WITHOUT_MARGIN, N_ARRAYS_WITHOUT_TBIND]
-            .into_iter()
-            .find(|&a| stated == layout.data_bytes_of(a))
+        let halves = if get_u16(bytes, HALVES_AT) == 2 { 2 } else { 1 };
+        let older = [N_ARRAYS_WITHOUT_MARGIN, N_ARRAYS_WITHOUT_TBIND];
+        let Some(arrays) = core::iter::once(N_ARRAYS)
+            .chain(older.into_iter().filter(|_| halves == 1))
+            .find(|&a| stated == halves * layout.data_bytes_of(a))
         else {
             return Err(ImageError::BadSize {
-                expected: layout.data_bytes(),
+                expected: halves * layout.data_bytes(),
                 got: stated,
             });
         };
@@ -145,6 +184,7 @@ impl<'a> FluxImage<'a> {
             header,
             poles: get_u32(bytes, 52),
             arrays,
+            halves,
             data,
         };
         // Validate the values now, through the table's own checks, on a copy of each array.
@@ -164,7 +204,27 @@ impl<'a> FluxImage<'a> {
         self.arrays == N_ARRAYS
     }
 
-    /// Lengths of the stored arrays (0 for those an older image lacks).
+    /// Whether the image holds the `iq < 0` half too ([`FluxTable::with_lower_half`]).
+    pub fn has_lower_half(&self) -> bool {
+        self.halves == 2
+    }
+
+    /// The header of the `iq < 0` half: the image's with the flux margin the largest of that
+    /// half's `flux_margin_eq` (`None` with one half).
+    pub fn lower_header(&self) -> Option<FluxTableHeader> {
+        if !self.has_lower_half() {
+            return None;
+        }
+        let l = self.header.layout;
+        let (start, n) = (2 * l.data_bytes() / 4 - l.n_eq, l.n_eq);
+        let most = (start..start + n).fold(0.0f32, |m, k| m.max(self.value(k)));
+        Some(FluxTableHeader {
+            flux_margin: most,
+            ..self.header
+        })
+    }
+
+    /// Lengths of the stored arrays of one half (0 for those an older image lacks).
     fn stored_lengths(&self) -> [usize; N_ARRAYS] {
         let mut n = self.header.layout.lengths();
         n[self.arrays..].fill(0);
@@ -189,7 +249,13 @@ impl<'a> FluxImage<'a> {
 
     fn check(&self) -> Result<(), ImageError> {
         let mut start = 0;
-        for (array, n) in ARRAY_NAMES.into_iter().zip(self.stored_lengths()) {
+        let lengths = self.stored_lengths();
+        let halves = ARRAY_NAMES
+            .into_iter()
+            .zip(lengths)
+            .cycle()
+            .take(self.halves * N_ARRAYS);
+        for (array, n) in halves {
             if let Some(index) = (0..n).find(|&i| !self.value(start + i).is_finite()) {
                 let value = self.value(start + index);
                 return Err(FluxTableError::NonFiniteValue {
@@ -213,14 +279,21 @@ impl<'a> FluxImage<'a> {
         }
         let all: &'a [f32] =
             bytemuck::try_cast_slice(self.data).map_err(|_| ImageError::Misaligned)?;
-        let mut arrays: [&'a [f32]; N_ARRAYS] = [&[]; N_ARRAYS];
         let mut rest = all;
-        for (a, n) in arrays.iter_mut().zip(self.stored_lengths()) {
-            let (head, tail) = rest.split_at(n.min(rest.len()));
-            *a = head;
-            rest = tail;
-        }
-        Ok(FluxTable::new(self.header, arrays)?)
+        let mut half = || {
+            let mut arrays: [&'a [f32]; N_ARRAYS] = [&[]; N_ARRAYS];
+            for (a, n) in arrays.iter_mut().zip(self.stored_lengths()) {
+                let (head, tail) = rest.split_at(n.min(rest.len()));
+                *a = head;
+                rest = tail;
+            }
+            arrays
+        };
+        let table = FluxTable::new(self.header, half())?;
+        Ok(match self.lower_header() {
+            Some(h) => table.with_lower_half(h, half())?,
+            None => table,
+        })
     }
 
     /// Copy the arrays into caller buffers (lengths of [`FluxTableLayout::lengths`]); the
@@ -229,7 +302,22 @@ impl<'a> FluxImage<'a> {
     /// `flux_margin_eq` of one without it with the header's flux margin (the lookup keeps to
     /// it everywhere, as for the borrowed table).
     pub fn copy_into(&self, out: [&mut [f32]; N_ARRAYS]) -> Result<(), ImageError> {
-        let mut k = 0;
+        self.copy_half(0, out)
+    }
+
+    /// Copy the `iq < 0` half's arrays into caller buffers (as [`Self::copy_into`]); an image
+    /// with one half leaves them as they are and returns `false`.
+    pub fn copy_lower_into(&self, out: [&mut [f32]; N_ARRAYS]) -> Result<bool, ImageError> {
+        if !self.has_lower_half() {
+            return Ok(false);
+        }
+        self.copy_half(self.header.layout.data_bytes() / 4, out)?;
+        Ok(true)
+    }
+
+    /// Copy one half's arrays, its values from the `start`-th on, into `out`.
+    fn copy_half(&self, start: usize, out: [&mut [f32]; N_ARRAYS]) -> Result<(), ImageError> {
+        let mut k = start;
         for ((buf, n), array) in out
             .into_iter()
             .zip(self.header.layout.lengths())

@@ -29,7 +29,9 @@ pub mod fluxmap;
 pub mod set;
 
 pub use constant::{MotorRecord, TableImage, encode, image_len};
-pub use fluxmap::{FluxImage, encode_flux, flux_image_len};
+pub use fluxmap::{
+    FluxImage, encode_flux, encode_flux_table, flux_image_len, flux_table_image_len,
+};
 pub use set::{SetError, TableSet, encode_set, set_image_len};
 
 /// File magic.

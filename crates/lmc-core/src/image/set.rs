@@ -26,7 +26,7 @@ use super::{
     AnyImage, ImageError, Kind, begin_frame, check_frame, end_frame_bytes, get_f32, get_u16, parse,
     put_f32, put_u16,
 };
-use crate::table::fluxmap::{FluxTable, N_ARRAYS};
+use crate::table::fluxmap::{FluxTable, FluxTableHeader, N_ARRAYS};
 use crate::table::{AnyTable, Flags, Table};
 
 /// Most slices a set holds.
@@ -199,7 +199,8 @@ impl<'a> TableSet<'a> {
                     }
                 };
                 // Slices with and without `tbind_nm` and `flux_margin_eq`: all or none.
-                let arrays = |i: &super::FluxImage<'_>| (i.has_tbind(), i.has_margins());
+                let arrays =
+                    |i: &super::FluxImage<'_>| (i.has_tbind(), i.has_margins(), i.has_lower_half());
                 if plain(a.header) == plain(b.header) && arrays(&a) == arrays(&b) {
                     Ok(())
                 } else {
@@ -234,7 +235,10 @@ impl<'a> TableSet<'a> {
     pub fn working_len(&self) -> usize {
         match parse(self.slices[0]) {
             Ok(AnyImage::Constant(i)) => i.header.layout.data_bytes() / 4,
-            Ok(AnyImage::FluxMap(i)) => i.header.layout.data_bytes() / 4,
+            Ok(AnyImage::FluxMap(i)) => {
+                let halves = if i.has_lower_half() { 2 } else { 1 };
+                halves * i.header.layout.data_bytes() / 4
+            }
             _ => 0,
         }
     }
@@ -296,21 +300,32 @@ impl<'a> TableSet<'a> {
             }
             (AnyImage::FluxMap(a), AnyImage::FluxMap(b)) => {
                 blend_values(work, |i| mix(a.value(i), b.value(i)));
-                let mut arrays: [&[f32]; N_ARRAYS] = [&[]; N_ARRAYS];
                 let mut rest: &[f32] = work;
-                for (slot, n) in arrays.iter_mut().zip(a.header.layout.lengths()) {
-                    let (head, tail) = rest.split_at(n.min(rest.len()));
-                    *slot = head;
-                    rest = tail;
-                }
-                // The blended margins are within the larger slice's.
-                let h = crate::table::fluxmap::FluxTableHeader {
-                    flux_margin: a.header.flux_margin.max(b.header.flux_margin),
-                    ..a.header
+                let mut half = || {
+                    let mut arrays: [&[f32]; N_ARRAYS] = [&[]; N_ARRAYS];
+                    for (slot, n) in arrays.iter_mut().zip(a.header.layout.lengths()) {
+                        let (head, tail) = rest.split_at(n.min(rest.len()));
+                        *slot = head;
+                        rest = tail;
+                    }
+                    arrays
                 };
-                Ok(AnyTable::FluxMap(
-                    FluxTable::new(h, arrays)?.with_flags(extra),
-                ))
+                // The blended margins are within the larger slice's.
+                let margin = |x: Option<FluxTableHeader>, y: Option<FluxTableHeader>| {
+                    let m = |h: Option<FluxTableHeader>| h.map_or(0.0, |h| h.flux_margin);
+                    FluxTableHeader {
+                        flux_margin: m(x).max(m(y)),
+                        ..a.header
+                    }
+                };
+                let upper = FluxTable::new(margin(Some(a.header), Some(b.header)), half())?;
+                let table = match (a.lower_header(), b.lower_header()) {
+                    (Some(x), Some(y)) => {
+                        upper.with_lower_half(margin(Some(x), Some(y)), half())?
+                    }
+                    _ => upper,
+                };
+                Ok(AnyTable::FluxMap(table.with_flags(extra)))
             }
             _ => Err(SetError::SliceMismatch { index: k }.into()),
         }

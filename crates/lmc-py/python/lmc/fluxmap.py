@@ -117,6 +117,8 @@ class FluxMap:
             cols.append("torque_nm")
         losses = [k for k in LOSS_COLUMNS if k in self.losses_w]
         cols += losses
+        if self.extrapolated is not None:
+            cols.append("extrapolated")
         lines = [",".join(cols)]
         for j, iq in enumerate(self.iq_a):
             for i, id in enumerate(self.id_a):
@@ -124,6 +126,8 @@ class FluxMap:
                 if self.torque_nm is not None:
                     v.append(self.torque_nm[j, i])
                 v += [self.losses_w[k][j, i] for k in losses]
+                if self.extrapolated is not None:
+                    v.append(1.0 if self.extrapolated[j, i] else 0.0)
                 lines.append(",".join(_number(x) for x in v))
         text = "\n".join(lines) + "\n"
         if path is not None:
@@ -133,8 +137,10 @@ class FluxMap:
     @classmethod
     def from_csv(cls, path, *, step_a: Optional[float] = None) -> "FluxMap":
         """Read lmc's flux-map CSV, or a bench's CSV of measured points with the same columns
-        (``id_a, iq_a, psi_d_wb, psi_q_wb[, torque_nm][, loss columns]``), in any row order.
-        Rows that do not form a full grid are resampled (``from_scattered``, ``step_a``)."""
+        (``id_a, iq_a, psi_d_wb, psi_q_wb[, torque_nm][, loss columns][, extrapolated]``), in
+        any row order. Rows that do not form a full grid are resampled (``from_scattered``,
+        ``step_a``); an ``extrapolated`` column (1: extended from the measured hull, as
+        ``to_csv`` writes a resampled map) is read back into ``extrapolated``."""
         with open(path) as f:
             header = f.readline().strip().split(",")
             rows = np.array([[float(x) for x in line.split(",")] for line in f if line.strip()])
@@ -142,7 +148,7 @@ class FluxMap:
         for c in ("id_a", "iq_a", "psi_d_wb", "psi_q_wb"):
             if c not in col:
                 raise ValueError(f"{path}: missing column `{c}`")
-        extra = [c for c in ("torque_nm", *LOSS_COLUMNS) if c in col]
+        extra = [c for c in ("torque_nm", *LOSS_COLUMNS, "extrapolated") if c in col]
         values = {c: rows[:, col[c]] for c in ("psi_d_wb", "psi_q_wb", *extra)}
         try:
             return cls._from_any_points(rows[:, col["id_a"]], rows[:, col["iq_a"]], values, step_a)
@@ -156,6 +162,7 @@ class FluxMap:
         full = id_a.size == np.unique(id_a).size * np.unique(iq_a).size and len(set(zip(id_a, iq_a))) == id_a.size
         if full and step_a is None:
             return cls.from_points(id_a, iq_a, values)
+        values = {k: v for k, v in values.items() if k != "extrapolated"}  # resampling says anew
         return cls.from_scattered(id_a, iq_a, values, step_a=step_a)
 
     @classmethod
@@ -220,7 +227,10 @@ class FluxMap:
 
         g = {k: grid(v) for k, v in values.items()}
         losses = {c: g[c] for c in LOSS_COLUMNS if c in g}
-        return cls(ids, iqs, g["psi_d_wb"], g["psi_q_wb"], g.get("torque_nm"), losses, loss_ref_rpm)
+        fm = cls(ids, iqs, g["psi_d_wb"], g["psi_q_wb"], g.get("torque_nm"), losses, loss_ref_rpm)
+        if "extrapolated" in g:
+            fm.extrapolated = g["extrapolated"] != 0.0
+        return fm
 
     # --- other tools' files ------------------------------------------------------------------
     @classmethod

@@ -341,7 +341,8 @@ fn run_generate(args: &GenerateArgs) -> Result<ExitCode, Error> {
     let motor = args.motor.load_spec()?.with_objective(objective)?;
     let job = job_of(args, &motor)?;
     if let AnyMotor::FluxMap(m) = &motor {
-        let findings = lmc_io::map_findings::MapFindings::of(m.map(), m.params().drive.poles);
+        let d = m.params().drive;
+        let findings = lmc_io::map_findings::MapFindings::of(m.map(), d.poles, d.i_max);
         println!("{findings}");
     }
     for w in motor.warnings() {

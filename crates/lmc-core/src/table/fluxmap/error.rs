@@ -34,6 +34,9 @@ pub enum FluxTableError {
         /// The value.
         value: f32,
     },
+    /// The `iq < 0` half of a table has another layout, other drive limits or another
+    /// equivalent-speed axis than the `iq ≥ 0` half.
+    HalvesDiffer,
     /// A value of `flux_margin_eq` outside `0 ..= ` the header's `flux_margin` (the largest).
     BadMargin {
         /// Its index (equivalent-speed node).
@@ -72,6 +75,10 @@ impl core::fmt::Display for FluxTableError {
             FluxTableError::BadConstant { name, value } => write!(
                 f,
                 "flux-map table constant `{name}` is out of its range (got {value})"
+            ),
+            FluxTableError::HalvesDiffer => write!(
+                f,
+                "flux-map table: the iq < 0 half's layout, drive limits or equivalent-speed axis differ from the iq >= 0 half's"
             ),
             FluxTableError::BadMargin { index, value, most } => write!(
                 f,

@@ -1,14 +1,15 @@
-//! The validated flux-map table ([`FluxTable`]) and its per-tick lookup (see the
-//! [module docs](super)).
+//! One validated half of a flux-map table ([`FluxHalf`]) and its per-tick lookup (see the
+//! [module docs](super)); [`super::FluxTable`] holds one or two.
 use super::*;
 use crate::conventions::{INV_SQRT_3, flux_limit_wb};
 use crate::interp::{self, lerp};
 use crate::table::{Command, Flags};
-use crate::table::{PerTickTable, TickLimits};
 
-/// A validated flux-map table borrowing its data.
+/// One half of a validated flux-map table borrowing its data: the `iq ≥ 0` half of a map (or
+/// of its reflection `iq → −iq`, for the `iq < 0` half of a map whose halves differ), looked
+/// up for either sign of torque.
 #[derive(Clone, Copy, Debug)]
-pub struct FluxTable<'a> {
+pub struct FluxHalf<'a> {
     h: FluxTableHeader,
     /// `1/Δid`, `1/Δiq` of the flux grid (1/A).
     inv_hd: f32,
@@ -35,7 +36,7 @@ pub struct FluxTable<'a> {
     /// The flux margin per equivalent speed (empty for a table written before it: the
     /// header's everywhere).
     flux_margin_eq: &'a [f32],
-    /// Flags every lookup carries ([`FluxTable::with_flags`]).
+    /// Flags every lookup carries ([`FluxHalf::with_flags`]).
     extra_flags: Flags,
 }
 
@@ -83,7 +84,7 @@ enum Made {
     Torque(f32),
 }
 
-impl<'a> FluxTable<'a> {
+impl<'a> FluxHalf<'a> {
     /// Validate and wrap table data (`arrays` in the order of [`ARRAY_NAMES`]).
     pub fn new(h: FluxTableHeader, arrays: [&'a [f32]; N_ARRAYS]) -> Result<Self, FluxTableError> {
         if !h.layout.is_valid() {
@@ -143,7 +144,7 @@ impl<'a> FluxTable<'a> {
             tbind_nm,
             flux_margin_eq,
         ] = arrays;
-        Ok(FluxTable {
+        Ok(FluxHalf {
             h,
             inv_hd: (l.n_fd - 1) as f32 / h.limits.i_max,
             inv_hq: (l.n_fq - 1) as f32 / h.limits.i_max,
@@ -641,10 +642,10 @@ fn sanitise(torque_nm: f32, speed_rpm: f32, vdc: f32, rpm_max: f32) -> (f32, f32
 }
 
 /// Equivalent speeds sampled inside each cell of the flux-limit table when `tbind_nm` is
-/// filled ([`FluxTable::fill_bind_torques`]).
+/// filled ([`FluxHalf::fill_bind_torques`]).
 const BIND_SAMPLES: usize = 8;
 
-impl FluxTable<'_> {
+impl FluxHalf<'_> {
     /// Fill `tbind_nm` (`out`, `n_eq` values): at each node the onset of the flux limit
     /// ([`Self::bind_onset`]), then, cell by cell, both nodes raised by what the linear
     /// interpolation between them falls short of the onset at [`BIND_SAMPLES`] equivalent
@@ -707,27 +708,5 @@ impl FluxTable<'_> {
             lo = hi;
         }
         tenv
-    }
-}
-
-impl PerTickTable for FluxTable<'_> {
-    fn kind_name(&self) -> &'static str {
-        "flux-map"
-    }
-    #[inline]
-    fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
-        FluxTable::lookup(self, torque_nm, speed_rpm, vdc)
-    }
-    fn limits(&self) -> &TickLimits {
-        &self.h.limits
-    }
-    fn tmax_nm(&self) -> &[f32] {
-        self.tmax_nm
-    }
-    fn carried_flags(&self) -> Flags {
-        self.extra_flags
-    }
-    fn data_bytes(&self) -> usize {
-        self.h.layout.data_bytes()
     }
 }

@@ -38,13 +38,15 @@
 //! [`crate::table::Flags`].
 
 mod error;
+mod halves;
 mod lookup;
 
 use crate::table::TickLimits;
 
 pub use crate::fluxmap::fill::{MIN_VDC_FRACTION, fill};
 pub use error::FluxTableError;
-pub use lookup::FluxTable;
+pub use halves::FluxTable;
+pub use lookup::FluxHalf;
 
 /// Most Newton steps (torque and flux limit together) from the flux-limit table's point: it
 /// stops after the first step shorter than [`SETTLED_STEP`] (one, from a table's point).
