@@ -140,3 +140,21 @@ fn both_halves_go_through_the_image() {
     assert!(one.table().lower().is_none());
     assert!(!FluxImage::parse(&one.image()).unwrap().has_lower_half());
 }
+
+/// A `iq < 0` half of another layout or another DC link than the `iq ≥ 0` half is refused,
+/// naming why.
+#[test]
+fn halves_of_different_tables_are_refused() {
+    use lmc_core::table::fluxmap::FluxTableError;
+    let owned = OwnedFluxTable::generate(asymmetric().motor(), FluxTableLayout::DEFAULT).unwrap();
+    let d = owned.data();
+    let lower = d.lower.as_ref().unwrap();
+    let upper = FluxTable::new(d.header, d.arrays.each_ref().map(|v| v.as_slice())).unwrap();
+    let lower_arrays = lower.arrays.each_ref().map(|v| v.as_slice());
+    let mut other = lower.header;
+    other.limits.vdc *= 0.5;
+    let e = upper.with_lower_half(other, lower_arrays).unwrap_err();
+    assert_eq!(e, FluxTableError::HalvesDiffer);
+    assert!(e.to_string().contains("iq < 0 half"), "{e}");
+    assert!(upper.with_lower_half(lower.header, lower_arrays).is_ok());
+}

@@ -353,7 +353,7 @@ impl<'a> FluxHalf<'a> {
     /// `flux_margin_eq` at equivalent-speed cell `(r, fr)`; the header's margin for a table
     /// without it.
     #[inline(always)]
-    pub(crate) fn margin(&self, (r, fr): (usize, f32)) -> f32 {
+    fn margin(&self, (r, fr): (usize, f32)) -> f32 {
         if self.flux_margin_eq.is_empty() {
             return self.h.flux_margin;
         }
