@@ -1,7 +1,8 @@
 /* C firmware example for QEMU (mps2-an386, Cortex-M4F): lmc's C library (liblmc_c.a, lmc.h)
  * looks up the paper motor's table and the PM270L8 flux-map table, both made from their
- * table.bin images (tablegen's table.c), over the host's vectors (fixtures/vectors.h); every
- * output must equal the Rust host's bit for bit. Exits 0 on success, 1 on any mismatch.
+ * table.bin images (tablegen's table.c), over the host's vectors (fixtures/vectors.h), and
+ * runs the magnet-temperature estimator over the host's periods; every output must equal the
+ * Rust host's bit for bit. Exits 0 on success, 1 on any mismatch.
  *
  * Instructions per lookup: under `qemu -icount shift=0` one instruction takes 1 ns of virtual
  * time and SysTick (25 MHz core clock) counts it, as in the Rust firmware (firmware/). */
@@ -131,6 +132,60 @@ static uint32_t run(const char *name, const lmc_table *table, const lmc_vector *
     return bad;
 }
 
+/* The magnet-temperature estimator over the fixture's periods, bit for bit against the Rust
+ * host; instructions of one tick (the largest over the periods) and of the slow task (the
+ * largest). Returns its mismatches. */
+static uint32_t run_estimator(uint32_t loop_overhead) {
+    static lmc_estimator est, copy;
+    lmc_estimator_params p;
+    float f[EST_N_PARAMS];
+    for (unsigned k = 0; k < EST_N_PARAMS; k++) f[k] = from_bits(EST_PARAMS[k]);
+    __builtin_memcpy(&p, f, sizeof f);
+    p.mode = 0;
+    if (lmc_estimator_init(&est, &p, EST_INITIAL_C) != LMC_OK) {
+        put("lmc C firmware: estimator parameters rejected\n");
+        semihost_exit(1);
+    }
+    uint32_t bad = 0, tick_ns = 0, slow_ns = 0;
+    uint32_t n = sizeof EST_PERIODS / sizeof EST_PERIODS[0];
+    for (uint32_t k = 0; k < n; k++) {
+        const lmc_est_period *q = &EST_PERIODS[k];
+        float id = from_bits(q->id_a), iq = from_bits(q->iq_a), ud = from_bits(q->ud_v);
+        float uq = from_bits(q->uq_v), w = from_bits(q->omega);
+        for (uint32_t t = 0; t < EST_TICKS; t++) {
+            float u = (k == EST_NAN_PERIOD && t == EST_NAN_TICK) ? from_bits(0x7fc00000u) : uq;
+            (void)lmc_estimator_tick(&est, id, iq, ud, u, w);
+        }
+        copy = est;
+        uint32_t start = SYST_CVR;
+        for (uint32_t r = 0; r < REPEAT; r++) (void)lmc_estimator_tick(&copy, id, iq, ud, uq, w);
+        uint32_t ns = elapsed(start, SYST_CVR) * NS_PER_TICK / REPEAT;
+        ns = ns > loop_overhead ? ns - loop_overhead : 0;
+        if (ns > tick_ns) tick_ns = ns;
+        start = SYST_CVR;
+        (void)lmc_estimator_slow(&est, EST_COOLANT_C, from_bits(EST_PERIOD_S_BITS));
+        ns = elapsed(start, SYST_CVR) * NS_PER_TICK;
+        if (ns > slow_ns) slow_ns = ns;
+        if (to_bits(lmc_estimator_magnet_c(&est)) != q->magnet_c ||
+            to_bits(lmc_estimator_winding_c(&est)) != q->winding_c) {
+            bad++;
+            put("estimator mismatch at period ");
+            put_u32(k);
+            put("\n");
+        }
+    }
+    put("lmc C firmware: magnet-temperature estimator: ");
+    put_u32(n);
+    put(" periods, ");
+    put_u32(bad);
+    put(" mismatches; lmc_estimator_tick ");
+    put_u32(tick_ns);
+    put(" instructions, lmc_estimator_slow ");
+    put_u32(slow_ns);
+    put(" instructions (largest)\n");
+    return bad;
+}
+
 static const lmc_table *make(int slot, const uint8_t *image, uint32_t len) {
     const lmc_table *t = 0;
     lmc_status s = lmc_table_from_image(storage[slot], sizeof storage[slot], image, len, &t);
@@ -174,6 +229,7 @@ int main(void) {
                sizeof FLUX_VECTORS / sizeof FLUX_VECTORS[0], o);
     bad += run("table set blended at 65 degC", blended, SET_VECTORS,
                sizeof SET_VECTORS / sizeof SET_VECTORS[0], o);
+    bad += run_estimator(o);
     put("lmc C firmware: lmc_set_from_image ");
     put_u32(set_parse_ns);
     put(" instructions; lmc_table_from_set at 65 degC ");

@@ -1,8 +1,9 @@
 //! Cortex-M4F firmware example for QEMU (`mps2-an386`): the paper motor's table and the
 //! PM270L8 flux-map table, compiled in from `tablegen`'s Rust exports, looked up over fixed
 //! inputs; every output must equal, bit for bit, what the host computed (`vectors.rs`,
-//! `fluxmap_vectors.rs`). Exits through semihosting with status 0 on success, 1 on any
-//! mismatch.
+//! `fluxmap_vectors.rs`), and the magnet-temperature estimator's ticks and slow steps over
+//! fixed samples against the host's estimate (`estimator_vectors.rs`). Exits through
+//! semihosting with status 0 on success, 1 on any mismatch.
 //!
 //! It also estimates instructions per lookup: under `qemu -icount shift=0` one instruction
 //! takes 1 ns of virtual time, and SysTick (25 MHz core clock on this board) counts it.
@@ -28,6 +29,8 @@ mod fluxmap {
 mod fluxmap_vectors;
 #[path = "../fixtures/set_vectors.rs"]
 mod set_vectors;
+#[path = "../fixtures/estimator_vectors.rs"]
+mod estimator_vectors;
 
 /// 4-byte alignment for an included image, so the blend reads its floats in place.
 #[repr(C, align(4))]
@@ -208,8 +211,10 @@ fn main() -> ! {
         );
     }
     let thermal_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / 100;
+    let (estimator_mismatches, tick_instructions, slow_instructions) =
+        run_estimator(syst, overhead);
     let mut per_call = [0u32; 256];
-    let mut mismatches = 0;
+    let mut mismatches = estimator_mismatches;
     let runs: [(&str, &[Vector]); 3] = [
         ("paper table", &vectors::VECTORS),
         ("flux-map table (PM270L8)", &fluxmap_vectors::FLUX_VECTORS),
@@ -262,6 +267,16 @@ fn main() -> ! {
         thermal.temps.magnet_c
     );
     hprintln!(
+        "lmc firmware: magnet-temperature estimator: {} periods, {} mismatches; observer tick {} instructions (+-{}), slow task (heat, predict, update) median {} max {} (+-{})",
+        estimator_vectors::PERIODS.len(),
+        estimator_mismatches,
+        tick_instructions,
+        ns_per_tick / REPEAT + 1,
+        slow_instructions.0,
+        slow_instructions.1,
+        ns_per_tick
+    );
+    hprintln!(
         "lmc firmware: table set: TableSet::parse {} instructions, blend at {} degC (two slices checked and blended, Table::new) {} instructions (+-{})",
         set_parse_instructions,
         SET_TEMP_C,
@@ -275,6 +290,64 @@ fn main() -> ! {
     loop {
         cortex_m::asm::wfi();
     }
+}
+
+/// The magnet-temperature estimator over the fixture's periods: per period its ticks
+/// (observer sums) and one slow step (the period's heat from the motor's loss, the Kalman
+/// predict and update), the estimate compared bit for bit with the host's. Returns the
+/// mismatches, the instructions of one tick (loop overhead `overhead` removed) and of the slow
+/// step (median, max over the periods).
+fn run_estimator(syst: &mut SYST, overhead: u32) -> (u32, u32, (u32, u32)) {
+    use estimator_vectors as ev;
+    use lmc_core::estimator::TemperatureEstimator;
+    use lmc_core::estimator::heat::PeriodHeat as _;
+    use lmc_core::estimator::observer::Sample;
+    let ns_per_tick = 1_000_000_000 / CORE_HZ;
+    let mut est = TemperatureEstimator::new(ev::THERMAL, ev::CONFIG, ev::INITIAL_C);
+    let (mut bad, mut tick_cost, mut slow) = (0u32, 0u32, [0u32; ev::PERIODS.len()]);
+    for (k, &(id, iq, ud, uq, w, magnet, winding)) in ev::PERIODS.iter().enumerate() {
+        let s = Sample {
+            id_a: id,
+            iq_a: iq,
+            ud_v: ud,
+            uq_v: uq,
+            omega_rad_s: w,
+        };
+        for tick in 0..ev::TICKS {
+            if (k, tick) == ev::NAN_AT {
+                est.tick(&Sample { uq_v: f32::NAN, ..s });
+            } else {
+                est.tick(&s);
+            }
+        }
+        // One tick, timed on a copy so the estimate is not disturbed.
+        let mut copy = est;
+        syst.clear_current();
+        let start = SYST::get_current();
+        for _ in 0..REPEAT {
+            core::hint::black_box(&mut copy).tick(core::hint::black_box(&s));
+        }
+        let t = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / REPEAT;
+        tick_cost = tick_cost.max(t.saturating_sub(overhead));
+        syst.clear_current();
+        let start = SYST::get_current();
+        let heat = ev::LOSS.heat(&est.period(), est.winding_c());
+        let e = core::hint::black_box(&mut est).slow(&ev::FLUX, heat, ev::COOLANT_C, ev::PERIOD_S);
+        slow[k] = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
+        if e.magnet_c.to_bits() != magnet || e.winding_c.to_bits() != winding {
+            bad += 1;
+            hprintln!(
+                "estimator mismatch #{}: magnet {} winding {}, host {} {}",
+                k,
+                e.magnet_c,
+                e.winding_c,
+                f32::from_bits(magnet),
+                f32::from_bits(winding)
+            );
+        }
+    }
+    slow.sort_unstable();
+    (bad, tick_cost, (slow[slow.len() / 2], slow[slow.len() - 1]))
 }
 
 /// Print `why`, exit QEMU with failure, and stop.

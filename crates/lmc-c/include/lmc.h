@@ -72,6 +72,11 @@
 #define LMC_FLAG_NO_TABLE (1 << 16)
 
 /**
+ * 64-bit words of an [`lmc_estimator`].
+ */
+#define LMC_ESTIMATOR_WORDS 64
+
+/**
  * Bytes of storage a table needs on every target this library supports (for static
  * buffers; the exact need of this build is [`lmc_table_storage_bytes`]).
  */
@@ -161,6 +166,10 @@ typedef enum {
    * The image is a single table, not a table set: use `lmc_table_from_image`.
    */
   LMC_ERR_NOT_A_SET = 17,
+  /**
+   * The estimator was not made by `lmc_estimator_init` (or its parameters were refused).
+   */
+  LMC_ERR_NOT_AN_ESTIMATOR = 18,
 } lmc_status;
 
 /**
@@ -208,6 +217,88 @@ typedef struct {
    */
   uint32_t flags;
 } lmc_command;
+
+/**
+ * The estimator's state, opaque: declare one (static or on the stack) and pass it to
+ * [`lmc_estimator_init`].
+ */
+typedef struct {
+  uint64_t _storage[LMC_ESTIMATOR_WORDS];
+} lmc_estimator;
+
+/**
+ * What the estimator knows of the motor, its inverter and its thermal network (SI, °C);
+ * `mode` 0 fused, 1 the thermal network alone, 2 the observer alone. The values the host
+ * uses for a motor are `lmc_io::estimator::config_for` (Python: `lmc.TemperatureEstimator`).
+ */
+typedef struct {
+  /**
+   * d and q inductance (H).
+   */
+  float ld_h;
+  /**
+   * q inductance (H).
+   */
+  float lq_h;
+  /**
+   * Magnet flux at `temp_ref_c` (Wb).
+   */
+  float psi_m_wb;
+  /**
+   * Its temperature coefficient (1/K, < 0 for NdFeB).
+   */
+  float psi_m_temp_coeff;
+  /**
+   * Winding resistance at `temp_ref_c` (Ω).
+   */
+  float rs_ohm;
+  /**
+   * Its temperature coefficient (1/K).
+   */
+  float rs_temp_coeff;
+  /**
+   * Reference temperature (°C).
+   */
+  float temp_ref_c;
+  /**
+   * The magnet temperatures the model covers (°C).
+   */
+  float magnet_min_c;
+  /**
+   * Upper end of that range (°C).
+   */
+  float magnet_max_c;
+  /**
+   * Iron-loss coefficient, exponent, stray-loss coefficient (paper eqs. 7–8).
+   */
+  float c_fe;
+  /**
+   * Iron-loss speed exponent.
+   */
+  float gamma;
+  /**
+   * Stray-loss coefficient.
+   */
+  float c_str;
+  /**
+   * The thermal network in `[thermal]` key order: C winding, magnet, housing (J/K),
+   * R winding–housing, magnet–housing, housing–coolant (K/W).
+   */
+  float thermal[6];
+  /**
+   * Observer: ΔU (V), its knee (A), voltage noise (V), rs error, inductance error, blind σ (K).
+   */
+  float observer[6];
+  /**
+   * Fusion: walk of winding, magnet, housing (K/√s), heat error, initial σ (K), ΔU σ (V),
+   * δL σ, gate (σ), correlation time (s).
+   */
+  float fusion[9];
+  /**
+   * 0 fused, 1 thermal, 2 flux.
+   */
+  uint32_t mode;
+} lmc_estimator_params;
 
 /**
  * The constants of a constant-parameter table, as `table.h` defines them
@@ -372,6 +463,61 @@ extern "C" {
  * `table` is NULL or a handle from `lmc_table_from_*` whose storage and data are alive.
  */
 lmc_command lmc_lookup(const lmc_table *table, float torque_nm, float speed_rpm, float vdc_v);
+
+/**
+ * Make an estimator in `est` from `params`, every node at `initial_c` (°C).
+ * `LMC_ERR_BAD_VALUE` for a parameter that is not finite, a non-positive inductance, flux,
+ * resistance or thermal value, a negative trust, a range out of order or an unknown mode;
+ * `est` is then left unusable.
+ *
+ * # Safety
+ * `est` is NULL or points at a writable `lmc_estimator`; `params` NULL or readable.
+ */
+lmc_status lmc_estimator_init(lmc_estimator *est,
+                              const lmc_estimator_params *params,
+                              float initial_c);
+
+/**
+ * One control tick: measured currents (A), the voltage the drive believes reaches the motor
+ * over the period they were sampled in (its command of one tick before less its dead-time
+ * compensation, V, peak dq), the electrical speed (rad/s). A NaN or ∞ sample is skipped
+ * (still `LMC_OK`). Bounded work.
+ *
+ * # Safety
+ * `est` is NULL or points at a writable `lmc_estimator`.
+ */
+lmc_status lmc_estimator_tick(lmc_estimator *est,
+                              float id_a,
+                              float iq_a,
+                              float ud_v,
+                              float uq_v,
+                              float omega_rad_s);
+
+/**
+ * The slow task, `dt_s` after the last (s), the coolant at `coolant_c` (°C): the period's
+ * heat from the motor's loss at its mean operating point, then the filter. A non-finite or
+ * non-positive `dt_s` or coolant leaves the network as it was.
+ *
+ * # Safety
+ * `est` is NULL or points at a writable `lmc_estimator`.
+ */
+lmc_status lmc_estimator_slow(lmc_estimator *est, float coolant_c, float dt_s);
+
+/**
+ * The magnet estimate (°C); NaN only for `est` NULL or not made by `lmc_estimator_init`.
+ *
+ * # Safety
+ * `est` is NULL or points at a readable `lmc_estimator`.
+ */
+float lmc_estimator_magnet_c(const lmc_estimator *est);
+
+/**
+ * The winding estimate (°C); NaN only for `est` NULL or not made by `lmc_estimator_init`.
+ *
+ * # Safety
+ * `est` is NULL or points at a readable `lmc_estimator`.
+ */
+float lmc_estimator_winding_c(const lmc_estimator *est);
 
 /**
  * Make a table of either kind from a `table.bin` image: framing, version, kind, sizes,

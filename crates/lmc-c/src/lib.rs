@@ -13,6 +13,7 @@
 //! | [`storage`] | the table in caller storage: placement and checked access |
 //! | [`init`] | [`lmc_table_from_image`], [`lmc_table_from_constant_arrays`], [`lmc_table_from_flux_arrays`], [`lmc_table_get_info`] |
 //! | [`set`] | table sets over magnet temperature: [`lmc_set_from_image`], [`lmc_table_from_set`] |
+//! | [`estimator`] | the magnet temperature without a sensor: [`lmc_estimator_init`], [`lmc_estimator_tick`], [`lmc_estimator_slow`], [`lmc_estimator_magnet_c`] |
 //!
 //! Every pointer and length is checked; nothing panics across the boundary (the core's
 //! constructors return `Result`s and its lookups are panic-free); the `panic-handler`
@@ -21,12 +22,17 @@
 #![allow(non_camel_case_types)]
 
 pub mod command;
+pub mod estimator;
 pub mod init;
 pub mod set;
 pub mod status;
 pub mod storage;
 
 pub use command::{lmc_command, lmc_lookup};
+pub use estimator::{
+    LMC_ESTIMATOR_WORDS, lmc_estimator, lmc_estimator_init, lmc_estimator_magnet_c,
+    lmc_estimator_params, lmc_estimator_slow, lmc_estimator_tick, lmc_estimator_winding_c,
+};
 pub use init::{
     lmc_constant_header, lmc_flux_header, lmc_table_from_constant_arrays,
     lmc_table_from_flux_arrays, lmc_table_from_image, lmc_table_get_info, lmc_table_info,

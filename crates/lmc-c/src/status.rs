@@ -48,10 +48,12 @@ pub enum lmc_status {
     LMC_ERR_NEEDS_TEMPERATURE = 16,
     /// The image is a single table, not a table set: use `lmc_table_from_image`.
     LMC_ERR_NOT_A_SET = 17,
+    /// The estimator was not made by `lmc_estimator_init` (or its parameters were refused).
+    LMC_ERR_NOT_AN_ESTIMATOR = 18,
 }
 
 /// The names, indexed by status code (NUL-terminated).
-const NAMES: [&[u8]; 18] = [
+const NAMES: [&[u8]; 19] = [
     b"LMC_OK\0",
     b"LMC_ERR_NULL_POINTER\0",
     b"LMC_ERR_STORAGE_TOO_SMALL\0",
@@ -70,6 +72,7 @@ const NAMES: [&[u8]; 18] = [
     b"LMC_ERR_WORK_TOO_SMALL\0",
     b"LMC_ERR_NEEDS_TEMPERATURE\0",
     b"LMC_ERR_NOT_A_SET\0",
+    b"LMC_ERR_NOT_AN_ESTIMATOR\0",
 ];
 
 const UNKNOWN: &[u8] = b"LMC_UNKNOWN_STATUS\0";

@@ -65,6 +65,9 @@ vocabulary! {
         ESwRefV = "e_sw_ref_v",
         /// Switching frequency `f_sw_hz` (Hz).
         FSwHz = "f_sw_hz",
+        /// Dead time of each leg `dead_time_s` (s): no loss, a voltage error the controller
+        /// compensates and the temperature estimator allows for ([`InverterParams::voltage_error_v`]).
+        DeadTimeS = "dead_time_s",
     }
 }
 
@@ -77,6 +80,7 @@ impl InverterParam {
             InverterParam::ESwJ => "J",
             InverterParam::ESwRefA => "A",
             InverterParam::FSwHz => "Hz",
+            InverterParam::DeadTimeS => "s",
         }
     }
 
@@ -97,13 +101,19 @@ impl InverterParam {
                 "DC voltage at which e_sw_j is given (default: the motor's vdc)"
             }
             InverterParam::FSwHz => "switching frequency (default 8 kHz)",
+            InverterParam::DeadTimeS => {
+                "dead time of each leg: a voltage error, no loss (default 2 us)"
+            }
         }
     }
 
     /// What values it accepts.
     pub const fn rule(self) -> Rule {
         match self {
-            InverterParam::Vce0V | InverterParam::ROnOhm | InverterParam::ESwJ => Rule::NonNegative,
+            InverterParam::Vce0V
+            | InverterParam::ROnOhm
+            | InverterParam::ESwJ
+            | InverterParam::DeadTimeS => Rule::NonNegative,
             InverterParam::ESwRefA | InverterParam::ESwRefV | InverterParam::FSwHz => {
                 Rule::Positive
             }
@@ -128,9 +138,14 @@ pub struct InverterParams {
     pub e_sw_ref_v: f64,
     /// Switching frequency (Hz).
     pub f_sw_hz: f64,
+    /// Dead time of each leg (s).
+    pub dead_time_s: f64,
     /// The loss model.
     pub model: InverterModel,
 }
+
+/// The dead time of [`InverterParams::for_rating`] (s).
+pub const DEFAULT_DEAD_TIME_S: f64 = 2e-6;
 
 /// The inverter's loss at one operating point (W).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -147,7 +162,7 @@ pub struct InverterLoss {
 
 impl InverterParams {
     /// The defaults for a drive of current limit `i_max_a` and DC link `vdc_v`: 1.5 V, 0 Ω,
-    /// 4 mJ per pulse at `i_max_a` and `vdc_v`, 8 kHz, averaged model.
+    /// 4 mJ per pulse at `i_max_a` and `vdc_v`, 8 kHz, 2 µs dead time, averaged model.
     pub const fn for_rating(i_max_a: f64, vdc_v: f64) -> InverterParams {
         InverterParams {
             vce0_v: 1.5,
@@ -156,6 +171,7 @@ impl InverterParams {
             e_sw_ref_a: i_max_a,
             e_sw_ref_v: vdc_v,
             f_sw_hz: 8e3,
+            dead_time_s: DEFAULT_DEAD_TIME_S,
             model: InverterModel::Averaged,
         }
     }
@@ -169,6 +185,7 @@ impl InverterParams {
             InverterParam::ESwRefA => self.e_sw_ref_a,
             InverterParam::ESwRefV => self.e_sw_ref_v,
             InverterParam::FSwHz => self.f_sw_hz,
+            InverterParam::DeadTimeS => self.dead_time_s,
         }
     }
 
@@ -181,6 +198,7 @@ impl InverterParams {
             InverterParam::ESwRefA => &mut self.e_sw_ref_a,
             InverterParam::ESwRefV => &mut self.e_sw_ref_v,
             InverterParam::FSwHz => &mut self.f_sw_hz,
+            InverterParam::DeadTimeS => &mut self.dead_time_s,
         } = value;
     }
 
@@ -204,6 +222,14 @@ impl InverterParams {
             }
             InverterModel::Paper => (12.0 / pi * self.vce0_v, 0.0, self.e_sw_j * self.f_sw_hz),
         }
+    }
+
+    /// The mean voltage error of one phase (V) at DC link `vdc` (V) and phase current `i_a`
+    /// (A): dead time `t_d·f_sw·Vdc` plus the conducting device's drop `vce0 + r_on·|i|`,
+    /// against the current's sign. With the sign of three sinusoidal phase currents, its
+    /// fundamental in dq is `(4/π)` times that along the current vector.
+    pub fn voltage_error_v(&self, vdc: f64, i_a: f64) -> f64 {
+        self.dead_time_s * self.f_sw_hz * vdc.max(0.0) + self.vce0_v + self.r_on_ohm * i_a.abs()
     }
 
     /// The whole inverter's loss (W) at peak phase current `i_peak_a` (A) and DC link `vdc`

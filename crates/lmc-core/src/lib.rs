@@ -47,7 +47,8 @@
 //! | [`table`] | the seam: [`table::TickLimits`] in every header, [`table::PerTickTable`], [`Command`], [`Flags`], [`table::AnyTable`] | — |
 //! | [`table::constant`] | the constant-parameter table: layout, lookup with run-time Vdc correction, its ellipse pieces | §3.1–3.2, Fig. 4 |
 //! | [`table::fluxmap`] | the flux-map table: interior and flux-limit tables, Newton steps on the map | — |
-//! | [`thermal`] | the lumped thermal network (winding, magnet, housing) heated by the loss: the magnet-temperature estimate | — |
+//! | [`thermal`] | the lumped thermal network (winding, magnet, housing) heated by the loss | — |
+//! | [`estimator`] | the magnet temperature without a sensor: flux observer per tick, fused with the thermal network in the slow task | eq. 1 |
 //! | [`image`] | the binary table file of either kind: one framing, a payload per kind ([`image::constant`], [`image::fluxmap`]), one [`image::parse`] | — |
 //!
 //! The per-tick paths ([`table::PerTickTable::lookup`] of every kind) are
@@ -60,6 +61,7 @@ pub mod constant;
 pub mod conventions;
 pub mod drive;
 pub mod error;
+pub mod estimator;
 pub mod fluxmap;
 pub mod image;
 mod interp;

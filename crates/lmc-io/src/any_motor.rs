@@ -12,8 +12,8 @@ use lmc_core::{AtTemperature, DriveParams, LossBreakdown, MachineModel, Motor, S
 /// `motor.optimal_current(..)`, `motor.drive().vdc`, … whatever the kind.
 #[derive(Clone, Debug)]
 pub enum AnyMotor {
-    /// Constant Ld, Lq, ψm, with its name.
-    Constant(NamedMotor),
+    /// Constant Ld, Lq, ψm, with its name (boxed: the flux-map variant is a pointer).
+    Constant(Box<NamedMotor>),
     /// A flux map with its name, shared.
     FluxMap(Arc<NamedFluxMapMotor>),
 }
@@ -21,10 +21,16 @@ pub enum AnyMotor {
 /// An unnamed constant-parameter motor (named `custom`).
 impl From<Motor> for AnyMotor {
     fn from(motor: Motor) -> Self {
-        AnyMotor::Constant(NamedMotor {
+        AnyMotor::Constant(Box::new(NamedMotor {
             name: "custom".into(),
             motor,
-        })
+        }))
+    }
+}
+
+impl From<NamedMotor> for AnyMotor {
+    fn from(m: NamedMotor) -> Self {
+        AnyMotor::Constant(Box::new(m))
     }
 }
 
@@ -103,13 +109,13 @@ impl AnyMotor {
             AnyMotor::Constant(m) => {
                 let mut p = *m.motor.params();
                 constant(&mut p);
-                AnyMotor::Constant(NamedMotor {
+                AnyMotor::Constant(Box::new(NamedMotor {
                     name: m.name.clone(),
                     motor: Motor::new(p).map_err(|source| Error::Param {
                         path: "<motor>".into(),
                         source,
                     })?,
-                })
+                }))
             }
             AnyMotor::FluxMap(m) => {
                 let mut p = m.params();
@@ -293,7 +299,7 @@ impl AtTemperature for AnyMotor {
     /// An error names a temperature that is not finite or outside the motor's range.
     fn at_temperature(&self, t: lmc_core::Temperatures) -> Result<AnyMotor, Error> {
         Ok(match self {
-            AnyMotor::Constant(m) => AnyMotor::Constant(NamedMotor {
+            AnyMotor::Constant(m) => AnyMotor::from(NamedMotor {
                 name: m.name.clone(),
                 motor: m.motor.at_temperature(t)?,
             }),

@@ -67,6 +67,12 @@ pub enum Error {
     /// The table layout or data was rejected by the core.
     #[error("table: {0}")]
     Table(#[from] lmc_core::TableError),
+    /// An argument the caller gave is out of its range (the message names it).
+    #[error("{message}")]
+    Input {
+        /// What is wrong, naming the argument.
+        message: String,
+    },
 }
 
 impl From<lmc_core::image::SetError> for Error {

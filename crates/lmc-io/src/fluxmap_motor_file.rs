@@ -403,11 +403,11 @@ fn parse_motor_spec_with(
     };
     let table: Table = match text.parse() {
         Ok(t) => t,
-        Err(_) => return parse_motor(text, path).map(AnyMotor::Constant),
+        Err(_) => return parse_motor(text, path).map(AnyMotor::from),
     };
     let (one, several) = (table.get("flux_map"), table.get("flux_maps"));
     if one.is_none() && several.is_none() {
-        return parse_motor(text, path).map(AnyMotor::Constant);
+        return parse_motor(text, path).map(AnyMotor::from);
     }
     if one.is_some() && several.is_some() {
         return Err(bad("give `flux_map` (one map) or `[[flux_maps]]` (maps at several magnet temperatures), not both".into()));

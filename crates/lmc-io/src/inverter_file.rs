@@ -11,6 +11,7 @@
 //! e_sw_ref_a = 400.0  # ... at this current (default: the motor's i_max)
 //! e_sw_ref_v = 240.0  # ... and this DC voltage (default: the motor's vdc)
 //! f_sw_hz = 8000.0    # Hz
+//! dead_time_s = 2e-6  # s, dead time of each leg: a voltage error, no loss
 //! model = "averaged"  # or "paper" (§4: 6·(2/π)·vce0_v·Î + e_sw_j·f_sw_hz)
 //! ```
 use lmc_core::inverter::{InverterModel, InverterParam, InverterParams};

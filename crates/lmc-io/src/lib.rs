@@ -18,11 +18,13 @@
 //! | [`fluxmap_motor_file`] | flux-map motor TOML files; either kind's file read into an [`AnyMotor`] |
 //! | [`temperature_maps`] | flux maps at several magnet temperatures |
 //! | [`thermal_file`] | the `[thermal]` table of a motor file |
+//! | [`estimator`] | the magnet-temperature estimator for either kind: its flux model, heat from the loss model, offline runs on logs |
 //! | [`inverter_file`] | the `[inverter]` table of a motor file |
 //! | [`error`] | [`Error`]: every failure of this layer |
 pub mod any_motor;
 pub mod atomic;
 pub mod error;
+pub mod estimator;
 pub mod fluxmap_file;
 pub mod fluxmap_motor_file;
 pub mod inverter_file;

@@ -99,6 +99,35 @@ impl TemperatureMaps {
     }
 }
 
+/// Maps at `temps_c` (°C, ≥ 2, increasing) made from one map `map` taken at `temp_ref_c` by
+/// scaling its magnet flux `psi_m_wb` (its ψd at zero current):
+/// `ψd(id, iq, θ) = ψd(id, iq) + ψm·α_ψ·(θ − θref)`, ψq and the loss columns unchanged (the FEA torque, which no longer
+/// matches, is dropped). What a designer does with one FEA map and a magnet's datasheet
+/// coefficient `coeff` (1/K); `file` names the motor in errors.
+pub fn from_magnet_coefficient(
+    map: &OwnedFluxMap,
+    psi_m: f64,
+    (coeff, temp_ref_c): (f64, f64),
+    temps_c: &[f64],
+    file: &std::path::Path,
+) -> Result<TemperatureMaps, Error> {
+    let maps = temps_c
+        .iter()
+        .map(|&t| {
+            let mut m = map.clone();
+            m.torque_nm = None;
+            let shift = psi_m * coeff * (t - temp_ref_c);
+            m.psi_d_wb.iter_mut().for_each(|p| *p += shift);
+            TemperatureMap {
+                magnet_temp_c: t,
+                path: file.with_extension(format!("{t}c.csv")),
+                map: m,
+            }
+        })
+        .collect();
+    TemperatureMaps::new(maps, file)
+}
+
 /// Check the magnet temperatures (°C) of a table set against what the set and the motor
 /// take: 2 ..= 16 of them, strictly increasing, within `range_c` (the motor's magnet range) —
 /// before any work is done; the message names the first value at fault.

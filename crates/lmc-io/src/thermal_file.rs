@@ -86,6 +86,41 @@ pub fn parse_thermal(text: &str, path: &Path) -> Result<Option<ThermalSpec>, Err
     }))
 }
 
+/// `base` with the `(key, value)` pairs given — [`THERMAL_KEYS`] and `coolant_temp_c`, as a
+/// `[thermal]` table (or Python's `thermal={...}`) has them; an error names an unknown key or
+/// a value out of range.
+pub fn spec_with<'a>(
+    base: ThermalSpec,
+    pairs: impl IntoIterator<Item = (&'a str, f64)>,
+) -> Result<ThermalSpec, String> {
+    let mut values = base.params.values();
+    let mut coolant = base.coolant_temp_c;
+    for (k, v) in pairs {
+        if k == "coolant_temp_c" {
+            coolant = v;
+            continue;
+        }
+        let slot = THERMAL_KEYS.iter().position(|x| *x == k).ok_or_else(|| {
+            format!(
+                "unknown thermal key `{k}` (known: {}, coolant_temp_c)",
+                THERMAL_KEYS.join(", ")
+            )
+        })?;
+        values[slot] = v;
+    }
+    let params = ThermalParams::from_values(values).map_err(|e| e.to_string())?;
+    let (lo, hi) = lmc_core::temperature::PHYSICAL_RANGE_C;
+    if !(coolant.is_finite() && (lo..=hi).contains(&coolant)) {
+        return Err(format!(
+            "`coolant_temp_c` = {coolant} must be a finite temperature in {lo}..={hi} °C"
+        ));
+    }
+    Ok(ThermalSpec {
+        params,
+        coolant_temp_c: coolant,
+    })
+}
+
 /// The `[thermal]` table of the motor file at `path`.
 pub fn load_thermal(path: &Path) -> Result<Option<ThermalSpec>, Error> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read {

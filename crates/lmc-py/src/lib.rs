@@ -8,6 +8,7 @@
 //! | `motor` | `lmc.Motor`: either kind through the machine seam |
 //! | `table` | `lmc.Table`: the per-tick table of either kind |
 //! | `sim` | `lmc.simulate` |
+//! | `estimator` | `lmc.TemperatureEstimator`: the magnet temperature from a drive's log |
 //! | `log` | `lmc.read_mcap`'s native half: a log read into numpy columns |
 //!
 //! The per-tick lookup never raises: it saturates and flags, as on the firmware path.
@@ -15,6 +16,7 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod errors;
+mod estimator;
 mod log;
 mod motor;
 mod results;
@@ -61,6 +63,7 @@ fn _lmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<table::PyTable>()?;
     m.add_class::<results::PyLookup>()?;
     m.add_class::<results::PyLookups>()?;
+    m.add_class::<estimator::PyTemperatureEstimator>()?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log, m)?)?;

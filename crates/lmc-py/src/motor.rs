@@ -180,7 +180,7 @@ impl PyMotor {
     }
 
     fn constant_motor(name: String, motor: Motor) -> Self {
-        PyMotor::of_spec(AnyMotor::Constant(NamedMotor { name, motor }))
+        PyMotor::of_spec(AnyMotor::from(NamedMotor { name, motor }))
     }
 
     fn of_spec(kind: AnyMotor) -> Self {

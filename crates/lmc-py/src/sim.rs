@@ -13,7 +13,7 @@ use crate::errors::value_error;
 use crate::motor::PyMotor;
 
 /// Run a scenario ("torque-steps", "envelope", "vdc-sag", "drive-cycle", "headroom",
-/// "temperature") with a strategy ("lmc", "lmc-motor", "lmc-drive", "mtpa", "exact") on
+/// "temperature", "estimator": one drive-cycle run; the CLI runs its matrix) with a strategy ("lmc", "lmc-motor", "lmc-drive", "mtpa", "exact") on
 /// `motor` (an `lmc.Motor` of either kind, or the path of a motor file, as `lmc.sweep`
 /// takes; default the paper's motor; a flux-map motor runs on the flux-linkage plant) and
 /// return its summary (energies in J). The DC link is stiff at the motor's `vdc`, or at
@@ -23,9 +23,16 @@ use crate::motor::PyMotor;
 /// cycles; the cycle, vehicle and stack data are built in unless `data_dir` names a folder
 /// laid out like the repository's `data/`. With `out`, the run is logged to that MCAP file
 /// (read it with `lmc.read_mcap`; `log_every`: every n-th 125 µs tick, default 1, drive
-/// cycles 160 = 50 Hz, about 245 bytes per logged instant). Releases the GIL.
+/// cycles 160 = 50 Hz, about 245 bytes per logged instant). `estimator`: where the
+/// controller's magnet temperature comes from — "truth" (the plant's plus `temp_bias_c`),
+/// or "fused", "thermal", "flux" (all three run on what the drive sees and are judged in the
+/// result's `*_magnet_worst_k`/`*_magnet_rms_k` after the first 60 s; the controller follows
+/// the one named); `controller_thermal`: the controller's belief of the network (a
+/// `thermal`-style dict; None: the plant's); `dead_time_s`: a real inverter's dead time (0:
+/// ideal; None: the motor's `[inverter] dead_time_s` when an estimator runs, else ideal).
+/// Releases the GIL.
 #[pyfunction]
-#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, fuel_cell = false, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1))]
+#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, fuel_cell = false, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1, estimator = "truth", controller_thermal = None, dead_time_s = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -48,6 +55,9 @@ pub fn simulate<'py>(
     temp_bias_c: f64,
     magnet_temps_c: Option<Vec<f64>>,
     repeat: i64,
+    estimator: &str,
+    controller_thermal: Option<&Bound<'py, PyAny>>,
+    dead_time_s: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let repeat = usize::try_from(repeat)
         .ok()
@@ -81,7 +91,7 @@ pub fn simulate<'py>(
             })
         })
         .transpose()?;
-    let temperature = temperature_setup(
+    let mut temperature = temperature_setup(
         &m,
         (magnet_temp_c, winding_temp_c),
         thermal,
@@ -89,6 +99,12 @@ pub fn simulate<'py>(
         temp_bias_c,
         magnet_temps_c,
     )?;
+    temperature.estimator = estimator
+        .parse()
+        .map_err(|e| value_error(format!("`estimator`: {e} (got {estimator:?})")))?;
+    temperature.controller_thermal = controller_thermal
+        .map(|t| thermal_spec(t).map(|s| s.params))
+        .transpose()?;
     let sim = Simulation {
         scenario: scenario_kind,
         strategy: kind,
@@ -105,6 +121,7 @@ pub fn simulate<'py>(
             gear_ratio,
             repeat,
             temperature,
+            dead_time_s,
         },
         log_every,
         log: out,
@@ -138,7 +155,7 @@ type Entry = (&'static str, fn(&Summary) -> f64);
 
 /// The real-valued entries of `simulate`'s result, in order (energies J, times s, currents A);
 /// with `messages` (an int) these are `lmc.SIMULATE_KEYS`.
-const SUMMARY: [Entry; 23] = [
+const SUMMARY: [Entry; 32] = [
     ("simulated_s", |s| s.simulated_s),
     ("wall_s", |s| s.wall_s),
     ("dc_j", |s| s.dc_j),
@@ -162,6 +179,19 @@ const SUMMARY: [Entry; 23] = [
     ("max_winding_c", |s| s.max_winding_c),
     ("end_magnet_c", |s| s.end_magnet_c),
     ("mean_torque_error_nm", |s| s.mean_torque_error_nm),
+    ("reference_torque_error", |s| {
+        s.reference_torque.mean_relative()
+    }),
+    ("reference_torque_error_max", |s| {
+        s.reference_torque.max_relative
+    }),
+    ("fused_magnet_worst_k", |s| s.estimates[0].magnet_worst_k),
+    ("fused_magnet_rms_k", |s| s.estimates[0].magnet_rms_k),
+    ("fused_winding_worst_k", |s| s.estimates[0].winding_worst_k),
+    ("thermal_magnet_worst_k", |s| s.estimates[1].magnet_worst_k),
+    ("thermal_magnet_rms_k", |s| s.estimates[1].magnet_rms_k),
+    ("flux_magnet_worst_k", |s| s.estimates[2].magnet_worst_k),
+    ("flux_magnet_rms_k", |s| s.estimates[2].magnet_rms_k),
 ];
 
 /// The temperature keywords of `simulate`: fixed plant temperatures, or `thermal` (`True`:
@@ -192,28 +222,7 @@ fn temperature_setup(
     let spec = match thermal {
         None => None,
         Some(t) if t.extract::<bool>().is_ok() => t.extract::<bool>()?.then(ThermalSpec::default),
-        Some(t) => {
-            let d: std::collections::HashMap<String, f64> = t.extract()?;
-            let mut v = lmc_core::thermal::ThermalParams::TRACTION_DEFAULT.values();
-            for (k, slot) in lmc_core::thermal::THERMAL_KEYS.iter().zip(v.iter_mut()) {
-                if let Some(x) = d.get(*k) {
-                    *slot = *x;
-                }
-            }
-            if let Some(k) = d.keys().find(|k| {
-                !lmc_core::thermal::THERMAL_KEYS.contains(&k.as_str()) && *k != "coolant_temp_c"
-            }) {
-                return Err(value_error(format!("unknown thermal key `{k}`")));
-            }
-            let params = lmc_core::thermal::ThermalParams::from_values(v).map_err(value_error)?;
-            Some(ThermalSpec {
-                params,
-                coolant_temp_c: d
-                    .get("coolant_temp_c")
-                    .copied()
-                    .unwrap_or(lmc_io::thermal_file::DEFAULT_COOLANT_TEMP_C),
-            })
-        }
+        Some(t) => Some(thermal_spec(t)?),
     };
     let plant = match (spec, magnet.or(winding)) {
         (Some(_), Some(_)) => {
@@ -235,7 +244,16 @@ fn temperature_setup(
         plant,
         scheduled_c,
         estimate_bias_c: bias_c,
+        ..Default::default()
     })
+}
+
+/// A `thermal={...}` dict: [`lmc_core::thermal::THERMAL_KEYS`] and `coolant_temp_c` over
+/// the traction default; a `ValueError` names an unknown key or a bad value.
+pub(crate) fn thermal_spec(t: &Bound<'_, PyAny>) -> PyResult<lmc_io::thermal_file::ThermalSpec> {
+    let d: std::collections::HashMap<String, f64> = t.extract()?;
+    let pairs = d.iter().map(|(k, v)| (k.as_str(), *v));
+    lmc_io::thermal_file::spec_with(Default::default(), pairs).map_err(value_error)
 }
 
 /// Every key of `simulate`'s result, in order (`lmc.SIMULATE_KEYS`).

@@ -25,13 +25,13 @@ def motor_w(p, id, iq, speed_rpm):
 
 def test_inverter_defaults_sized_to_the_motor_and_given_values_kept():
     m = lmc.Motor(**P)
-    assert m.inverter == dict(vce0_v=1.5, r_on_ohm=0.0, e_sw_j=4e-3, e_sw_ref_a=600.0, e_sw_ref_v=400.0, f_sw_hz=8e3, model="averaged")
-    inv = dict(vce0_v=0.0, r_on_ohm=2e-3, e_sw_j=5e-3, e_sw_ref_a=500.0, e_sw_ref_v=350.0, f_sw_hz=1e4, model="paper")
+    assert m.inverter == dict(vce0_v=1.5, r_on_ohm=0.0, e_sw_j=4e-3, e_sw_ref_a=600.0, e_sw_ref_v=400.0, f_sw_hz=8e3, dead_time_s=2e-6, model="averaged")
+    inv = dict(vce0_v=0.0, r_on_ohm=2e-3, e_sw_j=5e-3, e_sw_ref_a=500.0, e_sw_ref_v=350.0, f_sw_hz=1e4, dead_time_s=1e-6, model="paper")
     m2 = lmc.Motor(**P, inverter=inv)
     assert m2.inverter == inv
     assert pickle.loads(pickle.dumps(m2)).inverter == inv
     assert lmc.Motor.from_toml_str(m2.to_toml()).inverter == inv
-    assert [n for n, *_ in lmc.INVERTER_PARAMETERS] == ["vce0_v", "r_on_ohm", "e_sw_j", "e_sw_ref_a", "e_sw_ref_v", "f_sw_hz"]
+    assert [n for n, *_ in lmc.INVERTER_PARAMETERS] == ["vce0_v", "r_on_ohm", "e_sw_j", "e_sw_ref_a", "e_sw_ref_v", "f_sw_hz", "dead_time_s"]
 
 
 @pytest.mark.parametrize("inv,needle", [(dict(vce0_v=-1.0), "vce0_v"), (dict(f_sw_hz=float("nan")), "f_sw_hz"), (dict(e_sw=1e-3), "e_sw"), (dict(model="ideal"), "inverter model")])

@@ -217,7 +217,7 @@ def test_every_computed_figure_is_written(tmp_path, args):
     names = sorted(os.listdir(tmp_path))
     for n in (1, 2, 3, 7, 8, 9, 10, 11, 12):
         assert any(x.startswith(f"fig{n}_") for x in names), (n, names)
-    assert "temperature_torque_error.png" in names
+    assert "temperature_torque_error.png" in names and "magnet_temperature_estimate.png" in names
     assert all(x.endswith(".png") and not x.startswith(".") for x in names)
     assert all(os.path.getsize(tmp_path / n) > 10_000 for n in names)
     assert "simulating torque-steps" in r.stderr and "simulating envelope" in r.stderr

@@ -31,13 +31,6 @@ lmc_core::vocabulary! {
     }
 }
 
-/// The simulated controller's own voltage margin in the named scenarios
-/// ([`crate::sim::Config::voltage_margin`]): references are computed for
-/// `(1 − VOLTAGE_HEADROOM)·Vdc` on top of the table's own reserve (an optimum exactly on the
-/// voltage limit leaves the PI controllers no voltage to act with, and they saturate). The
-/// `headroom` scenario sets it to 0 to show what the motor's `voltage_reserve` does alone.
-pub const VOLTAGE_HEADROOM: f64 = 0.05;
-
 /// Where a strategy's references come from.
 #[derive(Debug)]
 enum Source {
@@ -136,8 +129,8 @@ impl Strategy {
         self.kind
     }
 
-    /// References for `torque_nm` at `speed_rpm` for a DC-link voltage `vdc` (the measured
-    /// one less the controller's margin; the table keeps the motor's own reserve).
+    /// References for `torque_nm` at `speed_rpm` for the measured DC-link voltage `vdc` (the
+    /// table keeps the motor's voltage reserve).
     pub fn references(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> References {
         let (t, n, v) = (torque_nm as f32, speed_rpm as f32, vdc as f32);
         let c = match &self.source {

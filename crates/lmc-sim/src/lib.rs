@@ -7,20 +7,26 @@
 //! | module | content |
 //! |---|---|
 //! | [`plant`] | dq electrical dynamics of either kind: eqs. 1–2 discretised exactly ([`plant::linear`]), the flux-map plant with flux linkages as the state ([`plant::flux`]) and its inverted map ([`plant::inverse_map`]) (nalgebra) |
-//! | [`inverter`] | voltage limit Vdc/√3 and the paper's inverter loss model |
+//! | [`inverter`] | voltage limit, loss, and a real inverter's voltage errors (dead time, device drop) with the controller's compensation |
 //! | [`control`] | PI current control (gains from the incremental inductances), flux feed-forward; reference strategies |
 //! | [`data`] | the drive cycles, vehicle and fuel-cell stack of `data/`, built in |
+//! | [`estimation`] | the controller's magnet temperature: the truth, or the estimators fed what a drive sees, judged against the plant |
 //! | [`dclink`] | constant, scripted, or fuel-cell (Larminie–Dicks) DC link |
 //! | [`vehicle`] | drive cycles, road load, driveline, driver |
 //! | [`sim`] | the loop: timing, power accounting, summary |
+//! | [`offline`] | `lmc-sim estimate`: the estimator on a drive's CSV log, its estimates written beside the samples |
 //! | [`log`] | MCAP logs (ROS 2 CDR, Foxglove-ready): writing and reading back |
 //! | [`scenario`] | the named scenarios of the CLI |
+//! | [`estimator_scenario`] | the estimator scenario: heated drives × thermal-mismatch corners on a real inverter |
 //! | [`simulation`] | [`simulation::Simulation`]: what one run is asked (CLI and Python alike), and its run |
 pub mod control;
 pub mod data;
 pub mod dclink;
+pub mod estimation;
+pub mod estimator_scenario;
 pub mod inverter;
 pub mod log;
+pub mod offline;
 pub mod plant;
 pub mod scenario;
 pub mod sim;

@@ -9,6 +9,7 @@
 //! balance the tests check.
 use lmc_core::AtTemperature as _;
 use lmc_core::MachineModel;
+use rand::SeedableRng as _;
 use std::time::Instant;
 
 use lmc_core::Flags;
@@ -19,6 +20,7 @@ use nalgebra::Vector2;
 use crate::Error;
 use crate::control::{CurrentController, References, Strategy, StrategyKind};
 use crate::dclink::DcLink;
+use crate::estimation::{Estimation, EstimatorKind};
 use crate::inverter::Inverter;
 use crate::log::{self, McapLog, Record};
 use crate::plant::{Plant, PlantStep};
@@ -65,10 +67,8 @@ pub struct Config {
     pub log_every: u64,
     /// Injected faults.
     pub faults: Faults,
-    /// The controller's own voltage margin: references are made for `(1 − margin)·Vdc`
-    /// ([`crate::control::VOLTAGE_HEADROOM`] in the named scenarios, 0 in `headroom`), on
-    /// top of the motor's `voltage_reserve` that its table keeps.
-    pub voltage_margin: f64,
+    /// The current sensor.
+    pub sensor: CurrentSensor,
     /// The plant's temperatures and the controller's view of them.
     pub temperature: TemperatureSetup,
 }
@@ -99,8 +99,37 @@ pub struct TemperatureSetup {
     /// Magnet temperatures (°C) of the controller's table set, blended at its estimate;
     /// `None`: one table at the motor's reference temperature.
     pub scheduled_c: Option<Vec<f64>>,
-    /// The controller's magnet-temperature estimate minus the plant's (°C).
+    /// The controller's magnet-temperature estimate minus the plant's (°C; `truth` only).
     pub estimate_bias_c: f64,
+    /// Where the controller's magnet temperature comes from.
+    pub estimator: EstimatorKind,
+    /// The controller's belief of the thermal network; `None`: the plant's.
+    pub controller_thermal: Option<lmc_core::thermal::ThermalParams<f64>>,
+    /// The estimator's starting temperature of every node (°C); `None`: the coolant's.
+    pub estimator_initial_c: Option<f64>,
+}
+
+/// The current sensor: `i_meas = (1 + gain_error)·i + n`, n white Gaussian of σ `noise_a`
+/// per axis, seeded.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CurrentSensor {
+    /// Relative gain error.
+    pub gain_error: f64,
+    /// Noise σ (A).
+    pub noise_a: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl CurrentSensor {
+    /// A drive's sensor beside a real inverter: +0.5 % gain, σ = 0.1 % of `i_max_a`.
+    pub fn real(i_max_a: f64) -> Self {
+        CurrentSensor {
+            gain_error: 0.005,
+            noise_a: 1e-3 * i_max_a,
+            seed: 0x5eed,
+        }
+    }
 }
 
 /// Control ticks per thermal-network step (0.1 s).
@@ -178,7 +207,36 @@ pub struct Summary {
     /// Mean |torque − command| over the ticks where the command was within the envelope and
     /// had settled for 20 ms (N·m).
     pub mean_torque_error_nm: f64,
+    /// The estimators' errors against the plant, fused, thermal, flux (all zero with the
+    /// truth).
+    pub estimates: [crate::estimation::EstimateError; 3],
+    /// The plant's torque at the references against the command.
+    pub reference_torque: ReferenceTorque,
 }
+
+/// The torque the plant makes at the references against the command, over the refreshes
+/// whose command is reachable and at least [`JUDGED_TORQUE_SHARE`] of the peak torque.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ReferenceTorque {
+    /// Σ |T_plant(i_ref) − T_cmd| (N·m).
+    pub abs_error_sum_nm: f64,
+    /// Σ |T_cmd| (N·m).
+    pub command_sum_nm: f64,
+    /// Largest |T_plant(i_ref) − T_cmd|/|T_cmd|.
+    pub max_relative: f64,
+    /// Refreshes judged.
+    pub refreshes: u64,
+}
+
+impl ReferenceTorque {
+    /// Σ|error|/Σ|command|: the mean error relative to the mean command.
+    pub fn mean_relative(&self) -> f64 {
+        self.abs_error_sum_nm / self.command_sum_nm.max(1e-12)
+    }
+}
+
+/// Commands below this share of the motor's peak torque are not judged for torque error.
+pub const JUDGED_TORQUE_SHARE: f64 = 0.05;
 
 impl Summary {
     /// Model motor loss copper + iron + stray (J).
@@ -220,8 +278,13 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
     let mut strategy = Strategy::new(cfg.strategy, motor, temp.scheduled_c.as_deref())?;
     let mut thermal = Thermal::new(cfg);
     let plant_motor = thermal.plant_motor(motor)?.into_owned();
-    strategy.set_magnet_temp(thermal.temps.magnet_c + temp.estimate_bias_c)?;
+    let mut estimation = estimation_of(cfg)?;
+    let truth = |t: &Thermal| t.temps.magnet_c + temp.estimate_bias_c;
+    strategy.set_magnet_temp(estimation.magnet_c(truth(&thermal)))?;
     let mut st = State {
+        peak_torque_nm: motor.max_torque(0.0, motor.drive().vdc)?.torque_nm,
+        theta_e: 0.0,
+        rng: rand_chacha::ChaCha8Rng::seed_from_u64(cfg.sensor.seed),
         plant: Plant::new(&plant_motor, dt)?,
         plant_motor,
         ctrl: CurrentController::new(motor, dt, cfg.bandwidth_hz),
@@ -231,6 +294,7 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         refs: References::default(),
         t_cmd: 0.0,
         duty_pending: Vector2::zeros(),
+        believed_pending: Vector2::zeros(),
         saturated: false,
         err2: 0.0,
         p_dc_window: 0.0,
@@ -251,26 +315,31 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         let t = k as f64 * dt;
         let speed_rpm = st.speed_rpm(t);
         if k % REFRESH_TICKS == 0 {
-            st.refresh_references(&strategy, &mut s, t, dt, speed_rpm, cfg.voltage_margin);
+            st.refresh_references(&strategy, &mut s, t, dt, speed_rpm);
         }
         let tick = st.control_and_plant(cfg, &mut s, t, speed_rpm);
         let power = Power::account(cfg, &st.plant_motor, &tick, st.vdc);
         s.add(&power, dt);
         thermal.heat(&power, dt);
+        estimation.tick(&tick.sample);
         if (k + 1).is_multiple_of(THERMAL_TICKS) {
             thermal.step();
+            let plant = (thermal.temps.magnet_c, thermal.temps.winding_c);
+            estimation.slow(THERMAL_TICKS as f64 * dt, t + dt, plant);
         }
-        if (k + 1).is_multiple_of(RETEMPER_TICKS) && thermal.moved() {
-            st.plant_motor = thermal.plant_motor(motor)?.into_owned();
-            st.plant.retemper(&st.plant_motor, dt)?;
-            strategy.set_magnet_temp(thermal.temps.magnet_c + temp.estimate_bias_c)?;
+        if (k + 1).is_multiple_of(RETEMPER_TICKS) {
+            if thermal.moved() {
+                st.plant_motor = thermal.plant_motor(motor)?.into_owned();
+                st.plant.retemper(&st.plant_motor, dt)?;
+            }
+            strategy.set_magnet_temp(estimation.magnet_c(truth(&thermal)))?;
         }
         s.track_temperatures(&thermal);
         st.track_torque_error(&power, k);
         st.account_clipping(&mut s, &power, tick.w_mech, dt);
         if let Some(log) = log.as_deref_mut() {
             if cfg.log_every > 0 && k % cfg.log_every == 0 {
-                let estimate = thermal.temps.magnet_c + temp.estimate_bias_c;
+                let estimate = estimation.magnet_c(truth(&thermal));
                 log.write(
                     (t * 1e9).round() as u64,
                     &st.record(&tick, &power, &thermal, estimate),
@@ -282,14 +351,40 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
     s.simulated_s = ticks as f64 * dt;
     s.rms_tracking_a = (st.err2 / ticks.max(1) as f64).sqrt();
     s.mean_torque_error_nm = st.torque_err_sum / st.torque_err_ticks.max(1) as f64;
+    s.estimates = estimation.errors;
     s.end_magnet_c = thermal.temps.magnet_c;
     s.messages = log.map_or(0, |l| l.messages);
     s.wall_s = wall.elapsed().as_secs_f64();
     Ok(s)
 }
 
+/// The estimators of `cfg`: the controller's belief of the network (the plant's unless
+/// given), starting at the coolant (or the given temperature).
+fn estimation_of(cfg: &Config) -> Result<Estimation, Error> {
+    let temp = &cfg.temperature;
+    let spec = match &temp.plant {
+        PlantTemperature::Thermal { spec, .. } => *spec,
+        _ => lmc_io::thermal_file::ThermalSpec::default(),
+    };
+    let belief = temp.controller_thermal.unwrap_or(spec.params);
+    let initial = temp.estimator_initial_c.unwrap_or(spec.coolant_temp_c);
+    Estimation::new(
+        temp.estimator,
+        &cfg.motor,
+        &belief,
+        initial,
+        spec.coolant_temp_c,
+    )
+}
+
 /// Everything that evolves from tick to tick.
 struct State {
+    /// The motor's peak torque at zero speed (N·m): the scale of the judged commands.
+    peak_torque_nm: f64,
+    /// Electrical angle of the rotor (rad), for the inverter's per-phase errors.
+    theta_e: f64,
+    /// The current sensor's noise.
+    rng: rand_chacha::ChaCha8Rng,
     plant: Plant,
     /// The motor at the plant's temperatures (loss accounting, plant model).
     plant_motor: AnyMotor,
@@ -309,6 +404,9 @@ struct State {
     /// Duty (modulation) computed this tick, applied next (one-sample delay): the inverter
     /// applies duty × the DC-link voltage of the period it is applied in.
     duty_pending: Vector2<f64>,
+    /// The voltage the controller believes reaches the motor in the period the pending duty
+    /// is applied: that duty's command less its dead-time compensation (V).
+    believed_pending: Vector2<f64>,
     saturated: bool,
     err2: f64,
     p_dc_window: f64,
@@ -320,7 +418,13 @@ struct Tick {
     omega: f64,
     /// Mechanical speed (rad/s).
     w_mech: f64,
+    /// The voltage commanded for this period (V): what the drive logs.
     v_apply: Vector2<f64>,
+    /// The voltage at the motor's terminals: the command less the inverter's errors (V).
+    v_motor: Vector2<f64>,
+    /// What the drive sees this tick: measured currents, the voltage it commanded for the
+    /// period they were sampled in less its dead-time compensation, the speed.
+    sample: lmc_core::estimator::observer::Sample,
     saturated: bool,
     /// The plant's step over the period.
     step: PlantStep,
@@ -350,7 +454,7 @@ impl Power {
         let step = &tick.step;
         let (i_mean, omega, w_mech) = (step.i_mean, tick.omega, tick.w_mech);
         let i2_mean = 0.5 * (step.i0.norm_squared() + step.i1.norm_squared());
-        let p_elec = 1.5 * tick.v_apply.dot(&i_mean);
+        let p_elec = 1.5 * tick.v_motor.dot(&i_mean);
         let p_cu = 1.5 * motor.drive().rs * i2_mean;
         let loss = motor.model().loss(i_mean.x, i_mean.y, omega);
         let (p_fe, p_str) = (loss.iron_w, loss.stray_w);
@@ -399,6 +503,24 @@ impl State {
         }
     }
 
+    /// The torque the plant, at its own temperatures, makes at the references against the
+    /// command (reachable commands of at least [`JUDGED_TORQUE_SHARE`] of the peak): what
+    /// the table, blended at the controller's magnet temperature, leaves.
+    fn judge_reference_torque(&mut self, s: &mut Summary) {
+        let peak = self.peak_torque_nm;
+        if self.refs.flags.contains(Flags::DERATED) || self.t_cmd.abs() < JUDGED_TORQUE_SHARE * peak
+        {
+            return;
+        }
+        let t = self.plant_motor.torque_nm(self.refs.id_a, self.refs.iq_a);
+        let err = (t - self.t_cmd).abs();
+        s.reference_torque.abs_error_sum_nm += err;
+        s.reference_torque.command_sum_nm += self.t_cmd.abs();
+        s.reference_torque.max_relative =
+            s.reference_torque.max_relative.max(err / self.t_cmd.abs());
+        s.reference_torque.refreshes += 1;
+    }
+
     /// Every [`REFRESH_TICKS`]: a new torque command and its current references.
     fn refresh_references(
         &mut self,
@@ -407,13 +529,13 @@ impl State {
         t: f64,
         dt: f64,
         speed_rpm: f64,
-        voltage_margin: f64,
     ) {
         self.t_cmd = match &mut self.mech {
             Mechanics::Dynamo { torque_nm, .. } => step_value(torque_nm, t),
             Mechanics::Vehicle(v) => v.torque_command(t, dt * REFRESH_TICKS as f64),
         };
-        self.refs = strategy.references(self.t_cmd, speed_rpm, self.vdc * (1.0 - voltage_margin));
+        self.refs = strategy.references(self.t_cmd, speed_rpm, self.vdc);
+        self.judge_reference_torque(s);
         self.ctrl
             .set_operating_point(Vector2::new(self.refs.id_a, self.refs.iq_a));
         let flags = self.refs.flags;
@@ -435,20 +557,34 @@ impl State {
     /// exact plant step.
     fn control_and_plant(&mut self, cfg: &Config, s: &mut Summary, t: f64, speed_rpm: f64) -> Tick {
         let omega = cfg.motor.omega(speed_rpm);
+        let dt = 1.0 / CONTROL_HZ;
+        let i_plant = self.plant.current();
         let i_meas = match cfg.faults.sensor_stuck {
             Some((t0, id, iq)) if t >= t0 => Vector2::new(id, iq),
-            _ => self.plant.current(),
+            _ => self.sense(&cfg.sensor, i_plant),
         };
         let i_ref = Vector2::new(self.refs.id_a, self.refs.iq_a);
         self.err2 += (i_ref - i_meas).norm_squared();
         let vdc = self.vdc;
         let vmax_of = |vdc: f64| cfg.inverter.vmax(vdc);
         let v_apply = self.duty_pending * vdc;
+        let v_believed = self.believed_pending;
+        let theta_mid = self.theta_e + 0.5 * omega * dt;
+        let (v_motor, compensation) = match &cfg.inverter.errors {
+            Some(e) => {
+                let p = &cfg.inverter.params;
+                (
+                    v_apply - e.loss_dq(p, i_plant, theta_mid, vdc),
+                    e.compensation_dq(p, i_meas, theta_mid + omega * dt, vdc),
+                )
+            }
+            None => (v_apply, Vector2::zeros()),
+        };
         let v_req = self.ctrl.update(i_ref, i_meas, omega, self.saturated);
         s.max_voltage_ratio = s
             .max_voltage_ratio
             .max(v_req.norm() / vmax_of(vdc.max(1e-9)));
-        let (v_cmd, sat) = cfg.inverter.apply(v_req, vdc);
+        let (v_cmd, sat) = cfg.inverter.apply(v_req + compensation, vdc);
         self.saturated = sat;
         s.saturated_ticks += u64::from(sat);
         self.duty_pending = if vdc > 0.0 {
@@ -456,7 +592,9 @@ impl State {
         } else {
             Vector2::zeros()
         };
-        let step = self.plant.step(v_apply, omega);
+        self.believed_pending = v_cmd - compensation;
+        let step = self.plant.step(v_motor, omega);
+        self.theta_e = (self.theta_e + omega * dt).rem_euclid(std::f64::consts::TAU);
         s.max_current_a = s.max_current_a.max(step.i1.norm());
         (s.min_vdc_v, s.max_vdc_v) = (s.min_vdc_v.min(vdc), s.max_vdc_v.max(vdc));
         if vdc > 0.0 {
@@ -467,9 +605,32 @@ impl State {
             omega,
             w_mech: speed_rpm * RPM_TO_RAD_S,
             v_apply,
+            v_motor,
+            sample: lmc_core::estimator::observer::Sample {
+                id_a: i_meas.x as f32,
+                iq_a: i_meas.y as f32,
+                ud_v: v_believed.x as f32,
+                uq_v: v_believed.y as f32,
+                omega_rad_s: omega as f32,
+            },
             saturated: sat,
             step,
         }
+    }
+
+    /// What the current sensor reads for plant currents `i` (A).
+    fn sense(&mut self, sensor: &CurrentSensor, i: Vector2<f64>) -> Vector2<f64> {
+        use rand_distr::Distribution as _;
+        let mut noise = || {
+            if sensor.noise_a > 0.0 {
+                let z: f64 = rand_distr::StandardNormal.sample(&mut self.rng);
+                sensor.noise_a * z
+            } else {
+                0.0
+            }
+        };
+        let n = Vector2::new(noise(), noise());
+        i * (1.0 + sensor.gain_error) + n
     }
 
     /// Torque demand the envelope could not deliver, and the vehicle's motion.
@@ -715,12 +876,36 @@ pub fn print_summary(name: &str, s: &Summary) {
         "  plant temperatures: magnet max {:.1} °C (end {:.1} °C), winding max {:.1} °C; mean |torque − command| where settled and reachable {:.3} N·m",
         s.max_magnet_c, s.end_magnet_c, s.max_winding_c, s.mean_torque_error_nm
     );
+    let rt = &s.reference_torque;
+    if rt.refreshes > 0 {
+        println!(
+            "  plant torque at the references vs command (reachable, >= {:.0} % of peak): mean {:.3} %, max {:.2} %",
+            100.0 * JUDGED_TORQUE_SHARE,
+            100.0 * rt.mean_relative(),
+            100.0 * rt.max_relative
+        );
+    }
+    for (mode, e) in lmc_core::estimator::EstimatorMode::ALL
+        .iter()
+        .zip(&s.estimates)
+    {
+        if e.steps > 0 {
+            println!(
+                "  estimator {:<7} magnet worst {:.2} K, RMS {:.2} K; winding worst {:.2} K (after the first {} s)",
+                mode.name(),
+                e.magnet_worst_k,
+                e.magnet_rms_k,
+                e.winding_worst_k,
+                crate::estimation::JUDGED_AFTER_S
+            );
+        }
+    }
 }
 
 /// The motor of `--motor` (either kind) or the paper's.
 pub fn motor_of(path: Option<&std::path::Path>) -> Result<AnyMotor, Error> {
     Ok(match path {
         Some(p) => lmc_io::load_motor_spec(p)?,
-        None => AnyMotor::Constant(lmc_io::preset("paper")?),
+        None => AnyMotor::from(lmc_io::preset("paper")?),
     })
 }

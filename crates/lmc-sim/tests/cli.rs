@@ -93,3 +93,92 @@ fn the_readme_synopsis_names_every_flag_of_the_help_and_no_other() {
         "README.md's lmc-sim synopsis against `lmc-sim --help`"
     );
 }
+
+#[test]
+fn the_readme_synopsis_of_estimate_names_every_flag_of_its_help() {
+    use lmc_testkit::cli::{long_flags, readme_block};
+    let synopsis = readme_block("lmc-sim estimate").expect("a synopsis of lmc-sim estimate");
+    let out = sim().args(["estimate", "--help"]).output().unwrap();
+    assert_eq!(
+        long_flags(&synopsis),
+        long_flags(&String::from_utf8_lossy(&out.stdout)),
+        "README.md's lmc-sim estimate synopsis against `lmc-sim estimate --help`"
+    );
+}
+
+/// `lmc-sim estimate` on a dyno log written here: a motor at a steady 95 °C magnet (the
+/// voltage equation of the paper's motor with an NdFeB coefficient), coolant column given;
+/// the observer alone reads the temperature back, the output carries the log's columns
+/// and the estimates; a missing column and a time that runs back are errors naming them.
+#[test]
+fn estimate_reads_a_dyno_log_and_writes_the_estimates_beside_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let motor = dir.path().join("ndfeb.toml");
+    let text =
+        std::fs::read_to_string(lmc_testkit::cli::repo_root().join("motors/paper-fcev.toml"))
+            .unwrap()
+            .replace(
+                "name = \"paper-fcev\"",
+                "name = \"ndfeb\"\npsi_m_temp_coeff = -0.0011",
+            );
+    std::fs::write(&motor, text).unwrap();
+    let (psi_m, ld, rs) = (
+        0.074 * (1.0 - 0.0011 * 75.0),
+        375e-6,
+        9.5e-3 * (1.0 + 0.00393 * 45.0),
+    );
+    let mut csv = String::from("t_s,id_a,iq_a,ud_v,uq_v,speed_rpm,coolant_c,torque_nm\n");
+    for k in 0..20_000 {
+        let (id, iq, rpm) = (-40.0, 120.0, 4000.0);
+        let omega = rpm * std::f64::consts::PI / 30.0 * 3.0;
+        let uq = rs * iq + omega * (ld * id + psi_m);
+        csv += &format!(
+            "{},{id},{iq},{},{uq},{rpm},65,1.0\n",
+            k as f64 * 1e-3,
+            rs * id
+        );
+    }
+    let log = dir.path().join("dyno.csv");
+    std::fs::write(&log, csv).unwrap();
+    let o = sim()
+        .args([
+            "estimate",
+            "--log",
+            log.to_str().unwrap(),
+            "--motor",
+            motor.to_str().unwrap(),
+            "--mode",
+            "flux",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = std::fs::read_to_string(dir.path().join("dyno.estimate.csv")).unwrap();
+    let mut lines = out.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t_s,id_a,iq_a,ud_v,uq_v,speed_rpm,coolant_c,torque_nm,magnet_c,winding_c,magnet_sigma_k,observed"
+    );
+    let last: Vec<&str> = out.lines().last().unwrap().split(',').collect();
+    let magnet: f64 = last[8].parse().unwrap();
+    assert!((magnet - 95.0).abs() < 1.5, "{magnet}");
+    assert_eq!(out.lines().count(), 20_001);
+
+    std::fs::write(&log, "t_s,id_a,iq_a,ud_v,speed_rpm\n0,1,1,1,1\n").unwrap();
+    let o = sim()
+        .args(["estimate", "--log", log.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("uq_v"));
+    std::fs::write(
+        &log,
+        "t_s,id_a,iq_a,ud_v,uq_v,speed_rpm\n0,1,1,1,1,1\n0,1,1,1,1,1\n",
+    )
+    .unwrap();
+    let o = sim()
+        .args(["estimate", "--log", log.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains("t_s"), "{o:?}");
+}

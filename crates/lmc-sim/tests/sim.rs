@@ -352,15 +352,19 @@ fn a_log_that_cannot_be_written_leaves_nothing() {
 }
 
 /// The motor's voltage reserve is what keeps the current controller out of saturation in
-/// field weakening: torque steps at 6000 rpm with no controller margin of the simulator's
-/// own, reserve 0 against 5 %; the inverter never applies more than m·Vdc/√3.
+/// field weakening: torque steps at 6000 rpm on the motor as given (the other scenarios raise
+/// its reserve to 5 %), reserve 0 against 5 %; the inverter never applies more than m·Vdc/√3.
 #[test]
 fn a_voltage_reserve_keeps_the_current_controller_out_of_saturation() {
     let paper = AnyMotor::from(Motor::paper());
     let run_with = |r: f64| {
         let motor = paper.with_voltage_reserve(r).unwrap();
         let cfg = scenario::headroom(&motor, StrategyKind::Lmc, 6000.0).unwrap();
-        assert_eq!(cfg.voltage_margin, 0.0);
+        assert_eq!(
+            cfg.motor.drive().voltage_reserve,
+            r,
+            "headroom keeps the motor's own"
+        );
         run(&cfg, None).unwrap()
     };
     let (none, five) = (run_with(0.0), run_with(0.05));

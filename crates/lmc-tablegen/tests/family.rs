@@ -58,7 +58,7 @@ fn check_motor(nm: &NamedMotor, seed: u64) -> MotorResult {
     let motor = &nm.motor;
     let p = *motor.params();
     let hidden = ProgressBar::hidden();
-    let any = lmc_tablegen::lmc_io::AnyMotor::Constant(nm.clone());
+    let any = lmc_tablegen::lmc_io::AnyMotor::from(nm.clone());
     let g = generate(&any, TableLayout::DEFAULT, (None, None), &hidden)
         .unwrap_or_else(|e| panic!("{}: {e}\n{p:?}", nm.name));
     let certs = certify_table(&g, &hidden).expect("constant parameters: the loss is convex");

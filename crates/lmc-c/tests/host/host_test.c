@@ -96,8 +96,8 @@ static const lmc_table *from_image(int slot, const uint8_t *img, size_t n) {
 }
 
 static void status_names(void) {
-    const char *names[18];
-    for (int s = 0; s <= LMC_ERR_NOT_A_SET; s++) {
+    const char *names[LMC_ERR_NOT_AN_ESTIMATOR + 1];
+    for (int s = 0; s <= LMC_ERR_NOT_AN_ESTIMATOR; s++) {
         names[s] = lmc_status_name((lmc_status)s);
         CHECK(names[s] && strncmp(names[s], "LMC_", 4) == 0, "status %d has name %s", s, names[s]);
         for (int k = 0; k < s; k++) CHECK(strcmp(names[k], names[s]) != 0, "names %d, %d equal", k, s);
@@ -384,8 +384,63 @@ static void set_checks(void) {
     }
 }
 
+/* The host's parameters of the estimator fixture (all floats, then mode 0). */
+static lmc_estimator_params estimator_params(void) {
+    lmc_estimator_params p;
+    float f[EST_N_PARAMS];
+    for (unsigned k = 0; k < EST_N_PARAMS; k++) f[k] = from_bits(EST_PARAMS[k]);
+    memcpy(&p, f, sizeof f);
+    p.mode = 0;
+    return p;
+}
+
+/* The magnet-temperature estimator: the fixture's periods give the Rust host's estimate bit
+ * for bit (a NaN sample included); NULL, an estimator never made, bad parameters. */
+static void estimator_checks(void) {
+    CHECK(sizeof(lmc_estimator_params) == EST_N_PARAMS * 4 + 4, "params are floats and a mode");
+    static lmc_estimator est;
+    lmc_estimator_params p = estimator_params();
+    EXPECT(lmc_estimator_init(&est, &p, EST_INITIAL_C), LMC_OK);
+    size_t n = sizeof EST_PERIODS / sizeof EST_PERIODS[0];
+    for (size_t k = 0; k < n; k++) {
+        const lmc_est_period *q = &EST_PERIODS[k];
+        for (unsigned t = 0; t < EST_TICKS; t++) {
+            float uq = (k == EST_NAN_PERIOD && t == EST_NAN_TICK) ? NAN : from_bits(q->uq_v);
+            EXPECT(lmc_estimator_tick(&est, from_bits(q->id_a), from_bits(q->iq_a), from_bits(q->ud_v), uq,
+                                      from_bits(q->omega)),
+                   LMC_OK);
+        }
+        EXPECT(lmc_estimator_slow(&est, EST_COOLANT_C, from_bits(EST_PERIOD_S_BITS)), LMC_OK);
+        CHECK(bits(lmc_estimator_magnet_c(&est)) == q->magnet_c, "period %zu: magnet %g vs host %g", k,
+              lmc_estimator_magnet_c(&est), from_bits(q->magnet_c));
+        CHECK(bits(lmc_estimator_winding_c(&est)) == q->winding_c, "period %zu: winding", k);
+    }
+    EXPECT(lmc_estimator_tick(NULL, 0, 0, 0, 0, 0), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_estimator_init(NULL, &p, 20.0f), LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_estimator_init(&est, NULL, 20.0f), LMC_ERR_NULL_POINTER);
+    CHECK(isnan(lmc_estimator_magnet_c(NULL)), "NULL has no estimate");
+    static lmc_estimator never;
+    EXPECT(lmc_estimator_slow(&never, 65.0f, 0.1f), LMC_ERR_NOT_AN_ESTIMATOR);
+    CHECK(isnan(lmc_estimator_winding_c(&never)), "an estimator never made has no estimate");
+    lmc_estimator_params bad = p;
+    bad.thermal[4] = -0.1f;
+    EXPECT(lmc_estimator_init(&est, &bad, 20.0f), LMC_ERR_BAD_VALUE);
+    EXPECT(lmc_estimator_tick(&est, 0, 0, 0, 0, 100.0f), LMC_ERR_NOT_AN_ESTIMATOR);
+    bad = p;
+    bad.psi_m_wb = NAN;
+    EXPECT(lmc_estimator_init(&est, &bad, 20.0f), LMC_ERR_BAD_VALUE);
+    bad = p;
+    bad.mode = 7;
+    EXPECT(lmc_estimator_init(&est, &bad, 20.0f), LMC_ERR_BAD_VALUE);
+    EXPECT(lmc_estimator_init(&est, &p, INFINITY), LMC_ERR_BAD_VALUE);
+    EXPECT(lmc_estimator_init(&est, &p, 20.0f), LMC_OK);
+    EXPECT(lmc_estimator_slow(&est, NAN, -1.0f), LMC_OK);
+    CHECK(lmc_estimator_magnet_c(&est) == 20.0f, "a bad slow step changes nothing");
+}
+
 int main(void) {
     size_t np = sizeof paper_table_image, nf = sizeof pm270l8_table_image;
+    estimator_checks();
     status_names();
     storage_checks(paper_table_image, np);
     const lmc_table *paper = from_image(0, paper_table_image, np);

@@ -39,6 +39,7 @@ from ._lmc import (
     PARAMETERS,
     SIMULATE_KEYS,
     Table,
+    TemperatureEstimator,
     flag_names,
     simulate,
 )
@@ -104,6 +105,7 @@ __all__ = [
     "OperatingPoint",
     "OperatingPoints",
     "Table",
+    "TemperatureEstimator",
     "design_family",
     "flag_names",
     "read_mcap",

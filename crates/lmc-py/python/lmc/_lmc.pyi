@@ -9,7 +9,7 @@ import numpy.typing as npt
 
 __version__: str
 __all__ = [
-    "Motor", "OperatingPoint", "OperatingPoints", "LossBreakdown", "Table", "Lookup", "Lookups",
+    "Motor", "OperatingPoint", "OperatingPoints", "LossBreakdown", "Table", "Lookup", "Lookups", "TemperatureEstimator",
     "flag_names", "simulate", "read_log", "SIMULATE_KEYS", "FLAG_TORQUE_INVALID", "FLAG_SPEED_INVALID",
     "FLAG_VDC_INVALID", "FLAG_SPEED_BEYOND_TABLE", "FLAG_VOLTAGE_LIMITED", "FLAG_CURRENT_LIMITED",
     "FLAG_DERATED", "FLAG_UNREACHABLE", "FLAG_FALLBACK", "FLAG_TEMPERATURE_CLAMPED", "PARAMETERS", "FLUX_MAP_PARAMETERS",
@@ -38,9 +38,9 @@ def read_log(path: Union[str, PathLike[str]], progress: Optional[Any] = None) ->
     """Read an lmc-sim MCAP log into ``{topic: {"t_s": array, field: array}}``;
     ``progress(done, total)`` every 65 536 messages and at the end."""
 
-def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Union[Motor, str, PathLike[str], None] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, fuel_cell: bool = False, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, thermal: Union[bool, dict[str, float], None] = None, initial_temp_c: Optional[float] = None, temp_bias_c: float = 0.0, magnet_temps_c: Optional[Sequence[float]] = None, repeat: int = 1) -> dict[str, Any]:
+def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Union[Motor, str, PathLike[str], None] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, fuel_cell: bool = False, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, thermal: Union[bool, dict[str, float], None] = None, initial_temp_c: Optional[float] = None, temp_bias_c: float = 0.0, magnet_temps_c: Optional[Sequence[float]] = None, repeat: int = 1, estimator: str = "truth", controller_thermal: Optional[dict[str, float]] = None, dead_time_s: Optional[float] = None) -> dict[str, Any]:
     """Run an lmc-sim scenario ("torque-steps", "envelope", "vdc-sag", "drive-cycle",
-    "headroom", "temperature") with a strategy ("lmc", "lmc-motor", "lmc-drive", "mtpa",
+    "headroom", "temperature", "estimator": one drive-cycle run; the CLI runs its matrix) with a strategy ("lmc", "lmc-motor", "lmc-drive", "mtpa",
     "exact") on ``motor`` (an ``lmc.Motor`` or a motor file's path); energies in J. The DC link is stiff at the motor's vdc, or at
     ``vdc`` (V); ``fuel_cell=True`` runs drive cycles on the paper's fuel-cell stack. Cycle,
     vehicle and stack data are built in unless ``data_dir`` is given. With ``out``, log to
@@ -250,3 +250,17 @@ class Table:
     def nbytes(self) -> int: ...
     @property
     def kind(self) -> str: ...  # "constant" or "flux-map"
+
+
+@final
+class TemperatureEstimator:
+    """Magnet and winding temperature without a sensor from a drive's log (°C)."""
+    def __new__(cls, motor: Motor, *, mode: str = "fused", thermal: Optional[dict[str, float]] = None, coolant_c: float = 65.0, initial_c: Optional[float] = None) -> TemperatureEstimator: ...
+    def run(self, dt_s: float, id_a: npt.ArrayLike, iq_a: npt.ArrayLike, ud_v: npt.ArrayLike, uq_v: npt.ArrayLike, speed_rpm: npt.ArrayLike, coolant_c: Optional[npt.ArrayLike] = None) -> dict[str, npt.NDArray[Any]]:
+        """Keys ``magnet_c``, ``winding_c``, ``magnet_sigma_k`` (float64) and ``observed`` (bool), one per sample."""
+    @property
+    def magnet_c(self) -> float: ...
+    @property
+    def winding_c(self) -> float: ...
+    @property
+    def mode(self) -> str: ...

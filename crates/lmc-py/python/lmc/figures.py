@@ -151,6 +151,28 @@ def temperature_figure(m: Motor):
     return fig
 
 
+#: The controller's belief of the thermal network in the estimator figure: resistances ×1.3,
+#: capacitances ×0.8 of the default network (one corner of a mismatch).
+MISMATCHED_THERMAL = dict(c_winding_j_per_k=3200.0, c_magnet_j_per_k=4800.0, c_housing_j_per_k=16000.0, r_winding_housing_k_per_w=0.039, r_magnet_housing_k_per_w=0.156, r_housing_coolant_k_per_w=0.013)
+
+
+def estimator_figure(m: Motor, folder: str):
+    """The magnet temperature estimated without a sensor on a heated US06 (fused observer and
+    thermal network, the controller's network 30 % off, a real inverter) against the plant's;
+    a constant motor without a ψm coefficient gets NdFeB's −0.11 %/K."""
+    if m.psi_m_temp_coeff == 0.0:
+        params = {n: getattr(m, n) for n, *_ in PARAMETERS}
+        m = Motor(**{**params, "psi_m_temp_coeff": -0.0011})
+    path = os.path.join(folder, "estimator.mcap")
+    print("simulating the estimator on us06", file=sys.stderr)
+    simulate("drive-cycle", motor=m, cycle="us06", thermal=True, estimator="fused", controller_thermal=MISMATCHED_THERMAL,
+             magnet_temps_c=[-40.0, 20.0, 80.0, 150.0, 220.0], out=path, log_every=160)
+    fig, ax = plt.subplots(figsize=(8, 4.8))
+    plot.temperature_estimate(read_mcap(path), ax=ax)
+    fig.tight_layout()
+    return fig
+
+
 def simulated_figures(m: Motor, folder: str) -> dict:
     """Figs. 9, 10, 11 from lmc.simulate runs."""
     figs = {}
@@ -175,6 +197,8 @@ def simulated_figures(m: Motor, folder: str) -> dict:
     _, _, p_max = region_speeds(m)
     _caption(fig, f"The request is above the envelope throughout, so the drive follows maximum torque, then maximum power ({p_max:.1f} kW at {m.vdc:g} V by the model), as the speed ramps to {m.rpm_max:g} rpm.")
     figs["fig11_max_torque_power_excursion.png"] = fig
+    if m.kind == "constant":
+        figs["magnet_temperature_estimate.png"] = estimator_figure(m, folder)
     return figs
 
 

@@ -230,6 +230,31 @@ def temperature_torque_error(motor: Motor, set_table, one_table, temps_c: Sequen
     return ax
 
 
+def temperature_estimate(log: dict, ax=None, judged_after_s: float = 60.0):
+    """The magnet temperature of a simulated run (``lmc.read_mcap`` of an ``lmc.simulate(...,
+    thermal=..., estimator=..., out=...)`` log): the plant's (``/temperature`` ``magnet_c``)
+    against the controller's estimate (``magnet_estimate_c``), the winding beside them, and the
+    estimate's error on a second axis. Returns the axes; ``ax.lmc_errors`` = ``{"worst_k",
+    "rms_k"}`` of the magnet estimate after ``judged_after_s``."""
+    ax = _axes(ax)
+    t = log["/temperature"]
+    ts, plant, est = t["t_s"], t["magnet_c"], t["magnet_estimate_c"]
+    ax.plot(ts, plant, label="magnet, plant")
+    ax.plot(ts, est, "--", label="magnet, estimate")
+    ax.plot(ts, t["winding_c"], ":", label="winding, plant")
+    err = est - plant
+    ax2 = ax.twinx()
+    ax2.plot(ts, err, color="0.5", lw=0.8, label="estimate − plant")
+    ax2.set_ylabel("estimate − plant (K)")
+    judged = err[ts >= judged_after_s]
+    worst = float(np.max(np.abs(judged))) if judged.size else float("nan")
+    rms = float(np.sqrt(np.mean(judged**2))) if judged.size else float("nan")
+    ax.set(xlabel="time (s)", ylabel="temperature (°C)", title=f"magnet temperature: estimate worst {worst:.2f} K, RMS {rms:.2f} K after {judged_after_s:g} s")
+    ax.legend(fontsize=8, loc="lower right")
+    ax.lmc_errors = {"worst_k": worst, "rms_k": rms}
+    return ax
+
+
 def loss_vs_id(motor: Motor, speed_rpm: float, torques_nm: Sequence[float] = (50, 100, 150), iqs_a: Sequence[float] = (100, 200, 300), axs=None):
     """Fig. 7: the model's loss against id (a) along constant-torque curves and (b) at constant
     iq, at one speed — the paper's axes (id in A, loss in W). The paper sets measured points

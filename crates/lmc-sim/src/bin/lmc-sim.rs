@@ -1,6 +1,7 @@
 //! `lmc-sim`: run a scenario, print its summary, log it to MCAP.
 //!
 //! `lmc-sim SCENARIO [--motor FILE] [--strategy lmc|mtpa|exact] [--compare [--no-exact]] [--voltage-reserve R] --out run.mcap`
+//! `lmc-sim estimate --log FILE.csv [--motor FILE] [--mode fused|thermal|flux] [--out FILE.csv]`
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -9,6 +10,7 @@ use clap::builder::TypedValueParser as _;
 use lmc_core::MachineModel as _;
 use lmc_sim::control::StrategyKind;
 use lmc_sim::data::DataSource;
+use lmc_sim::estimation::EstimatorKind;
 use lmc_sim::scenario::{ScenarioKind, ScenarioOptions};
 use lmc_sim::sim::{Summary, motor_of, print_summary, run};
 use lmc_sim::simulation::Simulation;
@@ -112,6 +114,19 @@ struct Cli {
     /// Drive the cycle this many times back to back (drive-cycle).
     #[arg(long, default_value_t = 1)]
     repeat: usize,
+    /// Where the controller's magnet temperature comes from: the plant's truth (plus
+    /// --temp-bias-c), or an estimator fed what a drive sees (fused, thermal, flux; all three
+    /// run and are judged, the controller follows this one).
+    #[arg(long, default_value = "truth", value_parser = vocabulary_parser::<EstimatorKind>(EstimatorKind::NAMES))]
+    estimator: EstimatorKind,
+    /// The controller's belief of the thermal network: a TOML file with a `[thermal]` table
+    /// (a motor file will do) [default: the plant's].
+    #[arg(long, value_name = "FILE.toml")]
+    controller_thermal: Option<PathBuf>,
+    /// A real inverter's dead time (us; 0: ideal) [default: the motor's `[inverter]
+    /// dead_time_s` when an estimator runs, else an ideal inverter].
+    #[arg(long, value_name = "US")]
+    dead_time_us: Option<f64>,
 }
 
 /// The temperature setup of the command line.
@@ -145,10 +160,24 @@ fn temperature(
             })
         })
         .transpose()?;
+    let controller_thermal = cli
+        .controller_thermal
+        .as_deref()
+        .map(|p| {
+            lmc_io::thermal_file::load_thermal(p)?
+                .map(|s| s.params)
+                .ok_or_else(|| Error::Input {
+                    message: format!("--controller-thermal {}: no `[thermal]` table", p.display()),
+                })
+        })
+        .transpose()?;
     Ok(TemperatureSetup {
         plant,
         scheduled_c,
         estimate_bias_c: cli.temp_bias_c,
+        estimator: cli.estimator,
+        controller_thermal,
+        estimator_initial_c: None,
     })
 }
 
@@ -169,6 +198,56 @@ fn temperature_scenario(cli: &Cli) -> Result<(), Error> {
             s.dc_j / 3600.0,
             s.max_voltage_ratio,
             s.voltage_limited_share()
+        );
+    }
+    Ok(())
+}
+
+/// The estimator scenario: the matrix of drives and thermal corners, one line per run.
+fn estimator_scenario(cli: &Cli, vehicle: Option<&str>) -> Result<(), Error> {
+    let sim = simulation(cli, vehicle)?;
+    let runs = lmc_sim::estimator_scenario::estimator_runs(&sim.motor, cli.strategy, &sim.options)?;
+    println!(
+        "{:<20} {:<16} {:<6} {:>9} {:>22} {:>22} {:>22} {:>14} {:>16}",
+        "drive",
+        "controller_thermal",
+        "table",
+        "magnet_max_C",
+        "fused_worst/rms_K",
+        "thermal_worst/rms_K",
+        "flux_worst/rms_K",
+        "winding_worst_K",
+        "torque_err_mean/max_%"
+    );
+    for r in runs {
+        let s = run(&r.config, None)?;
+        let [f, t, x] = s.estimates;
+        let pair = |e: &lmc_sim::estimation::EstimateError| {
+            if r.truth {
+                "-".to_string()
+            } else {
+                format!("{:.2} / {:.2}", e.magnet_worst_k, e.magnet_rms_k)
+            }
+        };
+        println!(
+            "{:<20} {:<16} {:<6} {:>9.1} {:>22} {:>22} {:>22} {:>14} {:>16}",
+            r.drive,
+            r.corner,
+            if r.truth { "truth" } else { "fused" },
+            s.max_magnet_c,
+            pair(&f),
+            pair(&t),
+            pair(&x),
+            if r.truth {
+                "-".to_string()
+            } else {
+                format!("{:.2}", f.winding_worst_k)
+            },
+            format!(
+                "{:.3} / {:.2}",
+                100.0 * s.reference_torque.mean_relative(),
+                100.0 * s.reference_torque.max_relative
+            )
         );
     }
     Ok(())
@@ -204,6 +283,7 @@ fn simulation<'a>(cli: &'a Cli, vehicle: Option<&'a str>) -> Result<Simulation<'
         gear_ratio: cli.gear_ratio,
         repeat: cli.repeat,
         temperature: temperature(cli, &motor)?,
+        dead_time_s: cli.dead_time_us.map(|us| us * 1e-6),
     };
     Ok(Simulation {
         scenario: cli.scenario,
@@ -271,7 +351,87 @@ fn print_comparison(results: &[(StrategyKind, Summary)]) {
     }
 }
 
+/// `lmc-sim estimate`: the magnet-temperature estimator on a drive's CSV log
+/// ([`lmc_sim::offline`]): columns `t_s, id_a, iq_a, ud_v, uq_v, speed_rpm[, coolant_c]`.
+#[derive(Parser, Debug)]
+#[command(name = "lmc-sim estimate", version)]
+struct EstimateCli {
+    /// The drive's log: a CSV with t_s, id_a, iq_a, ud_v, uq_v, speed_rpm[, coolant_c]
+    /// (ud_v, uq_v: the voltage the drive believes reaches the motor, its command less its
+    /// dead-time compensation).
+    #[arg(long, value_name = "FILE.csv")]
+    log: PathBuf,
+    /// Motor TOML file [default: the paper's motor].
+    #[arg(long, value_name = "FILE")]
+    motor: Option<PathBuf>,
+    /// fused (observer + thermal network), thermal (the network alone) or flux (the
+    /// observer alone).
+    #[arg(long, default_value = "fused", value_parser = vocabulary_parser::<lmc_core::estimator::EstimatorMode>(lmc_core::estimator::EstimatorMode::NAMES))]
+    mode: lmc_core::estimator::EstimatorMode,
+    /// The controller's belief of the thermal network: a TOML file with a `[thermal]` table
+    /// [default: the motor file's, else the traction default].
+    #[arg(long, value_name = "FILE.toml")]
+    controller_thermal: Option<PathBuf>,
+    /// Coolant temperature (°C) where the log has no coolant_c column [default: the
+    /// `[thermal]` table's, 65].
+    #[arg(long, value_name = "C", allow_hyphen_values = true)]
+    coolant_c: Option<f64>,
+    /// Every node's starting temperature (°C) [default: the coolant's].
+    #[arg(long, value_name = "C", allow_hyphen_values = true)]
+    initial_c: Option<f64>,
+    /// Where to write the log with its estimates [default: FILE.estimate.csv beside the log].
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+}
+
+/// `lmc-sim estimate`.
+fn estimate_main(cli: &EstimateCli) -> Result<(), Error> {
+    let motor = motor_of(cli.motor.as_deref())?;
+    let from = |p: &std::path::Path| lmc_io::thermal_file::load_thermal(p);
+    let motor_spec = cli.motor.as_deref().map(from).transpose()?.flatten();
+    let spec = match &cli.controller_thermal {
+        Some(p) => from(p)?.ok_or_else(|| Error::Input {
+            message: format!("--controller-thermal {}: no `[thermal]` table", p.display()),
+        })?,
+        None => motor_spec.unwrap_or_default(),
+    };
+    let coolant = cli.coolant_c.unwrap_or(spec.coolant_temp_c);
+    let mut est = lmc_io::estimator::Estimator::new(
+        &motor,
+        cli.mode,
+        &spec.params,
+        cli.initial_c.unwrap_or(coolant),
+    )?;
+    let out = cli
+        .out
+        .clone()
+        .unwrap_or_else(|| cli.log.with_extension("estimate.csv"));
+    let n = lmc_sim::offline::estimate_csv(&mut est, &motor, &cli.log, coolant, &out)?;
+    println!(
+        "{n} samples: magnet {:.2} °C, winding {:.2} °C at the end ({} estimate); {}",
+        est.magnet_c(),
+        est.winding_c(),
+        cli.mode.name(),
+        out.display()
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
+    if std::env::args().nth(1).as_deref() == Some("estimate") {
+        let args = std::env::args()
+            .enumerate()
+            .filter(|(k, _)| *k != 1)
+            .map(|a| a.1);
+        let cli = EstimateCli::parse_from(args);
+        return match estimate_main(&cli) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("lmc-sim estimate: error: {e}");
+                ExitCode::from(1)
+            }
+        };
+    }
     let cli = Cli::parse();
     match real_main(&cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -300,6 +460,9 @@ fn real_main(cli: &Cli) -> Result<(), Error> {
         vec![cli.strategy]
     };
     let vehicle = vehicle_text(cli)?;
+    if cli.scenario == ScenarioKind::Estimator {
+        return estimator_scenario(cli, vehicle.as_deref());
+    }
     let base = simulation(cli, vehicle.as_deref())?;
     let mut results: Vec<(StrategyKind, Summary)> = Vec::new();
     for &st in &strategies {

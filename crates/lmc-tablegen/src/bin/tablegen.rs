@@ -69,7 +69,7 @@ impl MotorArgs {
     fn load_spec(&self) -> Result<AnyMotor, Error> {
         match &self.motor {
             Some(path) => Ok(load_motor_spec(path)?),
-            None => Ok(AnyMotor::Constant(preset(&self.preset)?)),
+            None => Ok(AnyMotor::from(preset(&self.preset)?)),
         }
     }
 
