@@ -66,14 +66,17 @@ static void sort(uint32_t *a, uint32_t n) {
         }
 }
 
+/* The median of the instructions of the vectors on `path` (all for -1); their count and
+ * maximum into *count and *max. */
 static uint32_t median_of(const lmc_vector *v, const uint32_t *per_call, uint32_t n, int path,
-                          uint32_t *count) {
+                          uint32_t *count, uint32_t *max) {
     static uint32_t scratch[256];
     uint32_t m = 0;
     for (uint32_t k = 0; k < n; k++)
         if (path < 0 || path_of(v[k].flags) == path) scratch[m++] = per_call[k];
     sort(scratch, m);
     *count = m;
+    *max = m ? scratch[m - 1] : 0;
     return m ? scratch[m / 2] : 0;
 }
 
@@ -107,8 +110,8 @@ static uint32_t run(const char *name, const lmc_table *table, const lmc_vector *
         uint32_t ns = elapsed(start, SYST_CVR) * NS_PER_TICK / REPEAT;
         per_call[k] = ns > loop_overhead ? ns - loop_overhead : 0;
     }
-    uint32_t count;
-    uint32_t median = median_of(v, per_call, n, -1, &count);
+    uint32_t count, max;
+    uint32_t median = median_of(v, per_call, n, -1, &count, &max);
     put("lmc C firmware: ");
     put(name);
     put(": ");
@@ -120,13 +123,15 @@ static uint32_t run(const char *name, const lmc_table *table, const lmc_vector *
     put("\n");
     static const char *const paths[3] = {"interior", "voltage-limited", "derated"};
     for (int p = 0; p < 3; p++) {
-        uint32_t m = median_of(v, per_call, n, p, &count);
+        uint32_t m = median_of(v, per_call, n, p, &count, &max);
         put("lmc C firmware:   ");
         put(paths[p]);
         put(": ");
         put_u32(count);
         put(" vectors, median ");
         put_u32(m);
+        put(", max ");
+        put_u32(max);
         put("\n");
     }
     return bad;

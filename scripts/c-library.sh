@@ -56,6 +56,7 @@ arm-none-eabi-gcc "${ACF[@]}" -nostdlib -T firmware-c/link.ld -Wl,--gc-sections 
   -Wl,-z,noexecstack -Wl,-Map=$out/lmc-c-firmware.map firmware-c/main.c firmware-c/startup.c firmware-c/semihost.c $arm_a -lgcc -o $elf
 qemu=(qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -nographic -semihosting-config enable=on,target=native -icount shift=0 -kernel)
 timeout 300 "${qemu[@]}" $elf 2>&1 | tee $out/qemu-c.txt
+python3 scripts/instruction_guard.py c $out/qemu-c.txt
 
 echo "== the same for a -mfloat-abi=softfp project: the library built for thumbv7em-none-eabi, -C target-cpu=cortex-m4"
 rustup target add thumbv7em-none-eabi >/dev/null
@@ -68,16 +69,16 @@ timeout 300 "${qemu[@]}" $out/lmc-c-firmware-softfp.elf 2>&1 | grep -E "mismatch
 rust_elf=target/thumbv7em-none-eabihf/release/lmc-firmware-example
 if [ -x "$rust_elf" ]; then
   timeout 300 "${qemu[@]}" "$rust_elf" >$out/qemu-rust.txt 2>&1
-  echo "== instructions per lookup, median per path: C library / Rust firmware (same vectors)"
+  echo "== instructions per lookup per path, median / max: C library against the Rust firmware (same vectors)"
   python3 - "$out/qemu-c.txt" "$out/qemu-rust.txt" <<'PY'
 import re, sys
-def medians(path):
-    rows = re.findall(r"firmware:\s+(interior|voltage-limited|derated): \d+ vectors, median (\d+)", open(path).read())
-    return [(p, int(m)) for p, m in rows]
-c, r = medians(sys.argv[1]), medians(sys.argv[2])
-for k, ((p, a), (_, b)) in enumerate(zip(c, r)):
+def counts(path):
+    rows = re.findall(r"firmware:\s+(interior|voltage-limited|derated): \d+ vectors, median (\d+), max (\d+)", open(path).read())
+    return [(p, int(m), int(x)) for p, m, x in rows]
+c, r = counts(sys.argv[1]), counts(sys.argv[2])
+for k, ((p, a, ax), (_, b, bx)) in enumerate(zip(c, r)):
     kind = ["constant", "flux-map", "set"][k // 3]
-    print(f"  {kind:8} {p:16} C {a:5}  Rust {b:5}  ratio {a / b:.3f}")
+    print(f"  {kind:8} {p:16} C {a:5} / {ax:5}  Rust {b:5} / {bx:5}  median ratio {a / b:.3f}")
 PY
 fi
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Build the Cortex-M4F firmware example and run it under QEMU (mps2-an386). Installs what
 # it needs (Debian qemu-system-arm, binutils-arm-none-eabi; the Rust target). Exits non-zero
-# if any per-tick output differs from the host's. Prints flash/RAM sizes.
+# if any per-tick output differs from the host's, or if a path's instructions per lookup rise
+# more than 15 % above firmware/instruction-counts.toml (scripts/instruction_guard.py). Prints
+# flash/RAM sizes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,7 +14,8 @@ rustup target add thumbv7em-none-eabihf >/dev/null
 elf=target/thumbv7em-none-eabihf/release/lmc-firmware-example
 (cd firmware && cargo build --release --quiet --target-dir ../target)
 echo "== firmware under QEMU (mps2-an386, Cortex-M4F)"
-(cd firmware && timeout 300 cargo run --release --quiet --target-dir ../target)
+(cd firmware && timeout 300 cargo run --release --quiet --target-dir ../target) | tee target/qemu-firmware.txt
+python3 scripts/instruction_guard.py rust target/qemu-firmware.txt
 
 echo "== sizes (arm-none-eabi-size -A, bytes)"
 arm-none-eabi-size -A "$elf" | awk '$1 ~ /^\.(vector_table|text|rodata|data|bss|uninit)$/ {print "  " $1, $2}'

@@ -61,13 +61,13 @@ fn path_of(flags: u16) -> usize {
     }
 }
 
-/// `(count, median)` of the instructions of the vectors that take `path`.
-fn path_median(
+/// `(count, median, max)` of the instructions of the vectors that take `path`.
+fn path_counts(
     vectors: &[Vector],
     per_call: &[u32],
     path: usize,
     scratch: &mut [u32],
-) -> (usize, u32) {
+) -> (usize, u32, u32) {
     let mut n = 0;
     for (v, &c) in vectors.iter().zip(per_call) {
         if path_of(v.5) == path {
@@ -76,11 +76,14 @@ fn path_median(
         }
     }
     scratch[..n].sort_unstable();
-    (n, if n > 0 { scratch[n / 2] } else { 0 })
+    match n {
+        0 => (0, 0, 0),
+        _ => (n, scratch[n / 2], scratch[n - 1]),
+    }
 }
 
 /// Mismatches of `lookup` against `vectors`, and instructions per lookup (min, median, max;
-/// and `(count, median)` per path of [`PATHS`]) measured by SysTick under
+/// and `(count, median, max)` per path of [`PATHS`]) measured by SysTick under
 /// `qemu -icount shift=0`, loop overhead `overhead` removed.
 fn run_vectors(
     syst: &mut SYST,
@@ -88,7 +91,7 @@ fn run_vectors(
     per_call: &mut [u32],
     overhead: u32,
     lookup: impl Fn(f32, f32, f32) -> Command,
-) -> (u32, u32, u32, u32, [(usize, u32); 3]) {
+) -> (u32, u32, u32, u32, [(usize, u32, u32); 3]) {
     let ns_per_tick = 1_000_000_000 / CORE_HZ;
     let mut mismatches = 0u32;
     for (k, &(t, s, v, id, iq, flags)) in vectors.iter().enumerate() {
@@ -122,8 +125,8 @@ fn run_vectors(
         per_call[k] = (elapsed_ticks(start, end) * ns_per_tick / REPEAT).saturating_sub(overhead);
     }
     let n = vectors.len();
-    let mut scratch = [0u32; 256];
-    let paths = [0, 1, 2].map(|p| path_median(vectors, &per_call[..n], p, &mut scratch));
+    let mut scratch = [0u32; MAX_VECTORS];
+    let paths = [0, 1, 2].map(|p| path_counts(vectors, &per_call[..n], p, &mut scratch));
     let per_call = &mut per_call[..n];
     per_call.sort_unstable();
     (
@@ -137,6 +140,8 @@ fn run_vectors(
 
 /// QEMU's MPS2 core clock (Hz): one SysTick tick is 40 ns, i.e. 40 instructions at shift=0.
 const CORE_HZ: u32 = 25_000_000;
+/// The most vectors of one set.
+const MAX_VECTORS: usize = 256;
 /// Lookups per timed batch.
 const REPEAT: u32 = 64;
 
@@ -213,7 +218,7 @@ fn main() -> ! {
     let thermal_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / 100;
     let (estimator_mismatches, tick_instructions, slow_instructions) =
         run_estimator(syst, overhead);
-    let mut per_call = [0u32; 256];
+    let mut per_call = [0u32; MAX_VECTORS];
     let mut mismatches = estimator_mismatches;
     let runs: [(&str, &[Vector]); 3] = [
         ("paper table", &vectors::VECTORS),
@@ -246,12 +251,13 @@ fn main() -> ! {
             median,
             max
         );
-        for (path, (count, median)) in PATHS.iter().zip(paths) {
+        for (path, (count, median, max)) in PATHS.iter().zip(paths) {
             hprintln!(
-                "lmc firmware:   {}: {} vectors, median {}",
+                "lmc firmware:   {}: {} vectors, median {}, max {}",
                 path,
                 count,
-                median
+                median,
+                max
             );
         }
     }

@@ -24,6 +24,7 @@
 //! | [`temperature`] | ψm(θm) and the one rs(θw) rule against magnet and winding temperature | — |
 //! | [`error`] | the typed errors of parameters, solvers, tables, maps | — |
 //! | [`numeric`] | bracketed Newton, golden section, bisection to an edge | — |
+//! | [`sqrt`] | the square root of the per-tick path: the FPU's `VSQRT.F32` on ARM hard float, `libm` elsewhere (the crate's one `unsafe`) | — |
 //! | `interp` | the f32 cell and linear interpolation every table shares | — |
 //! | **the seam** | | |
 //! | [`model`] | [`MachineModel`]: drive constants, physics and solvers, for every kind; [`AtTemperature`] beside it | — |
@@ -55,7 +56,8 @@
 //! f32, have a fixed worst-case amount of work, never panic and never return NaN: invalid
 //! inputs produce a safe, in-limit output with [`table::Flags`] set.
 #![no_std]
-#![forbid(unsafe_code)]
+// No unsafe code but the one instruction of `sqrt` (allowed there, and only there).
+#![deny(unsafe_code)]
 
 pub mod constant;
 pub mod conventions;
@@ -71,6 +73,7 @@ pub mod numeric;
 pub mod operating_point;
 pub mod params;
 pub mod rule;
+pub mod sqrt;
 pub mod table;
 pub mod temperature;
 pub mod thermal;

@@ -229,16 +229,17 @@ pub struct PyLookups {
 }
 
 impl PyLookups {
-    /// The commands `cs` as arrays of `shape`.
-    pub(crate) fn new(py: Python<'_>, cs: &[Command], shape: &[usize]) -> PyResult<Self> {
-        let col = |f: fn(&Command) -> f32| -> PyResult<Py<PyArrayDyn<f32>>> {
-            Ok(shaped(py, cs.iter().map(f).collect(), shape)?.unbind())
-        };
+    /// Output columns as arrays of `shape` (numpy takes the vectors over, no copy).
+    pub(crate) fn from_columns(
+        py: Python<'_>,
+        c: crate::table::LookupColumns,
+        shape: &[usize],
+    ) -> PyResult<Self> {
         Ok(PyLookups {
-            id_a: col(|c| c.id_a)?,
-            iq_a: col(|c| c.iq_a)?,
-            torque_nm: col(|c| c.torque_nm)?,
-            flags: shaped(py, cs.iter().map(|c| c.flags.bits()).collect(), shape)?.unbind(),
+            id_a: shaped(py, c.id_a, shape)?.unbind(),
+            iq_a: shaped(py, c.iq_a, shape)?.unbind(),
+            torque_nm: shaped(py, c.torque_nm, shape)?.unbind(),
+            flags: shaped(py, c.flags, shape)?.unbind(),
         })
     }
 }

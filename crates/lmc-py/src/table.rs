@@ -21,6 +21,59 @@ pub struct PyTable {
     tables: OwnedTables,
 }
 
+/// Elements per parallel task of `lookup_many`, and per block of [`PerTickTable::lookup_block`]
+/// within it (the block's commands stay on the stack, then go to the output columns).
+const TASK: usize = 4096;
+const BLOCK: usize = 64;
+
+/// The lookups of `(torque, speed, vdc)` columns as output columns `(id, iq, torque, flags)`,
+/// every flag word also carrying `carried`: in parallel tasks of [`TASK`], each in blocks of
+/// [`BLOCK`] through the trait's block lookup, written once into the columns numpy takes over.
+fn lookup_columns(
+    table: &OwnedAnyTable,
+    (t, s, v): (&[f32], &[f32], &[f32]),
+    carried: lmc_core::Flags,
+) -> LookupColumns {
+    let n = t.len().min(s.len()).min(v.len());
+    let mut out = LookupColumns {
+        id_a: vec![0.0; n],
+        iq_a: vec![0.0; n],
+        torque_nm: vec![0.0; n],
+        flags: vec![0; n],
+    };
+    let tasks = out
+        .id_a
+        .par_chunks_mut(TASK)
+        .zip(out.iq_a.par_chunks_mut(TASK))
+        .zip(out.torque_nm.par_chunks_mut(TASK))
+        .zip(out.flags.par_chunks_mut(TASK));
+    tasks
+        .enumerate()
+        .for_each(|(k, (((id, iq), torque), flags))| {
+            let mut commands = [lmc_core::Command::default(); BLOCK];
+            for b in (0..id.len()).step_by(BLOCK) {
+                let (at, len) = (k * TASK + b, BLOCK.min(id.len() - b));
+                let (r, c) = (at..at + len, &mut commands[..len]);
+                table.lookup_block(&t[r.clone()], &s[r.clone()], &v[r], c);
+                for (j, c) in c.iter().enumerate() {
+                    id[b + j] = c.id_a;
+                    iq[b + j] = c.iq_a;
+                    torque[b + j] = c.torque_nm;
+                    flags[b + j] = (c.flags | carried).bits();
+                }
+            }
+        });
+    out
+}
+
+/// `lookup_many`'s output columns, flattened.
+pub(crate) struct LookupColumns {
+    pub id_a: Vec<f32>,
+    pub iq_a: Vec<f32>,
+    pub torque_nm: Vec<f32>,
+    pub flags: Vec<u16>,
+}
+
 /// A temperature keyword: `None`, or a finite number (°C) — NaN and ±∞ are a `ValueError`.
 fn temperature(name: &str, value: Option<f64>) -> PyResult<Option<f64>> {
     match value {
@@ -160,22 +213,15 @@ impl PyTable {
         let magnet = temperature("magnet_temp_c", magnet_temp_c)?;
         let b = broadcast::<f32>(py, "float32", &[torque_nm, speed_rpm, vdc])?;
         let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
-        let commands = self.at(magnet, |table, clamped| {
-            py.detach(|| {
-                let mut out = vec![lmc_core::Command::default(); t.len()];
-                const CHUNK: usize = 4096;
-                out.par_chunks_mut(CHUNK).enumerate().for_each(|(k, o)| {
-                    let r = k * CHUNK..(k * CHUNK + o.len());
-                    table.lookup_block(&t[r.clone()], &s[r.clone()], &v[r], o);
-                });
-                if clamped {
-                    out.iter_mut()
-                        .for_each(|c| c.flags |= lmc_core::Flags::TEMPERATURE_CLAMPED);
-                }
-                out
-            })
+        let columns = self.at(magnet, |table, clamped| {
+            let carried = if clamped {
+                lmc_core::Flags::TEMPERATURE_CLAMPED
+            } else {
+                lmc_core::Flags::empty()
+            };
+            py.detach(|| lookup_columns(table, (t, s, v), carried))
         })?;
-        PyLookups::new(py, &commands, &b.shape)
+        PyLookups::from_columns(py, columns, &b.shape)
     }
 
     /// The set's magnet temperatures (°C), or `None` for a single table.

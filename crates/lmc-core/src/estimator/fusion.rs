@@ -28,7 +28,7 @@
 //! carries a magnet correction into the housing and the winding. Bounded work, f32, never
 //! NaN: a non-finite input leaves the state as it was.
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
-use num_traits::Float;
+use crate::sqrt::Sqrt as _;
 
 use crate::thermal::{Heat, NodeTemps, ThermalNetwork, ThermalParams};
 
@@ -136,7 +136,7 @@ impl ThermalKalman {
 
     /// The magnet node's σ (K).
     pub fn magnet_sigma_k(&self) -> f32 {
-        self.p[MAGNET][MAGNET].max(0.0).sqrt()
+        self.p[MAGNET][MAGNET].max(0.0).square_root()
     }
 
     /// The nodes' block of the step's transition `A` at `dt_s`, `a[j]` its column j (ΔU and

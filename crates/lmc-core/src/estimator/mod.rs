@@ -25,7 +25,7 @@ pub mod heat;
 pub mod observer;
 
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
-use num_traits::Float;
+use crate::sqrt::Sqrt as _;
 
 use crate::thermal::{Heat, ThermalParams};
 use crate::vocabulary;
@@ -180,7 +180,7 @@ impl TemperatureEstimator {
             magnet_c: self.magnet_c(),
             winding_c: self.winding_c(),
             magnet_sigma_k: match self.cfg.mode {
-                EstimatorMode::Flux => self.flux_only.1.max(0.0).sqrt(),
+                EstimatorMode::Flux => self.flux_only.1.max(0.0).square_root(),
                 _ => self.fusion.magnet_sigma_k(),
             },
             observed,

@@ -35,7 +35,7 @@
 //! whose mean speed is below [`MIN_OMEGA`], or whose speed changed sign, is blind and observes
 //! nothing.
 #[allow(unused_imports)] // no_std: the float methods come from num_traits
-use num_traits::Float;
+use crate::sqrt::Sqrt as _;
 
 use super::flux_model::MagnetFlux;
 
@@ -213,7 +213,7 @@ impl FluxObserver {
         let sense = model.sense(m.id_a, m.iq_a, magnet_c);
         let slope = sense.dpsi_dtheta_wb_per_k;
         let omega = m.omega_rad_s;
-        let i_rms = m.i2_a2.max(0.0).sqrt();
+        let i_rms = m.i2_a2.max(0.0).square_root();
         let knee = (i_rms / cfg.voltage_error_knee_a.max(1e-3)).min(1.0);
         let k_per_v = knee * (m.iq_a / i_rms.max(1e-6)) / (omega * slope);
         let dr = cfg.resistance_error * rs * m.iq_a;

@@ -33,7 +33,7 @@
 //! until the predicted error is below a tolerance. Near the tangency with MTPV the root is
 //! double and convergence slows: there it gives up and the caller takes the bracketed
 //! [`crate::table::conic::TorqueConic::solve`].
-use num_traits::Float;
+use crate::sqrt::Sqrt;
 
 use super::conic::TorqueConic;
 use crate::constant::machine::Machine;
@@ -46,16 +46,16 @@ pub const TAU_NODES: usize = 32;
 
 /// `c_m(k) = λd/ρ` of the MTPV point on the normalised circle: the root of
 /// `2k·c² + c − k = 0` in `[−1, 0]`, written to stay exact at `k = 0`.
-pub fn mtpv_cosine<F: Float>(k: F) -> F {
+pub fn mtpv_cosine<F: Sqrt>(k: F) -> F {
     let two = F::one() + F::one();
     let eight = two * two * two;
-    two * k / (F::one() + (F::one() + eight * k * k).sqrt())
+    two * k / (F::one() + (F::one() + eight * k * k).square_root())
 }
 
 /// `τ_m(k)`: the largest normalised torque `√(1 − c²)·(1 + k·c)` on the circle (at MTPV).
-pub fn mtpv_torque<F: Float>(k: F) -> F {
+pub fn mtpv_torque<F: Sqrt>(k: F) -> F {
     let c = mtpv_cosine(k);
-    (F::one() - c * c).max(F::zero()).sqrt() * (F::one() + k * c)
+    (F::one() - c * c).max(F::zero()).square_root() * (F::one() + k * c)
 }
 
 /// Tabulated start points `c*(k, τ)` for the per-tick ellipse intersection (module docs).
@@ -85,7 +85,7 @@ impl EllipseStartGrid {
     pub fn new(m: &Machine<f32>) -> EllipseStartGrid {
         let a = m.psi_m * m.lq;
         let b = m.saliency();
-        let rho_max = Float::sqrt(
+        let rho_max = Sqrt::square_root(
             (m.psi_m + m.ld * m.i_max) * (m.psi_m + m.ld * m.i_max)
                 + (m.lq * m.i_max) * (m.lq * m.i_max),
         );

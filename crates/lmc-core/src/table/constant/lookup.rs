@@ -1,6 +1,6 @@
 //! The validated table ([`Table`]) and the per-tick lookup with the run-time DC-link
 //! correction ([`Table::lookup`]; see the [module docs](super)).
-use num_traits::Float;
+use crate::sqrt::Sqrt;
 
 use super::conic::TorqueConic;
 use super::ellipse_start::EllipseStartGrid;
@@ -40,9 +40,9 @@ impl OnLimit {
     fn iq(self, inv_lq: f32) -> f32 {
         match self {
             OnLimit::Ellipse { rho, lambda_d } => {
-                Float::sqrt((rho * rho - lambda_d * lambda_d).max(0.0)) * inv_lq
+                Sqrt::square_root((rho * rho - lambda_d * lambda_d).max(0.0)) * inv_lq
             }
-            OnLimit::Circle { r2, id } => Float::sqrt((r2 - id * id).max(0.0)),
+            OnLimit::Circle { r2, id } => Sqrt::square_root((r2 - id * id).max(0.0)),
         }
     }
 }
@@ -204,7 +204,9 @@ impl<'a> Table<'a> {
     /// The per-tick path: current references for `torque_nm` (N·m, either sign) at
     /// `speed_rpm` (rpm, either sign) and the actual DC-link voltage `vdc` (V), with the
     /// run-time correction described in the [module docs](crate::table). Never panics, never
-    /// returns NaN, bounded work.
+    /// returns NaN, bounded work. Inlined where it is called (the C library's `lmc_lookup`
+    /// then writes the command straight into the caller's).
+    #[inline]
     pub fn lookup(&self, torque_nm: f32, speed_rpm: f32, vdc: f32) -> Command {
         let h = &self.header;
         let m = &self.machine;
@@ -388,7 +390,7 @@ impl<'a> Table<'a> {
         // curve is nearly flat in iq, so Newton then needs 2–3 steps.
         let lambda_q = m.flux_q(iq_table);
         let x0 = if lambda_q < rho {
-            Float::sqrt(rho * rho - lambda_q * lambda_q)
+            Sqrt::square_root(rho * rho - lambda_q * lambda_q)
         } else {
             0.5 * (lo + rho)
         };

@@ -3,6 +3,7 @@
 use super::*;
 use crate::conventions::{INV_SQRT_3, flux_limit_wb};
 use crate::interp::{self, lerp};
+use crate::sqrt::Sqrt;
 use crate::table::{Command, Flags};
 
 /// One half of a validated flux-map table borrowing its data: the `iq ≥ 0` half of a map (or
@@ -412,7 +413,7 @@ impl<'a> FluxHalf<'a> {
         // On the current circle: the interpolated envelope point (a chord) scaled onto it
         // makes the envelope torque (stationary along the circle at its maximum).
         let i_lim = self.h.limits.i_max * (1.0 - MARGIN);
-        let r = num_traits::Float::sqrt(id * id + iq * iq);
+        let r = Sqrt::square_root(id * id + iq * iq);
         let s = if r > 0.0 { i_lim / r } else { 1.0 };
         self.finish(id * s, iq * s, Made::Torque(tenv), sign, flags)
     }
@@ -433,7 +434,7 @@ impl<'a> FluxHalf<'a> {
 
     /// A Newton step on the torque `t` in iq from `(id, iq)` through the flux grid:
     /// `(id, iq, ψd, ψq)`, the fluxes updated to first order.
-    #[inline]
+    #[inline(always)] // once, on the interior path: a call there cost the C library 29 instructions
     fn torque_step(&self, id: f32, iq: f32, t: f32) -> (f32, f32, f32, f32) {
         let k = self.h.limits.torque_const;
         let f = self.flux(id, iq);
@@ -458,7 +459,7 @@ impl<'a> FluxHalf<'a> {
         let i2 = id * id + iq * iq;
         if i2 > i_lim * i_lim {
             flags |= Flags::CURRENT_LIMITED;
-            let s = i_lim / num_traits::Float::sqrt(i2);
+            let s = i_lim / Sqrt::square_root(i2);
             id *= s;
             iq *= s;
         }
@@ -533,7 +534,7 @@ impl<'a> FluxHalf<'a> {
         // Longer than SETTLED_STEP: its first-order fluxes may miss; evaluate again.
         let unsettled = scale * scale * g2 > settled * settled;
         let scale = if cut {
-            max_step / num_traits::Float::sqrt(g2)
+            max_step / Sqrt::square_root(g2)
         } else {
             scale
         };
