@@ -11,7 +11,9 @@ use lmc::core::table::{Command, PerTickTable};
 use lmc::core::{Motor, Table, TableLayout};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let path = std::env::args().nth(1).ok_or("usage: lookup_native INPUTS.f32")?;
+    let path = std::env::args()
+        .nth(1)
+        .ok_or("usage: lookup_native INPUTS.f32")?;
     let bytes = std::fs::read(path)?;
     let values: Vec<f32> = bytes
         .chunks_exact(4)

@@ -7,7 +7,7 @@ use super::{Command, PerTickTable, Table};
 /// A validated table of either kind, borrowing its data.
 ///
 /// No allocator here, so no boxing: the enum is as large as its larger kind (the constant
-/// table's start grid, 2.7 KB), which is what firmware statically reserves anyway.
+/// table's start grid, 2.8 KB), which is what firmware statically reserves anyway.
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 pub enum AnyTable<'a> {

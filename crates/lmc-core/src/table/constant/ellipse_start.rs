@@ -22,7 +22,8 @@
 //! # The grid and the steps
 //!
 //! [`EllipseStartGrid`] tabulates `c*` over `k ∈ [k_min, 0]` ([`K_NODES`] nodes) and
-//! `τ ∈ [0, τ_m(k_min)]` ([`TAU_NODES`] nodes; beyond MTPV a node holds `c_m`): 2 KiB.
+//! `τ ∈ [0, τ_m(k_min)]` ([`TAU_NODES`] nodes; beyond MTPV a node holds `c_m`): 2 KiB, and
+//! `τ_m` at each `k` node, which tells a derated request from the inputs alone.
 //! `k_min = b·ρ_max/a` with `ρ_max = √((ψm + Ld·Imax)² + (Lq·Imax)²)`, the largest flux
 //! of any current in the circle: for larger ρ no correction is needed (`k` is clamped).
 //! Indexing needs two multiplications, no division or square root, so the start is ready
@@ -63,6 +64,8 @@ pub fn mtpv_torque<F: Sqrt>(k: F) -> F {
 pub struct EllipseStartGrid {
     /// `c*` at node `(i, j)`, row-major by `k` (row 0 is `k = 0`, the last `k = k_min`).
     cosine: [f32; K_NODES * TAU_NODES],
+    /// `τ_m` ([`mtpv_torque`]) at each `k` node.
+    tau_m: [f32; K_NODES],
     /// `b/a = (Ld − Lq)/(ψm·Lq)` (1/Wb): ρ (Wb) to `k`.
     k_per_rho: f32,
     /// `(K_NODES − 1)/k_min`: `k` to the position on the `k` axis.
@@ -95,9 +98,11 @@ impl EllipseStartGrid {
         let last_tau = (TAU_NODES - 1) as f32;
         let tau_cap = mtpv_torque(k_min);
         let mut cosine = [0.0; K_NODES * TAU_NODES];
+        let mut tau_m_nodes = [0.0; K_NODES];
         for (i, row) in cosine.chunks_exact_mut(TAU_NODES).enumerate() {
             let k = k_min * i as f32 / last_k;
             let (c_m, tau_m) = (mtpv_cosine(k), mtpv_torque(k));
+            tau_m_nodes[i] = tau_m;
             let conic = TorqueConic {
                 r2: 1.0,
                 a: 1.0,
@@ -114,6 +119,7 @@ impl EllipseStartGrid {
         }
         EllipseStartGrid {
             cosine,
+            tau_m: tau_m_nodes,
             k_per_rho: b / a,
             kpos_per_k: last_k / k_min,
             tau_per_nm_inv_rho: m.ld * m.lq / (m.torque_const * a),
@@ -135,10 +141,12 @@ impl EllipseStartGrid {
         );
         let at = |i: usize, j: usize| self.cosine.get(i * TAU_NODES + j).copied().unwrap_or(1.0);
         let row = |i: usize| lerp(at(i, j), at(i, j + 1), ft);
+        let tau_m = |i: usize| self.tau_m.get(i).copied().unwrap_or(0.0);
         NormalisedIntersection {
             k,
             tau,
             c0: lerp(row(i), row(i + 1), fk),
+            tau_max: lerp(tau_m(i), tau_m(i + 1), fk),
         }
     }
 }
@@ -153,9 +161,21 @@ pub struct NormalisedIntersection {
     pub tau: f32,
     /// Start point `c₀`.
     pub c0: f32,
+    /// `τ_m(k)`, interpolated between the grid's `k` nodes: the largest `τ` with a root.
+    pub tau_max: f32,
 }
 
 impl NormalisedIntersection {
+    /// Whether the torque is at or beyond the largest on the circle, `τ ≥ τ_m(k)` (as
+    /// interpolated, [`Self::tau_max`]): then there is no intersection right of MTPV, the
+    /// request is derated, and [`Self::solve`] need not try. Either side of the interpolation
+    /// error is safe: a `τ` just beyond the true `τ_m` fails in `solve`, one just below it
+    /// takes the bracketed solve.
+    #[inline]
+    pub fn beyond_mtpv(&self) -> bool {
+        self.tau >= self.tau_max
+    }
+
     /// Halley steps `c ← c − 2g·g′/(2g′² − g·g″)` from `c₀`, at most `max_steps`:
     /// `Some(c)` once the predicted error after a step, `|2g′g‴ − 3g″²|·|h|³/(12g′²)`
     /// (the cubic-convergence constant times the step `h` cubed), is at most `tol`, the

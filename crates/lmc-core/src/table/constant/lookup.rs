@@ -361,10 +361,11 @@ impl<'a> Table<'a> {
     #[inline]
     fn on_ellipse_fast(&self, torque_abs: f32, rho: f32, inv_rho: f32) -> Option<(f32, f32)> {
         let m = &self.limits;
-        let c = self
-            .ellipse_start
-            .start(torque_abs, rho, inv_rho)
-            .solve(FAST_HALLEY_STEPS, FAST_TOLERANCE)?;
+        let problem = self.ellipse_start.start(torque_abs, rho, inv_rho);
+        if problem.beyond_mtpv() {
+            return None; // derated: the Halley steps would find no root
+        }
+        let c = problem.solve(FAST_HALLEY_STEPS, FAST_TOLERANCE)?;
         let x = rho * c;
         let id = (x - m.psi_m) * self.inv_ld;
         let iq = m.iq_for_torque(torque_abs, id);
