@@ -228,11 +228,19 @@ pub struct PyLookups {
     pub flags: Py<PyArrayDyn<u16>>,
 }
 
+/// `lookup_many`'s output columns, flattened (C order).
+pub(crate) struct LookupColumns {
+    pub id_a: Vec<f32>,
+    pub iq_a: Vec<f32>,
+    pub torque_nm: Vec<f32>,
+    pub flags: Vec<u16>,
+}
+
 impl PyLookups {
     /// Output columns as arrays of `shape` (numpy takes the vectors over, no copy).
     pub(crate) fn from_columns(
         py: Python<'_>,
-        c: crate::table::LookupColumns,
+        c: LookupColumns,
         shape: &[usize],
     ) -> PyResult<Self> {
         Ok(PyLookups {

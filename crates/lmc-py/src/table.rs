@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use crate::arrays::broadcast;
 use crate::errors::{io_error, os_error, value_error};
 use crate::motor::PyMotor;
-use crate::results::{PyLookup, PyLookups};
+use crate::results::{LookupColumns, PyLookup, PyLookups};
 
 /// The flash table of a motor and its per-tick lookup (f32, run-time Vdc correction): the
 /// constant-parameter table, or a flux-map motor's ([`lmc_core::table::fluxmap`]).
@@ -64,14 +64,6 @@ fn lookup_columns(
             }
         });
     out
-}
-
-/// `lookup_many`'s output columns, flattened.
-pub(crate) struct LookupColumns {
-    pub id_a: Vec<f32>,
-    pub iq_a: Vec<f32>,
-    pub torque_nm: Vec<f32>,
-    pub flags: Vec<u16>,
 }
 
 /// A temperature keyword: `None`, or a finite number (°C) — NaN and ±∞ are a `ValueError`.
