@@ -151,6 +151,44 @@ fn torque_beyond_mtpv_gives_no_root() {
     }
 }
 
+/// The derated test of the per-tick path (`beyond_mtpv`, τ_m interpolated between the grid's
+/// k nodes) against the closed form `mtpv_torque` in f64. Both of its errors are safe and cost
+/// only time: a τ just beyond τ_m not told derated tries the Halley steps, which find no root;
+/// a τ just below it told derated takes the bracketed solve. Both bands must stay narrow, and
+/// outside them the test must be right.
+#[test]
+fn derated_test_agrees_with_the_closed_form_mtpv_torque() {
+    for (name, motor) in motors() {
+        let m = motor.machine();
+        if m.saliency() >= 0.0 {
+            continue;
+        }
+        let grid = EllipseStartGrid::new(&m.to_f32());
+        let mut rng = StdRng::seed_from_u64(9);
+        let (mut above, mut below) = (0.0f64, 0.0f64);
+        for _ in 0..4000 {
+            let k = rng.random_range(k_min(&m)..0.0);
+            let tau = mtpv_torque(k) * rng.random_range(0.9..1.1);
+            let (torque, rho, inv_rho) = inputs_for(&m, k, tau);
+            let problem = grid.start(torque, rho, inv_rho);
+            let ratio = f64::from(problem.tau) / mtpv_torque(f64::from(problem.k));
+            match (ratio >= 1.0, problem.beyond_mtpv()) {
+                (true, false) => above = above.max(ratio - 1.0),
+                (false, true) => below = below.max(1.0 - ratio),
+                _ => {}
+            }
+        }
+        println!(
+            "{name}: τ up to {above:.1e} beyond τ_m not told derated, up to {below:.1e} below it told derated"
+        );
+        // 16 k nodes: τ_m is convex in k, so the chords lie above it (0.24 % on the paper motor).
+        assert!(
+            above < 5e-3 && below < 5e-3,
+            "{name}: bands {above}, {below}"
+        );
+    }
+}
+
 #[test]
 fn degenerate_machine_gives_no_fast_solution_and_no_panic() {
     let good = motors()[0].1.machine().to_f32();
