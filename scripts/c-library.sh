@@ -71,14 +71,14 @@ if [ -x "$rust_elf" ]; then
   timeout 300 "${qemu[@]}" "$rust_elf" >$out/qemu-rust.txt 2>&1
   echo "== instructions per lookup per path, median / max: C library against the Rust firmware (same vectors)"
   python3 - "$out/qemu-c.txt" "$out/qemu-rust.txt" <<'PY'
-import re, sys
-def counts(path):
-    rows = re.findall(r"firmware:\s+(interior|voltage-limited|derated): \d+ vectors, median (\d+), max (\d+)", open(path).read())
-    return [(p, int(m), int(x)) for p, m, x in rows]
-c, r = counts(sys.argv[1]), counts(sys.argv[2])
-for k, ((p, a, ax), (_, b, bx)) in enumerate(zip(c, r)):
-    kind = ["constant", "flux-map", "set"][k // 3]
-    print(f"  {kind:8} {p:16} C {a:5} / {ax:5}  Rust {b:5} / {bx:5}  median ratio {a / b:.3f}")
+import sys
+sys.path.insert(0, "scripts")
+from instruction_guard import measured
+c, r = (measured(open(p).read()) for p in sys.argv[1:3])
+for table, paths in c.items():
+    for p, (_, a, ax) in paths.items():
+        _, b, bx = r[table][p]
+        print(f"  {table[:24]:24} {p:16} C {a:5} / {ax:5}  Rust {b:5} / {bx:5}  median ratio {a / b:.3f}")
 PY
 fi
 

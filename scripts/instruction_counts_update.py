@@ -3,8 +3,6 @@
 scripts/firmware.sh (target/qemu-firmware.txt) and scripts/c-library.sh
 (target/c-library/qemu-c.txt): run both, then this, after a change that makes a path cheaper.
 """
-import tomllib
-from pathlib import Path
 
 from instruction_guard import COUNTS, measured
 
@@ -14,7 +12,6 @@ OUTPUTS = {"rust": ROOT / "target/qemu-firmware.txt", "c": ROOT / "target/c-libr
 
 def main() -> None:
     text = COUNTS.read_text()
-    spec = tomllib.loads(text)
     head = text[: text.index("[rust.")]
     body = []
     for which, path in OUTPUTS.items():
@@ -22,7 +19,6 @@ def main() -> None:
             body.append(f'[{which}."{table}"]')
             body += [f"{p} = [{median}, {mx}]" for p, (_, median, mx) in paths.items()]
             body.append("")
-    assert set(spec) >= {"tolerance", "min_vectors"}
     COUNTS.write_text(head + "\n".join(body).rstrip() + "\n")
     print(f"rewrote {COUNTS}")
 

@@ -100,6 +100,11 @@ fn judge(est: &[f64], truth: &[f64], dt_s: f64) -> (f64, f64) {
     (worst, rms)
 }
 
+/// `judge` of the magnet estimate of `mode` over drive `d`.
+fn judged(motor: &AnyMotor, mode: EstimatorMode, d: &Drive) -> (f64, f64) {
+    judge(&run(motor, mode, d).magnet_c, &d.truth, d.dt_s)
+}
+
 fn run(motor: &AnyMotor, mode: EstimatorMode, d: &Drive) -> lmc_io::estimator::RunOutput {
     let mut e = Estimator::new(motor, mode, &belief(), 65.0).unwrap();
     let log = LogColumns {
@@ -146,21 +151,9 @@ fn fused_tracks_a_seeded_family_of_constant_machines_within_5_k() {
         let motor = constant_machine(seed);
         let (p, psi) = linear_plant(&motor);
         let d = drive(&motor, &psi, seed, 1200.0, 0.8);
-        let fused = judge(
-            &run(&motor, EstimatorMode::Fused, &d).magnet_c,
-            &d.truth,
-            d.dt_s,
-        );
-        let thermal = judge(
-            &run(&motor, EstimatorMode::Thermal, &d).magnet_c,
-            &d.truth,
-            d.dt_s,
-        );
-        let flux = judge(
-            &run(&motor, EstimatorMode::Flux, &d).magnet_c,
-            &d.truth,
-            d.dt_s,
-        );
+        let fused = judged(&motor, EstimatorMode::Fused, &d);
+        let thermal = judged(&motor, EstimatorMode::Thermal, &d);
+        let flux = judged(&motor, EstimatorMode::Flux, &d);
         let hottest = d.truth.iter().fold(0.0f64, |m, x| m.max(*x));
         println!(
             "seed {seed} poles {} alpha {:.5} magnet up to {hottest:.0} C: fused {fused:.2?} thermal {thermal:.2?} flux {flux:.2?} K",
@@ -194,16 +187,8 @@ fn fused_tracks_a_saturated_flux_map_machine_with_maps_at_three_temperatures() {
     let motor = AnyMotor::FluxMap(std::sync::Arc::new(m));
     let psi = move |id: f64, iq: f64, th: f64| sat.flux_at(id, iq, th).0;
     let d = drive(&motor, &psi, 7, 1200.0, 0.8);
-    let fused = judge(
-        &run(&motor, EstimatorMode::Fused, &d).magnet_c,
-        &d.truth,
-        d.dt_s,
-    );
-    let flux = judge(
-        &run(&motor, EstimatorMode::Flux, &d).magnet_c,
-        &d.truth,
-        d.dt_s,
-    );
+    let fused = judged(&motor, EstimatorMode::Fused, &d);
+    let flux = judged(&motor, EstimatorMode::Flux, &d);
     println!("saturated map: fused {fused:.2?} flux {flux:.2?} K");
     assert!(fused.0 <= 5.0, "{fused:?}");
 }
