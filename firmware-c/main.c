@@ -219,7 +219,8 @@ int main(void) {
     const lmc_table *blended = 0;
     start = SYST_CVR;
     if (st == LMC_OK)
-        st = lmc_table_from_set(storage[2], sizeof storage[2], work, sizeof work / sizeof work[0], set, SET_TEMP_C, &blended);
+        st = lmc_table_from_set_winding(storage[2], sizeof storage[2], work, sizeof work / sizeof work[0], set, SET_TEMP_C,
+                                        SET_WINDING_C, &blended);
     uint32_t blend_ns = elapsed(start, SYST_CVR) * NS_PER_TICK;
     if (st != LMC_OK) {
         put("lmc C firmware: table set rejected: ");
@@ -237,7 +238,7 @@ int main(void) {
     bad += run_estimator(o);
     put("lmc C firmware: lmc_set_from_image ");
     put_u32(set_parse_ns);
-    put(" instructions; lmc_table_from_set at 65 degC ");
+    put(" instructions; lmc_table_from_set_winding at 65 degC, winding 110 degC ");
     put_u32(blend_ns);
     put(" instructions\n");
     put("lmc C firmware: lmc_table_from_image (paper, CRC + checks + start grid) ");

@@ -36,10 +36,13 @@ mod estimator_vectors;
 #[repr(C, align(4))]
 struct Aligned<T: ?Sized>(T);
 
-/// The paper motor's table set over magnet temperature (−40, 20, 80, 150 °C).
+/// The paper motor's table set over magnet temperature (−40, 20, 80, 150 °C) and winding
+/// temperature (−40, 180 °C).
 static SET_IMAGE: &Aligned<[u8]> = &Aligned(*include_bytes!("../fixtures/paper_set.bin"));
 /// The magnet temperature `set_vectors.rs` was computed at (°C).
 const SET_TEMP_C: f32 = 65.0;
+/// The winding temperature `set_vectors.rs` was computed at (°C).
+const SET_WINDING_C: f32 = 110.0;
 /// Values of the working table the blend fills (the paper layout: 64 + 64 × 32).
 const WORK_LEN: usize = 2112;
 
@@ -180,8 +183,8 @@ fn main() -> ! {
         core::hint::black_box(core::hint::black_box(1.0f32) + core::hint::black_box(2.0f32));
     }
     let overhead = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / REPEAT;
-    // The table set: parse (CRC of every slice) once, then the slow call that blends the two
-    // slices around the magnet temperature into the working table.
+    // The table set: parse (CRC of every slice) once, then the slow call that blends the four
+    // slices around the magnet and winding temperatures into the working table.
     let start = SYST::get_current();
     let set = lmc_core::image::TableSet::parse(&SET_IMAGE.0);
     let set_parse_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
@@ -190,7 +193,7 @@ fn main() -> ! {
         fail("lmc firmware: working table already taken");
     };
     let start = SYST::get_current();
-    let blended = set.and_then(|s| s.blend(SET_TEMP_C, work));
+    let blended = set.and_then(|s| s.blend_with_winding(SET_TEMP_C, SET_WINDING_C, work));
     let blend_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick;
     let blended = match blended {
         Ok(t) => t,
@@ -283,9 +286,10 @@ fn main() -> ! {
         ns_per_tick
     );
     hprintln!(
-        "lmc firmware: table set: TableSet::parse {} instructions, blend at {} degC (two slices checked and blended, Table::new) {} instructions (+-{})",
+        "lmc firmware: table set: TableSet::parse {} instructions, blend at magnet {} degC, winding {} degC (four slices checked and blended, Table::new) {} instructions (+-{})",
         set_parse_instructions,
         SET_TEMP_C,
+        SET_WINDING_C,
         blend_instructions,
         ns_per_tick
     );

@@ -631,6 +631,35 @@ lmc_status lmc_table_from_set(void *storage,
                               const lmc_table **table_out);
 
 /**
+ * [`lmc_table_from_set`] at the winding temperature `winding_temp_c` (°C) too: a set with a
+ * winding axis (`tablegen --winding-temps`) blends the four slices around the two
+ * temperatures; outside the winding axis (or NaN) its nearest (NaN: coldest) node, flagged
+ * `LMC_FLAG_TEMPERATURE_CLAMPED`. A set without a winding axis ignores `winding_temp_c`.
+ * The same slow call, off the current-control tick.
+ *
+ * # Safety
+ * Each pointer is NULL or valid for its length; `set` a live handle.
+ */
+lmc_status lmc_table_from_set_winding(void *storage,
+                                      size_t storage_len,
+                                      float *work,
+                                      size_t work_floats,
+                                      const lmc_set *set,
+                                      float magnet_temp_c,
+                                      float winding_temp_c,
+                                      const lmc_table **table_out);
+
+/**
+ * Winding temperatures (°C) of `set`'s winding axis: the count, with up to `max` of them
+ * written to `temps_c` (which may be NULL when `max` is 0); 0 for a set without the axis,
+ * a NULL or an invalid set.
+ *
+ * # Safety
+ * `set` is NULL or a live handle; `temps_c` NULL or writable for `max` floats.
+ */
+size_t lmc_set_winding_temps(const lmc_set *set, float *temps_c, size_t max);
+
+/**
  * The status code's name, e.g. `"LMC_ERR_BAD_CRC"`: a static NUL-terminated string, never
  * NULL; `"LMC_UNKNOWN_STATUS"` for a value outside the enum.
  */

@@ -1,7 +1,8 @@
-//! Table sets over magnet temperature: parse a set image once ([`lmc_set_from_image`]), then,
-//! whenever the magnet-temperature estimate moves (seconds, off the current-control tick),
-//! blend the two slices around it into a working table ([`lmc_table_from_set`]) that
-//! [`crate::lmc_lookup`] uses every tick.
+//! Table sets over magnet temperature (and winding temperature): parse a set image once
+//! ([`lmc_set_from_image`]), then, whenever the temperature estimates move (seconds, off the
+//! current-control tick), blend the slices around them into a working table
+//! ([`lmc_table_from_set`], [`lmc_table_from_set_winding`]) that [`crate::lmc_lookup`] uses
+//! every tick.
 use lmc_core::image::TableSet;
 
 use crate::status::lmc_status;
@@ -117,14 +118,112 @@ pub unsafe extern "C" fn lmc_table_from_set(
     magnet_temp_c: f32,
     table_out: *mut *const lmc_table,
 ) -> lmc_status {
+    let place = Place {
+        storage,
+        storage_len,
+        work,
+        work_floats,
+        table_out,
+    };
+    // SAFETY: the caller's contract is `blend_into`'s.
+    unsafe { blend_into(place, set, |s, w| s.blend(magnet_temp_c, w)) }
+}
+
+/// Where a blended table goes: its storage, its working buffer and the handle out.
+struct Place {
+    storage: *mut core::ffi::c_void,
+    storage_len: usize,
+    work: *mut f32,
+    work_floats: usize,
+    table_out: *mut *const lmc_table,
+}
+
+/// `blend` of the set behind `set` into `place`'s working buffer, the table in its storage.
+///
+/// # Safety
+/// Each pointer of `place` is NULL or valid for its length; `set` NULL or a live handle.
+unsafe fn blend_into(
+    place: Place,
+    set: *const lmc_set,
+    blend: impl FnOnce(
+        &TableSet<'static>,
+        &'static mut [f32],
+    ) -> Result<lmc_core::table::AnyTable<'static>, lmc_core::image::ImageError>,
+) -> lmc_status {
     // SAFETY: the caller's contract is `make`'s and `get`'s; `work` is checked below.
     unsafe {
-        crate::init::make(storage.cast(), storage_len, table_out, || {
-            let set = get(set)?;
-            let work = work_slice(work, work_floats)?;
-            Ok(set.blend(magnet_temp_c, work)?)
+        crate::init::make(
+            place.storage.cast(),
+            place.storage_len,
+            place.table_out,
+            || {
+                let set = get(set)?;
+                let work = work_slice(place.work, place.work_floats)?;
+                Ok(blend(set, work)?)
+            },
+        )
+    }
+}
+
+/// [`lmc_table_from_set`] at the winding temperature `winding_temp_c` (°C) too: a set with a
+/// winding axis (`tablegen --winding-temps`) blends the four slices around the two
+/// temperatures; outside the winding axis (or NaN) its nearest (NaN: coldest) node, flagged
+/// `LMC_FLAG_TEMPERATURE_CLAMPED`. A set without a winding axis ignores `winding_temp_c`.
+/// The same slow call, off the current-control tick.
+///
+/// # Safety
+/// Each pointer is NULL or valid for its length; `set` a live handle.
+#[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn lmc_table_from_set_winding(
+    storage: *mut core::ffi::c_void,
+    storage_len: usize,
+    work: *mut f32,
+    work_floats: usize,
+    set: *const lmc_set,
+    magnet_temp_c: f32,
+    winding_temp_c: f32,
+    table_out: *mut *const lmc_table,
+) -> lmc_status {
+    let place = Place {
+        storage,
+        storage_len,
+        work,
+        work_floats,
+        table_out,
+    };
+    // SAFETY: the caller's contract is `blend_into`'s.
+    unsafe {
+        blend_into(place, set, |s, w| {
+            s.blend_with_winding(magnet_temp_c, winding_temp_c, w)
         })
     }
+}
+
+/// Winding temperatures (°C) of `set`'s winding axis: the count, with up to `max` of them
+/// written to `temps_c` (which may be NULL when `max` is 0); 0 for a set without the axis,
+/// a NULL or an invalid set.
+///
+/// # Safety
+/// `set` is NULL or a live handle; `temps_c` NULL or writable for `max` floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lmc_set_winding_temps(
+    set: *const lmc_set,
+    temps_c: *mut f32,
+    max: usize,
+) -> usize {
+    // SAFETY: the caller's contract is `get`'s.
+    let Ok(set) = (unsafe { get(set) }) else {
+        return 0;
+    };
+    let temps = set.winding_temps_c();
+    if !temps_c.is_null() {
+        for (k, t) in temps.iter().take(max).enumerate() {
+            // SAFETY: `k < max`, writable for `max` floats (the caller's contract).
+            unsafe { temps_c.add(k).write_unaligned(*t) };
+        }
+    }
+    temps.len()
 }
 
 /// `floats` values at `work` as the set's writable working buffer.

@@ -326,6 +326,8 @@ pub struct OwnedTables {
     slices: Vec<OwnedAnyTable>,
     /// Their magnet temperatures (°C); empty for a single table.
     magnet_temps_c: Vec<f32>,
+    /// A set's winding temperatures (°C); empty without a winding axis.
+    winding_temps_c: Vec<f32>,
     /// The reference magnet temperature (°C): what "no temperature given" means.
     reference_temp_c: f32,
     /// A set's image (the blend reads it at any alignment); `None` for a single table.
@@ -344,6 +346,7 @@ impl OwnedTables {
         OwnedTables {
             slices: vec![table],
             magnet_temps_c: Vec::new(),
+            winding_temps_c: Vec::new(),
             reference_temp_c,
             set_image: None,
             at_reference: None,
@@ -360,41 +363,70 @@ impl OwnedTables {
         n_torque: Option<usize>,
         magnet_temps_c: Option<&[f64]>,
     ) -> Result<Self, crate::Error> {
-        let reference = motor.reference_magnet_temp_c() as f32;
-        let Some(temps_c) = magnet_temps_c else {
-            let table = OwnedAnyTable::generate(motor, n_speed, n_torque)?;
-            return Ok(Self::single(table, reference));
-        };
-        check_temperature_list(temps_c, motor.magnet_range_c())?;
-        let slices = temps_c
-            .iter()
-            .map(|&t| {
-                let hot = motor.at_temperatures(Some(t), None)?;
-                OwnedAnyTable::generate(&hot, n_speed, n_torque)
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let images: Vec<Vec<u8>> = slices.iter().map(OwnedAnyTable::image).collect();
-        let refs: Vec<&[u8]> = images.iter().map(Vec::as_slice).collect();
-        let temps: Vec<f32> = temps_c.iter().map(|&t| t as f32).collect();
-        let mut bytes = vec![0u8; lmc_core::image::set_image_len(&refs)];
-        lmc_core::image::encode_set(reference, &temps, &refs, &mut bytes).map_err(image_error)?;
-        Self::set_of(bytes, slices, temps, reference).map_err(image_error)
+        Self::generate_over(motor, n_speed, n_torque, magnet_temps_c, &[])
     }
 
-    fn set_of(
-        bytes: Vec<u8>,
-        slices: Vec<OwnedAnyTable>,
-        magnet_temps_c: Vec<f32>,
-        reference_temp_c: f32,
-    ) -> Result<Self, ImageError> {
+    /// [`Self::generate`] with a winding-temperature axis too: with `winding_temps_c` (°C,
+    /// strictly increasing, within the motor's `rs_temp_coeff` range; empty: none) one table
+    /// per magnet and winding temperature, magnet-major ([`lmc_core::image::set`]); without
+    /// `magnet_temps_c` the magnet axis is the reference temperature alone. At most
+    /// [`lmc_core::image::set::MAX_SLICES`] tables in all.
+    pub fn generate_over(
+        motor: &AnyMotor,
+        n_speed: Option<usize>,
+        n_torque: Option<usize>,
+        magnet_temps_c: Option<&[f64]>,
+        winding_temps_c: &[f64],
+    ) -> Result<Self, crate::Error> {
+        let reference = motor.reference_magnet_temp_c();
+        let magnet = match (magnet_temps_c, winding_temps_c.is_empty()) {
+            (None, true) => {
+                let table = OwnedAnyTable::generate(motor, n_speed, n_torque)?;
+                return Ok(Self::single(table, reference as f32));
+            }
+            (None, false) => vec![reference],
+            (Some(t), _) => t.to_vec(),
+        };
+        check_temperature_lists(motor, &magnet, winding_temps_c)?;
+        let winding: Vec<Option<f64>> = match winding_temps_c {
+            [] => vec![None],
+            w => w.iter().copied().map(Some).collect(),
+        };
+        let mut slices = Vec::with_capacity(magnet.len() * winding.len());
+        for &t in &magnet {
+            for &w in &winding {
+                let hot = motor.at_temperatures(Some(t), w)?;
+                slices.push(OwnedAnyTable::generate(&hot, n_speed, n_torque)?);
+            }
+        }
+        let images: Vec<Vec<u8>> = slices.iter().map(OwnedAnyTable::image).collect();
+        let refs: Vec<&[u8]> = images.iter().map(Vec::as_slice).collect();
+        let f32s = |t: &[f64]| t.iter().map(|&t| t as f32).collect::<Vec<f32>>();
+        let (magnet, winding) = (f32s(&magnet), f32s(winding_temps_c));
+        let axes = lmc_core::image::SetAxes {
+            reference_magnet_c: reference as f32,
+            magnet_temps_c: &magnet,
+            reference_winding_c: lmc_core::MachineModel::drive(motor).temp_ref_c as f32,
+            winding_temps_c: &winding,
+        };
+        let mut bytes = vec![0u8; lmc_core::image::set_axes_image_len(winding.len(), &refs)];
+        lmc_core::image::encode_set_axes(&axes, &refs, &mut bytes).map_err(image_error)?;
+        Self::set_of(bytes, slices).map_err(image_error)
+    }
+
+    /// The set of the image `bytes` and its slices (parsed from it or generated beside it).
+    fn set_of(bytes: Vec<u8>, slices: Vec<OwnedAnyTable>) -> Result<Self, ImageError> {
+        let parsed = lmc_core::image::TableSet::parse(&bytes)?;
         let mut set = OwnedTables {
             slices,
-            magnet_temps_c,
-            reference_temp_c,
-            set_image: Some(bytes),
+            magnet_temps_c: parsed.magnet_temps_c().to_vec(),
+            winding_temps_c: parsed.winding_temps_c().to_vec(),
+            reference_temp_c: parsed.reference_temp_c(),
+            set_image: None,
             at_reference: None,
         };
-        set.at_reference = Some(set.blend_at(reference_temp_c)?.0);
+        set.set_image = Some(bytes);
+        set.at_reference = Some(set.blend_at(set.reference_temp_c)?.0);
         Ok(set)
     }
 
@@ -408,11 +440,10 @@ impl OwnedTables {
             return Ok(Self::single(OwnedAnyTable::from_image(bytes)?, f32::NAN));
         }
         let set = lmc_core::image::TableSet::parse(bytes)?;
-        let slices = (0..set.magnet_temps_c().len())
+        let slices = (0..set.slice_count())
             .map(|k| OwnedAnyTable::from_image(set.slice(k).unwrap_or_default()))
             .collect::<Result<Vec<_>, _>>()?;
-        let temps = set.magnet_temps_c().to_vec();
-        Self::set_of(bytes.to_vec(), slices, temps, set.reference_temp_c())
+        Self::set_of(bytes.to_vec(), slices)
     }
 
     /// Whether this is a set of two or more slices (else one table).
@@ -420,7 +451,8 @@ impl OwnedTables {
         self.set_image.is_some()
     }
 
-    /// The slices, coldest first (one for a single table).
+    /// The slices, coldest first (one for a single table); with a winding axis
+    /// magnet-major (slice `k·m + j` at magnet temperature `k`, winding temperature `j`).
     pub fn slices(&self) -> &[OwnedAnyTable] {
         &self.slices
     }
@@ -433,6 +465,11 @@ impl OwnedTables {
     /// The reference magnet temperature (°C): what "no temperature given" means.
     pub fn reference_temp_c(&self) -> f32 {
         self.reference_temp_c
+    }
+
+    /// A set's winding temperatures (°C), or `None` without a winding axis.
+    pub fn winding_temps_c(&self) -> Option<&[f32]> {
+        (!self.winding_temps_c.is_empty()).then_some(self.winding_temps_c.as_slice())
     }
 
     /// The image: a single table's `table.bin` of its kind, or the set's (kind 2).
@@ -459,26 +496,57 @@ impl OwnedTables {
         magnet_temp_c: Option<f32>,
         f: impl FnOnce(&OwnedAnyTable, bool) -> R,
     ) -> Result<R, ImageError> {
-        match magnet_temp_c {
-            Some(t) if self.is_set() => {
-                let (table, clamped) = self.blend_at(t)?;
+        self.with_table_at_temperatures(magnet_temp_c, None, f)
+    }
+
+    /// [`Self::with_table_at`] at the winding temperature `winding_temp_c` (°C; `None`: the
+    /// reference) too: a set with a winding axis blends over both
+    /// ([`lmc_core::image::TableSet::blend_with_winding`]); a set without one, and a single
+    /// table, were made at the reference winding temperature and ignore it.
+    pub fn with_table_at_temperatures<R>(
+        &self,
+        magnet_temp_c: Option<f32>,
+        winding_temp_c: Option<f32>,
+        f: impl FnOnce(&OwnedAnyTable, bool) -> R,
+    ) -> Result<R, ImageError> {
+        let winding = winding_temp_c.filter(|_| !self.winding_temps_c.is_empty());
+        match (magnet_temp_c, winding) {
+            (None, None) => Ok(f(self.table(), false)),
+            (m, w) if self.is_set() => {
+                let m = m.unwrap_or(self.reference_temp_c);
+                let (table, clamped) = self.blend_at_temperatures(m, w)?;
                 Ok(f(&table, clamped))
             }
             // A single table covers its reference temperature only: any other is clamped.
-            Some(t) => Ok(f(self.table(), t != self.reference_temp_c)),
-            None => Ok(f(self.table(), false)),
+            (m, _) => Ok(f(
+                self.table(),
+                m.is_some_and(|t| t != self.reference_temp_c),
+            )),
         }
     }
 
     /// The working table at `magnet_temp_c` (°C) as an owned copy, and whether it was
     /// clamped into the set's range (a single table: a copy of itself, never clamped).
     pub fn blend_at(&self, magnet_temp_c: f32) -> Result<(OwnedAnyTable, bool), ImageError> {
+        self.blend_at_temperatures(magnet_temp_c, None)
+    }
+
+    /// [`Self::blend_at`] at the winding temperature `winding_temp_c` (°C; `None`: the
+    /// reference) too, for a set with a winding axis (without one it is ignored).
+    pub fn blend_at_temperatures(
+        &self,
+        magnet_temp_c: f32,
+        winding_temp_c: Option<f32>,
+    ) -> Result<(OwnedAnyTable, bool), ImageError> {
         let Some(bytes) = &self.set_image else {
             return Ok((self.copy_of(&self.slices[0].as_any())?, false));
         };
         let set = lmc_core::image::TableSet::parse(bytes)?;
         let mut work = vec![0.0f32; set.working_len()];
-        let table = set.blend(magnet_temp_c, &mut work)?;
+        let table = match winding_temp_c {
+            Some(w) => set.blend_with_winding(magnet_temp_c, w, &mut work)?,
+            None => set.blend(magnet_temp_c, &mut work)?,
+        };
         let clamped = table
             .carried_flags()
             .contains(lmc_core::Flags::TEMPERATURE_CLAMPED);
@@ -511,17 +579,38 @@ impl OwnedTables {
     }
 }
 
-/// `temps` strictly increasing, 2 ..= MAX_SLICES of them, finite, within `range`.
-fn check_temperature_list(temps: &[f64], range: (f64, f64)) -> Result<(), crate::Error> {
-    use lmc_core::temperature::{Which, check};
-    let n = temps.len();
-    if !(2..=lmc_core::image::set::MAX_SLICES).contains(&n) {
+/// The magnet list `magnet` (two or more without a winding axis) and the winding list
+/// `winding` each strictly increasing, finite and within the motor's range, at most
+/// MAX_SLICES tables in all.
+fn check_temperature_lists(
+    motor: &AnyMotor,
+    magnet: &[f64],
+    winding: &[f64],
+) -> Result<(), crate::Error> {
+    use lmc_core::temperature::{Which, linear_range_c};
+    let n = magnet.len() * winding.len().max(1);
+    let most = lmc_core::image::set::MAX_SLICES;
+    if !(2..=most).contains(&n) || magnet.is_empty() {
         return Err(lmc_core::image::SetError::Count { n }.into());
     }
+    check_list(Which::Magnet, magnet, motor.magnet_range_c(), 0)?;
+    let d = lmc_core::MachineModel::drive(motor);
+    let range = linear_range_c(d.rs_temp_coeff, d.temp_ref_c);
+    check_list(Which::Winding, winding, range, magnet.len() + 1)
+}
+
+/// `temps` strictly increasing, finite, within `range`; `first` numbers them in errors.
+fn check_list(
+    which: lmc_core::temperature::Which,
+    temps: &[f64],
+    range: (f64, f64),
+    first: usize,
+) -> Result<(), crate::Error> {
     for (k, &t) in temps.iter().enumerate() {
-        check(Which::Magnet, t, range)?;
+        lmc_core::temperature::check(which, t, range)?;
         if k > 0 && t <= temps[k - 1] {
-            return Err(lmc_core::image::SetError::Temperatures { index: k }.into());
+            let index = first + k;
+            return Err(lmc_core::image::SetError::Temperatures { index }.into());
         }
     }
     Ok(())

@@ -77,11 +77,13 @@ fn temperature(name: &str, value: Option<f64>) -> PyResult<Option<f64>> {
 }
 
 impl PyTable {
-    /// `f(table, clamped)` with the table at `magnet_temp_c` (a set's working table; a single
-    /// table is itself at any temperature).
+    /// `f(table, clamped)` with the table at `magnet_temp_c` and `winding_temp_c` (a set's
+    /// working table, blended over its winding axis where it has one; a single table is
+    /// itself at any temperature).
     fn at<R>(
         &self,
         magnet_temp_c: Option<f64>,
+        winding_temp_c: Option<f64>,
         f: impl FnOnce(&OwnedAnyTable, bool) -> R,
     ) -> PyResult<R> {
         let reference = f64::from(self.tables.reference_temp_c());
@@ -98,8 +100,9 @@ impl PyTable {
                 })?;
             }
         }
+        let f32_of = |t: Option<f64>| t.map(|t| t as f32);
         self.tables
-            .with_table_at(magnet_temp_c.map(|t| t as f32), f)
+            .with_table_at_temperatures(f32_of(magnet_temp_c), f32_of(winding_temp_c), f)
             .map_err(value_error)
     }
 
@@ -133,9 +136,13 @@ impl PyTable {
     /// `magnet_temps_c` (°C, strictly increasing, 2..=16 values within the motor's range)
     /// makes a table set over magnet temperature: one table per temperature (winding at the
     /// motor's `temp_ref_c`), blended at the measured magnet temperature as firmware does.
+    /// `winding_temps_c` (°C, strictly increasing, within the motor's `rs_temp_coeff` range)
+    /// adds a winding axis: one table per magnet and winding temperature (at most 16 in
+    /// all), blended at `lookup(..., winding_temp_c=)` too; without `magnet_temps_c` the
+    /// magnet axis is the reference temperature alone.
     /// `objective`: "drive" or "motor" (`None`: the motor's own, `m.objective`).
     #[staticmethod]
-    #[pyo3(signature = (motor, *, n_speed = None, n_torque = None, magnet_temps_c = None, objective = None))]
+    #[pyo3(signature = (motor, *, n_speed = None, n_torque = None, magnet_temps_c = None, objective = None, winding_temps_c = None))]
     fn generate(
         py: Python<'_>,
         motor: PyRef<'_, PyMotor>,
@@ -143,6 +150,7 @@ impl PyTable {
         n_torque: Option<usize>,
         magnet_temps_c: Option<Vec<f64>>,
         objective: Option<&str>,
+        winding_temps_c: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let m = &*motor.for_objective(objective)?;
         if let (Some(temps), false) = (&magnet_temps_c, m.depends_on_magnet_temperature()) {
@@ -154,8 +162,17 @@ impl PyTable {
                 ),
             )?;
         }
+        let winding = winding_temps_c.unwrap_or_default();
         let tables = py
-            .detach(|| OwnedTables::generate(m, n_speed, n_torque, magnet_temps_c.as_deref()))
+            .detach(|| {
+                OwnedTables::generate_over(
+                    m,
+                    n_speed,
+                    n_torque,
+                    magnet_temps_c.as_deref(),
+                    &winding,
+                )
+            })
             .map_err(io_error)?;
         Ok(PyTable { tables })
     }
@@ -165,9 +182,11 @@ impl PyTable {
     /// saturated and flagged. A table set looks up its blend at `magnet_temp_c` (°C; `None`:
     /// the reference temperature; outside the set's range clamped and flagged
     /// `TEMPERATURE_CLAMPED`); a single table is the same at every temperature (a temperature
-    /// other than its reference is warned about and flagged `TEMPERATURE_CLAMPED`). The per-tick
-    /// path does not use the winding temperature (`winding_temp_c` is checked, not used: its
-    /// effect on the optimum is measured in docs/results.md). NaN temperatures: ValueError.
+    /// other than its reference is warned about and flagged `TEMPERATURE_CLAMPED`). A set with
+    /// a winding axis (`generate(..., winding_temps_c=)`) blends at `winding_temp_c` too
+    /// (`None`: the reference; outside the axis clamped and flagged); a table without one
+    /// was made at the reference winding temperature and does not use it (docs/results.md
+    /// measures what that costs). NaN temperatures: ValueError.
     #[pyo3(signature = (torque_nm, speed_rpm, vdc, magnet_temp_c = None, winding_temp_c = None))]
     fn lookup(
         &self,
@@ -177,9 +196,9 @@ impl PyTable {
         magnet_temp_c: Option<f64>,
         winding_temp_c: Option<f64>,
     ) -> PyResult<PyLookup> {
-        temperature("winding_temp_c", winding_temp_c)?;
+        let winding = temperature("winding_temp_c", winding_temp_c)?;
         let magnet = temperature("magnet_temp_c", magnet_temp_c)?;
-        self.at(magnet, |t, clamped| {
+        self.at(magnet, winding, |t, clamped| {
             let mut c = t.lookup(torque_nm as f32, speed_rpm as f32, vdc as f32);
             if clamped {
                 c.flags |= lmc_core::Flags::TEMPERATURE_CLAMPED;
@@ -201,11 +220,11 @@ impl PyTable {
         magnet_temp_c: Option<f64>,
         winding_temp_c: Option<f64>,
     ) -> PyResult<PyLookups> {
-        temperature("winding_temp_c", winding_temp_c)?;
+        let winding = temperature("winding_temp_c", winding_temp_c)?;
         let magnet = temperature("magnet_temp_c", magnet_temp_c)?;
         let b = broadcast::<f32>(py, "float32", &[torque_nm, speed_rpm, vdc])?;
         let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
-        let columns = self.at(magnet, |table, clamped| {
+        let columns = self.at(magnet, winding, |table, clamped| {
             let carried = if clamped {
                 lmc_core::Flags::TEMPERATURE_CLAMPED
             } else {
@@ -220,6 +239,12 @@ impl PyTable {
     #[getter]
     fn magnet_temps_c(&self) -> Option<Vec<f32>> {
         self.tables.magnet_temps_c().map(<[f32]>::to_vec)
+    }
+
+    /// The set's winding temperatures (°C), or `None` without a winding axis.
+    #[getter]
+    fn winding_temps_c(&self) -> Option<Vec<f32>> {
+        self.tables.winding_temps_c().map(<[f32]>::to_vec)
     }
 
     /// Write the binary firmware image (`table.bin`: format version 2 with the kind tag; a

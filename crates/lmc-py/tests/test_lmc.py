@@ -615,7 +615,7 @@ def test_flux_map_plots_draw(tmp_path):
 def test_flux_map_table_generates_looks_up_saves_and_loads(tmp_path):
     m = pm270l8()
     tab = lmc.Table.generate(m)
-    assert tab.kind == "flux-map" and tab.nbytes <= 32 * 1024 and tab.vdc == 400.0
+    assert tab.kind == "flux-map" and tab.nbytes <= 48 * 1024 and tab.vdc == 400.0
     # At the table's Vdc the lookup makes the torque within the limits, near the exact optimum.
     for t, s in [(100.0, 2000.0), (40.0, 7000.0), (-100.0, 3000.0)]:
         c = tab.lookup(t, s, 400.0)

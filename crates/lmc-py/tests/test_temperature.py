@@ -199,3 +199,29 @@ def test_simulate_takes_temperatures_and_logs_them(tmp_path):
     for bad in [dict(magnet_temp_c=float("nan")), dict(thermal=True, magnet_temp_c=20.0), dict(thermal={"c_magnet_j_per_k": -1.0}), dict(magnet_temps_c=[20, -40]), dict(repeat=0), dict(repeat=-3)]:
         with pytest.raises(ValueError):
             lmc.simulate("torque-steps", motor=m, **bad)
+
+
+def test_a_winding_axis_moves_the_lookup_to_the_hot_winding_optimum():
+    # Copper-light, iron-heavy: the interior optimum moves with rs (exact solver as the truth).
+    m = lmc.Motor(**{**P, "c_fe": 4.0}, psi_m_temp_coeff=ALPHA)
+    plain = lmc.Table.generate(m, n_speed=24, n_torque=16, magnet_temps_c=[20.0, 100.0])
+    axis = lmc.Table.generate(m, n_speed=24, n_torque=16, magnet_temps_c=[20.0, 100.0], winding_temps_c=[-40.0, 180.0])
+    assert axis.winding_temps_c == [-40.0, 180.0] and plain.winding_temps_c is None
+    closer = 0
+    for torque, rpm in [(60.0, 3000.0), (100.0, 2500.0), (40.0, 2500.0), (150.0, 2000.0)]:
+        exact = m.optimal_current(torque, rpm, magnet_temp_c=60.0, winding_temp_c=170.0)
+        a = axis.lookup(torque, rpm, 240.0, magnet_temp_c=60.0, winding_temp_c=170.0)
+        b = plain.lookup(torque, rpm, 240.0, magnet_temp_c=60.0, winding_temp_c=170.0)
+        assert a.flags == 0 and b.flags == 0
+        closer += abs(a.id_a - exact.id_a) < abs(b.id_a - exact.id_a)
+        many = axis.lookup_many([torque], [rpm], [240.0], magnet_temp_c=60.0, winding_temp_c=170.0)
+        assert many.id_a[0] == np.float32(a.id_a)
+    assert closer == 4
+    # Outside the axis: the nearest node, flagged.
+    c = axis.lookup(60.0, 3000.0, 240.0, winding_temp_c=200.0)
+    assert c.flags & lmc.FLAG_TEMPERATURE_CLAMPED
+    for bad in ([180.0, -40.0], [20.0, 900.0]):
+        with pytest.raises(ValueError, match="winding"):
+            lmc.Table.generate(m, n_speed=8, n_torque=8, magnet_temps_c=[20.0, 100.0], winding_temps_c=bad)
+    with pytest.raises(ValueError, match="winding_temp_c"):
+        axis.lookup(60.0, 3000.0, 240.0, winding_temp_c=float("nan"))

@@ -33,6 +33,8 @@ pub struct Job {
     pub per_tick: (Option<usize>, Option<usize>),
     /// Magnet temperatures (°C) of a table set over magnet temperature (`None`: one table).
     pub magnet_temps_c: Option<Vec<f64>>,
+    /// Winding temperatures (°C) of the set's winding axis (empty: none).
+    pub winding_temps_c: Vec<f64>,
     /// Run the KKT certificate (where the loss is convex; else the dense scan in its place).
     pub kkt: bool,
     /// Run the scan check.
@@ -83,14 +85,15 @@ impl Made {
 /// table set and the efficiency map.
 pub fn make(motor: &AnyMotor, job: &Job, progress: &ProgressBar) -> Result<Made, Error> {
     let generated = generate(motor, job.layout, job.per_tick, progress)?;
-    let set = match &job.magnet_temps_c {
-        Some(t) => Some(OwnedTables::generate(
+    let set = match (&job.magnet_temps_c, job.winding_temps_c.is_empty()) {
+        (None, true) => None,
+        (magnet, _) => Some(OwnedTables::generate_over(
             motor,
             job.per_tick.0,
             job.per_tick.1,
-            Some(t),
+            magnet.as_deref(),
+            &job.winding_temps_c,
         )?),
-        None => None,
     };
     let map = efficiency_map(motor, job.map_n.0, job.map_n.1)?;
     Ok(Made {

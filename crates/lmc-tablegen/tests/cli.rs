@@ -296,7 +296,8 @@ fn a_flux_map_motor_gets_its_table_checked_by_the_dense_scan() {
     ] {
         assert_eq!(from_file.lookup(t, n, v), fresh.lookup(t, n, v));
     }
-    assert!(img.header.layout.data_bytes() <= 32 * 1024);
+    // The default layout's 61 × 61 flux grid: 47.8 KiB.
+    assert!(img.header.layout.data_bytes() <= 48 * 1024);
     let mut bad = bin.clone();
     bad[200] ^= 0x10;
     assert!(lmc_core::image::FluxImage::parse(&bad).is_err());

@@ -12,7 +12,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use lmc_core::drive::{COPPER_RS_TEMP_COEFF, DEFAULT_TEMP_REF_C};
-use lmc_core::fluxmap::params::FluxMapParams;
+use lmc_core::fluxmap::params::{FluxMapParams, IronLoss};
 use lmc_core::{DriveParams, MachineModel, Motor, Temperatures};
 use lmc_io::owned::{OwnedAnyTable, OwnedTables};
 use lmc_io::temperature_maps::{TemperatureMap, TemperatureMaps};
@@ -143,9 +143,41 @@ fn flux_params(i_max: f64, rpm_max: f64) -> FluxMapParams {
     }
 }
 
+/// The flux-map motor of `m`'s 25 × 25 maps at `maps_c` (°C) with `params`.
+fn maps_motor(m: &Saturated, params: FluxMapParams, maps_c: &[f64]) -> AnyMotor {
+    let path = Path::new("<test>");
+    let grid = Grid::half_disc(params.drive.i_max, 25, 25);
+    let maps = maps_c
+        .iter()
+        .map(|&t| TemperatureMap {
+            magnet_temp_c: t,
+            path: path.join(format!("{t}.csv")),
+            map: m.map(&grid, t),
+        })
+        .collect();
+    let maps = TemperatureMaps::new(maps, path).unwrap();
+    let motor = NamedFluxMapMotor::with_temperature_maps("sat".into(), maps, params).unwrap();
+    AnyMotor::FluxMap(Arc::new(motor))
+}
+
+/// The truth at `t`: the analytic machine `m` at θm on a fine 61 × 61 grid, rs at θw.
+fn truth_at(m: &Saturated, params: FluxMapParams, t: Temperatures) -> AnyMotor {
+    let grid = Grid::half_disc(params.drive.i_max, 61, 61);
+    let path = Path::new("<test>");
+    let fine = NamedFluxMapMotor::new(
+        "truth".into(),
+        path.into(),
+        m.map(&grid, t.magnet_c),
+        params,
+    )
+    .unwrap();
+    AnyMotor::FluxMap(Arc::new(fine))
+        .at_temperature(Temperatures { magnet_c: 0.0, ..t })
+        .unwrap()
+}
+
 #[test]
 fn saturated_machines_with_maps_at_three_temperatures_are_judged_on_their_truth() {
-    let path = Path::new("<test>");
     let maps_c = [-20.0, 60.0, 140.0];
     // ψm/Ld = 197 A: inside the 400 A circle (infinite speed, deep field weakening), outside
     // the 150 A one (finite speed).
@@ -154,23 +186,8 @@ fn saturated_machines_with_maps_at_three_temperatures_are_judged_on_their_truth(
     let (mut set_stats, mut single_stats) = (TickStats::default(), TickStats::default());
     for (i_max, rpm_max) in machines {
         let m = SATURATED;
-        let grid = |n| Grid::half_disc(i_max, n, n);
         let params = flux_params(i_max, rpm_max);
-        let maps = maps_c
-            .iter()
-            .map(|&t| TemperatureMap {
-                magnet_temp_c: t,
-                path: path.join(format!("{t}.csv")),
-                map: m.map(&grid(25), t),
-            })
-            .collect();
-        let motor = NamedFluxMapMotor::with_temperature_maps(
-            "sat".into(),
-            TemperatureMaps::new(maps, path).unwrap(),
-            params,
-        )
-        .unwrap();
-        let motor = AnyMotor::FluxMap(Arc::new(motor));
+        let motor = maps_motor(&m, params, &maps_c);
         let set =
             OwnedTables::generate(&motor, None, None, Some(&[-20.0, 20.0, 60.0, 100.0, 140.0]))
                 .unwrap();
@@ -180,17 +197,7 @@ fn saturated_machines_with_maps_at_three_temperatures_are_judged_on_their_truth(
                 magnet_c: rng.random_range(-20.0..=140.0),
                 winding_c: rng.random_range(-40.0..=180.0),
             };
-            // The truth: the analytic machine at θm on a fine grid, rs at θw.
-            let fine = NamedFluxMapMotor::new(
-                "truth".into(),
-                path.into(),
-                m.map(&grid(61), t.magnet_c),
-                params,
-            )
-            .unwrap();
-            let truth = AnyMotor::FluxMap(Arc::new(fine))
-                .at_temperature(Temperatures { magnet_c: 0.0, ..t })
-                .unwrap();
+            let truth = truth_at(&m, params, t);
             let requests = random_requests(&truth, 25, 50 + j);
             let (blend, _) = set.blend_at(t.magnet_c as f32).unwrap();
             set_stats.add(judge(&truth, &requests, |a, b, c| blend.lookup(a, b, c)));
@@ -284,4 +291,122 @@ fn the_winding_temperature_moves_the_optimum_little() {
         "{}",
         hot.summary()
     );
+}
+
+/// One machine of the hot-winding family: the test kit's saturation (mild or strong) on
+/// `poles` poles, ψm/Ld = 197 A inside (`i_max` 400 A) or outside (150 A) the current
+/// circle, strong iron loss, `rs` 1–2.5× the paper's with copper's coefficient, maps at
+/// 20/80/140 °C as a new user measures them.
+fn hot_winding_machine(k: usize, rng: &mut StdRng) -> (Saturated, FluxMapParams) {
+    let base = if k.is_multiple_of(2) {
+        Saturated::MILD
+    } else {
+        Saturated::STRONG
+    };
+    let m = Saturated {
+        psi_m_temp_coeff: -0.0011,
+        ..base
+    };
+    let poles = [4u32, 6, 8, 10][k % 4];
+    let (i_max, rpm_8_poles) = if k % 3 == 2 {
+        (150.0, 3000.0)
+    } else {
+        (400.0, 9000.0)
+    };
+    let kit = saturated::params(i_max);
+    let params = FluxMapParams {
+        iron: IronLoss::Steinmetz {
+            c_fe: rng.random_range(1.5..=6.0),
+            gamma: 1.6,
+        },
+        drive: DriveParams {
+            poles,
+            rpm_max: rpm_8_poles * 8.0 / f64::from(poles),
+            rs: kit.drive.rs * rng.random_range(0.5..=3.0),
+            rs_temp_coeff: COPPER_RS_TEMP_COEFF,
+            ..kit.drive
+        },
+    };
+    (m, params)
+}
+
+/// Tables of the hot-winding family over magnet temperature, with the winding axis
+/// `winding_c` (empty: none), judged on the truth at random magnet (20…140 °C) and winding
+/// (−40…180 °C) temperatures.
+fn hot_winding_family(winding_c: &[f64], machines: usize, per_machine: usize) -> TickStats {
+    let maps_c = [20.0, 80.0, 140.0];
+    let mut rng = StdRng::seed_from_u64(31);
+    let mut stats = TickStats::default();
+    for k in 0..machines {
+        let (m, params) = hot_winding_machine(k, &mut rng);
+        let motor = maps_motor(&m, params, &maps_c);
+        let set = OwnedTables::generate_over(&motor, None, None, Some(&maps_c), winding_c).unwrap();
+        for j in 0..per_machine {
+            let t = Temperatures {
+                magnet_c: rng.random_range(20.0..=140.0),
+                winding_c: rng.random_range(-40.0..=180.0),
+            };
+            let truth = truth_at(&m, params, t);
+            let requests = random_requests(&truth, 25, 300 + (k * per_machine + j) as u64);
+            let (blend, _) = set
+                .blend_at_temperatures(t.magnet_c as f32, Some(t.winding_c as f32))
+                .unwrap();
+            stats.add(judge(&truth, &requests, |a, b, c| blend.lookup(a, b, c)));
+        }
+    }
+    stats
+}
+
+/// The winding axis where the winding is what moves the optimum: saturated machines with
+/// strong iron loss, the winding anywhere in −40…180 °C. `cargo test --release -p
+/// lmc-tablegen --test temperature hot_windings -- --nocapture` prints both (docs/results.md).
+#[test]
+fn hot_windings_cost_less_with_a_winding_axis() {
+    let without = hot_winding_family(&[], 4, 6);
+    let with = hot_winding_family(&[-40.0, 180.0], 4, 6);
+    println!("hot windings, no winding axis: {}", without.summary());
+    println!(
+        "hot windings, winding axis -40/180 degC: {}",
+        with.summary()
+    );
+    assert!(with.n >= 500);
+    assert!(with.within_limits(1e-4), "{}", with.summary());
+    assert!(with.torque_error_max <= 0.005, "{}", with.summary());
+    assert!(with.excess_quantile(0.99) <= 0.02, "{}", with.summary());
+    // The axis is what lowers the loss: the same requests cost less with it.
+    assert!(
+        with.excess_quantile(0.5) < 0.8 * without.excess_quantile(0.5)
+            && with.excess_quantile(0.99) < without.excess_quantile(0.99),
+        "with: {}; without: {}",
+        with.summary(),
+        without.summary()
+    );
+}
+
+#[test]
+fn winding_lists_are_checked_and_name_what_is_wrong() {
+    let mut p = *Motor::paper().params();
+    p.psi_m_temp_coeff = -0.0011;
+    let m = AnyMotor::from(Motor::new(p).unwrap());
+    let magnets = [20.0, 100.0];
+    let cases: [(&[f64], &[f64], &str); 4] = [
+        (&magnets, &[100.0, 20.0], "increasing"),
+        (&magnets, &[20.0, f64::NAN], "winding_temp_c"),
+        (&magnets, &[20.0, 900.0], "winding_temp_c"),
+        (
+            &[-40.0, 0.0, 20.0, 60.0, 100.0, 140.0],
+            &[-40.0, 70.0, 180.0],
+            "slices",
+        ),
+    ];
+    for (magnet, winding, what) in cases {
+        let e = OwnedTables::generate_over(&m, Some(8), Some(8), Some(magnet), winding)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(what), "{magnet:?} {winding:?}: {e}");
+    }
+    // A winding axis alone: the magnet axis is the reference temperature.
+    let set = OwnedTables::generate_over(&m, Some(8), Some(8), None, &[20.0, 150.0]).unwrap();
+    assert_eq!(set.magnet_temps_c(), Some(&[20.0f32][..]));
+    assert_eq!(set.winding_temps_c(), Some(&[20.0f32, 150.0][..]));
 }

@@ -373,8 +373,26 @@ static void set_checks(void) {
     EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, (const lmc_set *)zeros, 65.0f, &t), LMC_ERR_BAD_SET);
     EXPECT(lmc_table_from_set(storage[3], 16, work, need, set, 65.0f, &t), LMC_ERR_STORAGE_TOO_SMALL);
     EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, set, 65.0f, NULL), LMC_ERR_NULL_POINTER);
-    EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, set, SET_TEMP_C, &t), LMC_OK);
+    float winding[4] = {0};
+    CHECK(lmc_set_winding_temps(set, winding, 4) == 2 && winding[0] == -40.0f && winding[1] == 180.0f,
+          "winding axis %g, %g", winding[0], winding[1]);
+    CHECK(lmc_set_winding_temps(set, NULL, 0) == 2 && lmc_set_winding_temps(NULL, winding, 4) == 0, "winding count");
+    EXPECT(lmc_table_from_set_winding(storage[3], LMC_TABLE_STORAGE_BYTES, work, need - 1, set, 65.0f, 20.0f, &t),
+           LMC_ERR_WORK_TOO_SMALL);
+    EXPECT(lmc_table_from_set_winding(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, NULL, 65.0f, 20.0f, &t),
+           LMC_ERR_NULL_POINTER);
+    EXPECT(lmc_table_from_set_winding(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, set, SET_TEMP_C, SET_WINDING_C, &t),
+           LMC_OK);
     vectors_match("paper set blended", t, SET_VECTORS, sizeof SET_VECTORS / sizeof SET_VECTORS[0]);
+    const float hot_winding[] = {250.0f, -60.0f, NAN};
+    for (int k = 0; k < 3; k++) {
+        EXPECT(lmc_table_from_set_winding(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, set, 65.0f, hot_winding[k], &t),
+               LMC_OK);
+        lmc_command cmd = lmc_lookup(t, 100.0f, 2000.0f, 240.0f);
+        CHECK((cmd.flags & LMC_FLAG_TEMPERATURE_CLAMPED) && isfinite(cmd.iq_a), "winding %f clamped and flagged",
+              hot_winding[k]);
+    }
+    EXPECT(lmc_table_from_set(storage[3], LMC_TABLE_STORAGE_BYTES, work, need, set, SET_TEMP_C, &t), LMC_OK);
     CHECK(!(lmc_lookup(t, 100.0f, 2000.0f, 240.0f).flags & LMC_FLAG_TEMPERATURE_CLAMPED), "inside the range: not clamped");
     const float outside[] = {200.0f, -60.0f, NAN, INFINITY};
     for (int k = 0; k < 4; k++) {

@@ -32,7 +32,9 @@ pub use constant::{MotorRecord, TableImage, encode, image_len};
 pub use fluxmap::{
     FluxImage, encode_flux, encode_flux_table, flux_image_len, flux_table_image_len,
 };
-pub use set::{SetError, TableSet, encode_set, set_image_len};
+pub use set::{
+    SetAxes, SetError, TableSet, encode_set, encode_set_axes, set_axes_image_len, set_image_len,
+};
 
 /// File magic.
 pub const MAGIC: [u8; 8] = *b"LMCTABLE";

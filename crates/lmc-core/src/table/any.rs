@@ -74,6 +74,15 @@ macro_rules! per_tick_by_kind {
 crate::per_tick_by_kind!(AnyTable<'_>, AnyTable, t => t);
 
 impl AnyTable<'_> {
+    /// The same table, every lookup of which also carries `flags` (a set's blend outside its
+    /// temperature range: [`super::Flags::TEMPERATURE_CLAMPED`]).
+    pub fn with_flags(self, flags: super::Flags) -> Self {
+        match self {
+            AnyTable::Constant(t) => AnyTable::Constant(t.with_flags(flags)),
+            AnyTable::FluxMap(t) => AnyTable::FluxMap(t.with_flags(flags)),
+        }
+    }
+
     /// The per-tick lookup of the kind ([`PerTickTable::lookup`]), callable without the
     /// trait in scope.
     #[inline]

@@ -125,6 +125,13 @@ struct GenerateArgs {
     /// table]. `none`: one table.
     #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
     magnet_temps: Option<String>,
+    /// Winding temperatures (°C, comma-separated, strictly increasing) of the set's second
+    /// axis, e.g. `-40,180`: one table per magnet and winding temperature, blended at the
+    /// estimated winding temperature too (firmware: `TableSet::blend_with_winding`, C
+    /// `lmc_table_from_set_winding`) [default: none, the tables made at the reference
+    /// winding temperature]. At most 16 tables in all.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    winding_temps: Option<String>,
     /// What the table minimizes: `drive` (motor + inverter loss, what the DC link pays; the
     /// motor file's `[inverter]`) or `motor` (the motor's loss alone, the paper's objective).
     #[arg(long, default_value = "drive", value_parser = ["drive", "motor"])]
@@ -160,8 +167,16 @@ fn magnet_temps(arg: Option<&str>, motor: &AnyMotor) -> Result<Option<Vec<f64>>,
     }
 }
 
-/// Whether the motor's model changes with the magnet temperature: a constant motor with a
-/// `psi_m_temp_coeff`, or flux maps at several temperatures.
+/// The winding temperatures of the set's winding axis, if any (checked against the motor's
+/// range where the set is made).
+fn winding_temps(arg: Option<&str>) -> Result<Vec<f64>, Error> {
+    match arg {
+        None | Some("none") => Ok(Vec::new()),
+        Some(list) => lmc_tablegen::lmc_io::temperature_maps::parse_temperature_list(list)
+            .map_err(|e| Error::Usage(format!("--winding-temps {list}: {e}"))),
+    }
+}
+
 /// Print the per-tick check of the single table; `true` if it passed.
 fn report_tick(stats: &lmc_tablegen::tick_check::TickStats) -> bool {
     let ok = stats.within_limits(job::TICK_LIMIT_TOLERANCE);
@@ -308,6 +323,7 @@ fn job_of(args: &GenerateArgs, motor: &AnyMotor) -> Result<job::Job, Error> {
         },
         per_tick: (args.n_speed, args.n_torque),
         magnet_temps_c: magnet_temps(args.magnet_temps.as_deref(), motor)?,
+        winding_temps_c: winding_temps(args.winding_temps.as_deref())?,
         kkt: args.check.contains(&Check::Kkt),
         scan: args.check.contains(&Check::Scan),
         tick_requests: args.tick_requests,
@@ -394,10 +410,12 @@ fn summary(
     let (kind, data) = (g.per_tick().kind_name(), g.per_tick().data_bytes());
     let tables = match set {
         Some(set) => format!(
-            "per-tick table set over magnet temperature: {} {kind} tables of {data} data bytes at {:?} °C (reference {} °C)",
+            "per-tick table set over magnet temperature: {} {kind} tables of {data} data bytes at {:?} °C (reference {} °C){}",
             set.slices().len(),
             set.magnet_temps_c().unwrap_or_default(),
-            set.reference_temp_c()
+            set.reference_temp_c(),
+            set.winding_temps_c()
+                .map_or(String::new(), |w| format!(" x winding {w:?} °C"))
         ),
         None => format!("per-tick {kind} table: {data} data bytes"),
     };

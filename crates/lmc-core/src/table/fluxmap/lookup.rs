@@ -287,7 +287,8 @@ impl<'a> FluxHalf<'a> {
         let tenv = lerp(e0, e1, eq_cell.1);
         if t > tenv || eq > h.eq_speed_max {
             flags |= Flags::DERATED;
-            return self.derated(tenv, eq > h.eq_speed_max, eq_cell, vmax, omega, sign, flags);
+            let beyond_table = eq > h.eq_speed_max;
+            return self.derated(t, tenv, beyond_table, eq_cell, vmax, omega, sign, flags);
         }
         let interior = if t > self.bind_torque(eq_cell) {
             None
@@ -303,7 +304,7 @@ impl<'a> FluxHalf<'a> {
                 let point = self.flux_limited(t, eq_cell, flux_limit_wb(vmax, omega));
                 if self.short_near_envelope(point, t, tenv) {
                     flags |= Flags::DERATED;
-                    return self.derated(tenv, false, eq_cell, vmax, omega, sign, flags);
+                    return self.derated(tenv, tenv, false, eq_cell, vmax, omega, sign, flags);
                 }
                 point
             }
@@ -383,18 +384,44 @@ impl<'a> FluxHalf<'a> {
         } else {
             h.limits.rpm_max
         }) * self.speed_scale;
-        let (at, _) = self.torque_cell(self.tmax_nm, cell(row, h.layout.n_speed), t);
+        let row = cell(row, h.layout.n_speed);
+        let (mut at, tmax) = self.torque_cell(self.tmax_nm, row, t);
+        if t > tmax {
+            // A DC link above the table's: the torque is beyond the table's envelope at this
+            // speed, its interior optimum that of the fastest speed node that holds it.
+            (at, _) = self.torque_cell(self.tmax_nm, self.row_holding(t, row.0 + 1), t);
+        }
         self.torque_step(at.of(self.id_a), at.of(self.iq_a), t)
     }
 
-    /// A request beyond the envelope `tenv` (or `beyond_table`, an equivalent speed past the
-    /// table's): the flux-limit table's envelope point at `eq_cell`, moved onto the flux limit
-    /// where the envelope is voltage-limited, scaled onto the current circle where it is
-    /// current-limited.
+    /// The fastest speed node below `above` whose envelope `tmax_nm` holds `t` (node 0 if
+    /// none), by bisection (the envelope falls with speed): `(node, 0)` as a row cell.
+    #[inline(never)] // off the common path: only at a DC link above the table's
+    fn row_holding(&self, t: f32, above: usize) -> (usize, f32) {
+        let (mut lo, mut hi) = (0usize, above.min(self.tmax_nm.len().saturating_sub(1)));
+        while hi > lo + 1 {
+            let mid = (lo + hi) / 2;
+            if self.tmax_nm.get(mid).is_some_and(|&m| m >= t) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        (lo, 0.0)
+    }
+
+    /// A request `t` beyond the envelope `tenv` (or `beyond_table`, an equivalent speed past
+    /// the table's): the flux-limit table's envelope point at `eq_cell`, moved onto the flux
+    /// limit where the envelope is voltage-limited, scaled onto the current circle where it
+    /// is current-limited. Where the point on the flux limit makes more than `t`, the
+    /// envelope between the table's equivalent speeds lies above the interpolated `tenv` and
+    /// `t` is within reach: the flux-limited point for `t` instead, not derated (unless it
+    /// falls short by [`SHORT_OF_TORQUE`]).
     #[allow(clippy::too_many_arguments)] // the lookup's state, passed on once
     #[inline]
     fn derated(
         &self,
+        t: f32,
         tenv: f32,
         beyond_table: bool,
         (r, fr): (usize, f32),
@@ -407,7 +434,18 @@ impl<'a> FluxHalf<'a> {
         // The envelope is on the flux limit where it is below the current-limited maximum.
         if tenv < self.current_limited_nm || beyond_table {
             flags |= Flags::VOLTAGE_LIMITED;
-            let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, flux_limit_wb(vmax, omega));
+            let lambda = flux_limit_wb(vmax, omega);
+            let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, lambda);
+            let made = self.h.limits.torque_const * (pd * iq - pq * id);
+            if made > t && !beyond_table {
+                let point = self.flux_limited(t, (r, fr), lambda);
+                let made = self.h.limits.torque_const * (point.2 * point.1 - point.3 * point.0);
+                if made >= (1.0 - SHORT_OF_TORQUE) * t {
+                    let (id, iq, pd, pq) = point;
+                    let flags = flags - Flags::DERATED;
+                    return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
+                }
+            }
             return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
         }
         // On the current circle: the interpolated envelope point (a chord) scaled onto it

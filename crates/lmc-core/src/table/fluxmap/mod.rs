@@ -110,14 +110,16 @@ pub struct FluxTableLayout {
 }
 
 impl FluxTableLayout {
-    /// 48 speeds, 24 torques, 48 equivalent speeds, a 41 × 41 flux grid: 8.2 K values (32 KiB;
-    /// the grid fine enough that a coarse FEA map costs little voltage margin, see `fill`).
+    /// 48 speeds, 24 torques, 48 equivalent speeds, a 61 × 61 flux grid: 12.2 K values (48 KiB;
+    /// the grid fine enough that PM270L8's per-tick torque is within 0.4 % of the exact one
+    /// for requests of 2 % of its peak and more, where 41 × 41 missed by 0.8 % near iq ≈ 0 in
+    /// deep field weakening, and that a coarse FEA map costs little voltage margin, see `fill`).
     pub const DEFAULT: FluxTableLayout = FluxTableLayout {
         n_speed: 48,
         n_torque: 24,
         n_eq: 48,
-        n_fd: 41,
-        n_fq: 41,
+        n_fd: 61,
+        n_fq: 61,
     };
 
     /// Values of each array, in the order of [`ARRAY_NAMES`].
