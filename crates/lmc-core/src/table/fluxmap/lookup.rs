@@ -77,6 +77,22 @@ impl TableCell {
     }
 }
 
+/// How far beyond the flux-limit table's equivalent-speed axis a request is.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Beyond {
+    /// On the axis.
+    No,
+    /// Beyond its top `eq_speed_max` (a speed above the table's, or a DC link below
+    /// [`super::MIN_VDC_FRACTION`] of it at speed).
+    Table,
+    /// Beyond [`FAR_BEYOND`] times its top: a flux limit below a quarter of the table's
+    /// least (an invalid or nearly vanished DC link).
+    Far,
+}
+
+/// An equivalent speed this many times the table's top is [`Beyond::Far`].
+const FAR_BEYOND: f32 = 4.0;
+
 /// How a command's torque is known: from the fluxes at its currents, or as the table's
 /// envelope torque.
 #[derive(Clone, Copy)]
@@ -287,8 +303,12 @@ impl<'a> FluxHalf<'a> {
         let tenv = lerp(e0, e1, eq_cell.1);
         if t > tenv || eq > h.eq_speed_max {
             flags |= Flags::DERATED;
-            let beyond_table = eq > h.eq_speed_max;
-            return self.derated(t, tenv, beyond_table, eq_cell, vmax, omega, sign, flags);
+            let beyond = match eq {
+                e if e > FAR_BEYOND * h.eq_speed_max => Beyond::Far,
+                e if e > h.eq_speed_max => Beyond::Table,
+                _ => Beyond::No,
+            };
+            return self.derated(t, tenv, beyond, eq_cell, vmax, omega, sign, flags);
         }
         let interior = if t > self.bind_torque(eq_cell) {
             None
@@ -304,7 +324,7 @@ impl<'a> FluxHalf<'a> {
                 let point = self.flux_limited(t, eq_cell, flux_limit_wb(vmax, omega));
                 if self.short_near_envelope(point, t, tenv) {
                     flags |= Flags::DERATED;
-                    return self.derated(tenv, tenv, false, eq_cell, vmax, omega, sign, flags);
+                    return self.derated(tenv, tenv, Beyond::No, eq_cell, vmax, omega, sign, flags);
                 }
                 point
             }
@@ -410,10 +430,10 @@ impl<'a> FluxHalf<'a> {
         (lo, 0.0)
     }
 
-    /// A request `t` beyond the envelope `tenv` (or `beyond_table`, an equivalent speed past
-    /// the table's): the flux-limit table's envelope point at `eq_cell`, moved onto the flux
-    /// limit where the envelope is voltage-limited, scaled onto the current circle where it
-    /// is current-limited. Where the point on the flux limit makes more than `t`, the
+    /// A request `t` beyond the envelope `tenv` (or `beyond` the table's equivalent speeds):
+    /// the flux-limit table's envelope point at `eq_cell`, moved onto the flux limit where the
+    /// envelope is voltage-limited (one step only [`Beyond::Far`]), scaled onto the current
+    /// circle where it is current-limited. Where the point on the flux limit makes more than `t`, the
     /// envelope between the table's equivalent speeds lies above the interpolated `tenv` and
     /// `t` is within reach: the flux-limited point for `t` instead, not derated (unless it
     /// falls short by [`SHORT_OF_TORQUE`]).
@@ -423,7 +443,7 @@ impl<'a> FluxHalf<'a> {
         &self,
         t: f32,
         tenv: f32,
-        beyond_table: bool,
+        beyond: Beyond,
         (r, fr): (usize, f32),
         vmax: f32,
         omega: f32,
@@ -432,12 +452,19 @@ impl<'a> FluxHalf<'a> {
     ) -> Command {
         let (id, iq) = self.envelope_point(r, fr);
         // The envelope is on the flux limit where it is below the current-limited maximum.
-        if tenv < self.current_limited_nm || beyond_table {
+        if tenv < self.current_limited_nm || beyond != Beyond::No {
             flags |= Flags::VOLTAGE_LIMITED;
             let lambda = flux_limit_wb(vmax, omega);
+            if beyond == Beyond::Far {
+                // A flux limit below 1/FAR_BEYOND of the table's least (an invalid or nearly
+                // vanished DC link): the table's least-flux point and one gradient step
+                // towards the limit; more steps would chase it through the worst case.
+                let (id, iq, pd, pq) = self.flux_circle_step(id, iq, lambda).0;
+                return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
+            }
             let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, lambda);
             let made = self.h.limits.torque_const * (pd * iq - pq * id);
-            if made > t && !beyond_table {
+            if made > t && beyond == Beyond::No {
                 let point = self.flux_limited(t, (r, fr), lambda);
                 let made = self.h.limits.torque_const * (point.2 * point.1 - point.3 * point.0);
                 if made >= (1.0 - SHORT_OF_TORQUE) * t {
