@@ -30,9 +30,11 @@ use crate::motor::PyMotor;
 /// the one named); `controller_thermal`: the controller's belief of the network (a
 /// `thermal`-style dict; None: the plant's); `dead_time_s`: a real inverter's dead time (0:
 /// ideal; None: the motor's `[inverter] dead_time_s` when an estimator runs, else ideal).
-/// Releases the GIL.
+/// `winding_temps_c`: the winding axis of the controller's table set (°C; with or without
+/// `magnet_temps_c`), blended at the controller's winding temperature (the estimator's, or
+/// the plant's). Releases the GIL.
 #[pyfunction]
-#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, fuel_cell = false, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1, estimator = "truth", controller_thermal = None, dead_time_s = None))]
+#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, fuel_cell = false, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1, estimator = "truth", controller_thermal = None, dead_time_s = None, winding_temps_c = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -58,6 +60,7 @@ pub fn simulate<'py>(
     estimator: &str,
     controller_thermal: Option<&Bound<'py, PyAny>>,
     dead_time_s: Option<f64>,
+    winding_temps_c: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let repeat = usize::try_from(repeat)
         .ok()
@@ -99,6 +102,7 @@ pub fn simulate<'py>(
         temp_bias_c,
         magnet_temps_c,
     )?;
+    temperature.scheduled_winding_c = winding_temps_c.unwrap_or_default();
     temperature.estimator = estimator
         .parse()
         .map_err(|e| value_error(format!("`estimator`: {e} (got {estimator:?})")))?;

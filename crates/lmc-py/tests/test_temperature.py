@@ -225,3 +225,16 @@ def test_a_winding_axis_moves_the_lookup_to_the_hot_winding_optimum():
             lmc.Table.generate(m, n_speed=8, n_torque=8, magnet_temps_c=[20.0, 100.0], winding_temps_c=bad)
     with pytest.raises(ValueError, match="winding_temp_c"):
         axis.lookup(60.0, 3000.0, 240.0, winding_temp_c=float("nan"))
+
+
+def test_simulate_blends_the_winding_axis_at_the_plant_winding():
+    m = lmc.Motor(**{**P, "c_fe": 4.0}, psi_m_temp_coeff=ALPHA)
+    kw = dict(motor=m, magnet_temp_c=80.0, winding_temp_c=170.0, magnet_temps_c=[20.0, 100.0])
+    plain = lmc.simulate("torque-steps", **kw)
+    axis = lmc.simulate("torque-steps", **kw, winding_temps_c=[-40.0, 180.0])
+    # The hot winding's optimum of the objective (motor + inverter): no more drive loss.
+    drive = lambda r: r["motor_loss_j"] + r["inverter_j"]  # noqa: E731
+    assert drive(axis) <= drive(plain) * (1 + 1e-6), (drive(axis), drive(plain))
+    assert abs(axis["mean_torque_error_nm"] - plain["mean_torque_error_nm"]) < 0.05
+    with pytest.raises(ValueError, match="winding"):
+        lmc.simulate("torque-steps", **kw, winding_temps_c=[180.0, -40.0])

@@ -40,6 +40,9 @@ enum Source {
         tables: Box<OwnedTables>,
         working: Option<Box<OwnedAnyTable>>,
         at_c: f64,
+        /// The winding temperature the working table was blended at (a set with a winding
+        /// axis; NaN: none given yet).
+        at_winding_c: f64,
     },
     /// The exact solver of the motor (its base, and at the estimated temperature).
     Exact(Box<(AnyMotor, AnyMotor)>),
@@ -80,12 +83,25 @@ impl Strategy {
         motor: &AnyMotor,
         scheduled_c: Option<&[f64]>,
     ) -> Result<Self, Error> {
+        Self::new_over(kind, motor, scheduled_c, &[])
+    }
+
+    /// [`Self::new`] with a winding axis too: `winding_c` (°C; empty: none) are the winding
+    /// temperatures of the table set ([`OwnedTables::generate_over`]), blended at the
+    /// controller's winding estimate ([`Strategy::set_temperatures`]).
+    pub fn new_over(
+        kind: StrategyKind,
+        motor: &AnyMotor,
+        scheduled_c: Option<&[f64]>,
+        winding_c: &[f64],
+    ) -> Result<Self, Error> {
         let table_of = |m: &AnyMotor| -> Result<Source, Error> {
-            let tables = OwnedTables::generate(m, None, None, scheduled_c)?;
+            let tables = OwnedTables::generate_over(m, None, None, scheduled_c, winding_c)?;
             Ok(Source::Tables {
                 tables: Box::new(tables),
                 working: None,
                 at_c: m.reference_magnet_temp_c(),
+                at_winding_c: f64::NAN,
             })
         };
         let source = match kind {
@@ -101,22 +117,37 @@ impl Strategy {
     /// The controller's magnet-temperature estimate (°C): a table set's working table is
     /// blended again when it moved by [`REBLEND_C`]; the exact strategy's motor follows it.
     pub fn set_magnet_temp(&mut self, magnet_c: f64) -> Result<(), Error> {
+        self.set_temperatures(magnet_c, None)
+    }
+
+    /// [`Self::set_magnet_temp`] with the controller's winding-temperature estimate (°C) too:
+    /// a set with a winding axis blends at both, the exact strategy's motor takes both
+    /// (`None`: the winding at the motor's reference, as [`Self::set_magnet_temp`]).
+    pub fn set_temperatures(&mut self, magnet_c: f64, winding_c: Option<f64>) -> Result<(), Error> {
         match &mut self.source {
             Source::Tables {
                 tables,
                 working,
                 at_c,
-            } if tables.is_set() && (magnet_c - *at_c).abs() >= REBLEND_C => {
-                let (t, _) = tables
-                    .blend_at(magnet_c as f32)
-                    .map_err(lmc_io::Error::Image)?;
-                (*working, *at_c) = (Some(Box::new(t)), magnet_c);
+                at_winding_c,
+            } if tables.is_set() => {
+                let w = winding_c.filter(|_| tables.winding_temps_c().is_some());
+                let winding_moved = w.is_some_and(|w| {
+                    at_winding_c.is_nan() || (w - *at_winding_c).abs() >= REBLEND_C
+                });
+                if (magnet_c - *at_c).abs() >= REBLEND_C || winding_moved {
+                    let (t, _) = tables
+                        .blend_at_temperatures(magnet_c as f32, w.map(|w| w as f32))
+                        .map_err(lmc_io::Error::Image)?;
+                    *working = Some(Box::new(t));
+                    (*at_c, *at_winding_c) = (magnet_c, w.unwrap_or(f64::NAN));
+                }
             }
             Source::Exact(motors) => {
                 let (lo, hi) = motors.0.magnet_range_c();
                 motors.1 = motors
                     .0
-                    .at_temperatures(Some(magnet_c.clamp(lo, hi)), None)?
+                    .at_temperatures(Some(magnet_c.clamp(lo, hi)), winding_c)?
                     .into_owned();
             }
             _ => {}

@@ -128,10 +128,20 @@ impl Estimation {
 
     /// The controller's magnet temperature (°C): the chosen estimator's, or `truth_c`.
     pub fn magnet_c(&self, truth_c: f64) -> f64 {
-        let chosen = self
-            .chosen
+        self.chosen_index()
+            .map_or(truth_c, |k| self.estimators[k].magnet_c())
+    }
+
+    /// The controller's winding temperature (°C): the chosen estimator's, or `truth_c`.
+    pub fn winding_c(&self, truth_c: f64) -> f64 {
+        self.chosen_index()
+            .map_or(truth_c, |k| self.estimators[k].winding_c())
+    }
+
+    /// The index of the chosen estimator among [`EstimatorMode::ALL`], if one is chosen.
+    fn chosen_index(&self) -> Option<usize> {
+        self.chosen
             .mode()
-            .and_then(|m| EstimatorMode::ALL.iter().position(|&x| x == m));
-        chosen.map_or(truth_c, |k| self.estimators[k].magnet_c())
+            .and_then(|m| EstimatorMode::ALL.iter().position(|&x| x == m))
     }
 }

@@ -99,6 +99,9 @@ pub struct TemperatureSetup {
     /// Magnet temperatures (°C) of the controller's table set, blended at its estimate;
     /// `None`: one table at the motor's reference temperature.
     pub scheduled_c: Option<Vec<f64>>,
+    /// Winding temperatures (°C) of the set's winding axis, blended at the controller's
+    /// winding estimate; empty: none (the tables at the reference winding temperature).
+    pub scheduled_winding_c: Vec<f64>,
     /// The controller's magnet-temperature estimate minus the plant's (°C; `truth` only).
     pub estimate_bias_c: f64,
     /// Where the controller's magnet temperature comes from.
@@ -275,12 +278,24 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
     let motor = &cfg.motor;
     let dt = 1.0 / CONTROL_HZ;
     let temp = &cfg.temperature;
-    let mut strategy = Strategy::new(cfg.strategy, motor, temp.scheduled_c.as_deref())?;
+    let mut strategy = Strategy::new_over(
+        cfg.strategy,
+        motor,
+        temp.scheduled_c.as_deref(),
+        &temp.scheduled_winding_c,
+    )?;
     let mut thermal = Thermal::new(cfg);
     let plant_motor = thermal.plant_motor(motor)?.into_owned();
     let mut estimation = estimation_of(cfg)?;
     let truth = |t: &Thermal| t.temps.magnet_c + temp.estimate_bias_c;
-    strategy.set_magnet_temp(estimation.magnet_c(truth(&thermal)))?;
+    // The winding estimate reaches the controller only for a set with a winding axis.
+    let with_winding = !temp.scheduled_winding_c.is_empty();
+    let winding =
+        |e: &Estimation, t: &Thermal| with_winding.then(|| e.winding_c(t.temps.winding_c));
+    strategy.set_temperatures(
+        estimation.magnet_c(truth(&thermal)),
+        winding(&estimation, &thermal),
+    )?;
     let mut st = State {
         peak_torque_nm: motor.max_torque(0.0, motor.drive().vdc)?.torque_nm,
         theta_e: 0.0,
@@ -332,7 +347,10 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
                 st.plant_motor = thermal.plant_motor(motor)?.into_owned();
                 st.plant.retemper(&st.plant_motor, dt)?;
             }
-            strategy.set_magnet_temp(estimation.magnet_c(truth(&thermal)))?;
+            strategy.set_temperatures(
+                estimation.magnet_c(truth(&thermal)),
+                winding(&estimation, &thermal),
+            )?;
         }
         s.track_temperatures(&thermal);
         st.track_torque_error(&power, k);

@@ -106,3 +106,39 @@ fn the_thermal_plant_changes_nothing_without_temperature_coefficients_and_heats_
         b.copper_j
     );
 }
+
+/// A set with a winding axis: the controller's references follow its winding estimate (the
+/// set's blend at both temperatures, bit for bit), and at a hot winding they lie nearer the
+/// exact optimum of the hot motor than the references blended at a cold one.
+#[test]
+fn the_controller_blends_a_winding_axis_at_its_winding_estimate() {
+    use lmc_core::MachineModel as _;
+    use lmc_io::PerTickTable as _;
+    use lmc_sim::control::Strategy;
+    let mut p = *Motor::paper().params();
+    (p.psi_m_temp_coeff, p.c_fe) = (-0.0011, 4.0);
+    let m = AnyMotor::from(Motor::new(p).unwrap());
+    let (magnet, winding) = ([20.0, 100.0], [-40.0, 180.0]);
+    let mut s = Strategy::new_over(StrategyKind::Lmc, &m, Some(&magnet), &winding).unwrap();
+    let set =
+        lmc_io::owned::OwnedTables::generate_over(&m, None, None, Some(&magnet), &winding).unwrap();
+    let (blend, _) = set.blend_at_temperatures(60.0, Some(170.0)).unwrap();
+    let hot = m.at_temperatures(Some(60.0), Some(170.0)).unwrap();
+    let mut nearer = 0;
+    for (t, n) in [(60.0, 3000.0), (100.0, 2500.0), (150.0, 2000.0)] {
+        s.set_temperatures(60.0, Some(170.0)).unwrap();
+        let a = s.references(t, n, 240.0);
+        let c = blend.lookup(t as f32, n as f32, 240.0);
+        assert_eq!((a.id_a, a.iq_a), (f64::from(c.id_a), f64::from(c.iq_a)));
+        s.set_temperatures(60.0, Some(-30.0)).unwrap();
+        let cold = s.references(t, n, 240.0);
+        let exact = hot.optimal_current(t, n, 240.0).unwrap();
+        nearer += usize::from((a.id_a - exact.id_a).abs() < (cold.id_a - exact.id_a).abs());
+    }
+    assert_eq!(nearer, 3);
+    // Without a winding estimate the set blends at the reference winding temperature.
+    s.set_magnet_temp(61.0).unwrap();
+    let (at_ref, _) = set.blend_at_temperatures(61.0, None).unwrap();
+    let c = at_ref.lookup(100.0, 2500.0, 240.0);
+    assert_eq!(s.references(100.0, 2500.0, 240.0).id_a, f64::from(c.id_a));
+}

@@ -111,6 +111,10 @@ struct Cli {
     /// its estimate [default: one table at the reference temperature].
     #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
     magnet_temps: Option<String>,
+    /// Winding temperatures (°C, comma-separated) of the table set's winding axis, blended at
+    /// the controller's winding estimate [default: none].
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    winding_temps: Option<String>,
     /// Drive the cycle this many times back to back (drive-cycle).
     #[arg(long, default_value_t = 1)]
     repeat: usize,
@@ -151,15 +155,20 @@ fn temperature(
     } else {
         PlantTemperature::Reference
     };
+    let list = |flag: &str, list: &str| {
+        lmc_io::temperature_maps::parse_temperature_list(list).map_err(|e| Error::Input {
+            message: format!("--{flag}: {e}"),
+        })
+    };
     let scheduled_c = cli
         .magnet_temps
         .as_deref()
-        .map(|list| {
-            lmc_io::temperature_maps::parse_temperature_list(list).map_err(|e| Error::Input {
-                message: format!("--magnet-temps: {e}"),
-            })
-        })
+        .map(|l| list("magnet-temps", l))
         .transpose()?;
+    let scheduled_winding_c = match cli.winding_temps.as_deref() {
+        Some(l) => list("winding-temps", l)?,
+        None => Vec::new(),
+    };
     let controller_thermal = cli
         .controller_thermal
         .as_deref()
@@ -174,6 +183,7 @@ fn temperature(
     Ok(TemperatureSetup {
         plant,
         scheduled_c,
+        scheduled_winding_c,
         estimate_bias_c: cli.temp_bias_c,
         estimator: cli.estimator,
         controller_thermal,
