@@ -417,15 +417,19 @@ impl OwnedTables {
     /// The set of the image `bytes` and its slices (parsed from it or generated beside it).
     fn set_of(bytes: Vec<u8>, slices: Vec<OwnedAnyTable>) -> Result<Self, ImageError> {
         let parsed = lmc_core::image::TableSet::parse(&bytes)?;
+        let (magnet_temps_c, winding_temps_c, reference_temp_c) = (
+            parsed.magnet_temps_c().to_vec(),
+            parsed.winding_temps_c().to_vec(),
+            parsed.reference_temp_c(),
+        );
         let mut set = OwnedTables {
             slices,
-            magnet_temps_c: parsed.magnet_temps_c().to_vec(),
-            winding_temps_c: parsed.winding_temps_c().to_vec(),
-            reference_temp_c: parsed.reference_temp_c(),
-            set_image: None,
+            magnet_temps_c,
+            winding_temps_c,
+            reference_temp_c,
+            set_image: Some(bytes),
             at_reference: None,
         };
-        set.set_image = Some(bytes);
         set.at_reference = Some(set.blend_at(set.reference_temp_c)?.0);
         Ok(set)
     }

@@ -344,7 +344,7 @@ impl<'a> FluxHalf<'a> {
         t: f32,
         tenv: f32,
     ) -> bool {
-        let made = self.h.limits.torque_const * (pd * iq - pq * id);
+        let made = self.made_nm(id, iq, pd, pq);
         t > (1.0 - ENVELOPE_BAND) * tenv && made < (1.0 - SHORT_OF_TORQUE) * t
     }
 
@@ -463,10 +463,10 @@ impl<'a> FluxHalf<'a> {
                 return self.finish(id, iq, Made::Flux(pd, pq), sign, flags);
             }
             let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, lambda);
-            let made = self.h.limits.torque_const * (pd * iq - pq * id);
+            let made = self.made_nm(id, iq, pd, pq);
             if made > t && beyond == Beyond::No {
                 let point = self.flux_limited(t, (r, fr), lambda);
-                let made = self.h.limits.torque_const * (point.2 * point.1 - point.3 * point.0);
+                let made = self.made_nm(point.0, point.1, point.2, point.3);
                 if made >= (1.0 - SHORT_OF_TORQUE) * t {
                     let (id, iq, pd, pq) = point;
                     let flags = flags - Flags::DERATED;
@@ -514,6 +514,13 @@ impl<'a> FluxHalf<'a> {
         (id, iq, pd, pq)
     }
 
+    /// The torque (N·m) the currents `(id, iq)` make with the fluxes `(ψd, ψq)`:
+    /// `¾·p·(ψd·iq − ψq·id)`.
+    #[inline(always)]
+    fn made_nm(&self, id: f32, iq: f32, pd: f32, pq: f32) -> f32 {
+        self.h.limits.torque_const * (pd * iq - pq * id)
+    }
+
     /// The command: `(id, iq)` scaled onto the current circle if outside it (flagged), the
     /// torque these currents make, the sign of the request restored.
     #[inline]
@@ -534,7 +541,7 @@ impl<'a> FluxHalf<'a> {
             (0.0, 0.0)
         };
         let torque = match made {
-            Made::Flux(pd, pq) => h.limits.torque_const * (pd * iq - pq * id),
+            Made::Flux(pd, pq) => self.made_nm(id, iq, pd, pq),
             Made::Torque(t) => t,
         };
         Command {
