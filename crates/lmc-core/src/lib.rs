@@ -49,6 +49,7 @@
 //! | [`table::constant`] | the constant-parameter table: layout, lookup with run-time Vdc correction, its ellipse pieces | §3.1–3.2, Fig. 4 |
 //! | [`table::fluxmap`] | the flux-map table: interior and flux-limit tables, Newton steps on the map | — |
 //! | [`thermal`] | the lumped thermal network (winding, magnet, housing) heated by the loss | — |
+//! | [`rating`] | electro-thermal ratings: S1 and short-time torque at a speed, from the network and the loss-minimizing points | — |
 //! | [`estimator`] | the magnet temperature without a sensor: flux observer per tick, fused with the thermal network in the slow task | eq. 1 |
 //! | [`image`] | the binary table file of either kind: one framing, a payload per kind ([`image::constant`], [`image::fluxmap`]), one [`image::parse`] | — |
 //!
@@ -72,6 +73,7 @@ pub mod model;
 pub mod numeric;
 pub mod operating_point;
 pub mod params;
+pub mod rating;
 pub mod rule;
 pub mod sqrt;
 pub mod table;

@@ -24,6 +24,7 @@ impl From<Motor> for AnyMotor {
         AnyMotor::Constant(Box::new(NamedMotor {
             name: "custom".into(),
             motor,
+            thermal: None,
         }))
     }
 }
@@ -82,6 +83,23 @@ impl AnyMotor {
         )
     }
 
+    /// The same motor with the `[thermal]` table `thermal` (`None`: without one).
+    pub fn with_thermal(
+        &self,
+        thermal: Option<crate::thermal_file::ThermalSpec>,
+    ) -> Result<AnyMotor, Error> {
+        let mut changed = self.with_params(|_| {}, |_| {})?;
+        match &mut changed {
+            AnyMotor::Constant(m) => m.thermal = thermal,
+            AnyMotor::FluxMap(m) => {
+                if let Some(m) = Arc::get_mut(m) {
+                    m.thermal = thermal;
+                }
+            }
+        }
+        Ok(changed)
+    }
+
     /// The same motor without iron and stray loss: its loss-minimizing table is MTPA with
     /// exact field weakening (least current within both limits).
     pub fn copper_only(&self) -> Result<AnyMotor, Error> {
@@ -115,6 +133,7 @@ impl AnyMotor {
                         path: "<motor>".into(),
                         source,
                     })?,
+                    thermal: m.thermal,
                 }))
             }
             AnyMotor::FluxMap(m) => {
@@ -123,6 +142,7 @@ impl AnyMotor {
                 let mut changed =
                     NamedFluxMapMotor::new(m.name.clone(), m.csv_path.clone(), m.map().clone(), p)?;
                 changed.temperature_maps = m.temperature_maps.clone();
+                changed.thermal = m.thermal;
                 AnyMotor::FluxMap(Arc::new(changed))
             }
         })
@@ -302,6 +322,7 @@ impl AtTemperature for AnyMotor {
             AnyMotor::Constant(m) => AnyMotor::from(NamedMotor {
                 name: m.name.clone(),
                 motor: m.motor.at_temperature(t)?,
+                thermal: m.thermal,
             }),
             AnyMotor::FluxMap(m) => AnyMotor::FluxMap(Arc::new(m.at_temperature(t)?)),
         })

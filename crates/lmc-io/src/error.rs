@@ -64,6 +64,9 @@ pub enum Error {
     /// A temperature the motor does not cover (NaN, or outside its maps' range).
     #[error("{0}")]
     Temperature(#[from] lmc_core::TemperatureError),
+    /// A rating's input was refused (a duration, a limit, the coolant, the DC link).
+    #[error("{0}")]
+    Rating(#[from] lmc_core::rating::RatingError),
     /// The table layout or data was rejected by the core.
     #[error("table: {0}")]
     Table(#[from] lmc_core::TableError),

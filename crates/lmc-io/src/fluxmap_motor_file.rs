@@ -71,6 +71,8 @@ pub struct NamedFluxMapMotor {
     /// Maps at several magnet temperatures (`[[flux_maps]]`), if the file gave them; the
     /// motor's own map is then theirs at `temp_ref_c` (clamped into their range).
     pub temperature_maps: Option<Arc<TemperatureMaps>>,
+    /// Its `[thermal]` table, if the file gave one ([`crate::thermal_file`]).
+    pub thermal: Option<crate::thermal_file::ThermalSpec>,
     cell: Cell,
 }
 
@@ -126,6 +128,7 @@ impl NamedFluxMapMotor {
             csv_path,
             warnings,
             temperature_maps: None,
+            thermal: None,
             cell,
         })
     }
@@ -176,6 +179,7 @@ impl NamedFluxMapMotor {
             )?,
         };
         hot.temperature_maps = self.temperature_maps.clone();
+        hot.thermal = self.thermal;
         Ok(hot)
     }
 
@@ -242,6 +246,7 @@ impl NamedFluxMapMotor {
         }
         let d = &p.drive;
         s += &crate::inverter_file::inverter_toml(&d.inverter, d.i_max, d.vdc);
+        s += &self.thermal.map(|t| t.to_toml()).unwrap_or_default();
         if let Some(t) = &self.temperature_maps {
             for (m, file) in t.maps().iter().zip(self.map_file_names(csv_name)) {
                 s += &format!(
@@ -447,8 +452,12 @@ fn parse_motor_spec_with(
             NamedFluxMapMotor::with_temperature_maps(name, maps, params)
         }
     };
+    let thermal = crate::thermal_file::read_thermal(&table).map_err(bad)?;
     motor
-        .map(|m| AnyMotor::FluxMap(std::sync::Arc::new(m)))
+        .map(|mut m| {
+            m.thermal = thermal;
+            AnyMotor::FluxMap(std::sync::Arc::new(m))
+        })
         .map_err(|e| match e {
             // A parameter out of its rule is the motor file's key, not the map's.
             Error::FluxMapMotor {

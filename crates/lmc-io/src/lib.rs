@@ -18,6 +18,7 @@
 //! | [`fluxmap_motor_file`] | flux-map motor TOML files; either kind's file read into an [`AnyMotor`] |
 //! | [`temperature_maps`] | flux maps at several magnet temperatures |
 //! | [`thermal_file`] | the `[thermal]` table of a motor file |
+//! | [`ratings`] | the S1 and short-time envelopes of a motor with its `[thermal]` table |
 //! | [`estimator`] | the magnet-temperature estimator for either kind: its flux model, heat from the loss model, offline runs on logs |
 //! | [`inverter_file`] | the `[inverter]` table of a motor file |
 //! | [`error`] | [`Error`]: every failure of this layer |
@@ -32,6 +33,7 @@ pub mod map_findings;
 pub mod monotone;
 pub mod motor_file;
 pub mod owned;
+pub mod ratings;
 pub mod smooth;
 pub mod temperature_maps;
 pub mod thermal_file;

@@ -27,6 +27,7 @@ use lmc_core::{Motor, MotorParams, Param, VoltageModel};
 use toml::{Table, Value};
 
 use crate::Error;
+use crate::thermal_file::ThermalSpec;
 
 /// The key of the motor's name.
 pub const NAME_KEY: &str = "name";
@@ -40,6 +41,8 @@ pub struct NamedMotor {
     pub name: String,
     /// The motor.
     pub motor: Motor,
+    /// Its `[thermal]` table, if the file gave one ([`crate::thermal_file`]).
+    pub thermal: Option<ThermalSpec>,
 }
 
 impl NamedMotor {
@@ -75,6 +78,7 @@ impl NamedMotor {
         }
         let d = &p.drive;
         s + &crate::inverter_file::inverter_toml(&d.inverter, d.i_max, d.vdc)
+            + &self.thermal.map(|t| t.to_toml()).unwrap_or_default()
     }
 }
 
@@ -208,6 +212,7 @@ pub fn parse_motor(text: &str, origin: &Path) -> Result<NamedMotor, Error> {
         bad(format!("{}{}", place.unwrap_or_default(), e.message()))
     })?;
     let (name, params) = read_table(&table, text).map_err(|p| bad(crate::error::joined(p)))?;
+    let thermal = crate::thermal_file::read_thermal(&table).map_err(bad)?;
     let mut problems: Vec<_> = Motor::problems(&params).collect();
     if problems.len() > 1 {
         return Err(bad(crate::error::joined(
@@ -229,7 +234,11 @@ pub fn parse_motor(text: &str, origin: &Path) -> Result<NamedMotor, Error> {
             "`{NAME_KEY}` must be a non-empty name without path separators (got {name:?})"
         )));
     }
-    Ok(NamedMotor { name, motor })
+    Ok(NamedMotor {
+        name,
+        motor,
+        thermal,
+    })
 }
 
 /// Read and parse a motor TOML file.
@@ -256,6 +265,7 @@ pub fn preset(name: &str) -> Result<NamedMotor, Error> {
     Ok(NamedMotor {
         name: name.to_string(),
         motor,
+        thermal: None,
     })
 }
 
@@ -272,6 +282,7 @@ mod tests {
             let named = NamedMotor {
                 name: "m".into(),
                 motor,
+                thermal: Some(crate::thermal_file::ThermalSpec::default()),
             };
             let text = named.to_toml();
             for &p in Param::ALL.iter().filter(|p| p.default().is_none()) {
@@ -286,6 +297,7 @@ mod tests {
         let text = NamedMotor {
             name: "m".into(),
             motor: Motor::paper(),
+            thermal: None,
         }
         .to_toml()
         .replace("poles = 6", "poles = 6.5");

@@ -64,9 +64,11 @@ impl PyTemperatureEstimator {
         let mode: EstimatorMode = mode
             .parse()
             .map_err(|e| value_error(format!("`mode`: {e} (got {mode:?})")))?;
+        // The motor's own `[thermal]` network (or the traction default), `thermal` over it.
+        let own = motor.kind.thermal().copied().unwrap_or_default();
         let spec = match thermal {
-            None => lmc_io::thermal_file::ThermalSpec::default(),
-            Some(t) => crate::sim::thermal_spec(t)?,
+            None => own,
+            Some(t) => crate::ratings::spec_over(own, t)?,
         };
         let coolant_c = finite_temp("coolant_c", coolant_c)?;
         let initial = finite_temp("initial_c", initial_c.unwrap_or(coolant_c))?;

@@ -6,6 +6,7 @@
 //! | `arrays` | numpy broadcasting of the vectorised calls |
 //! | `results` | what the calls return (`OperatingPoint(s)`, `LossBreakdown`, `Lookup(s)`), names with units |
 //! | `motor` | `lmc.Motor`: either kind through the machine seam |
+//! | `ratings` | the motor's `[thermal]` table from Python, `Motor.thermal_envelope` |
 //! | `table` | `lmc.Table`: the per-tick table of either kind |
 //! | `sim` | `lmc.simulate` |
 //! | `estimator` | `lmc.TemperatureEstimator`: the magnet temperature from a drive's log |
@@ -19,6 +20,7 @@ mod errors;
 mod estimator;
 mod log;
 mod motor;
+mod ratings;
 mod results;
 mod sim;
 mod table;

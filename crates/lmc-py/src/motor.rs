@@ -180,7 +180,11 @@ impl PyMotor {
     }
 
     fn constant_motor(name: String, motor: Motor) -> Self {
-        PyMotor::of_spec(AnyMotor::from(NamedMotor { name, motor }))
+        PyMotor::of_spec(AnyMotor::from(NamedMotor {
+            name,
+            motor,
+            thermal: None,
+        }))
     }
 
     fn of_spec(kind: AnyMotor) -> Self {
@@ -220,11 +224,13 @@ impl PyMotor {
         let mut given = Vec::new();
         let mut name = String::from("custom");
         let mut inverter: Option<Bound<'_, PyDict>> = None;
+        let mut thermal = None;
         for (key, value) in kwargs.into_iter().flatten() {
             let key: String = key.extract()?;
             match key.as_str() {
                 "name" => name = value.extract()?,
                 "inverter" => inverter = Some(value.cast::<PyDict>()?.clone()),
+                "thermal" => thermal = Some(crate::ratings::spec_over(Default::default(), &value)?),
                 "voltage_model" => {
                     let text: String = value.extract()?;
                     p.drive.voltage_model = text
@@ -259,7 +265,12 @@ impl PyMotor {
             None => lmc_core::inverter::InverterParams::for_rating(p.drive.i_max, p.drive.vdc),
         };
         let motor = Motor::new(p).map_err(value_error)?;
-        Ok(PyMotor::constant_motor(name, motor))
+        let kind = AnyMotor::from(NamedMotor {
+            name,
+            motor,
+            thermal,
+        });
+        Ok(PyMotor::of_spec(kind))
     }
 
     /// The paper's motor (Tables 1 and 2, gamma = 1.5).
@@ -398,6 +409,61 @@ impl PyMotor {
     /// `to_texts` and `tablegen` write it).
     fn to_toml(&self) -> String {
         self.to_texts().0
+    }
+
+    /// The motor's `[thermal]` table as a dict (the network's keys, `coolant_temp_c`,
+    /// `winding_max_c`, `magnet_max_c`), or `None` if it has none (the ratings and the
+    /// simulator then use the documented traction default network).
+    #[getter]
+    fn thermal<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.kind
+            .thermal()
+            .map(|s| crate::ratings::spec_dict(py, s))
+            .transpose()
+    }
+
+    /// The same motor with the `[thermal]` table `thermal`: a dict of its keys over the
+    /// motor's own table (or the traction default), or `None` to drop it.
+    #[pyo3(signature = (thermal))]
+    fn with_thermal(&self, thermal: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let base = self.kind.thermal().copied().unwrap_or_default();
+        let spec = thermal
+            .map(|t| crate::ratings::spec_over(base, t))
+            .transpose()?;
+        Ok(PyMotor::of_spec(
+            self.kind.with_thermal(spec).map_err(io_error)?,
+        ))
+    }
+
+    /// The largest torque (N·m) the motor holds at `speed_rpm` (any shape, either sign)
+    /// for `duration_s` seconds from its zero-torque steady state (`None`: continuously,
+    /// S1), at the loss-minimizing currents, within the electrical envelope at `vdc` and
+    /// with neither the winding above `winding_max_c` nor the magnet above `magnet_max_c`.
+    /// `None` for `coolant_c` and the limits takes the motor's `[thermal]` table (else 65,
+    /// 180, 150 °C); `thermal` is a dict over it; a motor without one uses the documented
+    /// traction default network. Parallel, without the GIL.
+    #[pyo3(signature = (speed_rpm, *, duration_s = None, coolant_c = None, winding_max_c = None, magnet_max_c = None, thermal = None, vdc = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn thermal_envelope<'py>(
+        &self,
+        py: Python<'py>,
+        speed_rpm: &Bound<'py, PyAny>,
+        duration_s: Option<f64>,
+        coolant_c: Option<f64>,
+        winding_max_c: Option<f64>,
+        magnet_max_c: Option<f64>,
+        thermal: Option<&Bound<'py, PyAny>>,
+        vdc: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let args = crate::ratings::EnvelopeArgs {
+            duration_s,
+            coolant_c,
+            winding_max_c,
+            magnet_max_c,
+            thermal,
+            vdc,
+        };
+        crate::ratings::thermal_envelope(py, &self.kind, speed_rpm, args)
     }
 
     /// `"constant"` (Ld, Lq, psi_m) or `"flux-map"`.

@@ -107,7 +107,7 @@ pub fn simulate<'py>(
         .parse()
         .map_err(|e| value_error(format!("`estimator`: {e} (got {estimator:?})")))?;
     temperature.controller_thermal = controller_thermal
-        .map(|t| thermal_spec(t).map(|s| s.params))
+        .map(|t| crate::ratings::spec_over(Default::default(), t).map(|s| s.params))
         .transpose()?;
     let sim = Simulation {
         scenario: scenario_kind,
@@ -209,7 +209,6 @@ fn temperature_setup(
     bias_c: f64,
     scheduled_c: Option<Vec<f64>>,
 ) -> PyResult<lmc_sim::sim::TemperatureSetup> {
-    use lmc_io::thermal_file::ThermalSpec;
     use lmc_sim::sim::{PlantTemperature, TemperatureSetup};
     for (name, v) in [
         ("magnet_temp_c", magnet),
@@ -223,10 +222,12 @@ fn temperature_setup(
             )));
         }
     }
+    // The motor's own `[thermal]` table, or the traction default.
+    let own = motor.thermal().copied().unwrap_or_default();
     let spec = match thermal {
         None => None,
-        Some(t) if t.extract::<bool>().is_ok() => t.extract::<bool>()?.then(ThermalSpec::default),
-        Some(t) => Some(thermal_spec(t)?),
+        Some(t) if t.extract::<bool>().is_ok() => t.extract::<bool>()?.then_some(own),
+        Some(t) => Some(crate::ratings::spec_over(own, t)?),
     };
     let plant = match (spec, magnet.or(winding)) {
         (Some(_), Some(_)) => {
@@ -250,14 +251,6 @@ fn temperature_setup(
         estimate_bias_c: bias_c,
         ..Default::default()
     })
-}
-
-/// A `thermal={...}` dict: [`lmc_core::thermal::THERMAL_KEYS`] and `coolant_temp_c` over
-/// the traction default; a `ValueError` names an unknown key or a bad value.
-pub(crate) fn thermal_spec(t: &Bound<'_, PyAny>) -> PyResult<lmc_io::thermal_file::ThermalSpec> {
-    let d: std::collections::HashMap<String, f64> = t.extract()?;
-    let pairs = d.iter().map(|(k, v)| (k.as_str(), *v));
-    lmc_io::thermal_file::spec_with(Default::default(), pairs).map_err(value_error)
 }
 
 /// Every key of `simulate`'s result, in order (`lmc.SIMULATE_KEYS`).

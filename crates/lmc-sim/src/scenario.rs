@@ -393,6 +393,7 @@ pub fn with_ndfeb_coefficient(motor: &AnyMotor) -> Result<AnyMotor, Error> {
                     path: "<motor>".into(),
                     source,
                 })?,
+                thermal: m.thermal,
             })
         }
         m => m.clone(),

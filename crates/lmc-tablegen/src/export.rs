@@ -167,8 +167,10 @@ fn certificate_columns(c: &Certificate) -> [String; 13] {
 }
 
 /// `efficiency_map.csv` (paper Fig. 12); beyond the envelope the operating columns are
-/// empty and `feasible` is 0.
-pub fn efficiency_csv(map: &[MapPoint]) -> Vec<u8> {
+/// empty and `feasible` is 0. `s1_torque_nm` is the continuous (S1) envelope at the row's
+/// speed ([`crate::ratings`]; 0 where even idling overheats) and `continuous` whether the
+/// row's torque is within it.
+pub fn efficiency_csv(map: &[MapPoint], ratings: &crate::ratings::Ratings) -> Vec<u8> {
     let header = [
         "speed_rpm",
         "torque_nm",
@@ -181,12 +183,15 @@ pub fn efficiency_csv(map: &[MapPoint]) -> Vec<u8> {
         "mtpa_loss_w",
         "inverter_w",
         "drive_efficiency",
+        "s1_torque_nm",
+        "continuous",
     ];
     let rows = map.iter().map(|p| {
         let (id, iq, loss) = p.op.map_or((f64::NAN, f64::NAN, f64::NAN), |o| {
             (o.id_a, o.iq_a, o.loss.total_w)
         });
         let inverter = p.op.map_or(f64::NAN, |o| o.inverter_w);
+        let s1 = ratings.s1_at(p.speed_rpm);
         vec![
             num(p.speed_rpm),
             num(p.torque_nm),
@@ -199,6 +204,8 @@ pub fn efficiency_csv(map: &[MapPoint]) -> Vec<u8> {
             num(p.mtpa_loss_w.unwrap_or(f64::NAN)),
             num(inverter),
             num(p.drive_efficiency().unwrap_or(f64::NAN)),
+            num(s1),
+            u8::from(p.op.is_some() && s1 > 0.0 && p.torque_nm <= s1).to_string(),
         ]
     });
     csv_bytes(&header, rows)

@@ -37,6 +37,7 @@ pub fn family(seed: u64, n: usize) -> Vec<NamedMotor> {
         .map(|k| NamedMotor {
             name: format!("family-{seed}-{k}"),
             motor: draw(&mut rng),
+            thermal: None,
         })
         .collect()
 }

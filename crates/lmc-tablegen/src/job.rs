@@ -14,6 +14,7 @@ use crate::certificate::Certificate;
 use crate::check::{KktSummary, ScanSummary, certify_table, scan_table};
 use crate::efficiency::{MapPoint, efficiency_map};
 use crate::generate::{Generated, generate};
+use crate::ratings::Ratings;
 use crate::scan::ScanRow;
 use crate::temperature_check::{TemperatureRow, temperature_rows};
 use crate::tick_check::{TickStats, judge, random_requests};
@@ -72,6 +73,8 @@ pub struct Made {
     pub set: Option<OwnedTables>,
     /// The efficiency map.
     pub map: Vec<MapPoint>,
+    /// The ratings: S1 at the map's speeds, and with `job.report` the short-time ones.
+    pub ratings: Ratings,
 }
 
 impl Made {
@@ -96,11 +99,33 @@ pub fn make(motor: &AnyMotor, job: &Job, progress: &ProgressBar) -> Result<Made,
         )?),
     };
     let map = efficiency_map(motor, job.map_n.0, job.map_n.1)?;
+    let ratings = make_ratings(motor, job)?;
     Ok(Made {
         generated,
         set,
         map,
+        ratings,
     })
+}
+
+/// S1 at the efficiency map's speeds; with `job.report`, S1 and the short-time ratings of
+/// [`crate::ratings::report_holds`] at [`crate::ratings::REPORT_SPEEDS`] speeds.
+fn make_ratings(motor: &AnyMotor, job: &Job) -> Result<Ratings, Error> {
+    let n = if job.report {
+        crate::ratings::REPORT_SPEEDS
+    } else {
+        job.map_n.0
+    };
+    let rpm_max = motor.drive().rpm_max;
+    let speeds = (0..n)
+        .map(|k| rpm_max * k as f64 / (n.max(2) - 1) as f64)
+        .collect();
+    let holds = if job.report {
+        crate::ratings::report_holds()
+    } else {
+        vec![lmc_core::rating::Hold::Continuous]
+    };
+    crate::ratings::ratings(motor, speeds, &holds)
 }
 
 /// What [`check`] found.
@@ -226,7 +251,7 @@ pub fn files(made: &Made, checked: &Checked, job: &Job) -> Result<Vec<(String, V
     files.extend(export::table_files(motor.name(), made.tables()));
     files.push((
         "efficiency_map.csv".into(),
-        export::efficiency_csv(&made.map),
+        export::efficiency_csv(&made.map, &made.ratings),
     ));
     let own = motor.files("motor.toml").into_iter();
     files.extend(own.map(|(n, t)| (n, t.into_bytes())));
@@ -238,6 +263,7 @@ pub fn files(made: &Made, checked: &Checked, job: &Job) -> Result<Vec<(String, V
             checked.scan.as_deref(),
             checked.temperatures.as_deref(),
             Some(&checked.tick),
+            Some(&made.ratings),
         )
         .map_err(|e| Error::Report(e.to_string()))?;
         files.push(("report.html".to_string(), html.into_bytes()));

@@ -17,6 +17,7 @@
 //! | [`check`] | both checks over a table, and their summaries |
 //! | [`family`] | a documented random family of plausible motors, for tests |
 //! | [`efficiency`] | the efficiency map (Fig. 12), either kind |
+//! | [`ratings`] | the electro-thermal ratings: S1 per efficiency-map speed, the report's S1/60/30/10 s curves |
 //! | [`loss_split`] | copper / iron / stray / inverter loss at the corner and top speed, and the loss-model sanity rules |
 //! | [`export`] | CSV, Rust, C and binary exports |
 //! | [`report`] | `report.html`: plots of the table, the map and the checks (plotters SVG) |
@@ -37,6 +38,7 @@ pub mod generate;
 pub mod job;
 pub mod kkt;
 pub mod loss_split;
+pub mod ratings;
 pub mod report;
 pub mod scan;
 pub mod synth;

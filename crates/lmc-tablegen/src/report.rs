@@ -14,6 +14,7 @@ use plotters::style::colors::colormaps::ViridisRGB;
 use crate::certificate::{Certificate, Verdict};
 use crate::efficiency::MapPoint;
 use crate::generate::Generated;
+use crate::ratings::Ratings;
 use crate::scan::{ScanRow, ScanVerdict};
 use crate::temperature_check::TemperatureRow;
 use crate::tick_check::TickStats;
@@ -480,6 +481,64 @@ fn reciprocity_figure(g: &Generated) -> Result<Option<(String, String)>, DrawErr
     Ok(Some((caption, svg)))
 }
 
+/// The ratings on one speed axis: the electrical envelope and the S1 and short-time
+/// envelopes limited by the winding and magnet temperatures ([`crate::ratings`]).
+pub fn ratings_svg(r: &Ratings) -> Result<String, DrawError> {
+    let what = "the ratings";
+    let rpm_max = r.speeds_rpm.last().copied().unwrap_or(1.0).max(1.0);
+    let tmax = r.electrical_nm.iter().copied().fold(1e-9, f64::max);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(what))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Electrical and thermal envelopes", ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(52)
+            .build_cartesian_2d(0.0..rpm_max, 0.0..tmax * 1.05)
+            .map_err(draw_err(what))?;
+        chart
+            .configure_mesh()
+            .x_desc("speed (rpm)")
+            .y_desc("torque held (N·m)")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}"))
+            .label_style(LABELS)
+            .draw()
+            .map_err(draw_err(what))?;
+        let electrical = r
+            .speeds_rpm
+            .iter()
+            .copied()
+            .zip(r.electrical_nm.iter().copied());
+        chart
+            .draw_series(LineSeries::new(electrical, BLACK.stroke_width(2)))
+            .map_err(draw_err(what))?
+            .label("electrical")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK));
+        let palette = [&RED, &MAGENTA, &GREEN, &BLUE];
+        for (k, (duration, torques)) in r.curves.iter().enumerate() {
+            let c = palette[k % palette.len()];
+            let name = duration.map_or("S1 (continuous)".to_string(), |d| format!("{d} s"));
+            let pts = r.speeds_rpm.iter().copied().zip(torques.iter().copied());
+            chart
+                .draw_series(LineSeries::new(pts, c))
+                .map_err(draw_err(what))?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], c));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(draw_err(what))?;
+        root.present().map_err(draw_err(what))?;
+    }
+    Ok(svg)
+}
+
 /// The whole page.
 pub fn report_html(
     g: &Generated,
@@ -488,9 +547,17 @@ pub fn report_html(
     scan: Option<&[ScanRow]>,
     temperatures: Option<&[TemperatureRow]>,
     tick: Option<&TickStats>,
+    ratings: Option<&Ratings>,
 ) -> Result<String, DrawError> {
-    let mut figures: Vec<(String, String)> = vec![
-        ("Envelope and regions".into(), envelope_svg(g)?),
+    let mut figures: Vec<(String, String)> =
+        vec![("Envelope and regions".into(), envelope_svg(g)?)];
+    if let Some(r) = ratings.filter(|r| r.curves.len() > 1) {
+        figures.push((
+            "Ratings: S1, 60 s, 30 s and 10 s from the zero-torque steady state (winding and magnet limits of [thermal]) and the electrical envelope".into(),
+            ratings_svg(r)?,
+        ));
+    }
+    figures.extend([
         (
             "Table: d current of the loss-minimizing point".into(),
             map_svg(
@@ -532,7 +599,7 @@ pub fn report_html(
                 None,
             )?,
         ),
-    ];
+    ]);
     figures.extend(machine_figures(g)?);
     figures.extend(regularization_figure(g)?);
     figures.extend(reciprocity_figure(g)?);

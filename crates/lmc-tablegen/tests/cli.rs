@@ -106,7 +106,7 @@ fn default_run_writes_every_output_and_both_checks_pass() {
     // The drive efficiency recomputed from the columns: shaft / (shaft + motor + inverter loss).
     let col = |name: &str| e.iter().position(|h| h == name).unwrap();
     let text = std::fs::read_to_string(out.join("efficiency_map.csv")).unwrap();
-    let mut checked = 0;
+    let (mut checked, mut continuous) = (0, 0);
     for line in text.lines().skip(1) {
         let v: Vec<f64> = line
             .split(',')
@@ -117,6 +117,13 @@ fn default_run_writes_every_output_and_both_checks_pass() {
             v[col("loss_w")],
             v[col("inverter_w")],
         );
+        // The continuous envelope (0 where even idling overheats: the paper motor's stray
+        // loss at top speed), and `continuous` marks the rows within it.
+        let s1 = v[col("s1_torque_nm")];
+        assert!(s1 >= 0.0, "{line}");
+        let within = v[col("feasible")] == 1.0 && s1 > 0.0 && v[col("torque_nm")] <= s1;
+        assert_eq!(v[col("continuous")] == 1.0, within, "{line}");
+        continuous += usize::from(within);
         if v[col("feasible")] == 1.0 && p > 0.0 {
             let want = p / (p + loss + inv);
             assert!((v[col("drive_efficiency")] - want).abs() < 1e-9, "{line}");
@@ -125,6 +132,11 @@ fn default_run_writes_every_output_and_both_checks_pass() {
         }
     }
     assert!(checked > 100, "{checked}");
+    // The paper motor holds part of its envelope continuously, not all of it.
+    assert!(
+        continuous > 50 && continuous < checked,
+        "{continuous} of {checked}"
+    );
     // No temporary files left behind.
     let names: Vec<_> = std::fs::read_dir(&out)
         .unwrap()
@@ -192,8 +204,8 @@ fn report_is_one_self_contained_page_holding_every_plot() {
         .collect();
     assert_eq!(
         svgs.len(),
-        11,
-        "envelope, id, iq, efficiency, LMC-MTPA, psi_d, psi_q, L_dd, L_qq, KKT, scan"
+        12,
+        "envelope, ratings, id, iq, efficiency, LMC-MTPA, psi_d, psi_q, L_dd, L_qq, KKT, scan"
     );
     for svg in &svgs {
         // Each plot draws something beyond its axes: dozens of elements at least.
@@ -692,8 +704,8 @@ fn report_of_a_flux_map_motor_holds_the_map_and_the_scan() {
         .expect("report.html is well-formed");
     let svgs = doc.descendants().filter(|n| n.has_tag_name("svg")).count();
     assert_eq!(
-        svgs, 10,
-        "envelope, id, iq, efficiency, LMC-MTPA, 4 machine maps, scan"
+        svgs, 11,
+        "envelope, ratings, id, iq, efficiency, LMC-MTPA, 4 machine maps, scan"
     );
     let captions: Vec<String> = doc
         .descendants()

@@ -69,6 +69,7 @@ fn a_copied_stray_coefficient_is_warned_about_and_plausible_motors_are_not() {
     for nm in family(34, 60).into_iter().chain([lmc_tablegen::NamedMotor {
         name: "paper".into(),
         motor: Motor::paper(),
+        thermal: None,
     }]) {
         let w: Vec<String> = loss_split(&nm.motor)
             .unwrap()

@@ -183,6 +183,10 @@ class Motor:
     @property
     def objective(self) -> str: ...  # "drive" (default) or "motor": what the solvers minimize by default
     def with_objective(self, objective: str) -> Motor: ...
+    @property
+    def thermal(self) -> Optional[dict[str, float]]: ...  # the [thermal] table, None without one
+    def with_thermal(self, thermal: Optional[dict[str, float]]) -> Motor: ...
+    def thermal_envelope(self, speed_rpm: npt.ArrayLike, *, duration_s: Optional[float] = None, coolant_c: Optional[float] = None, winding_max_c: Optional[float] = None, magnet_max_c: Optional[float] = None, thermal: Optional[dict[str, float]] = None, vdc: Optional[float] = None) -> Any: ...  # float for a number, else an array shaped like speed_rpm
     # The parameters of PARAMETERS (constant kind) or FLUX_MAP_PARAMETERS (flux-map kind),
     # read through __getattr__; those the motor's kind lacks raise AttributeError.
     ld: float

@@ -524,6 +524,7 @@ fn run_fit(args: &FitArgs) -> Result<ExitCode, Error> {
         NamedMotor {
             name,
             motor: fitted,
+            thermal: None,
         }
         .to_toml()
         .as_bytes(),
