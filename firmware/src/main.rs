@@ -25,12 +25,12 @@ mod vectors;
 mod fluxmap {
     include!("../fixtures/pm270l8_table.rs");
 }
+#[path = "../fixtures/estimator_vectors.rs"]
+mod estimator_vectors;
 #[path = "../fixtures/fluxmap_vectors.rs"]
 mod fluxmap_vectors;
 #[path = "../fixtures/set_vectors.rs"]
 mod set_vectors;
-#[path = "../fixtures/estimator_vectors.rs"]
-mod estimator_vectors;
 
 /// 4-byte alignment for an included image, so the blend reads its floats in place.
 #[repr(C, align(4))]
@@ -219,6 +219,7 @@ fn main() -> ! {
         );
     }
     let thermal_instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / 100;
+    let (derating_instructions, derated) = run_derating();
     let (estimator_mismatches, tick_instructions, slow_instructions) =
         run_estimator(syst, overhead);
     let mut per_call = [0u32; MAX_VECTORS];
@@ -276,6 +277,15 @@ fn main() -> ! {
         thermal.temps.magnet_c
     );
     hprintln!(
+        "lmc firmware: thermal derating step (allowed share and limited command) {} instructions (+-{}); at winding 175 degC, -200 N·m of 150 N·m: {} N·m",
+        derating_instructions,
+        ns_per_tick / 100 + 1,
+        derated
+    );
+    if derated != -75.0 {
+        fail("lmc firmware: thermal derating differs from the host's");
+    }
+    hprintln!(
         "lmc firmware: magnet-temperature estimator: {} periods, {} mismatches; observer tick {} instructions (+-{}), slow task (heat, predict, update) median {} max {} (+-{})",
         estimator_vectors::PERIODS.len(),
         estimator_mismatches,
@@ -302,6 +312,34 @@ fn main() -> ! {
     }
 }
 
+/// The slow task's thermal derating ([`lmc_core::derating`]): the share of the envelope
+/// allowed at the winding and magnet estimates and the command limited to it, 100 times;
+/// instructions per step and the command at winding 175 °C (half the band left: -75 N·m of
+/// a -200 N·m request against a 150 N·m envelope, exactly, as on the host).
+fn run_derating() -> (u32, f32) {
+    let ns_per_tick = 1_000_000_000 / CORE_HZ;
+    let d = lmc_core::derating::ThermalDerating {
+        winding_max_c: 180.0f32,
+        magnet_max_c: 150.0,
+        band_k: 10.0,
+    };
+    let mut last = 0.0f32;
+    let start = SYST::get_current();
+    for _ in 0..100 {
+        let d = core::hint::black_box(&d);
+        let allowed = d.allowed(core::hint::black_box(175.0), core::hint::black_box(100.0));
+        last = d
+            .limit(
+                core::hint::black_box(-200.0),
+                core::hint::black_box(150.0),
+                allowed,
+            )
+            .torque_nm;
+    }
+    let instructions = elapsed_ticks(start, SYST::get_current()) * ns_per_tick / 100;
+    (instructions, core::hint::black_box(last))
+}
+
 /// The magnet-temperature estimator over the fixture's periods: per period its ticks
 /// (observer sums) and one slow step (the period's heat from the motor's loss, the Kalman
 /// predict and update), the estimate compared bit for bit with the host's. Returns the
@@ -325,7 +363,10 @@ fn run_estimator(syst: &mut SYST, overhead: u32) -> (u32, u32, (u32, u32)) {
         };
         for tick in 0..ev::TICKS {
             if (k, tick) == ev::NAN_AT {
-                est.tick(&Sample { uq_v: f32::NAN, ..s });
+                est.tick(&Sample {
+                    uq_v: f32::NAN,
+                    ..s
+                });
             } else {
                 est.tick(&s);
             }

@@ -50,6 +50,7 @@
 //! | [`table::fluxmap`] | the flux-map table: interior and flux-limit tables, Newton steps on the map | — |
 //! | [`thermal`] | the lumped thermal network (winding, magnet, housing) heated by the loss | — |
 //! | [`rating`] | electro-thermal ratings: S1 and short-time torque at a speed, from the network and the loss-minimizing points | — |
+//! | [`derating`] | thermal derating of the torque command near the winding or magnet limit (slow task) | — |
 //! | [`estimator`] | the magnet temperature without a sensor: flux observer per tick, fused with the thermal network in the slow task | eq. 1 |
 //! | [`image`] | the binary table file of either kind: one framing, a payload per kind ([`image::constant`], [`image::fluxmap`]), one [`image::parse`] | — |
 //!
@@ -62,6 +63,7 @@
 
 pub mod constant;
 pub mod conventions;
+pub mod derating;
 pub mod drive;
 pub mod error;
 pub mod estimator;

@@ -184,6 +184,8 @@ pub enum RatingError {
     Network(ThermalError),
     /// The machine refused a speed (beyond `rpm_max`, not finite).
     Solve(crate::SolveError),
+    /// A derating band ([`crate::derating`]) that is not finite and > 0.
+    Band(f64),
 }
 
 impl fmt::Display for RatingError {
@@ -208,6 +210,10 @@ impl fmt::Display for RatingError {
             RatingError::Vdc(v) => write!(f, "`vdc` = {v} must be finite and > 0"),
             RatingError::Network(e) => write!(f, "{e}"),
             RatingError::Solve(e) => write!(f, "{e}"),
+            RatingError::Band(b) => write!(
+                f,
+                "the derating band `band_k` = {b} K must be finite and > 0"
+            ),
         }
     }
 }
@@ -542,4 +548,26 @@ pub fn fastest_time_constant_s(p: &ThermalParams<f64>) -> f64 {
     (p.c_winding_j_per_k / gw)
         .min(p.c_magnet_j_per_k / gm)
         .min(p.c_housing_j_per_k / (gw + gm + gc))
+}
+
+/// The base speed (rpm) at DC link `vdc`: the highest speed at which the envelope still
+/// holds the standstill peak torque (within 0.1 %), by bisection on `max_torque` — where a
+/// design's S1 and short-time ratings are quoted.
+pub fn base_speed_rpm<M: MachineModel + ?Sized>(m: &M, vdc: f64) -> Result<f64, crate::SolveError> {
+    let peak = m.max_torque(0.0, vdc)?.torque_nm;
+    let holds =
+        |rpm: f64| Ok::<_, crate::SolveError>(m.max_torque(rpm, vdc)?.torque_nm >= 0.999 * peak);
+    let (mut lo, mut hi) = (0.0, m.drive().rpm_max);
+    if holds(hi)? {
+        return Ok(hi);
+    }
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if holds(mid)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(lo)
 }

@@ -466,6 +466,14 @@ impl PyMotor {
         crate::ratings::thermal_envelope(py, &self.kind, speed_rpm, args)
     }
 
+    /// The base speed (rpm) at `vdc` (default: the motor's): the highest speed at which the
+    /// envelope still holds the standstill peak torque (within 0.1 %).
+    #[pyo3(signature = (vdc = None))]
+    fn base_speed_rpm(&self, vdc: Option<f64>) -> PyResult<f64> {
+        let v = finite("vdc", self.vdc_or_default(vdc))?;
+        lmc_core::rating::base_speed_rpm(&self.kind, v).map_err(value_error)
+    }
+
     /// `"constant"` (Ld, Lq, psi_m) or `"flux-map"`.
     #[getter]
     fn kind(&self) -> &'static str {

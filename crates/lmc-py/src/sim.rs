@@ -34,7 +34,7 @@ use crate::motor::PyMotor;
 /// `magnet_temps_c`), blended at the controller's winding temperature (the estimator's, or
 /// the plant's). Releases the GIL.
 #[pyfunction]
-#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, fuel_cell = false, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1, estimator = "truth", controller_thermal = None, dead_time_s = None, winding_temps_c = None))]
+#[pyo3(signature = (scenario_name, *, strategy = "lmc", motor = None, speed_rpm = 2000.0, cycle = "wltc3b", vdc = None, fuel_cell = false, vehicle_toml = None, gear_ratio = None, data_dir = None, out = None, log_every = None, magnet_temp_c = None, winding_temp_c = None, thermal = None, initial_temp_c = None, temp_bias_c = 0.0, magnet_temps_c = None, repeat = 1, estimator = "truth", controller_thermal = None, dead_time_s = None, winding_temps_c = None, derate = true, derate_band_k = 10.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -61,6 +61,8 @@ pub fn simulate<'py>(
     controller_thermal: Option<&Bound<'py, PyAny>>,
     dead_time_s: Option<f64>,
     winding_temps_c: Option<Vec<f64>>,
+    derate: bool,
+    derate_band_k: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let repeat = usize::try_from(repeat)
         .ok()
@@ -103,6 +105,15 @@ pub fn simulate<'py>(
         magnet_temps_c,
     )?;
     temperature.scheduled_winding_c = winding_temps_c.unwrap_or_default();
+    // With the thermal plant, the torque command is derated near the `[thermal]` limits.
+    if let (true, lmc_sim::sim::PlantTemperature::Thermal { spec, .. }) =
+        (derate, &temperature.plant)
+    {
+        temperature.derating = Some(
+            lmc_core::derating::ThermalDerating::new(spec.limits, derate_band_k)
+                .map_err(value_error)?,
+        );
+    }
     temperature.estimator = estimator
         .parse()
         .map_err(|e| value_error(format!("`estimator`: {e} (got {estimator:?})")))?;
@@ -159,7 +170,7 @@ type Entry = (&'static str, fn(&Summary) -> f64);
 
 /// The real-valued entries of `simulate`'s result, in order (energies J, times s, currents A);
 /// with `messages` (an int) these are `lmc.SIMULATE_KEYS`.
-const SUMMARY: [Entry; 32] = [
+const SUMMARY: [Entry; 33] = [
     ("simulated_s", |s| s.simulated_s),
     ("wall_s", |s| s.wall_s),
     ("dc_j", |s| s.dc_j),
@@ -181,6 +192,7 @@ const SUMMARY: [Entry; 32] = [
     ("max_vdc_v", |s| s.max_vdc_v),
     ("max_magnet_c", |s| s.max_magnet_c),
     ("max_winding_c", |s| s.max_winding_c),
+    ("derated_s", |s| s.derated_s),
     ("end_magnet_c", |s| s.end_magnet_c),
     ("mean_torque_error_nm", |s| s.mean_torque_error_nm),
     ("reference_torque_error", |s| {

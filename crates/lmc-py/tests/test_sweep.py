@@ -69,12 +69,19 @@ def test_serial_rows_equal_direct_simulate_calls(serial):
         assert col in serial.columns
     row = serial.iloc[5]
     motor = _designs()[1] if row["design"] == "strong-iron" else _designs()[0]
-    direct = lmc.simulate("drive-cycle", motor=motor, cycle=row["cycle"], strategy=row["strategy"], log_every=0)
+    direct = lmc.simulate("drive-cycle", motor=motor, cycle=row["cycle"], strategy=row["strategy"], log_every=0, thermal=True)
     for k, v in direct.items():
         if k != "wall_s":
             assert row[k] == v, k
     assert row["lmc_version"] == lmc.__version__
     assert 0.0 <= row["voltage_limited_share"] <= 1.0
+    # The heat columns: the run's hottest nodes, the design's ratings at its base speed.
+    assert row["magnet_max_c"] == direct["max_magnet_c"] and row["winding_max_c"] == direct["max_winding_c"]
+    assert row["magnet_max_c"] > 65.0  # heated from the coolant
+    base = motor.base_speed_rpm()
+    assert row["base_speed_rpm"] == base
+    assert 0.0 < row["s1_torque_nm"] < row["peak_30s_torque_nm"] <= motor.max_torque(base) * (1 + 1e-9)
+    assert row["s1_torque_nm"] == motor.thermal_envelope(base)
 
 
 def test_threads_give_the_serial_rows(serial):
@@ -189,9 +196,9 @@ def test_stiff_dc_link_and_gear_ratio_reach_the_simulation():
     assert list(frame["vdc"][:4]) == [m.vdc, m.vdc, 200.0, 200.0] and frame["vdc"][4:].isna().all()
     # The stack sags under load below its open-circuit voltage (the table's).
     assert (frame["min_vdc_v"][4:] < frame["max_vdc_v"][4:] - 20.0).all()
-    direct = lmc.simulate("drive-cycle", motor=m, cycle="us06", vdc=200.0, gear_ratio=8.0, log_every=0)
+    direct = lmc.simulate("drive-cycle", motor=m, cycle="us06", vdc=200.0, gear_ratio=8.0, log_every=0, thermal=True)
     assert frame["dc_j"][3] == direct["dc_j"]
-    stack = lmc.simulate("drive-cycle", motor=m, cycle="us06", fuel_cell=True, log_every=0)
+    stack = lmc.simulate("drive-cycle", motor=m, cycle="us06", fuel_cell=True, log_every=0, thermal=True)
     assert frame["dc_j"][4] == stack["dc_j"]
     assert len(set(frame["dc_j"])) == 6
     with pytest.raises(ValueError, match="exclude each other"):
@@ -256,10 +263,10 @@ def test_swept_values_are_columns_of_the_rows_and_the_savings(tmp_path):
     s = lmc.savings(frame)
     assert list(s.columns[:3]) == ["design", "psi_m", "design_vdc"]
     parts = s["motor_loss_saved_wh"] + s["inverter_loss_saved_wh"]
-    delivered = s["lmc_not_delivered_wh"] - s["mtpa_not_delivered_wh"]
-    # DC energy = shaft + motor loss + inverter loss (+ field energy); the shaft work differs
-    # only by what was not delivered, so the split explains the saving to rounding.
-    assert np.allclose(s["saving_wh"], parts - delivered, rtol=0.02, atol=0.05), s[["saving_wh", "motor_loss_saved_wh", "inverter_loss_saved_wh"]]
+    shaft = s["mtpa_shaft_wh"] - s["lmc_shaft_wh"]
+    # DC energy = shaft + motor loss + inverter loss (+ field energy), so the split and the
+    # change of shaft work (a run derated near its limits falls behind) explain the saving.
+    assert np.allclose(s["saving_wh"], parts + shaft, rtol=0.02, atol=0.05), s[["saving_wh", "motor_loss_saved_wh", "inverter_loss_saved_wh"]]
 
 
 def test_cli_prints_the_savings_table(tmp_path):
@@ -286,3 +293,122 @@ def test_savings_and_plot(serial):
     ax = sweep_savings(serial)
     assert len(ax.patches) == 4
     assert "saved by lmc against mtpa" in ax.get_title()
+
+
+def test_savings_rank_designs_that_meet_a_requirement_and_mark_the_pareto_front(serial):
+    # Two more designs with different S1 torques: the paper motor with a weaker and a
+    # stronger cooling; the requirement leaves one out.
+    warm = lmc.Motor.paper().with_thermal({"r_housing_coolant_k_per_w": 0.03})
+    warm = lmc.Motor.from_toml_str(warm.to_toml().replace('name = "paper-fcev"', 'name = "paper-warm"'))
+    designs = [lmc.Motor.paper(), lmc.Motor.strong_iron(), warm]
+    frame = lmc.sweep(designs, cycles=["hwfet"], strategies=STRATEGIES, workers=2, progress=False)
+    s1 = frame.drop_duplicates("design").set_index("design")["s1_torque_nm"]
+    need = float(s1.sort_values().iloc[1])  # the two strongest meet it
+    table = lmc.savings(frame, require={"s1_torque_nm": need})
+    assert len(table) == 3
+    meets = table.set_index("design")["meets_requirement"]
+    assert meets.sum() == 2 and not meets[s1.idxmin()]
+    # Rank: the designs that meet it by energy, by brute force over the rows.
+    ok = table[table["meets_requirement"]].sort_values("lmc_dc_wh")
+    assert list(ok["rank"]) == [1.0, 2.0]
+    assert table[~table["meets_requirement"]]["rank"].isna().all()
+    # Pareto: no other design has both less energy and more S1 torque.
+    for _, r in table.iterrows():
+        others = table[table["design"] != r["design"]]
+        dominated = ((others["lmc_dc_wh"] <= r["lmc_dc_wh"]) & (others["s1_torque_nm"] >= r["s1_torque_nm"])).any()
+        assert r["pareto"] == (not dominated), r
+    with pytest.raises(ValueError, match="not a column"):
+        lmc.savings(frame, require={"s1_torque": 10.0})
+    with pytest.raises(ValueError, match="finite"):
+        lmc.savings(frame, require={"s1_torque_nm": float("nan")})
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from lmc.plot import sweep_ranking
+
+    ax = sweep_ranking(frame, require={"s1_torque_nm": need})
+    assert "sustained torque" in ax.get_title()
+    assert len(ax.collections) == 2 and len(ax.lines) == 2  # meets/not; front and requirement
+
+
+def _free_port():
+    import socket
+
+    with socket.socket() as so:
+        so.bind(("127.0.0.1", 0))
+        return so.getsockname()[1]
+
+
+def test_a_cluster_started_from_its_command_lines_survives_a_killed_worker(serial, tmp_path):
+    """`dask scheduler` and two `dask worker` processes as a cluster is started by hand (own
+    ports, no LocalCluster); one worker SIGKILLed mid-sweep: every row exactly once."""
+    from distributed import Client
+
+    bindir = Path(sys.executable).parent
+    dask = str(bindir / "dask")
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]
+    try:
+        for k in range(2):
+            procs.append(subprocess.Popen([dask, "worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard",
+                                           "--name", f"w{k}", "--local-directory", str(tmp_path / f"w{k}")],
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))
+        with Client(address, timeout=60) as client:
+            client.wait_for_workers(2, timeout=60)
+            result = {}
+
+            def run():
+                result["frame"] = lmc.sweep(_designs(), cycles=CYCLES, strategies=STRATEGIES, client=client, progress=False)
+
+            t = threading.Thread(target=run)
+            t.start()
+            def executing(dask_worker):  # local: pickled by value to workers that cannot import this file
+                import os
+
+                return os.getpid(), len(dask_worker.state.executing)
+
+            killed = None
+            deadline = time.monotonic() + 60.0
+            while killed is None and time.monotonic() < deadline and t.is_alive():
+                busy = [pid for pid, n in client.run(executing).values() if n > 0]
+                if busy:
+                    time.sleep(0.2)
+                    os.kill(busy[0], signal.SIGKILL)
+                    killed = busy[0]
+                else:
+                    time.sleep(0.05)
+            t.join(180.0)
+            assert killed is not None, "no worker was seen executing"
+            frame = result["frame"]
+            assert len(frame) == 8 and frame["key"].is_unique
+            assert (frame["status"] == "ok").all(), frame[["design", "cycle", "strategy", "error"]]
+            _assert_same_rows(serial, frame)
+            assert str(killed) not in {w.split(":")[1] for w in frame["worker"]}
+    finally:
+        for p in procs:
+            p.kill()
+            p.wait(timeout=30)
+
+
+def test_the_slurm_recipe_renders_a_job_script_that_starts_a_worker():
+    """The README's SLURM recipe as far as a machine without SLURM allows: dask-jobqueue
+    renders the job script, which starts a `dask worker` on the scheduler with its limits."""
+    jobqueue = pytest.importorskip("dask_jobqueue")
+    # The recipe of help(lmc.sweep): SLURMCluster(cores=1, memory="2GB").
+    cluster = jobqueue.SLURMCluster(cores=1, memory="2GB", scheduler_options={"dashboard_address": None})
+    try:
+        script = cluster.job_script()
+        address = cluster.scheduler_address
+    finally:
+        cluster.close()
+    assert script.startswith("#!/usr/bin/env bash")
+    for line in ("#SBATCH --cpus-per-task=1", "#SBATCH --mem=2G"):
+        assert line in script, script
+    worker = next(line for line in script.splitlines() if "dask_worker" in line or "dask worker" in line)
+    assert address in worker and "--nthreads 1" in worker and "--memory-limit" in worker, script
+    assert "recipe" not in script  # nothing of ours leaked in
+    assert "SLURMCluster(cores=1, memory=\"2GB\")" in lmc.sweep.__doc__
+

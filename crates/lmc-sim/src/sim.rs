@@ -110,6 +110,9 @@ pub struct TemperatureSetup {
     pub controller_thermal: Option<lmc_core::thermal::ThermalParams<f64>>,
     /// The estimator's starting temperature of every node (°C); `None`: the coolant's.
     pub estimator_initial_c: Option<f64>,
+    /// Thermal derating of the torque command at the controller's winding and magnet
+    /// estimates ([`lmc_core::derating`]), updated every thermal step; `None`: none.
+    pub derating: Option<lmc_core::derating::ThermalDerating<f64>>,
 }
 
 /// The current sensor: `i_meas = (1 + gain_error)·i + n`, n white Gaussian of σ `noise_a`
@@ -171,7 +174,8 @@ pub struct Summary {
     /// Energy put into the magnetic field over the run, `∫1.5·i·dψ` (J; for constant
     /// parameters the change of `0.75·(Ld·id² + Lq·iq²)`).
     pub magnetic_j: f64,
-    /// Energy not delivered because the demand was beyond the envelope,
+    /// Energy not delivered because the demand was beyond the envelope (thermal derating is
+    /// [`Summary::derated_s`]: a derated vehicle falls behind and catches up later),
     /// `(|T_demand| − |T_ref|)·|ω_r|` (J); the demand is the torque command on the dynamo and
     /// the torque the cycle's trace needs (without the driver's feedback) on a vehicle.
     pub clipped_j: f64,
@@ -205,6 +209,8 @@ pub struct Summary {
     pub max_magnet_c: f64,
     /// Highest winding temperature of the plant (°C).
     pub max_winding_c: f64,
+    /// Time with the torque command reduced by thermal derating (s).
+    pub derated_s: f64,
     /// Magnet temperature at the end (°C).
     pub end_magnet_c: f64,
     /// Mean |torque − command| over the ticks where the command was within the envelope and
@@ -308,6 +314,8 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         p_dc_prev: 0.0,
         refs: References::default(),
         t_cmd: 0.0,
+        allowed: 1.0,
+
         duty_pending: Vector2::zeros(),
         believed_pending: Vector2::zeros(),
         saturated: false,
@@ -330,7 +338,7 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         let t = k as f64 * dt;
         let speed_rpm = st.speed_rpm(t);
         if k % REFRESH_TICKS == 0 {
-            st.refresh_references(&strategy, &mut s, t, dt, speed_rpm);
+            st.refresh_references(&strategy, temp.derating.as_ref(), &mut s, t, speed_rpm)?;
         }
         let tick = st.control_and_plant(cfg, &mut s, t, speed_rpm);
         let power = Power::account(cfg, &st.plant_motor, &tick, st.vdc);
@@ -341,6 +349,10 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
             thermal.step();
             let plant = (thermal.temps.magnet_c, thermal.temps.winding_c);
             estimation.slow(THERMAL_TICKS as f64 * dt, t + dt, plant);
+            if let Some(d) = &temp.derating {
+                let winding = estimation.winding_c(thermal.temps.winding_c);
+                st.allowed = d.allowed(winding, estimation.magnet_c(truth(&thermal)));
+            }
         }
         if (k + 1).is_multiple_of(RETEMPER_TICKS) {
             if thermal.moved() {
@@ -419,6 +431,9 @@ struct State {
     p_dc_prev: f64,
     refs: References,
     t_cmd: f64,
+    /// The share of the envelope thermal derating allows ([`lmc_core::derating`]; 1 without).
+    allowed: f64,
+
     /// Duty (modulation) computed this tick, applied next (one-sample delay): the inverter
     /// applies duty × the DC-link voltage of the period it is applied in.
     duty_pending: Vector2<f64>,
@@ -543,15 +558,20 @@ impl State {
     fn refresh_references(
         &mut self,
         strategy: &Strategy,
+        derating: Option<&lmc_core::derating::ThermalDerating<f64>>,
         s: &mut Summary,
         t: f64,
-        dt: f64,
         speed_rpm: f64,
-    ) {
+    ) -> Result<(), Error> {
+        let window_s = REFRESH_TICKS as f64 / CONTROL_HZ;
         self.t_cmd = match &mut self.mech {
             Mechanics::Dynamo { torque_nm, .. } => step_value(torque_nm, t),
-            Mechanics::Vehicle(v) => v.torque_command(t, dt * REFRESH_TICKS as f64),
+            Mechanics::Vehicle(v) => v.torque_command(t, window_s),
         };
+
+        if let Some(d) = derating {
+            self.derate(d, s, speed_rpm, window_s)?;
+        }
         self.refs = strategy.references(self.t_cmd, speed_rpm, self.vdc);
         self.judge_reference_torque(s);
         self.ctrl
@@ -569,6 +589,31 @@ impl State {
             s.invalid_input_refreshes += 1;
         }
         s.max_reference_a = s.max_reference_a.max(self.refs.id_a.hypot(self.refs.iq_a));
+        Ok(())
+    }
+
+    /// Thermal derating of the command just refreshed: with less than the whole envelope
+    /// allowed, the command is limited to that share of the envelope at this speed and DC
+    /// link.
+    fn derate(
+        &mut self,
+        d: &lmc_core::derating::ThermalDerating<f64>,
+        s: &mut Summary,
+        speed_rpm: f64,
+        window_s: f64,
+    ) -> Result<(), Error> {
+        if self.allowed >= 1.0 {
+            return Ok(());
+        }
+        let motor = &self.plant_motor;
+        let rpm = speed_rpm.abs().min(motor.drive().rpm_max);
+        let envelope = motor.max_torque(rpm, self.vdc.max(1e-3))?.torque_nm;
+        let limited = d.limit(self.t_cmd, envelope, self.allowed);
+        if limited.derated {
+            self.t_cmd = limited.torque_nm;
+            s.derated_s += window_s;
+        }
+        Ok(())
     }
 
     /// The current controller (its voltage applied next period), the inverter and one
@@ -795,9 +840,12 @@ impl Thermal {
     ) -> Result<std::borrow::Cow<'m, AnyMotor>, Error> {
         self.plant_at = (self.temps.magnet_c, self.temps.winding_c);
         let (lo, hi) = motor.magnet_range_c();
+        // A winding past the physical range (an overheated run without derating) keeps the
+        // resistance of the range's edge.
+        let (w_lo, w_hi) = lmc_core::temperature::PHYSICAL_RANGE_C;
         Ok(motor.at_temperatures(
             Some(self.temps.magnet_c.clamp(lo, hi)),
-            Some(self.temps.winding_c),
+            Some(self.temps.winding_c.clamp(w_lo, w_hi)),
         )?)
     }
 
@@ -891,8 +939,8 @@ pub fn print_summary(name: &str, s: &Summary) {
         100.0 * s.voltage_limited_share()
     );
     println!(
-        "  plant temperatures: magnet max {:.1} °C (end {:.1} °C), winding max {:.1} °C; mean |torque − command| where settled and reachable {:.3} N·m",
-        s.max_magnet_c, s.end_magnet_c, s.max_winding_c, s.mean_torque_error_nm
+        "  plant temperatures: magnet max {:.1} °C (end {:.1} °C), winding max {:.1} °C, derated {:.1} s; mean |torque − command| where settled and reachable {:.3} N·m",
+        s.max_magnet_c, s.end_magnet_c, s.max_winding_c, s.derated_s, s.mean_torque_error_nm
     );
     let rt = &s.reference_torque;
     if rt.refreshes > 0 {

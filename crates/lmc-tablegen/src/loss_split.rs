@@ -110,25 +110,9 @@ fn split_at<M: MachineModel>(
     })
 }
 
-/// The base speed (rpm): the highest speed at which the envelope still holds the standstill
-/// peak torque (within 0.1 %), by bisection on `max_torque`.
+/// The base speed (rpm) at the motor's `vdc` ([`lmc_core::rating::base_speed_rpm`]).
 pub fn corner_rpm<M: MachineModel>(m: &M) -> Result<f64, SolveError> {
-    let vdc = m.drive().vdc;
-    let peak = m.max_torque(0.0, vdc)?.torque_nm;
-    let holds = |rpm: f64| Ok::<_, SolveError>(m.max_torque(rpm, vdc)?.torque_nm >= 0.999 * peak);
-    let (mut lo, mut hi) = (0.0, m.drive().rpm_max);
-    if holds(hi)? {
-        return Ok(hi);
-    }
-    for _ in 0..40 {
-        let mid = 0.5 * (lo + hi);
-        if holds(mid)? {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok(lo)
+    lmc_core::rating::base_speed_rpm(m, m.drive().vdc)
 }
 
 /// The split at the corner and at top speed.

@@ -38,7 +38,7 @@ def read_log(path: Union[str, PathLike[str]], progress: Optional[Any] = None) ->
     """Read an lmc-sim MCAP log into ``{topic: {"t_s": array, field: array}}``;
     ``progress(done, total)`` every 65 536 messages and at the end."""
 
-def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Union[Motor, str, PathLike[str], None] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, fuel_cell: bool = False, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, thermal: Union[bool, dict[str, float], None] = None, initial_temp_c: Optional[float] = None, temp_bias_c: float = 0.0, magnet_temps_c: Optional[Sequence[float]] = None, repeat: int = 1, estimator: str = "truth", controller_thermal: Optional[dict[str, float]] = None, dead_time_s: Optional[float] = None, winding_temps_c: Optional[Sequence[float]] = None) -> dict[str, Any]:
+def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Union[Motor, str, PathLike[str], None] = None, speed_rpm: float = 2000.0, cycle: str = "wltc3b", vdc: Optional[float] = None, fuel_cell: bool = False, vehicle_toml: Optional[str] = None, gear_ratio: Optional[float] = None, data_dir: Optional[Union[str, PathLike[str]]] = None, out: Optional[Union[str, PathLike[str]]] = None, log_every: Optional[int] = None, magnet_temp_c: Optional[float] = None, winding_temp_c: Optional[float] = None, thermal: Union[bool, dict[str, float], None] = None, initial_temp_c: Optional[float] = None, temp_bias_c: float = 0.0, magnet_temps_c: Optional[Sequence[float]] = None, repeat: int = 1, estimator: str = "truth", controller_thermal: Optional[dict[str, float]] = None, dead_time_s: Optional[float] = None, winding_temps_c: Optional[Sequence[float]] = None, derate: bool = True, derate_band_k: float = 10.0) -> dict[str, Any]:
     """Run an lmc-sim scenario ("torque-steps", "envelope", "vdc-sag", "drive-cycle",
     "headroom", "temperature", "estimator": one drive-cycle run; the CLI runs its matrix) with a strategy ("lmc", "lmc-motor", "lmc-drive", "mtpa",
     "exact") on ``motor`` (an ``lmc.Motor`` or a motor file's path); energies in J. The DC link is stiff at the motor's vdc, or at
@@ -49,7 +49,9 @@ def simulate(scenario_name: str, *, strategy: str = "lmc", motor: Union[Motor, s
     Temperatures (°C): the plant fixed at ``magnet_temp_c``/``winding_temp_c``, or heated by
     the thermal network (``thermal=True`` or a dict of its keys); the controller's table set
     over ``magnet_temps_c`` blended at its estimate (plant + ``temp_bias_c``); ``repeat``
-    drives the cycle that many times."""
+    drives the cycle that many times. With the thermal plant the torque command is derated
+    (``derate``) linearly over the last ``derate_band_k`` K below the motor's ``[thermal]``
+    ``winding_max_c``/``magnet_max_c`` (``derated_s``: the time it was)."""
 
 @final
 class OperatingPoint:
@@ -186,6 +188,7 @@ class Motor:
     @property
     def thermal(self) -> Optional[dict[str, float]]: ...  # the [thermal] table, None without one
     def with_thermal(self, thermal: Optional[dict[str, float]]) -> Motor: ...
+    def base_speed_rpm(self, vdc: Optional[float] = None) -> float: ...
     def thermal_envelope(self, speed_rpm: npt.ArrayLike, *, duration_s: Optional[float] = None, coolant_c: Optional[float] = None, winding_max_c: Optional[float] = None, magnet_max_c: Optional[float] = None, thermal: Optional[dict[str, float]] = None, vdc: Optional[float] = None) -> Any: ...  # float for a number, else an array shaped like speed_rpm
     # The parameters of PARAMETERS (constant kind) or FLUX_MAP_PARAMETERS (flux-map kind),
     # read through __getattr__; those the motor's kind lacks raise AttributeError.

@@ -372,7 +372,7 @@ def loss_difference_map(motor: Motor, vdc: Optional[float] = None, n_speed: int 
     return ax
 
 
-__all__ = ["current_plane", "excursion", "flux_map_surfaces", "loss_difference_map", "loss_vs_id", "torque_steps", "efficiency_map", "efficiency_map_data", "temperature_torque_error", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]
+__all__ = ["current_plane", "excursion", "sweep_ranking", "sweep_savings", "flux_map_surfaces", "loss_difference_map", "loss_vs_id", "torque_steps", "efficiency_map", "efficiency_map_data", "temperature_torque_error", "envelope_loci", "f_zero_crossing", "loss_along_torque_curves", "optimal_vs_torque", "REGIONS"]
 
 
 def sweep_savings(frame, baseline: str = "mtpa", strategy: str = "lmc", ax=None):
@@ -401,5 +401,37 @@ def sweep_savings(frame, baseline: str = "mtpa", strategy: str = "lmc", ax=None)
     ax.set_xticklabels(designs, rotation=45 if len(designs) > 6 else 0, ha="right" if len(designs) > 6 else "center")
     ax.set_ylabel(f"DC energy saved by {strategy} vs {baseline} (%)")
     ax.set_title(f"DC-link energy saved by {strategy} against {baseline}, per design and cycle")
+    ax.legend(fontsize="small")
+    return ax
+
+
+def sweep_ranking(frame, require=None, cycle: Optional[str] = None, baseline: str = "mtpa", strategy: str = "lmc", ax=None):
+    """Designs ranked by what they cost and what they sustain: ``strategy``'s DC-link energy on
+    ``cycle`` (x; default the sweep's first) against the S1 torque at base speed (y), from an
+    `lmc.sweep` result (or its `lmc.savings` table). Designs that meet ``require`` (see
+    `lmc.savings`) are filled and numbered by rank, the others hollow; the Pareto front of
+    energy against sustained torque is the line; a required S1 torque is the dashed line."""
+    from .sweeps import savings
+
+    ax = _axes(ax)
+    s = frame if "pareto" in frame.columns else savings(frame, baseline, strategy, require=require)
+    if len(s) == 0:
+        ax.set_title("no design with both strategies ok")
+        return ax
+    cycle = cycle or s["cycle"].iloc[0]
+    s = s[s["cycle"] == cycle]
+    energy = f"{strategy}_dc_wh"
+    meets = s["meets_requirement"].to_numpy(dtype=bool)
+    ax.scatter(s[energy][meets], s["s1_torque_nm"][meets], color="C0", label="meets the requirement")
+    ax.scatter(s[energy][~meets], s["s1_torque_nm"][~meets], facecolors="none", edgecolors="C7", label="does not")
+    front = s[s["pareto"]].sort_values(energy)
+    ax.plot(front[energy], front["s1_torque_nm"], "C3-", lw=1.2, label="Pareto front")
+    for _, r in s[meets].iterrows():
+        ax.annotate(f"{int(r['rank'])}. {r['design']}", (r[energy], r["s1_torque_nm"]), fontsize="x-small", xytext=(3, 3), textcoords="offset points")
+    if require and "s1_torque_nm" in require:
+        ax.axhline(require["s1_torque_nm"], color="k", ls="--", lw=0.8, label="required S1")
+    ax.set_xlabel(f"DC-link energy on {cycle} with {strategy} (Wh)")
+    ax.set_ylabel("S1 torque at base speed (N·m)")
+    ax.set_title(f"Designs by energy and sustained torque on {cycle}")
     ax.legend(fontsize="small")
     return ax

@@ -26,8 +26,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Optional, Sequence, Union
 
+import numpy as np
+
 from . import _lmc
 from ._extras import require
+from ._extras import require as require_module  # `savings` has a `require` argument
 
 #: Keys of the task that identify a row (with the lmc version).
 KEY_COLUMNS = ("design_hash", "cycle", "strategy", "vdc", "gear_ratio", "vehicle_hash", "lmc_version")
@@ -248,6 +251,7 @@ class Task:
             strategy=self.strategy, cycle=self.cycle,
             vdc=self.vdc if isinstance(self.vdc, (int, float)) else None, fuel_cell=self.dc_link == FUEL_CELL,
             gear_ratio=self.gear_ratio, vehicle_toml=self.vehicle_toml, log_every=0,
+            thermal=True,
         )
 
 
@@ -259,8 +263,10 @@ def run_task(task: Task) -> dict:
     row = task.identity()
     row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
     try:
-        result = _lmc.simulate("drive-cycle", motor=task.design.motor(), **task.simulate_kwargs())
+        motor = task.design.motor()
+        result = _lmc.simulate("drive-cycle", motor=motor, **task.simulate_kwargs())
         row.update({k: float(v) for k, v in result.items()})
+        row.update(_ratings(motor, result))
         if row["dc_link"] == "stiff":
             row["vdc"] = row["max_vdc_v"]  # the motor's own vdc when none was asked for
         row.update(status="ok", error=None)
@@ -282,12 +288,34 @@ def _schema_of(row: Mapping[str, Any]):
     return pa.schema(fields)
 
 
-#: Leading columns of every row, in order; `lmc.SIMULATE_KEYS`, ``task_wall_s`` and
-#: ``worker`` follow.
+#: Leading columns of every row, in order; `lmc.SIMULATE_KEYS`, :data:`RATING_COLUMNS`,
+#: ``task_wall_s`` and ``worker`` follow.
 ROW_COLUMNS = (
     "key", "design", "design_hash", "cycle", "strategy", "vdc", "dc_link", "gear_ratio",
     "vehicle", "vehicle_hash", "lmc_version", "status", "error",
 )
+
+#: What every row says of heat: the hottest magnet and winding of the run (°C; the run's
+#: ``max_magnet_c``/``max_winding_c``), and the design's ratings at its base speed and own
+#: ``vdc`` (`Motor.base_speed_rpm`, `Motor.thermal_envelope`: continuous and 30 s, N·m).
+RATING_COLUMNS = ("magnet_max_c", "winding_max_c", "base_speed_rpm", "s1_torque_nm", "peak_30s_torque_nm")
+
+
+def _known() -> set:
+    """Every column a row has whatever the design (the rest are the designs' varied values)."""
+    return {*ROW_COLUMNS, *_lmc.SIMULATE_KEYS, *RATING_COLUMNS, "task_wall_s", "worker"}
+
+
+def _ratings(motor: "_lmc.Motor", result: Mapping[str, Any]) -> dict:
+    """The :data:`RATING_COLUMNS` of a run of ``motor``."""
+    base = motor.base_speed_rpm()
+    return {
+        "magnet_max_c": float(result["max_magnet_c"]),
+        "winding_max_c": float(result["max_winding_c"]),
+        "base_speed_rpm": base,
+        "s1_torque_nm": float(motor.thermal_envelope(base)),
+        "peak_30s_torque_nm": float(motor.thermal_envelope(base, duration_s=30.0)),
+    }
 
 
 def _complete(row: Mapping[str, Any], varied: Sequence[str] = ()) -> dict:
@@ -302,6 +330,9 @@ def _complete(row: Mapping[str, Any], varied: Sequence[str] = ()) -> dict:
             full[k] = None if v is None or v != v else int(v)
         else:
             full[k] = nan if v is None else float(v)
+    for k in RATING_COLUMNS:
+        v = row.get(k)
+        full[k] = nan if v is None else float(v)
     full["task_wall_s"] = float(row.get("task_wall_s", nan))
     full["worker"] = row.get("worker")
     return full
@@ -333,8 +364,7 @@ class _Store:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        known = {*ROW_COLUMNS, *_lmc.SIMULATE_KEYS, "task_wall_s", "worker"}
-        row = _complete(row, [k for k in row if k not in known])
+        row = _complete(row, [k for k in row if k not in _known()])
         table = pa.Table.from_pylist([row], schema=_schema_of(row))
         final = self.path(row["key"])
         tmp = final.with_name(f".{final.name}.{os.getpid()}.tmp")
@@ -450,10 +480,14 @@ def sweep(
     ``vehicle``), the values :func:`design_family` varied (a column per key), ``status``
     ("ok" or "error"), ``error``, every key of `lmc.simulate`'s
     result (``lmc.SIMULATE_KEYS``: ``dc_j``, ``motor_loss_j``, ``clipped_j`` — the energy not
-    delivered —, ``voltage_limited_share``, …), ``task_wall_s``, ``worker``, ``lmc_version``
-    and ``key``. A design that fails gives error rows; the others finish. A row equals the
-    direct ``lmc.simulate("drive-cycle", motor=…, cycle=…, strategy=…, vdc=…, gear_ratio=…,
-    vehicle_toml=…)`` call.
+    delivered —, ``voltage_limited_share``, ``derated_s``, …), the heat columns
+    (:data:`RATING_COLUMNS`: ``magnet_max_c``, ``winding_max_c`` — the hottest each reached —
+    and the design's ``s1_torque_nm`` / ``peak_30s_torque_nm`` at its ``base_speed_rpm``),
+    ``task_wall_s``, ``worker``, ``lmc_version`` and ``key``. A design that fails gives error
+    rows; the others finish. A row equals the direct ``lmc.simulate("drive-cycle", motor=…,
+    cycle=…, strategy=…, vdc=…, gear_ratio=…, vehicle_toml=…, thermal=True)`` call: the
+    motor heated by its ``[thermal]`` network (else the documented default) from its coolant,
+    the torque derated near its limits.
 
     Engines: ``client=None`` runs on threads (``simulate`` releases the GIL for the whole run,
     so 2 threads are as fast as 2 processes). With a ``dask.distributed.Client`` a task on a
@@ -470,9 +504,14 @@ def sweep(
     CLI: ``python -m lmc sweep motors/paper-fcev.toml --cycles udds,hwfet --strategies
     lmc,mtpa [--vdc 300] --out sweep-out [--scheduler tcp://HOST:8786]``.
 
-    Clusters (recipes, not run here): SLURM/PBS/LSF/HTCondor through ``dask_jobqueue``
-    (``SLURMCluster(cores=1, memory="2GB").scale(64)``, then ``client=Client(cluster)``);
-    Kubernetes through dask-kubernetes' ``KubeCluster(name="lmc", image=...)``.
+    Clusters: by hand, ``dask scheduler --port 8786`` on one machine and ``dask worker
+    tcp://HOST:8786 --nworkers 1 --nthreads 1`` on each of the others (each needs
+    ``pip install "lmc[sweep]"``), then ``client=Client("tcp://HOST:8786")`` (tested: a worker
+    SIGKILLed mid-sweep loses no row); SLURM/PBS/LSF/HTCondor through ``dask_jobqueue``
+    (``pip install "lmc[slurm]"``; ``SLURMCluster(cores=1, memory="2GB").scale(64)``, then
+    ``client=Client(cluster)``; its job script is checked in the tests, no SLURM here);
+    Kubernetes through dask-kubernetes' ``KubeCluster(name="lmc", image=...)`` with an image
+    holding ``lmc[sweep]`` (not checked: no cluster here).
     """
     pd = require("pandas", "lmc.sweep")
 
@@ -504,14 +543,22 @@ def sweep(
     return frame
 
 
-def savings(frame, baseline: str = "mtpa", strategy: str = "lmc"):
+def savings(frame, baseline: str = "mtpa", strategy: str = "lmc", *, require: Optional[Mapping[str, float]] = None):
     """Per design, cycle and DC link: DC-link energy of ``strategy`` and ``baseline`` (Wh), the
     saving in Wh and in % of the baseline, where it comes from — the motor's loss and the
     inverter's loss of each (Wh; saved = baseline − strategy, so the two savings and the
-    change of the energy not delivered add up to ``saving_wh``) — and the energy not
-    delivered (Wh) by each; the columns of the values :func:`design_family` varied follow the
-    design's name. Rows whose runs are not both ok are left out."""
-    pd = require("pandas", "lmc.sweep")
+    change of the shaft work add up to ``saving_wh``) — the energy not delivered (Wh) and the
+    shaft work (Wh) of each (a derated run falls behind and does less work); the columns of the values :func:`design_family` varied follow the
+    design's name. Rows whose runs are not both ok are left out.
+
+    What the designs sustain follows: ``s1_torque_nm``, ``peak_30s_torque_nm`` (at each
+    design's base speed), the hottest magnet and winding of the ``strategy`` run. ``require``
+    (e.g. ``{"s1_torque_nm": 150, "peak_30s_torque_nm": 250}``: each a rating column and the
+    least it must be) marks ``meets_requirement``; ``rank`` orders, per cycle and DC link,
+    the designs that meet it by ``strategy``'s DC energy (1: least; NaN: does not meet it);
+    ``pareto`` marks the designs no other design beats on both energy (less) and S1 torque
+    (more) in their cycle and DC link. Sorted by cycle, DC link and rank."""
+    pd = require_module("pandas", "lmc.sweep")
 
     ok = frame[frame["status"] == "ok"].copy()
     ok["vdc"] = ok["vdc"].fillna(-1.0)  # NaN does not group; -1 marks the fuel-cell stack
@@ -536,17 +583,50 @@ def savings(frame, baseline: str = "mtpa", strategy: str = "lmc"):
             "inverter_loss_saved_wh": (b["inverter_j"] - a["inverter_j"]) * wh,
             f"{strategy}_not_delivered_wh": a["clipped_j"] * wh,
             f"{baseline}_not_delivered_wh": b["clipped_j"] * wh,
+            f"{strategy}_shaft_wh": a["shaft_j"] * wh,
+            f"{baseline}_shaft_wh": b["shaft_j"] * wh,
         }
     ).reset_index()
+    for c in ("s1_torque_nm", "peak_30s_torque_nm", "magnet_max_c", "winding_max_c", "derated_s"):
+        out[c if c.endswith("torque_nm") else f"{strategy}_{c}"] = a[c].to_numpy() if c in a else float("nan")
+    out = _ranked(out, f"{strategy}_dc_wh", _requirement(require, frame))
     out["vdc"] = out["vdc"].where(out["vdc"] > 0)
     out["gear_ratio"] = out["gear_ratio"].where(out["gear_ratio"] > 0)
-    known = {*ROW_COLUMNS, *_lmc.SIMULATE_KEYS, "task_wall_s", "worker"}
-    varied = [c for c in frame.columns if c not in known]
+    varied = [c for c in frame.columns if c not in _known()]
     if varied:
         by_design = frame.drop_duplicates("design").set_index("design")[varied]
         out = out.join(by_design, on="design")
         out = out[["design", *varied, *(c for c in out.columns if c not in ("design", *varied))]]
     return out
+
+
+def _requirement(require: Optional[Mapping[str, float]], frame) -> dict:
+    """``require`` checked: each key a numeric column of the sweep, each value a finite number."""
+    req = dict(require or {})
+    for k, v in req.items():
+        if k not in frame.columns or k in ROW_COLUMNS:
+            raise ValueError(f"`require`: {k!r} is not a column of the sweep (e.g. {', '.join(RATING_COLUMNS[3:])})")
+        if not (isinstance(v, (int, float)) and math.isfinite(v)):
+            raise ValueError(f"`require`: {k!r} must be a finite number (got {v!r})")
+    return req
+
+
+def _ranked(out, energy: str, req: Mapping[str, float]):
+    """``meets_requirement``, ``rank`` and ``pareto`` per cycle and DC link (see `savings`)."""
+    meets = np.ones(len(out), dtype=bool)
+    for k, v in req.items():
+        meets &= (out[k] >= v).to_numpy() if k in out else True
+    out["meets_requirement"] = meets
+    group = ["cycle", "dc_link", "vdc", "gear_ratio"]
+    ranks = out[meets].groupby(group)[energy].rank(method="min")
+    out["rank"] = ranks.reindex(out.index)
+    out["pareto"] = False
+    for _, g in out.groupby(group):
+        e, t = g[energy].to_numpy(), g["s1_torque_nm"].to_numpy()
+        for i, idx in enumerate(g.index):
+            beaten = (e <= e[i]) & (t >= t[i]) & ((e < e[i]) | (t > t[i]))
+            out.loc[idx, "pareto"] = not beaten.any()
+    return out.sort_values([*group, "rank"], na_position="last").reset_index(drop=True)
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

@@ -88,9 +88,17 @@ struct Cli {
     )]
     winding_temp_c: Option<f64>,
     /// The plant's temperatures from the lumped thermal network (the motor file's
-    /// `[thermal]` table, else a traction default), heated by the loss.
+    /// `[thermal]` table, else a traction default), heated by the loss; the torque command
+    /// derated near the table's `winding_max_c` / `magnet_max_c` (see --no-derate).
     #[arg(long)]
     thermal: bool,
+    /// With --thermal, do not derate the torque command near the temperature limits.
+    #[arg(long, requires = "thermal")]
+    no_derate: bool,
+    /// With --thermal, the band (K) below each limit over which the torque command falls
+    /// to zero.
+    #[arg(long, value_name = "K", default_value_t = lmc_core::derating::DEFAULT_BAND_K)]
+    derate_band_k: f64,
     /// Initial temperature of every thermal node (°C) [default: the coolant's].
     #[arg(
         long,
@@ -140,11 +148,14 @@ fn temperature(
 ) -> Result<lmc_sim::sim::TemperatureSetup, Error> {
     use lmc_sim::sim::{PlantTemperature, TemperatureSetup};
     let reference = (motor.reference_magnet_temp_c(), motor.drive().temp_ref_c);
+    let spec = motor.thermal().copied().unwrap_or_default();
+    let derating = (cli.thermal && !cli.no_derate)
+        .then(|| lmc_core::derating::ThermalDerating::new(spec.limits, cli.derate_band_k))
+        .transpose()
+        .map_err(|e| Error::Input {
+            message: format!("--derate-band-k: {e}"),
+        })?;
     let plant = if cli.thermal {
-        let spec = match &cli.motor {
-            Some(path) => lmc_io::thermal_file::load_thermal(path)?.unwrap_or_default(),
-            None => lmc_io::thermal_file::ThermalSpec::default(),
-        };
         let initial_c = cli.initial_temp_c.unwrap_or(spec.coolant_temp_c);
         PlantTemperature::Thermal { spec, initial_c }
     } else if cli.magnet_temp_c.is_some() || cli.winding_temp_c.is_some() {
@@ -188,6 +199,7 @@ fn temperature(
         estimator: cli.estimator,
         controller_thermal,
         estimator_initial_c: None,
+        derating,
     })
 }
 
