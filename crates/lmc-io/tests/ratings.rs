@@ -156,6 +156,26 @@ fn check(motor: &AnyMotor, setup: &RatingSetup, hold: Hold, speed_rpm: f64) -> R
             "{name} {hold:?} at {speed_rpm} rpm: {t:.2} N·m +{BAND} holds by brute force ({rated:?})"
         );
     }
+    if let AnyMotor::Constant(_) = motor {
+        // The brute-force rating itself (cheap on constant parameters): bisection on torque
+        // of simulated holds, from zero to the envelope at the coolant.
+        let cold = motor
+            .at_temperature(Temperatures::both(setup.coolant_c))
+            .unwrap();
+        let top = cold.max_torque(speed_rpm, setup.vdc).unwrap().torque_nm;
+        let (mut lo, mut hi) = (0.0, top);
+        if brute(top) {
+            lo = top;
+        }
+        while hi - lo > 1e-4 * top {
+            let mid = 0.5 * (lo + hi);
+            if brute(mid) { lo = mid } else { hi = mid }
+        }
+        assert!(
+            (lo - t).abs() <= BAND * t,
+            "{name} {hold:?} at {speed_rpm} rpm: rated {t:.3} N·m, brute-force bisection {lo:.3} N·m"
+        );
+    }
     rated.limited_by
 }
 

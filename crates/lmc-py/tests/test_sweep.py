@@ -101,6 +101,19 @@ def _executing(dask_worker):
     return os.getpid(), len(dask_worker.state.executing)
 
 
+def _kill_a_busy_worker(client, executing, sweep: threading.Thread, patience_s: float = 30.0):
+    """SIGKILL the first worker seen executing a task while ``sweep`` runs; its pid, or None."""
+    deadline = time.monotonic() + patience_s
+    while time.monotonic() < deadline and sweep.is_alive():
+        busy = [pid for pid, n in client.run(executing).values() if n > 0]
+        if busy:
+            time.sleep(0.2)  # well inside a run of about a second
+            os.kill(busy[0], signal.SIGKILL)
+            return busy[0]
+        time.sleep(0.05)
+    return None
+
+
 def test_a_worker_killed_mid_task_loses_and_duplicates_nothing(serial, cluster):
     result = {}
 
@@ -109,16 +122,7 @@ def test_a_worker_killed_mid_task_loses_and_duplicates_nothing(serial, cluster):
 
     t = threading.Thread(target=run)
     t.start()
-    killed = None
-    deadline = time.monotonic() + 30.0
-    while killed is None and time.monotonic() < deadline and t.is_alive():
-        busy = [pid for pid, n in cluster.run(_executing).values() if n > 0]
-        if busy:
-            time.sleep(0.2)  # well inside a run of about a second
-            os.kill(busy[0], signal.SIGKILL)
-            killed = busy[0]
-        else:
-            time.sleep(0.05)
+    killed = _kill_a_busy_worker(cluster, _executing, t)
     t.join(120.0)
     assert killed is not None, "no worker was seen executing"
     # The scheduler saw tasks of this sweep lost with the worker (processing -> released by
@@ -363,23 +367,14 @@ def test_a_cluster_started_from_its_command_lines_survives_a_killed_worker(seria
             def run():
                 result["frame"] = lmc.sweep(_designs(), cycles=CYCLES, strategies=STRATEGIES, client=client, progress=False)
 
-            t = threading.Thread(target=run)
-            t.start()
             def executing(dask_worker):  # local: pickled by value to workers that cannot import this file
                 import os
 
                 return os.getpid(), len(dask_worker.state.executing)
 
-            killed = None
-            deadline = time.monotonic() + 60.0
-            while killed is None and time.monotonic() < deadline and t.is_alive():
-                busy = [pid for pid, n in client.run(executing).values() if n > 0]
-                if busy:
-                    time.sleep(0.2)
-                    os.kill(busy[0], signal.SIGKILL)
-                    killed = busy[0]
-                else:
-                    time.sleep(0.05)
+            t = threading.Thread(target=run)
+            t.start()
+            killed = _kill_a_busy_worker(client, executing, t, patience_s=60.0)
             t.join(180.0)
             assert killed is not None, "no worker was seen executing"
             frame = result["frame"]

@@ -168,26 +168,8 @@ pub fn envelope_svg(g: &Generated) -> Result<String, DrawError> {
         .map(|(i, e)| (l.speed_rpm(rpm_max, i), e.torque_nm, e.region))
         .collect();
     let tmax = pts.iter().map(|p| p.1).fold(1e-9, f64::max);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(draw_err(what))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption("Envelope at the table's Vdc", ("sans-serif", 18))
-            .margin(8)
-            .x_label_area_size(36)
-            .y_label_area_size(52)
-            .build_cartesian_2d(0.0..rpm_max, 0.0..tmax * 1.05)
-            .map_err(draw_err(what))?;
-        chart
-            .configure_mesh()
-            .x_desc("speed (rpm)")
-            .y_desc("maximum torque (N·m)")
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .y_label_formatter(&|y| format!("{y:.0}"))
-            .label_style(LABELS)
-            .draw()
-            .map_err(draw_err(what))?;
+    let axes = ("Envelope at the table's Vdc", "maximum torque (N·m)");
+    speed_torque_svg(what, axes, (rpm_max, tmax), |chart| {
         chart
             .draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), &BLACK))
             .map_err(draw_err(what))?;
@@ -204,6 +186,46 @@ pub fn envelope_svg(g: &Generated) -> Result<String, DrawError> {
                 .label(region.name())
                 .legend(move |(x, y)| Circle::new((x, y), 4, c.filled()));
         }
+        Ok(())
+    })
+}
+
+/// The chart of [`speed_torque_svg`]: torque against speed.
+type SpeedTorqueChart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// One SVG of torque (N·m, 0 … 1.05·`tmax`) against speed (rpm, 0 … `rpm_max`) titled
+/// `caption`, the y axis `y_desc`: axes and mesh, the series `draw` adds, their legend.
+fn speed_torque_svg(
+    what: &'static str,
+    (caption, y_desc): (&str, &str),
+    (rpm_max, tmax): (f64, f64),
+    draw: impl FnOnce(&mut SpeedTorqueChart<'_, '_>) -> Result<(), DrawError>,
+) -> Result<String, DrawError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(what))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(caption, ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(52)
+            .build_cartesian_2d(0.0..rpm_max, 0.0..tmax * 1.05)
+            .map_err(draw_err(what))?;
+        chart
+            .configure_mesh()
+            .x_desc("speed (rpm)")
+            .y_desc(y_desc)
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}"))
+            .label_style(LABELS)
+            .draw()
+            .map_err(draw_err(what))?;
+        draw(&mut chart)?;
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.8))
@@ -487,26 +509,8 @@ pub fn ratings_svg(r: &Ratings) -> Result<String, DrawError> {
     let what = "the ratings";
     let rpm_max = r.speeds_rpm.last().copied().unwrap_or(1.0).max(1.0);
     let tmax = r.electrical_nm.iter().copied().fold(1e-9, f64::max);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(draw_err(what))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption("Electrical and thermal envelopes", ("sans-serif", 18))
-            .margin(8)
-            .x_label_area_size(36)
-            .y_label_area_size(52)
-            .build_cartesian_2d(0.0..rpm_max, 0.0..tmax * 1.05)
-            .map_err(draw_err(what))?;
-        chart
-            .configure_mesh()
-            .x_desc("speed (rpm)")
-            .y_desc("torque held (N·m)")
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .y_label_formatter(&|y| format!("{y:.0}"))
-            .label_style(LABELS)
-            .draw()
-            .map_err(draw_err(what))?;
+    let axes = ("Electrical and thermal envelopes", "torque held (N·m)");
+    speed_torque_svg(what, axes, (rpm_max, tmax), |chart| {
         let electrical = r
             .speeds_rpm
             .iter()
@@ -528,15 +532,8 @@ pub fn ratings_svg(r: &Ratings) -> Result<String, DrawError> {
                 .label(name)
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], c));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(draw_err(what))?;
-        root.present().map_err(draw_err(what))?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 /// The whole page.
