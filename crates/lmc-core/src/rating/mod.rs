@@ -5,7 +5,7 @@
 //!
 //! A hold of torque `T` at speed `n` heats the network with the loss breakdown of the
 //! loss-minimizing point `(id, iq)(T, n, Vdc)` at the temperatures reached
-//! ([`Heat::of`]: copper → winding, a share of iron + stray → magnet, the rest → housing):
+//! ([`Heat::of`](crate::thermal::Heat::of): copper → winding, a share of iron + stray → magnet, the rest → housing):
 //!
 //! ```text
 //!   S1:        T_s = steady_state(q(T, T_s))           (fixed point, from the coolant)
@@ -30,8 +30,21 @@ use core::fmt;
 use num_traits::Float;
 
 use crate::model::{AtTemperature, MachineModel};
-use crate::temperature::Temperatures;
-use crate::thermal::{Heat, NodeTemps, ThermalError, ThermalNetwork, ThermalParams};
+use crate::thermal::{NodeTemps, ThermalError, ThermalNetwork, ThermalParams};
+
+mod heat;
+mod hold;
+
+use heat::Load;
+pub use heat::{EXACT_SEGMENTS, HeatCorners};
+pub use hold::{
+    MAX_TRANSIENT_STEPS, STEADY_ITERATIONS, STEADY_TOLERANCE_K, STEPS_PER_TIME_CONSTANT,
+    fastest_time_constant_s,
+};
+use hold::{Outcome, steady, transient};
+
+/// Relative torque resolution of the bisection.
+pub const TORQUE_TOLERANCE: f64 = 1e-5;
 
 /// The temperatures the ratings must not exceed (°C).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -220,210 +233,6 @@ impl fmt::Display for RatingError {
 
 impl core::error::Error for RatingError {}
 
-/// The machine at the four corners of the temperature box `[coolant, winding_max] ×
-/// [coolant, magnet_max]` (the magnet clamped into the range the machine covers): the heat
-/// and the electrical limit at any temperature inside, bilinear between the corners; and
-/// the machine itself, for the exact electrical limit where a hold ends.
-pub struct HeatCorners<'a, A: AtTemperature> {
-    machine: &'a A,
-    /// `[cold winding & cold magnet, hot & cold, cold & hot, hot & hot]`.
-    corners: [A::Model; 4],
-    winding_c: (f64, f64),
-    magnet_c: (f64, f64),
-}
-
-/// Bilinear weights of `x` in `(lo, hi)`, clamped to the edges.
-fn weight(x: f64, (lo, hi): (f64, f64)) -> f64 {
-    if hi > lo {
-        ((x - lo) / (hi - lo)).clamp(0.0, 1.0)
-    } else {
-        0.0
-    }
-}
-
-impl<'a, A: AtTemperature> HeatCorners<'a, A> {
-    /// The corners of `machine` for `setup`'s coolant and limits.
-    /// An error is the machine's own, for a corner temperature it refuses.
-    pub fn new(machine: &'a A, setup: &RatingSetup) -> Result<Self, A::Error> {
-        let (lo, hi) = machine.magnet_range_c();
-        let clamp = |t: f64| t.clamp(lo, hi);
-        let winding_c = (setup.coolant_c, setup.limits.winding_max_c);
-        let magnet_c = (clamp(setup.coolant_c), clamp(setup.limits.magnet_max_c));
-        let at = |w: f64, m: f64| {
-            machine.at_temperature(Temperatures {
-                magnet_c: m,
-                winding_c: w,
-            })
-        };
-        Ok(HeatCorners {
-            machine,
-            corners: [
-                at(winding_c.0, magnet_c.0)?,
-                at(winding_c.1, magnet_c.0)?,
-                at(winding_c.0, magnet_c.1)?,
-                at(winding_c.1, magnet_c.1)?,
-            ],
-            winding_c,
-            magnet_c,
-        })
-    }
-
-    /// Bilinear blend of one value per corner at the node temperatures `t`.
-    fn blend(&self, v: [f64; 4], t: &NodeTemps<f64>) -> f64 {
-        let (u, w) = (
-            weight(t.winding_c, self.winding_c),
-            weight(t.magnet_c, self.magnet_c),
-        );
-        let cold = v[0] + u * (v[1] - v[0]);
-        let hot = v[2] + u * (v[3] - v[2]);
-        cold + w * (hot - cold)
-    }
-
-    /// The machine at the node temperatures `t` (clamped into the box).
-    fn exact(&self, t: &NodeTemps<f64>) -> Option<A::Model> {
-        let t = Temperatures {
-            magnet_c: t.magnet_c.clamp(self.magnet_c.0, self.magnet_c.1),
-            winding_c: t.winding_c.clamp(self.winding_c.0, self.winding_c.1),
-        };
-        self.machine.at_temperature(t).ok()
-    }
-
-    /// The exact electrical limit (N·m) at the node temperatures `t`; `None` where the
-    /// machine refuses them.
-    fn exact_max_nm(&self, speed_rpm: f64, vdc: f64, t: &NodeTemps<f64>) -> Option<f64> {
-        let hot = self.exact(t)?;
-        Some(hot.max_torque(speed_rpm, vdc).ok()?.torque_nm)
-    }
-
-    /// The electrical limit (N·m) at each corner.
-    fn max_torques(&self, speed_rpm: f64, vdc: f64) -> Result<[f64; 4], RatingError> {
-        let mut out = [0.0; 4];
-        for (o, m) in out.iter_mut().zip(&self.corners) {
-            *o = m
-                .max_torque(speed_rpm, vdc)
-                .map_err(RatingError::Solve)?
-                .torque_nm;
-        }
-        Ok(out)
-    }
-}
-
-/// Where a hold's heat comes from.
-enum Source {
-    /// Bilinear between the corners' heats (every corner makes the torque).
-    Blend([Heat<f64>; 4]),
-    /// The machine rebuilt at the temperatures reached (some corner cannot make the
-    /// torque, whose heat there would be a smaller torque's), every [`EXACT_SEGMENTS`]th of
-    /// the hold.
-    Exact,
-}
-
-/// One torque held at one speed: where its heat comes from.
-struct Load<'a, 'b, A: AtTemperature> {
-    corners: &'a HeatCorners<'b, A>,
-    torque_nm: f64,
-    speed_rpm: f64,
-    vdc: f64,
-    source: Source,
-}
-
-impl<'a, 'b, A: AtTemperature> Load<'a, 'b, A> {
-    /// `torque_nm` at `speed_rpm`: blended if every corner makes it, else exact.
-    fn new(
-        corners: &'a HeatCorners<'b, A>,
-        torque_nm: f64,
-        speed_rpm: f64,
-        vdc: f64,
-    ) -> Result<Self, RatingError> {
-        let mut heats = [Heat {
-            winding_w: 0.0,
-            magnet_w: 0.0,
-            housing_w: 0.0,
-        }; 4];
-        let mut source_is_blend = true;
-        for (h, m) in heats.iter_mut().zip(&corners.corners) {
-            let op = m
-                .optimal_current(torque_nm, speed_rpm, vdc)
-                .map_err(RatingError::Solve)?;
-            source_is_blend &= !op.derated;
-            *h = Heat::of(&op.loss);
-        }
-        let source = if source_is_blend {
-            Source::Blend(heats)
-        } else {
-            Source::Exact
-        };
-        Ok(Load {
-            corners,
-            torque_nm,
-            speed_rpm,
-            vdc,
-            source,
-        })
-    }
-
-    /// The heat at the node temperatures `t`; `None` where the machine cannot make the
-    /// torque there.
-    fn heat(&self, t: &NodeTemps<f64>) -> Option<Heat<f64>> {
-        let c = self.corners;
-        match &self.source {
-            Source::Blend(h) => Some(Heat {
-                winding_w: c.blend(h.map(|q| q.winding_w), t),
-                magnet_w: c.blend(h.map(|q| q.magnet_w), t),
-                housing_w: c.blend(h.map(|q| q.housing_w), t),
-            }),
-            Source::Exact => {
-                let op = c
-                    .exact(t)?
-                    .optimal_current(self.torque_nm, self.speed_rpm, self.vdc);
-                op.ok()
-                    .filter(|op| !op.derated)
-                    .map(|op| Heat::of(&op.loss))
-            }
-        }
-    }
-
-    /// Transient steps per heat update: one blended, a [`EXACT_SEGMENTS`]th of the hold exact.
-    fn stride(&self, steps: usize) -> usize {
-        match self.source {
-            Source::Blend(_) => 1,
-            Source::Exact => steps.div_ceil(EXACT_SEGMENTS),
-        }
-    }
-}
-
-/// What the temperatures `t` break, if anything.
-fn broken(t: &NodeTemps<f64>, limits: &ThermalLimits) -> Option<RatingLimit> {
-    if t.winding_c > limits.winding_max_c {
-        Some(RatingLimit::Winding)
-    } else if t.magnet_c > limits.magnet_max_c {
-        Some(RatingLimit::Magnet)
-    } else {
-        None
-    }
-}
-
-/// Heat updates of a hold whose heat is exact (a torque some corner of the box cannot make).
-pub const EXACT_SEGMENTS: usize = 48;
-/// Fixed-point iterations of the steady state (at most; it stops at [`STEADY_TOLERANCE_K`]).
-pub const STEADY_ITERATIONS: usize = 60;
-/// Change (K) at which the steady-state fixed point stops.
-pub const STEADY_TOLERANCE_K: f64 = 1e-4;
-/// Backward-Euler steps per fastest time constant of the network in a transient hold.
-pub const STEPS_PER_TIME_CONSTANT: f64 = 200.0;
-/// At most this many transient steps per hold (a longer hold takes longer steps).
-pub const MAX_TRANSIENT_STEPS: usize = 50_000;
-/// Relative torque resolution of the bisection.
-pub const TORQUE_TOLERANCE: f64 = 1e-5;
-
-/// The outcome of holding one torque.
-enum Outcome {
-    /// Held; the temperatures at the end.
-    Holds(NodeTemps<f64>),
-    /// A limit broken (or, S1, no steady state within the box: a runaway).
-    Breaks(RatingLimit),
-}
-
 /// The rating at `speed_rpm` for `hold` — the largest torque that holds (see the [module
 /// docs](self)) — from a machine's [`HeatCorners`].
 pub fn rated_torque<A: AtTemperature>(
@@ -482,72 +291,6 @@ pub fn rated_torque<A: AtTemperature>(
         limited_by,
         temps: lo.1,
     })
-}
-
-/// The S1 steady state of `load`: the fixed point `θ = steady_state(q(θ))` from the coolant.
-fn steady<A: AtTemperature>(load: &Load<'_, '_, A>, setup: &RatingSetup) -> Outcome {
-    let net = ThermalNetwork::new(setup.network, setup.coolant_c);
-    let mut t = net.temps;
-    for _ in 0..STEADY_ITERATIONS {
-        let Some(q) = load.heat(&t) else {
-            return Outcome::Breaks(RatingLimit::Electrical);
-        };
-        let next = net.steady_state(q, setup.coolant_c);
-        let moved = (next.winding_c - t.winding_c)
-            .abs()
-            .max((next.magnet_c - t.magnet_c).abs());
-        t = next;
-        if moved < STEADY_TOLERANCE_K {
-            return match broken(&t, &setup.limits) {
-                Some(l) => Outcome::Breaks(l),
-                None => Outcome::Holds(t),
-            };
-        }
-    }
-    // No fixed point: the heat grows faster with temperature than the network sheds it.
-    Outcome::Breaks(broken(&t, &setup.limits).unwrap_or(RatingLimit::Winding))
-}
-
-/// `load` held for `duration_s` from `start`, stepped by backward Euler.
-fn transient<A: AtTemperature>(
-    load: &Load<'_, '_, A>,
-    setup: &RatingSetup,
-    start: NodeTemps<f64>,
-    duration_s: f64,
-) -> Outcome {
-    let mut net = ThermalNetwork::new(setup.network, setup.coolant_c);
-    net.temps = start;
-    let tau = fastest_time_constant_s(&setup.network);
-    let wanted = (duration_s * STEPS_PER_TIME_CONSTANT / tau).ceil();
-    let steps = (wanted as usize).clamp(EXACT_SEGMENTS, MAX_TRANSIENT_STEPS);
-    let dt = duration_s / steps as f64;
-    let stride = load.stride(steps);
-    let mut q = None;
-    for k in 0..steps {
-        if k % stride == 0 {
-            q = load.heat(&net.temps);
-        }
-        let Some(q) = q else {
-            return Outcome::Breaks(RatingLimit::Electrical);
-        };
-        let t = net.step(q, setup.coolant_c, dt);
-        if let Some(l) = broken(&t, &setup.limits) {
-            return Outcome::Breaks(l);
-        }
-    }
-    Outcome::Holds(net.temps)
-}
-
-/// The fastest time constant (s) of a node on its own: `C / Σ G` of each node.
-pub fn fastest_time_constant_s(p: &ThermalParams<f64>) -> f64 {
-    let (gw, gm, gc) = (
-        1.0 / p.r_winding_housing_k_per_w,
-        1.0 / p.r_magnet_housing_k_per_w,
-        1.0 / p.r_housing_coolant_k_per_w,
-    );
-    (p.c_winding_j_per_k / gw)
-        .min(p.c_magnet_j_per_k / gm)
-        .min(p.c_housing_j_per_k / (gw + gm + gc))
 }
 
 /// The base speed (rpm) at DC link `vdc`: the highest speed at which the envelope still
