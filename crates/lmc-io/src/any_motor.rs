@@ -83,6 +83,14 @@ impl AnyMotor {
         )
     }
 
+    /// The motor's `[thermal]` table, if it has one.
+    pub fn thermal(&self) -> Option<&crate::thermal_file::ThermalSpec> {
+        match self {
+            AnyMotor::Constant(m) => m.thermal.as_ref(),
+            AnyMotor::FluxMap(m) => m.thermal.as_ref(),
+        }
+    }
+
     /// The same motor with the `[thermal]` table `thermal` (`None`: without one).
     pub fn with_thermal(
         &self,
@@ -92,6 +100,7 @@ impl AnyMotor {
         match &mut changed {
             AnyMotor::Constant(m) => m.thermal = thermal,
             AnyMotor::FluxMap(m) => {
+                // Just made by `with_params`: the only handle.
                 if let Some(m) = Arc::get_mut(m) {
                     m.thermal = thermal;
                 }

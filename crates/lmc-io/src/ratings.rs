@@ -4,7 +4,6 @@ use lmc_core::MachineModel;
 use lmc_core::rating::{HeatCorners, Hold, Rated, RatingSetup, ThermalLimits, rated_torque};
 use lmc_core::thermal::ThermalParams;
 
-use crate::thermal_file::ThermalSpec;
 use crate::{AnyMotor, Error};
 
 /// What a caller may override of a motor's thermal spec for a rating; `None` keeps the
@@ -54,14 +53,4 @@ pub fn thermal_envelope(
         .iter()
         .map(|&n| rated_torque(&corners, setup, hold, n).map_err(Error::from))
         .collect()
-}
-
-impl AnyMotor {
-    /// The motor's `[thermal]` table, if it has one.
-    pub fn thermal(&self) -> Option<&ThermalSpec> {
-        match self {
-            AnyMotor::Constant(m) => m.thermal.as_ref(),
-            AnyMotor::FluxMap(m) => m.thermal.as_ref(),
-        }
-    }
 }

@@ -216,7 +216,8 @@ impl PyMotor {
 impl PyMotor {
     /// Keywords: every name of `lmc.PARAMETERS` (required but those with a default:
     /// `c_str` 0, `modulation_limit` 1, `voltage_reserve` 0, the temperature keys),
-    /// `voltage_model` ("no-ohmic-drop" or "with-ohmic-drop") and `name` (optional).
+    /// `voltage_model` ("no-ohmic-drop" or "with-ohmic-drop"), `name`, `inverter` (a dict)
+    /// and `thermal` (a dict of `[thermal]` keys over the traction default network), optional.
     #[new]
     #[pyo3(signature = (**kwargs))]
     fn new(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {

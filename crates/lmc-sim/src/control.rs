@@ -160,6 +160,14 @@ impl Strategy {
         self.kind
     }
 
+    /// The largest torque (N·m) the references make at `speed_rpm` and `vdc`: the envelope as
+    /// the controller knows it (its table's, corrected for the DC link; the exact solver's).
+    pub fn envelope_nm(&self, speed_rpm: f64, vdc: f64) -> f64 {
+        /// A request beyond any envelope (finite: the lookup derates it to the envelope).
+        const BEYOND_NM: f64 = 1e9;
+        self.references(BEYOND_NM, speed_rpm, vdc).torque_nm.abs()
+    }
+
     /// References for `torque_nm` at `speed_rpm` for the measured DC-link voltage `vdc` (the
     /// table keeps the motor's voltage reserve).
     pub fn references(&self, torque_nm: f64, speed_rpm: f64, vdc: f64) -> References {

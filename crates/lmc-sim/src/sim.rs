@@ -338,7 +338,7 @@ pub fn run(cfg: &Config, mut log: Option<&mut McapLog>) -> Result<Summary, Error
         let t = k as f64 * dt;
         let speed_rpm = st.speed_rpm(t);
         if k % REFRESH_TICKS == 0 {
-            st.refresh_references(&strategy, temp.derating.as_ref(), &mut s, t, speed_rpm)?;
+            st.refresh_references(&strategy, temp.derating.as_ref(), &mut s, t, speed_rpm);
         }
         let tick = st.control_and_plant(cfg, &mut s, t, speed_rpm);
         let power = Power::account(cfg, &st.plant_motor, &tick, st.vdc);
@@ -562,7 +562,7 @@ impl State {
         s: &mut Summary,
         t: f64,
         speed_rpm: f64,
-    ) -> Result<(), Error> {
+    ) {
         let window_s = REFRESH_TICKS as f64 / CONTROL_HZ;
         self.t_cmd = match &mut self.mech {
             Mechanics::Dynamo { torque_nm, .. } => step_value(torque_nm, t),
@@ -570,7 +570,7 @@ impl State {
         };
 
         if let Some(d) = derating {
-            self.derate(d, s, speed_rpm, window_s)?;
+            self.derate(d, strategy, s, speed_rpm, window_s);
         }
         self.refs = strategy.references(self.t_cmd, speed_rpm, self.vdc);
         self.judge_reference_torque(s);
@@ -589,31 +589,28 @@ impl State {
             s.invalid_input_refreshes += 1;
         }
         s.max_reference_a = s.max_reference_a.max(self.refs.id_a.hypot(self.refs.iq_a));
-        Ok(())
     }
 
     /// Thermal derating of the command just refreshed: with less than the whole envelope
-    /// allowed, the command is limited to that share of the envelope at this speed and DC
-    /// link.
+    /// allowed, the command is limited to that share of the envelope the controller knows
+    /// at this speed and DC link ([`Strategy::envelope_nm`], as firmware would).
     fn derate(
         &mut self,
         d: &lmc_core::derating::ThermalDerating<f64>,
+        strategy: &Strategy,
         s: &mut Summary,
         speed_rpm: f64,
         window_s: f64,
-    ) -> Result<(), Error> {
+    ) {
         if self.allowed >= 1.0 {
-            return Ok(());
+            return;
         }
-        let motor = &self.plant_motor;
-        let rpm = speed_rpm.abs().min(motor.drive().rpm_max);
-        let envelope = motor.max_torque(rpm, self.vdc.max(1e-3))?.torque_nm;
+        let envelope = strategy.envelope_nm(speed_rpm, self.vdc);
         let limited = d.limit(self.t_cmd, envelope, self.allowed);
         if limited.derated {
             self.t_cmd = limited.torque_nm;
             s.derated_s += window_s;
         }
-        Ok(())
     }
 
     /// The current controller (its voltage applied next period), the inverter and one

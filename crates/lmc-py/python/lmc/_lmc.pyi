@@ -154,7 +154,8 @@ class Lookups:
 @final
 class Motor:
     def __new__(cls, **kwargs: Any) -> Motor:
-        """Keywords: every name of ``PARAMETERS`` (required unless it has a default), ``voltage_model``, ``name``."""
+        """Keywords: every name of ``PARAMETERS`` (required unless it has a default), ``voltage_model``, ``name``,
+        ``inverter`` (a dict), ``thermal`` (a dict of ``[thermal]`` keys over the default network)."""
     @staticmethod
     def paper() -> Motor: ...
     @staticmethod
