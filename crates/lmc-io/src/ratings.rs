@@ -7,7 +7,7 @@ use lmc_core::thermal::ThermalParams;
 use crate::{AnyMotor, Error};
 
 /// What a caller may override of a motor's thermal spec for a rating; `None` keeps the
-/// motor's (its `[thermal]` table, or [`ThermalSpec::default`] for a motor without one).
+/// motor's (its `[thermal]` table, or [`ThermalSpec::default`](crate::thermal_file::ThermalSpec::default) for a motor without one).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RatingOverrides {
     /// The network.
