@@ -79,8 +79,9 @@ def main() -> None:
     table = "\n".join(lines)
     print(table)
     if a.write:
-        script = Path(__file__).with_name("results_section.py")
-        subprocess.run([sys.executable, str(script), "cluster-throughput"], input=table, text=True, check=True)
+        import results_section  # beside this script
+
+        results_section.write("cluster-throughput", table)
 
 
 if __name__ == "__main__":

@@ -21,15 +21,21 @@ def replace(text: str, name: str, body: str) -> str:
     return f"{head}{begin}\n{body.strip()}\n{end}{tail}"
 
 
-def main() -> None:
-    if len(sys.argv) != 2:
-        raise SystemExit(__doc__)
-    new = replace(DOC.read_text(), sys.argv[1], sys.stdin.read())
+def write(name: str, body: str) -> None:
+    """Replace section ``name`` with ``body``, whole or not at all (what the benchmark scripts'
+    ``--write`` calls)."""
+    new = replace(DOC.read_text(), name, body)
     fd, tmp = tempfile.mkstemp(dir=DOC.parent, prefix=".results.")
     with os.fdopen(fd, "w") as f:
         f.write(new)
     os.replace(tmp, DOC)
-    print(f"updated {DOC} section {sys.argv[1]}")
+    print(f"updated {DOC} section {name}")
+
+
+def main() -> None:
+    if len(sys.argv) != 2:
+        raise SystemExit(__doc__)
+    write(sys.argv[1], sys.stdin.read())
 
 
 if __name__ == "__main__":

@@ -61,12 +61,9 @@ def main() -> None:
     table = "\n".join(lines)
     print(table)
     if a.write:
-        import subprocess
-        import sys
-        from pathlib import Path
+        import results_section  # beside this script
 
-        script = Path(__file__).with_name("results_section.py")
-        subprocess.run([sys.executable, str(script), "sweep-speedup"], input=table, text=True, check=True)
+        results_section.write("sweep-speedup", table)
 
 
 if __name__ == "__main__":

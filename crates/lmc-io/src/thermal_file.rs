@@ -57,14 +57,22 @@ impl ThermalSpec {
     /// The spec as a `[thermal]` table (every key, so the file says what the motor uses).
     pub fn to_toml(&self) -> String {
         let mut s = format!("\n[{THERMAL_TABLE}]\n");
-        for (k, v) in THERMAL_KEYS.iter().zip(self.params.values()) {
-            s += &format!("{k} = {v:?}\n");
-        }
-        s += &format!("coolant_temp_c = {:?}\n", self.coolant_temp_c);
-        for (k, v) in self.limits.keyed() {
+        for (k, v) in self.keyed() {
             s += &format!("{k} = {v:?}\n");
         }
         s
+    }
+
+    /// Every key of the table with its value: [`THERMAL_KEYS`], then
+    /// [`OTHER_THERMAL_KEYS`] (what `to_toml` writes and Python's `Motor.thermal` holds).
+    pub fn keyed(&self) -> impl Iterator<Item = (&'static str, f64)> {
+        let [(w, wv), (m, mv)] = self.limits.keyed();
+        let others = [("coolant_temp_c", self.coolant_temp_c), (w, wv), (m, mv)];
+        debug_assert!(others.iter().map(|o| o.0).eq(OTHER_THERMAL_KEYS));
+        THERMAL_KEYS
+            .into_iter()
+            .zip(self.params.values())
+            .chain(others)
     }
 }
 

@@ -3,7 +3,7 @@
 use lmc_core::rating::{HeatCorners, Hold, rated_torque};
 use lmc_io::AnyMotor;
 use lmc_io::ratings::{RatingOverrides, rating_setup};
-use lmc_io::thermal_file::{OTHER_THERMAL_KEYS, ThermalSpec, spec_with};
+use lmc_io::thermal_file::{ThermalSpec, spec_with};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -31,18 +31,7 @@ pub(crate) fn spec_over(base: ThermalSpec, t: &Bound<'_, PyAny>) -> PyResult<The
 /// The spec as a dict (the keys of a motor file's `[thermal]`).
 pub(crate) fn spec_dict<'py>(py: Python<'py>, s: &ThermalSpec) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    for (k, v) in lmc_core::thermal::THERMAL_KEYS
-        .iter()
-        .zip(s.params.values())
-    {
-        d.set_item(k, v)?;
-    }
-    let others = [
-        s.coolant_temp_c,
-        s.limits.winding_max_c,
-        s.limits.magnet_max_c,
-    ];
-    for (k, v) in OTHER_THERMAL_KEYS.iter().zip(others) {
+    for (k, v) in s.keyed() {
         d.set_item(k, v)?;
     }
     Ok(d)

@@ -70,7 +70,7 @@ pub fn ratings(motor: &AnyMotor, speeds_rpm: Vec<f64>, holds: &[Hold]) -> Result
     };
     let curves = holds
         .iter()
-        .map(|&h| Ok((duration_of(h), curve(h)?)))
+        .map(|&h| Ok((h.duration_s(), curve(h)?)))
         .collect::<Result<Vec<_>, Error>>()?;
     let electrical_nm = electrical(motor, &setup, &speeds_rpm)?;
     Ok(Ratings {
@@ -85,13 +85,6 @@ pub fn report_holds() -> Vec<Hold> {
     core::iter::once(Hold::Continuous)
         .chain(REPORT_DURATIONS_S.map(Hold::For))
         .collect()
-}
-
-fn duration_of(h: Hold) -> Option<f64> {
-    match h {
-        Hold::Continuous => None,
-        Hold::For(d) => Some(d),
-    }
 }
 
 /// The electrical envelope at the setup's DC link (the motor at its reference temperature).

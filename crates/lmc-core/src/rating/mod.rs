@@ -132,6 +132,14 @@ pub enum Hold {
 }
 
 impl Hold {
+    /// The duration (s), `None` for [`Hold::Continuous`]: the inverse of [`Hold::of`].
+    pub fn duration_s(self) -> Option<f64> {
+        match self {
+            Hold::Continuous => None,
+            Hold::For(d) => Some(d),
+        }
+    }
+
     /// `duration_s`: `None` continuous; an error for a duration that is not finite and > 0.
     pub fn of(duration_s: Option<f64>) -> Result<Hold, RatingError> {
         match duration_s {
