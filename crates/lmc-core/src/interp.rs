@@ -8,6 +8,14 @@ pub(crate) fn at_least_zero(v: f32) -> f32 {
     if v > 0.0 { v } else { 0.0 }
 }
 
+/// `v` finite and `> 0` (not NaN, not ±∞, not ±0), as one integer range test on the bits:
+/// the positive finite floats are exactly the bit patterns `1 ..= 0x7f7f_ffff`. LLVM lowers
+/// `v.is_finite() && v > 0.0` to about 20 instructions on the Cortex-M4F; this is 4.
+#[inline]
+pub(crate) fn positive_finite(v: f32) -> bool {
+    v.to_bits().wrapping_sub(1) < f32::MAX.to_bits()
+}
+
 /// `min(v, hi)` as one compare-and-select (NaN → `hi`).
 #[inline]
 pub(crate) fn at_most(v: f32, hi: f32) -> f32 {
@@ -29,4 +37,36 @@ pub(crate) fn cell(pos: f32, last_cell: i32) -> (usize, f32) {
 #[inline]
 pub(crate) fn lerp(a: f32, b: f32, f: f32) -> f32 {
     a + f * (b - a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positive_finite_is_finite_and_positive() {
+        let specials = [
+            0.0f32,
+            -0.0,
+            f32::MIN_POSITIVE,
+            f32::from_bits(1),
+            -f32::from_bits(1),
+            1.0,
+            -1.0,
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            -f32::NAN,
+            f32::from_bits(0x7fc0_0001),
+        ];
+        for v in specials {
+            assert_eq!(positive_finite(v), v.is_finite() && v > 0.0, "{v:e}");
+        }
+        for bits in (0..=u32::MAX).step_by(65_537) {
+            let v = f32::from_bits(bits);
+            assert_eq!(positive_finite(v), v.is_finite() && v > 0.0, "{bits:#x}");
+        }
+    }
 }

@@ -5,21 +5,31 @@ use numpy::{
 };
 use pyo3::prelude::*;
 
-/// Inputs broadcast to one shape, each flattened (C order) into a `Vec`.
-pub(crate) struct Broadcast<T> {
+/// `N` inputs broadcast to one shape, each a C-contiguous numpy array read in place.
+pub(crate) struct Broadcast<'py, T: Element, const N: usize> {
     /// The broadcast shape.
     pub shape: Vec<usize>,
-    /// One flattened column per input, in order.
-    pub columns: Vec<Vec<T>>,
+    arrays: [PyReadonlyArrayDyn<'py, T>; N],
 }
 
-/// Broadcast `inputs` (anything `np.asarray` takes) as numpy does, as arrays of `dtype`
-/// (`"float64"`, `"float32"`). A shape mismatch is numpy's `ValueError`.
-pub(crate) fn broadcast<T: Element + Copy>(
-    py: Python<'_>,
+impl<T: Element, const N: usize> Broadcast<'_, T, N> {
+    /// The inputs flattened (C order), borrowed from numpy's buffers: no copy (`broadcast`
+    /// made them contiguous, so every column has `shape`'s element count).
+    pub fn columns(&self) -> [&[T]; N] {
+        self.arrays
+            .each_ref()
+            .map(|a| a.as_slice().unwrap_or_default())
+    }
+}
+
+/// Broadcast `inputs` (anything `np.asarray` takes) as numpy does, as C-contiguous arrays of
+/// `dtype` (`"float64"`, `"float32"`; a contiguous input of that dtype is not copied). A
+/// shape mismatch is numpy's `ValueError`.
+pub(crate) fn broadcast<'py, T: Element, const N: usize>(
+    py: Python<'py>,
     dtype: &str,
-    inputs: &[&Bound<'_, PyAny>],
-) -> PyResult<Broadcast<T>> {
+    inputs: [&Bound<'py, PyAny>; N],
+) -> PyResult<Broadcast<'py, T, N>> {
     let np = py.import("numpy")?;
     let kwargs = pyo3::types::PyDict::new(py);
     kwargs.set_item("dtype", dtype)?;
@@ -28,15 +38,22 @@ pub(crate) fn broadcast<T: Element + Copy>(
         .map(|x| np.call_method("asarray", (x,), Some(&kwargs)))
         .collect::<PyResult<Vec<_>>>()?;
     let b = np.call_method1("broadcast_arrays", pyo3::types::PyTuple::new(py, arrays)?)?;
-    let mut shape = Vec::new();
-    let mut columns = Vec::new();
+    let mut read = Vec::with_capacity(N);
     for a in b.try_iter()? {
         let a = np.call_method1("ascontiguousarray", (a?,))?;
-        let a: PyReadonlyArrayDyn<'_, T> = a.extract()?;
-        shape = a.shape().to_vec();
-        columns.push(a.as_array().iter().copied().collect());
+        let a: PyReadonlyArrayDyn<'py, T> = a.extract()?;
+        if a.as_slice().is_err() {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "numpy.ascontiguousarray returned a non-contiguous array",
+            ));
+        }
+        read.push(a);
     }
-    Ok(Broadcast { shape, columns })
+    let shape = read.first().map_or_else(Vec::new, |a| a.shape().to_vec());
+    let arrays = <[_; N]>::try_from(read).map_err(|_| {
+        pyo3::exceptions::PyValueError::new_err("numpy.broadcast_arrays changed the input count")
+    })?;
+    Ok(Broadcast { shape, arrays })
 }
 
 /// `values` as a numpy array of `shape`.

@@ -596,8 +596,8 @@ impl PyMotor {
         objective: Option<&str>,
     ) -> PyResult<PyOperatingPoints> {
         let own = self.kind.drive().vdc.into_pyobject(py)?.into_any();
-        let b = broadcast::<f64>(py, "float64", &[torque_nm, speed_rpm, vdc.unwrap_or(&own)])?;
-        let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
+        let b = broadcast::<f64, 3>(py, "float64", [torque_nm, speed_rpm, vdc.unwrap_or(&own)])?;
+        let [t, s, v] = b.columns();
         let with = PyMotor::of_spec(self.for_objective(objective)?.into_owned());
         let motor = &*with.at(magnet_temp_c, winding_temp_c)?;
         let results: Result<Vec<OperatingPoint>, (usize, SolveError)> = py.detach(|| {
@@ -654,8 +654,8 @@ impl PyMotor {
         winding_temp_c: Option<f64>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let own = self.kind.drive().vdc.into_pyobject(py)?.into_any();
-        let b = broadcast::<f64>(py, "float64", &[speed_rpm, vdc.unwrap_or(&own)])?;
-        let (s, v) = (&b.columns[0], &b.columns[1]);
+        let b = broadcast::<f64, 2>(py, "float64", [speed_rpm, vdc.unwrap_or(&own)])?;
+        let [s, v] = b.columns();
         let motor = &*self.at(magnet_temp_c, winding_temp_c)?;
         let r: Result<Vec<f64>, (usize, SolveError)> = py.detach(|| {
             (0..s.len())
@@ -753,8 +753,8 @@ impl PyMotor {
         iq_a: &Bound<'py, PyAny>,
         speed_rpm: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let b = broadcast::<f64>(py, "float64", &[id_a, iq_a, speed_rpm])?;
-        let (a, q, s) = (&b.columns[0], &b.columns[1], &b.columns[2]);
+        let b = broadcast::<f64, 3>(py, "float64", [id_a, iq_a, speed_rpm])?;
+        let [a, q, s] = b.columns();
         let m = &self.kind;
         let out: Vec<f64> = py.detach(|| {
             (0..a.len())
@@ -799,8 +799,9 @@ impl PyMotor {
             motor.machine(),
             motor.loss_coefficients(motor.omega(speed_rpm)),
         );
-        let b = broadcast::<f64>(py, "float64", &[id_a])?;
-        let out = b.columns[0]
+        let b = broadcast::<f64, 1>(py, "float64", [id_a])?;
+        let [x] = b.columns();
+        let out = x
             .iter()
             .map(|&x| loss_slope_on_curve(&m, &k, torque_nm, x).0)
             .collect();

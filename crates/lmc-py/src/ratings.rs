@@ -66,8 +66,8 @@ pub(crate) fn thermal_envelope<'py>(
     };
     let setup = rating_setup(motor, &overrides).map_err(io_error)?;
     let hold = Hold::of(a.duration_s).map_err(value_error)?;
-    let b = broadcast::<f64>(py, "float64", &[speed_rpm])?;
-    let speeds = &b.columns[0];
+    let b = broadcast::<f64, 1>(py, "float64", [speed_rpm])?;
+    let [speeds] = b.columns();
     let corners = HeatCorners::new(motor, &setup).map_err(io_error)?;
     let r: Result<Vec<f64>, _> = py.detach(|| {
         speeds

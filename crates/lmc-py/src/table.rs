@@ -222,8 +222,8 @@ impl PyTable {
     ) -> PyResult<PyLookups> {
         let winding = temperature("winding_temp_c", winding_temp_c)?;
         let magnet = temperature("magnet_temp_c", magnet_temp_c)?;
-        let b = broadcast::<f32>(py, "float32", &[torque_nm, speed_rpm, vdc])?;
-        let (t, s, v) = (&b.columns[0], &b.columns[1], &b.columns[2]);
+        let b = broadcast::<f32, 3>(py, "float32", [torque_nm, speed_rpm, vdc])?;
+        let [t, s, v] = b.columns();
         let columns = self.at(magnet, winding, |table, clamped| {
             let carried = if clamped {
                 lmc_core::Flags::TEMPERATURE_CLAMPED

@@ -139,14 +139,21 @@ impl EllipseStartGrid {
             at_least_zero(tau * self.taupos_per_tau),
             TAU_NODES as i32 - 2,
         );
-        let at = |i: usize, j: usize| self.cosine.get(i * TAU_NODES + j).copied().unwrap_or(1.0);
-        let row = |i: usize| lerp(at(i, j), at(i, j + 1), ft);
-        let tau_m = |i: usize| self.tau_m.get(i).copied().unwrap_or(0.0);
+        // One bounds check per pair of nodes (the cells are in range by construction).
+        let pair = |nodes: &[f32], at: usize, missing: f32| match nodes.get(at..at + 2) {
+            Some(&[a, b]) => (a, b),
+            _ => (missing, missing),
+        };
+        let row = |i: usize| {
+            let (a, b) = pair(&self.cosine, i * TAU_NODES + j, 1.0);
+            lerp(a, b, ft)
+        };
+        let (tau_m0, tau_m1) = pair(&self.tau_m, i, 0.0);
         NormalisedIntersection {
             k,
             tau,
             c0: lerp(row(i), row(i + 1), fk),
-            tau_max: lerp(tau_m(i), tau_m(i + 1), fk),
+            tau_max: lerp(tau_m0, tau_m1, fk),
         }
     }
 }

@@ -11,7 +11,7 @@ use crate::constant::envelope::{
 use crate::constant::machine::Machine;
 use crate::conventions::INV_SQRT_3;
 use crate::error::TableError;
-use crate::interp::{at_least_zero, at_most, cell, lerp};
+use crate::interp::{at_least_zero, at_most, cell, lerp, positive_finite};
 use crate::table::{Command, Flags, PerTickTable, TickLimits};
 
 /// Relative inward margin on both limits for per-tick outputs (absorbs f32 rounding).
@@ -184,8 +184,12 @@ impl<'a> Table<'a> {
             at_least_zero(speed_rpm * self.speed_step_inv),
             self.last_speed_cell,
         );
-        let s0 = self.torque_scale.get(i).copied().unwrap_or(0.0);
-        let s1 = self.torque_scale.get(i + 1).copied().unwrap_or(0.0);
+        // One bounds check per pair of nodes (the cell is in range by construction; an
+        // out-of-range one, impossible for a validated table, reads zeros).
+        let (s0, s1) = match self.torque_scale.get(i..i + 2) {
+            Some(&[s0, s1]) => (s0, s1),
+            _ => (0.0, 0.0),
+        };
         // ≥ 0: |T| ≥ 0 and the scales are positive (NaN → the last cell).
         let y = at_most(torque_abs_nm * lerp(s0, s1, fx), self.torque_span);
         let (j, fy) = cell(y, self.last_torque_cell);
@@ -194,11 +198,13 @@ impl<'a> Table<'a> {
         let fy = if j == 0 { fy * fy } else { fy };
         let n = self.header.layout.n_torque;
         let row0 = i * n + j;
-        let row1 = row0 + n;
-        let at = |k: usize| self.id_a.get(k).copied().unwrap_or(0.0);
-        let lo = lerp(at(row0), at(row0 + 1), fy);
-        let hi = lerp(at(row1), at(row1 + 1), fy);
-        lerp(lo, hi, fx)
+        // The cell's four nodes: [row0, row0 + 1] and [row0 + n, row0 + n + 1].
+        let pair = |k: usize| match self.id_a.get(k..k + 2) {
+            Some(&[a, b]) => (a, b),
+            _ => (0.0, 0.0),
+        };
+        let ((a, b), (c, d)) = (pair(row0), pair(row0 + n));
+        lerp(lerp(a, b, fy), lerp(c, d, fy), fx)
     }
 
     /// The per-tick path: current references for `torque_nm` (N·m, either sign) at
@@ -225,7 +231,7 @@ impl<'a> Table<'a> {
         } else if speed > l.rpm_max {
             flags |= Flags::SPEED_BEYOND_TABLE;
         }
-        let vdc = if vdc.is_finite() && vdc > 0.0 {
+        let vdc = if positive_finite(vdc) {
             vdc
         } else {
             flags |= Flags::VDC_INVALID;

@@ -2,7 +2,7 @@
 //! [module docs](super)); [`super::FluxTable`] holds one or two.
 use super::*;
 use crate::conventions::{INV_SQRT_3, flux_limit_wb};
-use crate::interp::{self, lerp};
+use crate::interp::{self, lerp, positive_finite};
 use crate::sqrt::Sqrt;
 use crate::table::{Command, Flags};
 
@@ -702,7 +702,7 @@ fn sanitise(torque_nm: f32, speed_rpm: f32, vdc: f32, rpm_max: f32) -> (f32, f32
         torque = 0.0;
         rpm_max
     };
-    let vdc = if vdc.is_finite() && vdc > 0.0 {
+    let vdc = if positive_finite(vdc) {
         vdc
     } else {
         flags |= Flags::VDC_INVALID;
