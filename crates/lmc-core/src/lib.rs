@@ -24,8 +24,9 @@
 //! | [`temperature`] | ψm(θm) and the one rs(θw) rule against magnet and winding temperature | — |
 //! | [`error`] | the typed errors of parameters, solvers, tables, maps | — |
 //! | [`numeric`] | bracketed Newton, golden section, bisection to an edge | — |
-//! | [`sqrt`] | the square root of the per-tick path: the FPU's `VSQRT.F32` on ARM hard float, `libm` elsewhere (the crate's one `unsafe`) | — |
+//! | [`sqrt`] | the square root of the per-tick path: the FPU's `VSQRT.F32` on ARM hard float, `libm` elsewhere (the crate's first `unsafe`) | — |
 //! | `interp` | the f32 cell and linear interpolation every table shares | — |
+//! | `nodes` | a table's node values read a pair of neighbours at a time, a clamp in place of the bounds check (the crate's second `unsafe`) | — |
 //! | **the seam** | | |
 //! | [`model`] | [`MachineModel`]: drive constants, physics and solvers, for every kind; [`AtTemperature`] beside it | — |
 //! | [`operating_point`] | what every solver returns: operating and envelope points, the input check, `finish` | §3 |
@@ -58,7 +59,8 @@
 //! f32, have a fixed worst-case amount of work, never panic and never return NaN: invalid
 //! inputs produce a safe, in-limit output with [`table::Flags`] set.
 #![no_std]
-// No unsafe code but the one instruction of `sqrt` (allowed there, and only there).
+// No unsafe code but the one instruction of `sqrt` and the clamped reads of `nodes` (allowed
+// there, and only there).
 #![deny(unsafe_code)]
 
 pub mod constant;
@@ -72,6 +74,7 @@ pub mod image;
 mod interp;
 pub mod inverter;
 pub mod model;
+mod nodes;
 pub mod numeric;
 pub mod operating_point;
 pub mod params;

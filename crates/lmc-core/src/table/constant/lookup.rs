@@ -12,6 +12,7 @@ use crate::constant::machine::Machine;
 use crate::conventions::INV_SQRT_3;
 use crate::error::TableError;
 use crate::interp::{at_least_zero, at_most, cell, lerp, positive_finite};
+use crate::nodes::Nodes;
 use crate::table::{Command, Flags, PerTickTable, TickLimits};
 
 /// Relative inward margin on both limits for per-tick outputs (absorbs f32 rounding).
@@ -59,7 +60,7 @@ enum Limit {
 pub struct Table<'a> {
     header: TableHeader,
     tmax_nm: &'a [f32],
-    id_a: &'a [f32],
+    id_a: Nodes<'a>,
     // Derived once at construction.
     speed_step_inv: f32,
     /// `(n_torque − 1)/tmax_nm[i]`: torque (N·m) to torque-axis position, per speed node,
@@ -131,7 +132,7 @@ impl<'a> Table<'a> {
         Ok(Table {
             header,
             tmax_nm,
-            id_a,
+            id_a: Nodes::grid(id_a, layout.n_torque),
             speed_step_inv: (layout.n_speed - 1) as f32 / header.limits.rpm_max,
             torque_scale,
             last_speed_cell: layout.n_speed as i32 - 2,
@@ -173,7 +174,7 @@ impl<'a> Table<'a> {
 
     /// Optimal d current (A) at each node, row-major by speed.
     pub fn id_a(&self) -> &'a [f32] {
-        self.id_a
+        self.id_a.values()
     }
 
     /// Bilinear table value (A) at `speed_rpm ∈ [0, rpm_max]` and `|torque|` (N·m), over
@@ -199,11 +200,7 @@ impl<'a> Table<'a> {
         let n = self.header.layout.n_torque;
         let row0 = i * n + j;
         // The cell's four nodes: [row0, row0 + 1] and [row0 + n, row0 + n + 1].
-        let pair = |k: usize| match self.id_a.get(k..k + 2) {
-            Some(&[a, b]) => (a, b),
-            _ => (0.0, 0.0),
-        };
-        let ((a, b), (c, d)) = (pair(row0), pair(row0 + n));
+        let ([a, b], [c, d]) = self.id_a.quad(row0);
         lerp(lerp(a, b, fy), lerp(c, d, fy), fx)
     }
 

@@ -3,6 +3,7 @@
 use super::*;
 use crate::conventions::{INV_SQRT_3, flux_limit_wb};
 use crate::interp::{self, lerp, positive_finite};
+use crate::nodes::Nodes;
 use crate::sqrt::Sqrt;
 use crate::table::{Command, Flags};
 
@@ -24,19 +25,19 @@ pub struct FluxHalf<'a> {
     current_limited_nm: f32,
     /// `(1 − r)·m`: the share of `Vdc/√3` the lookup may use before the flux margin.
     voltage_factor: f32,
-    tmax_nm: &'a [f32],
-    id_a: &'a [f32],
-    iq_a: &'a [f32],
-    tenv_nm: &'a [f32],
-    id_fw_a: &'a [f32],
-    iq_fw_a: &'a [f32],
-    psi: &'a [f32],
+    tmax_nm: Nodes<'a>,
+    id_a: Nodes<'a>,
+    iq_a: Nodes<'a>,
+    tenv_nm: Nodes<'a>,
+    id_fw_a: Nodes<'a>,
+    iq_fw_a: Nodes<'a>,
+    psi: Nodes<'a>,
     /// The torque above which the flux limit binds, per equivalent speed (empty for a table
     /// written before it).
-    tbind_nm: &'a [f32],
+    tbind_nm: Nodes<'a>,
     /// The flux margin per equivalent speed (empty for a table written before it: the
     /// header's everywhere).
-    flux_margin_eq: &'a [f32],
+    flux_margin_eq: Nodes<'a>,
     /// Flags every lookup carries ([`FluxHalf::with_flags`]).
     extra_flags: Flags,
 }
@@ -45,34 +46,32 @@ pub struct FluxHalf<'a> {
 /// `n` nodes: the shared [`crate::interp::cell`], clamped at both ends.
 #[inline]
 fn cell(pos: f32, n: usize) -> (usize, f32) {
-    interp::cell(interp::at_least_zero(pos), (n - 2) as i32)
+    cell_from_zero(interp::at_least_zero(pos), n)
 }
 
-/// `[t[k], t[k + 1]]`, zeros where out of range (never for a validated table: one bounds
-/// check per pair of neighbours).
+/// [`cell`] of a position `pos ≥ 0` (or NaN: cell 0, fraction 1) without the clamp at zero,
+/// for the axes whose positions cannot be negative (speeds, τ, |iq|).
 #[inline]
-fn pair(t: &[f32], k: usize) -> [f32; 2] {
-    match t.get(k..k + 2) {
-        Some(&[a, b]) => [a, b],
-        _ => [0.0; 2],
-    }
+fn cell_from_zero(pos: f32, n: usize) -> (usize, f32) {
+    interp::cell(pos, (n - 2) as i32)
 }
 
-/// A point between two rows of a table of rows of `n_torque`: flat indices `k0` (row `r`,
-/// torque cell `c`) and `k1` (row `r + 1`), fractions along the rows and the torques.
+/// A point between two rows of a table of rows of `n_torque`: the flat index `k0` of its cell
+/// (row `r`, torque cell `c`; the next row's is `k0 + n_torque`), fractions along the rows
+/// and the torques.
 #[derive(Clone, Copy)]
 struct TableCell {
     k0: usize,
-    k1: usize,
     fr: f32,
     fc: f32,
 }
 
 impl TableCell {
-    /// Table `t` here, bilinearly (0 where out of range: an absent or empty array).
+    /// Table `t` (a grid of rows of `n_torque`) here, bilinearly (0 for an absent or empty
+    /// array).
     #[inline(always)]
-    fn of(&self, t: &[f32]) -> f32 {
-        let ([a, b], [c, d]) = (pair(t, self.k0), pair(t, self.k1));
+    fn of(&self, t: &Nodes<'_>) -> f32 {
+        let ([a, b], [c, d]) = t.quad(self.k0);
         lerp(lerp(a, b, self.fc), lerp(c, d, self.fc), self.fr)
     }
 }
@@ -170,15 +169,15 @@ impl<'a> FluxHalf<'a> {
             tau_scale: (l.n_torque - 1) as f32,
             current_limited_nm: (1.0 - MARGIN) * tmax_nm.first().copied().unwrap_or(0.0),
             voltage_factor: h.voltage_factor(),
-            tmax_nm,
-            id_a,
-            iq_a,
-            tenv_nm,
-            id_fw_a,
-            iq_fw_a,
-            psi,
-            tbind_nm,
-            flux_margin_eq,
+            tmax_nm: Nodes::new(tmax_nm),
+            id_a: Nodes::grid(id_a, l.n_torque),
+            iq_a: Nodes::grid(iq_a, l.n_torque),
+            tenv_nm: Nodes::new(tenv_nm),
+            id_fw_a: Nodes::grid(id_fw_a, l.n_torque),
+            iq_fw_a: Nodes::grid(iq_fw_a, l.n_torque),
+            psi: Nodes::grid(psi, l.n_fd),
+            tbind_nm: Nodes::new(tbind_nm),
+            flux_margin_eq: Nodes::new(flux_margin_eq),
             extra_flags: Flags::empty(),
         })
     }
@@ -202,7 +201,7 @@ impl<'a> FluxHalf<'a> {
 
     /// Maximum torque (N·m) at each speed node of the interior table.
     pub fn tmax_nm(&self) -> &'a [f32] {
-        self.tmax_nm
+        self.tmax_nm.values()
     }
 
     /// `(ψd, ψq)` (Wb) at `(id, iq)` (A) from the table's flux grid: the model the per-tick
@@ -215,15 +214,15 @@ impl<'a> FluxHalf<'a> {
     /// The arrays, in the order of [`ARRAY_NAMES`].
     pub fn arrays(&self) -> [&'a [f32]; N_ARRAYS] {
         [
-            self.tmax_nm,
-            self.id_a,
-            self.iq_a,
-            self.tenv_nm,
-            self.id_fw_a,
-            self.iq_fw_a,
-            self.psi,
-            self.tbind_nm,
-            self.flux_margin_eq,
+            self.tmax_nm.values(),
+            self.id_a.values(),
+            self.iq_a.values(),
+            self.tenv_nm.values(),
+            self.id_fw_a.values(),
+            self.iq_fw_a.values(),
+            self.psi.values(),
+            self.tbind_nm.values(),
+            self.flux_margin_eq.values(),
         ]
     }
 
@@ -233,12 +232,12 @@ impl<'a> FluxHalf<'a> {
         let l = self.h.layout;
         let (sign, q) = if iq < 0.0 { (-1.0, -iq) } else { (1.0, iq) };
         let (i, fx) = cell((id + self.h.limits.i_max) * self.inv_hd, l.n_fd);
-        let (j, fy) = cell(q * self.inv_hq, l.n_fq);
+        let (j, fy) = cell_from_zero(q * self.inv_hq, l.n_fq);
         let plane = l.n_fd * l.n_fq;
         let mut out = [0.0f32; 6];
         for p in 0..2 {
             let base = p * plane + j * l.n_fd + i;
-            let ([a, b], [c, d]) = (pair(self.psi, base), pair(self.psi, base + l.n_fd));
+            let ([a, b], [c, d]) = self.psi.quad(base);
             let (lo, hi) = (lerp(a, b, fx), lerp(c, d, fx));
             out[p] = lerp(lo, hi, fy);
             out[2 + 2 * p] = lerp(b - a, d - c, fy) * self.inv_hd;
@@ -254,23 +253,20 @@ impl<'a> FluxHalf<'a> {
     /// The cell of torque `torque ≥ 0` (τ = torque / scale, clamped to 1) in row cell
     /// `(r, fr)` of a table of rows of `n_torque` normalised by `scale`, and that scale.
     #[inline(always)]
-    fn torque_cell(&self, scale: &[f32], (r, fr): (usize, f32), torque: f32) -> (TableCell, f32) {
+    fn torque_cell(
+        &self,
+        scale: &Nodes<'_>,
+        (r, fr): (usize, f32),
+        torque: f32,
+    ) -> (TableCell, f32) {
         let n_t = self.h.layout.n_torque;
-        let [s0, s1] = pair(scale, r);
+        let [s0, s1] = scale.pair(r);
         let tmax = lerp(s0, s1, fr);
         let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
         let tau = if tau < 1.0 { tau } else { 1.0 };
-        let (c, fc) = cell(tau * self.tau_scale, n_t);
+        let (c, fc) = cell_from_zero(tau * self.tau_scale, n_t);
         let k = r * n_t + c;
-        (
-            TableCell {
-                k0: k,
-                k1: k + n_t,
-                fr,
-                fc,
-            },
-            tmax,
-        )
+        (TableCell { k0: k, fr, fc }, tmax)
     }
 
     /// The per-tick path: current references for `torque_nm` (either sign) at `speed_rpm`
@@ -299,7 +295,7 @@ impl<'a> FluxHalf<'a> {
         };
         let eq_cell = self.eq_cell(eq);
         let vmax = self.vmax_v(vdc, eq_cell);
-        let [e0, e1] = pair(self.tenv_nm, eq_cell.0);
+        let [e0, e1] = self.tenv_nm.pair(eq_cell.0);
         let tenv = lerp(e0, e1, eq_cell.1);
         if t > tenv || eq > h.eq_speed_max {
             flags |= Flags::DERATED;
@@ -369,27 +365,27 @@ impl<'a> FluxHalf<'a> {
         } else {
             h.eq_speed_max
         }) * self.eq_scale;
-        cell(eq_pos, h.layout.n_eq)
+        cell_from_zero(eq_pos, h.layout.n_eq)
     }
 
     /// `flux_margin_eq` at equivalent-speed cell `(r, fr)`; the header's margin for a table
     /// without it.
     #[inline(always)]
     fn margin(&self, (r, fr): (usize, f32)) -> f32 {
-        if self.flux_margin_eq.is_empty() {
+        if self.flux_margin_eq.values().is_empty() {
             return self.h.flux_margin;
         }
-        let [m0, m1] = pair(self.flux_margin_eq, r);
+        let [m0, m1] = self.flux_margin_eq.pair(r);
         lerp(m0, m1, fr)
     }
 
     /// `tbind_nm` at equivalent-speed cell `(r, fr)` ([`TBIND_ABSENT`] for a table without it).
     #[inline(always)]
     fn bind_torque(&self, (r, fr): (usize, f32)) -> f32 {
-        if self.tbind_nm.is_empty() {
+        if self.tbind_nm.values().is_empty() {
             return TBIND_ABSENT;
         }
-        let [b0, b1] = pair(self.tbind_nm, r);
+        let [b0, b1] = self.tbind_nm.pair(r);
         lerp(b0, b1, fr)
     }
 
@@ -404,24 +400,27 @@ impl<'a> FluxHalf<'a> {
         } else {
             h.limits.rpm_max
         }) * self.speed_scale;
-        let row = cell(row, h.layout.n_speed);
-        let (mut at, tmax) = self.torque_cell(self.tmax_nm, row, t);
+        let row = cell_from_zero(row, h.layout.n_speed);
+        let (mut at, tmax) = self.torque_cell(&self.tmax_nm, row, t);
         if t > tmax {
             // A DC link above the table's: the torque is beyond the table's envelope at this
             // speed, its interior optimum that of the fastest speed node that holds it.
-            (at, _) = self.torque_cell(self.tmax_nm, self.row_holding(t, row.0 + 1), t);
+            (at, _) = self.torque_cell(&self.tmax_nm, self.row_holding(t, row.0 + 1), t);
         }
-        self.torque_step(at.of(self.id_a), at.of(self.iq_a), t)
+        self.torque_step(at.of(&self.id_a), at.of(&self.iq_a), t)
     }
 
     /// The fastest speed node below `above` whose envelope `tmax_nm` holds `t` (node 0 if
     /// none), by bisection (the envelope falls with speed): `(node, 0)` as a row cell.
     #[inline(never)] // off the common path: only at a DC link above the table's
     fn row_holding(&self, t: f32, above: usize) -> (usize, f32) {
-        let (mut lo, mut hi) = (0usize, above.min(self.tmax_nm.len().saturating_sub(1)));
+        let (mut lo, mut hi) = (
+            0usize,
+            above.min(self.tmax_nm.values().len().saturating_sub(1)),
+        );
         while hi > lo + 1 {
             let mid = (lo + hi) / 2;
-            if self.tmax_nm.get(mid).is_some_and(|&m| m >= t) {
+            if self.tmax_nm.values().get(mid).is_some_and(|&m| m >= t) {
                 lo = mid;
             } else {
                 hi = mid;
@@ -489,8 +488,8 @@ impl<'a> FluxHalf<'a> {
     /// limit, the point moved onto it along the flux gradient. `(id, iq, ψd, ψq)`.
     #[inline]
     fn flux_limited(&self, t: f32, eq_cell: (usize, f32), lambda: f32) -> (f32, f32, f32, f32) {
-        let (at, _) = self.torque_cell(self.tenv_nm, eq_cell, t);
-        let (mut id, mut iq) = (at.of(self.id_fw_a), at.of(self.iq_fw_a));
+        let (at, _) = self.torque_cell(&self.tenv_nm, eq_cell, t);
+        let (mut id, mut iq) = (at.of(&self.id_fw_a), at.of(&self.iq_fw_a));
         match self.onto_flux_limit(&mut id, &mut iq, t, lambda) {
             (pd, pq, false) => (id, iq, pd, pq),
             (_, _, true) => self.onto_flux_circle(id, iq, lambda),
@@ -525,19 +524,20 @@ impl<'a> FluxHalf<'a> {
     /// torque these currents make, the sign of the request restored.
     #[inline]
     fn finish(&self, id: f32, iq: f32, made: Made, sign: f32, mut flags: Flags) -> Command {
-        let h = &self.h;
-        let (mut id, mut iq) = (id, iq);
-        let i_lim = h.limits.i_max * (1.0 - MARGIN);
+        let i_lim = self.h.limits.i_max * (1.0 - MARGIN);
         let i2 = id * id + iq * iq;
-        if i2 > i_lim * i_lim {
+        // Inside the circle the currents are finite: one comparison on the common path.
+        let (id, iq) = if i2 <= i_lim * i_lim {
+            (id, iq)
+        } else if i2 < f32::INFINITY {
             flags |= Flags::CURRENT_LIMITED;
             let s = i_lim / Sqrt::square_root(i2);
-            id *= s;
-            iq *= s;
-        }
-        let (id, iq) = if id.is_finite() && iq.is_finite() {
-            (id, iq)
+            (id * s, iq * s)
         } else {
+            // ∞ (flagged, as beyond the circle) or NaN: no current.
+            if i2 > 0.0 {
+                flags |= Flags::CURRENT_LIMITED;
+            }
             (0.0, 0.0)
         };
         let torque = match made {
@@ -557,10 +557,11 @@ impl<'a> FluxHalf<'a> {
     #[inline]
     fn envelope_point(&self, r: usize, fr: f32) -> (f32, f32) {
         let n_t = self.h.layout.n_torque;
-        let at = |t: &[f32], row: usize| t.get(row * n_t + n_t - 1).copied().unwrap_or(0.0);
+        let at =
+            |t: &Nodes<'_>, row: usize| t.values().get(row * n_t + n_t - 1).copied().unwrap_or(0.0);
         (
-            lerp(at(self.id_fw_a, r), at(self.id_fw_a, r + 1), fr),
-            lerp(at(self.iq_fw_a, r), at(self.iq_fw_a, r + 1), fr),
+            lerp(at(&self.id_fw_a, r), at(&self.id_fw_a, r + 1), fr),
+            lerp(at(&self.iq_fw_a, r), at(&self.iq_fw_a, r + 1), fr),
         )
     }
 
@@ -730,7 +731,7 @@ impl FluxHalf<'_> {
     pub(crate) fn fill_bind_torques(&self, out: &mut [f32]) {
         let n = self.h.layout.n_eq;
         let node_eq = |k: usize| self.h.eq_speed_max * k as f32 / (n - 1) as f32;
-        let tenv = |k: usize| self.tenv_nm.get(k).copied().unwrap_or(0.0);
+        let tenv = |k: usize| self.tenv_nm.values().get(k).copied().unwrap_or(0.0);
         for (k, b) in out.iter_mut().enumerate() {
             *b = self.bind_onset(node_eq(k), tenv(k));
         }
