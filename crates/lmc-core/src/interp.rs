@@ -33,6 +33,15 @@ pub(crate) fn cell(pos: f32, last_cell: i32) -> (usize, f32) {
     (i as usize, at_most(pos - i as f32, 1.0))
 }
 
+/// [`cell`] of a position already within the axis, `pos ∈ [0, last_cell + 1]` exactly (not
+/// NaN: a caller's [`at_most`] maps NaN to the top), so no clamp of the fraction: the
+/// normalised-torque axes, whose top `τ = 1` times the integer `n − 1` is exact.
+#[inline]
+pub(crate) fn cell_in_range(pos: f32, last_cell: i32) -> (usize, f32) {
+    let i = (pos as i32).min(last_cell);
+    (i as usize, pos - i as f32)
+}
+
 /// `a + f·(b − a)`.
 #[inline]
 pub(crate) fn lerp(a: f32, b: f32, f: f32) -> f32 {

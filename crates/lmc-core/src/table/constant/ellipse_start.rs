@@ -139,21 +139,16 @@ impl EllipseStartGrid {
             at_least_zero(tau * self.taupos_per_tau),
             TAU_NODES as i32 - 2,
         );
-        // One bounds check per pair of nodes (the cells are in range by construction).
-        let pair = |nodes: &[f32], at: usize, missing: f32| match nodes.get(at..at + 2) {
-            Some(&[a, b]) => (a, b),
-            _ => (missing, missing),
-        };
-        let row = |i: usize| {
-            let (a, b) = pair(&self.cosine, i * TAU_NODES + j, 1.0);
-            lerp(a, b, ft)
-        };
-        let (tau_m0, tau_m1) = pair(&self.tau_m, i, 0.0);
+        // The cells are in range by construction; clamping to the last cell against the
+        // arrays' constant sizes lets the compiler drop every bounds check.
+        let i = i.min(K_NODES - 2);
+        let at = (i * TAU_NODES + j).min(K_NODES * TAU_NODES - TAU_NODES - 2);
+        let row = |at: usize| lerp(self.cosine[at], self.cosine[at + 1], ft);
         NormalisedIntersection {
             k,
             tau,
-            c0: lerp(row(i), row(i + 1), fk),
-            tau_max: lerp(tau_m0, tau_m1, fk),
+            c0: lerp(row(at), row(at + TAU_NODES), fk),
+            tau_max: lerp(self.tau_m[i], self.tau_m[i + 1], fk),
         }
     }
 }

@@ -11,7 +11,7 @@ use crate::constant::envelope::{
 use crate::constant::machine::Machine;
 use crate::conventions::INV_SQRT_3;
 use crate::error::TableError;
-use crate::interp::{at_least_zero, at_most, cell, lerp, positive_finite};
+use crate::interp::{at_most, cell, cell_in_range, lerp, positive_finite};
 use crate::nodes::Nodes;
 use crate::table::{Command, Flags, PerTickTable, TickLimits};
 
@@ -181,10 +181,8 @@ impl<'a> Table<'a> {
     /// (speed, τ = |T|/T_max(speed)), τ clamped to 1.
     #[inline]
     pub fn interpolate(&self, speed_rpm: f32, torque_abs_nm: f32) -> f32 {
-        let (i, fx) = cell(
-            at_least_zero(speed_rpm * self.speed_step_inv),
-            self.last_speed_cell,
-        );
+        // ≥ 0 (the speed is), so no clamp at zero.
+        let (i, fx) = cell(speed_rpm * self.speed_step_inv, self.last_speed_cell);
         // One bounds check per pair of nodes (the cell is in range by construction; an
         // out-of-range one, impossible for a validated table, reads zeros).
         let (s0, s1) = match self.torque_scale.get(i..i + 2) {
@@ -193,7 +191,7 @@ impl<'a> Table<'a> {
         };
         // ≥ 0: |T| ≥ 0 and the scales are positive (NaN → the last cell).
         let y = at_most(torque_abs_nm * lerp(s0, s1, fx), self.torque_span);
-        let (j, fy) = cell(y, self.last_torque_cell);
+        let (j, fy) = cell_in_range(y, self.last_torque_cell);
         // The interior optimum is even in T (eq. 9 is even in iq, eq. 5 odd), so near zero
         // torque id*(T) = a + b·T² + O(T⁴): in the first cell interpolate in T², weight fy².
         let fy = if j == 0 { fy * fy } else { fy };

@@ -264,7 +264,7 @@ impl<'a> FluxHalf<'a> {
         let tmax = lerp(s0, s1, fr);
         let tau = if tmax > 0.0 { torque / tmax } else { 0.0 };
         let tau = if tau < 1.0 { tau } else { 1.0 };
-        let (c, fc) = cell_from_zero(tau * self.tau_scale, n_t);
+        let (c, fc) = interp::cell_in_range(tau * self.tau_scale, n_t as i32 - 2);
         let k = r * n_t + c;
         (TableCell { k0: k, fr, fc }, tmax)
     }
