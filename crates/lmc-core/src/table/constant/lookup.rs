@@ -83,6 +83,10 @@ pub struct Table<'a> {
     /// The same with the current limit shrunk by [`LIMIT_MARGIN`].
     limits: Machine<f32>,
     mtpa_circle: (f32, f32),
+    /// The most torque within the true current circle (at MTPA on it), plus 1e-4: a request
+    /// above it has no point within the circle, so the fast ellipse intersection, which
+    /// would find only infeasible points, is skipped.
+    fast_path_below_nm: f32,
     /// Start points of the per-tick ellipse intersection.
     ellipse_start: EllipseStartGrid,
     /// Flags every lookup carries ([`Table::with_flags`]).
@@ -145,6 +149,10 @@ impl<'a> Table<'a> {
             machine: m,
             limits,
             mtpa_circle: mtpa_on_circle(&limits, limits.i_max),
+            fast_path_below_nm: {
+                let (id, iq) = mtpa_on_circle(&m, m.i_max);
+                m.torque(id, iq) * (1.0 + 1e-4)
+            },
             ellipse_start: EllipseStartGrid::new(&m),
             extra_flags: Flags::empty(),
         })
@@ -269,7 +277,7 @@ impl<'a> Table<'a> {
         } else {
             f32::INFINITY
         };
-        if !v_ok {
+        if !v_ok && torque_abs < self.fast_path_below_nm {
             // Fast path (the run-time Vdc correction proper): if the torque is reachable on
             // the ellipse (not beyond MTPV), intersect its curve with the ellipse. 1/ρ is a
             // division independent of ρ's; only this path needs it.

@@ -16,6 +16,10 @@ pub struct FluxHalf<'a> {
     /// `1/Δid`, `1/Δiq` of the flux grid (1/A).
     inv_hd: f32,
     inv_hq: f32,
+    /// The flux grid's last cells `n_fd − 2`, `n_fq − 2` and nodes per plane `n_fd·n_fq`.
+    last_fd: i32,
+    last_fq: i32,
+    psi_plane: usize,
     /// Nodes per rpm of the interior rows and of the flux-limit rows; torque cells per τ.
     speed_scale: f32,
     eq_scale: f32,
@@ -42,15 +46,10 @@ pub struct FluxHalf<'a> {
     extra_flags: Flags,
 }
 
-/// `(cell, fraction)` of axis position `pos` (in node spacings, any sign or NaN) on an axis of
-/// `n` nodes: the shared [`crate::interp::cell`], clamped at both ends.
-#[inline]
-fn cell(pos: f32, n: usize) -> (usize, f32) {
-    cell_from_zero(interp::at_least_zero(pos), n)
-}
-
-/// [`cell`] of a position `pos ≥ 0` (or NaN: cell 0, fraction 1) without the clamp at zero,
-/// for the axes whose positions cannot be negative (speeds, τ, |iq|).
+/// `(cell, fraction)` of axis position `pos ≥ 0` (in node spacings; NaN gives cell 0,
+/// fraction 1) on an axis of `n` nodes: the shared [`crate::interp::cell`], clamped at the far
+/// end. For the axes whose positions cannot be negative (speeds); the flux grid's `id` axis
+/// clamps at zero itself.
 #[inline]
 fn cell_from_zero(pos: f32, n: usize) -> (usize, f32) {
     interp::cell(pos, (n - 2) as i32)
@@ -75,6 +74,14 @@ impl TableCell {
         lerp(lerp(a, b, self.fc), lerp(c, d, self.fc), self.fr)
     }
 }
+
+/// A point `(id, iq)` and its flux state `[ψd, ψq, ∂ψd/∂id, ∂ψd/∂iq, ∂ψq/∂id, ∂ψq/∂iq]`
+/// (from one flux-grid evaluation, the fluxes possibly moved to first order since).
+type FluxPoint = (f32, f32, [f32; 6]);
+
+/// An interior point at most this factor beyond the flux limit (in flux) starts the
+/// flux-limit Newton steps itself, with the flux state it was judged by.
+const NEAR_LIMIT: f32 = 1.05;
 
 /// How far beyond the flux-limit table's equivalent-speed axis a request is.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -164,6 +171,9 @@ impl<'a> FluxHalf<'a> {
             h,
             inv_hd: (l.n_fd - 1) as f32 / h.limits.i_max,
             inv_hq: (l.n_fq - 1) as f32 / h.limits.i_max,
+            last_fd: l.n_fd as i32 - 2,
+            last_fq: l.n_fq as i32 - 2,
+            psi_plane: l.n_fd * l.n_fq,
             speed_scale: (l.n_speed - 1) as f32 / h.limits.rpm_max,
             eq_scale: (l.n_eq - 1) as f32 / h.eq_speed_max,
             tau_scale: (l.n_torque - 1) as f32,
@@ -229,24 +239,25 @@ impl<'a> FluxHalf<'a> {
     /// `(ψd, ψq, ∂ψd/∂id, ∂ψd/∂iq, ∂ψq/∂id, ∂ψq/∂iq)` at `(id, iq)` from the flux grid.
     #[inline(always)]
     fn flux(&self, id: f32, iq: f32) -> [f32; 6] {
-        let l = self.h.layout;
-        let (sign, q) = if iq < 0.0 { (-1.0, -iq) } else { (1.0, iq) };
-        let (i, fx) = cell((id + self.h.limits.i_max) * self.inv_hd, l.n_fd);
-        let (j, fy) = cell_from_zero(q * self.inv_hq, l.n_fq);
-        let plane = l.n_fd * l.n_fq;
+        let n_fd = self.h.layout.n_fd;
+        let pos_d = interp::at_least_zero((id + self.h.limits.i_max) * self.inv_hd);
+        let (i, fx) = interp::cell(pos_d, self.last_fd);
+        let (j, fy) = interp::cell(iq.abs() * self.inv_hq, self.last_fq);
         let mut out = [0.0f32; 6];
         for p in 0..2 {
-            let base = p * plane + j * l.n_fd + i;
+            let base = p * self.psi_plane + j * n_fd + i;
             let ([a, b], [c, d]) = self.psi.quad(base);
             let (lo, hi) = (lerp(a, b, fx), lerp(c, d, fx));
             out[p] = lerp(lo, hi, fy);
             out[2 + 2 * p] = lerp(b - a, d - c, fy) * self.inv_hd;
             out[3 + 2 * p] = (hi - lo) * self.inv_hq;
         }
-        // ψd even, ψq odd in iq.
-        out[1] *= sign;
-        out[3] *= sign;
-        out[4] *= sign;
+        // ψd even, ψq odd in iq (a branch: on the iq ≥ 0 half it is never taken).
+        if iq < 0.0 {
+            out[1] = -out[1];
+            out[3] = -out[3];
+            out[4] = -out[4];
+        }
         out
     }
 
@@ -306,25 +317,26 @@ impl<'a> FluxHalf<'a> {
             };
             return self.derated(t, tenv, beyond, eq_cell, vmax, omega, sign, flags);
         }
-        let interior = if t > self.bind_torque(eq_cell) {
-            None
-        } else {
-            let (id, iq, pd, pq) = self.interior_point(t, speed);
-            let beyond = omega * omega * (pd * pd + pq * pq) > vmax * vmax;
-            (!beyond).then_some((id, iq, pd, pq))
-        };
-        let (id, iq, pd, pq) = match interior {
-            Some(point) => point,
-            None => {
-                flags |= Flags::VOLTAGE_LIMITED;
-                let point = self.flux_limited(t, eq_cell, flux_limit_wb(vmax, omega));
-                if self.short_near_envelope(point, t, tenv) {
-                    flags |= Flags::DERATED;
-                    return self.derated(tenv, tenv, Beyond::No, eq_cell, vmax, omega, sign, flags);
-                }
-                point
+        // The interior point where the flux limit may not bind; kept as the flux-limit
+        // Newton steps' start if it is found just beyond the limit.
+        let mut near = None;
+        if t <= self.bind_torque(eq_cell) {
+            let (id, iq, f) = self.interior_point(t, speed);
+            let (flux2, limit2) = (omega * omega * (f[0] * f[0] + f[1] * f[1]), vmax * vmax);
+            if flux2 <= limit2 {
+                return self.finish(id, iq, Made::Flux(f[0], f[1]), sign, flags);
             }
-        };
+            if flux2 <= NEAR_LIMIT * NEAR_LIMIT * limit2 {
+                near = Some((id, iq, f));
+            }
+        }
+        flags |= Flags::VOLTAGE_LIMITED;
+        let point = self.flux_limited(t, eq_cell, flux_limit_wb(vmax, omega), near);
+        if self.short_near_envelope(point, t, tenv) {
+            flags |= Flags::DERATED;
+            return self.derated(tenv, tenv, Beyond::No, eq_cell, vmax, omega, sign, flags);
+        }
+        let (id, iq, pd, pq) = point;
         self.finish(id, iq, Made::Flux(pd, pq), sign, flags)
     }
 
@@ -390,10 +402,9 @@ impl<'a> FluxHalf<'a> {
     }
 
     /// The interior (current-limit only) point for torque `t ≥ 0` at `speed` (rpm, ≥ 0):
-    /// interpolated, then a Newton step on the torque. `(id, iq, ψd, ψq)`, the fluxes to
-    /// first order.
+    /// interpolated, then a Newton step on the torque ([`Self::torque_step`]).
     #[inline(always)]
-    fn interior_point(&self, t: f32, speed: f32) -> (f32, f32, f32, f32) {
+    fn interior_point(&self, t: f32, speed: f32) -> FluxPoint {
         let h = &self.h;
         let row = (if speed < h.limits.rpm_max {
             speed
@@ -464,7 +475,7 @@ impl<'a> FluxHalf<'a> {
             let (id, iq, pd, pq) = self.onto_flux_circle(id, iq, lambda);
             let made = self.made_nm(id, iq, pd, pq);
             if made > t && beyond == Beyond::No {
-                let point = self.flux_limited(t, (r, fr), lambda);
+                let point = self.flux_limited(t, (r, fr), lambda, None);
                 let made = self.made_nm(point.0, point.1, point.2, point.3);
                 if made >= (1.0 - SHORT_OF_TORQUE) * t {
                     let (id, iq, pd, pq) = point;
@@ -482,35 +493,54 @@ impl<'a> FluxHalf<'a> {
         self.finish(id * s, iq * s, Made::Torque(tenv), sign, flags)
     }
 
-    /// The point on the flux limit `λ` for torque `t`: the flux-limit table's point at
-    /// `eq_cell` and [`Self::onto_flux_limit`]; where its last step was long (a coarse table's
-    /// start far off), the fluxes at the final point evaluated again and, if beyond the
-    /// limit, the point moved onto it along the flux gradient. `(id, iq, ψd, ψq)`.
+    /// The point on the flux limit `λ` for torque `t`: [`Self::onto_flux_limit`] from `near`
+    /// (an interior point just beyond the limit, its flux state already evaluated: the first
+    /// step costs no evaluation) or else the flux-limit table's point at `eq_cell`; where its
+    /// last step was long (a coarse table's start far off), the fluxes at the final point
+    /// evaluated again and, if beyond the limit, the point moved onto it along the flux
+    /// gradient. `(id, iq, ψd, ψq)`.
     #[inline]
-    fn flux_limited(&self, t: f32, eq_cell: (usize, f32), lambda: f32) -> (f32, f32, f32, f32) {
-        let (at, _) = self.torque_cell(&self.tenv_nm, eq_cell, t);
-        let (mut id, mut iq) = (at.of(&self.id_fw_a), at.of(&self.iq_fw_a));
+    fn flux_limited(
+        &self,
+        t: f32,
+        eq_cell: (usize, f32),
+        lambda: f32,
+        near: Option<FluxPoint>,
+    ) -> (f32, f32, f32, f32) {
+        let (mut id, mut iq) = match near {
+            Some((mut id, mut iq, f)) => {
+                // The first step with the flux state the interior point was judged by.
+                if let Some((pd, pq, false)) = self.step_on_limit(&f, &mut id, &mut iq, t, lambda) {
+                    return (id, iq, pd, pq);
+                }
+                (id, iq)
+            }
+            None => {
+                let (at, _) = self.torque_cell(&self.tenv_nm, eq_cell, t);
+                (at.of(&self.id_fw_a), at.of(&self.iq_fw_a))
+            }
+        };
         match self.onto_flux_limit(&mut id, &mut iq, t, lambda) {
             (pd, pq, false) => (id, iq, pd, pq),
             (_, _, true) => self.onto_flux_circle(id, iq, lambda),
         }
     }
 
-    /// A Newton step on the torque `t` in iq from `(id, iq)` through the flux grid:
-    /// `(id, iq, ψd, ψq)`, the fluxes updated to first order.
+    /// A Newton step on the torque `t` in iq from `(id, iq)` through the flux grid: the new
+    /// point and its flux state, the fluxes updated to first order.
     #[inline(always)] // once, on the interior path: a call there cost the C library 29 instructions
-    fn torque_step(&self, id: f32, iq: f32, t: f32) -> (f32, f32, f32, f32) {
+    fn torque_step(&self, id: f32, iq: f32, t: f32) -> FluxPoint {
         let k = self.h.limits.torque_const;
-        let f = self.flux(id, iq);
-        let (mut iq, mut pd, mut pq) = (iq, f[0], f[1]);
+        let mut f = self.flux(id, iq);
+        let mut iq = iq;
         let dg = k * (f[3] * iq + f[0] - f[5] * id);
         if dg > 1e-9 {
             let diq = -(k * (f[0] * iq - f[1] * id) - t) / dg;
             iq += diq;
-            pd += f[3] * diq;
-            pq += f[5] * diq;
+            f[0] += f[3] * diq;
+            f[1] += f[5] * diq;
         }
-        (id, iq, pd, pq)
+        (id, iq, f)
     }
 
     /// The torque (N·m) the currents `(id, iq)` make with the fluxes `(ψd, ψq)`:
@@ -623,65 +653,89 @@ impl<'a> FluxHalf<'a> {
         )
     }
 
-    /// Newton steps on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)`, each at most
-    /// [`MAX_STEP`] of `Imax` long (the table's point is close; a long step means a near-singular
-    /// Jacobian, near the envelope). Returns `(ψd, ψq)` at the final point: the last flux-grid
-    /// evaluation moved to first order by the last step.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN determinant must take the stopping branch
+    /// Newton steps on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)` ([`Self::step_on_limit`]),
+    /// one flux-grid evaluation each, until one is shorter than [`SETTLED_STEP`] (at most
+    /// [`FLUX_NEWTON_STEPS`]). Returns `(ψd, ψq)` at the final point (the last evaluation
+    /// moved to first order by the last step) and whether it is unsettled.
     fn onto_flux_limit(&self, id: &mut f32, iq: &mut f32, t: f32, lambda: f32) -> (f32, f32, bool) {
-        let k = self.h.limits.torque_const;
-        let max_step = MAX_STEP * self.h.limits.i_max;
-        let mut psi = (0.0, 0.0);
-        // Unsettled until a short step was taken (a break before any step leaves the start).
-        let mut cut = true;
+        let mut last = (0.0, 0.0, true);
         for _ in 0..FLUX_NEWTON_STEPS {
             let f = self.flux(*id, *iq);
-            psi = (f[0], f[1]);
-            let r1 = k * (f[0] * *iq - f[1] * *id) - t;
-            let r2 = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
-            let t_d = k * (f[2] * *iq - f[4] * *id - f[1]);
-            let t_q = k * (f[3] * *iq + f[0] - f[5] * *id);
-            let p_d = 2.0 * (f[0] * f[2] + f[1] * f[4]);
-            let p_q = 2.0 * (f[0] * f[3] + f[1] * f[5]);
-            let det = t_d * p_q - t_q * p_d;
-            if !(det.abs() > 1e-12) {
-                break;
+            // Unsettled until a short step was taken (a break before any step leaves the start).
+            last = (f[0], f[1], last.2);
+            match self.step_on_limit(&f, id, iq, t, lambda) {
+                Some(step) => last = step,
+                None => break,
             }
-            let did = -(r1 * p_q - r2 * t_q) / det;
-            let diq = -(t_d * r2 - p_d * r1) / det;
-            // A long step (near the corner of the limits the table's point may be 10 % of
-            // Imax off) is shortened to MAX_STEP·Imax along its direction: damped Newton.
-            let (ad, aq) = (did.abs(), diq.abs());
-            // max without the fmaxf call (a NaN of one gives the other, as fmaxf).
-            let long = if ad > aq { ad } else { aq };
-            if !(long <= max_step) && !(long > max_step) {
-                break; // NaN
-            }
-            // Settled: a last step this short leaves the first-order fluxes exact enough.
-            cut = long > SETTLED_STEP * self.h.limits.i_max;
-            let shrink = if long > max_step {
-                max_step / long
-            } else {
-                1.0
-            };
-            let (did, diq) = (did * shrink, diq * shrink);
-            let id_next = *id + did;
-            let id_next = if id_next >= 0.0 {
-                0.0
-            } else if id_next > -self.h.limits.i_max {
-                id_next
-            } else {
-                -self.h.limits.i_max
-            };
-            let iq_next = if *iq + diq > 0.0 { *iq + diq } else { 0.0 };
-            let (dd, dq) = (id_next - *id, iq_next - *iq);
-            psi = (f[0] + f[2] * dd + f[3] * dq, f[1] + f[4] * dd + f[5] * dq);
-            (*id, *iq) = (id_next, iq_next);
-            if !cut {
+            if !last.2 {
                 break;
             }
         }
-        (psi.0, psi.1, cut)
+        last
+    }
+
+    /// One Newton step on `(T(id, iq) − t, |ψ|² − λ²)` from `(id, iq)` with its flux state
+    /// `f`, at most [`MAX_STEP`] of `Imax` long (the table's point is close; a long step means
+    /// a near-singular Jacobian, near the envelope), kept inside `−Imax ≤ id ≤ 0 ≤ iq`:
+    /// `Some((ψd, ψq, unsettled))` at the new point (the fluxes to first order; unsettled: the
+    /// step was longer than [`SETTLED_STEP`]), `None` (no move) where the Jacobian is
+    /// singular or the step NaN.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN determinant must take the stopping branch
+    #[inline(always)]
+    fn step_on_limit(
+        &self,
+        f: &[f32; 6],
+        id: &mut f32,
+        iq: &mut f32,
+        t: f32,
+        lambda: f32,
+    ) -> Option<(f32, f32, bool)> {
+        let k = self.h.limits.torque_const;
+        let (i_max, max_step) = (self.h.limits.i_max, MAX_STEP * self.h.limits.i_max);
+        let r1 = k * (f[0] * *iq - f[1] * *id) - t;
+        let r2 = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
+        let t_d = k * (f[2] * *iq - f[4] * *id - f[1]);
+        let t_q = k * (f[3] * *iq + f[0] - f[5] * *id);
+        let p_d = 2.0 * (f[0] * f[2] + f[1] * f[4]);
+        let p_q = 2.0 * (f[0] * f[3] + f[1] * f[5]);
+        let det = t_d * p_q - t_q * p_d;
+        if !(det.abs() > 1e-12) {
+            return None;
+        }
+        let did = -(r1 * p_q - r2 * t_q) / det;
+        let diq = -(t_d * r2 - p_d * r1) / det;
+        // A long step (near the corner of the limits the table's point may be 10 % of Imax
+        // off) is shortened to MAX_STEP·Imax along its direction: damped Newton.
+        let (ad, aq) = (did.abs(), diq.abs());
+        // max without the fmaxf call (a NaN of one gives the other, as fmaxf).
+        let long = if ad > aq { ad } else { aq };
+        if !(long <= max_step) && !(long > max_step) {
+            return None; // NaN
+        }
+        // Settled: a last step this short leaves the first-order fluxes exact enough.
+        let unsettled = long > SETTLED_STEP * i_max;
+        let shrink = if long > max_step {
+            max_step / long
+        } else {
+            1.0
+        };
+        let (did, diq) = (did * shrink, diq * shrink);
+        let id_next = *id + did;
+        let id_next = if id_next >= 0.0 {
+            0.0
+        } else if id_next > -i_max {
+            id_next
+        } else {
+            -i_max
+        };
+        let iq_next = if *iq + diq > 0.0 { *iq + diq } else { 0.0 };
+        let (dd, dq) = (id_next - *id, iq_next - *iq);
+        (*id, *iq) = (id_next, iq_next);
+        Some((
+            f[0] + f[2] * dd + f[3] * dq,
+            f[1] + f[4] * dd + f[5] * dq,
+            unsettled,
+        ))
     }
 }
 
@@ -765,8 +819,8 @@ impl FluxHalf<'_> {
         let omega = eq * h.limits.rad_s_per_rpm;
         let vmax = self.vmax_v(h.limits.vdc, self.eq_cell(eq));
         let beyond = |t: f32| {
-            let (_, _, pd, pq) = self.interior_point(t, speed);
-            omega * omega * (pd * pd + pq * pq) > vmax * vmax
+            let (_, _, f) = self.interior_point(t, speed);
+            omega * omega * (f[0] * f[0] + f[1] * f[1]) > vmax * vmax
         };
         if beyond(0.0) {
             return 0.0;
