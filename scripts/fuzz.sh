@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../fuzz"
 secs=${1:-60}
 command -v cargo-fuzz >/dev/null || cargo install --locked cargo-fuzz
-for t in lookup table_image motor_toml exact_solver fluxmap_csv flux_image; do
+for t in lookup flux_lookup table_image motor_toml exact_solver fluxmap_csv flux_image; do
   mkdir -p "corpus/$t"
   echo "== $t (${secs} s)"
   cargo +nightly fuzz run "$t" "corpus/$t" -- -max_total_time="$secs" -print_final_stats=1 2>&1 \

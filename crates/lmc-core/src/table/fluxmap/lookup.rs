@@ -618,6 +618,7 @@ impl<'a> FluxHalf<'a> {
     /// One step of [`Self::onto_flux_circle`]: `((id, iq, ψd, ψq), whether it was longer than
     /// [`SETTLED_STEP`] (or cut to [`MAX_STEP`]))`.
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must take the no-move branch
+    #[inline(always)]
     fn flux_circle_step(&self, id: f32, iq: f32, lambda: f32) -> ((f32, f32, f32, f32), bool) {
         let f = self.flux(id, iq);
         let excess = f[0] * f[0] + f[1] * f[1] - lambda * lambda;
