@@ -4,7 +4,8 @@
 //! sanitizer, it also checks the clamped node reads (`lmc_core`'s `nodes`).
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use lmc_core::Flags;
+
+mod inputs;
 use lmc_core::table::fluxmap::FluxTable;
 
 mod pm270l8 {
@@ -13,22 +14,15 @@ mod pm270l8 {
 
 fuzz_target!(|data: [u8; 12]| {
     let table = FluxTable::new(pm270l8::FLUX_TABLE_HEADER, pm270l8::FLUX_ARRAYS).unwrap();
-    let f = |k: usize| f32::from_le_bytes([data[k], data[k + 1], data[k + 2], data[k + 3]]);
-    let (t, s, v) = (f(0), f(4), f(8));
+    let (t, s, v) = inputs::inputs(&data);
     let c = table.lookup(t, s, v);
-    assert!(c.id_a.is_finite() && c.iq_a.is_finite() && c.torque_nm.is_finite());
+    inputs::assert_finite_and_flagged(&c, (t, s, v));
     let i_max = pm270l8::FLUX_TABLE_HEADER.limits.i_max;
     assert!(c.id_a.hypot(c.iq_a) <= i_max * (1.0 + 1e-5), "{c:?}");
-    if !t.is_finite() {
-        assert!(c.flags.contains(Flags::TORQUE_INVALID));
-    }
-    if !s.is_finite() {
-        assert!(c.flags.contains(Flags::SPEED_INVALID));
-    }
-    if !(v.is_finite() && v > 0.0) {
-        assert!(c.flags.contains(Flags::VDC_INVALID));
-    }
     if t.is_finite() && c.flags.is_empty() {
-        assert!((c.torque_nm - t).abs() <= 1e-2 * t.abs().max(1.0), "{c:?} at {t} {s} {v}");
+        assert!(
+            (c.torque_nm - t).abs() <= 1e-2 * t.abs().max(1.0),
+            "{c:?} at {t} {s} {v}"
+        );
     }
 });

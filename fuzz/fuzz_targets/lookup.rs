@@ -5,7 +5,9 @@
 use std::sync::OnceLock;
 
 use libfuzzer_sys::fuzz_target;
-use lmc_core::{Flags, Motor, TableLayout};
+
+mod inputs;
+use lmc_core::{Motor, TableLayout};
 use lmc_io::owned::OwnedTable;
 
 static TABLE: OnceLock<OwnedTable> = OnceLock::new();
@@ -13,21 +15,11 @@ static TABLE: OnceLock<OwnedTable> = OnceLock::new();
 fuzz_target!(|data: [u8; 12]| {
     let owned =
         TABLE.get_or_init(|| OwnedTable::generate(&Motor::paper(), TableLayout::DEFAULT).unwrap());
-    let f = |k: usize| f32::from_le_bytes([data[k], data[k + 1], data[k + 2], data[k + 3]]);
-    let (t, s, v) = (f(0), f(4), f(8));
+    let (t, s, v) = inputs::inputs(&data);
     let c = owned.table().lookup(t, s, v);
-    assert!(c.id_a.is_finite() && c.iq_a.is_finite() && c.torque_nm.is_finite());
+    inputs::assert_finite_and_flagged(&c, (t, s, v));
     let (id, iq) = (f64::from(c.id_a), f64::from(c.iq_a));
     assert!(id.hypot(iq) <= 400.0, "{c:?}");
-    if !t.is_finite() {
-        assert!(c.flags.contains(Flags::TORQUE_INVALID));
-    }
-    if !s.is_finite() {
-        assert!(c.flags.contains(Flags::SPEED_INVALID));
-    }
-    if !(v.is_finite() && v > 0.0) {
-        assert!(c.flags.contains(Flags::VDC_INVALID));
-    }
     // Voltage limit at the actual speed and Vdc, where f32 can resolve it (|speed| up to
     // 4x rpm_max and Vdc >= 1 V; see the table tests).
     if s.is_finite() && s.abs() <= 44_000.0 && v.is_finite() && v >= 1.0 {
