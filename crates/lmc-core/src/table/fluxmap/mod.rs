@@ -33,8 +33,10 @@
 //! is beyond the flux limit: if so, the second table's point and Newton steps on torque
 //! and flux limit together (one from a table's point, at most [`FLUX_NEWTON_STEPS`]); if not,
 //! the interior point and one Newton step on the torque through the flux grid (the fluxes
-//! updated to first order), the flux-limit path taken where those fluxes exceed the limit.
-//! Last, a point outside the current circle is scaled onto it. Every output is flagged as in
+//! updated to first order), the flux-limit path taken where those fluxes exceed the limit
+//! (from that interior point itself, its flux state giving the first Newton step, if it is
+//! less than 5 % beyond: one flux-grid evaluation fewer). Last, a point outside the current
+//! circle is scaled onto it. Every output is flagged as in
 //! [`crate::table::Flags`].
 
 mod error;
