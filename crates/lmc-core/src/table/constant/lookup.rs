@@ -185,11 +185,14 @@ impl<'a> Table<'a> {
         self.id_a.values()
     }
 
-    /// Bilinear table value (A) at `speed_rpm ∈ [0, rpm_max]` and `|torque|` (N·m), over
-    /// (speed, τ = |T|/T_max(speed)), τ clamped to 1.
+    /// Bilinear table value (A) at `|speed_rpm|` (up to `rpm_max`; beyond it, the last node)
+    /// and `|torque|` (N·m), over (speed, τ = |T|/T_max(speed)), τ clamped to 1. Finite for
+    /// any input (NaN reads the first speed node and the last torque node).
     #[inline]
     pub fn interpolate(&self, speed_rpm: f32, torque_abs_nm: f32) -> f32 {
-        // ≥ 0 (the speed is), so no clamp at zero.
+        // |·| (one instruction each; the per-tick path passes both ≥ 0 already): no clamp at
+        // zero is needed on either axis.
+        let (speed_rpm, torque_abs_nm) = (speed_rpm.abs(), torque_abs_nm.abs());
         let (i, fx) = cell(speed_rpm * self.speed_step_inv, self.last_speed_cell);
         // One bounds check per pair of nodes (the cell is in range by construction; an
         // out-of-range one, impossible for a validated table, reads zeros).
@@ -513,6 +516,40 @@ mod tests {
     use crate::constant::motor::Motor;
     use crate::model::MachineModel;
     use crate::table::{TableLayout, fill};
+
+    /// The public interpolation is total (finite, within the table's d-current range, for
+    /// any input) and even in speed and torque.
+    #[test]
+    fn interpolate_is_finite_for_any_input_and_even_in_speed_and_torque() {
+        let motor = Motor::paper();
+        let layout = TableLayout::DEFAULT;
+        let mut tmax = [0.0f32; 64];
+        let mut ids = [0.0f32; 64 * 32];
+        let header = fill(&motor, layout, &mut tmax, &mut ids).unwrap();
+        let table = Table::new(header, &tmax, &ids).unwrap();
+        let lowest = ids.iter().fold(0.0f32, |a, &b| a.min(b));
+        let odd = [
+            0.0,
+            -0.0,
+            1.0,
+            -250.0,
+            3000.0,
+            -1e30,
+            f32::NAN,
+            f32::INFINITY,
+        ];
+        for &s in &odd {
+            for &t in &odd {
+                let id = table.interpolate(s, t);
+                assert!(id.is_finite() && id <= 0.0 && id >= lowest, "{s} {t}: {id}");
+            }
+        }
+        for (s, t) in [(3000.0f32, 100.0f32), (9000.0, 20.0), (500.0, 250.0)] {
+            let id = table.interpolate(s, t);
+            assert_eq!(table.interpolate(-s, t), id);
+            assert_eq!(table.interpolate(s, -t), id);
+        }
+    }
 
     /// The fast ellipse path (private) must carry the run-time Vdc correction almost
     /// always, and agree with the bracketed solve it short-cuts; the public accuracy tests
