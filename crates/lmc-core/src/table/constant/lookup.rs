@@ -517,15 +517,18 @@ mod tests {
     use crate::model::MachineModel;
     use crate::table::{TableLayout, fill};
 
+    /// The paper motor's default table data: header, `tmax_nm`, `id_a`.
+    fn paper_data() -> (TableHeader, [f32; 64], [f32; 64 * 32]) {
+        let (mut tmax, mut ids) = ([0.0f32; 64], [0.0f32; 64 * 32]);
+        let header = fill(&Motor::paper(), TableLayout::DEFAULT, &mut tmax, &mut ids).unwrap();
+        (header, tmax, ids)
+    }
+
     /// The public interpolation is total (finite, within the table's d-current range, for
     /// any input) and even in speed and torque.
     #[test]
     fn interpolate_is_finite_for_any_input_and_even_in_speed_and_torque() {
-        let motor = Motor::paper();
-        let layout = TableLayout::DEFAULT;
-        let mut tmax = [0.0f32; 64];
-        let mut ids = [0.0f32; 64 * 32];
-        let header = fill(&motor, layout, &mut tmax, &mut ids).unwrap();
+        let (header, tmax, ids) = paper_data();
         let table = Table::new(header, &tmax, &ids).unwrap();
         let lowest = ids.iter().fold(0.0f32, |a, &b| a.min(b));
         let odd = [
@@ -557,10 +560,7 @@ mod tests {
     #[test]
     fn fast_ellipse_path_takes_most_vdc_sags_and_agrees_with_the_bracketed_solve() {
         let motor = Motor::paper();
-        let layout = TableLayout::DEFAULT;
-        let mut tmax = [0.0f32; 64];
-        let mut ids = [0.0f32; 64 * 32];
-        let header = fill(&motor, layout, &mut tmax, &mut ids).unwrap();
+        let (header, tmax, ids) = paper_data();
         let table = Table::new(header, &tmax, &ids).unwrap();
         let m = table.limits;
         let (mut needed, mut fast, mut worst) = (0, 0, 0.0f32);
