@@ -190,9 +190,13 @@ impl<'a> Table<'a> {
     /// any input (NaN reads the first speed node and the last torque node).
     #[inline]
     pub fn interpolate(&self, speed_rpm: f32, torque_abs_nm: f32) -> f32 {
-        // |·| (one instruction each; the per-tick path passes both ≥ 0 already): no clamp at
-        // zero is needed on either axis.
-        let (speed_rpm, torque_abs_nm) = (speed_rpm.abs(), torque_abs_nm.abs());
+        self.interpolate_nonnegative(speed_rpm.abs(), torque_abs_nm.abs())
+    }
+
+    /// [`Self::interpolate`] at `speed_rpm ≥ 0` and `torque_abs_nm ≥ 0` (or NaN), as the
+    /// per-tick path has them: no clamp at zero on either axis.
+    #[inline]
+    fn interpolate_nonnegative(&self, speed_rpm: f32, torque_abs_nm: f32) -> f32 {
         let (i, fx) = cell(speed_rpm * self.speed_step_inv, self.last_speed_cell);
         // One bounds check per pair of nodes (the cell is in range by construction; an
         // out-of-range one, impossible for a validated table, reads zeros).
@@ -249,7 +253,7 @@ impl<'a> Table<'a> {
         let omega = speed * l.rad_s_per_rpm;
         // Vmax at the actual DC-link voltage, shrunk by the margin.
         let vmax = vdc * self.vmax_per_vdc;
-        let id = self.interpolate(at_most(speed, l.rpm_max), torque_abs);
+        let id = self.interpolate_nonnegative(at_most(speed, l.rpm_max), torque_abs);
         let iq = m.iq_for_torque(torque_abs, id);
 
         // Limits at the actual speed and voltage: ω²(λd² + λq²) ≤ Vmax² (no division).
